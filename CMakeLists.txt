@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(tsao VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TSAO_BUILD_HARNESS "Build the evaluation harness and the tsao command" ON)
+option(TSAO_BUILD_TESTS "Build the tests" ON)
+option(TSAO_BUILD_BENCH "Build the benchmarks" ON)
+option(TSAO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+set(TSAO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror)
+# The CPU backend's float rounding (floor, round) needs SSE4.1 to be an instruction rather than
+# a libm call; x86-64-v2 (SSE4.2, 2009 on) is the baseline. Measured: docs/PERFORMANCE.md.
+set(TSAO_CPU_ARCH "x86-64-v2" CACHE STRING "-march for the CPU backend (empty: compiler default)")
+if(TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${TSAO_CPU_ARCH})
+endif()
+if(TSAO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+
+# --- libtsao: the effect (settings, constants, CPU backend) ---
+add_library(tsao
+  src/core/settings.cpp
+  src/core/sequences.cpp
+  src/core/frame_constants.cpp
+  src/cpu/stages.cpp
+  src/cpu/cpu_effect.cpp)
+add_library(tsao::tsao ALIAS tsao)
+target_include_directories(tsao
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS})
+
+if(TSAO_BUILD_HARNESS)
+  find_package(embree 3 REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  find_package(CLI11 REQUIRED)
+  add_library(tsao_harness STATIC
+    src/harness/builtin_scene.cpp
+    src/harness/gbuffer.cpp
+    src/harness/image_io.cpp
+    src/harness/metrics.cpp
+    src/harness/sequence_runner.cpp
+    src/harness/progress.cpp)
+  target_include_directories(tsao_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+  target_link_libraries(tsao_harness PUBLIC tsao glm::glm nlohmann_json::nlohmann_json fmt::fmt
+                                     PRIVATE embree TBB::tbb stb)
+  target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
+
+  add_executable(tsao_cli apps/tsao/main.cpp)
+  set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)
+  target_link_libraries(tsao_cli PRIVATE tsao_harness CLI11::CLI11 fmt::fmt)
+  target_compile_options(tsao_cli PRIVATE ${TSAO_WARNINGS})
+endif()
+
+if(TSAO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(TSAO_BUILD_BENCH AND TSAO_BUILD_HARNESS)
+  find_package(benchmark REQUIRED)
+  add_executable(tsao_bench_cpu bench/bench_cpu.cpp)
+  target_link_libraries(tsao_bench_cpu PRIVATE tsao_harness benchmark::benchmark)
+  target_compile_options(tsao_bench_cpu PRIVATE ${TSAO_WARNINGS})
+endif()

@@ -1,0 +1,166 @@
+// The tsao command: `tsao demo` runs the main job on the built-in scene; `tsao run` runs a chosen
+// scene and configuration; `tsao settings` lists every setting with its default and range.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "harness/sequence_runner.h"
+
+namespace {
+
+using tsao::Status;
+using tsao::harness::RunOptions;
+
+int fail(const std::string& message) {
+  fmt::print(stderr, "tsao: error: {}\n", message);
+  return 1;
+}
+
+Status parseSize(const std::string& text, int& w, int& h) {
+  auto x = text.find('x');
+  try {
+    if (x == std::string::npos) {
+      throw std::invalid_argument("no x");
+    }
+    std::size_t used = 0;
+    w = std::stoi(text.substr(0, x), &used);
+    if (used != x) {
+      throw std::invalid_argument("junk");
+    }
+    std::string rest = text.substr(x + 1);
+    h = std::stoi(rest, &used);
+    if (used != rest.size()) {
+      throw std::invalid_argument("junk");
+    }
+  } catch (const std::exception&) {
+    return Status::error(fmt::format("--size '{}': expected WIDTHxHEIGHT, for example 1280x720", text));
+  }
+  return {};
+}
+
+struct CommonArgs {
+  std::string size;
+  int frames = 0;
+  std::string backend = "cpu";
+  std::vector<std::string> sets;
+  std::string out;
+  std::string depth = "standard";
+  int referenceTaps = 256;
+  bool noImages = false;
+  bool quiet = false;
+  bool inputNormals = false;
+  bool noMask = false;
+};
+
+void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int defaultFrames,
+               const std::string& defaultOut) {
+  a.size = defaultSize;
+  a.frames = defaultFrames;
+  a.out = defaultOut;
+  app->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
+  app->add_option("--frames", a.frames, "number of frames")->capture_default_str();
+  app->add_option("--backend", a.backend, "effect backend: cpu")->capture_default_str();
+  app->add_option("--set", a.sets, "override a setting, NAME=VALUE (repeatable; see `tsao settings`)");
+  app->add_option("--out", a.out, "output folder")->capture_default_str();
+  app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")
+      ->capture_default_str();
+  app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
+  app->add_flag("--no-images", a.noImages, "write report.json only, no PNG frames");
+  app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
+  app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
+  app->add_flag("-q,--quiet", a.quiet, "no progress bar");
+}
+
+Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
+  o.scene = scene;
+  if (Status st = parseSize(a.size, o.width, o.height); !st) {
+    return st;
+  }
+  o.frames = a.frames;
+  o.backend = a.backend;
+  o.out = a.out;
+  o.referenceTaps = a.referenceTaps;
+  o.writeImages = !a.noImages;
+  o.progress = !a.quiet;
+  o.inputNormals = a.inputNormals;
+  o.movingMask = !a.noMask;
+  if (!tsao::harness::parseDepthConvention(a.depth, o.depth)) {
+    return Status::error(
+        fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+  }
+  for (const std::string& kv : a.sets) {
+    auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return Status::error(fmt::format("--set '{}': expected NAME=VALUE", kv));
+    }
+    if (Status st = tsao::setSetting(o.settings, kv.substr(0, eq), kv.substr(eq + 1)); !st) {
+      return Status::error(fmt::format("--set: {}", st.message()));
+    }
+  }
+  return tsao::harness::checkRunOptions(o);
+}
+
+int runAndSummarize(const RunOptions& o) {
+  nlohmann::json report;
+  if (Status st = tsao::harness::runSequence(o, report); !st) {
+    return fail(st.message());
+  }
+  const auto& s = report["summary"];
+  fmt::print("scene {} {}x{}, {} frames, backend {}\n", o.scene, o.width, o.height, o.frames, o.backend);
+  fmt::print("  taps per pixel          {:.2f}\n", s["taps_per_pixel"].get<double>());
+  fmt::print("  effect ms per frame     {:.2f}\n", s["ms_per_frame"].get<double>());
+  fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+\n",
+             s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(),
+             s["rmse_first_frame"].get<int>());
+  fmt::print("  report                  {}\n", (o.out / "report.json").string());
+  if (o.writeImages) {
+    fmt::print("  preview                 {}\n", (o.out / "preview.png").string());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tsao: Scalable Ambient Obscurance with temporal reprojection, and its evaluation harness."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tsao 0.1.0");
+
+  CommonArgs demoArgs;
+  CLI::App* demo = app.add_subcommand("demo", "run the effect on the built-in scene 'hall' and write frames, "
+                                              "debug views and report.json");
+  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo");
+
+  CommonArgs runArgs;
+  std::string scene = "hall";
+  CLI::App* run = app.add_subcommand("run", "run the effect on a scene with chosen settings");
+  run->add_option("scene", scene, "scene name (built-in: hall)")->capture_default_str();
+  addCommon(run, runArgs, "640x360", 32, "tsao-run");
+
+  CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (settings->parsed()) {
+    tsao::Settings defaults;
+    for (const tsao::SettingInfo& info : tsao::settingsTable()) {
+      std::string kind = info.isBool ? "bool" : info.isInt ? "int" : info.choices.empty() ? "float" : "choice";
+      fmt::print("{:<28} {:<7} {:<11} {}\n", info.name, kind, tsao::getSetting(defaults, info.name), info.help);
+    }
+    return 0;
+  }
+
+  const bool isDemo = demo->parsed();
+  RunOptions options;
+  if (Status st = toOptions(isDemo ? demoArgs : runArgs, isDemo ? "hall" : scene, options); !st) {
+    return fail(st.message());
+  }
+  return runAndSummarize(options);
+}

@@ -1,0 +1,146 @@
+// tsao: Scalable Ambient Obscurance with temporal reprojection.
+//
+// Input conventions (they hold for every backend):
+//   - Images are stored row by row; texel (0, 0) is the first one. Its UV is (0.5, 0.5) / size,
+//     and NDC = 2 * uv - 1 (the Vulkan convention: NDC y = -1 is the first row).
+//   - Depth is hardware depth in [0, 1] as the caller's projection matrix writes it: standard
+//     or reversed Z, finite or infinite far plane. `depthRange` says whether NDC z spans
+//     [0, 1] (Vulkan, D3D) or [-1, 1] (OpenGL). Background pixels hold exactly the far value
+//     (1 for standard Z, 0 for reversed Z) and get AO 1.
+//   - View space is right-handed: the camera looks down -Z, +Y is up in the view matrix.
+//   - Projection matrices are perspective (m[2][3] == -1, m[3][3] == 0, glm column-major),
+//     and include any jitter and the y flip the renderer uses.
+//   - Motion vectors are in UV units with uv_prev = uv + mv: where this pixel's surface was
+//     in the previous frame.
+//   - Distances (radius, bias) are in scene units, metres by default.
+//   - The frame index grows by exactly one per frame; set resetHistory on a camera cut.
+#ifndef TSAO_TSAO_H
+#define TSAO_TSAO_H
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace tsao {
+
+// The outcome of anything that depends on input: ok, or a readable reason.
+class Status {
+ public:
+  Status() = default;
+  static Status error(std::string message) { return Status(std::move(message)); }
+  bool ok() const { return !failed_; }
+  explicit operator bool() const { return ok(); }
+  const std::string& message() const { return message_; }
+
+ private:
+  explicit Status(std::string message) : message_(std::move(message)), failed_(true) {}
+  std::string message_;
+  bool failed_ = false;
+};
+
+// How the depth mips carry the moving bit down the chain.
+enum class MovingBitMips : int {
+  Sampled = 0,  // the rotated-grid texel's own bit, as SAO's minification copies it
+  Or = 1,       // set when any of the four children is moving (conservative)
+};
+
+// Dangerous-samples smoothing: keep min(smoothed, current) as printed in the article, or max.
+enum class SamplesSmoothing : int { Min = 0, Max = 1 };
+
+// Similarity combination: the article's printed form, or the normalized one (docs/ALGORITHM.md).
+enum class SimilarityCombine : int { Printed = 0, Normalized = 1 };
+
+// Disocclusion ratio: prev/current as printed, or min/max of the two (symmetric).
+enum class DepthRatio : int { Printed = 0, Symmetric = 1 };
+
+// Every setting of the effect. Each field: meaning; unit; range; default. Settings are
+// validated on every frame (validate()); `tsao run --set NAME=VALUE` uses the same names.
+struct Settings {
+  // --- Obscurance (SAO) ---
+  float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
+  float intensity = 1.0f;          // darkening strength; [0, 10]
+  float bias = 0.01f;              // surface offset against self-occlusion; scene units; [0, 1]
+  int tapCount = 6;                // depth taps per pixel per frame (article: 6); [1, 64]
+  int spiralTurns = 5;             // spiral turns, best coprime with tapCount; [1, 64]
+  int mipLevels = 6;               // depth mip levels including level 0 (SAO: 6); [1, 8]
+  bool haltonRotation = true;      // per-frame spiral rotation from base-3 Halton (8 terms)
+  bool pixelSpin = true;           // per-pixel spiral rotation (SAO's hash)
+  bool radiusDither = true;        // 4x4 Bayer offset of the tap radius
+  MovingBitMips movingBitMips = MovingBitMips::Or;  // see docs/DECISIONS.md
+
+  // --- Temporal reprojection (the article's similarity function) ---
+  bool temporal = true;            // accumulate through time; false: each frame stands alone
+  bool linearAccumulation = true;  // accumulate 1 - obscurance before SAO's clamp at 0 and clamp
+                                   // the output, so the average converges to the many-tap value
+  bool depthTerm = true;           // disocclusion term
+  bool velocityTerm = true;        // velocity term
+  bool samplesTerm = true;         // dangerous-samples term
+  float depthMinSimilarity = 0.0f;       // DEPTH_MIN_SIMILARITY; [0, 1]
+  DepthRatio depthRatio = DepthRatio::Symmetric;
+  float velocityScalar = 0.05f;          // VELOCITY_SCALAR; per pixel/frame; [0, 10]
+  float lowVelocitySimilarity = 0.9f;    // LOW_VELOCITY_SIMILARITY: history weight when still; [0, 0.99]
+  float highVelocitySimilarity = 0.3f;   // HIGH_VELOCITY_SIMILARITY; [0, lowVelocitySimilarity]
+  float movingSamplesScalar = 0.5f;      // MOVING_SAMPLES_SCALAR, per moving tap; [0, 10]
+  float movingSamplesMinSimilarity = 0.1f;  // MOVING_SAMPLES_MIN_SIMILARITY; [0, lowVelocitySimilarity]
+  float samplesSmoothing = 0.9f;         // lerp factor toward the previous samples term; [0, 1]
+  SamplesSmoothing samplesSmoothingMode = SamplesSmoothing::Max;
+  SimilarityCombine combine = SimilarityCombine::Normalized;
+  float motionMovingThreshold = 0.25f;   // pixels of non-camera motion that mark a pixel moving
+                                         // when no moving mask is given; [0, 100]
+
+  // --- Bilateral blur (SAO) ---
+  bool blur = true;                // separable depth-aware blur of the output
+  int blurRadius = 4;              // taps on each side; [1, 8]
+  int blurStride = 2;              // pixels between taps; [1, 4]
+  float blurSigma = 2.0f;          // Gaussian sigma, in taps; [0.5, 8]
+  float blurSharpness = 1.0f;      // edge sharpness (SAO EDGE_SHARPNESS); [0, 10]
+  bool blurHistory = false;        // store the blurred AO as history (else only the output is blurred)
+
+  Status validate() const;
+};
+
+// One entry of the settings table: what `--set`, reports and --help use.
+struct SettingInfo {
+  std::string_view name;
+  std::string_view help;           // one line: meaning, unit, range
+  std::vector<std::string_view> choices;  // enum names, empty for numbers and booleans
+  bool isBool = false;
+  bool isInt = false;
+};
+
+// All settings, in declaration order.
+const std::vector<SettingInfo>& settingsTable();
+// Sets one setting by name from text ("6", "0.9", "true", "or"). Range is checked by validate().
+Status setSetting(Settings& settings, std::string_view name, std::string_view value);
+// The setting's current value as text (numbers, true/false, enum names).
+std::string getSetting(const Settings& settings, std::string_view name);
+
+enum class DepthRange : int {
+  ZeroToOne = 0,      // NDC z in [0, 1]: Vulkan, D3D
+  MinusOneToOne = 1,  // NDC z in [-1, 1]: OpenGL
+};
+
+// The per-frame camera and bookkeeping, for every backend.
+struct FrameCamera {
+  glm::mat4 view{1.0f};
+  glm::mat4 projection{1.0f};
+  glm::mat4 prevView{1.0f};
+  glm::mat4 prevProjection{1.0f};
+  std::uint64_t frameIndex = 0;  // grows by one per frame
+  bool resetHistory = false;     // true on a cut: history is not used this frame
+  DepthRange depthRange = DepthRange::ZeroToOne;
+};
+
+// The base-3 Halton rotation of frame `frameIndex` (radians; cycles every 8 frames).
+float haltonRotation(std::uint64_t frameIndex);
+// The i-th term (i >= 1) of the base-3 radical inverse.
+float radicalInverse3(std::uint32_t i);
+
+}  // namespace tsao
+
+#endif

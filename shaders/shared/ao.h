@@ -1,0 +1,91 @@
+// SAO's obscurance estimator over a spiral of taps, shared by both backends.
+// Sources: McGuire, Mara, Luebke, "Scalable Ambient Obscurance", HPG 2012 (spiral, mip
+// selection, falloff estimator); "Temporal Reprojection and SAO", Bitsquid blog 2015
+// (per-frame Halton rotation, 4x4 Bayer radius dither, counting moving taps).
+//
+// Accessor the includer defines before this file (GLSL) or as a member (C++):
+//   float tsao_loadCsz(ivec2 texel, int mip)  -- stored CSZ (signed: moving bit) at a mip texel,
+//                                                texel already clamped to the level's size.
+//   ivec2 tsao_mipSize(int mip)
+#ifndef TSAO_SHARED_AO_H
+#define TSAO_SHARED_AO_H
+
+#include "depth.h"
+
+TSAO_BEGIN
+
+// The 4x4 Bayer matrix value at (x & 3, y & 3), in 0..15, by bit interleaving.
+TSAO_FN int tsao_bayer4(ivec2 p) {
+  int x = p.x & 3;
+  int y = p.y & 3;
+  int a = x ^ y;
+  return ((a & 1) << 3) | ((y & 1) << 2) | (((a >> 1) & 1) << 1) | ((y >> 1) & 1);
+}
+
+// Per-pixel spiral rotation in radians. SAO's pixel hash (3x ^ y + xy) is passed through a
+// 32-bit multiplicative hash so that the angle is well spread and bit-identical on CPU and GPU
+// (SAO's `hash * 10` radians needs float range reduction that GPUs do not do exactly).
+TSAO_FN float tsao_pixelSpin(ivec2 p) {
+  int h = (3 * p.x) ^ (p.y + p.x * p.y);
+  uint m = uint(h) * 2654435769u;
+  return float(m >> 8) * (2.0f * TSAO_PI / 16777216.0f);
+}
+
+// The tap pattern one evaluation uses: tap i sits at radius fraction (i + radiusOffset) / count
+// and angle startAngle + i * angleStep; stepRotation = (cos, sin) of angleStep, derived once
+// per frame on the CPU.
+struct TsaoTapPattern {
+  int count;
+  float radiusOffset;
+  float startAngle;
+  vec2 stepRotation;
+};
+
+// The effect's pattern at a pixel: spiral with `turns` turns, per-pixel spin, per-frame Halton
+// rotation and Bayer radius dither (each switchable by TSAO_OPT_* bits).
+TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
+  TsaoTapPattern pat;
+  pat.count = int(c.aoPattern.y);
+  float turns = c.aoPattern.z;
+  float n = c.aoPattern.y;
+  float spin = c.aoPattern.w;
+  if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
+    spin += tsao_pixelSpin(pixel);
+  }
+  pat.radiusOffset = 0.5f;
+  if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
+    pat.radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
+  }
+  float angleStep = turns * 2.0f * TSAO_PI / n;
+  pat.startAngle = spin + 0.5f * angleStep;
+  pat.stepRotation = vec2(c.aoStep.x, c.aoStep.y);
+  return pat;
+}
+
+// SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.
+TSAO_FN int tsao_tapMip(float ssR, int mipLevels) {
+  int level = tsao_findMSB(int(ssR)) - TSAO_LOG_MAX_OFFSET;
+  return clamp(level, 0, mipLevels - 1);
+}
+
+// One tap's contribution: SAO's recommended falloff f^3 * max((vn - bias) / (vv + eps), 0).
+TSAO_FN float tsao_tapContribution(vec3 c, vec3 n, vec3 q, float radius2, float bias) {
+  vec3 v = q - c;
+  float vv = dot(v, v);
+  float vn = dot(v, n);
+  float f = max(radius2 - vv, 0.0f);
+  return f * f * f * max((vn - bias) / (vv + 0.01f), 0.0f);
+}
+
+struct TsaoAoResult {
+  float ao;           // SAO's visibility max(0, linear), in [0, 1]; 1 = unoccluded
+  float linear;       // 1 - obscurance before the clamp at 0: what temporal accumulation
+                      // averages when linearAccumulation is on (docs/DECISIONS.md)
+  float movingTaps;   // taps whose moving bit was set (num_moving_samples)
+  float meanMip;      // mean mip level the taps read
+  float taps;         // depth taps taken
+};
+
+TSAO_END
+
+#endif

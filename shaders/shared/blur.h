@@ -1,0 +1,25 @@
+// SAO's separable depth-aware bilateral blur (McGuire et al., HPG 2012): 2R+1 taps spaced
+// `stride` pixels, normalized Gaussian weights plus a floor of 0.3, cut by the difference of
+// normalized depth.
+#ifndef TSAO_SHARED_BLUR_H
+#define TSAO_SHARED_BLUR_H
+
+#include "depth.h"
+
+TSAO_BEGIN
+
+TSAO_FN float tsao_blurKey(float z) { return tsao_saturate(z * (1.0f / TSAO_BLUR_KEY_FAR)); }
+
+TSAO_FN float tsao_blurGauss(int r, TSAO_IN(TsaoConstants) k) {
+  int a = abs(r);
+  return k.blurGauss[a / 4][a % 4];
+}
+
+// Weight of a tap with Gaussian weight g and blur key tapKey, for a centre of key `key`.
+TSAO_FN float tsao_blurWeight(float g, float sharpness, float tapKey, float key) {
+  return (0.3f + g) * max(0.0f, 1.0f - sharpness * 2000.0f * abs(tapKey - key));
+}
+
+TSAO_END
+
+#endif

@@ -1,0 +1,25 @@
+// The bilateral blur loop along one axis. Included where its accessor is in scope (see ao.h
+// for the pattern); requires blur.h at file scope.
+//   vec2 tsao_loadBlurTap(ivec2 pixel) -- (ao, camera distance) at a pixel, pixel already clamped.
+
+TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, float centreAo, float centreZ, TSAO_IN(TsaoConstants) k) {
+  float key = tsao_blurKey(centreZ);
+  int radius = int(k.blurParams.w);
+  int stride = int(k.blurParams.z);
+  float wc = 0.3f + tsao_blurGauss(0, k);
+  float sum = centreAo * wc;
+  float total = wc;
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  for (int r = -radius; r <= radius; ++r) {
+    if (r != 0) {
+      ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), last);
+      vec2 tap = tsao_loadBlurTap(p);
+      if (!tsao_isBackground(tap.y)) {
+        float w = tsao_blurWeight(tsao_blurGauss(r, k), k.blurParams.x, tsao_blurKey(tap.y), key);
+        sum += tap.x * w;
+        total += w;
+      }
+    }
+  }
+  return sum / total;
+}

@@ -1,0 +1,74 @@
+// The per-frame constants both backends feed to the per-pixel math. Written once here; the
+// CPU derives them in src/core/frame_constants.cpp and the Vulkan backend uploads the same bytes.
+// Layout: only vec4/ivec4/mat4 members, so std140 and C++ agree without padding rules.
+#ifndef TSAO_SHARED_CONSTANTS_H
+#define TSAO_SHARED_CONSTANTS_H
+
+#include "prelude.h"
+
+TSAO_BEGIN
+
+// Bits of TsaoConstants.options.x (feature switches).
+TSAO_CONST int TSAO_OPT_PIXEL_SPIN = 1;       // per-pixel spiral rotation (SAO hash)
+TSAO_CONST int TSAO_OPT_RADIUS_DITHER = 2;    // 4x4 Bayer offset of each tap's radius
+TSAO_CONST int TSAO_OPT_MOVING_OR = 4;        // depth mips OR the moving bits of 4 children
+TSAO_CONST int TSAO_OPT_DEPTH_TERM = 8;       // disocclusion term enabled
+TSAO_CONST int TSAO_OPT_VELOCITY_TERM = 16;   // velocity term enabled
+TSAO_CONST int TSAO_OPT_SAMPLES_TERM = 32;    // dangerous-samples term enabled
+TSAO_CONST int TSAO_OPT_SAMPLES_MAX = 64;     // smoothing keeps max(smoothed, current), not min
+TSAO_CONST int TSAO_OPT_COMBINE_PRINTED = 128;  // the article's combination, not the normalized
+TSAO_CONST int TSAO_OPT_DEPTH_RATIO_PRINTED = 256;  // prev/current as printed, not min/max
+TSAO_CONST int TSAO_OPT_USE_HISTORY = 512;    // history is valid this frame (no reset)
+TSAO_CONST int TSAO_OPT_NORMALS_INPUT = 1024; // normals come from the input image
+TSAO_CONST int TSAO_OPT_LINEAR = 2048;        // accumulate 1 - obscurance unclamped; clamp at output
+
+// Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
+TSAO_CONST float TSAO_MAX_Z = 100000.0f;
+// Mip levels of the depth chain beyond level 0 the taps may read (SAO: 5).
+TSAO_CONST int TSAO_MAX_MIP_LEVELS = 8;
+// SAO: a tap whose screen radius is below 2^TSAO_LOG_MAX_OFFSET pixels reads level 0.
+TSAO_CONST int TSAO_LOG_MAX_OFFSET = 3;
+// SAO's normalized-depth blur key: depth divided by this far distance (metres), 300 in SAO.
+TSAO_CONST float TSAO_BLUR_KEY_FAR = 300.0f;
+// Largest blur radius, in taps, that TsaoConstants.blurGauss holds.
+TSAO_CONST int TSAO_MAX_BLUR_RADIUS = 8;
+
+struct TsaoConstants {
+  // View-space position of a pixel at camera distance z (z > 0, view looks down -Z):
+  // x = z * (px * projInfo.x + projInfo.z), y = z * (py * projInfo.y + projInfo.w),
+  // where (px, py) is the pixel's position in pixels (centre of pixel (0,0) is (0.5, 0.5)).
+  vec4 projInfo;
+  // Hardware depth d to camera distance: z = cszInfo.x / (cszInfo.y * d + cszInfo.z).
+  // cszInfo.w: the hardware depth of the far plane / cleared background.
+  vec4 cszInfo;
+  // x: radius (m), y: radius^2, z: bias (m), w: intensity / radius^6 * 5 (SAO normalization)
+  vec4 aoParams;
+  // x: projScale (pixels of a 1 m object at 1 m), y: tap count, z: spiral turns,
+  // w: per-frame rotation (radians, base-3 Halton)
+  vec4 aoPattern;
+  // xy: (cos, sin) of the spiral's angle step turns * 2pi / taps; zw: unused
+  vec4 aoStep;
+  // x: DEPTH_MIN_SIMILARITY, y: VELOCITY_SCALAR (per pixel/frame),
+  // z: LOW_VELOCITY_SIMILARITY, w: HIGH_VELOCITY_SIMILARITY
+  vec4 temporalParams;
+  // x: MOVING_SAMPLES_SCALAR, y: MOVING_SAMPLES_MIN_SIMILARITY, z: samples smoothing (0.9),
+  // w: moving-from-motion threshold (pixels), used when no moving mask is given
+  vec4 samplesParams;
+  // x: blur sharpness, y: unused, z: blur stride (pixels), w: blur radius (taps)
+  vec4 blurParams;
+  // Normalized Gaussian weight of the blur tap r taps from the centre, r = 0..8, at
+  // blurGauss[r / 4][r % 4] (derived on the CPU from the blur sigma).
+  vec4 blurGauss[3];
+  // x: width, y: height, z: mip levels in the chain (level 0 included), w: unused
+  ivec4 size;
+  // x: TSAO_OPT_* bits, y..w: unused
+  ivec4 options;
+  // Current view space to previous view space (camera motion only).
+  mat4 viewToPrevView;
+  // Current view space to previous clip space: reprojection by camera motion only.
+  mat4 viewToPrevClip;
+};
+
+TSAO_END
+
+#endif

@@ -1,0 +1,100 @@
+// Depth math shared by both backends: camera-space Z (CSZ) with the moving bit, the
+// rotated-grid mip rule, and view-space position and normal reconstruction.
+// Sources: McGuire, Mara, Luebke, "Scalable Ambient Obscurance", HPG 2012 (CSZ, mips);
+// the moving bit follows "Temporal Reprojection and SAO" (Bitsquid blog, 2015).
+#ifndef TSAO_SHARED_DEPTH_H
+#define TSAO_SHARED_DEPTH_H
+
+#include "constants.h"
+
+TSAO_BEGIN
+
+// Camera distance (> 0) of a hardware depth value, capped at TSAO_MAX_Z; the far value
+// (cszInfo.w, the cleared background) maps to TSAO_MAX_Z. The constants come from the caller's
+// projection matrix, so standard, reversed and infinite-far Z all work.
+TSAO_FN float tsao_cameraDistance(float hardwareDepth, vec4 cszInfo) {
+  if (hardwareDepth == cszInfo.w) {
+    return TSAO_MAX_Z;
+  }
+  float denom = cszInfo.y * hardwareDepth + cszInfo.z;
+  float z = cszInfo.x / denom;
+  // denom == 0 is the infinite far plane; a negative z lies beyond it.
+  if (!(z > 0.0f) || z > TSAO_MAX_Z) {
+    z = TSAO_MAX_Z;
+  }
+  return z;
+}
+
+// The stored CSZ value: the distance, negated when the pixel belongs to a moving object, so
+// that every tap reading depth also reads the moving bit.
+TSAO_FN float tsao_encodeCsz(float z, bool moving) { return moving ? -z : z; }
+TSAO_FN float tsao_cszDistance(float csz) { return abs(csz); }
+TSAO_FN bool tsao_cszMoving(float csz) { return csz < 0.0f; }
+TSAO_FN bool tsao_isBackground(float z) { return z >= TSAO_MAX_Z; }
+
+// SAO's rotated-grid minification: texel p of level L copies this texel of level L-1.
+TSAO_FN ivec2 tsao_mipSourceTexel(ivec2 p) { return ivec2(2 * p.x + (p.y & 1), 2 * p.y + (p.x & 1)); }
+
+// One texel of level L from its four children at level L-1 (c00 is the child at 2p; c10 at
+// 2p + (1,0); ...). `selected` is the child the rotated grid picks. With `orMoving`, the result
+// is moving when any child is; otherwise it keeps the selected child's bit.
+TSAO_FN float tsao_mipValue(float selected, float c00, float c10, float c01, float c11, bool orMoving) {
+  float z = tsao_cszDistance(selected);
+  bool moving = tsao_cszMoving(selected);
+  if (orMoving) {
+    moving = tsao_cszMoving(c00) || tsao_cszMoving(c10) || tsao_cszMoving(c01) || tsao_cszMoving(c11);
+  }
+  return tsao_encodeCsz(z, moving);
+}
+
+// View-space position (right-handed, camera looks down -Z) of a point at screen position
+// `pixelPos` (in pixels, pixel centres at +0.5) and camera distance z.
+TSAO_FN vec3 tsao_viewPosition(vec2 pixelPos, float z, vec4 projInfo) {
+  return vec3(z * (pixelPos.x * projInfo.x + projInfo.z), z * (pixelPos.y * projInfo.y + projInfo.w), -z);
+}
+
+// Normal from the centre position and its four neighbours: on each axis the smaller of the two
+// one-sided differences, so that a depth edge does not bend the normal. Faces the camera.
+TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3 down) {
+  vec3 dl = c - left;
+  vec3 dr = right - c;
+  vec3 du = c - up;
+  vec3 dd = down - c;
+  vec3 dx = abs(dl.z) < abs(dr.z) ? dl : dr;
+  vec3 dy = abs(du.z) < abs(dd.z) ? du : dd;
+  vec3 n = cross(dy, dx);
+  float len = length(n);
+  if (!(len > 0.0f)) {
+    return vec3(0.0f, 0.0f, 1.0f);
+  }
+  n = n / len;
+  if (dot(n, c) > 0.0f) {
+    n = -n;
+  }
+  return n;
+}
+
+// Camera-only motion vector (UV units, uv_prev = uv + mv) of a static point at view position c.
+TSAO_FN vec2 tsao_cameraMotion(vec3 c, vec2 uv, mat4 viewToPrevClip) {
+  vec4 clip = viewToPrevClip * vec4(c.x, c.y, c.z, 1.0f);
+  vec2 ndc = vec2(clip.x / clip.w, clip.y / clip.w);
+  vec2 prevUv = vec2(ndc.x * 0.5f + 0.5f, ndc.y * 0.5f + 0.5f);
+  return prevUv - uv;
+}
+
+// Fallback moving bit, when the engine gives no mask: the pixel's motion differs from what the
+// camera's motion alone explains by more than samplesParams.w pixels.
+TSAO_FN bool tsao_movingFromMotion(vec3 c, vec2 uv, vec2 mv, vec2 size, TSAO_IN(TsaoConstants) k) {
+  vec2 diff = (mv - tsao_cameraMotion(c, uv, k.viewToPrevClip)) * size;
+  return length(diff) > k.samplesParams.w;
+}
+
+// Pixel position (pixels, centres at +0.5) in the previous frame of the pixel at `pixel`.
+TSAO_FN vec2 tsao_previousPixelPos(ivec2 pixel, vec2 mv, vec2 size) {
+  vec2 uv = (vec2(float(pixel.x), float(pixel.y)) + vec2(0.5f)) / size;
+  return (uv + mv) * size;
+}
+
+TSAO_END
+
+#endif

@@ -1,0 +1,50 @@
+// Language glue for the per-pixel math that tsao compiles twice: as C++ (with glm) for the CPU
+// backend and as GLSL 4.50 for the Vulkan backend. Files under shaders/shared/ use only the
+// subset both languages share:
+//   - no swizzles beyond single components (.x, .y, ...), no implicit int/float conversions;
+//   - float literals carry an `f` suffix (GLSL 4.50 accepts it; glm needs float, not double);
+//   - no out/inout parameters: functions return small structs, filled field by field;
+//   - struct parameters are declared TSAO_IN(Type): by value in GLSL, by const reference in
+//     C++ (TsaoConstants is too big to copy per call on a CPU);
+//   - per-backend data access goes through accessor functions named tsao_load*, which the
+//     GLSL entry point defines before including, and which the C++ side provides as members
+//     of the struct that includes the file (see src/cpu/kernels.h).
+#ifndef TSAO_SHARED_PRELUDE_H
+#define TSAO_SHARED_PRELUDE_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace tsao::shader {
+using namespace glm;  // GLSL's built-in types and functions, by their GLSL names
+}
+#define TSAO_FN inline
+#define TSAO_CONST inline constexpr
+#define TSAO_IN(T) const T&
+#define TSAO_BEGIN namespace tsao::shader {
+#define TSAO_END }
+#else
+#define TSAO_FN
+#define TSAO_CONST const
+#define TSAO_IN(T) T
+#define TSAO_BEGIN
+#define TSAO_END
+#endif
+
+TSAO_BEGIN
+
+TSAO_CONST float TSAO_PI = 3.14159265358979f;
+
+TSAO_FN float tsao_saturate(float x) { return clamp(x, 0.0f, 1.0f); }
+TSAO_FN float tsao_lerp(float a, float b, float t) { return mix(a, b, t); }
+TSAO_FN bool tsao_hasFlag(int flags, int flag) { return (flags & flag) != 0; }
+
+// Index of the most significant set bit (-1 for 0), GLSL's findMSB for positive values.
+#ifdef __cplusplus
+TSAO_FN int tsao_findMSB(int v) { return v <= 0 ? -1 : 31 - __builtin_clz(static_cast<unsigned>(v)); }
+#else
+int tsao_findMSB(int v) { return findMSB(v); }
+#endif
+
+TSAO_END
+
+#endif

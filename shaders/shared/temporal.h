@@ -1,0 +1,92 @@
+// The temporal similarity function of "Temporal Reprojection and SAO" (Bitsquid blog, 2015),
+// with the alternatives tsao measures where the article is silent or looks wrong
+// (docs/ALGORITHM.md, "Decisions"). Each term is its own function so it can be shown alone.
+#ifndef TSAO_SHARED_TEMPORAL_H
+#define TSAO_SHARED_TEMPORAL_H
+
+#include "constants.h"
+
+TSAO_BEGIN
+
+// Disocclusion term after Bowles et al. (relative depth). prevZ: camera distance stored in the
+// history at the reprojected position; expectedZ: this pixel's distance from the previous camera.
+// Printed form: saturate((prevZ / expectedZ)^4 + min); a history that is farther than expected
+// (an object moved in front of it) then passes as similar. The symmetric form uses
+// min/max of the two, so either direction of mismatch lowers similarity.
+TSAO_FN float tsao_depthSimilarity(float prevZ, float expectedZ, float minSimilarity, bool printed) {
+  float ratio = printed ? prevZ / expectedZ : min(prevZ, expectedZ) / max(prevZ, expectedZ);
+  float r2 = ratio * ratio;
+  return tsao_saturate(r2 * r2 + minSimilarity);
+}
+
+// Velocity term: grows with screen speed (pixels per frame).
+TSAO_FN float tsao_velocitySimilarity(float pixelsPerFrame, float velocityScalar) {
+  return tsao_saturate(pixelsPerFrame * velocityScalar);
+}
+
+// Dangerous-samples term (smooth invalidation after Mattausch et al., TSSAO).
+// current = saturate(moving * SCALAR) * (LOW - MIN); smoothed = lerp(current, prev, smoothing);
+// then min(smoothed, current) as printed, or max(smoothed, current) so the invalidation persists
+// for a few frames after the moving object has passed.
+TSAO_FN float tsao_currentSamplesTerm(float movingTaps, float scalar, float lowSimilarity, float minSimilarity) {
+  return tsao_saturate(movingTaps * scalar) * (lowSimilarity - minSimilarity);
+}
+TSAO_FN float tsao_smoothSamplesTerm(float current, float prev, float smoothing, bool useMax) {
+  float s = tsao_lerp(current, prev, smoothing);
+  return useMax ? max(s, current) : min(s, current);
+}
+
+// Combination. Printed: (depth * LOW - velocity) * (LOW - HIGH) - samples, saturated; a still,
+// unoccluded pixel then gets LOW * (LOW - HIGH), not LOW. Normalized: depth * lerp(LOW, HIGH,
+// velocity) - samples, so a still pixel keeps LOW and a fast one HIGH.
+TSAO_FN float tsao_combineSimilarity(float depthSim, float velocitySim, float samplesSim, float low, float high,
+                                     bool printed) {
+  float s;
+  if (printed) {
+    s = (depthSim * low - velocitySim) * (low - high);
+  } else {
+    s = depthSim * tsao_lerp(low, high, velocitySim);
+  }
+  return tsao_saturate(s - samplesSim);
+}
+
+struct TsaoTemporalTerms {
+  float depthSim;
+  float velocitySim;
+  float samplesSim;
+  float similarity;  // history weight of the exponential moving average
+  float ao;          // lerp(current, history, similarity)
+};
+
+// Everything one pixel's reprojection decides. `historyValid`: the reprojected position is on
+// screen and history exists (no reset); otherwise the history weight is 0.
+TSAO_FN TsaoTemporalTerms tsao_temporalBlend(float currentAo, float movingTaps, float expectedZ, float prevZ,
+                                             float historyAo, float prevSamples, float pixelsPerFrame,
+                                             bool historyValid, TSAO_IN(TsaoConstants) k) {
+  TsaoTemporalTerms t;
+  int o = k.options.x;
+  float low = k.temporalParams.z;
+  float high = k.temporalParams.w;
+  t.depthSim = tsao_hasFlag(o, TSAO_OPT_DEPTH_TERM)
+                   ? tsao_depthSimilarity(prevZ, expectedZ, k.temporalParams.x, tsao_hasFlag(o, TSAO_OPT_DEPTH_RATIO_PRINTED))
+                   : 1.0f;
+  t.velocitySim =
+      tsao_hasFlag(o, TSAO_OPT_VELOCITY_TERM) ? tsao_velocitySimilarity(pixelsPerFrame, k.temporalParams.y) : 0.0f;
+  float current = 0.0f;
+  if (tsao_hasFlag(o, TSAO_OPT_SAMPLES_TERM)) {
+    current = tsao_currentSamplesTerm(movingTaps, k.samplesParams.x, low, k.samplesParams.y);
+  }
+  float prev = historyValid ? prevSamples : 0.0f;
+  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_hasFlag(o, TSAO_OPT_SAMPLES_MAX));
+  t.similarity = tsao_combineSimilarity(t.depthSim, t.velocitySim, t.samplesSim, low, high,
+                                        tsao_hasFlag(o, TSAO_OPT_COMBINE_PRINTED));
+  if (!historyValid) {
+    t.similarity = 0.0f;
+  }
+  t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
+  return t;
+}
+
+TSAO_END
+
+#endif

@@ -1,0 +1,142 @@
+#include "core/frame_constants.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/matrix.hpp>
+
+namespace tsao {
+namespace {
+
+bool finite(const glm::mat4& m) {
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(m[c][r])) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Status checkProjection(const glm::mat4& m, std::string_view what) {
+  if (!finite(m)) {
+    return Status::error(fmt::format("{}: the matrix has a NaN or infinite element", what));
+  }
+  if (m[2][3] != -1.0f || m[3][3] != 0.0f || m[0][0] == 0.0f || m[1][1] == 0.0f || m[3][2] == 0.0f) {
+    return Status::error(fmt::format(
+        "{}: not a right-handed perspective projection (need m[2][3] == -1, m[3][3] == 0, "
+        "non-zero m[0][0], m[1][1], m[3][2]; glm column-major)",
+        what));
+  }
+  return {};
+}
+
+Status checkView(const glm::mat4& m, std::string_view what) {
+  if (!finite(m)) {
+    return Status::error(fmt::format("{}: the matrix has a NaN or infinite element", what));
+  }
+  float det = glm::determinant(m);
+  if (!std::isfinite(det) || std::abs(det) < 1e-12f) {
+    return Status::error(fmt::format("{}: the matrix is not invertible", what));
+  }
+  return {};
+}
+
+Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
+  if (Status st = s.validate(); !st) {
+    return st;
+  }
+  if (shape.width <= 0 || shape.height <= 0) {
+    return Status::error(fmt::format("frame size {}x{}: width and height must be positive", shape.width, shape.height));
+  }
+  for (auto [m, name] : {std::pair{&cam.projection, "projection"}, {&cam.prevProjection, "previous projection"}}) {
+    if (Status st = checkProjection(*m, name); !st) {
+      return st;
+    }
+  }
+  for (auto [m, name] : {std::pair{&cam.view, "view matrix"}, {&cam.prevView, "previous view matrix"}}) {
+    if (Status st = checkView(*m, name); !st) {
+      return st;
+    }
+  }
+  const glm::mat4& p = cam.projection;
+  const auto w = static_cast<float>(shape.width);
+  const auto h = static_cast<float>(shape.height);
+
+  k.projInfo = glm::vec4(2.0f / (w * p[0][0]), 2.0f / (h * p[1][1]), (p[2][0] - 1.0f) / p[0][0],
+                         (p[2][1] - 1.0f) / p[1][1]);
+
+  // z = P32 / (ndc + P22), ndc = d (ZeroToOne) or 2d - 1 (MinusOneToOne).
+  const bool gl = cam.depthRange == DepthRange::MinusOneToOne;
+  const double c0 = p[3][2];
+  const double c1 = gl ? 2.0 : 1.0;
+  const double c2 = static_cast<double>(p[2][2]) + (gl ? -1.0 : 0.0);
+  auto distanceAt = [&](double d) {
+    double den = c1 * d + c2;
+    double z = den == 0.0 ? std::numeric_limits<double>::infinity() : c0 / den;
+    return z > 0.0 ? z : std::numeric_limits<double>::infinity();
+  };
+  const float farDepth = distanceAt(1.0) >= distanceAt(0.0) ? 1.0f : 0.0f;
+  k.cszInfo = glm::vec4(static_cast<float>(c0), static_cast<float>(c1), static_cast<float>(c2), farDepth);
+
+  const float r = s.radius;
+  const float r2 = r * r;
+  k.aoParams = glm::vec4(r, r2, s.bias, s.intensity / (r2 * r2 * r2) * 5.0f);
+  const float projScale = std::abs(p[1][1]) * h * 0.5f;
+  const float frameRotation = s.haltonRotation ? haltonRotation(cam.frameIndex) : 0.0f;
+  k.aoPattern = glm::vec4(projScale, static_cast<float>(s.tapCount), static_cast<float>(s.spiralTurns), frameRotation);
+  const float angleStep = k.aoPattern.z * 2.0f * shader::TSAO_PI / k.aoPattern.y;
+  k.aoStep = glm::vec4(std::cos(angleStep), std::sin(angleStep), 0.0f, 0.0f);
+
+  k.temporalParams =
+      glm::vec4(s.depthMinSimilarity, s.velocityScalar, s.lowVelocitySimilarity, s.highVelocitySimilarity);
+  k.samplesParams =
+      glm::vec4(s.movingSamplesScalar, s.movingSamplesMinSimilarity, s.samplesSmoothing, s.motionMovingThreshold);
+
+  k.blurParams = glm::vec4(s.blurSharpness, 0.0f, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
+  float gauss[3 * 4] = {};
+  float sum = 0.0f;
+  for (int t = -s.blurRadius; t <= s.blurRadius; ++t) {
+    sum += std::exp(-static_cast<float>(t * t) / (2.0f * s.blurSigma * s.blurSigma));
+  }
+  for (int t = 0; t <= s.blurRadius; ++t) {
+    gauss[t] = std::exp(-static_cast<float>(t * t) / (2.0f * s.blurSigma * s.blurSigma)) / sum;
+  }
+  for (int i = 0; i < 3; ++i) {
+    k.blurGauss[i] = glm::vec4(gauss[4 * i], gauss[4 * i + 1], gauss[4 * i + 2], gauss[4 * i + 3]);
+  }
+
+  // Never more levels than halvings of the smaller side allow.
+  int levels = 1;
+  while (levels < s.mipLevels && (std::min(shape.width, shape.height) >> levels) >= 1) {
+    ++levels;
+  }
+  k.size = glm::ivec4(shape.width, shape.height, levels, 0);
+
+  int o = 0;
+  o |= s.pixelSpin ? shader::TSAO_OPT_PIXEL_SPIN : 0;
+  o |= s.radiusDither ? shader::TSAO_OPT_RADIUS_DITHER : 0;
+  o |= s.movingBitMips == MovingBitMips::Or ? shader::TSAO_OPT_MOVING_OR : 0;
+  o |= s.depthTerm ? shader::TSAO_OPT_DEPTH_TERM : 0;
+  o |= s.velocityTerm ? shader::TSAO_OPT_VELOCITY_TERM : 0;
+  o |= s.samplesTerm ? shader::TSAO_OPT_SAMPLES_TERM : 0;
+  o |= s.samplesSmoothingMode == SamplesSmoothing::Max ? shader::TSAO_OPT_SAMPLES_MAX : 0;
+  o |= s.combine == SimilarityCombine::Printed ? shader::TSAO_OPT_COMBINE_PRINTED : 0;
+  o |= s.depthRatio == DepthRatio::Printed ? shader::TSAO_OPT_DEPTH_RATIO_PRINTED : 0;
+  o |= (shape.historyValid && s.temporal) ? shader::TSAO_OPT_USE_HISTORY : 0;
+  o |= shape.normalsGiven ? shader::TSAO_OPT_NORMALS_INPUT : 0;
+  o |= (s.linearAccumulation && s.temporal) ? shader::TSAO_OPT_LINEAR : 0;
+  k.options = glm::ivec4(o, 0, 0, 0);
+
+  const glm::mat4 toPrev = cam.prevView * glm::inverse(cam.view);
+  k.viewToPrevView = toPrev;
+  k.viewToPrevClip = cam.prevProjection * toPrev;
+  return {};
+}
+
+}  // namespace tsao

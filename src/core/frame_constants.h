@@ -1,0 +1,34 @@
+// Derives the per-frame constants (shaders/shared/constants.h) from the settings and the
+// camera, once on the CPU, so the per-pixel code on both backends stays small.
+#ifndef TSAO_CORE_FRAME_CONSTANTS_H
+#define TSAO_CORE_FRAME_CONSTANTS_H
+
+#include "shared/constants.h"
+#include "tsao/tsao.h"
+
+namespace tsao {
+
+using shader::TsaoConstants;
+
+struct FrameShape {
+  int width = 0;
+  int height = 0;
+  bool normalsGiven = false;
+  bool historyValid = false;  // history exists, matches the size, and no reset this frame
+};
+
+// Checks that a projection matrix is a finite perspective matrix (names it in the message).
+Status checkProjection(const glm::mat4& m, std::string_view what);
+// Checks that a view matrix is finite and invertible.
+Status checkView(const glm::mat4& m, std::string_view what);
+
+// Fills `out`; fails on invalid settings or matrices.
+Status deriveConstants(const Settings& settings, const FrameCamera& camera, const FrameShape& shape,
+                       TsaoConstants& out);
+
+// Size of depth mip level `level` for a full-resolution size.
+inline int mipExtent(int full, int level) { return std::max(1, full >> level); }
+
+}  // namespace tsao
+
+#endif

@@ -1,0 +1,232 @@
+// The settings table: one row per field of tsao::Settings, used by --set, reports and --help,
+// and the range checks of Settings::validate().
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "tsao/tsao.h"
+
+namespace tsao {
+namespace {
+
+struct Row {
+  SettingInfo info;
+  std::function<double(const Settings&)> get;
+  std::function<void(Settings&, double)> set;
+  double min = 0;
+  double max = 0;
+};
+
+template <class T>
+Row number(std::string_view name, std::string_view help, T Settings::*field, double lo, double hi) {
+  Row r;
+  r.info.name = name;
+  r.info.help = help;
+  r.info.isInt = std::is_integral_v<T>;
+  r.get = [field](const Settings& s) { return static_cast<double>(s.*field); };
+  r.set = [field](Settings& s, double v) { s.*field = static_cast<T>(v); };
+  r.min = lo;
+  r.max = hi;
+  return r;
+}
+
+Row flag(std::string_view name, std::string_view help, bool Settings::*field) {
+  Row r;
+  r.info.name = name;
+  r.info.help = help;
+  r.info.isBool = true;
+  r.get = [field](const Settings& s) { return s.*field ? 1.0 : 0.0; };
+  r.set = [field](Settings& s, double v) { s.*field = v != 0.0; };
+  r.min = 0;
+  r.max = 1;
+  return r;
+}
+
+template <class E>
+Row choice(std::string_view name, std::string_view help, E Settings::*field, std::vector<std::string_view> names) {
+  Row r;
+  r.info.name = name;
+  r.info.help = help;
+  r.info.choices = std::move(names);
+  r.get = [field](const Settings& s) { return static_cast<double>(static_cast<int>(s.*field)); };
+  r.set = [field](Settings& s, double v) { s.*field = static_cast<E>(static_cast<int>(v)); };
+  r.min = 0;
+  r.max = static_cast<double>(r.info.choices.size() - 1);
+  return r;
+}
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = {
+      number("radius", "world-space sample radius, scene units, (0, 100]", &Settings::radius, 1e-6, 100),
+      number("intensity", "darkening strength, [0, 10]", &Settings::intensity, 0, 10),
+      number("bias", "surface offset against self-occlusion, scene units, [0, 1]", &Settings::bias, 0, 1),
+      number("tapCount", "depth taps per pixel per frame, [1, 64]", &Settings::tapCount, 1, 64),
+      number("spiralTurns", "spiral turns, best coprime with tapCount, [1, 64]", &Settings::spiralTurns, 1, 64),
+      number("mipLevels", "depth mip levels including level 0, [1, 8]", &Settings::mipLevels, 1, 8),
+      flag("haltonRotation", "per-frame spiral rotation from base-3 Halton", &Settings::haltonRotation),
+      flag("pixelSpin", "per-pixel spiral rotation (SAO hash)", &Settings::pixelSpin),
+      flag("radiusDither", "4x4 Bayer offset of each tap's radius", &Settings::radiusDither),
+      choice("movingBitMips", "how depth mips carry the moving bit", &Settings::movingBitMips, {"sampled", "or"}),
+      flag("temporal", "accumulate AO through time", &Settings::temporal),
+      flag("linearAccumulation", "accumulate unclamped 1 - obscurance; clamp at output",
+           &Settings::linearAccumulation),
+      flag("depthTerm", "disocclusion term of the similarity", &Settings::depthTerm),
+      flag("velocityTerm", "velocity term of the similarity", &Settings::velocityTerm),
+      flag("samplesTerm", "dangerous-samples term of the similarity", &Settings::samplesTerm),
+      number("depthMinSimilarity", "DEPTH_MIN_SIMILARITY, [0, 1]", &Settings::depthMinSimilarity, 0, 1),
+      choice("depthRatio", "disocclusion ratio: printed prev/current or symmetric min/max", &Settings::depthRatio,
+             {"printed", "symmetric"}),
+      number("velocityScalar", "VELOCITY_SCALAR, per pixel/frame, [0, 10]", &Settings::velocityScalar, 0, 10),
+      number("lowVelocitySimilarity", "LOW_VELOCITY_SIMILARITY, history weight when still, [0, 0.99]",
+             &Settings::lowVelocitySimilarity, 0, 0.99),
+      number("highVelocitySimilarity", "HIGH_VELOCITY_SIMILARITY, [0, lowVelocitySimilarity]",
+             &Settings::highVelocitySimilarity, 0, 0.99),
+      number("movingSamplesScalar", "MOVING_SAMPLES_SCALAR, per moving tap, [0, 10]", &Settings::movingSamplesScalar,
+             0, 10),
+      number("movingSamplesMinSimilarity", "MOVING_SAMPLES_MIN_SIMILARITY, [0, lowVelocitySimilarity]",
+             &Settings::movingSamplesMinSimilarity, 0, 0.99),
+      number("samplesSmoothing", "lerp factor toward the previous samples term, [0, 1]", &Settings::samplesSmoothing,
+             0, 1),
+      choice("samplesSmoothingMode", "dangerous-samples smoothing keeps min (printed) or max",
+             &Settings::samplesSmoothingMode, {"min", "max"}),
+      choice("combine", "similarity combination: printed or normalized", &Settings::combine,
+             {"printed", "normalized"}),
+      number("motionMovingThreshold", "non-camera motion (pixels) marking a pixel moving without a mask, [0, 100]",
+             &Settings::motionMovingThreshold, 0, 100),
+      flag("blur", "depth-aware bilateral blur of the output", &Settings::blur),
+      number("blurRadius", "blur taps on each side, [1, 8]", &Settings::blurRadius, 1, 8),
+      number("blurStride", "pixels between blur taps, [1, 4]", &Settings::blurStride, 1, 4),
+      number("blurSigma", "blur Gaussian sigma in taps, [0.5, 8]", &Settings::blurSigma, 0.5, 8),
+      number("blurSharpness", "blur edge sharpness, [0, 10]", &Settings::blurSharpness, 0, 10),
+      flag("blurHistory", "store the blurred AO as history", &Settings::blurHistory),
+  };
+  return table;
+}
+
+const Row* findRow(std::string_view name) {
+  for (const Row& r : rows()) {
+    if (r.info.name == name) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+std::string formatNumber(double v, bool isInt) {
+  if (isInt) {
+    return fmt::format("{}", static_cast<long long>(v));
+  }
+  return fmt::format("{:g}", static_cast<float>(v));
+}
+
+std::string knownNames() {
+  std::string out;
+  for (const Row& r : rows()) {
+    out += out.empty() ? "" : ", ";
+    out += r.info.name;
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<SettingInfo>& settingsTable() {
+  static const std::vector<SettingInfo> infos = [] {
+    std::vector<SettingInfo> v;
+    for (const Row& r : rows()) {
+      v.push_back(r.info);
+    }
+    return v;
+  }();
+  return infos;
+}
+
+Status setSetting(Settings& settings, std::string_view name, std::string_view value) {
+  const Row* row = findRow(name);
+  if (row == nullptr) {
+    return Status::error(fmt::format("unknown setting '{}'; known settings: {}", name, knownNames()));
+  }
+  const SettingInfo& info = row->info;
+  if (!info.choices.empty()) {
+    for (size_t i = 0; i < info.choices.size(); ++i) {
+      if (info.choices[i] == value) {
+        row->set(settings, static_cast<double>(i));
+        return {};
+      }
+    }
+    std::string names;
+    for (auto c : info.choices) {
+      names += names.empty() ? "" : ", ";
+      names += c;
+    }
+    return Status::error(fmt::format("setting '{}': '{}' is not one of: {}", name, value, names));
+  }
+  if (info.isBool) {
+    if (value == "true" || value == "1" || value == "on") {
+      row->set(settings, 1.0);
+      return {};
+    }
+    if (value == "false" || value == "0" || value == "off") {
+      row->set(settings, 0.0);
+      return {};
+    }
+    return Status::error(fmt::format("setting '{}': '{}' is not a boolean (true or false)", name, value));
+  }
+  double v = 0;
+  const char* end = value.data() + value.size();
+  auto [ptr, ec] = std::from_chars(value.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
+    return Status::error(fmt::format("setting '{}': '{}' is not a finite number", name, value));
+  }
+  if (info.isInt && v != std::floor(v)) {
+    return Status::error(fmt::format("setting '{}': '{}' is not a whole number", name, value));
+  }
+  if (v < row->min || v > row->max) {
+    return Status::error(fmt::format("setting '{}' = {} is out of range [{}, {}]", name, value,
+                                     formatNumber(row->min, info.isInt), formatNumber(row->max, info.isInt)));
+  }
+  row->set(settings, v);
+  return {};
+}
+
+std::string getSetting(const Settings& settings, std::string_view name) {
+  const Row* row = findRow(name);
+  if (row == nullptr) {
+    return {};
+  }
+  double v = row->get(settings);
+  if (!row->info.choices.empty()) {
+    return std::string(row->info.choices[static_cast<size_t>(v)]);
+  }
+  if (row->info.isBool) {
+    return v != 0.0 ? "true" : "false";
+  }
+  return formatNumber(v, row->info.isInt);
+}
+
+Status Settings::validate() const {
+  for (const Row& r : rows()) {
+    double v = r.get(*this);
+    if (!std::isfinite(v) || v < r.min || v > r.max) {
+      return Status::error(fmt::format("setting '{}' = {} is out of range [{}, {}]", r.info.name,
+                                       formatNumber(v, r.info.isInt), formatNumber(r.min, r.info.isInt),
+                                       formatNumber(r.max, r.info.isInt)));
+    }
+  }
+  if (highVelocitySimilarity > lowVelocitySimilarity) {
+    return Status::error(fmt::format("setting 'highVelocitySimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",
+                                     highVelocitySimilarity, lowVelocitySimilarity));
+  }
+  if (movingSamplesMinSimilarity > lowVelocitySimilarity) {
+    return Status::error(
+        fmt::format("setting 'movingSamplesMinSimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",
+                    movingSamplesMinSimilarity, lowVelocitySimilarity));
+  }
+  return {};
+}
+
+}  // namespace tsao

@@ -1,0 +1,240 @@
+// CpuEffect: runs the passes of src/cpu/stages.h in order and owns the history.
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/frame_constants.h"
+#include "cpu/stages.h"
+#include "shared/temporal.h"
+#include "tsao/cpu.h"
+
+namespace tsao {
+
+using shader::ivec2;
+using shader::vec2;
+using shader::vec3;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Bilinear fetch at a pixel position (centres at +0.5), clamped to the edges.
+float bilinear(const Image& im, vec2 pos) {
+  float fx = pos.x - 0.5f;
+  float fy = pos.y - 0.5f;
+  float x0f = std::floor(fx);
+  float y0f = std::floor(fy);
+  float tx = fx - x0f;
+  float ty = fy - y0f;
+  int x0 = std::clamp(static_cast<int>(x0f), 0, im.width - 1);
+  int y0 = std::clamp(static_cast<int>(y0f), 0, im.height - 1);
+  int x1 = std::clamp(static_cast<int>(x0f) + 1, 0, im.width - 1);
+  int y1 = std::clamp(static_cast<int>(y0f) + 1, 0, im.height - 1);
+  float a = im.at(x0, y0) + (im.at(x1, y0) - im.at(x0, y0)) * tx;
+  float b = im.at(x0, y1) + (im.at(x1, y1) - im.at(x0, y1)) * tx;
+  return a + (b - a) * ty;
+}
+
+}  // namespace
+
+struct CpuEffect::Impl {
+  CpuFrameResult result;
+  std::vector<Image> levels;  // CSZ mip chain
+  Image linearAo;             // this frame's unclamped AO
+  Image accumulated;          // temporal output before the blur
+  Image samplesTerm;          // this frame's smoothed dangerous-samples term
+  Image blurTmp;
+  // History: the previous frame's AO, samples term and camera distance.
+  Image historyAo;
+  Image historySamples;
+  Image historyZ;
+  bool haveHistory = false;
+  std::uint64_t lastFrameIndex = 0;
+
+  void allocate(int w, int h, int mipLevels) {
+    for (Image* im : {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
+                      &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
+                      &result.mipLevel, &linearAo, &accumulated, &samplesTerm, &blurTmp}) {
+      if (im->width != w || im->height != h) {
+        im->resize(w, h);
+      }
+    }
+    levels.resize(static_cast<std::size_t>(mipLevels));
+    for (int l = 0; l < mipLevels; ++l) {
+      Image& im = levels[static_cast<std::size_t>(l)];
+      int lw = mipExtent(w, l);
+      int lh = mipExtent(h, l);
+      if (im.width != lw || im.height != lh) {
+        im.resize(lw, lh);
+      }
+    }
+  }
+
+  void temporalPass(const CpuFrameInputs& in, const Settings& s, const TsaoConstants& k) {
+    const Image& csz = levels[0];
+    const bool useHistory = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
+    const bool linear = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_LINEAR);
+    const vec2 size(static_cast<float>(k.size.x), static_cast<float>(k.size.y));
+    cpu::parallelRows(k.size.y, [&](int y) {
+      for (int x = 0; x < k.size.x; ++x) {
+        float z = std::abs(csz.at(x, y));
+        float raw = linear ? linearAo.at(x, y) : result.rawAo.at(x, y);
+        shader::TsaoTemporalTerms t{1.0f, 0.0f, 0.0f, 0.0f, raw};
+        if (!s.temporal || shader::tsao_isBackground(z)) {
+          t.depthSim = shader::tsao_isBackground(z) ? 0.0f : 1.0f;
+        } else {
+          vec2 mv = in.motion.at(x, y);
+          vec2 prevPos = shader::tsao_previousPixelPos(ivec2(x, y), mv, size);
+          bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
+          bool valid = useHistory && inside;
+          float prevZ = 1.0f;
+          float histAo = raw;
+          float prevSamples = 0.0f;
+          if (valid) {
+            int px = std::min(static_cast<int>(prevPos.x), k.size.x - 1);
+            int py = std::min(static_cast<int>(prevPos.y), k.size.y - 1);
+            prevZ = historyZ.at(px, py);
+            prevSamples = historySamples.at(px, py);
+            histAo = bilinear(historyAo, prevPos);
+          }
+          vec3 c = shader::tsao_viewPosition(vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), z,
+                                             k.projInfo);
+          glm::vec4 cp = k.viewToPrevView * glm::vec4(c, 1.0f);
+          float expectedZ = -cp.z;
+          float speed = glm::length(mv * size);
+          t = shader::tsao_temporalBlend(raw, result.movingTaps.at(x, y), expectedZ, prevZ, histAo, prevSamples,
+                                         speed, valid, k);
+          if (!valid) {
+            t.depthSim = useHistory ? 0.0f : t.depthSim;
+          }
+        }
+        accumulated.at(x, y) = t.ao;
+        samplesTerm.at(x, y) = t.samplesSim;
+        result.depthSimilarity.at(x, y) = t.depthSim;
+        result.velocitySimilarity.at(x, y) = t.velocitySim;
+        result.samplesSimilarity.at(x, y) = t.samplesSim;
+        result.similarity.at(x, y) = t.similarity;
+      }
+    });
+  }
+
+  void storeHistory(const Settings& s) {
+    const Image& ao = s.blurHistory ? result.ao : accumulated;
+    historyAo = ao;
+    historySamples = samplesTerm;
+    const Image& csz = levels[0];
+    historyZ.resize(csz.width, csz.height);
+    for (std::size_t i = 0; i < csz.pixels.size(); ++i) {
+      historyZ.pixels[i] = std::abs(csz.pixels[i]);
+    }
+    haveHistory = true;
+  }
+};
+
+CpuEffect::CpuEffect() : impl_(std::make_unique<Impl>()) {}
+CpuEffect::~CpuEffect() = default;
+
+const CpuFrameResult& CpuEffect::result() const { return impl_->result; }
+
+void CpuEffect::resetHistory() { impl_->haveHistory = false; }
+
+Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  if (Status st = cpu::validateInputs(in); !st) {
+    return st;
+  }
+  const int w = in.depth.width;
+  const int h = in.depth.height;
+  const bool sizeMatches = m.historyAo.width == w && m.historyAo.height == h;
+  if (m.haveHistory && !in.camera.resetHistory && in.camera.frameIndex != m.lastFrameIndex + 1) {
+    return Status::error(fmt::format(
+        "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
+        in.camera.frameIndex, m.lastFrameIndex));
+  }
+  FrameShape shape;
+  shape.width = w;
+  shape.height = h;
+  shape.normalsGiven = !in.normals.empty();
+  shape.historyValid = m.haveHistory && sizeMatches && !in.camera.resetHistory;
+  TsaoConstants k{};
+  if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
+    return st;
+  }
+  m.allocate(w, h, k.size.z);
+  CpuFrameResult& r = m.result;
+  r.times = {};
+  r.times.validate = msSince(t0);
+
+  auto t = Clock::now();
+  cpu::buildCsz(in, k, m.levels[0], r.moving);
+  r.times.csz = msSince(t);
+
+  t = Clock::now();
+  cpu::buildMips(k, m.levels);
+  r.times.mips = msSince(t);
+
+  t = Clock::now();
+  double taps = cpu::computeAo(in, k, m.levels, nullptr,
+                               cpu::AoImages{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel});
+  r.tapsPerPixel = taps / (static_cast<double>(w) * h);
+  r.times.ao = msSince(t);
+
+  t = Clock::now();
+  m.temporalPass(in, settings, k);
+  r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
+  r.times.temporal = msSince(t);
+
+  t = Clock::now();
+  if (settings.blur) {
+    cpu::blurImage(k, m.accumulated, m.levels[0], m.blurTmp, r.ao);
+  } else {
+    r.ao.pixels = m.accumulated.pixels;
+  }
+  for (float& v : r.ao.pixels) {
+    v = std::clamp(v, 0.0f, 1.0f);
+  }
+  r.times.blur = msSince(t);
+
+  m.storeHistory(settings);
+  m.lastFrameIndex = in.camera.frameIndex;
+  r.times.total = msSince(t0);
+  return {};
+}
+
+Status convergedReference(const Settings& settings, const CpuFrameInputs& in, int taps, Image& out) {
+  if (taps < 16 || taps > 4096) {
+    return Status::error(fmt::format("converged reference: {} taps is out of range [16, 4096]", taps));
+  }
+  if (Status st = cpu::validateInputs(in); !st) {
+    return st;
+  }
+  FrameShape shape;
+  shape.width = in.depth.width;
+  shape.height = in.depth.height;
+  shape.normalsGiven = !in.normals.empty();
+  TsaoConstants k{};
+  if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
+    return st;
+  }
+  std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
+  for (int l = 0; l < k.size.z; ++l) {
+    levels[static_cast<std::size_t>(l)].resize(mipExtent(shape.width, l), mipExtent(shape.height, l));
+  }
+  Image moving(levels[0]);
+  cpu::buildCsz(in, k, levels[0], moving);
+  cpu::buildMips(k, levels);
+  out.resize(shape.width, shape.height);
+  // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
+  const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
+  shader::TsaoTapPattern pattern{taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden))};
+  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, nullptr, nullptr, nullptr});
+  return {};
+}
+
+}  // namespace tsao

@@ -1,0 +1,47 @@
+// The passes of the CPU pipeline, in order. Each fills images the caller owns; all run in
+// parallel over rows. Shared by CpuEffect and the converged reference.
+#ifndef TSAO_CPU_STAGES_H
+#define TSAO_CPU_STAGES_H
+
+#include <functional>
+#include <vector>
+
+#include "core/frame_constants.h"
+#include "shared/ao.h"
+#include "tsao/cpu.h"
+
+namespace tsao::cpu {
+
+// Runs body(y) for every row y in [0, height), in parallel.
+void parallelRows(int height, const std::function<void(int)>& body);
+
+// Checks sizes and values of every given input; names the image, the pixel and the problem.
+Status validateInputs(const CpuFrameInputs& in);
+
+// Level 0 of the CSZ chain: camera distance with the moving bit (sign). `moving` gets 1/0.
+void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Image& moving);
+
+// Levels 1.. of the chain from level 0 by the rotated-grid rule; `levels` has k.size.z images.
+void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
+
+// The camera-facing view-space normal at a pixel: input normal or reconstructed from CSZ.
+shader::vec3 pixelNormal(const CpuFrameInputs& in, const Image& csz, const TsaoConstants& k, int x, int y);
+
+struct AoImages {
+  Image* ao = nullptr;          // SAO's clamped visibility
+  Image* linear = nullptr;      // optional: unclamped 1 - obscurance
+  Image* movingTaps = nullptr;  // optional
+  Image* mipLevel = nullptr;    // optional
+};
+
+// AO at every pixel, with the effect's tap pattern (tsao_effectPattern) or, when `fixedPattern`
+// is given, that pattern at every pixel. Returns the depth taps taken.
+double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out);
+
+// Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch).
+void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image& tmp, Image& dst);
+
+}  // namespace tsao::cpu
+
+#endif

@@ -1,0 +1,248 @@
+#include "harness/sequence_runner.h"
+
+#include <algorithm>
+#include <fstream>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <tbb/task_group.h>
+
+#include "harness/image_io.h"
+#include "harness/metrics.h"
+#include "harness/progress.h"
+#include "harness/scene.h"
+#include "tsao/cpu.h"
+
+namespace tsao::harness {
+namespace {
+
+// The folders of per-frame images, and what each holds (also listed in report.json).
+struct ImageFolder {
+  const char* name;
+  const char* meaning;
+};
+constexpr ImageFolder kFolders[] = {
+    {"ao", "output AO (1 = unoccluded)"},
+    {"raw", "raw single-frame AO, before temporal accumulation and blur"},
+    {"reference", "converged screen-space reference"},
+    {"sim_depth", "disocclusion term of the similarity"},
+    {"sim_velocity", "velocity term of the similarity"},
+    {"sim_samples", "dangerous-samples term (smoothed)"},
+    {"sim_combined", "combined similarity: the history weight"},
+    {"moving", "moving bit"},
+    {"mip", "mean mip level of the taps (black 0, white = last level)"},
+};
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  double s = 0.0;
+  for (double x : v) {
+    s += x;
+  }
+  return s / static_cast<double>(v.size());
+}
+
+nlohmann::json passTimes(const CpuPassTimes& t) {
+  return {{"validate", t.validate}, {"csz", t.csz}, {"mips", t.mips}, {"ao", t.ao},
+          {"temporal", t.temporal}, {"blur", t.blur}};
+}
+
+// Side-by-side preview: raw | output | reference.
+Status writePreview(const std::filesystem::path& path, const Image& raw, const Image& ao, const Image& ref) {
+  const int w = ao.width;
+  const int h = ao.height;
+  const int gap = 4;
+  const int total = 3 * w + 2 * gap;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(total) * h * 3, 255);
+  const Image* parts[] = {&raw, &ao, &ref};
+  for (int p = 0; p < 3; ++p) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        auto v = static_cast<std::uint8_t>(std::clamp(parts[p]->at(x, y), 0.0f, 1.0f) * 255.0f + 0.5f);
+        std::size_t o = (static_cast<std::size_t>(y) * total + p * (w + gap) + x) * 3;
+        rgb[o] = rgb[o + 1] = rgb[o + 2] = v;
+      }
+    }
+  }
+  return writeRgbPng(path, total, h, rgb);
+}
+
+}  // namespace
+
+nlohmann::json settingsJson(const Settings& settings) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const SettingInfo& info : settingsTable()) {
+    std::string v = getSetting(settings, info.name);
+    if (info.isBool) {
+      j[std::string(info.name)] = v == "true";
+    } else if (!info.choices.empty()) {
+      j[std::string(info.name)] = v;
+    } else {
+      j[std::string(info.name)] = std::stod(v);
+    }
+  }
+  return j;
+}
+
+Status checkRunOptions(const RunOptions& o) {
+  auto names = builtinSceneNames();
+  if (std::find(names.begin(), names.end(), o.scene) == names.end()) {
+    return Status::error(fmt::format("scene '{}' is not a built-in scene (known: {})", o.scene, fmt::join(names, ", ")));
+  }
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
+    return Status::error(fmt::format("size {}x{}: width and height must be in [16, 8192]", o.width, o.height));
+  }
+  if (o.frames < 1 || o.frames > 100000) {
+    return Status::error(fmt::format("frames {}: must be in [1, 100000]", o.frames));
+  }
+  if (o.backend != "cpu") {
+    return Status::error(fmt::format("backend '{}' is not available (available: cpu)", o.backend));
+  }
+  if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
+    return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
+  }
+  if (o.out.empty()) {
+    return Status::error("no output folder given");
+  }
+  return o.settings.validate();
+}
+
+Status runSequence(const RunOptions& o, nlohmann::json& report) {
+  if (Status st = checkRunOptions(o); !st) {
+    return st;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    return Status::error(fmt::format("cannot create output folder {}: {}", o.out.string(), ec.message()));
+  }
+  if (o.writeImages) {
+    for (const ImageFolder& f : kFolders) {
+      std::filesystem::create_directories(o.out / f.name, ec);
+      if (ec) {
+        return Status::error(fmt::format("cannot create {}: {}", (o.out / f.name).string(), ec.message()));
+      }
+    }
+  }
+
+  const Scene scene = builtinScene();
+  GBufferSource source(scene, o.depth);
+  CpuEffect effect;
+  GBuffer gb;
+  Image reference;
+  Progress progress(fmt::format("tsao: {} {}x{}", o.scene, o.width, o.height), o.frames, o.progress);
+
+  nlohmann::json perFrame = nlohmann::json::array();
+  std::vector<double> rmseOut, rmseRaw, msFrame, taps;
+  CpuPassTimes passSum;
+  int timedFrames = 0;
+  const int firstScored = o.frames > 8 ? 8 : 0;
+  for (int f = 0; f < o.frames; ++f) {
+    source.render(f, o.width, o.height, gb);
+    CpuFrameInputs in = gb.inputs(o.inputNormals, o.movingMask);
+    if (Status st = effect.render(o.settings, in); !st) {
+      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    }
+    if (Status st = convergedReference(o.settings, in, o.referenceTaps, reference); !st) {
+      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    }
+    const CpuFrameResult& r = effect.result();
+    const float farDepth = o.depth == DepthConvention::Standard ? 1.0f : 0.0f;
+    const auto mask = geometryMask(gb.depth, farDepth);
+    const double eOut = rmse(r.ao, reference, mask);
+    const double eRaw = rmse(r.rawAo, reference, mask);
+    if (f >= firstScored) {
+      rmseOut.push_back(eOut);
+      rmseRaw.push_back(eRaw);
+    }
+    msFrame.push_back(r.times.total);
+    taps.push_back(r.tapsPerPixel);
+    passSum.validate += r.times.validate;
+    passSum.csz += r.times.csz;
+    passSum.mips += r.times.mips;
+    passSum.ao += r.times.ao;
+    passSum.temporal += r.times.temporal;
+    passSum.blur += r.times.blur;
+    ++timedFrames;
+    perFrame.push_back({{"frame", f},
+                        {"cut", gb.camera.resetHistory},
+                        {"history_used", r.historyUsed},
+                        {"rmse_converged", eOut},
+                        {"rmse_raw_converged", eRaw},
+                        {"taps_per_pixel", r.tapsPerPixel},
+                        {"ms", r.times.total},
+                        {"ms_per_pass", passTimes(r.times)}});
+
+    if (o.writeImages) {
+      const std::string file = fmt::format("frame_{:04d}.png", f);
+      const float mipMax = static_cast<float>(std::max(1, o.settings.mipLevels - 1));
+      const std::pair<const Image*, float> images[] = {
+          {&r.ao, 1.0f},         {&r.rawAo, 1.0f},  {&reference, 1.0f},
+          {&r.depthSimilarity, 1.0f}, {&r.velocitySimilarity, 1.0f}, {&r.samplesSimilarity, 1.0f},
+          {&r.similarity, 1.0f}, {&r.moving, 1.0f}, {&r.mipLevel, mipMax}};
+      std::vector<Status> results(std::size(images));
+      tbb::task_group tasks;
+      for (std::size_t i = 0; i < std::size(images); ++i) {
+        tasks.run([&, i] {
+          results[i] = writeGreyPng(o.out / kFolders[i].name / file, *images[i].first, 0.0f, images[i].second);
+        });
+      }
+      tasks.wait();
+      for (const Status& st : results) {
+        if (!st) {
+          return st;
+        }
+      }
+      if (f == o.frames - 1) {
+        if (Status st = writePreview(o.out / "preview.png", r.rawAo, r.ao, reference); !st) {
+          return st;
+        }
+      }
+    }
+    progress.update(f + 1);
+  }
+  progress.finish();
+
+  const double n = std::max(1, timedFrames);
+  nlohmann::json folders = nlohmann::json::object();
+  for (const ImageFolder& f : kFolders) {
+    folders[f.name] = f.meaning;
+  }
+  report = {
+      {"scene", o.scene},
+      {"width", o.width},
+      {"height", o.height},
+      {"frames", o.frames},
+      {"backend", o.backend},
+      {"depth_convention", depthConventionName(o.depth)},
+      {"reference_taps", o.referenceTaps},
+      {"settings", settingsJson(o.settings)},
+      {"summary",
+       {{"rmse_converged", mean(rmseOut)},
+        {"rmse_raw_converged", mean(rmseRaw)},
+        {"rmse_first_frame", firstScored},
+        {"taps_per_pixel", mean(taps)},
+        {"ms_per_frame", mean(msFrame)},
+        {"ms_per_pass",
+         {{"validate", passSum.validate / n},
+          {"csz", passSum.csz / n},
+          {"mips", passSum.mips / n},
+          {"ao", passSum.ao / n},
+          {"temporal", passSum.temporal / n},
+          {"blur", passSum.blur / n}}}}},
+      {"images", o.writeImages ? folders : nlohmann::json::object()},
+      {"per_frame", perFrame},
+  };
+  const auto path = o.out / "report.json";
+  std::ofstream file(path);
+  file << report.dump(2) << "\n";
+  file.close();
+  if (!file) {
+    return Status::error(fmt::format("cannot write {}", path.string()));
+  }
+  return {};
+}
+
+}  // namespace tsao::harness

@@ -55,6 +55,7 @@ if(TSAO_BUILD_HARNESS)
   find_package(CLI11 REQUIRED)
   add_library(tsao_harness STATIC
     src/harness/builtin_scene.cpp
+    src/harness/lab_scenes.cpp
     src/harness/gbuffer.cpp
     src/harness/image_io.cpp
     src/harness/metrics.cpp
@@ -81,4 +82,7 @@ if(TSAO_BUILD_BENCH AND TSAO_BUILD_HARNESS)
   add_executable(tsao_bench_cpu bench/bench_cpu.cpp)
   target_link_libraries(tsao_bench_cpu PRIVATE tsao_harness benchmark::benchmark)
   target_compile_options(tsao_bench_cpu PRIVATE ${TSAO_WARNINGS})
+  add_executable(tsao_measure_decisions bench/measure_decisions.cpp)
+  target_link_libraries(tsao_measure_decisions PRIVATE tsao_harness)
+  target_compile_options(tsao_measure_decisions PRIVATE ${TSAO_WARNINGS})
 endif()

@@ -95,8 +95,9 @@ struct Settings {
 
   // --- Bilateral blur (SAO) ---
   bool blur = true;                // separable depth-aware blur of the output
-  int blurRadius = 4;              // taps on each side; [1, 8]
-  int blurStride = 2;              // pixels between taps; [1, 4]
+  int blurRadius = 2;              // taps on each side (SAO: 4); [1, 8]
+  int blurStride = 1;              // pixels between taps (SAO: 2); [1, 4]. With temporal
+                                   // accumulation SAO's wider blur only adds bias: docs/DECISIONS.md
   float blurSigma = 2.0f;          // Gaussian sigma, in taps; [0.5, 8]
   float blurSharpness = 1.0f;      // edge sharpness (SAO EDGE_SHARPNESS); [0, 10]
   bool blurHistory = false;        // store the blurred AO as history (else only the output is blurred)

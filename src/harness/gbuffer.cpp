@@ -75,7 +75,7 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask) const {
 }
 
 struct GBufferSource::Impl {
-  const Scene& scene;
+  Scene scene;  // a copy: the source outlives any temporary it was built from
   DepthConvention convention;
   RTCDevice device = nullptr;
   RTCScene top = nullptr;

@@ -16,6 +16,13 @@ double rmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mas
 // The mask of pixels that hold geometry (hardware depth differs from the far value).
 std::vector<std::uint8_t> geometryMask(const std::vector<float>& depth, float farDepth);
 
+// Pixels where an object just passed: the reference changed by more than `threshold` against
+// any of the previous `window` references (oldest first in `history`, the current one last),
+// excluding pixels on moving objects and background. Valid for a fixed camera only.
+std::vector<std::uint8_t> trailMask(const std::vector<Image>& history, const std::vector<std::uint8_t>& moving,
+                                    const std::vector<std::uint8_t>& geometry, int window = 8,
+                                    float threshold = 0.05f);
+
 }  // namespace tsao::harness
 
 #endif

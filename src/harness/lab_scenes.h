@@ -1,0 +1,19 @@
+// Small controlled scenes for tests and measurements: a fixed camera on a corner, with or
+// without a moving object, so every change in the reference comes from the object.
+#ifndef TSAO_HARNESS_LAB_SCENES_H
+#define TSAO_HARNESS_LAB_SCENES_H
+
+#include "harness/scene.h"
+
+namespace tsao::harness {
+
+// A corner (floor, back wall, left wall) with a box against the wall, seen by a fixed camera.
+Scene cornerScene();
+// cornerScene with a ball (r 0.4 m) rolling along the back wall, 0.1 m from it, at 1.5 m/s.
+Scene rollingBallScene();
+// cornerScene with a crate in front of the back wall for frames 0-9, gone from frame 10 on.
+Scene disocclusionScene();
+
+}  // namespace tsao::harness
+
+#endif

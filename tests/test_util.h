@@ -1,0 +1,37 @@
+// Helpers shared by the tests: small scenes rendered through the real G-buffer source.
+#ifndef TSAO_TESTS_TEST_UTIL_H
+#define TSAO_TESTS_TEST_UTIL_H
+
+#include <cmath>
+
+#include "harness/gbuffer.h"
+#include "harness/lab_scenes.h"
+#include "harness/metrics.h"
+#include "tsao/cpu.h"
+
+namespace tsao::test {
+
+using harness::cornerScene;
+
+// Converged reference, raw and output RMSE for a frame, over geometry pixels.
+struct FrameErrors {
+  double output = 0;
+  double raw = 0;
+};
+
+inline FrameErrors frameErrors(const CpuFrameResult& r, const Image& reference, const harness::GBuffer& gb) {
+  const auto mask = harness::geometryMask(gb.depth, 1.0f);
+  return {harness::rmse(r.ao, reference, mask), harness::rmse(r.rawAo, reference, mask)};
+}
+
+inline Image imageOf(const std::vector<float>& v, int w, int h) {
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.pixels = v;
+  return im;
+}
+
+}  // namespace tsao::test
+
+#endif

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   }
   const Alternative alternatives[] = {
       {"defaults", [](Settings&) {}},
-      {"movingBitMips=sampled", [](Settings& s) { s.movingBitMips = MovingBitMips::Sampled; }},
+      {"movingBitMips=or", [](Settings& s) { s.movingBitMips = MovingBitMips::Or; }},
       {"samplesSmoothingMode=min (printed)", [](Settings& s) { s.samplesSmoothingMode = SamplesSmoothing::Min; }},
       {"samplesTerm=false", [](Settings& s) { s.samplesTerm = false; }},
       {"combine=printed", [](Settings& s) { s.combine = SimilarityCombine::Printed; }},

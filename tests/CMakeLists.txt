@@ -19,3 +19,16 @@ target_compile_definitions(tsao_cli_tests PRIVATE TSAO_CLI_PATH="$<TARGET_FILE:t
 target_compile_options(tsao_cli_tests PRIVATE ${TSAO_WARNINGS})
 add_dependencies(tsao_cli_tests tsao_cli)
 gtest_discover_tests(tsao_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The shared per-pixel math must compile as GLSL too (the Vulkan backend's source).
+find_program(GLSLC glslc)
+find_program(SPIRV_VAL spirv-val)
+if(GLSLC AND SPIRV_VAL)
+  add_test(NAME SharedMath.CompilesAsGlsl
+           COMMAND sh -c "\"${GLSLC}\" --target-env=vulkan1.2 -Werror -I \"${PROJECT_SOURCE_DIR}/shaders\" \
+                          -o shared_math.spv \"${CMAKE_CURRENT_SOURCE_DIR}/glsl/shared_math.comp\" && \
+                          \"${SPIRV_VAL}\" --target-env vulkan1.2 shared_math.spv"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+else()
+  message(FATAL_ERROR "glslc and spirv-val are required (scripts/setup.sh installs glslc and spirv-tools)")
+endif()

@@ -39,14 +39,20 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
   fs::path out = freshDir("cli_demo");
   CliRun r = runTsao("demo --frames 4 --size 160x90 -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* folder : {"ao", "raw", "reference", "sim_depth", "sim_velocity", "sim_samples", "sim_combined",
-                             "moving", "mip"}) {
+  auto frameFile = [](int f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", f);
+    return std::string(name);
+  };
+  for (const char* folder : {"ao", "raw", "sim_depth", "sim_velocity", "sim_samples", "sim_combined", "moving", "mip"}) {
     for (int f = 0; f < 4; ++f) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%04d.png", f);
-      EXPECT_TRUE(fs::exists(out / folder / name)) << folder << "/" << name;
+      EXPECT_TRUE(fs::exists(out / folder / frameFile(f))) << folder << "/" << frameFile(f);
     }
   }
+  // The demo scores every 3rd frame and the last: frames 0 and 3 of 4.
+  EXPECT_TRUE(fs::exists(out / "reference" / frameFile(0)));
+  EXPECT_FALSE(fs::exists(out / "reference" / frameFile(1)));
+  EXPECT_TRUE(fs::exists(out / "reference" / frameFile(3)));
   EXPECT_TRUE(fs::exists(out / "preview.png"));
   std::ifstream in(out / "report.json");
   nlohmann::json j = nlohmann::json::parse(in);
@@ -56,11 +62,13 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
   EXPECT_EQ(j["frames"], 4);
   EXPECT_EQ(j["backend"], "cpu");
   EXPECT_EQ(j["settings"]["tapCount"], 6);
-  EXPECT_EQ(j["settings"]["movingBitMips"], "or");
+  EXPECT_EQ(j["settings"]["movingBitMips"], "sampled");
   ASSERT_EQ(j["per_frame"].size(), 4u);
   for (int f = 0; f < 4; ++f) {
     EXPECT_EQ(j["per_frame"][f]["frame"], f);
+    EXPECT_EQ(j["per_frame"][f]["rmse_converged"].is_null(), f == 1 || f == 2) << f;
   }
+  EXPECT_EQ(j["reference_every"], 3);
   const auto& s = j["summary"];
   for (const char* key : {"rmse_converged", "rmse_raw_converged", "taps_per_pixel", "ms_per_frame"}) {
     ASSERT_TRUE(s.contains(key)) << key;

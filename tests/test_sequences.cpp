@@ -57,7 +57,7 @@ TEST(Spiral, TapPositionsFollowTheSpiral) {
   const int n = 6;
   const float turns = 5.0f;
   const float step = turns * 2.0f * TSAO_PI / n;
-  TsaoTapPattern p{n, 0.5f, 0.3f, vec2(std::cos(step), std::sin(step))};
+  TsaoTapPattern p = tsao_makePattern(n, 0.5f, 0.3f, vec2(std::cos(step), std::sin(step)));
   RecordingKernel rec;
   const ivec2 centre(512, 512);
   const float ssRadius = 200.0f;

@@ -49,6 +49,7 @@ struct CommonArgs {
   std::string out;
   std::string depth = "standard";
   int referenceTaps = 256;
+  int referenceEvery = 1;
   bool noImages = false;
   bool quiet = false;
   bool inputNormals = false;
@@ -56,10 +57,11 @@ struct CommonArgs {
 };
 
 void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int defaultFrames,
-               const std::string& defaultOut) {
+               const std::string& defaultOut, int defaultReferenceEvery) {
   a.size = defaultSize;
   a.frames = defaultFrames;
   a.out = defaultOut;
+  a.referenceEvery = defaultReferenceEvery;
   app->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
   app->add_option("--frames", a.frames, "number of frames")->capture_default_str();
   app->add_option("--backend", a.backend, "effect backend: cpu")->capture_default_str();
@@ -68,6 +70,9 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")
       ->capture_default_str();
   app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
+  app->add_option("--reference-every", a.referenceEvery,
+                  "compute the reference (and score RMSE) on every Nth frame and the last")
+      ->capture_default_str();
   app->add_flag("--no-images", a.noImages, "write report.json only, no PNG frames");
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
@@ -83,6 +88,7 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   o.backend = a.backend;
   o.out = a.out;
   o.referenceTaps = a.referenceTaps;
+  o.referenceEvery = a.referenceEvery;
   o.writeImages = !a.noImages;
   o.progress = !a.quiet;
   o.inputNormals = a.inputNormals;
@@ -112,9 +118,9 @@ int runAndSummarize(const RunOptions& o) {
   fmt::print("scene {} {}x{}, {} frames, backend {}\n", o.scene, o.width, o.height, o.frames, o.backend);
   fmt::print("  taps per pixel          {:.2f}\n", s["taps_per_pixel"].get<double>());
   fmt::print("  effect ms per frame     {:.2f}\n", s["ms_per_frame"].get<double>());
-  fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+\n",
+  fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+, every {}\n",
              s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(),
-             s["rmse_first_frame"].get<int>());
+             s["rmse_first_frame"].get<int>(), o.referenceEvery);
   fmt::print("  report                  {}\n", (o.out / "report.json").string());
   if (o.writeImages) {
     fmt::print("  preview                 {}\n", (o.out / "preview.png").string());
@@ -132,13 +138,15 @@ int main(int argc, char** argv) {
   CommonArgs demoArgs;
   CLI::App* demo = app.add_subcommand("demo", "run the effect on the built-in scene 'hall' and write frames, "
                                               "debug views and report.json");
-  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo");
+  // The 256-tap reference costs ~1.5 s a frame at 1280x720 here: every 3rd frame keeps the demo
+  // near 90 s (docs/PERFORMANCE.md).
+  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 3);
 
   CommonArgs runArgs;
   std::string scene = "hall";
   CLI::App* run = app.add_subcommand("run", "run the effect on a scene with chosen settings");
   run->add_option("scene", scene, "scene name (built-in: hall)")->capture_default_str();
-  addCommon(run, runArgs, "640x360", 32, "tsao-run");
+  addCommon(run, runArgs, "640x360", 32, "tsao-run", 1);
 
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
 

@@ -71,7 +71,7 @@ struct Settings {
   bool haltonRotation = true;      // per-frame spiral rotation from base-3 Halton (8 terms)
   bool pixelSpin = true;           // per-pixel spiral rotation (SAO's hash)
   bool radiusDither = true;        // 4x4 Bayer offset of the tap radius
-  MovingBitMips movingBitMips = MovingBitMips::Or;  // see docs/DECISIONS.md
+  MovingBitMips movingBitMips = MovingBitMips::Sampled;  // measured: docs/DECISIONS.md
 
   // --- Temporal reprojection (the article's similarity function) ---
   bool temporal = true;            // accumulate through time; false: each frame stands alone

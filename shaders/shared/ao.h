@@ -32,39 +32,48 @@ TSAO_FN float tsao_pixelSpin(ivec2 p) {
 }
 
 // The tap pattern one evaluation uses: tap i sits at radius fraction (i + radiusOffset) / count
-// and angle startAngle + i * angleStep; stepRotation = (cos, sin) of angleStep, derived once
-// per frame on the CPU.
+// and angle startAngle + i * angleStep. startRotation = (cos, sin) of startAngle (one sin/cos
+// per pixel); stepRotation = (cos, sin) of angleStep, derived once per frame on the CPU.
 struct TsaoTapPattern {
   int count;
   float radiusOffset;
   float startAngle;
+  vec2 startRotation;
   vec2 stepRotation;
 };
+
+TSAO_FN TsaoTapPattern tsao_makePattern(int count, float radiusOffset, float startAngle, vec2 stepRotation) {
+  TsaoTapPattern pat;
+  pat.count = count;
+  pat.radiusOffset = radiusOffset;
+  pat.startAngle = startAngle;
+  pat.startRotation = vec2(cos(startAngle), sin(startAngle));
+  pat.stepRotation = stepRotation;
+  return pat;
+}
 
 // The effect's pattern at a pixel: spiral with `turns` turns, per-pixel spin, per-frame Halton
 // rotation and Bayer radius dither (each switchable by TSAO_OPT_* bits).
 TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
-  TsaoTapPattern pat;
-  pat.count = int(c.aoPattern.y);
   float turns = c.aoPattern.z;
   float n = c.aoPattern.y;
   float spin = c.aoPattern.w;
   if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
     spin += tsao_pixelSpin(pixel);
   }
-  pat.radiusOffset = 0.5f;
+  float radiusOffset = 0.5f;
   if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
-    pat.radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
+    radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   float angleStep = turns * 2.0f * TSAO_PI / n;
-  pat.startAngle = spin + 0.5f * angleStep;
-  pat.stepRotation = vec2(c.aoStep.x, c.aoStep.y);
-  return pat;
+  return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
 }
 
 // SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.
+// floor(log2(x)) is the float's unbiased exponent for x >= 1 (read from its bits: the same on
+// CPU and GPU, and vectorizable); radii below one pixel read level 0.
 TSAO_FN int tsao_tapMip(float ssR, int mipLevels) {
-  int level = tsao_findMSB(int(ssR)) - TSAO_LOG_MAX_OFFSET;
+  int level = ((tsao_floatBits(max(ssR, 1.0f)) >> 23) - 127) - TSAO_LOG_MAX_OFFSET;
   return clamp(level, 0, mipLevels - 1);
 }
 
@@ -85,6 +94,34 @@ struct TsaoAoResult {
   float meanMip;      // mean mip level the taps read
   float taps;         // depth taps taken
 };
+
+// Running sums of the tap loop (ao_taps.h).
+struct TsaoAoState {
+  vec2 dir;      // direction of the next tap
+  float sum;     // sum of tap contributions
+  float moving;  // taps that read a moving texel
+  float mipSum;  // sum of the mip levels read
+};
+
+TSAO_FN TsaoAoState tsao_aoBegin(vec2 startRotation) {
+  TsaoAoState s;
+  s.dir = startRotation;
+  s.sum = 0.0f;
+  s.moving = 0.0f;
+  s.mipSum = 0.0f;
+  return s;
+}
+
+TSAO_FN TsaoAoResult tsao_aoEnd(TsaoAoState s, int count, TSAO_IN(TsaoConstants) k) {
+  float invCount = 1.0f / float(count);
+  TsaoAoResult r;
+  r.linear = 1.0f - s.sum * k.aoParams.w * invCount;
+  r.ao = max(0.0f, r.linear);
+  r.movingTaps = s.moving;
+  r.meanMip = s.mipSum * invCount;
+  r.taps = float(count);
+  return r;
+}
 
 TSAO_END
 

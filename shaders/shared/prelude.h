@@ -13,6 +13,8 @@
 #define TSAO_SHARED_PRELUDE_H
 
 #ifdef __cplusplus
+#include <bit>
+
 #include <glm/glm.hpp>
 namespace tsao::shader {
 using namespace glm;  // GLSL's built-in types and functions, by their GLSL names
@@ -38,11 +40,11 @@ TSAO_FN float tsao_saturate(float x) { return clamp(x, 0.0f, 1.0f); }
 TSAO_FN float tsao_lerp(float a, float b, float t) { return mix(a, b, t); }
 TSAO_FN bool tsao_hasFlag(int flags, int flag) { return (flags & flag) != 0; }
 
-// Index of the most significant set bit (-1 for 0), GLSL's findMSB for positive values.
+// The bits of a float as an int: GLSL's floatBitsToInt.
 #ifdef __cplusplus
-TSAO_FN int tsao_findMSB(int v) { return v <= 0 ? -1 : 31 - __builtin_clz(static_cast<unsigned>(v)); }
+TSAO_FN int tsao_floatBits(float v) { return std::bit_cast<int>(v); }
 #else
-int tsao_findMSB(int v) { return findMSB(v); }
+int tsao_floatBits(float v) { return floatBitsToInt(v); }
 #endif
 
 TSAO_END

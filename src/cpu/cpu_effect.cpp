@@ -232,7 +232,8 @@ Status convergedReference(const Settings& settings, const CpuFrameInputs& in, in
   out.resize(shape.width, shape.height);
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
-  shader::TsaoTapPattern pattern{taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden))};
+  const shader::TsaoTapPattern pattern =
+      shader::tsao_makePattern(taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden)));
   cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, nullptr, nullptr, nullptr});
   return {};
 }

@@ -14,13 +14,10 @@ namespace tsao::shader {
 
 // Reads the CSZ mip chain (level 0 is full resolution).
 struct AoKernel {
-  const std::vector<Image>* levels = nullptr;
+  const Image* levels = nullptr;
 
-  float tsao_loadCsz(ivec2 t, int mip) const { return (*levels)[static_cast<std::size_t>(mip)].at(t.x, t.y); }
-  ivec2 tsao_mipSize(int mip) const {
-    const Image& im = (*levels)[static_cast<std::size_t>(mip)];
-    return ivec2(im.width, im.height);
-  }
+  float tsao_loadCsz(ivec2 t, int mip) const { return levels[mip].at(t.x, t.y); }
+  ivec2 tsao_mipSize(int mip) const { return ivec2(levels[mip].width, levels[mip].height); }
 
 #include "shared/ao_taps.h"
 };

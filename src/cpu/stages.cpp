@@ -166,21 +166,23 @@ vec3 pixelNormal(const CpuFrameInputs& in, const Image& csz, const TsaoConstants
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
   const Image& csz = levels[0];
+  shader::AoKernel kernel;
+  kernel.levels = levels.data();
+  const int w = k.size.x;
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   parallelRows(k.size.y, [&](int y) {
-    shader::AoKernel kernel;
-    kernel.levels = &levels;
+    shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
     double taps = 0;
-    for (int x = 0; x < k.size.x; ++x) {
-      float z = std::abs(csz.at(x, y));
+    for (int x = 0; x < w; ++x) {
+      const float z = std::abs(csz.at(x, y));
       shader::TsaoAoResult r{1.0f, 1.0f, 0.0f, 0.0f, 0.0f};
       if (!shader::tsao_isBackground(z)) {
-        vec3 c = shader::tsao_viewPosition(vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), z,
-                                           k.projInfo);
-        vec3 n = pixelNormal(in, csz, k, x, y);
-        float ssRadius = k.aoPattern.x * k.aoParams.x / z;
-        r = kernel.tsao_ambientObscurance(ivec2(x, y), c, n, ssRadius,
-                                          fixedPattern ? *fixedPattern : shader::tsao_effectPattern(ivec2(x, y), k), k);
+        const vec3 c = shader::tsao_viewPosition(vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), z,
+                                                 k.projInfo);
+        const vec3 n = pixelNormal(in, csz, k, x, y);
+        const float ssRadius = k.aoPattern.x * k.aoParams.x / z;
+        r = kern.tsao_ambientObscurance(ivec2(x, y), c, n, ssRadius,
+                                        fixedPattern ? *fixedPattern : shader::tsao_effectPattern(ivec2(x, y), k), k);
       }
       out.ao->at(x, y) = r.ao;
       if (out.linear != nullptr) {

@@ -49,24 +49,21 @@ nlohmann::json passTimes(const CpuPassTimes& t) {
           {"temporal", t.temporal}, {"blur", t.blur}};
 }
 
-// Side-by-side preview: raw | output | reference.
+// Side-by-side preview: raw | output | reference, grey, with white gaps.
 Status writePreview(const std::filesystem::path& path, const Image& raw, const Image& ao, const Image& ref) {
-  const int w = ao.width;
-  const int h = ao.height;
   const int gap = 4;
-  const int total = 3 * w + 2 * gap;
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(total) * h * 3, 255);
+  Image sheet;
+  sheet.resize(3 * ao.width + 2 * gap, ao.height);
+  std::fill(sheet.pixels.begin(), sheet.pixels.end(), 1.0f);
   const Image* parts[] = {&raw, &ao, &ref};
   for (int p = 0; p < 3; ++p) {
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        auto v = static_cast<std::uint8_t>(std::clamp(parts[p]->at(x, y), 0.0f, 1.0f) * 255.0f + 0.5f);
-        std::size_t o = (static_cast<std::size_t>(y) * total + p * (w + gap) + x) * 3;
-        rgb[o] = rgb[o + 1] = rgb[o + 2] = v;
+    for (int y = 0; y < ao.height; ++y) {
+      for (int x = 0; x < ao.width; ++x) {
+        sheet.at(p * (ao.width + gap) + x, y) = parts[p]->at(x, y);
       }
     }
   }
-  return writeRgbPng(path, total, h, rgb);
+  return writeGreyPng(path, sheet);
 }
 
 }  // namespace
@@ -102,6 +99,9 @@ Status checkRunOptions(const RunOptions& o) {
   }
   if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
     return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
+  }
+  if (o.referenceEvery < 1 || o.referenceEvery > 1000) {
+    return Status::error(fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
   }
   if (o.out.empty()) {
     return Status::error("no output folder given");
@@ -145,17 +145,24 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
     if (Status st = effect.render(o.settings, in); !st) {
       return Status::error(fmt::format("frame {}: {}", f, st.message()));
     }
-    if (Status st = convergedReference(o.settings, in, o.referenceTaps, reference); !st) {
-      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    const bool scored = f % o.referenceEvery == 0 || f == o.frames - 1;
+    if (scored) {
+      if (Status st = convergedReference(o.settings, in, o.referenceTaps, reference); !st) {
+        return Status::error(fmt::format("frame {}: {}", f, st.message()));
+      }
     }
     const CpuFrameResult& r = effect.result();
     const float farDepth = o.depth == DepthConvention::Standard ? 1.0f : 0.0f;
     const auto mask = geometryMask(gb.depth, farDepth);
-    const double eOut = rmse(r.ao, reference, mask);
-    const double eRaw = rmse(r.rawAo, reference, mask);
-    if (f >= firstScored) {
-      rmseOut.push_back(eOut);
-      rmseRaw.push_back(eRaw);
+    nlohmann::json eOut = nullptr;
+    nlohmann::json eRaw = nullptr;
+    if (scored) {
+      eOut = rmse(r.ao, reference, mask);
+      eRaw = rmse(r.rawAo, reference, mask);
+      if (f >= firstScored) {
+        rmseOut.push_back(eOut.get<double>());
+        rmseRaw.push_back(eRaw.get<double>());
+      }
     }
     msFrame.push_back(r.times.total);
     taps.push_back(r.tapsPerPixel);
@@ -179,12 +186,15 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
       const std::string file = fmt::format("frame_{:04d}.png", f);
       const float mipMax = static_cast<float>(std::max(1, o.settings.mipLevels - 1));
       const std::pair<const Image*, float> images[] = {
-          {&r.ao, 1.0f},         {&r.rawAo, 1.0f},  {&reference, 1.0f},
+          {&r.ao, 1.0f},         {&r.rawAo, 1.0f},  {scored ? &reference : nullptr, 1.0f},
           {&r.depthSimilarity, 1.0f}, {&r.velocitySimilarity, 1.0f}, {&r.samplesSimilarity, 1.0f},
           {&r.similarity, 1.0f}, {&r.moving, 1.0f}, {&r.mipLevel, mipMax}};
       std::vector<Status> results(std::size(images));
       tbb::task_group tasks;
       for (std::size_t i = 0; i < std::size(images); ++i) {
+        if (images[i].first == nullptr) {
+          continue;
+        }
         tasks.run([&, i] {
           results[i] = writeGreyPng(o.out / kFolders[i].name / file, *images[i].first, 0.0f, images[i].second);
         });
@@ -218,6 +228,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
       {"backend", o.backend},
       {"depth_convention", depthConventionName(o.depth)},
       {"reference_taps", o.referenceTaps},
+      {"reference_every", o.referenceEvery},
       {"settings", settingsJson(o.settings)},
       {"summary",
        {{"rmse_converged", mean(rmseOut)},

@@ -24,6 +24,8 @@ struct RunOptions {
   bool inputNormals = false;        // hand the effect the G-buffer's normals (else from depth)
   bool movingMask = true;           // hand the effect the moving mask (else from motion)
   int referenceTaps = 256;          // taps of the converged reference
+  int referenceEvery = 1;           // compute the reference on every Nth frame (and the last);
+                                    // RMSE is scored on those frames only
   bool writeImages = true;          // PNG frames and debug views
   std::filesystem::path out;        // output folder (created)
   bool progress = true;             // progress bar on stderr

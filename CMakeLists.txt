@@ -48,7 +48,7 @@ target_include_directories(tsao
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # glm's vectors alias x/r/s in unions, which keeps GCC from holding them in registers; plain
-# members made the CPU backend 14% faster (docs/PERFORMANCE.md). Public: every translation
+# members made the CPU backend faster (272 -> 235 ms at 1080p, docs/PERFORMANCE.md). Public: every translation
 # unit must see the same glm types.
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(tsao PRIVATE ${TSAO_WARNINGS})

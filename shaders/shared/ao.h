@@ -95,6 +95,12 @@ struct TsaoAoResult {
   float taps;         // depth taps taken
 };
 
+// What the temporal pass accumulates from this frame's AO: the unclamped value with
+// TSAO_OPT_LINEAR (docs/ALGORITHM.md, decision 4), SAO's clamped one otherwise.
+TSAO_FN float tsao_accumulationInput(TsaoAoResult r, TSAO_IN(TsaoConstants) k) {
+  return tsao_hasFlag(k.options.x, TSAO_OPT_LINEAR) ? r.linear : r.ao;
+}
+
 // Running sums of the tap loop (ao_taps.h).
 struct TsaoAoState {
   vec2 dir;      // direction of the next tap

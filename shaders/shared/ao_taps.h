@@ -27,6 +27,24 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
   return r;
 }
 
+// The camera-facing view-space normal at a pixel: the input normal (accessor
+// tsao_loadNormal, used when TSAO_OPT_NORMALS_INPUT is set) or reconstructed from level 0.
+TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_NORMALS_INPUT)) {
+    return normalize(tsao_loadNormal(p));
+  }
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  ivec2 pl = ivec2(max(p.x - 1, 0), p.y);
+  ivec2 pr = ivec2(min(p.x + 1, last.x), p.y);
+  ivec2 pu = ivec2(p.x, max(p.y - 1, 0));
+  ivec2 pd = ivec2(p.x, min(p.y + 1, last.y));
+  vec3 left = tsao_viewPosition(vec2(float(pl.x) + 0.5f, float(pl.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pl, 0)), k.projInfo);
+  vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pr, 0)), k.projInfo);
+  vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pu, 0)), k.projInfo);
+  vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pd, 0)), k.projInfo);
+  return tsao_reconstructNormal(c, left, right, up, down);
+}
+
 // Visibility at a pixel whose view position is c and normal n, from taps of `pattern`.
 TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float ssRadius, TSAO_IN(TsaoTapPattern) pattern,
                                             TSAO_IN(TsaoConstants) k) {
@@ -36,4 +54,22 @@ TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float s
     s = tsao_aoTap(s, i, pixel, c, n, ssRadius, pattern.radiusOffset, invCount, pattern.stepRotation, k);
   }
   return tsao_aoEnd(s, pattern.count, k);
+}
+
+// Everything the AO pass does at one pixel: background check, position, normal, projected
+// radius, the tap loop. Background pixels take no taps and are unoccluded.
+TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TSAO_IN(TsaoConstants) k) {
+  float z = tsao_cszDistance(tsao_loadCsz(p, 0));
+  TsaoAoResult r;
+  r.ao = 1.0f;
+  r.linear = 1.0f;
+  r.movingTaps = 0.0f;
+  r.meanMip = 0.0f;
+  r.taps = 0.0f;
+  if (!tsao_isBackground(z)) {
+    vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
+    vec3 n = tsao_pixelNormal(p, c, k);
+    r = tsao_ambientObscurance(p, c, n, k.aoPattern.x * k.aoParams.x / z, pattern, k);
+  }
+  return r;
 }

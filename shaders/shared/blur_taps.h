@@ -23,3 +23,12 @@ TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, float centreAo, float centr
   }
   return sum / total;
 }
+
+// The blur pass at one pixel along `axis`: background stays 1.
+TSAO_FN float tsao_blurAtPixel(ivec2 p, ivec2 axis, TSAO_IN(TsaoConstants) k) {
+  vec2 centre = tsao_loadBlurTap(p);
+  if (tsao_isBackground(centre.y)) {
+    return 1.0f;
+  }
+  return tsao_blurAxis(p, axis, centre.x, centre.y, k);
+}

@@ -21,6 +21,8 @@ TSAO_CONST int TSAO_OPT_DEPTH_RATIO_PRINTED = 256;  // prev/current as printed, 
 TSAO_CONST int TSAO_OPT_USE_HISTORY = 512;    // history is valid this frame (no reset)
 TSAO_CONST int TSAO_OPT_NORMALS_INPUT = 1024; // normals come from the input image
 TSAO_CONST int TSAO_OPT_LINEAR = 2048;        // accumulate 1 - obscurance unclamped; clamp at output
+TSAO_CONST int TSAO_OPT_MASK_INPUT = 4096;    // the moving bit comes from the input mask
+TSAO_CONST int TSAO_OPT_TEMPORAL = 8192;      // temporal accumulation enabled
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;

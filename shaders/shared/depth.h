@@ -89,6 +89,21 @@ TSAO_FN bool tsao_movingFromMotion(vec3 c, vec2 uv, vec2 mv, vec2 size, TSAO_IN(
   return length(diff) > k.samplesParams.w;
 }
 
+// The stored CSZ of a pixel from its inputs: hardware depth, the engine's moving mask (when
+// TSAO_OPT_MASK_INPUT is set) or else the motion vector.
+TSAO_FN float tsao_cszFromInputs(ivec2 pixel, float hardwareDepth, bool maskMoving, vec2 mv, TSAO_IN(TsaoConstants) k) {
+  float z = tsao_cameraDistance(hardwareDepth, k.cszInfo);
+  bool moving = false;
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT)) {
+    moving = maskMoving;
+  } else if (!tsao_isBackground(z)) {
+    vec2 size = vec2(float(k.size.x), float(k.size.y));
+    vec2 px = vec2(float(pixel.x) + 0.5f, float(pixel.y) + 0.5f);
+    moving = tsao_movingFromMotion(tsao_viewPosition(px, z, k.projInfo), px / size, mv, size, k);
+  }
+  return tsao_encodeCsz(z, moving);
+}
+
 // Pixel position (pixels, centres at +0.5) in the previous frame of the pixel at `pixel`.
 TSAO_FN vec2 tsao_previousPixelPos(ivec2 pixel, vec2 mv, vec2 size) {
   vec2 uv = (vec2(float(pixel.x), float(pixel.y)) + vec2(0.5f)) / size;

@@ -131,6 +131,8 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= (shape.historyValid && s.temporal) ? shader::TSAO_OPT_USE_HISTORY : 0;
   o |= shape.normalsGiven ? shader::TSAO_OPT_NORMALS_INPUT : 0;
   o |= (s.linearAccumulation && s.temporal) ? shader::TSAO_OPT_LINEAR : 0;
+  o |= shape.maskGiven ? shader::TSAO_OPT_MASK_INPUT : 0;
+  o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
 
   const glm::mat4 toPrev = cam.prevView * glm::inverse(cam.view);

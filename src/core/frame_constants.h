@@ -14,6 +14,7 @@ struct FrameShape {
   int width = 0;
   int height = 0;
   bool normalsGiven = false;
+  bool maskGiven = false;
   bool historyValid = false;  // history exists, matches the size, and no reset this frame
 };
 

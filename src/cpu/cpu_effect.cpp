@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include "core/frame_constants.h"
+#include "cpu/kernels.h"
 #include "cpu/stages.h"
-#include "shared/temporal.h"
 #include "tsao/cpu.h"
 
 namespace tsao {
@@ -23,29 +23,12 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Bilinear fetch at a pixel position (centres at +0.5), clamped to the edges.
-float bilinear(const Image& im, vec2 pos) {
-  float fx = pos.x - 0.5f;
-  float fy = pos.y - 0.5f;
-  float x0f = std::floor(fx);
-  float y0f = std::floor(fy);
-  float tx = fx - x0f;
-  float ty = fy - y0f;
-  int x0 = std::clamp(static_cast<int>(x0f), 0, im.width - 1);
-  int y0 = std::clamp(static_cast<int>(y0f), 0, im.height - 1);
-  int x1 = std::clamp(static_cast<int>(x0f) + 1, 0, im.width - 1);
-  int y1 = std::clamp(static_cast<int>(y0f) + 1, 0, im.height - 1);
-  float a = im.at(x0, y0) + (im.at(x1, y0) - im.at(x0, y0)) * tx;
-  float b = im.at(x0, y1) + (im.at(x1, y1) - im.at(x0, y1)) * tx;
-  return a + (b - a) * ty;
-}
-
 }  // namespace
 
 struct CpuEffect::Impl {
   CpuFrameResult result;
   std::vector<Image> levels;  // CSZ mip chain
-  Image linearAo;             // this frame's unclamped AO
+  Image linearAo;             // this frame's accumulation input (tsao_accumulationInput)
   Image accumulated;          // temporal output before the blur
   Image samplesTerm;          // this frame's smoothed dangerous-samples term
   Image blurTmp;
@@ -75,44 +58,19 @@ struct CpuEffect::Impl {
     }
   }
 
-  void temporalPass(const CpuFrameInputs& in, const Settings& s, const TsaoConstants& k) {
-    const Image& csz = levels[0];
-    const bool useHistory = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
-    const bool linear = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_LINEAR);
-    const vec2 size(static_cast<float>(k.size.x), static_cast<float>(k.size.y));
+  void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
+    shader::TemporalKernel kernel;
+    kernel.currentImage = &linearAo;
+    kernel.movingTapsImage = &result.movingTaps;
+    kernel.cszImage = &levels[0];
+    kernel.motionImage = &in.motion;
+    kernel.historyAoImage = &historyAo;
+    kernel.historySamplesImage = &historySamples;
+    kernel.historyZImage = &historyZ;
     cpu::parallelRows(k.size.y, [&](int y) {
+      shader::TemporalKernel kern = kernel;
       for (int x = 0; x < k.size.x; ++x) {
-        float z = std::abs(csz.at(x, y));
-        float raw = linear ? linearAo.at(x, y) : result.rawAo.at(x, y);
-        shader::TsaoTemporalTerms t{1.0f, 0.0f, 0.0f, 0.0f, raw};
-        if (!s.temporal || shader::tsao_isBackground(z)) {
-          t.depthSim = shader::tsao_isBackground(z) ? 0.0f : 1.0f;
-        } else {
-          vec2 mv = in.motion.at(x, y);
-          vec2 prevPos = shader::tsao_previousPixelPos(ivec2(x, y), mv, size);
-          bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
-          bool valid = useHistory && inside;
-          float prevZ = 1.0f;
-          float histAo = raw;
-          float prevSamples = 0.0f;
-          if (valid) {
-            int px = std::min(static_cast<int>(prevPos.x), k.size.x - 1);
-            int py = std::min(static_cast<int>(prevPos.y), k.size.y - 1);
-            prevZ = historyZ.at(px, py);
-            prevSamples = historySamples.at(px, py);
-            histAo = bilinear(historyAo, prevPos);
-          }
-          vec3 c = shader::tsao_viewPosition(vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), z,
-                                             k.projInfo);
-          glm::vec4 cp = k.viewToPrevView * glm::vec4(c, 1.0f);
-          float expectedZ = -cp.z;
-          float speed = glm::length(mv * size);
-          t = shader::tsao_temporalBlend(raw, result.movingTaps.at(x, y), expectedZ, prevZ, histAo, prevSamples,
-                                         speed, valid, k);
-          if (!valid) {
-            t.depthSim = useHistory ? 0.0f : t.depthSim;
-          }
-        }
+        const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
         accumulated.at(x, y) = t.ao;
         samplesTerm.at(x, y) = t.samplesSim;
         result.depthSimilarity.at(x, y) = t.depthSim;
@@ -161,6 +119,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   shape.width = w;
   shape.height = h;
   shape.normalsGiven = !in.normals.empty();
+  shape.maskGiven = !in.movingMask.empty();
   shape.historyValid = m.haveHistory && sizeMatches && !in.camera.resetHistory;
   TsaoConstants k{};
   if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
@@ -186,7 +145,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   r.times.ao = msSince(t);
 
   t = Clock::now();
-  m.temporalPass(in, settings, k);
+  m.temporalPass(in, k);
   r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
   r.times.temporal = msSince(t);
 
@@ -218,6 +177,7 @@ Status convergedReference(const Settings& settings, const CpuFrameInputs& in, in
   shape.width = in.depth.width;
   shape.height = in.depth.height;
   shape.normalsGiven = !in.normals.empty();
+  shape.maskGiven = !in.movingMask.empty();
   TsaoConstants k{};
   if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
     return st;

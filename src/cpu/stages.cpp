@@ -101,23 +101,13 @@ Status validateInputs(const CpuFrameInputs& in) {
 }
 
 void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Image& moving) {
-  const int w = k.size.x;
   const bool haveMask = !in.movingMask.empty();
-  const vec2 size(static_cast<float>(w), static_cast<float>(k.size.y));
   parallelRows(k.size.y, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      float d = in.depth.at(x, y);
-      float z = shader::tsao_cameraDistance(d, k.cszInfo);
-      bool mv = false;
-      if (haveMask) {
-        mv = in.movingMask.at(x, y) != 0;
-      } else if (!shader::tsao_isBackground(z)) {
-        vec2 px(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-        vec3 c = shader::tsao_viewPosition(px, z, k.projInfo);
-        mv = shader::tsao_movingFromMotion(c, px / size, in.motion.at(x, y), size, k);
-      }
-      csz.at(x, y) = shader::tsao_encodeCsz(z, mv);
-      moving.at(x, y) = mv ? 1.0f : 0.0f;
+    for (int x = 0; x < k.size.x; ++x) {
+      const bool masked = haveMask && in.movingMask.at(x, y) != 0;
+      const float v = shader::tsao_cszFromInputs(ivec2(x, y), in.depth.at(x, y), masked, in.motion.at(x, y), k);
+      csz.at(x, y) = v;
+      moving.at(x, y) = shader::tsao_cszMoving(v) ? 1.0f : 0.0f;
     }
   });
 }
@@ -143,50 +133,22 @@ void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
   }
 }
 
-vec3 pixelNormal(const CpuFrameInputs& in, const Image& csz, const TsaoConstants& k, int x, int y) {
-  if (!in.normals.empty()) {
-    return glm::normalize(in.normals.at(x, y));
-  }
-  const int w = k.size.x;
-  const float* row = &csz.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
-  auto pos = [&](int px, int py, float z) {
-    return shader::tsao_viewPosition(vec2(static_cast<float>(px) + 0.5f, static_cast<float>(py) + 0.5f), std::abs(z),
-                                     k.projInfo);
-  };
-  const int xl = std::max(x - 1, 0);
-  const int xr = std::min(x + 1, w - 1);
-  const int yu = std::max(y - 1, 0);
-  const int yd = std::min(y + 1, k.size.y - 1);
-  const float* rowUp = row + static_cast<std::ptrdiff_t>(yu - y) * w;
-  const float* rowDown = row + static_cast<std::ptrdiff_t>(yd - y) * w;
-  return shader::tsao_reconstructNormal(pos(x, y, row[x]), pos(xl, y, row[xl]), pos(xr, y, row[xr]),
-                                        pos(x, yu, rowUp[x]), pos(x, yd, rowDown[x]));
-}
-
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
-  const Image& csz = levels[0];
   shader::AoKernel kernel;
   kernel.levels = levels.data();
-  const int w = k.size.x;
+  kernel.normals = &in.normals;
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   parallelRows(k.size.y, [&](int y) {
     shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
     double taps = 0;
-    for (int x = 0; x < w; ++x) {
-      const float z = std::abs(csz.at(x, y));
-      shader::TsaoAoResult r{1.0f, 1.0f, 0.0f, 0.0f, 0.0f};
-      if (!shader::tsao_isBackground(z)) {
-        const vec3 c = shader::tsao_viewPosition(vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f), z,
-                                                 k.projInfo);
-        const vec3 n = pixelNormal(in, csz, k, x, y);
-        const float ssRadius = k.aoPattern.x * k.aoParams.x / z;
-        r = kern.tsao_ambientObscurance(ivec2(x, y), c, n, ssRadius,
-                                        fixedPattern ? *fixedPattern : shader::tsao_effectPattern(ivec2(x, y), k), k);
-      }
+    for (int x = 0; x < k.size.x; ++x) {
+      const ivec2 p(x, y);
+      const shader::TsaoAoResult r =
+          kern.tsao_aoAtPixel(p, fixedPattern ? *fixedPattern : shader::tsao_effectPattern(p, k), k);
       out.ao->at(x, y) = r.ao;
-      if (out.linear != nullptr) {
-        out.linear->at(x, y) = r.linear;
+      if (out.accumulate != nullptr) {
+        out.accumulate->at(x, y) = shader::tsao_accumulationInput(r, k);
       }
       if (out.movingTaps != nullptr) {
         out.movingTaps->at(x, y) = r.movingTaps;
@@ -212,9 +174,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
       kernel.ao = &from;
       kernel.csz = &csz;
       for (int x = 0; x < k.size.x; ++x) {
-        float z = std::abs(csz.at(x, y));
-        to.at(x, y) = shader::tsao_isBackground(z) ? 1.0f
-                                                    : kernel.tsao_blurAxis(ivec2(x, y), axis, from.at(x, y), z, k);
+        to.at(x, y) = kernel.tsao_blurAtPixel(ivec2(x, y), axis, k);
       }
     });
   };

@@ -24,12 +24,9 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
 // Levels 1.. of the chain from level 0 by the rotated-grid rule; `levels` has k.size.z images.
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
 
-// The camera-facing view-space normal at a pixel: input normal or reconstructed from CSZ.
-shader::vec3 pixelNormal(const CpuFrameInputs& in, const Image& csz, const TsaoConstants& k, int x, int y);
-
 struct AoImages {
   Image* ao = nullptr;          // SAO's clamped visibility
-  Image* linear = nullptr;      // optional: unclamped 1 - obscurance
+  Image* accumulate = nullptr;  // optional: what the temporal pass accumulates
   Image* movingTaps = nullptr;  // optional
   Image* mipLevel = nullptr;    // optional
 };

@@ -1,7 +1,7 @@
 #version 450
 // Compiles every file of shaders/shared/ as GLSL, with accessors over storage images, and
-// exercises each shared function so none is left unchecked. Built and validated by ctest
-// (glslc + spirv-val); the Vulkan backend's real entry points follow the same pattern.
+// calls each shared pass function so none is left unchecked. Built and validated by ctest
+// (glslc + spirv-val); the Vulkan backend's entry points follow the same pattern.
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -15,23 +15,25 @@ layout(binding = 2, r32f) uniform writeonly image2D result;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszMips[mip], t).x; }
 ivec2 tsao_mipSize(int mip) { return imageSize(cszMips[mip]); }
+vec3 tsao_loadNormal(ivec2 p) { return vec3(0.0f, 0.0f, imageLoad(cszMips[2], p).x); }
 vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(cszMips[1], p).x, abs(imageLoad(cszMips[0], p).x)); }
+vec2 tsao_loadCurrent(ivec2 p) { return vec2(imageLoad(cszMips[3], p).x, 0.0f); }
+float tsao_loadCurrentZ(ivec2 p) { return imageLoad(cszMips[4], p).x; }
+vec2 tsao_loadMotion(ivec2 p) { return vec2(imageLoad(cszMips[5], p).x, 0.0f); }
+vec2 tsao_loadHistory(ivec2 p) { return vec2(imageLoad(cszMips[6], p).x, 0.0f); }
+float tsao_loadPrevZ(ivec2 p) { return imageLoad(cszMips[7], p).x; }
 
 #include "shared/ao_taps.h"
 #include "shared/blur_taps.h"
+#include "shared/temporal_taps.h"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  float d = tsao_cameraDistance(0.5f, k.cszInfo);
-  vec3 c = tsao_viewPosition(vec2(p) + vec2(0.5f), d, k.projInfo);
-  vec3 n = tsao_reconstructNormal(c, c, c, c, c);
-  bool moving = tsao_movingFromMotion(c, vec2(0.5f), vec2(0.0f), vec2(k.size.xy), k);
-  float csz = tsao_encodeCsz(d, moving);
+  float csz = tsao_cszFromInputs(p, 0.5f, false, vec2(0.0f), k);
   float mip = tsao_mipValue(csz, csz, csz, csz, csz, true);
   ivec2 src = tsao_mipSourceTexel(p);
-  TsaoAoResult ao = tsao_ambientObscurance(p, c, n, 20.0f, tsao_effectPattern(p, k), k);
-  TsaoTemporalTerms t = tsao_temporalBlend(ao.linear, ao.movingTaps, d, d, 1.0f, 0.0f, 1.0f, true, k);
-  float b = tsao_blurAxis(p, ivec2(1, 0), t.ao, d, k);
-  vec2 prev = tsao_previousPixelPos(p, vec2(0.0f), vec2(k.size.xy));
-  imageStore(result, p, vec4(b + mip + float(src.x) + prev.x, ao.ao, float(tsao_bayer4(p)), 1.0f));
+  TsaoAoResult ao = tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
+  TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
+  float b = tsao_blurAtPixel(p, ivec2(1, 0), k);
+  imageStore(result, p, vec4(b + mip + float(src.x) + tsao_accumulationInput(ao, k), t.ao, float(tsao_bayer4(p)), 1.0f));
 }

@@ -1,0 +1,63 @@
+// The temporal pass at one pixel: reprojection, history fetches and the similarity blend.
+// Included where its accessors are in scope (see ao.h for the pattern); requires temporal.h
+// and depth.h at file scope. Accessors (texels already clamped by the caller of each):
+//   vec2 tsao_loadCurrent(ivec2 p)   -- (this frame's AO, moving taps)
+//   float tsao_loadCurrentZ(ivec2 p) -- this frame's camera distance
+//   vec2 tsao_loadMotion(ivec2 p)    -- motion vector, uv_prev = uv + mv
+//   vec2 tsao_loadHistory(ivec2 p)   -- previous (AO, samples term)
+//   float tsao_loadPrevZ(ivec2 p)    -- previous camera distance
+
+// Bilinear history AO at a pixel position (centres at +0.5), edge-clamped, from four texels.
+TSAO_FN float tsao_historyBilinear(vec2 pos, TSAO_IN(TsaoConstants) k) {
+  vec2 f = pos - vec2(0.5f);
+  vec2 f0 = floor(f);
+  vec2 t = f - f0;
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  ivec2 p0 = clamp(ivec2(f0), ivec2(0), last);
+  ivec2 p1 = clamp(ivec2(f0) + ivec2(1), ivec2(0), last);
+  float a = tsao_lerp(tsao_loadHistory(p0).x, tsao_loadHistory(ivec2(p1.x, p0.y)).x, t.x);
+  float b = tsao_lerp(tsao_loadHistory(ivec2(p0.x, p1.y)).x, tsao_loadHistory(p1).x, t.x);
+  return tsao_lerp(a, b, t.y);
+}
+
+TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
+  vec2 cur = tsao_loadCurrent(p);
+  float z = tsao_loadCurrentZ(p);
+  TsaoTemporalTerms t;
+  t.depthSim = 1.0f;
+  t.velocitySim = 0.0f;
+  t.samplesSim = 0.0f;
+  t.similarity = 0.0f;
+  t.ao = cur.x;
+  if (tsao_isBackground(z)) {
+    t.depthSim = 0.0f;
+    t.ao = 1.0f;
+    return t;
+  }
+  if (!tsao_hasFlag(k.options.x, TSAO_OPT_TEMPORAL)) {
+    return t;
+  }
+  bool useHistory = tsao_hasFlag(k.options.x, TSAO_OPT_USE_HISTORY);
+  vec2 size = vec2(float(k.size.x), float(k.size.y));
+  vec2 mv = tsao_loadMotion(p);
+  vec2 prevPos = tsao_previousPixelPos(p, mv, size);
+  bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
+  bool valid = useHistory && inside;
+  float prevZ = 1.0f;
+  float historyAo = cur.x;
+  float prevSamples = 0.0f;
+  if (valid) {
+    ivec2 pp = min(ivec2(prevPos), ivec2(k.size.x - 1, k.size.y - 1));
+    prevZ = tsao_loadPrevZ(pp);
+    prevSamples = tsao_loadHistory(pp).y;
+    historyAo = tsao_historyBilinear(prevPos, k);
+  }
+  vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
+  vec4 cp = k.viewToPrevView * vec4(c.x, c.y, c.z, 1.0f);
+  float speed = length(vec2(mv.x * size.x, mv.y * size.y));
+  t = tsao_temporalBlend(cur.x, cur.y, -cp.z, prevZ, historyAo, prevSamples, speed, valid, k);
+  if (!valid && useHistory) {
+    t.depthSim = 0.0f;
+  }
+  return t;
+}

@@ -12,6 +12,7 @@ endif()
 option(TSAO_BUILD_HARNESS "Build the evaluation harness and the tsao command" ON)
 option(TSAO_BUILD_TESTS "Build the tests" ON)
 option(TSAO_BUILD_BENCH "Build the benchmarks" ON)
+option(TSAO_VULKAN "Build the Vulkan backend" ON)
 option(TSAO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -19,7 +20,8 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
-set(TSAO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror)
+# Vulkan structs are initialized as {VK_STRUCTURE_TYPE_...}: the rest is zeroed by design.
+set(TSAO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-missing-field-initializers)
 # The CPU backend's float rounding (floor, round) needs SSE4.1 to be an instruction rather than
 # a libm call; x86-64-v2 (SSE4.2, 2009 on) is the baseline. Measured: docs/PERFORMANCE.md.
 set(TSAO_CPU_ARCH "x86-64-v2" CACHE STRING "-march for the CPU backend (empty: compiler default)")
@@ -53,6 +55,46 @@ target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(tsao PRIVATE ${TSAO_WARNINGS})
 
+if(TSAO_VULKAN)
+  find_package(Vulkan REQUIRED)
+  find_program(GLSLC glslc REQUIRED)
+  find_program(SPIRV_VAL spirv-val REQUIRED)
+  set(TSAO_SPIRV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spirv)
+  file(MAKE_DIRECTORY ${TSAO_SPIRV_DIR})
+  set(TSAO_SPIRV_INCS)
+  # tsao_shader(NAME SOURCE [-DDEFINE ...]): SOURCE -> NAME.spv (validated) -> NAME.inc (uint32 list).
+  function(tsao_shader name source)
+    set(src ${CMAKE_CURRENT_SOURCE_DIR}/shaders/vk/${source})
+    set(spv ${TSAO_SPIRV_DIR}/${name}.spv)
+    set(inc ${TSAO_SPIRV_DIR}/${name}.inc)
+    set(flags --target-env=vulkan1.2 -Werror -O -I${CMAKE_CURRENT_SOURCE_DIR}/shaders
+              -I${CMAKE_CURRENT_SOURCE_DIR}/shaders/vk ${ARGN})
+    add_custom_command(OUTPUT ${inc}
+      COMMAND ${GLSLC} ${flags} -MD -MF ${inc}.d -MT ${inc} -o ${spv} ${src}
+      COMMAND ${SPIRV_VAL} --target-env vulkan1.2 ${spv}
+      COMMAND ${GLSLC} ${flags} -mfmt=num -o ${inc} ${src}
+      DEPENDS ${src}
+      DEPFILE ${inc}.d
+      COMMENT "glslc ${source} -> ${name}.spv (spirv-val)"
+      VERBATIM)
+    set(TSAO_SPIRV_INCS ${TSAO_SPIRV_INCS} ${inc} PARENT_SCOPE)
+  endfunction()
+  tsao_shader(csz csz.comp)
+  tsao_shader(mip mip.comp)
+  tsao_shader(ao ao.comp)
+  tsao_shader(temporal temporal.comp)
+  tsao_shader(blur_x blur.comp -DTSAO_BLUR_AXIS=0 -DTSAO_OUT_FORMAT=r16f)
+  tsao_shader(blur_y_r8 blur.comp -DTSAO_BLUR_AXIS=1 -DTSAO_OUT_FORMAT=r8)
+  tsao_shader(blur_y_r16f blur.comp -DTSAO_BLUR_AXIS=1 -DTSAO_OUT_FORMAT=r16f)
+  tsao_shader(blur_y_r32f blur.comp -DTSAO_BLUR_AXIS=1 -DTSAO_OUT_FORMAT=r32f)
+  add_custom_target(tsao_spirv DEPENDS ${TSAO_SPIRV_INCS})
+  target_sources(tsao PRIVATE src/vulkan/context.cpp src/vulkan/shaders.cpp)
+  add_dependencies(tsao tsao_spirv)
+  target_include_directories(tsao PRIVATE ${TSAO_SPIRV_DIR})
+  target_link_libraries(tsao PUBLIC Vulkan::Vulkan)
+  target_compile_definitions(tsao PUBLIC TSAO_HAS_VULKAN=1)
+endif()
+
 if(TSAO_BUILD_HARNESS)
   find_package(embree 3 REQUIRED)
   find_package(nlohmann_json REQUIRED)
@@ -69,6 +111,9 @@ if(TSAO_BUILD_HARNESS)
   target_link_libraries(tsao_harness PUBLIC tsao glm::glm nlohmann_json::nlohmann_json fmt::fmt
                                      PRIVATE embree TBB::tbb stb)
   target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
+  if(TSAO_VULKAN)
+    target_sources(tsao_harness PRIVATE src/harness/vulkan_device.cpp src/harness/vulkan_effect.cpp)
+  endif()
 
   add_executable(tsao_cli apps/tsao/main.cpp)
   set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)

@@ -8,7 +8,7 @@ packages=(
   libembree-dev libtbb-dev libglm-dev libstb-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  glslc spirv-tools
+  glslc spirv-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
 )
 
 missing=()

@@ -12,6 +12,14 @@ target_link_libraries(tsao_tests PRIVATE tsao_harness GTest::gtest_main TBB::tbb
 target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})
 gtest_discover_tests(tsao_tests DISCOVERY_TIMEOUT 60)
 
+if(TSAO_VULKAN)
+  add_executable(tsao_vulkan_tests test_vulkan.cpp)
+  target_include_directories(tsao_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+  target_link_libraries(tsao_vulkan_tests PRIVATE tsao_harness GTest::gtest_main)
+  target_compile_options(tsao_vulkan_tests PRIVATE ${TSAO_WARNINGS})
+  gtest_discover_tests(tsao_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan)
+endif()
+
 add_executable(tsao_cli_tests test_cli.cpp)
 target_link_libraries(tsao_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(tsao_cli_tests PRIVATE TSAO_CLI_PATH="$<TARGET_FILE:tsao_cli>"

@@ -91,6 +91,15 @@ TEST(Spiral, RadiusDitherShiftsEveryTapRadius) {
   EXPECT_FLOAT_EQ(tsao_effectPattern(ivec2(7, 9), k).startAngle, 0.5f * 5.0f * 2.0f * TSAO_PI / 6.0f);
 }
 
+TEST(CosSin, MatchesTheLibraryOverSeveralTurns) {
+  for (int i = -4000; i <= 4000; ++i) {
+    const float a = static_cast<float>(i) * 0.00471f;  // about -6pi .. 6pi
+    const vec2 cs = tsao_cosSin(a);
+    EXPECT_NEAR(cs.x, std::cos(static_cast<double>(a)), 2e-6) << a;
+    EXPECT_NEAR(cs.y, std::sin(static_cast<double>(a)), 2e-6) << a;
+  }
+}
+
 TEST(Spiral, PixelSpinIsSpreadOverTheCircle) {
   // A 64x64 block's spins fill all 8 octants roughly evenly.
   int octants[8] = {};

@@ -47,7 +47,7 @@ TSAO_FN TsaoTapPattern tsao_makePattern(int count, float radiusOffset, float sta
   pat.count = count;
   pat.radiusOffset = radiusOffset;
   pat.startAngle = startAngle;
-  pat.startRotation = vec2(cos(startAngle), sin(startAngle));
+  pat.startRotation = tsao_cosSin(startAngle);
   pat.stepRotation = stepRotation;
   return pat;
 }

@@ -65,6 +65,10 @@ struct TsaoConstants {
   ivec4 size;
   // x: TSAO_OPT_* bits, y..w: unused
   ivec4 options;
+  // Where each CSZ level sits in the Vulkan backend's one-image atlas: level 2i at
+  // mipOrigin[i].xy, level 2i+1 at mipOrigin[i].zw (level 0 at the origin, the others in a
+  // column to its right). One image, so a per-pixel level never selects a resource.
+  ivec4 mipOrigin[4];
   // Current view space to previous view space (camera motion only).
   mat4 viewToPrevView;
   // Current view space to previous clip space: reprojection by camera motion only.

@@ -35,6 +35,17 @@ TSAO_FN bool tsao_isBackground(float z) { return z >= TSAO_MAX_Z; }
 // SAO's rotated-grid minification: texel p of level L copies this texel of level L-1.
 TSAO_FN ivec2 tsao_mipSourceTexel(ivec2 p) { return ivec2(2 * p.x + (p.y & 1), 2 * p.y + (p.x & 1)); }
 
+// Size of CSZ level `mip` (level 0 is the frame size).
+TSAO_FN ivec2 tsao_levelSize(int mip, TSAO_IN(TsaoConstants) k) {
+  return max(ivec2(1), ivec2(k.size.x >> mip, k.size.y >> mip));
+}
+
+// Where level `mip` starts in the atlas (constants.h, mipOrigin).
+TSAO_FN ivec2 tsao_levelOrigin(int mip, TSAO_IN(TsaoConstants) k) {
+  ivec4 o = k.mipOrigin[mip / 2];
+  return (mip & 1) == 0 ? ivec2(o.x, o.y) : ivec2(o.z, o.w);
+}
+
 // One texel of level L from its four children at level L-1 (c00 is the child at 2p; c10 at
 // 2p + (1,0); ...). `selected` is the child the rotated grid picks. With `orMoving`, the result
 // is moving when any child is; otherwise it keeps the selected child's bit.
@@ -55,13 +66,16 @@ TSAO_FN vec3 tsao_viewPosition(vec2 pixelPos, float z, vec4 projInfo) {
 
 // Normal from the centre position and its four neighbours: on each axis the smaller of the two
 // one-sided differences, so that a depth edge does not bend the normal. Faces the camera.
+// The right/down difference must be 0.1% smaller to win: where the two are equal in exact
+// arithmetic (a pixel on a symmetric crease), rounding would otherwise pick either side, and
+// CPU and GPU round differently.
 TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3 down) {
   vec3 dl = c - left;
   vec3 dr = right - c;
   vec3 du = c - up;
   vec3 dd = down - c;
-  vec3 dx = abs(dl.z) < abs(dr.z) ? dl : dr;
-  vec3 dy = abs(du.z) < abs(dd.z) ? du : dd;
+  vec3 dx = abs(dr.z) < 0.999f * abs(dl.z) ? dr : dl;
+  vec3 dy = abs(dd.z) < 0.999f * abs(du.z) ? dd : du;
   vec3 n = cross(dy, dx);
   float len = length(n);
   if (!(len > 0.0f)) {

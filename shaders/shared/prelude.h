@@ -40,6 +40,28 @@ TSAO_FN float tsao_saturate(float x) { return clamp(x, 0.0f, 1.0f); }
 TSAO_FN float tsao_lerp(float a, float b, float t) { return mix(a, b, t); }
 TSAO_FN bool tsao_hasFlag(int flags, int flag) { return (flags & flag) != 0; }
 
+// (cos a, sin a) from the same float operations on every backend: reduction to a quarter
+// turn, then Taylor polynomials to degree 10 and 9 (error under 1e-7 on [-pi/4, pi/4]).
+// GPU cos/sin are only specified to about 2^-11 absolute error, which moves far spiral taps
+// across pixel boundaries; with this the CPU and GPU tap positions agree.
+TSAO_FN vec2 tsao_cosSin(float a) {
+  float q = floor(a * 0.636619772f + 0.5f);  // nearest multiple of pi/2
+  float r = (a - q * 1.57079637f) + q * 4.37113883e-8f;  // two-part pi/2: r in [-pi/4, pi/4]
+  float r2 = r * r;
+  float s = r * (1.0f + r2 * (-1.0f / 6.0f + r2 * (1.0f / 120.0f + r2 * (-1.0f / 5040.0f + r2 * (1.0f / 362880.0f)))));
+  float c = 1.0f + r2 * (-0.5f + r2 * (1.0f / 24.0f + r2 * (-1.0f / 720.0f + r2 * (1.0f / 40320.0f + r2 * (-1.0f / 3628800.0f)))));
+  int quadrant = int(q) & 3;
+  vec2 cs = vec2(c, s);
+  if (quadrant == 1) {
+    cs = vec2(-s, c);
+  } else if (quadrant == 2) {
+    cs = vec2(-c, -s);
+  } else if (quadrant == 3) {
+    cs = vec2(s, -c);
+  }
+  return cs;
+}
+
 // The bits of a float as an int: GLSL's floatBitsToInt.
 #ifdef __cplusplus
 TSAO_FN int tsao_floatBits(float v) { return std::bit_cast<int>(v); }

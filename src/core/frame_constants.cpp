@@ -47,6 +47,16 @@ Status checkView(const glm::mat4& m, std::string_view what) {
   return {};
 }
 
+glm::ivec2 atlasLayout(int width, int height, glm::ivec2* origins) {
+  origins[0] = glm::ivec2(0, 0);
+  int y = 0;
+  for (int l = 1; l < shader::TSAO_MAX_MIP_LEVELS; ++l) {
+    origins[l] = glm::ivec2(width, y);
+    y += mipExtent(height, l);
+  }
+  return glm::ivec2(width + mipExtent(width, 1), std::max(height, y));
+}
+
 Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
   if (Status st = s.validate(); !st) {
     return st;
@@ -117,6 +127,11 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
     ++levels;
   }
   k.size = glm::ivec4(shape.width, shape.height, levels, 0);
+  glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS] = {};
+  atlasLayout(shape.width, shape.height, origins);
+  for (int i = 0; i < 4; ++i) {
+    k.mipOrigin[i] = glm::ivec4(origins[2 * i], origins[2 * i + 1]);
+  }
 
   int o = 0;
   o |= s.pixelSpin ? shader::TSAO_OPT_PIXEL_SPIN : 0;

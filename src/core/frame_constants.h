@@ -30,6 +30,10 @@ Status deriveConstants(const Settings& settings, const FrameCamera& camera, cons
 // Size of depth mip level `level` for a full-resolution size.
 inline int mipExtent(int full, int level) { return std::max(1, full >> level); }
 
+// The Vulkan backend's CSZ atlas for a frame size: fills origins[0..TSAO_MAX_MIP_LEVELS) and
+// returns the atlas size.
+glm::ivec2 atlasLayout(int width, int height, glm::ivec2* origins);
+
 }  // namespace tsao
 
 #endif

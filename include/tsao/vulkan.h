@@ -1,0 +1,121 @@
+// The Vulkan backend: tsao's passes as compute dispatches recorded into the caller's command
+// buffer. Same settings and per-pixel code as the CPU backend (shaders/shared/).
+//
+// Lifecycle:
+//   tsao::vk::Context* ctx = nullptr;
+//   tsao::vk::createContext(info, &ctx);         // pipelines built once
+//   ctx->resize(width, height);                  // internal images (history, mips, ...)
+//   per frame: ctx->record(cmd, settings, camera, images);   // only records
+//   tsao::vk::destroyContext(ctx);               // after the GPU is done with it
+//
+// Device requirements: Vulkan 1.2, the device extension VK_KHR_push_descriptor enabled,
+// a queue family with compute and timestamps. Descriptors are pushed (no descriptor sets to
+// allocate), constants are written with vkCmdUpdateBuffer, so record() never allocates,
+// submits, waits or builds pipelines.
+//
+// Synchronization is the library's: record() begins with a barrier that makes all earlier
+// writes (any stage) visible to its compute reads and ends with one that makes its output
+// write visible to any later stage. Between frames it orders its own images. The caller only
+// keeps the images alive and in the layouts below until the command buffer has executed.
+//
+// Thread safety: one context, one thread at a time.
+#ifndef TSAO_VULKAN_H
+#define TSAO_VULKAN_H
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <string>
+
+#include "tsao/tsao.h"
+
+namespace tsao::vk {
+
+struct ContextCreateInfo {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  std::uint32_t queueFamilyIndex = 0;  // the family whose command buffers record() fills
+  // Optional: the loader's entry points (null: the ones this library links).
+  PFN_vkGetInstanceProcAddr getInstanceProcAddr = nullptr;
+  PFN_vkGetDeviceProcAddr getDeviceProcAddr = nullptr;
+  bool debugUtils = false;  // name every object (VK_EXT_debug_utils enabled on the instance)
+  const VkAllocationCallbacks* allocator = nullptr;
+};
+
+// A caller's image as tsao reads or writes it: the view, its format and size. tsao cannot
+// query these from a view, so the caller states them and tsao checks them.
+struct ImageRef {
+  VkImageView view = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+};
+
+// The images of one frame. All must have the same size as resize() gave.
+struct FrameImages {
+  // Required. Hardware depth: VK_FORMAT_D32_SFLOAT (depth aspect view) or VK_FORMAT_R32_SFLOAT;
+  // usage SAMPLED; layout on entry and exit SHADER_READ_ONLY_OPTIMAL (or, for D32,
+  // DEPTH_STENCIL_READ_ONLY_OPTIMAL / DEPTH_READ_ONLY_OPTIMAL).
+  ImageRef depth;
+  // Required. Motion in UV units (uv_prev = uv + mv): R16G16_SFLOAT or R32G32_SFLOAT; usage
+  // SAMPLED; layout SHADER_READ_ONLY_OPTIMAL.
+  ImageRef motion;
+  // Optional. Non-zero on moving objects: R8_UINT; usage SAMPLED; SHADER_READ_ONLY_OPTIMAL.
+  ImageRef movingMask;
+  // Optional. Unit view-space normals: R16G16B16A16_SFLOAT, R32G32B32A32_SFLOAT or
+  // R8G8B8A8_SNORM; usage SAMPLED; SHADER_READ_ONLY_OPTIMAL.
+  ImageRef normals;
+  // Required. The AO output (1 = unoccluded): R8_UNORM, R16_SFLOAT or R32_SFLOAT; usage
+  // STORAGE; layout GENERAL on entry and exit. Written, never read.
+  ImageRef output;
+  // Optional, for debugging: the similarity terms (depth, velocity, samples, combined):
+  // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL.
+  ImageRef terms;
+};
+
+// GPU time of each pass of one recorded frame, milliseconds (timestamps).
+struct GpuPassTimes {
+  std::uint64_t frameIndex = 0;
+  double csz = 0;
+  double mips = 0;
+  double ao = 0;
+  double temporal = 0;
+  double blur = 0;
+  double total = 0;
+  double tapsPerPixel = 0;  // counted by the AO pass
+};
+
+class Context {
+ public:
+  virtual ~Context() = default;
+
+  // (Re)creates the internal images for a new frame size; the next frame starts without
+  // history. Must not be called while a recorded frame is pending on the GPU.
+  virtual Status resize(std::uint32_t width, std::uint32_t height) = 0;
+
+  // Records one frame into `cmd` (in the recording state, outside a render pass, of the
+  // queue family given at creation). On failure nothing is recorded.
+  virtual Status record(VkCommandBuffer cmd, const Settings& settings, const FrameCamera& camera,
+                        const FrameImages& images) = 0;
+
+  // Times of the newest frame whose results are available, never waiting: a frame's times
+  // arrive once the GPU has executed it and a later frame has been recorded. False when none
+  // is ready.
+  virtual bool latestTimes(GpuPassTimes& out) = 0;
+
+  // Internal images, for tests and debugging: this frame's raw AO (RGBA16F: accumulation
+  // input, moving taps, mean mip, clamped AO) and CSZ level 0 (R32F), in layout GENERAL after
+  // the recorded frame has executed.
+  virtual VkImage rawAoImage() const = 0;
+  virtual VkImage cszImage() const = 0;
+};
+
+// Creates a context: loads device functions, checks the device's requirements, builds the
+// pipelines. On failure returns the reason and leaves *out null.
+Status createContext(const ContextCreateInfo& info, Context** out);
+void destroyContext(Context* context);
+
+}  // namespace tsao::vk
+
+#endif

@@ -1,0 +1,28 @@
+#version 450
+// Pass 5/6: the bilateral blur along one axis (TSAO_BLUR_AXIS 0: x, 1: y). Reads AO (2-4 B,
+// 2R+1 taps mostly cached) and CSZ (4 B a tap); writes 2 B (x pass) or the output (y pass,
+// clamped to [0, 1], in the format TSAO_OUT_FORMAT).
+#include "frame.glsl"
+#include "shared/blur.h"
+layout(set = 0, binding = 1) uniform sampler2D srcTex;
+layout(set = 0, binding = 2) uniform sampler2D cszTex;
+layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
+layout(push_constant) uniform Push { int radius; } pc;  // 0: copy (blur off)
+
+vec2 tsao_loadBlurTap(ivec2 p) { return vec2(texelFetch(srcTex, p, 0).x, abs(texelFetch(cszTex, p, 0).x)); }
+
+#include "shared/blur_taps.h"
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (tsao_outside(p)) {
+    return;
+  }
+  TsaoConstants kb = k;
+  kb.blurParams.w = float(pc.radius);
+  float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), kb);
+  if (TSAO_BLUR_AXIS == 1) {
+    v = tsao_saturate(v);
+  }
+  imageStore(dst, p, vec4(v));
+}

@@ -1,0 +1,19 @@
+#version 450
+// Pass 1: camera-space Z with the moving bit, level 0 of the CSZ chain.
+// Reads depth (4 B), motion (4-8 B), mask (1 B, optional); writes CSZ (4 B) per pixel.
+#include "frame.glsl"
+#include "shared/depth.h"
+layout(set = 0, binding = 1) uniform sampler2D depthTex;
+layout(set = 0, binding = 2) uniform sampler2D motionTex;
+layout(set = 0, binding = 3) uniform usampler2D maskTex;
+layout(set = 0, binding = 4, r32f) uniform writeonly image2D cszOut;
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (tsao_outside(p)) {
+    return;
+  }
+  bool masked = tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT) && texelFetch(maskTex, p, 0).x != 0u;
+  float csz = tsao_cszFromInputs(p, texelFetch(depthTex, p, 0).x, masked, texelFetch(motionTex, p, 0).xy, k);
+  imageStore(cszOut, p, vec4(csz));
+}

@@ -1,0 +1,35 @@
+#version 450
+// Pass 4: reprojection and the similarity blend. Reads this frame's AO (8 B) and CSZ (4 B),
+// motion (4-8 B), history (4 B, bilinear: 4 texels, mostly cached) and previous CSZ (4 B);
+// writes the new history (AO, samples term: 4 B) and, when asked, the four terms (8 B).
+#include "frame.glsl"
+#include "shared/depth.h"
+#include "shared/temporal.h"
+layout(set = 0, binding = 1) uniform sampler2D aoTex;
+layout(set = 0, binding = 2) uniform sampler2D cszTex;
+layout(set = 0, binding = 3) uniform sampler2D motionTex;
+layout(set = 0, binding = 4) uniform sampler2D historyTex;
+layout(set = 0, binding = 5) uniform sampler2D prevCszTex;
+layout(set = 0, binding = 6, rg16f) uniform writeonly image2D historyOut;
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D termsOut;
+layout(push_constant) uniform Push { uint writeTerms; } pc;
+
+vec2 tsao_loadCurrent(ivec2 p) { return texelFetch(aoTex, p, 0).xy; }
+float tsao_loadCurrentZ(ivec2 p) { return abs(texelFetch(cszTex, p, 0).x); }
+vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
+vec2 tsao_loadHistory(ivec2 p) { return texelFetch(historyTex, p, 0).xy; }
+float tsao_loadPrevZ(ivec2 p) { return abs(texelFetch(prevCszTex, p, 0).x); }
+
+#include "shared/temporal_taps.h"
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (tsao_outside(p)) {
+    return;
+  }
+  TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
+  imageStore(historyOut, p, vec4(t.ao, t.samplesSim, 0.0f, 0.0f));
+  if (pc.writeTerms != 0u) {
+    imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
+  }
+}

@@ -1,0 +1,534 @@
+#include "harness/vulkan_device.h"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+namespace tsao::harness {
+namespace {
+
+constexpr const char* kInstallHint =
+    "no Vulkan device found. Install a driver; on Debian, Mesa's CPU implementation (lavapipe): "
+    "apt-get install mesa-vulkan-drivers libvulkan1 (scripts/setup.sh does this)";
+
+std::string vkFail(VkResult r, std::string_view what) {
+  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
+}
+
+std::string typeName(VkPhysicalDeviceType t) {
+  switch (t) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "CPU";
+    default:
+      return "other";
+  }
+}
+
+bool hasExtension(VkPhysicalDevice pd, const char* name) {
+  std::uint32_t n = 0;
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
+  std::vector<VkExtensionProperties> ext(n);
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, ext.data());
+  for (const auto& e : ext) {
+    if (std::strcmp(e.extensionName, name) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+int computeFamily(VkPhysicalDevice pd) {
+  std::uint32_t n = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
+  std::vector<VkQueueFamilyProperties> f(n);
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, f.data());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if ((f[i].queueFlags & VK_QUEUE_COMPUTE_BIT) != 0 && f[i].timestampValidBits > 0) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+VulkanDeviceInfo describe(VkPhysicalDevice pd) {
+  VkPhysicalDeviceProperties p;
+  vkGetPhysicalDeviceProperties(pd, &p);
+  VulkanDeviceInfo d;
+  d.name = p.deviceName;
+  d.type = typeName(p.deviceType);
+  d.apiVersion = p.apiVersion;
+  d.suitable = true;
+  if (VK_API_VERSION_MINOR(p.apiVersion) < 2 && VK_API_VERSION_MAJOR(p.apiVersion) == 1) {
+    d.suitable = false;
+    d.whyNot = "Vulkan 1.2 needed";
+  } else if (!hasExtension(pd, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME)) {
+    d.suitable = false;
+    d.whyNot = "no VK_KHR_push_descriptor";
+  } else if (computeFamily(pd) < 0) {
+    d.suitable = false;
+    d.whyNot = "no compute queue with timestamps";
+  }
+  return d;
+}
+
+std::size_t texelBytes(VkFormat f) {
+  switch (f) {
+    case VK_FORMAT_R8_UNORM:
+    case VK_FORMAT_R8_UINT:
+      return 1;
+    case VK_FORMAT_R16_SFLOAT:
+      return 2;
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_D32_SFLOAT:
+    case VK_FORMAT_R16G16_SFLOAT:
+    case VK_FORMAT_R8G8B8A8_SNORM:
+      return 4;
+    case VK_FORMAT_R32G32_SFLOAT:
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+      return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+      return 16;
+    default:
+      return 0;
+  }
+}
+
+float halfToFloat(std::uint16_t h) {
+  std::uint32_t sign = (h >> 15) & 1u;
+  std::uint32_t exp = (h >> 10) & 0x1fu;
+  std::uint32_t man = h & 0x3ffu;
+  float v;
+  if (exp == 0) {
+    v = static_cast<float>(man) * (1.0f / 16777216.0f);
+  } else if (exp == 31) {
+    v = man ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
+  } else {
+    v = std::ldexp(1.0f + static_cast<float>(man) / 1024.0f, static_cast<int>(exp) - 15);
+  }
+  return sign ? -v : v;
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                         const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  static_cast<std::vector<std::string>*>(user)->push_back(data->pMessage ? data->pMessage : "(no message)");
+  return VK_FALSE;
+}
+
+}  // namespace
+
+struct VulkanDevice::Impl {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  std::uint32_t family = 0;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memory{};
+  std::string name;
+  std::vector<std::string> messages;
+
+  int memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) const {
+    for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+      if ((bits & (1u << i)) && (memory.memoryTypes[i].propertyFlags & want) == want) {
+        return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+
+  Status buffer(VkDeviceSize size, VkBufferUsageFlags usage, VkBuffer& b, VkDeviceMemory& m, void** mapped) {
+    VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    ci.size = size;
+    ci.usage = usage;
+    if (VkResult r = vkCreateBuffer(device, &ci, nullptr, &b); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateBuffer"));
+    }
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device, b, &req);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    int t = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    if (t < 0) {
+      return Status::error("no host-visible memory");
+    }
+    ai.memoryTypeIndex = static_cast<std::uint32_t>(t);
+    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &m); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkAllocateMemory"));
+    }
+    vkBindBufferMemory(device, b, m, 0);
+    vkMapMemory(device, m, 0, VK_WHOLE_SIZE, 0, mapped);
+    return {};
+  }
+};
+
+VulkanDevice::VulkanDevice() : impl_(std::make_unique<Impl>()) {}
+
+VulkanDevice::~VulkanDevice() {
+  Impl& m = *impl_;
+  if (m.device) {
+    vkDeviceWaitIdle(m.device);
+    if (m.pool) vkDestroyCommandPool(m.device, m.pool, nullptr);
+    vkDestroyDevice(m.device, nullptr);
+  }
+  if (m.messenger) {
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(m.instance, "vkDestroyDebugUtilsMessengerEXT"));
+    if (destroy) destroy(m.instance, m.messenger, nullptr);
+  }
+  if (m.instance) vkDestroyInstance(m.instance, nullptr);
+}
+
+Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out) {
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.pApplicationName = "tsao";
+  app.apiVersion = VK_API_VERSION_1_2;
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pApplicationInfo = &app;
+  VkInstance instance = VK_NULL_HANDLE;
+  if (VkResult r = vkCreateInstance(&ci, nullptr, &instance); r != VK_SUCCESS) {
+    return Status::error(fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r),
+                                     kInstallHint));
+  }
+  std::uint32_t n = 0;
+  vkEnumeratePhysicalDevices(instance, &n, nullptr);
+  std::vector<VkPhysicalDevice> pds(n);
+  vkEnumeratePhysicalDevices(instance, &n, pds.data());
+  out.clear();
+  for (VkPhysicalDevice pd : pds) {
+    out.push_back(describe(pd));
+  }
+  vkDestroyInstance(instance, nullptr);
+  if (out.empty()) {
+    return Status::error(std::string("Vulkan: ") + kInstallHint);
+  }
+  return {};
+}
+
+Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<VulkanDevice>& out) {
+  std::unique_ptr<VulkanDevice> d(new VulkanDevice());
+  Impl& m = *d->impl_;
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.pApplicationName = "tsao";
+  app.apiVersion = VK_API_VERSION_1_2;
+  std::vector<const char*> layers;
+  std::vector<const char*> extensions;
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+  VkDebugUtilsMessengerCreateInfoEXT mci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  mci.messageSeverity =
+      VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  mci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                    VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+  mci.pfnUserCallback = onMessage;
+  mci.pUserData = &m.messages;
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pApplicationInfo = &app;
+  if (o.validation) {
+    std::uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> props(n);
+    vkEnumerateInstanceLayerProperties(&n, props.data());
+    bool found = false;
+    for (const auto& p : props) {
+      found = found || std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+    }
+    if (!found) {
+      return Status::error(
+          "Vulkan: the validation layer VK_LAYER_KHRONOS_validation is not installed "
+          "(apt-get install vulkan-validationlayers; scripts/setup.sh does this)");
+    }
+    layers.push_back("VK_LAYER_KHRONOS_validation");
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+    features.pNext = &mci;
+    ci.pNext = &features;
+  }
+  ci.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
+  ci.ppEnabledLayerNames = layers.data();
+  ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+  ci.ppEnabledExtensionNames = extensions.data();
+  if (VkResult r = vkCreateInstance(&ci, nullptr, &m.instance); r != VK_SUCCESS) {
+    return Status::error(fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r),
+                                     kInstallHint));
+  }
+  if (o.validation) {
+    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(m.instance, "vkCreateDebugUtilsMessengerEXT"));
+    if (create == nullptr || create(m.instance, &mci, nullptr, &m.messenger) != VK_SUCCESS) {
+      return Status::error("Vulkan: cannot create the debug messenger");
+    }
+  }
+  std::uint32_t n = 0;
+  vkEnumeratePhysicalDevices(m.instance, &n, nullptr);
+  std::vector<VkPhysicalDevice> pds(n);
+  vkEnumeratePhysicalDevices(m.instance, &n, pds.data());
+  if (pds.empty()) {
+    return Status::error(std::string("Vulkan: ") + kInstallHint);
+  }
+  if (o.deviceIndex >= 0) {
+    if (o.deviceIndex >= static_cast<int>(pds.size())) {
+      return Status::error(fmt::format("Vulkan: device {} does not exist ({} found; see `tsao info`)", o.deviceIndex,
+                                       pds.size()));
+    }
+    VulkanDeviceInfo info = describe(pds[static_cast<std::size_t>(o.deviceIndex)]);
+    if (!info.suitable) {
+      return Status::error(fmt::format("Vulkan: device {} ({}) cannot run tsao: {}", o.deviceIndex, info.name,
+                                       info.whyNot));
+    }
+    m.physical = pds[static_cast<std::size_t>(o.deviceIndex)];
+  } else {
+    for (VkPhysicalDevice pd : pds) {
+      if (describe(pd).suitable) {
+        m.physical = pd;
+        break;
+      }
+    }
+    if (m.physical == VK_NULL_HANDLE) {
+      return Status::error("Vulkan: no device supports what tsao needs (Vulkan 1.2, VK_KHR_push_descriptor); "
+                           "see `tsao info`");
+    }
+  }
+  m.name = describe(m.physical).name;
+  m.family = static_cast<std::uint32_t>(computeFamily(m.physical));
+  vkGetPhysicalDeviceMemoryProperties(m.physical, &m.memory);
+  const float priority = 1.0f;
+  VkDeviceQueueCreateInfo q{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  q.queueFamilyIndex = m.family;
+  q.queueCount = 1;
+  q.pQueuePriorities = &priority;
+  const char* deviceExtensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  dci.queueCreateInfoCount = 1;
+  dci.pQueueCreateInfos = &q;
+  dci.enabledExtensionCount = 1;
+  dci.ppEnabledExtensionNames = deviceExtensions;
+  if (VkResult r = vkCreateDevice(m.physical, &dci, nullptr, &m.device); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkCreateDevice"));
+  }
+  vkGetDeviceQueue(m.device, m.family, 0, &m.queue);
+  VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+  pci.queueFamilyIndex = m.family;
+  if (VkResult r = vkCreateCommandPool(m.device, &pci, nullptr, &m.pool); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkCreateCommandPool"));
+  }
+  out = std::move(d);
+  return {};
+}
+
+VkInstance VulkanDevice::instance() const { return impl_->instance; }
+VkPhysicalDevice VulkanDevice::physicalDevice() const { return impl_->physical; }
+VkDevice VulkanDevice::device() const { return impl_->device; }
+std::uint32_t VulkanDevice::queueFamily() const { return impl_->family; }
+const std::string& VulkanDevice::deviceName() const { return impl_->name; }
+const std::vector<std::string>& VulkanDevice::validationMessages() const { return impl_->messages; }
+void VulkanDevice::clearValidationMessages() { impl_->messages.clear(); }
+
+Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
+  Impl& m = *impl_;
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = m.pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  if (VkResult r = vkAllocateCommandBuffers(m.device, &ai, &cmd); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkAllocateCommandBuffers"));
+  }
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  vkBeginCommandBuffer(cmd, &bi);
+  body(cmd);
+  vkEndCommandBuffer(cmd);
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd;
+  VkResult r = vkQueueSubmit(m.queue, 1, &si, VK_NULL_HANDLE);
+  if (r == VK_SUCCESS) {
+    r = vkQueueWaitIdle(m.queue);
+  }
+  vkFreeCommandBuffers(m.device, m.pool, 1, &cmd);
+  return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkQueueSubmit"));
+}
+
+Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
+                                 VkImageLayout layout, DeviceImage& out) {
+  Impl& m = *impl_;
+  out.format = format;
+  out.width = w;
+  out.height = h;
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = format;
+  ci.extent = {w, h, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = 1;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  if (VkResult r = vkCreateImage(m.device, &ci, nullptr, &out.image); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkCreateImage"));
+  }
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(m.device, out.image, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(m.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+  if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkAllocateMemory"));
+  }
+  vkBindImageMemory(m.device, out.image, out.memory, 0);
+  const bool depth = format == VK_FORMAT_D32_SFLOAT;
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = out.image;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = format;
+  vi.subresourceRange = {depth ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  if (VkResult r = vkCreateImageView(m.device, &vi, nullptr, &out.view); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkCreateImageView"));
+  }
+  return submit([&](VkCommandBuffer cmd) {
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = layout;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = out.image;
+    b.subresourceRange = vi.subresourceRange;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &b);
+  });
+}
+
+void VulkanDevice::destroyImage(DeviceImage& im) {
+  Impl& m = *impl_;
+  vkDeviceWaitIdle(m.device);
+  if (im.view) vkDestroyImageView(m.device, im.view, nullptr);
+  if (im.image) vkDestroyImage(m.device, im.image, nullptr);
+  if (im.memory) vkFreeMemory(m.device, im.memory, nullptr);
+  im = DeviceImage{};
+}
+
+namespace {
+VkImageAspectFlags aspectOf(VkFormat f) {
+  return f == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+}
+}  // namespace
+
+Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size, VkImageLayout layout) {
+  Impl& m = *impl_;
+  const std::size_t expect = static_cast<std::size_t>(im.width) * im.height * texelBytes(im.format);
+  if (size != expect) {
+    return Status::error(fmt::format("upload: {} bytes given, the image holds {}", size, expect));
+  }
+  VkBuffer staging = VK_NULL_HANDLE;
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  if (Status st = m.buffer(size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, staging, mem, &mapped); !st) {
+    return st;
+  }
+  std::memcpy(mapped, bytes, size);
+  Status st = submit([&](VkCommandBuffer cmd) {
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.srcAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = im.image;
+    b.subresourceRange = {aspectOf(im.format), 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &b);
+    VkBufferImageCopy c{};
+    c.imageSubresource = {aspectOf(im.format), 0, 0, 1};
+    c.imageExtent = {im.width, im.height, 1};
+    vkCmdCopyBufferToImage(cmd, staging, im.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.newLayout = layout;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &b);
+  });
+  vkDestroyBuffer(m.device, staging, nullptr);
+  vkFreeMemory(m.device, mem, nullptr);
+  return st;
+}
+
+Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, std::uint32_t h, VkImageLayout layout,
+                              std::vector<float>& out, std::uint32_t level) {
+  Impl& m = *impl_;
+  const std::size_t tb = texelBytes(format);
+  if (tb == 0) {
+    return Status::error("readback: unsupported format");
+  }
+  const std::size_t size = static_cast<std::size_t>(w) * h * tb;
+  VkBuffer staging = VK_NULL_HANDLE;
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  if (Status st = m.buffer(size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, staging, mem, &mapped); !st) {
+    return st;
+  }
+  Status st = submit([&](VkCommandBuffer cmd) {
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    b.oldLayout = layout;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = {aspectOf(format), level, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &b);
+    VkBufferImageCopy c{};
+    c.imageSubresource = {aspectOf(format), level, 0, 1};
+    c.imageExtent = {w, h, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &c);
+    b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    b.newLayout = layout;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &b);
+    VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
+                         nullptr);
+  });
+  if (st) {
+    const auto* p = static_cast<const std::uint8_t*>(mapped);
+    const std::size_t texels = static_cast<std::size_t>(w) * h;
+    switch (format) {
+      case VK_FORMAT_R8_UNORM:
+        out.resize(texels);
+        for (std::size_t i = 0; i < texels; ++i) out[i] = p[i] / 255.0f;
+        break;
+      case VK_FORMAT_R16_SFLOAT:
+      case VK_FORMAT_R16G16_SFLOAT:
+      case VK_FORMAT_R16G16B16A16_SFLOAT: {
+        out.resize(size / 2);
+        const auto* hp = reinterpret_cast<const std::uint16_t*>(p);
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] = halfToFloat(hp[i]);
+        break;
+      }
+      default:
+        out.resize(size / 4);
+        std::memcpy(out.data(), p, size);
+        break;
+    }
+  }
+  vkDestroyBuffer(m.device, staging, nullptr);
+  vkFreeMemory(m.device, mem, nullptr);
+  return st;
+}
+
+}  // namespace tsao::harness

@@ -1,0 +1,47 @@
+// Runs tsao's Vulkan backend on harness G-buffers: uploads the inputs, records one frame,
+// submits, waits and reads back what the CPU backend's result holds, for parity tests and
+// `tsao run --backend vulkan`.
+#ifndef TSAO_HARNESS_VULKAN_EFFECT_H
+#define TSAO_HARNESS_VULKAN_EFFECT_H
+
+#include <memory>
+
+#include "harness/gbuffer.h"
+#include "harness/vulkan_device.h"
+#include "tsao/cpu.h"
+#include "tsao/vulkan.h"
+
+namespace tsao::harness {
+
+struct VulkanFrameResult {
+  Image ao;                  // the output
+  Image rawAo;               // clamped single-frame AO
+  Image accumulationInput;   // what the temporal pass accumulates
+  Image movingTaps;
+  Image mipLevel;
+  Image depthSimilarity, velocitySimilarity, samplesSimilarity, similarity;
+  Image csz;                 // stored CSZ, level 0 (signed: moving bit)
+  bool haveTimes = false;    // GPU times of an earlier frame were ready
+  vk::GpuPassTimes times;
+};
+
+class VulkanEffect {
+ public:
+  static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out);
+  ~VulkanEffect();
+
+  Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out);
+  vk::Context& context();
+
+ private:
+  VulkanEffect(VulkanDevice& device) : device_(device) {}
+  Status ensureSize(std::uint32_t w, std::uint32_t h);
+  VulkanDevice& device_;
+  vk::Context* ctx_ = nullptr;
+  DeviceImage depth_, motion_, mask_, normals_, output_, terms_;
+  std::uint32_t w_ = 0, h_ = 0;
+};
+
+}  // namespace tsao::harness
+
+#endif

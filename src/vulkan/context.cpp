@@ -1,0 +1,761 @@
+// tsao::vk::Context: pipelines, internal images and the per-frame recording. No algorithm code
+// lives here: every pass is a shaders/vk/*.comp entry point over shaders/shared/.
+#include <array>
+#include <cstring>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/frame_constants.h"
+#include "tsao/vulkan.h"
+#include "vulkan/device_fns.h"
+#include "vulkan/shaders.h"
+
+namespace tsao::vk {
+namespace {
+
+constexpr std::uint32_t kFramesInFlight = 4;    // timestamp and tap-counter slots
+constexpr std::uint32_t kTimestampsPerFrame = 6;  // start, after csz, mips, ao, temporal, blur
+constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
+
+std::string vkError(VkResult r, std::string_view what) {
+  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
+}
+
+struct Image {
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkImageView full = VK_NULL_HANDLE;     // all levels
+  std::vector<VkImageView> levels;       // one view per level (storage writes)
+  std::uint32_t levelCount = 1;
+};
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+};
+
+struct Pipeline {
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+};
+
+enum Binding : int { Ubo, Sampled, Storage, StorageBuffer };
+
+bool oneOf(VkFormat f, std::initializer_list<VkFormat> list) {
+  for (VkFormat g : list) {
+    if (f == g) {
+      return true;
+    }
+  }
+  return false;
+}
+
+class ContextImpl final : public Context {
+ public:
+  ~ContextImpl() override { release(); }
+
+  Status init(const ContextCreateInfo& info) {
+    info_ = info;
+    if (info.instance == VK_NULL_HANDLE || info.physicalDevice == VK_NULL_HANDLE || info.device == VK_NULL_HANDLE) {
+      return Status::error("createContext: instance, physicalDevice and device are required");
+    }
+    PFN_vkGetInstanceProcAddr gipa = info.getInstanceProcAddr ? info.getInstanceProcAddr : vkGetInstanceProcAddr;
+    PFN_vkGetDeviceProcAddr gdpa = info.getDeviceProcAddr ? info.getDeviceProcAddr : vkGetDeviceProcAddr;
+    auto getProps = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties>(
+        gipa(info.instance, "vkGetPhysicalDeviceProperties"));
+    auto getMem = reinterpret_cast<PFN_vkGetPhysicalDeviceMemoryProperties>(
+        gipa(info.instance, "vkGetPhysicalDeviceMemoryProperties"));
+    auto getQueues = reinterpret_cast<PFN_vkGetPhysicalDeviceQueueFamilyProperties>(
+        gipa(info.instance, "vkGetPhysicalDeviceQueueFamilyProperties"));
+    if (getProps == nullptr || getMem == nullptr || getQueues == nullptr) {
+      return Status::error("createContext: the instance does not provide the Vulkan 1.0 physical-device functions");
+    }
+#define TSAO_VK_LOAD(name) fn_.name = reinterpret_cast<PFN_##name>(gdpa(info.device, #name));
+    TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_LOAD)
+#undef TSAO_VK_LOAD
+#define TSAO_VK_CHECK(name)                                                                                 \
+  if (fn_.name == nullptr) {                                                                                \
+    return Status::error(std::string("createContext: device function " #name " is missing") +               \
+                         (std::string_view(#name) == "vkCmdPushDescriptorSetKHR"                            \
+                              ? " (enable the device extension VK_KHR_push_descriptor)"                     \
+                              : ""));                                                                       \
+  }
+    TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_CHECK)
+#undef TSAO_VK_CHECK
+    if (info.debugUtils) {
+      setName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+          gipa(info.instance, "vkSetDebugUtilsObjectNameEXT"));
+    }
+    VkPhysicalDeviceProperties props{};
+    getProps(info.physicalDevice, &props);
+    if (VK_API_VERSION_MAJOR(props.apiVersion) == 1 && VK_API_VERSION_MINOR(props.apiVersion) < 2) {
+      return Status::error(fmt::format("createContext: device '{}' supports Vulkan {}.{}; tsao needs 1.2",
+                                       props.deviceName, VK_API_VERSION_MAJOR(props.apiVersion),
+                                       VK_API_VERSION_MINOR(props.apiVersion)));
+    }
+    timestampPeriodNs_ = props.limits.timestampPeriod;
+    std::uint32_t familyCount = 0;
+    getQueues(info.physicalDevice, &familyCount, nullptr);
+    std::vector<VkQueueFamilyProperties> families(familyCount);
+    getQueues(info.physicalDevice, &familyCount, families.data());
+    if (info.queueFamilyIndex >= familyCount ||
+        (families[info.queueFamilyIndex].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
+      return Status::error(fmt::format("createContext: queue family {} does not support compute", info.queueFamilyIndex));
+    }
+    timestamps_ = families[info.queueFamilyIndex].timestampValidBits > 0 && timestampPeriodNs_ > 0.0f;
+    getMem(info.physicalDevice, &memory_);
+
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = sci.minFilter = VK_FILTER_NEAREST;
+    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    sci.maxLod = VK_LOD_CLAMP_NONE;
+    if (VkResult r = fn_.vkCreateSampler(dev(), &sci, alloc(), &sampler_); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateSampler"));
+    }
+    name(VK_OBJECT_TYPE_SAMPLER, sampler_, "tsao.sampler");
+
+    using B = Binding;
+    struct Spec {
+      Shader shader;
+      std::vector<Binding> bindings;
+      std::uint32_t push;
+      const char* label;
+    };
+    const Spec specs[] = {
+        {Shader::Csz, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
+        {Shader::Mip, {B::Ubo, B::Storage}, 4, "tsao.mip"},
+        {Shader::Ao, {B::Ubo, B::Sampled, B::Sampled, B::Storage, B::StorageBuffer}, 4, "tsao.ao"},
+        {Shader::Temporal, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Storage, B::Storage},
+         4, "tsao.temporal"},
+        {Shader::BlurX, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_x"},
+        {Shader::BlurYR8, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r8"},
+        {Shader::BlurYR16F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r16f"},
+        {Shader::BlurYR32F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r32f"},
+    };
+    for (const Spec& s : specs) {
+      if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label); !st) {
+        return st;
+      }
+    }
+
+    if (Status st = makeBuffer(sizeof(TsaoConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                               false, ubo_, "tsao.constants");
+        !st) {
+      return st;
+    }
+    if (Status st = makeBuffer(kFramesInFlight * sizeof(std::uint32_t),
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, taps_,
+                               "tsao.tap_counter");
+        !st) {
+      return st;
+    }
+    if (timestamps_) {
+      VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+      q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+      q.queryCount = kFramesInFlight * kTimestampsPerFrame;
+      if (VkResult r = fn_.vkCreateQueryPool(dev(), &q, alloc(), &queries_); r != VK_SUCCESS) {
+        return Status::error(vkError(r, "vkCreateQueryPool"));
+      }
+      name(VK_OBJECT_TYPE_QUERY_POOL, queries_, "tsao.timestamps");
+    }
+    // 1x1 stand-ins for optional inputs the frame does not give.
+    if (Status st = makeImage(1, 1, 1, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, dummyMask_, "tsao.dummy_mask"); !st) {
+      return st;
+    }
+    if (Status st = makeImage(1, 1, 1, VK_FORMAT_R16G16B16A16_SFLOAT,
+                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT, dummyColor_, "tsao.dummy_rgba");
+        !st) {
+      return st;
+    }
+    return {};
+  }
+
+  Status resize(std::uint32_t w, std::uint32_t h) override {
+    if (w == 0 || h == 0 || w > 16384 || h > 16384) {
+      return Status::error(fmt::format("resize: {}x{} is not a valid frame size (1 to 16384 on each side)", w, h));
+    }
+    releaseFrameImages();
+    width_ = w;
+    height_ = h;
+    glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS];
+    const glm::ivec2 atlas = atlasLayout(static_cast<int>(w), static_cast<int>(h), origins);
+    // TRANSFER_SRC: the raw AO and CSZ can be read back for tests and debugging (rawAoImage()).
+    const VkImageUsageFlags su =
+        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    for (int i = 0; i < 2; ++i) {
+      if (Status st = makeImage(static_cast<std::uint32_t>(atlas.x), static_cast<std::uint32_t>(atlas.y), 1,
+                                VK_FORMAT_R32_SFLOAT, su, csz_[i], fmt::format("tsao.csz_atlas[{}]", i));
+          !st) {
+        return st;
+      }
+      if (Status st = makeImage(w, h, 1, VK_FORMAT_R16G16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
+          !st) {
+        return st;
+      }
+    }
+    if (Status st = makeImage(w, h, 1, VK_FORMAT_R16G16B16A16_SFLOAT, su, rawAo_, "tsao.raw_ao"); !st) {
+      return st;
+    }
+    if (Status st = makeImage(w, h, 1, VK_FORMAT_R16_SFLOAT, su, blurTmp_, "tsao.blur_tmp"); !st) {
+      return st;
+    }
+    needsInit_ = true;
+    haveHistory_ = false;
+    return {};
+  }
+
+  Status record(VkCommandBuffer cmd, const Settings& settings, const FrameCamera& camera,
+                const FrameImages& images) override {
+    if (cmd == VK_NULL_HANDLE) {
+      return Status::error("record: the command buffer is null");
+    }
+    if (width_ == 0) {
+      return Status::error("record: call resize() before the first frame");
+    }
+    if (Status st = checkImages(images); !st) {
+      return st;
+    }
+    if (settings.blurHistory) {
+      return Status::error("setting 'blurHistory' = true is not supported by the Vulkan backend "
+                           "(measured worse, docs/DECISIONS.md); use false");
+    }
+    if (haveHistory_ && !camera.resetHistory && camera.frameIndex != lastFrameIndex_ + 1) {
+      return Status::error(fmt::format(
+          "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
+          camera.frameIndex, lastFrameIndex_));
+    }
+    FrameShape shape;
+    shape.width = static_cast<int>(width_);
+    shape.height = static_cast<int>(height_);
+    shape.normalsGiven = images.normals.view != VK_NULL_HANDLE;
+    shape.maskGiven = images.movingMask.view != VK_NULL_HANDLE;
+    shape.historyValid = haveHistory_ && !camera.resetHistory;
+    TsaoConstants k{};
+    if (Status st = deriveConstants(settings, camera, shape, k); !st) {
+      return st;
+    }
+    collectTimes();
+    const std::uint32_t slot = static_cast<std::uint32_t>(recorded_ % kFramesInFlight);
+    slotFrame_[slot] = camera.frameIndex;
+    slotPending_[slot] = true;
+    const int cur = static_cast<int>(recorded_ % 2);
+    const int prev = 1 - cur;
+
+    if (needsInit_) {
+      initLayouts(cmd);
+      needsInit_ = false;
+    }
+    if (queries_ != VK_NULL_HANDLE) {
+      fn_.vkCmdResetQueryPool(cmd, queries_, slot * kTimestampsPerFrame, kTimestampsPerFrame);
+    }
+    // Everything earlier (the caller's writes to the inputs, our previous frame) before we start.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_MEMORY_READ_BIT,
+                  VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    fn_.vkCmdUpdateBuffer(cmd, ubo_.buffer, 0, sizeof k, &k);
+    fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_UNIFORM_READ_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    stamp(cmd, slot, 0);
+
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
+    // 1. CSZ.
+    dispatch(cmd, pipes_[Shader::Csz], width_, height_,
+             {sampled(images.depth.view, ro), sampled(images.motion.view, ro),
+              sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.full,
+                      images.movingMask.view ? ro : gen),
+              storage(csz_[cur].levels[0])},
+             nullptr, 0);
+    computeBarrier(cmd);
+    stamp(cmd, slot, 1);
+    // 2. Mips, one level a dispatch, in the atlas.
+    for (std::int32_t l = 1; l < k.size.z; ++l) {
+      dispatch(cmd, pipes_[Shader::Mip], std::max(1u, width_ >> l), std::max(1u, height_ >> l),
+               {storage(csz_[cur].full)}, &l, sizeof l);
+      computeBarrier(cmd);
+    }
+    stamp(cmd, slot, 2);
+    // 3. AO taps.
+    dispatch(cmd, pipes_[Shader::Ao], width_, height_,
+             {sampled(csz_[cur].full, gen),
+              sampled(images.normals.view ? images.normals.view : dummyColor_.full, images.normals.view ? ro : gen),
+              storage(rawAo_.full), storageBuffer(taps_.buffer)},
+             &slot, sizeof slot);
+    computeBarrier(cmd);
+    stamp(cmd, slot, 3);
+    // 4. Temporal.
+    const std::uint32_t writeTerms = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
+    dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
+             {sampled(rawAo_.full, gen), sampled(csz_[cur].full, gen), sampled(images.motion.view, ro),
+              sampled(history_[prev].full, gen), sampled(csz_[prev].full, gen), storage(history_[cur].full),
+              storage(images.terms.view ? images.terms.view : dummyColor_.full)},
+             &writeTerms, sizeof writeTerms);
+    computeBarrier(cmd);
+    stamp(cmd, slot, 4);
+    // 5. Blur (or a copy with radius 0) into the output.
+    const Shader outShader = images.output.format == VK_FORMAT_R8_UNORM     ? Shader::BlurYR8
+                             : images.output.format == VK_FORMAT_R16_SFLOAT ? Shader::BlurYR16F
+                                                                            : Shader::BlurYR32F;
+    const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
+    VkImageView yIn = history_[cur].full;
+    if (settings.blur) {
+      dispatch(cmd, pipes_[Shader::BlurX], width_, height_,
+               {sampled(history_[cur].full, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius,
+               sizeof radius);
+      computeBarrier(cmd);
+      yIn = blurTmp_.full;
+    }
+    dispatch(cmd, pipes_[outShader], width_, height_,
+             {sampled(yIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius, sizeof radius);
+    // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                  VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
+    stamp(cmd, slot, 5);
+
+    haveHistory_ = true;
+    lastFrameIndex_ = camera.frameIndex;
+    pixels_[slot] = static_cast<double>(width_) * height_;
+    ++recorded_;
+    lastCur_ = cur;
+    return {};
+  }
+
+  bool latestTimes(GpuPassTimes& out) override {
+    collectTimes();
+    if (!haveTimes_) {
+      return false;
+    }
+    out = latest_;
+    return true;
+  }
+
+  VkImage rawAoImage() const override { return rawAo_.image; }
+  VkImage cszImage() const override { return csz_[lastCur_].image; }
+
+ private:
+  VkDevice dev() const { return info_.device; }
+  const VkAllocationCallbacks* alloc() const { return info_.allocator; }
+
+  template <class T>
+  void name(VkObjectType type, T handle, const std::string& label) {
+    if (setName_ == nullptr) {
+      return;
+    }
+    VkDebugUtilsObjectNameInfoEXT n{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+    n.objectType = type;
+    n.objectHandle = reinterpret_cast<std::uint64_t>(handle);
+    n.pObjectName = label.c_str();
+    setName_(dev(), &n);
+  }
+
+  int memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) const {
+    for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
+      if ((bits & (1u << i)) != 0 && (memory_.memoryTypes[i].propertyFlags & want) == want) {
+        return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+
+  Status makeImage(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat format, VkImageUsageFlags usage,
+                   Image& out, const std::string& label) {
+    VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ci.imageType = VK_IMAGE_TYPE_2D;
+    ci.format = format;
+    ci.extent = {w, h, 1};
+    ci.mipLevels = levels;
+    ci.arrayLayers = 1;
+    ci.samples = VK_SAMPLE_COUNT_1_BIT;
+    ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ci.usage = usage;
+    ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    if (VkResult r = fn_.vkCreateImage(dev(), &ci, alloc(), &out.image); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateImage " + label));
+    }
+    VkMemoryRequirements req;
+    fn_.vkGetImageMemoryRequirements(dev(), out.image, &req);
+    int type = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    if (type < 0) {
+      return Status::error("no device-local memory type for " + label);
+    }
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+    if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkAllocateMemory " + label));
+    }
+    fn_.vkBindImageMemory(dev(), out.image, out.memory, 0);
+    out.levelCount = levels;
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = out.image;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = format;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
+    if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &out.full); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateImageView " + label));
+    }
+    name(VK_OBJECT_TYPE_IMAGE, out.image, label);
+    name(VK_OBJECT_TYPE_IMAGE_VIEW, out.full, label + ".all");
+    for (std::uint32_t l = 0; l < levels; ++l) {
+      vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, l, 1, 0, 1};
+      VkImageView v = VK_NULL_HANDLE;
+      if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &v); r != VK_SUCCESS) {
+        return Status::error(vkError(r, "vkCreateImageView " + label));
+      }
+      name(VK_OBJECT_TYPE_IMAGE_VIEW, v, fmt::format("{}.level{}", label, l));
+      out.levels.push_back(v);
+    }
+    allImages_.push_back(&out);
+    return {};
+  }
+
+  Status makeBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, Buffer& out,
+                    const std::string& label) {
+    VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    ci.size = size;
+    ci.usage = usage;
+    if (VkResult r = fn_.vkCreateBuffer(dev(), &ci, alloc(), &out.buffer); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateBuffer " + label));
+    }
+    VkMemoryRequirements req;
+    fn_.vkGetBufferMemoryRequirements(dev(), out.buffer, &req);
+    VkMemoryPropertyFlags want = hostVisible
+                                     ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                     : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+    int type = memoryType(req.memoryTypeBits, want);
+    if (type < 0) {
+      return Status::error("no suitable memory type for " + label);
+    }
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+    if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkAllocateMemory " + label));
+    }
+    fn_.vkBindBufferMemory(dev(), out.buffer, out.memory, 0);
+    if (hostVisible) {
+      fn_.vkMapMemory(dev(), out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);
+      std::memset(out.mapped, 0, static_cast<std::size_t>(size));
+    }
+    name(VK_OBJECT_TYPE_BUFFER, out.buffer, label);
+    return {};
+  }
+
+  Status makePipeline(Shader shader, const std::vector<Binding>& bindings, std::uint32_t pushBytes,
+                      const std::string& label) {
+    Pipeline& p = pipes_[shader];
+    std::vector<VkDescriptorSetLayoutBinding> b;
+    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
+      VkDescriptorType t = bindings[i] == Ubo       ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                           : bindings[i] == Sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
+                           : bindings[i] == Storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                                                    : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      b.push_back({i, t, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    }
+    VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    dl.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+    dl.bindingCount = static_cast<std::uint32_t>(b.size());
+    dl.pBindings = b.data();
+    if (VkResult r = fn_.vkCreateDescriptorSetLayout(dev(), &dl, alloc(), &p.setLayout); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateDescriptorSetLayout " + label));
+    }
+    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
+    VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pl.setLayoutCount = 1;
+    pl.pSetLayouts = &p.setLayout;
+    pl.pushConstantRangeCount = pushBytes > 0 ? 1 : 0;
+    pl.pPushConstantRanges = &range;
+    if (VkResult r = fn_.vkCreatePipelineLayout(dev(), &pl, alloc(), &p.layout); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreatePipelineLayout " + label));
+    }
+    SpirvBlob blob = spirv(shader);
+    VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    sm.codeSize = blob.bytes;
+    sm.pCode = blob.code;
+    VkShaderModule module = VK_NULL_HANDLE;
+    if (VkResult r = fn_.vkCreateShaderModule(dev(), &sm, alloc(), &module); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateShaderModule " + label));
+    }
+    VkComputePipelineCreateInfo cp{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    cp.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    cp.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    cp.stage.module = module;
+    cp.stage.pName = "main";
+    cp.layout = p.layout;
+    VkResult r = fn_.vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &cp, alloc(), &p.pipeline);
+    fn_.vkDestroyShaderModule(dev(), module, alloc());
+    if (r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkCreateComputePipelines " + label));
+    }
+    name(VK_OBJECT_TYPE_PIPELINE, p.pipeline, label);
+    name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, p.layout, label);
+    name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, p.setLayout, label);
+    return {};
+  }
+
+  Status checkImages(const FrameImages& im) const {
+    auto check = [&](const ImageRef& r, const char* what, bool required,
+                     std::initializer_list<VkFormat> formats) -> Status {
+      if (r.view == VK_NULL_HANDLE) {
+        return required ? Status::error(fmt::format("record: the {} image is missing: it is required", what))
+                        : Status{};
+      }
+      if (!oneOf(r.format, formats)) {
+        return Status::error(fmt::format("record: the {} image has format {}, which tsao does not accept for it "
+                                         "(see tsao/vulkan.h)",
+                                         what, static_cast<int>(r.format)));
+      }
+      if (r.width != width_ || r.height != height_) {
+        return Status::error(fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}", what,
+                                         r.width, r.height, width_, height_));
+      }
+      return {};
+    };
+    if (Status st = check(im.depth, "depth", true, {VK_FORMAT_D32_SFLOAT, VK_FORMAT_R32_SFLOAT}); !st) {
+      return st;
+    }
+    if (Status st = check(im.motion, "motion", true, {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT}); !st) {
+      return st;
+    }
+    if (Status st = check(im.movingMask, "moving mask", false, {VK_FORMAT_R8_UINT}); !st) {
+      return st;
+    }
+    if (Status st = check(im.normals, "normals", false,
+                          {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R8G8B8A8_SNORM});
+        !st) {
+      return st;
+    }
+    if (Status st = check(im.output, "output", true, {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT});
+        !st) {
+      return st;
+    }
+    return check(im.terms, "terms", false, {VK_FORMAT_R16G16B16A16_SFLOAT});
+  }
+
+  static VkDescriptorImageInfo sampledInfo(VkSampler s, VkImageView v, VkImageLayout l) { return {s, v, l}; }
+
+  struct Resource {
+    VkDescriptorType type;
+    VkDescriptorImageInfo image{};
+    VkDescriptorBufferInfo buffer{};
+  };
+  Resource sampled(VkImageView v, VkImageLayout l) const {
+    Resource r{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+    r.image = {sampler_, v, l};
+    return r;
+  }
+  static Resource storage(VkImageView v) {
+    Resource r{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    r.image = {VK_NULL_HANDLE, v, VK_IMAGE_LAYOUT_GENERAL};
+    return r;
+  }
+  static Resource storageBuffer(VkBuffer b) {
+    Resource r{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    r.buffer = {b, 0, VK_WHOLE_SIZE};
+    return r;
+  }
+
+  // Binds `p`, pushes the UBO as binding 0 and `resources` as bindings 1.., and dispatches.
+  void dispatch(VkCommandBuffer cmd, const Pipeline& p, std::uint32_t w, std::uint32_t h,
+                std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
+    std::array<VkWriteDescriptorSet, 10> writes{};
+    std::array<Resource, 10> res{};
+    VkDescriptorBufferInfo uboInfo{ubo_.buffer, 0, sizeof(TsaoConstants)};
+    writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[0].dstBinding = 0;
+    writes[0].descriptorCount = 1;
+    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    writes[0].pBufferInfo = &uboInfo;
+    std::uint32_t n = 1;
+    for (const Resource& r : resources) {
+      res[n] = r;
+      VkWriteDescriptorSet& wr = writes[n];
+      wr = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      wr.dstBinding = n;
+      wr.descriptorCount = 1;
+      wr.descriptorType = r.type;
+      if (r.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
+        wr.pBufferInfo = &res[n].buffer;
+      } else {
+        wr.pImageInfo = &res[n].image;
+      }
+      ++n;
+    }
+    fn_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    fn_.vkCmdPushDescriptorSetKHR(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, n, writes.data());
+    if (pushBytes > 0) {
+      fn_.vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
+    }
+    fn_.vkCmdDispatch(cmd, (w + kGroup - 1) / kGroup, (h + kGroup - 1) / kGroup, 1);
+  }
+
+  void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
+                     VkAccessFlags dstAccess) {
+    VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    b.srcAccessMask = srcAccess;
+    b.dstAccessMask = dstAccess;
+    fn_.vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
+  }
+
+  void computeBarrier(VkCommandBuffer cmd) {
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  }
+
+  void initLayouts(VkCommandBuffer cmd) {
+    std::vector<VkImageMemoryBarrier> barriers;
+    for (Image* im : allImages_) {
+      VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+      b.srcAccessMask = 0;
+      b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+      b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
+      b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      b.image = im->image;
+      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, im->levelCount, 0, 1};
+      barriers.push_back(b);
+    }
+    fn_.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0,
+                             nullptr, 0, nullptr, static_cast<std::uint32_t>(barriers.size()), barriers.data());
+  }
+
+  void stamp(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t index) {
+    if (queries_ != VK_NULL_HANDLE) {
+      fn_.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries_, slot * kTimestampsPerFrame + index);
+    }
+  }
+
+  // Reads every pending slot whose timestamps are available, without waiting. The newest
+  // recorded frame is skipped: its command buffer may not have been submitted yet, and its
+  // queries' reset may not have executed.
+  void collectTimes() {
+    for (std::uint32_t s = 0; s < kFramesInFlight; ++s) {
+      if (!slotPending_[s] || (recorded_ > 0 && s == (recorded_ - 1) % kFramesInFlight)) {
+        continue;
+      }
+      std::array<std::uint64_t, kTimestampsPerFrame * 2> data{};
+      if (queries_ != VK_NULL_HANDLE) {
+        VkResult r = fn_.vkGetQueryPoolResults(dev(), queries_, s * kTimestampsPerFrame, kTimestampsPerFrame,
+                                               sizeof data, data.data(), 2 * sizeof(std::uint64_t),
+                                               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WITH_AVAILABILITY_BIT);
+        if (r != VK_SUCCESS || data[2 * (kTimestampsPerFrame - 1) + 1] == 0) {
+          continue;
+        }
+      }
+      auto ms = [&](std::uint32_t a, std::uint32_t b) {
+        return static_cast<double>(data[2 * b] - data[2 * a]) * timestampPeriodNs_ * 1e-6;
+      };
+      GpuPassTimes t;
+      t.frameIndex = slotFrame_[s];
+      t.csz = ms(0, 1);
+      t.mips = ms(1, 2);
+      t.ao = ms(2, 3);
+      t.temporal = ms(3, 4);
+      t.blur = ms(4, 5);
+      t.total = ms(0, 5);
+      t.tapsPerPixel = static_cast<const std::uint32_t*>(taps_.mapped)[s] / pixels_[s];
+      slotPending_[s] = false;
+      if (!haveTimes_ || t.frameIndex >= latest_.frameIndex) {
+        latest_ = t;
+        haveTimes_ = true;
+      }
+    }
+  }
+
+  void destroyImage(Image& im) {
+    for (VkImageView v : im.levels) {
+      fn_.vkDestroyImageView(dev(), v, alloc());
+    }
+    im.levels.clear();
+    if (im.full) fn_.vkDestroyImageView(dev(), im.full, alloc());
+    if (im.image) fn_.vkDestroyImage(dev(), im.image, alloc());
+    if (im.memory) fn_.vkFreeMemory(dev(), im.memory, alloc());
+    im = Image{};
+  }
+
+  void releaseFrameImages() {
+    for (Image* im : {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_}) {
+      if (im->image != VK_NULL_HANDLE) {
+        std::erase(allImages_, im);
+        destroyImage(*im);
+      }
+    }
+    width_ = height_ = 0;
+  }
+
+  void release() {
+    if (fn_.vkDestroyImage == nullptr) {
+      return;
+    }
+    releaseFrameImages();
+    destroyImage(dummyMask_);
+    destroyImage(dummyColor_);
+    for (Buffer* b : {&ubo_, &taps_}) {
+      if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
+      if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());
+    }
+    for (Pipeline& p : pipes_.all) {
+      if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
+      if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
+      if (p.setLayout) fn_.vkDestroyDescriptorSetLayout(dev(), p.setLayout, alloc());
+    }
+    if (queries_) fn_.vkDestroyQueryPool(dev(), queries_, alloc());
+    if (sampler_) fn_.vkDestroySampler(dev(), sampler_, alloc());
+  }
+
+  struct Pipelines {
+    std::array<Pipeline, static_cast<std::size_t>(Shader::Count)> all{};
+    Pipeline& operator[](Shader s) { return all[static_cast<std::size_t>(s)]; }
+  };
+
+  ContextCreateInfo info_{};
+  DeviceFns fn_{};
+  PFN_vkSetDebugUtilsObjectNameEXT setName_ = nullptr;
+  VkPhysicalDeviceMemoryProperties memory_{};
+  float timestampPeriodNs_ = 0.0f;
+  bool timestamps_ = false;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+  Pipelines pipes_;
+  Buffer ubo_;
+  Buffer taps_;
+  VkQueryPool queries_ = VK_NULL_HANDLE;
+  Image dummyMask_, dummyColor_;
+  Image csz_[2], history_[2], rawAo_, blurTmp_;
+  std::vector<Image*> allImages_;
+  std::uint32_t width_ = 0, height_ = 0;
+  bool needsInit_ = true;
+  bool haveHistory_ = false;
+  std::uint64_t lastFrameIndex_ = 0;
+  std::uint64_t recorded_ = 0;
+  int lastCur_ = 0;
+  std::array<std::uint64_t, kFramesInFlight> slotFrame_{};
+  std::array<bool, kFramesInFlight> slotPending_{};
+  std::array<double, kFramesInFlight> pixels_{};
+  bool haveTimes_ = false;
+  GpuPassTimes latest_;
+};
+
+}  // namespace
+
+Status createContext(const ContextCreateInfo& info, Context** out) {
+  if (out == nullptr) {
+    return Status::error("createContext: out is null");
+  }
+  *out = nullptr;
+  auto ctx = std::make_unique<ContextImpl>();
+  if (Status st = ctx->init(info); !st) {
+    return st;
+  }
+  *out = ctx.release();
+  return {};
+}
+
+void destroyContext(Context* context) { delete context; }
+
+}  // namespace tsao::vk

@@ -1,0 +1,57 @@
+#include "vulkan/shaders.h"
+
+namespace tsao::vk {
+namespace {
+
+const std::uint32_t kCsz[] = {
+#include "csz.inc"
+};
+const std::uint32_t kMip[] = {
+#include "mip.inc"
+};
+const std::uint32_t kAo[] = {
+#include "ao.inc"
+};
+const std::uint32_t kTemporal[] = {
+#include "temporal.inc"
+};
+const std::uint32_t kBlurX[] = {
+#include "blur_x.inc"
+};
+const std::uint32_t kBlurYR8[] = {
+#include "blur_y_r8.inc"
+};
+const std::uint32_t kBlurYR16F[] = {
+#include "blur_y_r16f.inc"
+};
+const std::uint32_t kBlurYR32F[] = {
+#include "blur_y_r32f.inc"
+};
+
+}  // namespace
+
+SpirvBlob spirv(Shader s) {
+  switch (s) {
+    case Shader::Csz:
+      return {kCsz, sizeof kCsz};
+    case Shader::Mip:
+      return {kMip, sizeof kMip};
+    case Shader::Ao:
+      return {kAo, sizeof kAo};
+    case Shader::Temporal:
+      return {kTemporal, sizeof kTemporal};
+    case Shader::BlurX:
+      return {kBlurX, sizeof kBlurX};
+    case Shader::BlurYR8:
+      return {kBlurYR8, sizeof kBlurYR8};
+    case Shader::BlurYR16F:
+      return {kBlurYR16F, sizeof kBlurYR16F};
+    case Shader::BlurYR32F:
+      return {kBlurYR32F, sizeof kBlurYR32F};
+    case Shader::Count:
+      break;
+  }
+  return {nullptr, 0};
+}
+
+}  // namespace tsao::vk

@@ -1,0 +1,255 @@
+// The Vulkan backend on lavapipe (or any device), with the Khronos validation layer and
+// synchronization validation: any validation message fails the test. Without a Vulkan device
+// the tests fail and say how to install lavapipe; they never skip.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "harness/gbuffer.h"
+#include "harness/scene.h"
+#include "harness/vulkan_device.h"
+#include "harness/vulkan_effect.h"
+#include "tsao/cpu.h"
+
+namespace {
+
+using namespace tsao;
+using harness::VulkanFrameResult;
+
+constexpr int kW = 160;
+constexpr int kH = 90;
+
+class Vulkan : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    harness::VulkanDeviceOptions o;
+    o.validation = true;
+    Status st = harness::VulkanDevice::create(o, device);
+    ASSERT_TRUE(st.ok()) << st.message();
+    st = harness::VulkanEffect::create(*device, effect);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  void TearDown() override {
+    effect.reset();
+    if (device) {
+      for (const std::string& m : device->validationMessages()) {
+        ADD_FAILURE() << "validation: " << m;
+      }
+    }
+  }
+  std::unique_ptr<harness::VulkanDevice> device;
+  std::unique_ptr<harness::VulkanEffect> effect;
+};
+
+// Differences between two images: mean absolute, the q-quantile of absolute, and the maximum.
+struct Diff {
+  double mean = 0;
+  double quantile = 0;
+  double max = 0;
+};
+
+Diff diff(const Image& a, const Image& b, double q = 0.995) {
+  std::vector<double> d(a.pixels.size());
+  Diff r;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    d[i] = std::abs(static_cast<double>(a.pixels[i]) - b.pixels[i]);
+    r.mean += d[i] / static_cast<double>(d.size());
+  }
+  std::sort(d.begin(), d.end());
+  r.quantile = d[static_cast<std::size_t>(q * static_cast<double>(d.size() - 1))];
+  r.max = d.back();
+  return r;
+}
+
+// Tolerances, and why (measured on lavapipe: raw max 4.9e-4, output max 2.2e-3 by frame 9,
+// terms max 1.8e-3):
+//  - CSZ is computed with the same float operations (GPUs may fuse multiply-adds): its
+//    distance matches the ray's within 1e-4 relative, and the moving bit exactly.
+//  - Raw AO is stored as RGBA16F, whose step near 1 is 4.9e-4; the per-pixel math is the same
+//    code on both sides, so every pixel must agree within 1e-3.
+//  - The output accumulates the R16G16F history and the R16F blur intermediate over frames:
+//    every pixel within 5e-3 over 10 frames.
+//  - The similarity terms are stored as RGBA16F: every pixel within 5e-3.
+TEST_F(Vulkan, MatchesTheCpuBackendPassByPassOverFramesWithMovingObjects) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  CpuEffect cpu;
+  Settings settings;
+  VulkanFrameResult gpu;
+  double cpuTaps = 0;
+  for (int f = 0; f < 10; ++f) {
+    source.render(f, kW, kH, gb);
+    ASSERT_TRUE(cpu.render(settings, gb.inputs(false)).ok());
+    Status st = effect->render(settings, gb, false, true, gpu);
+    ASSERT_TRUE(st.ok()) << st.message();
+    const CpuFrameResult& c = cpu.result();
+    SCOPED_TRACE("frame " + std::to_string(f));
+
+    int signMismatch = 0;
+    double maxRel = 0;
+    for (std::size_t i = 0; i < gpu.csz.pixels.size(); ++i) {
+      // Reference CSZ: the CPU's mip level 0 is not exposed, so rebuild it from the mask and depth.
+      float g = gpu.csz.pixels[i];
+      bool movingCpu = c.moving.pixels[i] != 0.0f;
+      signMismatch += (g < 0.0f) != movingCpu ? 1 : 0;
+      if (gb.depth[i] != 1.0f) {
+        maxRel = std::max(maxRel, static_cast<double>(std::abs(std::abs(g) - gb.viewDepth[i]) / gb.viewDepth[i]));
+      }
+    }
+    EXPECT_EQ(signMismatch, 0);
+    EXPECT_LT(maxRel, 1e-4) << "CSZ against the ray distance";
+
+    Diff raw = diff(gpu.rawAo, c.rawAo);
+    EXPECT_LT(raw.max, 1e-3);
+    EXPECT_EQ(diff(gpu.movingTaps, c.movingTaps).max, 0.0) << "moving taps are counted alike";
+    EXPECT_LT(diff(gpu.mipLevel, c.mipLevel).max, 1e-3) << "the taps read the same mip levels";
+    Diff out = diff(gpu.ao, c.ao);
+    EXPECT_LT(out.max, 5e-3);
+    for (auto [g, cc] : {std::pair{&gpu.depthSimilarity, &c.depthSimilarity}, {&gpu.velocitySimilarity, &c.velocitySimilarity},
+                         {&gpu.samplesSimilarity, &c.samplesSimilarity}, {&gpu.similarity, &c.similarity}}) {
+      Diff t = diff(*g, *cc);
+      EXPECT_LT(t.max, 5e-3);
+    }
+    if (f > 0 && gpu.haveTimes && gpu.times.frameIndex == static_cast<std::uint64_t>(f - 1)) {
+      EXPECT_DOUBLE_EQ(gpu.times.tapsPerPixel, cpuTaps) << "the GPU counts the taps the CPU takes";
+    }
+    cpuTaps = c.tapsPerPixel;
+  }
+}
+
+TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::ReversedInfinite);
+  harness::GBuffer gb;
+  Settings s;
+  s.tapCount = 11;
+  s.spiralTurns = 7;
+  s.movingBitMips = MovingBitMips::Or;
+  s.combine = SimilarityCombine::Printed;
+  s.blur = false;
+  CpuEffect cpu;
+  VulkanFrameResult gpu;
+  for (int f = 0; f < 4; ++f) {
+    source.render(f, kW, kH, gb);
+    ASSERT_TRUE(cpu.render(s, gb.inputs(true, false)).ok());
+    Status st = effect->render(s, gb, true, false, gpu);
+    ASSERT_TRUE(st.ok()) << st.message();
+    EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 1e-3) << "frame " << f;
+    EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "frame " << f;
+  }
+}
+
+TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  VulkanFrameResult gpu;
+  source.render(0, kW, kH, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  EXPECT_FALSE(gpu.haveTimes) << "the newest frame is never read";
+  source.render(1, kW, kH, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  ASSERT_TRUE(gpu.haveTimes);
+  EXPECT_EQ(gpu.times.frameIndex, 0u);
+  EXPECT_GT(gpu.times.ao, 0.0);
+  EXPECT_GE(gpu.times.total + 1e-9, gpu.times.csz + gpu.times.mips + gpu.times.ao + gpu.times.temporal + gpu.times.blur);
+}
+
+TEST_F(Vulkan, ResizeStartsWithoutHistory) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  VulkanFrameResult gpu;
+  source.render(0, kW, kH, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  source.render(1, kW, kH, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.5f);
+  source.render(2, kW / 2, kH / 2, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);
+}
+
+// Misuse: each call fails with a readable message and records nothing (the validation layer,
+// watching the submitted command buffer, stays silent).
+TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
+  vk::ContextCreateInfo info;
+  info.instance = device->instance();
+  info.physicalDevice = device->physicalDevice();
+  info.device = device->device();
+  info.queueFamilyIndex = device->queueFamily();
+  vk::Context* ctx = nullptr;
+  ASSERT_TRUE(vk::createContext(info, &ctx).ok());
+  harness::DeviceImage depth, motion, out, small;
+  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, depth).ok());
+  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R16G16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, motion).ok());
+  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                                  out).ok());
+  ASSERT_TRUE(device->createImage(32, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                                  small).ok());
+  auto refOf = [](const harness::DeviceImage& d) { return vk::ImageRef{d.view, d.format, d.width, d.height}; };
+  vk::FrameImages good;
+  good.depth = refOf(depth);
+  good.motion = refOf(motion);
+  good.output = refOf(out);
+  FrameCamera cam;
+  cam.projection = cam.prevProjection =
+      harness::makeProjection(60.0f, 2.0f, 0.1f, 100.0f, harness::DepthConvention::Standard);
+
+  auto expectError = [&](const Settings& s, const FrameCamera& c, const vk::FrameImages& im, const char* fragment) {
+    Status st;
+    ASSERT_TRUE(device->submit([&](VkCommandBuffer cmd) { st = ctx->record(cmd, s, c, im); }).ok());
+    ASSERT_FALSE(st.ok()) << "expected: " << fragment;
+    EXPECT_NE(st.message().find(fragment), std::string::npos) << st.message();
+  };
+
+  expectError(Settings{}, cam, good, "call resize() before the first frame");
+  EXPECT_FALSE(ctx->resize(0, 10).ok());
+  ASSERT_TRUE(ctx->resize(64, 32).ok());
+  vk::FrameImages im = good;
+  im.depth.format = VK_FORMAT_R8G8B8A8_UNORM;
+  expectError(Settings{}, cam, im, "depth image has format");
+  im = good;
+  im.output = refOf(small);
+  expectError(Settings{}, cam, im, "output image is 32x32 but the context was resized to 64x32");
+  im = good;
+  im.motion = {};
+  expectError(Settings{}, cam, im, "motion image is missing");
+  Settings bad;
+  bad.tapCount = 0;
+  expectError(bad, cam, good, "tapCount");
+  bad = Settings{};
+  bad.blurHistory = true;
+  expectError(bad, cam, good, "blurHistory");
+  FrameCamera ortho = cam;
+  ortho.projection = glm::mat4(1.0f);
+  expectError(Settings{}, ortho, good, "perspective");
+  Status st;
+  ASSERT_TRUE(device->submit([&](VkCommandBuffer cmd) { st = ctx->record(cmd, Settings{}, cam, good); }).ok());
+  ASSERT_TRUE(st.ok()) << st.message();
+  FrameCamera skipped = cam;
+  skipped.frameIndex = 3;
+  expectError(Settings{}, skipped, good, "frame index 3 follows 0");
+  ASSERT_TRUE(ctx->resize(32, 32).ok());
+  im = good;
+  expectError(Settings{}, cam, im, "depth image is 64x32 but the context was resized to 32x32");
+  expectError(Settings{}, cam, good, "resized to 32x32");
+  // A null command buffer.
+  EXPECT_FALSE(ctx->record(VK_NULL_HANDLE, Settings{}, cam, good).ok());
+  vk::destroyContext(ctx);
+  for (harness::DeviceImage* d : {&depth, &motion, &out, &small}) {
+    device->destroyImage(*d);
+  }
+  vk::Context* none = nullptr;
+  vk::ContextCreateInfo empty;
+  Status created = vk::createContext(empty, &none);
+  EXPECT_FALSE(created.ok());
+  EXPECT_EQ(none, nullptr);
+}
+
+}  // namespace

@@ -8,6 +8,9 @@
 #include <fmt/format.h>
 
 #include "harness/sequence_runner.h"
+#ifdef TSAO_HAS_VULKAN
+#include "harness/vulkan_device.h"
+#endif
 
 namespace {
 
@@ -54,6 +57,8 @@ struct CommonArgs {
   bool quiet = false;
   bool inputNormals = false;
   bool noMask = false;
+  int device = -1;
+  bool validation = false;
 };
 
 void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int defaultFrames,
@@ -64,7 +69,9 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   a.referenceEvery = defaultReferenceEvery;
   app->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
   app->add_option("--frames", a.frames, "number of frames")->capture_default_str();
-  app->add_option("--backend", a.backend, "effect backend: cpu")->capture_default_str();
+  app->add_option("--backend", a.backend, "effect backend: cpu or vulkan")->capture_default_str();
+  app->add_option("--device", a.device, "Vulkan device index from `tsao info` (default: the first suitable)");
+  app->add_flag("--validation", a.validation, "run Vulkan with the validation layers; any message fails the run");
   app->add_option("--set", a.sets, "override a setting, NAME=VALUE (repeatable; see `tsao settings`)");
   app->add_option("--out", a.out, "output folder")->capture_default_str();
   app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")
@@ -93,6 +100,8 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   o.progress = !a.quiet;
   o.inputNormals = a.inputNormals;
   o.movingMask = !a.noMask;
+  o.device = a.device;
+  o.validation = a.validation;
   if (!tsao::harness::parseDepthConvention(a.depth, o.depth)) {
     return Status::error(
         fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
@@ -115,9 +124,11 @@ int runAndSummarize(const RunOptions& o) {
     return fail(st.message());
   }
   const auto& s = report["summary"];
-  fmt::print("scene {} {}x{}, {} frames, backend {}\n", o.scene, o.width, o.height, o.frames, o.backend);
+  fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", o.scene, o.width, o.height, o.frames, o.backend,
+             report["device"].get<std::string>());
   fmt::print("  taps per pixel          {:.2f}\n", s["taps_per_pixel"].get<double>());
-  fmt::print("  effect ms per frame     {:.2f}\n", s["ms_per_frame"].get<double>());
+  fmt::print("  effect ms per frame     {:.2f} ({})\n", s["ms_per_frame"].get<double>(),
+             report["timing"].get<std::string>());
   fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+, every {}\n",
              s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(),
              s["rmse_first_frame"].get<int>(), o.referenceEvery);
@@ -126,6 +137,38 @@ int runAndSummarize(const RunOptions& o) {
     fmt::print("  preview                 {}\n", (o.out / "preview.png").string());
   }
   return 0;
+}
+
+int printInfo(int chosen) {
+#ifdef TSAO_HAS_VULKAN
+  std::vector<tsao::harness::VulkanDeviceInfo> devices;
+  if (Status st = tsao::harness::listVulkanDevices(devices); !st) {
+    return fail(st.message());
+  }
+  if (chosen >= static_cast<int>(devices.size())) {
+    return fail(fmt::format("--device {}: only {} Vulkan device(s) found", chosen, devices.size()));
+  }
+  int used = chosen;
+  for (int i = 0; used < 0 && i < static_cast<int>(devices.size()); ++i) {
+    used = devices[static_cast<std::size_t>(i)].suitable ? i : -1;
+  }
+  fmt::print("Vulkan devices:\n");
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const auto& d = devices[i];
+    fmt::print("  {} {} {:<40} {:<15} Vulkan {}.{}  {}\n", static_cast<int>(i) == used ? "*" : " ", i, d.name, d.type,
+               VK_API_VERSION_MAJOR(d.apiVersion), VK_API_VERSION_MINOR(d.apiVersion),
+               d.suitable ? "usable" : "not usable: " + d.whyNot);
+  }
+  if (used < 0 || !devices[static_cast<std::size_t>(used)].suitable) {
+    return fail("no usable Vulkan device (tsao needs Vulkan 1.2 and VK_KHR_push_descriptor)");
+  }
+  fmt::print("tsao --backend vulkan uses device {} ({}); choose another with --device N\n", used,
+             devices[static_cast<std::size_t>(used)].name);
+  return 0;
+#else
+  (void)chosen;
+  return fail("this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
+#endif
 }
 
 }  // namespace
@@ -149,6 +192,9 @@ int main(int argc, char** argv) {
   addCommon(run, runArgs, "640x360", 32, "tsao-run", 1);
 
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
+  int infoDevice = -1;
+  CLI::App* infoCmd = app.add_subcommand("info", "list the Vulkan devices and which one tsao would use");
+  infoCmd->add_option("--device", infoDevice, "the device index to check");
 
   try {
     app.parse(argc, argv);
@@ -163,6 +209,10 @@ int main(int argc, char** argv) {
       fmt::print("{:<28} {:<7} {:<11} {}\n", info.name, kind, tsao::getSetting(defaults, info.name), info.help);
     }
     return 0;
+  }
+
+  if (infoCmd->parsed()) {
+    return printInfo(infoDevice);
   }
 
   const bool isDemo = demo->parsed();

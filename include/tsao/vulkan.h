@@ -70,7 +70,7 @@ struct FrameImages {
   // STORAGE; layout GENERAL on entry and exit. Written, never read.
   ImageRef output;
   // Optional, for debugging: the similarity terms (depth, velocity, samples, combined):
-  // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL.
+  // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL. Not written when temporal is off.
   ImageRef terms;
 };
 

@@ -10,9 +10,12 @@ TSAO_BEGIN
 
 TSAO_FN float tsao_blurKey(float z) { return tsao_saturate(z * (1.0f / TSAO_BLUR_KEY_FAR)); }
 
+// Constant indices only (see tsao_levelOrigin in depth.h).
 TSAO_FN float tsao_blurGauss(int r, TSAO_IN(TsaoConstants) k) {
   int a = abs(r);
-  return k.blurGauss[a / 4][a % 4];
+  vec4 g = a < 4 ? k.blurGauss[0] : (a < 8 ? k.blurGauss[1] : k.blurGauss[2]);
+  int c = a & 3;
+  return c == 0 ? g.x : (c == 1 ? g.y : (c == 2 ? g.z : g.w));
 }
 
 // Weight of a tap with Gaussian weight g and blur key tapKey, for a centre of key `key`.

@@ -2,9 +2,10 @@
 // for the pattern); requires blur.h at file scope.
 //   vec2 tsao_loadBlurTap(ivec2 pixel) -- (ao, camera distance) at a pixel, pixel already clamped.
 
-TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, float centreAo, float centreZ, TSAO_IN(TsaoConstants) k) {
+// radius: taps on each side (k.blurParams.w; 0 copies the centre).
+TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, int radius, float centreAo, float centreZ,
+                            TSAO_IN(TsaoConstants) k) {
   float key = tsao_blurKey(centreZ);
-  int radius = int(k.blurParams.w);
   int stride = int(k.blurParams.z);
   float wc = 0.3f + tsao_blurGauss(0, k);
   float sum = centreAo * wc;
@@ -24,11 +25,11 @@ TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, float centreAo, float centr
   return sum / total;
 }
 
-// The blur pass at one pixel along `axis`: background stays 1.
-TSAO_FN float tsao_blurAtPixel(ivec2 p, ivec2 axis, TSAO_IN(TsaoConstants) k) {
+// The blur pass at one pixel along `axis` with `radius` taps a side: background stays 1.
+TSAO_FN float tsao_blurAtPixel(ivec2 p, ivec2 axis, int radius, TSAO_IN(TsaoConstants) k) {
   vec2 centre = tsao_loadBlurTap(p);
   if (tsao_isBackground(centre.y)) {
     return 1.0f;
   }
-  return tsao_blurAxis(p, axis, centre.x, centre.y, k);
+  return tsao_blurAxis(p, axis, radius, centre.x, centre.y, k);
 }

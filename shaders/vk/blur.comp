@@ -18,9 +18,7 @@ void main() {
   if (tsao_outside(p)) {
     return;
   }
-  TsaoConstants kb = k;
-  kb.blurParams.w = float(pc.radius);
-  float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), kb);
+  float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), pc.radius, k);
   if (TSAO_BLUR_AXIS == 1) {
     v = tsao_saturate(v);
   }

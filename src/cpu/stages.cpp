@@ -174,7 +174,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
       kernel.ao = &from;
       kernel.csz = &csz;
       for (int x = 0; x < k.size.x; ++x) {
-        to.at(x, y) = kernel.tsao_blurAtPixel(ivec2(x, y), axis, k);
+        to.at(x, y) = kernel.tsao_blurAtPixel(ivec2(x, y), axis, static_cast<int>(k.blurParams.w), k);
       }
     });
   };

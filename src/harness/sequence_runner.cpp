@@ -12,9 +12,92 @@
 #include "harness/progress.h"
 #include "harness/scene.h"
 #include "tsao/cpu.h"
+#ifdef TSAO_HAS_VULKAN
+#include "harness/vulkan_device.h"
+#include "harness/vulkan_effect.h"
+#endif
 
 namespace tsao::harness {
 namespace {
+
+// Runs the chosen backend on a G-buffer; result() has the CPU result's shape for either.
+class BackendRunner {
+ public:
+  Status init(const RunOptions& o) {
+    options_ = &o;
+    if (o.backend == "cpu") {
+      return {};
+    }
+#ifdef TSAO_HAS_VULKAN
+    VulkanDeviceOptions vo;
+    vo.validation = o.validation;
+    vo.deviceIndex = o.device;
+    if (Status st = VulkanDevice::create(vo, device_); !st) {
+      return st;
+    }
+    deviceName_ = device_->deviceName();
+    return VulkanEffect::create(*device_, vulkan_);
+#else
+    return Status::error("this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
+#endif
+  }
+
+  // Renders one frame; `timed` tells whether result().times holds measured times.
+  Status render(const GBuffer& gb, bool& timed) {
+    const RunOptions& o = *options_;
+    if (o.backend == "cpu") {
+      timed = true;
+      return cpu_.render(o.settings, gb.inputs(o.inputNormals, o.movingMask));
+    }
+#ifdef TSAO_HAS_VULKAN
+    if (Status st = vulkan_->render(o.settings, gb, o.inputNormals, o.movingMask, vk_); !st) {
+      return st;
+    }
+    if (o.validation && !device_->validationMessages().empty()) {
+      return Status::error("Vulkan validation: " + device_->validationMessages().front());
+    }
+    CpuFrameResult& r = asCpu_;
+    r.ao = vk_.ao;
+    r.rawAo = vk_.rawAo;
+    r.depthSimilarity = vk_.depthSimilarity;
+    r.velocitySimilarity = vk_.velocitySimilarity;
+    r.samplesSimilarity = vk_.samplesSimilarity;
+    r.similarity = vk_.similarity;
+    r.movingTaps = vk_.movingTaps;
+    r.mipLevel = vk_.mipLevel;
+    r.moving = vk_.csz;
+    for (float& v : r.moving.pixels) {
+      v = v < 0.0f ? 1.0f : 0.0f;
+    }
+    r.historyUsed = !gb.camera.resetHistory;
+    // GPU times and counted taps arrive a frame late; the newest ready frame's are reported.
+    timed = vk_.haveTimes && vk_.times.frameIndex != lastTimed_;
+    if (timed) {
+      lastTimed_ = vk_.times.frameIndex;
+      r.times = {0.0, vk_.times.csz, vk_.times.mips, vk_.times.ao, vk_.times.temporal, vk_.times.blur, vk_.times.total};
+      r.tapsPerPixel = vk_.times.tapsPerPixel;
+    }
+    return {};
+#else
+    return Status::error("no Vulkan backend in this build");
+#endif
+  }
+
+  const CpuFrameResult& result() const { return options_->backend == "cpu" ? cpu_.result() : asCpu_; }
+  const std::string& deviceName() const { return deviceName_; }
+
+ private:
+  const RunOptions* options_ = nullptr;
+  CpuEffect cpu_;
+  CpuFrameResult asCpu_;
+  std::string deviceName_ = "cpu";
+  std::uint64_t lastTimed_ = ~0ull;
+#ifdef TSAO_HAS_VULKAN
+  std::unique_ptr<VulkanDevice> device_;
+  std::unique_ptr<VulkanEffect> vulkan_;
+  VulkanFrameResult vk_;
+#endif
+};
 
 // The folders of per-frame images, and what each holds (also listed in report.json).
 struct ImageFolder {
@@ -94,8 +177,15 @@ Status checkRunOptions(const RunOptions& o) {
   if (o.frames < 1 || o.frames > 100000) {
     return Status::error(fmt::format("frames {}: must be in [1, 100000]", o.frames));
   }
-  if (o.backend != "cpu") {
-    return Status::error(fmt::format("backend '{}' is not available (available: cpu)", o.backend));
+#ifdef TSAO_HAS_VULKAN
+  const char* available = "cpu, vulkan";
+  const bool known = o.backend == "cpu" || o.backend == "vulkan";
+#else
+  const char* available = "cpu";
+  const bool known = o.backend == "cpu";
+#endif
+  if (!known) {
+    return Status::error(fmt::format("backend '{}' is not available (available: {})", o.backend, available));
   }
   if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
     return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
@@ -129,7 +219,10 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
 
   const Scene scene = builtinScene();
   GBufferSource source(scene, o.depth);
-  CpuEffect effect;
+  BackendRunner effect;
+  if (Status st = effect.init(o); !st) {
+    return st;
+  }
   GBuffer gb;
   Image reference;
   Progress progress(fmt::format("tsao: {} {}x{}", o.scene, o.width, o.height), o.frames, o.progress);
@@ -142,7 +235,8 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
   for (int f = 0; f < o.frames; ++f) {
     source.render(f, o.width, o.height, gb);
     CpuFrameInputs in = gb.inputs(o.inputNormals, o.movingMask);
-    if (Status st = effect.render(o.settings, in); !st) {
+    bool timed = false;
+    if (Status st = effect.render(gb, timed); !st) {
       return Status::error(fmt::format("frame {}: {}", f, st.message()));
     }
     const bool scored = f % o.referenceEvery == 0 || f == o.frames - 1;
@@ -164,23 +258,25 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
         rmseRaw.push_back(eRaw.get<double>());
       }
     }
-    msFrame.push_back(r.times.total);
-    taps.push_back(r.tapsPerPixel);
-    passSum.validate += r.times.validate;
-    passSum.csz += r.times.csz;
-    passSum.mips += r.times.mips;
-    passSum.ao += r.times.ao;
-    passSum.temporal += r.times.temporal;
-    passSum.blur += r.times.blur;
-    ++timedFrames;
+    if (timed) {
+      msFrame.push_back(r.times.total);
+      taps.push_back(r.tapsPerPixel);
+      passSum.validate += r.times.validate;
+      passSum.csz += r.times.csz;
+      passSum.mips += r.times.mips;
+      passSum.ao += r.times.ao;
+      passSum.temporal += r.times.temporal;
+      passSum.blur += r.times.blur;
+      ++timedFrames;
+    }
     perFrame.push_back({{"frame", f},
                         {"cut", gb.camera.resetHistory},
                         {"history_used", r.historyUsed},
                         {"rmse_converged", eOut},
                         {"rmse_raw_converged", eRaw},
-                        {"taps_per_pixel", r.tapsPerPixel},
-                        {"ms", r.times.total},
-                        {"ms_per_pass", passTimes(r.times)}});
+                        {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
+                        {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
+                        {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}});
 
     if (o.writeImages) {
       const std::string file = fmt::format("frame_{:04d}.png", f);
@@ -226,6 +322,8 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
       {"height", o.height},
       {"frames", o.frames},
       {"backend", o.backend},
+      {"device", effect.deviceName()},
+      {"timing", o.backend == "cpu" ? "cpu wall clock" : "gpu timestamps"},
       {"depth_convention", depthConventionName(o.depth)},
       {"reference_taps", o.referenceTaps},
       {"reference_every", o.referenceEvery},

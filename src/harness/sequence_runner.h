@@ -18,7 +18,9 @@ struct RunOptions {
   int width = 1280;
   int height = 720;
   int frames = 96;
-  std::string backend = "cpu";
+  std::string backend = "cpu";      // "cpu" or "vulkan"
+  int device = -1;                  // Vulkan device index (`tsao info`), -1: the first suitable
+  bool validation = false;          // Vulkan validation layers (slow); messages fail the run
   Settings settings;
   DepthConvention depth = DepthConvention::Standard;
   bool inputNormals = false;        // hand the effect the G-buffer's normals (else from depth)

@@ -241,6 +241,7 @@ class ContextImpl final : public Context {
     collectTimes();
     const std::uint32_t slot = static_cast<std::uint32_t>(recorded_ % kFramesInFlight);
     slotFrame_[slot] = camera.frameIndex;
+    slotSequence_[slot] = recorded_;
     slotPending_[slot] = true;
     const int cur = static_cast<int>(recorded_ % 2);
     const int prev = 1 - cur;
@@ -288,25 +289,27 @@ class ContextImpl final : public Context {
              &slot, sizeof slot);
     computeBarrier(cmd);
     stamp(cmd, slot, 3);
-    // 4. Temporal.
+    // 4. Temporal (skipped without accumulation: the blur then reads this frame's AO).
     const std::uint32_t writeTerms = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
-    dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
-             {sampled(rawAo_.full, gen), sampled(csz_[cur].full, gen), sampled(images.motion.view, ro),
-              sampled(history_[prev].full, gen), sampled(csz_[prev].full, gen), storage(history_[cur].full),
-              storage(images.terms.view ? images.terms.view : dummyColor_.full)},
-             &writeTerms, sizeof writeTerms);
-    computeBarrier(cmd);
+    if (settings.temporal) {
+      dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
+               {sampled(rawAo_.full, gen), sampled(csz_[cur].full, gen), sampled(images.motion.view, ro),
+                sampled(history_[prev].full, gen), sampled(csz_[prev].full, gen), storage(history_[cur].full),
+                storage(images.terms.view ? images.terms.view : dummyColor_.full)},
+               &writeTerms, sizeof writeTerms);
+      computeBarrier(cmd);
+    }
     stamp(cmd, slot, 4);
     // 5. Blur (or a copy with radius 0) into the output.
     const Shader outShader = images.output.format == VK_FORMAT_R8_UNORM     ? Shader::BlurYR8
                              : images.output.format == VK_FORMAT_R16_SFLOAT ? Shader::BlurYR16F
                                                                             : Shader::BlurYR32F;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
-    VkImageView yIn = history_[cur].full;
+    const VkImageView blurIn = settings.temporal ? history_[cur].full : rawAo_.full;
+    VkImageView yIn = blurIn;
     if (settings.blur) {
       dispatch(cmd, pipes_[Shader::BlurX], width_, height_,
-               {sampled(history_[cur].full, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius,
-               sizeof radius);
+               {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius, sizeof radius);
       computeBarrier(cmd);
       yIn = blurTmp_.full;
     }
@@ -318,7 +321,7 @@ class ContextImpl final : public Context {
                   VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
     stamp(cmd, slot, 5);
 
-    haveHistory_ = true;
+    haveHistory_ = settings.temporal;  // without accumulation no history was written
     lastFrameIndex_ = camera.frameIndex;
     pixels_[slot] = static_cast<double>(width_) * height_;
     ++recorded_;
@@ -661,8 +664,9 @@ class ContextImpl final : public Context {
       t.total = ms(0, 5);
       t.tapsPerPixel = static_cast<const std::uint32_t*>(taps_.mapped)[s] / pixels_[s];
       slotPending_[s] = false;
-      if (!haveTimes_ || t.frameIndex >= latest_.frameIndex) {
+      if (!haveTimes_ || slotSequence_[s] >= latestSequence_) {
         latest_ = t;
+        latestSequence_ = slotSequence_[s];
         haveTimes_ = true;
       }
     }
@@ -735,6 +739,8 @@ class ContextImpl final : public Context {
   std::uint64_t recorded_ = 0;
   int lastCur_ = 0;
   std::array<std::uint64_t, kFramesInFlight> slotFrame_{};
+  std::array<std::uint64_t, kFramesInFlight> slotSequence_{};  // recording order
+  std::uint64_t latestSequence_ = 0;
   std::array<bool, kFramesInFlight> slotPending_{};
   std::array<double, kFramesInFlight> pixels_{};
   bool haveTimes_ = false;

@@ -34,6 +34,6 @@ void main() {
   ivec2 src = tsao_mipSourceTexel(p);
   TsaoAoResult ao = tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
   TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
-  float b = tsao_blurAtPixel(p, ivec2(1, 0), k);
+  float b = tsao_blurAtPixel(p, ivec2(1, 0), 2, k);
   imageStore(result, p, vec4(b + mip + float(src.x) + tsao_accumulationInput(ao, k), t.ao, float(tsao_bayer4(p)), 1.0f));
 }

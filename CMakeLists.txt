@@ -5,13 +5,15 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(TSAO_BUILD_HARNESS "Build the evaluation harness and the tsao command" ON)
-option(TSAO_BUILD_TESTS "Build the tests" ON)
-option(TSAO_BUILD_BENCH "Build the benchmarks" ON)
+# As a subproject (add_subdirectory) tsao builds only the library by default.
+option(TSAO_BUILD_HARNESS "Build the evaluation harness and the tsao command" ${PROJECT_IS_TOP_LEVEL})
+option(TSAO_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(TSAO_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(TSAO_BUILD_EXAMPLES "Build the integration example" ${PROJECT_IS_TOP_LEVEL})
 option(TSAO_VULKAN "Build the Vulkan backend" ON)
 option(TSAO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -95,6 +97,19 @@ if(TSAO_VULKAN)
   target_compile_definitions(tsao PUBLIC TSAO_HAS_VULKAN=1)
 endif()
 
+# Installation: the library, its public headers and a package configuration.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS tsao EXPORT tsaoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/tsao DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tsaoTargets NAMESPACE tsao:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsao)
+configure_package_config_file(cmake/tsaoConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tsaoConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsao)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tsaoConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsaoConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tsaoConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsao)
+
 if(TSAO_BUILD_HARNESS)
   find_package(embree 3 REQUIRED)
   find_package(nlohmann_json REQUIRED)
@@ -119,6 +134,10 @@ if(TSAO_BUILD_HARNESS)
   set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)
   target_link_libraries(tsao_cli PRIVATE tsao_harness CLI11::CLI11 fmt::fmt)
   target_compile_options(tsao_cli PRIVATE ${TSAO_WARNINGS})
+endif()
+
+if(TSAO_BUILD_EXAMPLES AND TSAO_VULKAN)
+  add_subdirectory(examples/vulkan_integration)
 endif()
 
 if(TSAO_BUILD_TESTS)

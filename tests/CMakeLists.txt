@@ -40,3 +40,14 @@ if(GLSLC AND SPIRV_VAL)
 else()
   message(FATAL_ERROR "glslc and spirv-val are required (scripts/setup.sh installs glslc and spirv-tools)")
 endif()
+
+# Consumption: an outside project (examples/vulkan_integration) builds against tsao through
+# find_package after `cmake --install`, and through add_subdirectory, and records the effect.
+if(TSAO_VULKAN)
+  foreach(mode find_package add_subdirectory)
+    add_test(NAME Consumption.${mode}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumption/consume.sh ${mode} ${PROJECT_SOURCE_DIR}
+                     ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consume_${mode})
+    set_tests_properties(Consumption.${mode} PROPERTIES TIMEOUT 600 LABELS vulkan)
+  endforeach()
+endif()

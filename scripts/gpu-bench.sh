@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Measures the Vulkan backend on a real GPU in one call: installs what is missing (Debian/Ubuntu,
+# as root), builds, lists the Vulkan devices and runs the timestamp bench at 1920x1080 and
+# 1280x720 on the first discrete or integrated GPU (or --device N). Prints per-pass GPU times
+# with the GPU's name; record them in docs/PERFORMANCE.md.
+#   scripts/gpu-bench.sh [--device N] [--frames N]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+device=""
+frames=30
+while (($#)); do
+  case $1 in
+    --device) device=$2; shift 2 ;;
+    --frames) frames=$2; shift 2 ;;
+    *) echo "usage: $0 [--device N] [--frames N]" >&2; exit 2 ;;
+  esac
+done
+if ! command -v cmake >/dev/null || ! dpkg-query -W libembree-dev >/dev/null 2>&1; then
+  "$root/scripts/setup.sh"
+fi
+cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$root/build/release" --target tsao_cli tsao_bench_vulkan
+"$root/build/release/tsao" info || true
+if [[ -z $device ]]; then
+  # The first device that is not a CPU implementation.
+  device=$("$root/build/release/tsao" info 2>/dev/null | sed -nE '/ CPU /d; /usable$/ { s/^[ *]*([0-9]+) .*/\1/p; q }')
+fi
+if [[ -z $device ]]; then
+  echo "gpu-bench: no GPU found among the Vulkan devices (only CPU implementations); nothing measured" >&2
+  exit 1
+fi
+exec "$root/build/release/tsao_bench_vulkan" --device "$device" --frames "$frames" --size 1920x1080 --size 1280x720

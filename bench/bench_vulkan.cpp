@@ -92,7 +92,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::unique_ptr<harness::VulkanEffect> effect;
+  std::unique_ptr<harness::VulkanEffect> fusedEffect;  // the same, blurring in one dispatch
   if (Status st = harness::VulkanEffect::create(*dev, effect); !st) {
+    std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
+    return 1;
+  }
+  if (Status st = harness::VulkanEffect::create(*dev, fusedEffect, true); !st) {
     std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
     return 1;
   }
@@ -111,8 +116,12 @@ int main(int argc, char** argv) {
     harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
     harness::GBuffer gb;
     source.render(10, w, h, gb);
-    Row a, p;
+    Row a, p, af;
     if (Status st = measure(*effect, gb, article, frames, a); !st) {
+      std::fprintf(stderr, "%s\n", st.message().c_str());
+      return 1;
+    }
+    if (Status st = measure(*fusedEffect, gb, article, frames, af); !st) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;
     }
@@ -124,6 +133,7 @@ int main(int argc, char** argv) {
     std::printf("|---|---|---|---|---|---|---|---|\n");
     print("article (6 taps, temporal, blur r2)", a);
     print("plain SAO (11 taps, blur r4 s2)", p);
+    print("article, fused blur (fusedBlur)", af);
     const double wholeOverAo = a.mean.total / a.mean.ao;
     const double articleOverPlain = a.mean.total / p.mean.total;
     std::printf("\nwhole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "harness/gbuffer.h"
 #include "harness/scene.h"
@@ -142,6 +143,30 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
   }
 }
 
+// The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
+TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  for (auto [radius, stride, fused] : {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true},
+                                       std::tuple{4, 2, false}}) {
+    Settings s;
+    s.blurRadius = radius;
+    s.blurStride = stride;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh, fused).ok());
+    VulkanFrameResult gpu;
+    for (int f = 0; f < 3; ++f) {
+      source.render(f, kW, kH, gb);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+      EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3)
+          << "radius " << radius << " stride " << stride << " fused " << fused;
+    }
+  }
+}
+
 TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {
   harness::Scene scene = harness::builtinScene();
   harness::GBufferSource source(scene, harness::DepthConvention::Standard);
@@ -171,6 +196,23 @@ TEST_F(Vulkan, ResizeStartsWithoutHistory) {
   source.render(2, kW / 2, kH / 2, gb);
   ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
   EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);
+}
+
+TEST_F(Vulkan, NamesItsObjectsWhenDebugUtilsIsEnabled) {
+  // The validation instance enables VK_EXT_debug_utils; naming must work and stay silent.
+  vk::ContextCreateInfo info;
+  info.instance = device->instance();
+  info.physicalDevice = device->physicalDevice();
+  info.device = device->device();
+  info.queueFamilyIndex = device->queueFamily();
+  info.debugUtils = true;
+  info.getInstanceProcAddr = vkGetInstanceProcAddr;
+  info.getDeviceProcAddr = vkGetDeviceProcAddr;
+  vk::Context* ctx = nullptr;
+  Status st = vk::createContext(info, &ctx);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_TRUE(ctx->resize(64, 32).ok());
+  vk::destroyContext(ctx);
 }
 
 // Misuse: each call fails with a readable message and records nothing (the validation layer,

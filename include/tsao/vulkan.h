@@ -40,6 +40,10 @@ struct ContextCreateInfo {
   PFN_vkGetInstanceProcAddr getInstanceProcAddr = nullptr;
   PFN_vkGetDeviceProcAddr getDeviceProcAddr = nullptr;
   bool debugUtils = false;  // name every object (VK_EXT_debug_utils enabled on the instance)
+  // Blur both axes in one dispatch through shared memory (when radius * stride <= 8) instead
+  // of two passes. Same result. Off by default: on lavapipe it is slower (docs/PERFORMANCE.md);
+  // not yet measured on a GPU, where it saves the intermediate image's traffic.
+  bool fusedBlur = false;
   const VkAllocationCallbacks* allocator = nullptr;
 };
 

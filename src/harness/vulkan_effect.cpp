@@ -4,13 +4,14 @@
 
 namespace tsao::harness {
 
-Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out) {
+Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur) {
   std::unique_ptr<VulkanEffect> e(new VulkanEffect(device));
   vk::ContextCreateInfo info;
   info.instance = device.instance();
   info.physicalDevice = device.physicalDevice();
   info.device = device.device();
   info.queueFamilyIndex = device.queueFamily();
+  info.fusedBlur = fusedBlur;
   if (Status st = vk::createContext(info, &e->ctx_); !st) {
     return st;
   }

@@ -27,7 +27,7 @@ struct VulkanFrameResult {
 
 class VulkanEffect {
  public:
-  static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out);
+  static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false);
   ~VulkanEffect();
 
   Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out);

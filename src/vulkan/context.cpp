@@ -17,6 +17,7 @@ namespace {
 constexpr std::uint32_t kFramesInFlight = 4;    // timestamp and tap-counter slots
 constexpr std::uint32_t kTimestampsPerFrame = 6;  // start, after csz, mips, ao, temporal, blur
 constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
+constexpr std::int32_t kMaxFusedApron = 8;         // TSAO_APRON_MAX in shaders/vk/blur2d.comp
 
 std::string vkError(VkResult r, std::string_view what) {
   return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
@@ -135,6 +136,9 @@ class ContextImpl final : public Context {
         {Shader::BlurYR8, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r8"},
         {Shader::BlurYR16F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r16f"},
         {Shader::BlurYR32F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r32f"},
+        {Shader::Blur2dR8, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r8"},
+        {Shader::Blur2dR16F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r16f"},
+        {Shader::Blur2dR32F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r32f"},
     };
     for (const Spec& s : specs) {
       if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label); !st) {
@@ -300,21 +304,32 @@ class ContextImpl final : public Context {
       computeBarrier(cmd);
     }
     stamp(cmd, slot, 4);
-    // 5. Blur (or a copy with radius 0) into the output.
-    const Shader outShader = images.output.format == VK_FORMAT_R8_UNORM     ? Shader::BlurYR8
-                             : images.output.format == VK_FORMAT_R16_SFLOAT ? Shader::BlurYR16F
-                                                                            : Shader::BlurYR32F;
+    // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
+    //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
+    const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;
+    const bool r16 = images.output.format == VK_FORMAT_R16_SFLOAT;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
     const VkImageView blurIn = settings.temporal ? history_[cur].full : rawAo_.full;
-    VkImageView yIn = blurIn;
-    if (settings.blur) {
-      dispatch(cmd, pipes_[Shader::BlurX], width_, height_,
-               {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius, sizeof radius);
-      computeBarrier(cmd);
-      yIn = blurTmp_.full;
+    const bool fused = info_.fusedBlur && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
+    if (fused) {
+      const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
+      dispatch(cmd, pipes_[s2d], width_, height_,
+               {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius,
+               sizeof radius);
+    } else {
+      VkImageView yIn = blurIn;
+      if (radius > 0) {
+        dispatch(cmd, pipes_[Shader::BlurX], width_, height_,
+                 {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius,
+                 sizeof radius);
+        computeBarrier(cmd);
+        yIn = blurTmp_.full;
+      }
+      const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
+      dispatch(cmd, pipes_[sy], width_, height_,
+               {sampled(yIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius,
+               sizeof radius);
     }
-    dispatch(cmd, pipes_[outShader], width_, height_,
-             {sampled(yIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius, sizeof radius);
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                   VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,

@@ -27,6 +27,15 @@ const std::uint32_t kBlurYR16F[] = {
 const std::uint32_t kBlurYR32F[] = {
 #include "blur_y_r32f.inc"
 };
+const std::uint32_t kBlur2dR8[] = {
+#include "blur2d_r8.inc"
+};
+const std::uint32_t kBlur2dR16F[] = {
+#include "blur2d_r16f.inc"
+};
+const std::uint32_t kBlur2dR32F[] = {
+#include "blur2d_r32f.inc"
+};
 
 }  // namespace
 
@@ -48,6 +57,12 @@ SpirvBlob spirv(Shader s) {
       return {kBlurYR16F, sizeof kBlurYR16F};
     case Shader::BlurYR32F:
       return {kBlurYR32F, sizeof kBlurYR32F};
+    case Shader::Blur2dR8:
+      return {kBlur2dR8, sizeof kBlur2dR8};
+    case Shader::Blur2dR16F:
+      return {kBlur2dR16F, sizeof kBlur2dR16F};
+    case Shader::Blur2dR32F:
+      return {kBlur2dR32F, sizeof kBlur2dR32F};
     case Shader::Count:
       break;
   }

@@ -1,0 +1,55 @@
+#version 450
+// Pass 5, fused: both blur axes in one dispatch. Each 8x8 group loads its tile and an apron of
+// radius * stride (<= TSAO_APRON_MAX) texels into shared memory (AO 2-4 B + CSZ 4 B each),
+// runs the shared x pass over the tile's rows, then the y pass, and writes the output
+// (clamped, TSAO_OUT_FORMAT). Same arithmetic as two separate passes: edge clamping maps onto
+// tile cells that hold the clamped texels.
+#include "frame.glsl"
+#include "shared/blur.h"
+layout(set = 0, binding = 1) uniform sampler2D srcTex;  // .x: the AO to blur
+layout(set = 0, binding = 2) uniform sampler2D cszTex;  // CSZ atlas: level 0 at the origin
+layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
+layout(push_constant) uniform Push { int radius; } pc;
+
+const int TSAO_APRON_MAX = 8;
+const int TSAO_TILE_MAX = 8 + 2 * TSAO_APRON_MAX;
+shared float sAo[TSAO_TILE_MAX][TSAO_TILE_MAX];
+shared float sZ[TSAO_TILE_MAX][TSAO_TILE_MAX];
+shared float sX[TSAO_TILE_MAX][8];
+
+int gStage;      // 0: x pass reads sAo; 1: y pass reads sX
+ivec2 gOrigin;   // image position of tile cell (0, 0)
+int gApron;
+
+vec2 tsao_loadBlurTap(ivec2 p) {
+  ivec2 t = p - gOrigin;
+  return vec2(gStage == 0 ? sAo[t.y][t.x] : sX[t.y][t.x - gApron], sZ[t.y][t.x]);
+}
+
+#include "shared/blur_taps.h"
+
+void main() {
+  gApron = pc.radius * int(k.blurParams.z);
+  gOrigin = ivec2(gl_WorkGroupID.xy) * 8 - ivec2(gApron);
+  int size = 8 + 2 * gApron;
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  int lid = int(gl_LocalInvocationIndex);
+  for (int i = lid; i < size * size; i += 64) {
+    ivec2 t = ivec2(i % size, i / size);
+    ivec2 g = clamp(gOrigin + t, ivec2(0), last);
+    sAo[t.y][t.x] = texelFetch(srcTex, g, 0).x;
+    sZ[t.y][t.x] = abs(texelFetch(cszTex, g, 0).x);
+  }
+  barrier();
+  gStage = 0;
+  for (int i = lid; i < size * 8; i += 64) {
+    ivec2 t = ivec2(i % 8 + gApron, i / 8);
+    sX[t.y][t.x - gApron] = tsao_blurAtPixel(clamp(gOrigin + t, ivec2(0), last), ivec2(1, 0), pc.radius, k);
+  }
+  barrier();
+  gStage = 1;
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (!tsao_outside(p)) {
+    imageStore(dst, p, vec4(tsao_saturate(tsao_blurAtPixel(p, ivec2(0, 1), pc.radius, k))));
+  }
+}

@@ -4,13 +4,15 @@
 // the taps it took to a counter.
 #include "frame.glsl"
 #include "shared/ao.h"
-layout(set = 0, binding = 1) uniform sampler2D cszAtlas;  // every level, see mipOrigin
+// Internal images are read with imageLoad: on lavapipe a storage load costs about half a
+// sampler texelFetch (docs/PERFORMANCE.md).
+layout(set = 0, binding = 1, r32f) uniform readonly image2D cszAtlas;  // every level, see mipOrigin
 layout(set = 0, binding = 2) uniform sampler2D normalTex;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image2D aoOut;
 layout(std430, set = 0, binding = 4) buffer Taps { uint taps[]; };
 layout(push_constant) uniform Push { uint tapSlot; } pc;
 
-float tsao_loadCsz(ivec2 t, int mip) { return texelFetch(cszAtlas, tsao_levelOrigin(mip, k) + t, 0).x; }
+float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszAtlas, tsao_levelOrigin(mip, k) + t).x; }
 ivec2 tsao_mipSize(int mip) { return tsao_levelSize(mip, k); }
 vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, p, 0).xyz; }
 

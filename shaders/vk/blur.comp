@@ -4,12 +4,12 @@
 // clamped to [0, 1], in the format TSAO_OUT_FORMAT).
 #include "frame.glsl"
 #include "shared/blur.h"
-layout(set = 0, binding = 1) uniform sampler2D srcTex;
-layout(set = 0, binding = 2) uniform sampler2D cszTex;
+layout(set = 0, binding = 1, TSAO_SRC_FORMAT) uniform readonly image2D srcTex;
+layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;
 layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
 layout(push_constant) uniform Push { int radius; } pc;  // 0: copy (blur off)
 
-vec2 tsao_loadBlurTap(ivec2 p) { return vec2(texelFetch(srcTex, p, 0).x, abs(texelFetch(cszTex, p, 0).x)); }
+vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(srcTex, p).x, abs(imageLoad(cszTex, p).x)); }
 
 #include "shared/blur_taps.h"
 

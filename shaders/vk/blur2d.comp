@@ -6,8 +6,8 @@
 // tile cells that hold the clamped texels.
 #include "frame.glsl"
 #include "shared/blur.h"
-layout(set = 0, binding = 1) uniform sampler2D srcTex;  // .x: the AO to blur
-layout(set = 0, binding = 2) uniform sampler2D cszTex;  // CSZ atlas: level 0 at the origin
+layout(set = 0, binding = 1, TSAO_SRC_FORMAT) uniform readonly image2D srcTex;  // .x: the AO to blur
+layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;             // CSZ atlas
 layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
 layout(push_constant) uniform Push { int radius; } pc;
 
@@ -37,8 +37,8 @@ void main() {
   for (int i = lid; i < size * size; i += 64) {
     ivec2 t = ivec2(i % size, i / size);
     ivec2 g = clamp(gOrigin + t, ivec2(0), last);
-    sAo[t.y][t.x] = texelFetch(srcTex, g, 0).x;
-    sZ[t.y][t.x] = abs(texelFetch(cszTex, g, 0).x);
+    sAo[t.y][t.x] = imageLoad(srcTex, g).x;
+    sZ[t.y][t.x] = abs(imageLoad(cszTex, g).x);
   }
   barrier();
   gStage = 0;

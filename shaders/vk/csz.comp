@@ -13,7 +13,10 @@ void main() {
   if (tsao_outside(p)) {
     return;
   }
-  bool masked = tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT) && texelFetch(maskTex, p, 0).x != 0u;
-  float csz = tsao_cszFromInputs(p, texelFetch(depthTex, p, 0).x, masked, texelFetch(motionTex, p, 0).xy, k);
+  // With a mask the motion is not needed here: fetch one or the other.
+  bool haveMask = tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT);
+  bool masked = haveMask && texelFetch(maskTex, p, 0).x != 0u;
+  vec2 mv = haveMask ? vec2(0.0f) : texelFetch(motionTex, p, 0).xy;
+  float csz = tsao_cszFromInputs(p, texelFetch(depthTex, p, 0).x, masked, mv, k);
   imageStore(cszOut, p, vec4(csz));
 }

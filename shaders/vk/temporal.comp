@@ -5,20 +5,21 @@
 #include "frame.glsl"
 #include "shared/depth.h"
 #include "shared/temporal.h"
-layout(set = 0, binding = 1) uniform sampler2D aoTex;
-layout(set = 0, binding = 2) uniform sampler2D cszTex;
+// Internal images by imageLoad (cheaper than texelFetch on lavapipe); the caller's motion sampled.
+layout(set = 0, binding = 1, rgba16f) uniform readonly image2D aoTex;
+layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;
 layout(set = 0, binding = 3) uniform sampler2D motionTex;
-layout(set = 0, binding = 4) uniform sampler2D historyTex;
-layout(set = 0, binding = 5) uniform sampler2D prevCszTex;
+layout(set = 0, binding = 4, rg16f) uniform readonly image2D historyTex;
+layout(set = 0, binding = 5, r32f) uniform readonly image2D prevCszTex;
 layout(set = 0, binding = 6, rg16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D termsOut;
 layout(push_constant) uniform Push { uint writeTerms; } pc;
 
-vec2 tsao_loadCurrent(ivec2 p) { return texelFetch(aoTex, p, 0).xy; }
-float tsao_loadCurrentZ(ivec2 p) { return abs(texelFetch(cszTex, p, 0).x); }
+vec2 tsao_loadCurrent(ivec2 p) { return imageLoad(aoTex, p).xy; }
+float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszTex, p).x); }
 vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
-vec2 tsao_loadHistory(ivec2 p) { return texelFetch(historyTex, p, 0).xy; }
-float tsao_loadPrevZ(ivec2 p) { return abs(texelFetch(prevCszTex, p, 0).x); }
+vec2 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xy; }
+float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
 
 #include "shared/temporal_taps.h"
 

@@ -129,16 +129,17 @@ class ContextImpl final : public Context {
     const Spec specs[] = {
         {Shader::Csz, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
         {Shader::Mip, {B::Ubo, B::Storage}, 4, "tsao.mip"},
-        {Shader::Ao, {B::Ubo, B::Sampled, B::Sampled, B::Storage, B::StorageBuffer}, 4, "tsao.ao"},
-        {Shader::Temporal, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Storage, B::Storage},
+        {Shader::Ao, {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 4, "tsao.ao"},
+        {Shader::Temporal, {B::Ubo, B::Storage, B::Storage, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
          4, "tsao.temporal"},
-        {Shader::BlurX, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_x"},
-        {Shader::BlurYR8, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r8"},
-        {Shader::BlurYR16F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r16f"},
-        {Shader::BlurYR32F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur_y.r32f"},
-        {Shader::Blur2dR8, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r8"},
-        {Shader::Blur2dR16F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r16f"},
-        {Shader::Blur2dR32F, {B::Ubo, B::Sampled, B::Sampled, B::Storage}, 4, "tsao.blur2d.r32f"},
+        {Shader::BlurX, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
+        {Shader::BlurXRaw, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
+        {Shader::BlurYR8, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
+        {Shader::BlurYR16F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
+        {Shader::BlurYR32F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
+        {Shader::Blur2dR8, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
+        {Shader::Blur2dR16F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
+        {Shader::Blur2dR32F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
     };
     for (const Spec& s : specs) {
       if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label); !st) {
@@ -287,7 +288,7 @@ class ContextImpl final : public Context {
     stamp(cmd, slot, 2);
     // 3. AO taps.
     dispatch(cmd, pipes_[Shader::Ao], width_, height_,
-             {sampled(csz_[cur].full, gen),
+             {storage(csz_[cur].full),
               sampled(images.normals.view ? images.normals.view : dummyColor_.full, images.normals.view ? ro : gen),
               storage(rawAo_.full), storageBuffer(taps_.buffer)},
              &slot, sizeof slot);
@@ -297,8 +298,8 @@ class ContextImpl final : public Context {
     const std::uint32_t writeTerms = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
     if (settings.temporal) {
       dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
-               {sampled(rawAo_.full, gen), sampled(csz_[cur].full, gen), sampled(images.motion.view, ro),
-                sampled(history_[prev].full, gen), sampled(csz_[prev].full, gen), storage(history_[cur].full),
+               {storage(rawAo_.full), storage(csz_[cur].full), sampled(images.motion.view, ro),
+                storage(history_[prev].full), storage(csz_[prev].full), storage(history_[cur].full),
                 storage(images.terms.view ? images.terms.view : dummyColor_.full)},
                &writeTerms, sizeof writeTerms);
       computeBarrier(cmd);
@@ -310,24 +311,22 @@ class ContextImpl final : public Context {
     const bool r16 = images.output.format == VK_FORMAT_R16_SFLOAT;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
     const VkImageView blurIn = settings.temporal ? history_[cur].full : rawAo_.full;
-    const bool fused = info_.fusedBlur && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
+    const bool fused =
+        info_.fusedBlur && settings.temporal && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
       dispatch(cmd, pipes_[s2d], width_, height_,
-               {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius,
-               sizeof radius);
+               {storage(blurIn), storage(csz_[cur].full), storage(images.output.view)}, &radius, sizeof radius);
     } else {
-      VkImageView yIn = blurIn;
-      if (radius > 0) {
-        dispatch(cmd, pipes_[Shader::BlurX], width_, height_,
-                 {sampled(blurIn, gen), sampled(csz_[cur].full, gen), storage(blurTmp_.full)}, &radius,
-                 sizeof radius);
-        computeBarrier(cmd);
-        yIn = blurTmp_.full;
-      }
+      // The x pass reads the history (RG16F) or, without accumulation, the raw AO (RGBA16F).
+      const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
+      const std::int32_t xRadius = std::max(radius, 0);
+      dispatch(cmd, pipes_[sx], width_, height_,
+               {storage(blurIn), storage(csz_[cur].full), storage(blurTmp_.full)}, &xRadius, sizeof xRadius);
+      computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
       dispatch(cmd, pipes_[sy], width_, height_,
-               {sampled(yIn, gen), sampled(csz_[cur].full, gen), storage(images.output.view)}, &radius,
+               {storage(blurTmp_.full), storage(csz_[cur].full), storage(images.output.view)}, &radius,
                sizeof radius);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.

@@ -18,6 +18,9 @@ const std::uint32_t kTemporal[] = {
 const std::uint32_t kBlurX[] = {
 #include "blur_x.inc"
 };
+const std::uint32_t kBlurXRaw[] = {
+#include "blur_x_raw.inc"
+};
 const std::uint32_t kBlurYR8[] = {
 #include "blur_y_r8.inc"
 };
@@ -51,6 +54,8 @@ SpirvBlob spirv(Shader s) {
       return {kTemporal, sizeof kTemporal};
     case Shader::BlurX:
       return {kBlurX, sizeof kBlurX};
+    case Shader::BlurXRaw:
+      return {kBlurXRaw, sizeof kBlurXRaw};
     case Shader::BlurYR8:
       return {kBlurYR8, sizeof kBlurYR8};
     case Shader::BlurYR16F:

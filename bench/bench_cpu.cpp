@@ -25,7 +25,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
     return;
   }
   in.camera.resetHistory = false;
-  tsao::CpuPassTimes sum;
+  tsao::PassTimes sum;
   double taps = 0;
   for (auto _ : state) {
     in.camera.frameIndex += 1;
@@ -35,21 +35,16 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
       return;
     }
     const tsao::CpuFrameResult& r = effect.result();
-    sum.csz += r.times.csz;
-    sum.mips += r.times.mips;
-    sum.ao += r.times.ao;
-    sum.temporal += r.times.temporal;
-    sum.blur += r.times.blur;
-    sum.total += r.times.total;
+    sum += r.times;
     taps = r.tapsPerPixel;
   }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["ms_csz"] = sum.csz / n;
-  state.counters["ms_mips"] = sum.mips / n;
-  state.counters["ms_ao"] = sum.ao / n;
-  state.counters["ms_temporal"] = sum.temporal / n;
-  state.counters["ms_blur"] = sum.blur / n;
-  state.counters["ms_total"] = sum.total / n;
+  const tsao::PassTimes mean = sum / static_cast<double>(state.iterations());
+  state.counters["ms_csz"] = mean.csz;
+  state.counters["ms_mips"] = mean.mips;
+  state.counters["ms_ao"] = mean.ao;
+  state.counters["ms_temporal"] = mean.temporal;
+  state.counters["ms_blur"] = mean.blur;
+  state.counters["ms_total"] = mean.total;
   state.counters["taps_per_pixel"] = taps;
 }
 

@@ -20,7 +20,8 @@ namespace {
 using namespace tsao;
 
 struct Row {
-  vk::GpuPassTimes mean;
+  PassTimes mean;
+  double tapsPerPixel = 0;
   int frames = 0;
 };
 
@@ -28,7 +29,8 @@ struct Row {
 Status measure(harness::VulkanEffect& effect, const harness::GBuffer& first, const Settings& s, int frames, Row& row) {
   harness::GBuffer gb = first;
   harness::VulkanFrameResult r;
-  vk::GpuPassTimes sum;
+  PassTimes sum;
+  double taps = 0;
   int counted = 0;
   std::uint64_t last = ~0ull;
   gb.camera.resetHistory = true;
@@ -40,25 +42,20 @@ Status measure(harness::VulkanEffect& effect, const harness::GBuffer& first, con
     gb.camera.resetHistory = false;
     if (f >= 4 && r.haveTimes && r.times.frameIndex != last) {
       last = r.times.frameIndex;
-      sum.csz += r.times.csz;
-      sum.mips += r.times.mips;
-      sum.ao += r.times.ao;
-      sum.temporal += r.times.temporal;
-      sum.blur += r.times.blur;
-      sum.total += r.times.total;
-      sum.tapsPerPixel = r.times.tapsPerPixel;
+      sum += r.times.passes;
+      taps = r.times.tapsPerPixel;
       ++counted;
     }
   }
   const double n = counted > 0 ? counted : 1;
-  row.mean = {0, sum.csz / n, sum.mips / n, sum.ao / n, sum.temporal / n, sum.blur / n, sum.total / n,
-              sum.tapsPerPixel};
+  row.mean = sum / n;
+  row.tapsPerPixel = taps;
   row.frames = counted;
   return {};
 }
 
 void print(const char* name, const Row& r) {
-  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f |\n", name, r.mean.tapsPerPixel,
+  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f |\n", name, r.tapsPerPixel,
               r.mean.csz, r.mean.mips, r.mean.ao, r.mean.temporal, r.mean.blur, r.mean.total);
 }
 

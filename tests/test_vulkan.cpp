@@ -179,8 +179,9 @@ TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {
   ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
   ASSERT_TRUE(gpu.haveTimes);
   EXPECT_EQ(gpu.times.frameIndex, 0u);
-  EXPECT_GT(gpu.times.ao, 0.0);
-  EXPECT_GE(gpu.times.total + 1e-9, gpu.times.csz + gpu.times.mips + gpu.times.ao + gpu.times.temporal + gpu.times.blur);
+  const PassTimes& t = gpu.times.passes;
+  EXPECT_GT(t.ao, 0.0);
+  EXPECT_GE(t.total + 1e-9, t.csz + t.mips + t.ao + t.temporal + t.blur);
 }
 
 TEST_F(Vulkan, ResizeStartsWithoutHistory) {

@@ -277,7 +277,7 @@ int main() {
     CHECK(vkQueueSubmit(app.queue, 1, &si, VK_NULL_HANDLE));
     CHECK(vkQueueWaitIdle(app.queue));
 
-    tsao::vk::GpuPassTimes times;
+    tsao::vk::GpuFrameTimes times;
     const bool timed = ctx->latestTimes(times);  // an earlier frame's GPU times, never waiting
     // Mean AO over the half-float output.
     const auto* half = static_cast<const std::uint16_t*>(staging.data);
@@ -291,7 +291,8 @@ int main() {
     meanAo = sum / (static_cast<double>(w) * h);
     std::printf("frame %llu: mean AO %.3f", static_cast<unsigned long long>(frame), meanAo);
     if (timed) {
-      std::printf(", GPU %.2f ms for frame %llu", times.total, static_cast<unsigned long long>(times.frameIndex));
+      std::printf(", GPU %.2f ms for frame %llu", times.passes.total,
+                  static_cast<unsigned long long>(times.frameIndex));
     }
     std::printf("\n");
   }

@@ -60,17 +60,6 @@ struct Image {
   float at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x]; }
 };
 
-// Wall time of each pass of the last render(), milliseconds.
-struct CpuPassTimes {
-  double validate = 0;
-  double csz = 0;
-  double mips = 0;
-  double ao = 0;
-  double temporal = 0;
-  double blur = 0;
-  double total = 0;
-};
-
 // Everything one frame produced. Debug views are in [0, 1] unless stated.
 struct CpuFrameResult {
   Image ao;                  // the output: visibility, 1 = unoccluded
@@ -84,7 +73,7 @@ struct CpuFrameResult {
   Image mipLevel;            // mean mip level of the taps
   double tapsPerPixel = 0;   // depth taps taken, per pixel of the frame
   bool historyUsed = false;  // false on a reset
-  CpuPassTimes times;
+  PassTimes times;           // wall time of each pass of this frame
 };
 
 class CpuEffect {

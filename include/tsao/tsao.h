@@ -137,6 +137,33 @@ struct FrameCamera {
   DepthRange depthRange = DepthRange::ZeroToOne;
 };
 
+// Time of each pass of one frame, milliseconds: wall clock on the CPU backend, GPU
+// timestamps on the Vulkan backend.
+struct PassTimes {
+  double validate = 0;  // input checks (CPU backend; 0 on the GPU)
+  double csz = 0;
+  double mips = 0;
+  double ao = 0;
+  double temporal = 0;
+  double blur = 0;
+  double total = 0;
+
+  PassTimes& operator+=(const PassTimes& o) {
+    validate += o.validate;
+    csz += o.csz;
+    mips += o.mips;
+    ao += o.ao;
+    temporal += o.temporal;
+    blur += o.blur;
+    total += o.total;
+    return *this;
+  }
+  // The mean of `n` accumulated frames.
+  PassTimes operator/(double n) const {
+    return {validate / n, csz / n, mips / n, ao / n, temporal / n, blur / n, total / n};
+  }
+};
+
 // The base-3 Halton rotation of frame `frameIndex` (radians; cycles every 8 frames).
 float haltonRotation(std::uint64_t frameIndex);
 // The i-th term (i >= 1) of the base-3 radical inverse.

@@ -78,15 +78,10 @@ struct FrameImages {
   ImageRef terms;
 };
 
-// GPU time of each pass of one recorded frame, milliseconds (timestamps).
-struct GpuPassTimes {
+// GPU time of each pass of one recorded frame (timestamps) and the taps it took.
+struct GpuFrameTimes {
   std::uint64_t frameIndex = 0;
-  double csz = 0;
-  double mips = 0;
-  double ao = 0;
-  double temporal = 0;
-  double blur = 0;
-  double total = 0;
+  PassTimes passes;         // milliseconds; validate is 0
   double tapsPerPixel = 0;  // counted by the AO pass
 };
 
@@ -106,7 +101,7 @@ class Context {
   // Times of the newest frame whose results are available, never waiting: a frame's times
   // arrive once the GPU has executed it and a later frame has been recorded. False when none
   // is ready.
-  virtual bool latestTimes(GpuPassTimes& out) = 0;
+  virtual bool latestTimes(GpuFrameTimes& out) = 0;
 
   // Internal images, for tests and debugging: this frame's raw AO (RGBA16F: accumulation
   // input, moving taps, mean mip, clamped AO) and CSZ level 0 (R32F), in layout GENERAL after

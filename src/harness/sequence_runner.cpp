@@ -74,7 +74,7 @@ class BackendRunner {
     timed = vk_.haveTimes && vk_.times.frameIndex != lastTimed_;
     if (timed) {
       lastTimed_ = vk_.times.frameIndex;
-      r.times = {0.0, vk_.times.csz, vk_.times.mips, vk_.times.ao, vk_.times.temporal, vk_.times.blur, vk_.times.total};
+      r.times = vk_.times.passes;
       r.tapsPerPixel = vk_.times.tapsPerPixel;
     }
     return {};
@@ -127,7 +127,7 @@ double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
-nlohmann::json passTimes(const CpuPassTimes& t) {
+nlohmann::json passTimes(const PassTimes& t) {
   return {{"validate", t.validate}, {"csz", t.csz}, {"mips", t.mips}, {"ao", t.ao},
           {"temporal", t.temporal}, {"blur", t.blur}};
 }
@@ -229,7 +229,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
 
   nlohmann::json perFrame = nlohmann::json::array();
   std::vector<double> rmseOut, rmseRaw, msFrame, taps;
-  CpuPassTimes passSum;
+  PassTimes passSum;
   int timedFrames = 0;
   const int firstScored = o.frames > 8 ? 8 : 0;
   for (int f = 0; f < o.frames; ++f) {
@@ -261,12 +261,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
     if (timed) {
       msFrame.push_back(r.times.total);
       taps.push_back(r.tapsPerPixel);
-      passSum.validate += r.times.validate;
-      passSum.csz += r.times.csz;
-      passSum.mips += r.times.mips;
-      passSum.ao += r.times.ao;
-      passSum.temporal += r.times.temporal;
-      passSum.blur += r.times.blur;
+      passSum += r.times;
       ++timedFrames;
     }
     perFrame.push_back({{"frame", f},
@@ -334,13 +329,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
         {"rmse_first_frame", firstScored},
         {"taps_per_pixel", mean(taps)},
         {"ms_per_frame", mean(msFrame)},
-        {"ms_per_pass",
-         {{"validate", passSum.validate / n},
-          {"csz", passSum.csz / n},
-          {"mips", passSum.mips / n},
-          {"ao", passSum.ao / n},
-          {"temporal", passSum.temporal / n},
-          {"blur", passSum.blur / n}}}}},
+        {"ms_per_pass", passTimes(passSum / n)}}},
       {"images", o.writeImages ? folders : nlohmann::json::object()},
       {"per_frame", perFrame},
   };

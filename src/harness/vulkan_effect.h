@@ -22,7 +22,7 @@ struct VulkanFrameResult {
   Image depthSimilarity, velocitySimilarity, samplesSimilarity, similarity;
   Image csz;                 // stored CSZ, level 0 (signed: moving bit)
   bool haveTimes = false;    // GPU times of an earlier frame were ready
-  vk::GpuPassTimes times;
+  vk::GpuFrameTimes times;
 };
 
 class VulkanEffect {

@@ -343,7 +343,7 @@ class ContextImpl final : public Context {
     return {};
   }
 
-  bool latestTimes(GpuPassTimes& out) override {
+  bool latestTimes(GpuFrameTimes& out) override {
     collectTimes();
     if (!haveTimes_) {
       return false;
@@ -668,14 +668,9 @@ class ContextImpl final : public Context {
       auto ms = [&](std::uint32_t a, std::uint32_t b) {
         return static_cast<double>(data[2 * b] - data[2 * a]) * timestampPeriodNs_ * 1e-6;
       };
-      GpuPassTimes t;
+      GpuFrameTimes t;
       t.frameIndex = slotFrame_[s];
-      t.csz = ms(0, 1);
-      t.mips = ms(1, 2);
-      t.ao = ms(2, 3);
-      t.temporal = ms(3, 4);
-      t.blur = ms(4, 5);
-      t.total = ms(0, 5);
+      t.passes = {0.0, ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4), ms(4, 5), ms(0, 5)};
       t.tapsPerPixel = static_cast<const std::uint32_t*>(taps_.mapped)[s] / pixels_[s];
       slotPending_[s] = false;
       if (!haveTimes_ || slotSequence_[s] >= latestSequence_) {
@@ -758,7 +753,7 @@ class ContextImpl final : public Context {
   std::array<bool, kFramesInFlight> slotPending_{};
   std::array<double, kFramesInFlight> pixels_{};
   bool haveTimes_ = false;
-  GpuPassTimes latest_;
+  GpuFrameTimes latest_;
 };
 
 }  // namespace

@@ -24,9 +24,10 @@ endif()
 
 # Vulkan structs are initialized as {VK_STRUCTURE_TYPE_...}: the rest is zeroed by design.
 set(TSAO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-missing-field-initializers)
-# The CPU backend's float rounding (floor, round) needs SSE4.1 to be an instruction rather than
-# a libm call; x86-64-v2 (SSE4.2, 2009 on) is the baseline. Measured: docs/PERFORMANCE.md.
-set(TSAO_CPU_ARCH "x86-64-v2" CACHE STRING "-march for the CPU backend (empty: compiler default)")
+# The CPU backend runs the shared per-pixel steps over rows in SIMD lanes; x86-64-v3 (AVX2,
+# FMA: 8 lanes and hardware gathers; Intel 2013, AMD 2015 on) is the default, x86-64-v2
+# (SSE4.2) the minimum (floor must be an instruction). Measured: docs/PERFORMANCE.md.
+set(TSAO_CPU_ARCH "x86-64-v3" CACHE STRING "-march for the CPU backend (empty: compiler default)")
 if(TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=${TSAO_CPU_ARCH})
 endif()
@@ -55,7 +56,8 @@ target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # members made the CPU backend faster (272 -> 235 ms at 1080p, docs/PERFORMANCE.md). Public: every translation
 # unit must see the same glm types.
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
-target_compile_options(tsao PRIVATE ${TSAO_WARNINGS})
+# -fopenmp-simd: honour `#pragma omp simd` (no OpenMP runtime).
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd)
 
 if(TSAO_VULKAN)
   find_package(Vulkan REQUIRED)

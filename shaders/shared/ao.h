@@ -129,6 +129,27 @@ TSAO_FN TsaoAoResult tsao_aoEnd(TsaoAoState s, int count, TSAO_IN(TsaoConstants)
   return r;
 }
 
+// What the tap loop needs at a pixel, and whether it is background (no taps).
+struct TsaoAoPixel {
+  vec3 c;          // view position
+  vec3 n;          // normal
+  float ssRadius;  // effect radius in pixels at this depth
+  bool background;
+};
+
+// The result of a pixel from its final loop state (background: unoccluded, no taps).
+TSAO_FN TsaoAoResult tsao_aoFinish(TsaoAoState s, bool background, int count, TSAO_IN(TsaoConstants) k) {
+  TsaoAoResult r = tsao_aoEnd(s, count, k);
+  if (background) {
+    r.ao = 1.0f;
+    r.linear = 1.0f;
+    r.movingTaps = 0.0f;
+    r.meanMip = 0.0f;
+    r.taps = 0.0f;
+  }
+  return r;
+}
+
 TSAO_END
 
 #endif

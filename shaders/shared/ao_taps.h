@@ -56,20 +56,22 @@ TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float s
   return tsao_aoEnd(s, pattern.count, k);
 }
 
-// Everything the AO pass does at one pixel: background check, position, normal, projected
-// radius, the tap loop. Background pixels take no taps and are unoccluded.
-TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TSAO_IN(TsaoConstants) k) {
+TSAO_FN TsaoAoPixel tsao_aoSetup(ivec2 p, TSAO_IN(TsaoConstants) k) {
+  TsaoAoPixel px;
   float z = tsao_cszDistance(tsao_loadCsz(p, 0));
-  TsaoAoResult r;
-  r.ao = 1.0f;
-  r.linear = 1.0f;
-  r.movingTaps = 0.0f;
-  r.meanMip = 0.0f;
-  r.taps = 0.0f;
-  if (!tsao_isBackground(z)) {
-    vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
-    vec3 n = tsao_pixelNormal(p, c, k);
-    r = tsao_ambientObscurance(p, c, n, k.aoPattern.x * k.aoParams.x / z, pattern, k);
+  px.background = tsao_isBackground(z);
+  px.c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
+  px.n = px.background ? vec3(0.0f, 0.0f, 1.0f) : tsao_pixelNormal(p, px.c, k);
+  px.ssRadius = px.background ? 0.0f : k.aoPattern.x * k.aoParams.x / z;
+  return px;
+}
+
+// Everything the AO pass does at one pixel: set-up, the tap loop, the result. (The CPU backend
+// runs the same three steps, each over a row of pixels in SIMD lanes.)
+TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TSAO_IN(TsaoConstants) k) {
+  TsaoAoPixel px = tsao_aoSetup(p, k);
+  if (px.background) {
+    return tsao_aoFinish(tsao_aoBegin(pattern.startRotation), true, pattern.count, k);
   }
-  return r;
+  return tsao_ambientObscurance(p, px.c, px.n, px.ssRadius, pattern, k);
 }

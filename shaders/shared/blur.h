@@ -23,6 +23,24 @@ TSAO_FN float tsao_blurWeight(float g, float sharpness, float tapKey, float key)
   return (0.3f + g) * max(0.0f, 1.0f - sharpness * 2000.0f * abs(tapKey - key));
 }
 
+// Running sums of the blur loop (blur_taps.h).
+struct TsaoBlurState {
+  float key;    // the centre's blur key
+  float sum;    // weighted AO
+  float total;  // weights
+};
+
+TSAO_FN TsaoBlurState tsao_blurBegin(float centreAo, float centreZ, TSAO_IN(TsaoConstants) k) {
+  TsaoBlurState s;
+  float wc = 0.3f + tsao_blurGauss(0, k);
+  s.key = tsao_blurKey(centreZ);
+  s.sum = centreAo * wc;
+  s.total = wc;
+  return s;
+}
+
+TSAO_FN float tsao_blurEnd(TsaoBlurState s) { return s.sum / s.total; }
+
 TSAO_END
 
 #endif

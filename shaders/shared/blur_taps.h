@@ -1,28 +1,35 @@
 // The bilateral blur loop along one axis. Included where its accessor is in scope (see ao.h
 // for the pattern); requires blur.h at file scope.
 //   vec2 tsao_loadBlurTap(ivec2 pixel) -- (ao, camera distance) at a pixel, pixel already clamped.
+// Written as begin / one tap / end (like the AO taps) so that a CPU can run one tap over a row
+// of pixels in SIMD lanes; tsao_blurAxis is the plain loop.
+
+// One tap, `r` taps from the centre (r != 0), `stride` pixels apart; gauss = tsao_blurGauss(r, k),
+// the same for every pixel (computed once per tap by the caller).
+TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int r, float gauss,
+                                   TSAO_IN(TsaoConstants) k) {
+  int stride = int(k.blurParams.z);
+  ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  vec2 tap = tsao_loadBlurTap(p);
+  float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key);
+  w = tsao_isBackground(tap.y) ? 0.0f : w;
+  TsaoBlurState o;
+  o.key = s.key;
+  o.sum = s.sum + tap.x * w;
+  o.total = s.total + w;
+  return o;
+}
 
 // radius: taps on each side (k.blurParams.w; 0 copies the centre).
 TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, int radius, float centreAo, float centreZ,
                             TSAO_IN(TsaoConstants) k) {
-  float key = tsao_blurKey(centreZ);
-  int stride = int(k.blurParams.z);
-  float wc = 0.3f + tsao_blurGauss(0, k);
-  float sum = centreAo * wc;
-  float total = wc;
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, k);
   for (int r = -radius; r <= radius; ++r) {
     if (r != 0) {
-      ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), last);
-      vec2 tap = tsao_loadBlurTap(p);
-      if (!tsao_isBackground(tap.y)) {
-        float w = tsao_blurWeight(tsao_blurGauss(r, k), k.blurParams.x, tsao_blurKey(tap.y), key);
-        sum += tap.x * w;
-        total += w;
-      }
+      s = tsao_blurTap(s, pixel, axis, r, tsao_blurGauss(r, k), k);
     }
   }
-  return sum / total;
+  return tsao_blurEnd(s);
 }
 
 // The blur pass at one pixel along `axis` with `radius` taps a side: background stays 1.

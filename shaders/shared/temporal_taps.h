@@ -20,44 +20,44 @@ TSAO_FN float tsao_historyBilinear(vec2 pos, TSAO_IN(TsaoConstants) k) {
   return tsao_lerp(a, b, t.y);
 }
 
+// Straight-line on purpose (no early return, every load in bounds): the CPU backend runs it
+// over a row in SIMD lanes. Background: AO 1, all terms 0. Temporal off: this frame's AO, depth
+// term 1. Otherwise the blend; where the history is invalid (reset, off screen) its weight is 0,
+// and off-screen pixels show a depth term of 0.
 TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
   vec2 cur = tsao_loadCurrent(p);
   float z = tsao_loadCurrentZ(p);
-  TsaoTemporalTerms t;
-  t.depthSim = 1.0f;
-  t.velocitySim = 0.0f;
-  t.samplesSim = 0.0f;
-  t.similarity = 0.0f;
-  t.ao = cur.x;
-  if (tsao_isBackground(z)) {
-    t.depthSim = 0.0f;
-    t.ao = 1.0f;
-    return t;
-  }
-  if (!tsao_hasFlag(k.options.x, TSAO_OPT_TEMPORAL)) {
-    return t;
-  }
+  bool background = tsao_isBackground(z);
+  bool temporal = tsao_hasFlag(k.options.x, TSAO_OPT_TEMPORAL);
   bool useHistory = tsao_hasFlag(k.options.x, TSAO_OPT_USE_HISTORY);
   vec2 size = vec2(float(k.size.x), float(k.size.y));
   vec2 mv = tsao_loadMotion(p);
   vec2 prevPos = tsao_previousPixelPos(p, mv, size);
   bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
   bool valid = useHistory && inside;
-  float prevZ = 1.0f;
-  float historyAo = cur.x;
-  float prevSamples = 0.0f;
-  if (valid) {
-    ivec2 pp = min(ivec2(prevPos), ivec2(k.size.x - 1, k.size.y - 1));
-    prevZ = tsao_loadPrevZ(pp);
-    prevSamples = tsao_loadHistory(pp).y;
-    historyAo = tsao_historyBilinear(prevPos, k);
-  }
+  ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  // Loaded unconditionally (the positions are clamped), then selected.
+  float loadedZ = tsao_loadPrevZ(pp);
+  float loadedSamples = tsao_loadHistory(pp).y;
+  float loadedAo = tsao_historyBilinear(prevPos, k);
+  float prevZ = valid ? loadedZ : 1.0f;
+  float prevSamples = valid ? loadedSamples : 0.0f;
+  float historyAo = valid ? loadedAo : cur.x;
   vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
   vec4 cp = k.viewToPrevView * vec4(c.x, c.y, c.z, 1.0f);
   float speed = length(vec2(mv.x * size.x, mv.y * size.y));
-  t = tsao_temporalBlend(cur.x, cur.y, -cp.z, prevZ, historyAo, prevSamples, speed, valid, k);
-  if (!valid && useHistory) {
-    t.depthSim = 0.0f;
-  }
+  TsaoTemporalTerms t = tsao_temporalBlend(cur.x, cur.y, -cp.z, prevZ, historyAo, prevSamples, speed, valid, k);
+  t.depthSim = (!valid && useHistory) ? 0.0f : t.depthSim;
+  bool passThrough = !temporal;
+  t.depthSim = passThrough ? 1.0f : t.depthSim;
+  t.velocitySim = passThrough ? 0.0f : t.velocitySim;
+  t.samplesSim = passThrough ? 0.0f : t.samplesSim;
+  t.similarity = passThrough ? 0.0f : t.similarity;
+  t.ao = passThrough ? cur.x : t.ao;
+  t.depthSim = background ? 0.0f : t.depthSim;
+  t.velocitySim = background ? 0.0f : t.velocitySim;
+  t.samplesSim = background ? 0.0f : t.samplesSim;
+  t.similarity = background ? 0.0f : t.similarity;
+  t.ao = background ? 1.0f : t.ao;
   return t;
 }

@@ -60,25 +60,39 @@ struct CpuEffect::Impl {
 
   void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
     shader::TemporalKernel kernel;
-    kernel.currentImage = &linearAo;
-    kernel.movingTapsImage = &result.movingTaps;
-    kernel.cszImage = &levels[0];
-    kernel.motionImage = &in.motion;
-    kernel.historyAoImage = &historyAo;
-    kernel.historySamplesImage = &historySamples;
-    kernel.historyZImage = &historyZ;
+    kernel.currentData = linearAo.pixels.data();
+    kernel.movingTapsData = result.movingTaps.pixels.data();
+    kernel.cszData = levels[0].pixels.data();
+    kernel.motionData = in.motion.data;
+    kernel.motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
+    kernel.historyAoData = historyAo.pixels.data();
+    kernel.historySamplesData = historySamples.pixels.data();
+    kernel.historyZData = historyZ.pixels.data();
+    kernel.width = k.size.x;
     cpu::parallelRows(k.size.y, [&](int y) {
-      shader::TemporalKernel kern = kernel;
-      for (int x = 0; x < k.size.x; ++x) {
-        const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
-        accumulated.at(x, y) = t.ao;
-        samplesTerm.at(x, y) = t.samplesSim;
-        result.depthSimilarity.at(x, y) = t.depthSim;
-        result.velocitySimilarity.at(x, y) = t.velocitySim;
-        result.samplesSimilarity.at(x, y) = t.samplesSim;
-        result.similarity.at(x, y) = t.similarity;
-      }
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
+      temporalRow(kernel, k, y, k.size.x, accumulated.pixels.data() + row, samplesTerm.pixels.data() + row,
+                  result.depthSimilarity.pixels.data() + row, result.velocitySimilarity.pixels.data() + row,
+                  result.similarity.pixels.data() + row);
     });
+    result.samplesSimilarity.pixels = samplesTerm.pixels;
+  }
+
+  // The shared temporal step over a row. Shaped for a vectorizer (out of line, restrict-
+  // qualified outputs, a straight-line tsao_temporalAtPixel), but clang 14 does not vectorize
+  // it yet ("could not determine number of loop iterations"); it runs scalar.
+  static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k, int y, int w,
+                          float* __restrict ao, float* __restrict samples, float* __restrict depthSim,
+                          float* __restrict velocitySim, float* __restrict similarity) {
+    shader::TemporalKernel kern = kern0;
+    for (int x = 0; x < w; ++x) {
+      const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
+      ao[x] = t.ao;
+      samples[x] = t.samplesSim;
+      depthSim[x] = t.depthSim;
+      velocitySim[x] = t.velocitySim;
+      similarity[x] = t.similarity;
+    }
   }
 
   void storeHistory(const Settings& s) {

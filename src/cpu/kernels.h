@@ -13,45 +13,62 @@
 
 namespace tsao::shader {
 
-// Reads the CSZ mip chain (level 0 is full resolution) and the optional input normals.
+// Reads the CSZ mip chain (level 0 is full resolution) from one flat buffer, level l at
+// offset[l] with row length width[l], so that a vectorized loop gathers from one base pointer;
+// and the optional input normals.
 struct AoKernel {
-  const Image* levels = nullptr;
+  const float* data = nullptr;
+  int offset[TSAO_MAX_MIP_LEVELS] = {};
+  int width[TSAO_MAX_MIP_LEVELS] = {};
+  int height[TSAO_MAX_MIP_LEVELS] = {};
   const ImageView<glm::vec3>* normals = nullptr;
 
-  float tsao_loadCsz(ivec2 t, int mip) const { return levels[mip].at(t.x, t.y); }
-  ivec2 tsao_mipSize(int mip) const { return ivec2(levels[mip].width, levels[mip].height); }
+  float tsao_loadCsz(ivec2 t, int mip) const { return data[offset[mip] + t.y * width[mip] + t.x]; }
+  ivec2 tsao_mipSize(int mip) const { return ivec2(width[mip], height[mip]); }
   vec3 tsao_loadNormal(ivec2 p) const { return normals->at(p.x, p.y); }
 
 #include "shared/ao_taps.h"
 };
 
-// Reads (ao, camera distance) for the bilateral blur.
+// Reads (ao, camera distance) for the bilateral blur from two full-size images (plain
+// pointers, so that a vectorized row loop can gather).
 struct BlurKernel {
-  const Image* ao = nullptr;
-  const Image* csz = nullptr;
+  const float* ao = nullptr;
+  const float* csz = nullptr;
+  int width = 0;
 
-  vec2 tsao_loadBlurTap(ivec2 p) const { return vec2(ao->at(p.x, p.y), abs(csz->at(p.x, p.y))); }
+  vec2 tsao_loadBlurTap(ivec2 p) const {
+    const int i = p.y * width + p.x;
+    return vec2(ao[i], abs(csz[i]));
+  }
 
 #include "shared/blur_taps.h"
 };
 
-// Reads this frame's AO and depth, the motion and the history for the temporal pass.
+// Reads this frame's AO and depth, the motion and the history for the temporal pass (plain
+// pointers to full-size images; motion with its row stride).
 struct TemporalKernel {
-  const Image* currentImage = nullptr;  // accumulation input (tsao_accumulationInput)
-  const Image* movingTapsImage = nullptr;
-  const Image* cszImage = nullptr;
-  const ImageView<glm::vec2>* motionImage = nullptr;
-  const Image* historyAoImage = nullptr;
-  const Image* historySamplesImage = nullptr;
-  const Image* historyZImage = nullptr;
+  const float* currentData = nullptr;  // accumulation input (tsao_accumulationInput)
+  const float* movingTapsData = nullptr;
+  const float* cszData = nullptr;
+  const glm::vec2* motionData = nullptr;
+  int motionStride = 0;
+  const float* historyAoData = nullptr;
+  const float* historySamplesData = nullptr;
+  const float* historyZData = nullptr;
+  int width = 0;
 
-  vec2 tsao_loadCurrent(ivec2 p) const { return vec2(currentImage->at(p.x, p.y), movingTapsImage->at(p.x, p.y)); }
-  float tsao_loadCurrentZ(ivec2 p) const { return abs(cszImage->at(p.x, p.y)); }
-  vec2 tsao_loadMotion(ivec2 p) const { return motionImage->at(p.x, p.y); }
-  vec2 tsao_loadHistory(ivec2 p) const {
-    return vec2(historyAoImage->at(p.x, p.y), historySamplesImage->at(p.x, p.y));
+  vec2 tsao_loadCurrent(ivec2 p) const {
+    const int i = p.y * width + p.x;
+    return vec2(currentData[i], movingTapsData[i]);
   }
-  float tsao_loadPrevZ(ivec2 p) const { return historyZImage->at(p.x, p.y); }
+  float tsao_loadCurrentZ(ivec2 p) const { return abs(cszData[p.y * width + p.x]); }
+  vec2 tsao_loadMotion(ivec2 p) const { return motionData[p.y * motionStride + p.x]; }
+  vec2 tsao_loadHistory(ivec2 p) const {
+    const int i = p.y * width + p.x;
+    return vec2(historyAoData[i], historySamplesData[i]);
+  }
+  float tsao_loadPrevZ(ivec2 p) const { return historyZData[p.y * width + p.x]; }
 
 #include "shared/temporal_taps.h"
 };

@@ -133,19 +133,114 @@ void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
   }
 }
 
+// The taps of one row of pixels, tap index outer and pixels inner (see computeAo). Kept out of
+// line with restrict-qualified row parameters: that is what lets the vectorizer (clang 14) run
+// the shared tap step in SIMD lanes; inlined into the row lambda, or with local restrict
+// pointers, it does not.
+__attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k, int y, int w,
+                                                  int count, vec2 step, float invCount, const float* __restrict cx,
+                                                  const float* __restrict cy, const float* __restrict cz,
+                                                  const float* __restrict nx, const float* __restrict ny,
+                                                  const float* __restrict nz, const float* __restrict radius,
+                                                  const float* __restrict offset, float* __restrict dx,
+                                                  float* __restrict dy, float* __restrict sum, float* __restrict moving,
+                                                  float* __restrict mipSum) {
+  shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
+  for (int t = 0; t < count; ++t) {
+#pragma omp simd
+    for (int x = 0; x < w; ++x) {
+      shader::TsaoAoState s;
+      s.dir = vec2(dx[x], dy[x]);
+      s.sum = sum[x];
+      s.moving = moving[x];
+      s.mipSum = mipSum[x];
+      s = kern.tsao_aoTap(s, t, ivec2(x, y), vec3(cx[x], cy[x], cz[x]), vec3(nx[x], ny[x], nz[x]), radius[x],
+                          offset[x], invCount, step, k);
+      dx[x] = s.dir.x;
+      dy[x] = s.dir.y;
+      sum[x] = s.sum;
+      moving[x] = s.moving;
+      mipSum[x] = s.mipSum;
+    }
+  }
+}
+
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
+  // One flat copy of the chain (1.33x level 0) for the vectorized tap loop.
   shader::AoKernel kernel;
-  kernel.levels = levels.data();
+  std::vector<float> flat;
+  int offset = 0;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    kernel.offset[l] = offset;
+    kernel.width[l] = levels[l].width;
+    kernel.height[l] = levels[l].height;
+    offset += levels[l].width * levels[l].height;
+  }
+  flat.resize(static_cast<std::size_t>(offset));
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    std::copy(levels[l].pixels.begin(), levels[l].pixels.end(), flat.begin() + kernel.offset[l]);
+  }
+  kernel.data = flat.data();
   kernel.normals = &in.normals;
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
+  const int w = k.size.x;
+  const int count = fixedPattern ? fixedPattern->count : static_cast<int>(k.aoPattern.y);
+  const vec2 step = fixedPattern ? fixedPattern->stepRotation : vec2(k.aoStep.x, k.aoStep.y);
+  const float invCount = 1.0f / static_cast<float>(count);
   parallelRows(k.size.y, [&](int y) {
+    // The shared per-pixel steps (tsao_aoAtPixel = set-up, taps, finish), each run over the
+    // row: taps outer, pixels inner, so that a vectorizing compiler runs the row's pixels in
+    // SIMD lanes (clang does; docs/PERFORMANCE.md). Rows are structures of arrays.
     shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
-    double taps = 0;
-    for (int x = 0; x < k.size.x; ++x) {
+    thread_local std::vector<float> rows[15];
+    for (auto& r : rows) {
+      r.resize(static_cast<std::size_t>(w));
+    }
+    float* __restrict cx = rows[0].data();
+    float* __restrict cy = rows[1].data();
+    float* __restrict cz = rows[2].data();
+    float* __restrict nx = rows[3].data();
+    float* __restrict ny = rows[4].data();
+    float* __restrict nz = rows[5].data();
+    float* __restrict radius = rows[6].data();
+    float* __restrict radiusOffset = rows[7].data();
+    float* __restrict dx = rows[8].data();
+    float* __restrict dy = rows[9].data();
+    float* __restrict sum = rows[10].data();
+    float* __restrict moving = rows[11].data();
+    float* __restrict mipSum = rows[12].data();
+    float* __restrict background = rows[13].data();
+    for (int x = 0; x < w; ++x) {
       const ivec2 p(x, y);
-      const shader::TsaoAoResult r =
-          kern.tsao_aoAtPixel(p, fixedPattern ? *fixedPattern : shader::tsao_effectPattern(p, k), k);
+      const shader::TsaoAoPixel px = kern.tsao_aoSetup(p, k);
+      const shader::TsaoTapPattern pat = fixedPattern ? *fixedPattern : shader::tsao_effectPattern(p, k);
+      const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
+      cx[x] = px.c.x;
+      cy[x] = px.c.y;
+      cz[x] = px.c.z;
+      nx[x] = px.n.x;
+      ny[x] = px.n.y;
+      nz[x] = px.n.z;
+      radius[x] = px.ssRadius;
+      radiusOffset[x] = pat.radiusOffset;
+      background[x] = px.background ? 1.0f : 0.0f;
+      dx[x] = s.dir.x;
+      dy[x] = s.dir.y;
+      sum[x] = s.sum;
+      moving[x] = s.moving;
+      mipSum[x] = s.mipSum;
+    }
+    tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
+                mipSum);
+    double taps = 0;
+    for (int x = 0; x < w; ++x) {
+      shader::TsaoAoState s;
+      s.dir = vec2(dx[x], dy[x]);
+      s.sum = sum[x];
+      s.moving = moving[x];
+      s.mipSum = mipSum[x];
+      const shader::TsaoAoResult r = shader::tsao_aoFinish(s, background[x] != 0.0f, count, k);
       out.ao->at(x, y) = r.ao;
       if (out.accumulate != nullptr) {
         out.accumulate->at(x, y) = shader::tsao_accumulationInput(r, k);
@@ -167,14 +262,59 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
   return total;
 }
 
+// One blur tap (`r` taps from the centre) over a row, in SIMD lanes (see tapsOverRow).
+__attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k, int y,
+                                                     int w, ivec2 axis, int r, float gauss, float* __restrict key,
+                                                     float* __restrict sum, float* __restrict total) {
+  shader::BlurKernel kern = kern0;
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoBlurState s;
+    s.key = key[x];
+    s.sum = sum[x];
+    s.total = total[x];
+    s = kern.tsao_blurTap(s, ivec2(x, y), axis, r, gauss, k);
+    sum[x] = s.sum;
+    total[x] = s.total;
+  }
+}
+
 void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image& tmp, Image& dst) {
+  const int w = k.size.x;
+  const int radius = static_cast<int>(k.blurParams.w);
   auto pass = [&](const Image& from, Image& to, ivec2 axis) {
     parallelRows(k.size.y, [&](int y) {
       shader::BlurKernel kernel;
-      kernel.ao = &from;
-      kernel.csz = &csz;
-      for (int x = 0; x < k.size.x; ++x) {
-        to.at(x, y) = kernel.tsao_blurAtPixel(ivec2(x, y), axis, static_cast<int>(k.blurParams.w), k);
+      kernel.ao = from.pixels.data();
+      kernel.csz = csz.pixels.data();
+      kernel.width = w;
+      // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.
+      thread_local std::vector<float> rows[3];
+      for (auto& r : rows) {
+        r.resize(static_cast<std::size_t>(w));
+      }
+      float* key = rows[0].data();
+      float* sum = rows[1].data();
+      float* total = rows[2].data();
+      for (int x = 0; x < w; ++x) {
+        const vec2 centre = kernel.tsao_loadBlurTap(ivec2(x, y));
+        const shader::TsaoBlurState s = shader::tsao_blurBegin(centre.x, centre.y, k);
+        key[x] = s.key;
+        sum[x] = s.sum;
+        total[x] = s.total;
+      }
+      for (int r = -radius; r <= radius; ++r) {
+        if (r != 0) {
+          blurTapOverRow(kernel, k, y, w, axis, r, shader::tsao_blurGauss(r, k), key, sum, total);
+        }
+      }
+      for (int x = 0; x < w; ++x) {
+        const bool background = shader::tsao_isBackground(std::abs(csz.at(x, y)));
+        shader::TsaoBlurState s;
+        s.key = key[x];
+        s.sum = sum[x];
+        s.total = total[x];
+        to.at(x, y) = background ? 1.0f : shader::tsao_blurEnd(s);
       }
     });
   };

@@ -89,10 +89,10 @@ struct GBufferSource::Impl {
       throw std::runtime_error("Embree: rtcNewDevice failed");
     }
     top = rtcNewScene(device);
-    rtcAttachGeometry(top, makeTriangles(s.staticMesh));
+    attach(top, makeTriangles(s.staticMesh));
     for (const MovingObject& m : s.movers) {
       RTCScene sub = rtcNewScene(device);
-      rtcAttachGeometry(sub, makeTriangles(m.mesh));
+      attach(sub, makeTriangles(m.mesh));
       rtcCommitScene(sub);
       RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
       rtcSetGeometryInstancedScene(inst, sub);
@@ -117,6 +117,12 @@ struct GBufferSource::Impl {
     rtcReleaseDevice(device);
   }
 
+  // The scene holds its own reference; ours goes.
+  static void attach(RTCScene scene, RTCGeometry g) {
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+  }
+
   RTCGeometry makeTriangles(const Mesh& mesh) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -134,8 +140,7 @@ struct GBufferSource::Impl {
       idx[3 * i + 2] = mesh.triangles[i].z;
     }
     rtcCommitGeometry(g);
-    RTCGeometry result = g;
-    return result;
+    return g;
   }
 };
 
@@ -157,8 +162,12 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
     return std::pair{glm::lookAt(pose.eye, pose.target, glm::vec3(0.0f, 1.0f, 0.0f)),
                      makeProjection(pose.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, m.convention)};
   };
-  auto [view, proj] = viewOf(frame);
-  auto [prevView, prevProj] = viewOf(prevFrame);
+  const auto current = viewOf(frame);
+  const auto previous = viewOf(prevFrame);
+  const glm::mat4 view = current.first;
+  const glm::mat4 proj = current.second;
+  const glm::mat4 prevView = previous.first;
+  const glm::mat4 prevProj = previous.second;
   out.camera.view = view;
   out.camera.projection = proj;
   out.camera.prevView = prevView;

@@ -47,6 +47,13 @@ struct CpuEffect::Impl {
         im->resize(w, h);
       }
     }
+    // The history exists at every size (zeros until a frame is stored): the temporal step reads
+    // it unconditionally and selects, so it must be addressable even when not valid.
+    for (Image* im : {&historyAo, &historySamples, &historyZ}) {
+      if (im->width != w || im->height != h) {
+        im->resize(w, h);
+      }
+    }
     levels.resize(static_cast<std::size_t>(mipLevels));
     for (int l = 0; l < mipLevels; ++l) {
       Image& im = levels[static_cast<std::size_t>(l)];

@@ -49,10 +49,9 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
       EXPECT_TRUE(fs::exists(out / folder / frameFile(f))) << folder << "/" << frameFile(f);
     }
   }
-  // The demo scores every 3rd frame and the last: frames 0 and 3 of 4.
-  EXPECT_TRUE(fs::exists(out / "reference" / frameFile(0)));
-  EXPECT_FALSE(fs::exists(out / "reference" / frameFile(1)));
-  EXPECT_TRUE(fs::exists(out / "reference" / frameFile(3)));
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_TRUE(fs::exists(out / "reference" / frameFile(f))) << f;
+  }
   EXPECT_TRUE(fs::exists(out / "preview.png"));
   std::ifstream in(out / "report.json");
   nlohmann::json j = nlohmann::json::parse(in);
@@ -66,9 +65,9 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
   ASSERT_EQ(j["per_frame"].size(), 4u);
   for (int f = 0; f < 4; ++f) {
     EXPECT_EQ(j["per_frame"][f]["frame"], f);
-    EXPECT_EQ(j["per_frame"][f]["rmse_converged"].is_null(), f == 1 || f == 2) << f;
+    EXPECT_TRUE(j["per_frame"][f]["rmse_converged"].is_number()) << f;
   }
-  EXPECT_EQ(j["reference_every"], 3);
+  EXPECT_EQ(j["reference_every"], 1);
   const auto& s = j["summary"];
   for (const char* key : {"rmse_converged", "rmse_raw_converged", "taps_per_pixel", "ms_per_frame"}) {
     ASSERT_TRUE(s.contains(key)) << key;
@@ -95,6 +94,19 @@ TEST(Cli, RunAcceptsSettingsAndRecordsThem) {
   EXPECT_FALSE(fs::exists(out / "ao"));
 }
 
+TEST(Cli, ReferenceEveryNthFrameScoresOnlyThoseFrames) {
+  fs::path out = freshDir("cli_every");
+  CliRun r = runTsao("run hall --frames 5 --size 64x36 -q --reference-every 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out / "report.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  for (int f = 0; f < 5; ++f) {
+    // Frames 0, 2, 4 are scored (every 2nd, and the last).
+    EXPECT_EQ(j["per_frame"][f]["rmse_converged"].is_null(), f % 2 == 1) << f;
+    EXPECT_EQ(fs::exists(out / "reference" / ("frame_000" + std::to_string(f) + ".png")), f % 2 == 0) << f;
+  }
+}
+
 TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
   struct Case {
     const char* args;
@@ -110,6 +122,8 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"run hall --backend metal --out /tmp/x", "backend 'metal' is not available"},
       {"run hall --frames 0 --out /tmp/x", "frames 0"},
       {"run hall --depth sideways --out /tmp/x", "--depth 'sideways'"},
+      {"run hall --reference-every 0 --out /tmp/x", "reference every 0 frames"},
+      {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
   };
   for (const Case& c : cases) {
     CliRun r = runTsao(c.args);

@@ -181,9 +181,8 @@ int main(int argc, char** argv) {
   CommonArgs demoArgs;
   CLI::App* demo = app.add_subcommand("demo", "run the effect on the built-in scene 'hall' and write frames, "
                                               "debug views and report.json");
-  // The 256-tap reference costs ~1.5 s a frame at 1280x720 here: every 3rd frame keeps the demo
-  // near 90 s (docs/PERFORMANCE.md).
-  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 3);
+  // The reference on every frame: the demo takes about 70 s here (docs/PERFORMANCE.md).
+  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 1);
 
   CommonArgs runArgs;
   std::string scene = "hall";

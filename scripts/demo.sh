@@ -3,5 +3,5 @@
 # `tsao demo` (default output folder: ./tsao-demo).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/build.sh" tsao_cli
+"$root/scripts/build.sh" --target tsao_cli
 exec "$root/build/release/tsao" demo "$@"

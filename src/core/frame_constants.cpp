@@ -109,7 +109,8 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
       glm::vec4(s.movingSamplesScalar, s.movingSamplesMinSimilarity, s.samplesSmoothing, s.motionMovingThreshold);
 
   k.blurParams = glm::vec4(s.blurSharpness, 0.0f, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
-  float gauss[3 * 4] = {};
+  float gauss[3 * 4] = {};  // TsaoConstants.blurGauss: r = 0..TSAO_MAX_BLUR_RADIUS
+  static_assert(3 * 4 > shader::TSAO_MAX_BLUR_RADIUS);
   float sum = 0.0f;
   for (int t = -s.blurRadius; t <= s.blurRadius; ++t) {
     sum += std::exp(-static_cast<float>(t * t) / (2.0f * s.blurSigma * s.blurSigma));

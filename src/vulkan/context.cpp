@@ -555,7 +555,6 @@ class ContextImpl final : public Context {
     return check(im.terms, "terms", false, {VK_FORMAT_R16G16B16A16_SFLOAT});
   }
 
-  static VkDescriptorImageInfo sampledInfo(VkSampler s, VkImageView v, VkImageLayout l) { return {s, v, l}; }
 
   struct Resource {
     VkDescriptorType type;

@@ -56,8 +56,9 @@ target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # members made the CPU backend faster (272 -> 235 ms at 1080p, docs/PERFORMANCE.md). Public: every translation
 # unit must see the same glm types.
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
-# -fopenmp-simd: honour `#pragma omp simd` (no OpenMP runtime).
-target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd)
+# -fopenmp-simd: honour `#pragma omp simd` (no OpenMP runtime). -fno-math-errno: sqrt becomes an
+# instruction the row loops can vectorize (tsao never reads errno).
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd -fno-math-errno)
 
 if(TSAO_VULKAN)
   find_package(Vulkan REQUIRED)

@@ -62,7 +62,7 @@ TSAO_FN float tsao_mipValue(float selected, float c00, float c10, float c01, flo
 
 // View-space position (right-handed, camera looks down -Z) of a point at screen position
 // `pixelPos` (in pixels, pixel centres at +0.5) and camera distance z.
-TSAO_FN vec3 tsao_viewPosition(vec2 pixelPos, float z, vec4 projInfo) {
+TSAO_FN vec3 tsao_viewPosition(vec2 pixelPos, float z, TSAO_IN(vec4) projInfo) {
   return vec3(z * (pixelPos.x * projInfo.x + projInfo.z), z * (pixelPos.y * projInfo.y + projInfo.w), -z);
 }
 

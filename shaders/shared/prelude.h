@@ -19,7 +19,9 @@
 namespace tsao::shader {
 using namespace glm;  // GLSL's built-in types and functions, by their GLSL names
 }
-#define TSAO_FN inline
+// Always inlined: the CPU backend's row loops vectorize only when the whole per-pixel step is
+// visible to the vectorizer (docs/PERFORMANCE.md).
+#define TSAO_FN __attribute__((always_inline)) inline
 #define TSAO_CONST inline constexpr
 #define TSAO_IN(T) const T&
 #define TSAO_BEGIN namespace tsao::shader {

@@ -44,9 +44,11 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   float prevSamples = valid ? loadedSamples : 0.0f;
   float historyAo = valid ? loadedAo : cur.x;
   vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
-  vec4 cp = k.viewToPrevView * vec4(c.x, c.y, c.z, 1.0f);
+  // This point's distance from the previous camera: row z of viewToPrevView, written out.
+  float prevViewZ = k.viewToPrevView[0].z * c.x + k.viewToPrevView[1].z * c.y + k.viewToPrevView[2].z * c.z +
+                    k.viewToPrevView[3].z;
   float speed = length(vec2(mv.x * size.x, mv.y * size.y));
-  TsaoTemporalTerms t = tsao_temporalBlend(cur.x, cur.y, -cp.z, prevZ, historyAo, prevSamples, speed, valid, k);
+  TsaoTemporalTerms t = tsao_temporalBlend(cur.x, cur.y, -prevViewZ, prevZ, historyAo, prevSamples, speed, valid, k);
   t.depthSim = (!valid && useHistory) ? 0.0f : t.depthSim;
   bool passThrough = !temporal;
   t.depthSim = passThrough ? 1.0f : t.depthSim;

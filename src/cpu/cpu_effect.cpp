@@ -85,13 +85,13 @@ struct CpuEffect::Impl {
     result.samplesSimilarity.pixels = samplesTerm.pixels;
   }
 
-  // The shared temporal step over a row. Shaped for a vectorizer (out of line, restrict-
-  // qualified outputs, a straight-line tsao_temporalAtPixel), but clang 14 does not vectorize
-  // it yet ("could not determine number of loop iterations"); it runs scalar.
-  static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k, int y, int w,
+  // The shared temporal step over a row in SIMD lanes: out of line, restrict-qualified outputs,
+  // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp).
+  __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k, int y, int w,
                           float* __restrict ao, float* __restrict samples, float* __restrict depthSim,
                           float* __restrict velocitySim, float* __restrict similarity) {
     shader::TemporalKernel kern = kern0;
+#pragma omp simd
     for (int x = 0; x < w; ++x) {
       const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
       ao[x] = t.ao;

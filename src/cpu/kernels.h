@@ -63,7 +63,11 @@ struct TemporalKernel {
     return vec2(currentData[i], movingTapsData[i]);
   }
   float tsao_loadCurrentZ(ivec2 p) const { return abs(cszData[p.y * width + p.x]); }
-  vec2 tsao_loadMotion(ivec2 p) const { return motionData[p.y * motionStride + p.x]; }
+  // Component loads: a whole-vec2 load is an aggregate the vectorizer cannot widen.
+  vec2 tsao_loadMotion(ivec2 p) const {
+    const float* m = &motionData[p.y * motionStride + p.x].x;
+    return vec2(m[0], m[1]);
+  }
   vec2 tsao_loadHistory(ivec2 p) const {
     const int i = p.y * width + p.x;
     return vec2(historyAoData[i], historySamplesData[i]);

@@ -31,7 +31,7 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
 // tsao_loadNormal, used when TSAO_OPT_NORMALS_INPUT is set) or reconstructed from level 0.
 TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
   if (tsao_hasFlag(k.options.x, TSAO_OPT_NORMALS_INPUT)) {
-    return normalize(tsao_loadNormal(p));
+    return normalize(tsao_loadNormal(p));  // uniform: a vectorizer unswitches it
   }
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
   ivec2 pl = ivec2(max(p.x - 1, 0), p.y);
@@ -61,7 +61,7 @@ TSAO_FN TsaoAoPixel tsao_aoSetup(ivec2 p, TSAO_IN(TsaoConstants) k) {
   float z = tsao_cszDistance(tsao_loadCsz(p, 0));
   px.background = tsao_isBackground(z);
   px.c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
-  px.n = px.background ? vec3(0.0f, 0.0f, 1.0f) : tsao_pixelNormal(p, px.c, k);
+  px.n = tsao_pixelNormal(p, px.c, k);  // finite and unused on background pixels
   px.ssRadius = px.background ? 0.0f : k.aoPattern.x * k.aoParams.x / z;
   return px;
 }

@@ -76,18 +76,19 @@ TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3
   vec3 dr = right - c;
   vec3 du = c - up;
   vec3 dd = down - c;
-  vec3 dx = abs(dr.z) < 0.999f * abs(dl.z) ? dr : dl;
-  vec3 dy = abs(dd.z) < 0.999f * abs(du.z) ? dd : du;
+  // Component-wise selects (no whole-vector select or early return), so that CPU row loops
+  // vectorize; the same values as choosing whole vectors.
+  bool useRight = abs(dr.z) < 0.999f * abs(dl.z);
+  bool useDown = abs(dd.z) < 0.999f * abs(du.z);
+  vec3 dx = vec3(useRight ? dr.x : dl.x, useRight ? dr.y : dl.y, useRight ? dr.z : dl.z);
+  vec3 dy = vec3(useDown ? dd.x : du.x, useDown ? dd.y : du.y, useDown ? dd.z : du.z);
   vec3 n = cross(dy, dx);
   float len = length(n);
-  if (!(len > 0.0f)) {
-    return vec3(0.0f, 0.0f, 1.0f);
-  }
-  n = n / len;
-  if (dot(n, c) > 0.0f) {
-    n = -n;
-  }
-  return n;
+  bool degenerate = !(len > 0.0f);
+  float inv = degenerate ? 0.0f : 1.0f / len;
+  n = vec3(degenerate ? 0.0f : n.x * inv, degenerate ? 0.0f : n.y * inv, degenerate ? 1.0f : n.z * inv);
+  float facing = dot(n, c) > 0.0f ? -1.0f : 1.0f;
+  return vec3(n.x * facing, n.y * facing, n.z * facing);
 }
 
 // Camera-only motion vector (UV units, uv_prev = uv + mv) of a static point at view position c.

@@ -52,16 +52,12 @@ TSAO_FN vec2 tsao_cosSin(float a) {
   float r2 = r * r;
   float s = r * (1.0f + r2 * (-1.0f / 6.0f + r2 * (1.0f / 120.0f + r2 * (-1.0f / 5040.0f + r2 * (1.0f / 362880.0f)))));
   float c = 1.0f + r2 * (-0.5f + r2 * (1.0f / 24.0f + r2 * (-1.0f / 720.0f + r2 * (1.0f / 40320.0f + r2 * (-1.0f / 3628800.0f)))));
+  // Quarter turns q: (c, s), (-s, c), (-c, -s), (s, -c); scalar selects, so it vectorizes.
   int quadrant = int(q) & 3;
-  vec2 cs = vec2(c, s);
-  if (quadrant == 1) {
-    cs = vec2(-s, c);
-  } else if (quadrant == 2) {
-    cs = vec2(-c, -s);
-  } else if (quadrant == 3) {
-    cs = vec2(s, -c);
-  }
-  return cs;
+  bool swap = (quadrant & 1) != 0;
+  float cc = swap ? s : c;
+  float ss = swap ? c : s;
+  return vec2((quadrant == 1 || quadrant == 2) ? -cc : cc, quadrant >= 2 ? -ss : ss);
 }
 
 // The bits of a float as an int: GLSL's floatBitsToInt.

@@ -25,7 +25,10 @@ struct AoKernel {
 
   float tsao_loadCsz(ivec2 t, int mip) const { return data[offset[mip] + t.y * width[mip] + t.x]; }
   ivec2 tsao_mipSize(int mip) const { return ivec2(width[mip], height[mip]); }
-  vec3 tsao_loadNormal(ivec2 p) const { return normals->at(p.x, p.y); }
+  vec3 tsao_loadNormal(ivec2 p) const {  // component loads (see TemporalKernel::tsao_loadMotion)
+    const float* n = &normals->at(p.x, p.y).x;
+    return vec3(n[0], n[1], n[2]);
+  }
 
 #include "shared/ao_taps.h"
 };

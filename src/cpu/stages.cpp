@@ -165,6 +165,41 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
   }
 }
 
+// The per-pixel set-up of one row (tsao_aoSetup, the tap pattern, tsao_aoBegin), shaped like
+// tapsOverRow. kEffect: the effect's per-pixel pattern, else `fixed` at every pixel.
+template <bool kEffect>
+__attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k, int y, int w,
+                                               shader::TsaoTapPattern fixed, float* __restrict cx, float* __restrict cy,
+                                               float* __restrict cz, float* __restrict nx, float* __restrict ny,
+                                               float* __restrict nz, float* __restrict radius,
+                                               float* __restrict radiusOffset, float* __restrict dx,
+                                               float* __restrict dy, float* __restrict sum, float* __restrict moving,
+                                               float* __restrict mipSum, float* __restrict background) {
+  shader::AoKernel kern = kern0;
+  // Not vectorized yet: with `omp simd` clang 14 reports "could not determine number of loop
+  // iterations" for this loop (and the forced pragma fails the build), so it runs scalar.
+  for (int x = 0; x < w; ++x) {
+    const ivec2 p(x, y);
+    const shader::TsaoAoPixel px = kern.tsao_aoSetup(p, k);
+    const shader::TsaoTapPattern pat = kEffect ? shader::tsao_effectPattern(p, k) : fixed;
+    const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
+    cx[x] = px.c.x;
+    cy[x] = px.c.y;
+    cz[x] = px.c.z;
+    nx[x] = px.n.x;
+    ny[x] = px.n.y;
+    nz[x] = px.n.z;
+    radius[x] = px.ssRadius;
+    radiusOffset[x] = pat.radiusOffset;
+    background[x] = px.background ? 1.0f : 0.0f;
+    dx[x] = s.dir.x;
+    dy[x] = s.dir.y;
+    sum[x] = s.sum;
+    moving[x] = s.moving;
+    mipSum[x] = s.mipSum;
+  }
+}
+
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
   // One flat copy of the chain (1.33x level 0) for the vectorized tap loop.
@@ -211,25 +246,12 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     float* __restrict moving = rows[11].data();
     float* __restrict mipSum = rows[12].data();
     float* __restrict background = rows[13].data();
-    for (int x = 0; x < w; ++x) {
-      const ivec2 p(x, y);
-      const shader::TsaoAoPixel px = kern.tsao_aoSetup(p, k);
-      const shader::TsaoTapPattern pat = fixedPattern ? *fixedPattern : shader::tsao_effectPattern(p, k);
-      const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
-      cx[x] = px.c.x;
-      cy[x] = px.c.y;
-      cz[x] = px.c.z;
-      nx[x] = px.n.x;
-      ny[x] = px.n.y;
-      nz[x] = px.n.z;
-      radius[x] = px.ssRadius;
-      radiusOffset[x] = pat.radiusOffset;
-      background[x] = px.background ? 1.0f : 0.0f;
-      dx[x] = s.dir.x;
-      dy[x] = s.dir.y;
-      sum[x] = s.sum;
-      moving[x] = s.moving;
-      mipSum[x] = s.mipSum;
+    if (fixedPattern != nullptr) {
+      setupRow<false>(kern, k, y, w, *fixedPattern, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
+                      mipSum, background);
+    } else {
+      setupRow<true>(kern, k, y, w, shader::TsaoTapPattern{}, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum,
+                     moving, mipSum, background);
     }
     tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
                 mipSum);

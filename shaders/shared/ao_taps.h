@@ -42,7 +42,7 @@ TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
   vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pr, 0)), k.projInfo);
   vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pu, 0)), k.projInfo);
   vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pd, 0)), k.projInfo);
-  return tsao_reconstructNormal(c, left, right, up, down);
+  return tsao_reconstructNormal(c, left, right, up, down, p.x == 0, p.x == last.x, p.y == 0, p.y == last.y);
 }
 
 // Visibility at a pixel whose view position is c and normal n, from taps of `pattern`.

@@ -72,7 +72,9 @@ TSAO_FN vec3 tsao_viewPosition(vec2 pixelPos, float z, TSAO_IN(vec4) projInfo) {
 // arithmetic (a pixel on a symmetric crease), rounding would otherwise pick either side, and
 // CPU and GPU round differently. At the image border the inner side is used, so that no
 // pixel gets the degenerate fallback normal (whose AO depends on rounding).
-TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3 down) {
+// atLeft..atBottom: the pixel is on that image border, so that neighbour is the pixel itself.
+TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3 down, bool atLeft, bool atRight,
+                                    bool atTop, bool atBottom) {
   vec3 dl = c - left;
   vec3 dr = right - c;
   vec3 du = c - up;
@@ -80,10 +82,8 @@ TSAO_FN vec3 tsao_reconstructNormal(vec3 c, vec3 left, vec3 right, vec3 up, vec3
   // Component-wise selects (no whole-vector select or early return), so that CPU row loops
   // vectorize; the same values as choosing whole vectors.
   // At an image border one neighbour is the pixel itself (a zero difference): use the other.
-  bool leftZero = dot(dl, dl) == 0.0f;
-  bool upZero = dot(du, du) == 0.0f;
-  bool useRight = leftZero || (abs(dr.z) < 0.999f * abs(dl.z) && dot(dr, dr) > 0.0f);
-  bool useDown = upZero || (abs(dd.z) < 0.999f * abs(du.z) && dot(dd, dd) > 0.0f);
+  bool useRight = atLeft || (!atRight && abs(dr.z) < 0.999f * abs(dl.z));
+  bool useDown = atTop || (!atBottom && abs(dd.z) < 0.999f * abs(du.z));
   vec3 dx = vec3(useRight ? dr.x : dl.x, useRight ? dr.y : dl.y, useRight ? dr.z : dl.z);
   vec3 dy = vec3(useDown ? dd.x : du.x, useDown ? dd.y : du.y, useDown ? dd.z : du.z);
   vec3 n = cross(dy, dx);

@@ -30,7 +30,6 @@ struct CpuEffect::Impl {
   std::vector<Image> levels;  // CSZ mip chain
   Image linearAo;             // this frame's accumulation input (tsao_accumulationInput)
   Image accumulated;          // temporal output before the blur
-  Image samplesTerm;          // this frame's smoothed dangerous-samples term
   Image blurTmp;
   // History: the previous frame's AO, samples term and camera distance.
   Image historyAo;
@@ -42,7 +41,7 @@ struct CpuEffect::Impl {
   void allocate(int w, int h, int mipLevels) {
     for (Image* im : {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
                       &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
-                      &result.mipLevel, &linearAo, &accumulated, &samplesTerm, &blurTmp}) {
+                      &result.mipLevel, &linearAo, &accumulated, &blurTmp}) {
       if (im->width != w || im->height != h) {
         im->resize(w, h);
       }
@@ -78,11 +77,10 @@ struct CpuEffect::Impl {
     kernel.width = k.size.x;
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
-      temporalRow(kernel, k, y, k.size.x, accumulated.pixels.data() + row, samplesTerm.pixels.data() + row,
+      temporalRow(kernel, k, y, k.size.x, accumulated.pixels.data() + row, result.samplesSimilarity.pixels.data() + row,
                   result.depthSimilarity.pixels.data() + row, result.velocitySimilarity.pixels.data() + row,
                   result.similarity.pixels.data() + row);
     });
-    result.samplesSimilarity.pixels = samplesTerm.pixels;
   }
 
   // The shared temporal step over a row in SIMD lanes: out of line, restrict-qualified outputs,
@@ -105,7 +103,7 @@ struct CpuEffect::Impl {
   void storeHistory(const Settings& s) {
     const Image& ao = s.blurHistory ? result.ao : accumulated;
     historyAo = ao;
-    historySamples = samplesTerm;
+    historySamples = result.samplesSimilarity;
     const Image& csz = levels[0];
     historyZ.resize(csz.width, csz.height);
     for (std::size_t i = 0; i < csz.pixels.size(); ++i) {

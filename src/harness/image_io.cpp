@@ -21,11 +21,4 @@ Status writeGreyPng(const std::filesystem::path& path, const Image& image, float
   return {};
 }
 
-Status writeRgbPng(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
-  if (stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3) == 0) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
-  }
-  return {};
-}
-
 }  // namespace tsao::harness

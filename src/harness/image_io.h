@@ -10,8 +10,6 @@ namespace tsao::harness {
 
 // Writes `image` as 8-bit grey, mapping [lo, hi] to [0, 255]. Fails with a message naming the path.
 Status writeGreyPng(const std::filesystem::path& path, const Image& image, float lo = 0.0f, float hi = 1.0f);
-// Writes an RGB8 buffer (width * height * 3 bytes).
-Status writeRgbPng(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 
 }  // namespace tsao::harness
 

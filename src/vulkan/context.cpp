@@ -26,9 +26,7 @@ std::string vkError(VkResult r, std::string_view what) {
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  VkImageView full = VK_NULL_HANDLE;     // all levels
-  std::vector<VkImageView> levels;       // one view per level (storage writes)
-  std::uint32_t levelCount = 1;
+  VkImageView view = VK_NULL_HANDLE;  // one level: the CSZ mips share an atlas (docs/VULKAN.md)
 };
 
 struct Buffer {
@@ -168,10 +166,10 @@ class ContextImpl final : public Context {
       name(VK_OBJECT_TYPE_QUERY_POOL, queries_, "tsao.timestamps");
     }
     // 1x1 stand-ins for optional inputs the frame does not give.
-    if (Status st = makeImage(1, 1, 1, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, dummyMask_, "tsao.dummy_mask"); !st) {
+    if (Status st = makeImage(1, 1, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, dummyMask_, "tsao.dummy_mask"); !st) {
       return st;
     }
-    if (Status st = makeImage(1, 1, 1, VK_FORMAT_R16G16B16A16_SFLOAT,
+    if (Status st = makeImage(1, 1, VK_FORMAT_R16G16B16A16_SFLOAT,
                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT, dummyColor_, "tsao.dummy_rgba");
         !st) {
       return st;
@@ -192,20 +190,20 @@ class ContextImpl final : public Context {
     const VkImageUsageFlags su =
         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     for (int i = 0; i < 2; ++i) {
-      if (Status st = makeImage(static_cast<std::uint32_t>(atlas.x), static_cast<std::uint32_t>(atlas.y), 1,
+      if (Status st = makeImage(static_cast<std::uint32_t>(atlas.x), static_cast<std::uint32_t>(atlas.y),
                                 VK_FORMAT_R32_SFLOAT, su, csz_[i], fmt::format("tsao.csz_atlas[{}]", i));
           !st) {
         return st;
       }
-      if (Status st = makeImage(w, h, 1, VK_FORMAT_R16G16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
+      if (Status st = makeImage(w, h, VK_FORMAT_R16G16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
           !st) {
         return st;
       }
     }
-    if (Status st = makeImage(w, h, 1, VK_FORMAT_R16G16B16A16_SFLOAT, su, rawAo_, "tsao.raw_ao"); !st) {
+    if (Status st = makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, rawAo_, "tsao.raw_ao"); !st) {
       return st;
     }
-    if (Status st = makeImage(w, h, 1, VK_FORMAT_R16_SFLOAT, su, blurTmp_, "tsao.blur_tmp"); !st) {
+    if (Status st = makeImage(w, h, VK_FORMAT_R16_SFLOAT, su, blurTmp_, "tsao.blur_tmp"); !st) {
       return st;
     }
     needsInit_ = true;
@@ -273,24 +271,24 @@ class ContextImpl final : public Context {
     // 1. CSZ.
     dispatch(cmd, pipes_[Shader::Csz], width_, height_,
              {sampled(images.depth.view, ro), sampled(images.motion.view, ro),
-              sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.full,
+              sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view,
                       images.movingMask.view ? ro : gen),
-              storage(csz_[cur].levels[0])},
+              storage(csz_[cur].view)},
              nullptr, 0);
     computeBarrier(cmd);
     stamp(cmd, slot, 1);
     // 2. Mips, one level a dispatch, in the atlas.
     for (std::int32_t l = 1; l < k.size.z; ++l) {
       dispatch(cmd, pipes_[Shader::Mip], std::max(1u, width_ >> l), std::max(1u, height_ >> l),
-               {storage(csz_[cur].full)}, &l, sizeof l);
+               {storage(csz_[cur].view)}, &l, sizeof l);
       computeBarrier(cmd);
     }
     stamp(cmd, slot, 2);
     // 3. AO taps.
     dispatch(cmd, pipes_[Shader::Ao], width_, height_,
-             {storage(csz_[cur].full),
-              sampled(images.normals.view ? images.normals.view : dummyColor_.full, images.normals.view ? ro : gen),
-              storage(rawAo_.full), storageBuffer(taps_.buffer)},
+             {storage(csz_[cur].view),
+              sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen),
+              storage(rawAo_.view), storageBuffer(taps_.buffer)},
              &slot, sizeof slot);
     computeBarrier(cmd);
     stamp(cmd, slot, 3);
@@ -298,9 +296,9 @@ class ContextImpl final : public Context {
     const std::uint32_t writeTerms = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
     if (settings.temporal) {
       dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
-               {storage(rawAo_.full), storage(csz_[cur].full), sampled(images.motion.view, ro),
-                storage(history_[prev].full), storage(csz_[prev].full), storage(history_[cur].full),
-                storage(images.terms.view ? images.terms.view : dummyColor_.full)},
+               {storage(rawAo_.view), storage(csz_[cur].view), sampled(images.motion.view, ro),
+                storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
+                storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                &writeTerms, sizeof writeTerms);
       computeBarrier(cmd);
     }
@@ -310,23 +308,23 @@ class ContextImpl final : public Context {
     const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;
     const bool r16 = images.output.format == VK_FORMAT_R16_SFLOAT;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
-    const VkImageView blurIn = settings.temporal ? history_[cur].full : rawAo_.full;
+    const VkImageView blurIn = settings.temporal ? history_[cur].view : rawAo_.view;
     const bool fused =
         info_.fusedBlur && settings.temporal && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
       dispatch(cmd, pipes_[s2d], width_, height_,
-               {storage(blurIn), storage(csz_[cur].full), storage(images.output.view)}, &radius, sizeof radius);
+               {storage(blurIn), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
     } else {
       // The x pass reads the history (RG16F) or, without accumulation, the raw AO (RGBA16F).
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
       dispatch(cmd, pipes_[sx], width_, height_,
-               {storage(blurIn), storage(csz_[cur].full), storage(blurTmp_.full)}, &xRadius, sizeof xRadius);
+               {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view)}, &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
       dispatch(cmd, pipes_[sy], width_, height_,
-               {storage(blurTmp_.full), storage(csz_[cur].full), storage(images.output.view)}, &radius,
+               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view)}, &radius,
                sizeof radius);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
@@ -380,13 +378,13 @@ class ContextImpl final : public Context {
     return -1;
   }
 
-  Status makeImage(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat format, VkImageUsageFlags usage,
+  Status makeImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
                    Image& out, const std::string& label) {
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.imageType = VK_IMAGE_TYPE_2D;
     ci.format = format;
     ci.extent = {w, h, 1};
-    ci.mipLevels = levels;
+    ci.mipLevels = 1;
     ci.arrayLayers = 1;
     ci.samples = VK_SAMPLE_COUNT_1_BIT;
     ci.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -408,26 +406,16 @@ class ContextImpl final : public Context {
       return Status::error(vkError(r, "vkAllocateMemory " + label));
     }
     fn_.vkBindImageMemory(dev(), out.image, out.memory, 0);
-    out.levelCount = levels;
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image;
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
     vi.format = format;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
-    if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &out.full); r != VK_SUCCESS) {
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &out.view); r != VK_SUCCESS) {
       return Status::error(vkError(r, "vkCreateImageView " + label));
     }
     name(VK_OBJECT_TYPE_IMAGE, out.image, label);
-    name(VK_OBJECT_TYPE_IMAGE_VIEW, out.full, label + ".all");
-    for (std::uint32_t l = 0; l < levels; ++l) {
-      vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, l, 1, 0, 1};
-      VkImageView v = VK_NULL_HANDLE;
-      if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &v); r != VK_SUCCESS) {
-        return Status::error(vkError(r, "vkCreateImageView " + label));
-      }
-      name(VK_OBJECT_TYPE_IMAGE_VIEW, v, fmt::format("{}.level{}", label, l));
-      out.levels.push_back(v);
-    }
+    name(VK_OBJECT_TYPE_IMAGE_VIEW, out.view, label);
     allImages_.push_back(&out);
     return {};
   }
@@ -634,7 +622,7 @@ class ContextImpl final : public Context {
       b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
       b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
       b.image = im->image;
-      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, im->levelCount, 0, 1};
+      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       barriers.push_back(b);
     }
     fn_.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0,
@@ -681,11 +669,7 @@ class ContextImpl final : public Context {
   }
 
   void destroyImage(Image& im) {
-    for (VkImageView v : im.levels) {
-      fn_.vkDestroyImageView(dev(), v, alloc());
-    }
-    im.levels.clear();
-    if (im.full) fn_.vkDestroyImageView(dev(), im.full, alloc());
+    if (im.view) fn_.vkDestroyImageView(dev(), im.view, alloc());
     if (im.image) fn_.vkDestroyImage(dev(), im.image, alloc());
     if (im.memory) fn_.vkFreeMemory(dev(), im.memory, alloc());
     im = Image{};

@@ -127,6 +127,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/lab_scenes.cpp
     src/harness/gbuffer.cpp
     src/harness/image_io.cpp
+    src/harness/report_html.cpp
     src/harness/metrics.cpp
     src/harness/sequence_runner.cpp
     src/harness/progress.cpp)

@@ -59,14 +59,17 @@ struct CommonArgs {
   bool noMask = false;
   int device = -1;
   bool validation = false;
+  int truthRays = 256;
+  int truthEvery = 8;
+  bool noHtml = false;
 };
 
 void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int defaultFrames,
-               const std::string& defaultOut, int defaultReferenceEvery) {
+               const std::string& defaultOut, int defaultTruthEvery) {
   a.size = defaultSize;
   a.frames = defaultFrames;
   a.out = defaultOut;
-  a.referenceEvery = defaultReferenceEvery;
+  a.truthEvery = defaultTruthEvery;
   app->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
   app->add_option("--frames", a.frames, "number of frames")->capture_default_str();
   app->add_option("--backend", a.backend, "effect backend: cpu or vulkan")->capture_default_str();
@@ -78,8 +81,14 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
       ->capture_default_str();
   app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
   app->add_option("--reference-every", a.referenceEvery,
-                  "compute the reference (and score RMSE) on every Nth frame and the last")
+                  "compute the reference (and score RMSE) on every Nth frame and the last; flicker, "
+                  "ghosting and disocclusion error need 1")
       ->capture_default_str();
+  app->add_option("--truth-rays", a.truthRays, "rays per pixel of the ray-traced ground truth (a multiple of 8)")
+      ->capture_default_str();
+  app->add_option("--truth-every", a.truthEvery, "ray-trace the ground truth on every Nth frame and the last; 0: never")
+      ->capture_default_str();
+  app->add_flag("--no-html", a.noHtml, "do not write report.html");
   app->add_flag("--no-images", a.noImages, "write report.json only, no PNG frames");
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
@@ -97,6 +106,9 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   o.referenceTaps = a.referenceTaps;
   o.referenceEvery = a.referenceEvery;
   o.writeImages = !a.noImages;
+  o.writeHtml = !a.noHtml;
+  o.truthRays = a.truthRays;
+  o.truthEvery = a.truthEvery;
   o.progress = !a.quiet;
   o.inputNormals = a.inputNormals;
   o.movingMask = !a.noMask;
@@ -118,10 +130,37 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   return tsao::harness::checkRunOptions(o);
 }
 
+std::string number(const nlohmann::json& v, const char* format = "{:.4f}") {
+  return v.is_number() ? fmt::format(fmt::runtime(format), v.get<double>()) : std::string("-");
+}
+
+void printComparison(const nlohmann::json& comparison) {
+  fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", "configuration", "taps/px", "ms/frame",
+             "rmse_conv", "rmse_rt", "flicker", "ghosting", "disocc", "conv");
+  for (const auto& c : comparison["configs"]) {
+    const auto& s = c["summary"];
+    fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", c["name"].get<std::string>(),
+               number(s["taps_per_pixel"], "{:.2f}"), number(s["ms_per_frame"], "{:.2f}"), number(s["rmse_converged"]),
+               number(s["rmse_raytraced"]), number(s["flicker"]), number(s["ghosting"]),
+               number(s["disocclusion_error"]), number(s["convergence_frames"], "{:.1f}"));
+  }
+}
+
 int runAndSummarize(const RunOptions& o) {
   nlohmann::json report;
-  if (Status st = tsao::harness::runSequence(o, report); !st) {
+  nlohmann::json comparison;
+  if (Status st = tsao::harness::runSequence(o, report, comparison); !st) {
     return fail(st.message());
+  }
+  if (comparison["configs"].size() > 1) {
+    fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", o.scene, o.width, o.height, o.frames, o.backend,
+               report["device"].get<std::string>());
+    printComparison(comparison);
+    fmt::print("  comparison              {}\n", (o.out / "compare.json").string());
+    if (o.writeHtml) {
+      fmt::print("  report                  {}\n", (o.out / "report.html").string());
+    }
+    return 0;
   }
   const auto& s = report["summary"];
   fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", o.scene, o.width, o.height, o.frames, o.backend,
@@ -132,7 +171,14 @@ int runAndSummarize(const RunOptions& o) {
   fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+, every {}\n",
              s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(),
              s["rmse_first_frame"].get<int>(), o.referenceEvery);
+  fmt::print("  RMSE vs ray-traced      {} (obscurance), {} (visibility)\n", number(s["rmse_raytraced"]),
+             number(s["rmse_raytraced_visibility"]));
+  fmt::print("  flicker {}, ghosting {}, disocclusion error {}, convergence frames {}\n", number(s["flicker"]),
+             number(s["ghosting"]), number(s["disocclusion_error"]), number(s["convergence_frames"], "{:.1f}"));
   fmt::print("  report                  {}\n", (o.out / "report.json").string());
+  if (o.writeHtml) {
+    fmt::print("  report page             {}\n", (o.out / "report.html").string());
+  }
   if (o.writeImages) {
     fmt::print("  preview                 {}\n", (o.out / "preview.png").string());
   }
@@ -181,14 +227,25 @@ int main(int argc, char** argv) {
   CommonArgs demoArgs;
   CLI::App* demo = app.add_subcommand("demo", "run the effect on the built-in scene 'hall' and write frames, "
                                               "debug views and report.json");
-  // The reference on every frame: the demo takes about 70 s here (docs/PERFORMANCE.md).
-  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 1);
+  // The reference on every frame and the ray-traced truth on every 24th: docs/PERFORMANCE.md
+  // has how long the demo takes.
+  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 24);
 
   CommonArgs runArgs;
   std::string scene = "hall";
   CLI::App* run = app.add_subcommand("run", "run the effect on a scene with chosen settings");
   run->add_option("scene", scene, "scene name (built-in: hall)")->capture_default_str();
-  addCommon(run, runArgs, "640x360", 32, "tsao-run", 1);
+  addCommon(run, runArgs, "640x360", 32, "tsao-run", 8);
+
+  CommonArgs compareArgs;
+  std::string presets;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "run several configurations on the same frames of the built-in scene and compare their cost, "
+                 "error, flicker and ghosting (compare.json, report.html)");
+  addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
+  compare->add_option("--presets", presets, "comma-separated presets (default: all; `tsao compare --list` names them)");
+  bool listPresets = false;
+  compare->add_flag("--list", listPresets, "list the presets and what each changes, then exit");
 
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
   int infoDevice = -1;
@@ -214,10 +271,56 @@ int main(int argc, char** argv) {
     return printInfo(infoDevice);
   }
 
+  if (compare->parsed() && listPresets) {
+    const nlohmann::json defaults = tsao::harness::settingsJson(tsao::Settings{});
+    for (const auto& p : tsao::harness::comparePresets()) {
+      std::vector<std::string> changes;
+      for (const auto& [k, v] : tsao::harness::settingsJson(p.settings).items()) {
+        if (defaults[k] != v) {
+          changes.push_back(k + "=" + v.dump());
+        }
+      }
+      fmt::print("{:<26} {}\n", p.name, changes.empty() ? "the defaults" : fmt::format("{}", fmt::join(changes, " ")));
+    }
+    return 0;
+  }
+
   const bool isDemo = demo->parsed();
+  const CommonArgs& args = isDemo ? demoArgs : compare->parsed() ? compareArgs : runArgs;
   RunOptions options;
-  if (Status st = toOptions(isDemo ? demoArgs : runArgs, isDemo ? "hall" : scene, options); !st) {
+  if (Status st = toOptions(args, isDemo || compare->parsed() ? "hall" : scene, options); !st) {
     return fail(st.message());
+  }
+  std::vector<std::string> chosen;
+  if (isDemo) {
+    chosen = {"seed", "sao", "seed-no-temporal"};  // the demo's report compares the article with what it replaced
+  } else if (compare->parsed()) {
+    std::string rest = presets;
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      chosen.push_back(rest.substr(0, comma));
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+    if (chosen.empty()) {
+      for (const auto& p : tsao::harness::comparePresets()) {
+        chosen.push_back(p.name);
+      }
+    }
+  }
+  for (const std::string& name : chosen) {
+    tsao::harness::NamedConfig config;
+    if (Status st = tsao::harness::findPreset(name, config); !st) {
+      return fail("--presets: " + st.message());
+    }
+    // --set applies on top of every preset.
+    for (const std::string& kv : args.sets) {
+      const auto eq = kv.find('=');
+      (void)tsao::setSetting(config.settings, kv.substr(0, eq), kv.substr(eq + 1));  // checked in toOptions
+    }
+    if (Status st = config.settings.validate(); !st) {
+      return fail(fmt::format("preset '{}' with --set: {}", name, st.message()));
+    }
+    options.configs.push_back(config);
   }
   return runAndSummarize(options);
 }

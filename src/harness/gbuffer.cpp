@@ -10,6 +10,108 @@
 #include <tbb/parallel_for.h>
 
 namespace tsao::harness {
+namespace {
+
+// Rays start this far above the surface (metres) so that they do not hit it again.
+constexpr float kRayOffset = 1e-3f;
+
+// An orthonormal basis around unit n (Duff et al., "Building an Orthonormal Basis, Revisited").
+void basisAround(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+float unitFloat(std::uint32_t bits) { return static_cast<float>(bits >> 8) * 0x1p-24f; }
+
+float radicalInverse2(std::uint32_t i) {
+  i = (i << 16) | (i >> 16);
+  i = ((i & 0x00ff00ffu) << 8) | ((i & 0xff00ff00u) >> 8);
+  i = ((i & 0x0f0f0f0fu) << 4) | ((i & 0xf0f0f0f0u) >> 4);
+  i = ((i & 0x33333333u) << 2) | ((i & 0xccccccccu) >> 2);
+  i = ((i & 0x55555555u) << 1) | ((i & 0xaaaaaaaau) >> 1);
+  return static_cast<float>(i) * 0x1p-32f;
+}
+
+// The ground truth at one point: (visibility, obscurance, their standard errors). Rays are a
+// Hammersley set mapped to the cosine-weighted hemisphere, shifted per point by `seed`
+// (Cranley-Patterson rotation), traced eight at a time.
+glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o) {
+  glm::vec3 t;
+  glm::vec3 b;
+  basisAround(n, t, b);
+  const float shiftX = unitFloat(hash32(seed));
+  const float shiftY = unitFloat(hash32(seed ^ 0x9e3779b9u));
+  const glm::vec3 org = p + n * kRayOffset;
+  const float r2 = o.radius * o.radius;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  alignas(32) const int valid[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  double hits = 0.0;
+  double obscured = 0.0;
+  double obscuredSq = 0.0;
+  for (int first = 0; first < o.rays; first += 8) {
+    RTCRayHit8 rh;
+    for (int lane = 0; lane < 8; ++lane) {
+      const auto i = static_cast<std::uint32_t>(first + lane);
+      float u = (static_cast<float>(i) + 0.5f) / static_cast<float>(o.rays) + shiftX;
+      float v = radicalInverse2(i) + shiftY;
+      u -= std::floor(u);
+      v -= std::floor(v);
+      const float radial = std::sqrt(u);
+      const float phi = 6.28318530718f * v;
+      const glm::vec3 d = t * (radial * std::cos(phi)) + b * (radial * std::sin(phi)) +
+                          n * std::sqrt(std::max(0.0f, 1.0f - u));
+      rh.ray.org_x[lane] = org.x;
+      rh.ray.org_y[lane] = org.y;
+      rh.ray.org_z[lane] = org.z;
+      rh.ray.dir_x[lane] = d.x;
+      rh.ray.dir_y[lane] = d.y;
+      rh.ray.dir_z[lane] = d.z;
+      rh.ray.tnear[lane] = 0.0f;
+      rh.ray.tfar[lane] = o.radius;
+      rh.ray.time[lane] = 0.0f;
+      rh.ray.mask[lane] = 0xFFFFFFFFu;
+      rh.ray.id[lane] = i;
+      rh.ray.flags[lane] = 0;
+      rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene, &ctx, &rh);
+    for (int lane = 0; lane < 8; ++lane) {
+      if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
+        continue;
+      }
+      const float dist = rh.ray.tfar[lane];
+      const float f = std::max(0.0f, 1.0f - dist * dist / r2);
+      const double rho = static_cast<double>(f) * f * f;
+      hits += 1.0;
+      obscured += rho;
+      obscuredSq += rho * rho;
+    }
+  }
+  const double count = o.rays;
+  const double hitMean = hits / count;
+  const double obsMean = obscured / count;
+  // Sample variances (Bessel-corrected), then the standard error of each mean.
+  const double hitVar = hitMean * (1.0 - hitMean) * count / (count - 1.0);
+  const double obsVar = std::max(0.0, obscuredSq / count - obsMean * obsMean) * count / (count - 1.0);
+  return {static_cast<float>(1.0 - hitMean), static_cast<float>(1.0 - obsMean),
+          static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))};
+}
+
+}  // namespace
 
 bool parseDepthConvention(std::string_view text, DepthConvention& out) {
   if (text == "standard") {
@@ -82,6 +184,7 @@ struct GBufferSource::Impl {
   std::vector<RTCScene> moverScenes;
   std::vector<RTCGeometry> instances;
   std::vector<unsigned> instanceIds;
+  std::vector<glm::vec4> moverBounds;  // object-space bounding sphere of each mover
 
   Impl(const Scene& s, DepthConvention c) : scene(s), convention(c) {
     device = rtcNewDevice(nullptr);
@@ -102,6 +205,7 @@ struct GBufferSource::Impl {
       instanceIds.push_back(rtcAttachGeometry(top, inst));
       moverScenes.push_back(sub);
       instances.push_back(inst);
+      moverBounds.push_back(boundingSphere(m.mesh));
     }
     rtcCommitScene(top);
   }
@@ -115,6 +219,21 @@ struct GBufferSource::Impl {
     }
     rtcReleaseScene(top);
     rtcReleaseDevice(device);
+  }
+
+  static glm::vec4 boundingSphere(const Mesh& mesh) {
+    glm::vec3 lo(1e30f);
+    glm::vec3 hi(-1e30f);
+    for (const glm::vec3& p : mesh.positions) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const glm::vec3 c = 0.5f * (lo + hi);
+    float r = 0.0f;
+    for (const glm::vec3& p : mesh.positions) {
+      r = std::max(r, glm::length(p - c));
+    }
+    return {c, r};
   }
 
   // The scene holds its own reference; ours goes.
@@ -185,6 +304,12 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
     rtcCommitGeometry(m.instances[i]);
   }
   rtcCommitScene(m.top);
+  out.moverTransforms = cur;
+  out.moverSpheres.clear();
+  for (std::size_t i = 0; i < cur.size(); ++i) {  // rigid transforms: the radius is kept
+    const glm::vec4 b = m.moverBounds[i];
+    out.moverSpheres.emplace_back(glm::vec3(cur[i] * glm::vec4(glm::vec3(b), 1.0f)), b.w);
+  }
 
   out.width = width;
   out.height = height;
@@ -194,6 +319,8 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
   out.moving.assign(n, 0);
   out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
   out.viewDepth.assign(n, 0.0f);
+  out.position.assign(n, glm::vec3(0.0f));
+  out.object.assign(n, 0);
 
   const glm::mat4 invView = glm::inverse(view);
   const glm::mat4 prevViewProj = prevProj * prevView;
@@ -247,6 +374,7 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
           prevP = glm::vec3(prev[k] * (inv * glm::vec4(p, 1.0f)));
           ng = glm::transpose(glm::mat3(inv)) * ng;
           out.moving[i] = 1;
+          out.object[i] = static_cast<std::uint16_t>(k + 1);
         }
         glm::vec3 nView = glm::normalize(glm::mat3(view) * ng);
         if (glm::dot(nView, dirView) > 0.0f) {
@@ -254,12 +382,49 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
         }
         out.normals[i] = nView;
         out.viewDepth[i] = z;
+        out.position[i] = p;
         // Hardware depth of view distance z: ndc z = (P22 * -z + P32) / z.
         const double d = (-static_cast<double>(proj[2][2]) * z + proj[3][2]) / z;
         out.depth[i] = static_cast<float>(std::clamp(d, 0.0, 1.0));
         const glm::vec4 clip = prevViewProj * glm::vec4(prevP, 1.0f);
         const glm::vec2 prevUv = (glm::vec2(clip) / clip.w) * 0.5f + 0.5f;
         out.motion[i] = prevUv - uv;
+      }
+    }
+  });
+}
+
+void GBufferSource::traceAtPoints(const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
+                                  const TruthOptions& options, std::vector<glm::vec4>& out) {
+  out.assign(points.size(), glm::vec4(1.0f, 1.0f, 0.0f, 0.0f));
+  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+    out[i] = traceOnePoint(impl_->top, points[i], glm::normalize(normals[i]), static_cast<std::uint32_t>(i), options);
+  });
+}
+
+void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) {
+  Image* images[] = {&out.visibility, &out.obscurance, &out.visibilityError, &out.obscuranceError};
+  for (Image* im : images) {
+    im->resize(gb.width, gb.height);
+  }
+  std::fill(out.visibility.pixels.begin(), out.visibility.pixels.end(), 1.0f);
+  std::fill(out.obscurance.pixels.begin(), out.obscurance.pixels.end(), 1.0f);
+  std::fill(out.visibilityError.pixels.begin(), out.visibilityError.pixels.end(), 0.0f);
+  std::fill(out.obscuranceError.pixels.begin(), out.obscuranceError.pixels.end(), 0.0f);
+  const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));  // rigid view matrix
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, gb.height, 4, 0, gb.width, 32), [&](const tbb::blocked_range2d<int>& r) {
+    for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
+      for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gb.width) + x;
+        if (gb.viewDepth[i] <= 0.0f) {
+          continue;
+        }
+        const glm::vec3 n = glm::normalize(viewToWorld * gb.normals[i]);
+        const glm::vec4 v = traceOnePoint(impl_->top, gb.position[i], n, static_cast<std::uint32_t>(i), options);
+        out.visibility.pixels[i] = v.x;
+        out.obscurance.pixels[i] = v.y;
+        out.visibilityError.pixels[i] = v.z;
+        out.obscuranceError.pixels[i] = v.w;
       }
     }
   });

@@ -31,9 +31,29 @@ struct GBuffer {
   std::vector<std::uint8_t> moving; // 1 on moving objects
   std::vector<glm::vec3> normals;   // view space, facing the camera
   std::vector<float> viewDepth;     // camera distance (metres); 0 for background
+  // What the quality metrics need to follow surface points through time (docs/METRICS.md).
+  std::vector<glm::vec3> position;  // world-space surface point; 0 for background
+  std::vector<std::uint16_t> object;  // 0: static scene or background; i + 1: mover i
+  std::vector<glm::mat4> moverTransforms;  // object to world of each mover at this frame
+  std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius) of each mover
 
   // Views for CpuEffect; normals only when `withNormals`.
   CpuFrameInputs inputs(bool withNormals, bool withMask = true) const;
+};
+
+// Ray-traced ground truth (definitions: docs/METRICS.md).
+struct TruthOptions {
+  float radius = 1.0f;  // world-space ray length: the effect's radius
+  int rays = 256;       // cosine-weighted rays per pixel, a multiple of 8
+};
+
+// Ambient occlusion and SAO-style obscurance at surface points, each with the standard error
+// of its Monte Carlo estimate (sample standard deviation / sqrt(rays)).
+struct TruthImages {
+  Image visibility;        // 1 - fraction of rays that hit within the radius
+  Image obscurance;        // 1 - mean of SAO's falloff (1 - t^2 / r^2)^3 over the rays
+  Image visibilityError;   // standard error of `visibility`
+  Image obscuranceError;   // standard error of `obscurance`
 };
 
 class GBufferSource {
@@ -46,6 +66,16 @@ class GBufferSource {
   // Renders frame `frame` (its previous frame is frame - 1, except at frame 0 and cuts, where
   // the previous camera is this one and resetHistory is set).
   void render(int frame, int width, int height, GBuffer& out);
+
+  // The ground truth at every pixel of `gb`, which must be this source's latest render();
+  // background pixels are 1 with error 0. Deterministic: the same frame gives the same images.
+  void traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out);
+
+  // The same estimator at given world points and unit normals, in the scene as of the latest
+  // render() (or as built, before any): fills the four values of each point, in the order of
+  // TruthImages' fields.
+  void traceAtPoints(const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
+                     const TruthOptions& options, std::vector<glm::vec4>& out);
 
  private:
   struct Impl;

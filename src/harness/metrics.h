@@ -1,27 +1,114 @@
-// Image metrics of the harness. Definitions: docs/METRICS.md.
+// Quality metrics of the harness: error against references, flicker, ghosting, disocclusion
+// error, convergence. Definitions (formula, masks, frames): docs/METRICS.md.
 #ifndef TSAO_HARNESS_METRICS_H
 #define TSAO_HARNESS_METRICS_H
 
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "tsao/cpu.h"
 
 namespace tsao::harness {
 
+struct GBuffer;
+
 // Root-mean-square difference over pixels where mask is non-zero (all pixels when mask is
 // empty). Returns 0 when no pixel is selected.
 double rmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask = {});
 
+// The same, but "no value" when no pixel is selected.
+std::optional<double> maskedRmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask);
+
 // The mask of pixels that hold geometry (hardware depth differs from the far value).
 std::vector<std::uint8_t> geometryMask(const std::vector<float>& depth, float farDepth);
 
-// Pixels where an object just passed: the reference changed by more than `threshold` against
-// any of the previous `window` references (oldest first in `history`, the current one last),
-// excluding pixels on moving objects and background. Valid for a fixed camera only.
+// Pixels where an object just passed, for a fixed camera: the reference changed by more than
+// `threshold` against any of the previous `window` references (oldest first in `history`, the
+// current one last), excluding pixels on moving objects and background. MetricHistory's ghost
+// mask is the general form (any camera, exact motion).
 std::vector<std::uint8_t> trailMask(const std::vector<Image>& history, const std::vector<std::uint8_t>& moving,
                                     const std::vector<std::uint8_t>& geometry, int window = 8,
                                     float threshold = 0.05f);
+
+// One frame as the metrics see it: where each pixel's surface is in the world, which object it
+// belongs to, and the converged reference. Built from the G-buffer (exact scene motion).
+struct MetricFrame {
+  int width = 0;
+  int height = 0;
+  bool reset = false;                 // first frame or a cut: earlier frames are not followed
+  glm::mat4 view{1.0f};
+  glm::mat4 viewProjection{1.0f};
+  std::vector<float> viewDepth;       // camera distance; 0 for background
+  std::vector<glm::vec3> position;    // world-space surface point
+  std::vector<std::uint16_t> object;  // 0: static; i + 1: mover i
+  std::vector<glm::mat4> moverTransforms;  // object to world, per mover
+  std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius), per mover
+  Image reference;                    // converged reference AO
+};
+
+MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference);
+
+// Follows the surface points of frame `now` back to frame `past`.
+class Reprojector {
+ public:
+  Reprojector(const MetricFrame& now, const MetricFrame& past);
+  // The pixel of `past` that showed the surface at `pixel` of `now`: -1 when that point was
+  // outside the view, or hidden (the nearest pixel's camera distance differs by more than 2%
+  // or shows another object), or `pixel` is background.
+  std::int32_t locate(std::size_t pixel) const;
+
+ private:
+  const MetricFrame& now_;
+  const MetricFrame& past_;
+  std::vector<glm::mat4> pastFromNow_;  // per object id: world now -> world then
+};
+
+// The per-frame masks shared by every configuration.
+struct FrameMasks {
+  std::vector<std::uint8_t> geometry;
+  std::vector<std::int32_t> previous;    // pixel in the previous frame, -1 where not valid in both
+  std::vector<std::uint8_t> ghost;       // static surface whose reference changed because an object moved
+  std::vector<std::uint8_t> disoccluded; // hidden or outside the view in one of the last frames
+  std::size_t ghostPixels = 0;
+  std::size_t disoccludedPixels = 0;
+};
+
+// Keeps the last `window` frames (never across a reset) and derives each new frame's masks.
+class MetricHistory {
+ public:
+  // effectRadius: a static point counts as near a mover within this distance of its bounding
+  // sphere. window: frames looked back. threshold: reference change that marks a ghost pixel.
+  explicit MetricHistory(float effectRadius, int window = 8, float threshold = 0.05f);
+  const FrameMasks& push(MetricFrame frame);
+  const MetricFrame& current() const { return frames_.back(); }
+  // The previous frame, or null after a reset.
+  const MetricFrame* previous() const { return frames_.size() >= 2 ? &frames_[frames_.size() - 2] : nullptr; }
+
+ private:
+  bool nearMover(const glm::vec3& p, const MetricFrame& f) const;
+  float effectRadius_;
+  int window_;
+  float threshold_;
+  std::deque<MetricFrame> frames_;
+  FrameMasks masks_;
+};
+
+// Mean over pixels with previous[i] >= 0 of |(ao_t - ao_t-1) - (ref_t - ref_t-1)|, the previous
+// frame's values taken at previous[i]. No value when no pixel is valid in both frames.
+std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
+                              const std::vector<std::int32_t>& previous);
+
+// For each shot (a reset to the frame before the next): frames after the reset until the error
+// is within `factor` of the shot's steady error, the median over its second half. Shots with
+// fewer than 4 scored frames are left out. `error` may have gaps (unscored frames).
+std::vector<int> convergenceFrames(const std::vector<std::optional<double>>& error, const std::vector<bool>& reset,
+                                   double factor = 1.25);
 
 }  // namespace tsao::harness
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "harness/image_io.h"
 #include "harness/metrics.h"
 #include "harness/progress.h"
+#include "harness/report_html.h"
 #include "harness/scene.h"
 #include "tsao/cpu.h"
 #ifdef TSAO_HAS_VULKAN
@@ -114,17 +116,24 @@ constexpr ImageFolder kFolders[] = {
     {"sim_combined", "combined similarity: the history weight"},
     {"moving", "moving bit"},
     {"mip", "mean mip level of the taps (black 0, white = last level)"},
+    {"truth", "ray-traced obscurance (frames with ground truth only)"},
 };
 
-double mean(const std::vector<double>& v) {
-  if (v.empty()) {
-    return 0.0;
-  }
+using Series = std::vector<std::optional<double>>;
+
+nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+// Mean of the values from frame `first` on; null when there are none.
+nlohmann::json meanFrom(const Series& v, std::size_t first) {
   double s = 0.0;
-  for (double x : v) {
-    s += x;
+  int n = 0;
+  for (std::size_t i = first; i < v.size(); ++i) {
+    if (v[i]) {
+      s += *v[i];
+      ++n;
+    }
   }
-  return s / static_cast<double>(v.size());
+  return n == 0 ? nlohmann::json(nullptr) : nlohmann::json(s / n);
 }
 
 nlohmann::json passTimes(const PassTimes& t) {
@@ -134,19 +143,47 @@ nlohmann::json passTimes(const PassTimes& t) {
 
 // Side-by-side preview: raw | output | reference, grey, with white gaps.
 Status writePreview(const std::filesystem::path& path, const Image& raw, const Image& ao, const Image& ref) {
-  const int gap = 4;
-  Image sheet;
-  sheet.resize(3 * ao.width + 2 * gap, ao.height);
-  std::fill(sheet.pixels.begin(), sheet.pixels.end(), 1.0f);
-  const Image* parts[] = {&raw, &ao, &ref};
-  for (int p = 0; p < 3; ++p) {
-    for (int y = 0; y < ao.height; ++y) {
-      for (int x = 0; x < ao.width; ++x) {
-        sheet.at(p * (ao.width + gap) + x, y) = parts[p]->at(x, y);
-      }
+  return writeGreyPng(path, sideBySide({&raw, &ao, &ref}, 4));
+}
+
+// One configuration's effect and everything measured of it.
+struct ConfigRun {
+  NamedConfig config;
+  RunOptions options;  // the run's options with this configuration's settings
+  BackendRunner effect;
+  Image previousAo;
+  Series rmseOut, rmseRaw, rmseTruth, rmseTruthVisibility, flicker, ghosting, disocclusion;
+  std::vector<double> ms, taps;
+  PassTimes passSum;
+  int timedFrames = 0;
+  nlohmann::json perFrame = nlohmann::json::array();
+};
+
+// What the report shows of the first configuration.
+struct Capture {
+  std::vector<std::vector<std::uint8_t>> animation;  // raw | output | reference strips
+  int animationWidth = 0;
+  int animationHeight = 0;
+  int stillFrame = -1;
+  Image shaded, raw, ao, reference, truth, truthVisibility, error;
+  Image simDepth, simVelocity, simSamples, simCombined, moving;
+};
+
+// Lambert shading of the G-buffer's normals under one light, times the AO: what the effect
+// looks like in a scene.
+Image shade(const GBuffer& gb, const Image& ao) {
+  Image out;
+  out.resize(gb.width, gb.height);
+  const glm::vec3 light = glm::normalize(glm::vec3(0.35f, 0.75f, 0.55f));  // view space
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    if (gb.viewDepth[i] <= 0.0f) {
+      out.pixels[i] = 0.85f;
+      continue;
     }
+    const float lambert = std::max(0.0f, glm::dot(gb.normals[i], light));
+    out.pixels[i] = ao.pixels[i] * (0.3f + 0.6f * lambert);
   }
-  return writeGreyPng(path, sheet);
+  return out;
 }
 
 }  // namespace
@@ -193,13 +230,85 @@ Status checkRunOptions(const RunOptions& o) {
   if (o.referenceEvery < 1 || o.referenceEvery > 1000) {
     return Status::error(fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
   }
+  if (o.truthRays < 8 || o.truthRays > 65536 || o.truthRays % 8 != 0) {
+    return Status::error(fmt::format("truth rays {}: must be a multiple of 8 in [8, 65536]", o.truthRays));
+  }
+  if (o.truthEvery < 0 || o.truthEvery > 100000) {
+    return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
+  }
+  for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.configs[i].name == o.configs[j].name) {
+        return Status::error(fmt::format("configuration '{}' is given twice", o.configs[i].name));
+      }
+    }
+  }
   if (o.out.empty()) {
     return Status::error("no output folder given");
   }
   return o.settings.validate();
 }
 
-Status runSequence(const RunOptions& o, nlohmann::json& report) {
+const std::vector<NamedConfig>& comparePresets() {
+  static const std::vector<NamedConfig> presets = [] {
+    std::vector<NamedConfig> p;
+    auto add = [&p](const char* name, auto edit) {
+      Settings s;
+      edit(s);
+      p.push_back({name, s});
+    };
+    // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
+    // rotation or dither, no history, its 4-tap stride-2 blur.
+    add("sao", [](Settings& s) {
+      s.tapCount = 11;
+      s.spiralTurns = 7;
+      s.haltonRotation = false;
+      s.radiusDither = false;
+      s.temporal = false;
+      s.blurRadius = 4;
+      s.blurStride = 2;
+    });
+    add("seed", [](Settings&) {});  // the article's configuration: the library's defaults
+    add("seed-no-temporal", [](Settings& s) { s.temporal = false; });
+    add("seed-no-depth", [](Settings& s) { s.depthTerm = false; });
+    add("seed-no-velocity", [](Settings& s) { s.velocityTerm = false; });
+    add("seed-no-samples", [](Settings& s) { s.samplesTerm = false; });
+    // Each choice the article leaves open, the other way (docs/ALGORITHM.md, DECISIONS.md).
+    add("seed-or-mips", [](Settings& s) { s.movingBitMips = MovingBitMips::Or; });
+    add("seed-min-smoothing", [](Settings& s) { s.samplesSmoothingMode = SamplesSmoothing::Min; });
+    add("seed-printed-combine", [](Settings& s) { s.combine = SimilarityCombine::Printed; });
+    add("seed-printed-ratio", [](Settings& s) { s.depthRatio = DepthRatio::Printed; });
+    add("seed-clamped-accumulation", [](Settings& s) { s.linearAccumulation = false; });
+    add("seed-sao-blur", [](Settings& s) {
+      s.blurRadius = 4;
+      s.blurStride = 2;
+    });
+    add("seed-blur-history", [](Settings& s) { s.blurHistory = true; });
+    return p;
+  }();
+  return presets;
+}
+
+Status findPreset(const std::string& name, NamedConfig& out) {
+  std::vector<std::string> names;
+  for (const NamedConfig& c : comparePresets()) {
+    if (c.name == name) {
+      out = c;
+      return {};
+    }
+    names.push_back(c.name);
+  }
+  return Status::error(fmt::format("preset '{}' is not known (known: {})", name, fmt::join(names, ", ")));
+}
+
+std::vector<NamedConfig> runConfigs(const RunOptions& o) {
+  if (!o.configs.empty()) {
+    return o.configs;
+  }
+  return {{"run", o.settings}};
+}
+
+Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& comparison) {
   if (Status st = checkRunOptions(o); !st) {
     return st;
   }
@@ -217,69 +326,157 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
     }
   }
 
+  std::vector<std::unique_ptr<ConfigRun>> runs;
+  for (const NamedConfig& c : runConfigs(o)) {
+    auto run = std::make_unique<ConfigRun>();
+    run->config = c;
+    run->options = o;
+    run->options.settings = c.settings;
+    if (Status st = run->config.settings.validate(); !st) {
+      return Status::error(fmt::format("configuration '{}': {}", c.name, st.message()));
+    }
+    if (Status st = run->effect.init(run->options); !st) {
+      return st;
+    }
+    runs.push_back(std::move(run));
+  }
+  const Settings& primary = runs.front()->config.settings;
+
   const Scene scene = builtinScene();
   GBufferSource source(scene, o.depth);
-  BackendRunner effect;
-  if (Status st = effect.init(o); !st) {
-    return st;
-  }
   GBuffer gb;
   Image reference;
-  Progress progress(fmt::format("tsao: {} {}x{}", o.scene, o.width, o.height), o.frames, o.progress);
-
-  nlohmann::json perFrame = nlohmann::json::array();
-  std::vector<double> rmseOut, rmseRaw, msFrame, taps;
-  PassTimes passSum;
-  int timedFrames = 0;
+  TruthImages truth;
+  MetricHistory history(primary.radius);
+  Capture capture;
+  Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", o.scene, o.width, o.height, runs.size(),
+                                runs.size() == 1 ? "" : "s"),
+                    o.frames, o.progress);
   const int firstScored = o.frames > 8 ? 8 : 0;
+  const bool everyFrame = o.referenceEvery == 1;  // flicker, ghosting, disocclusion need it
+  std::vector<bool> resets;
+  std::vector<double> truthNoise;
+  const int animStep = std::max(1, (o.width + 319) / 320);  // strips of at most 320 px a panel
+
   for (int f = 0; f < o.frames; ++f) {
     source.render(f, o.width, o.height, gb);
+    resets.push_back(gb.camera.resetHistory);
     CpuFrameInputs in = gb.inputs(o.inputNormals, o.movingMask);
-    bool timed = false;
-    if (Status st = effect.render(gb, timed); !st) {
-      return Status::error(fmt::format("frame {}: {}", f, st.message()));
-    }
     const bool scored = f % o.referenceEvery == 0 || f == o.frames - 1;
     if (scored) {
-      if (Status st = convergedReference(o.settings, in, o.referenceTaps, reference); !st) {
+      if (Status st = convergedReference(primary, in, o.referenceTaps, reference); !st) {
         return Status::error(fmt::format("frame {}: {}", f, st.message()));
       }
     }
-    const CpuFrameResult& r = effect.result();
-    const float farDepth = o.depth == DepthConvention::Standard ? 1.0f : 0.0f;
-    const auto mask = geometryMask(gb.depth, farDepth);
-    nlohmann::json eOut = nullptr;
-    nlohmann::json eRaw = nullptr;
-    if (scored) {
-      eOut = rmse(r.ao, reference, mask);
-      eRaw = rmse(r.rawAo, reference, mask);
-      if (f >= firstScored) {
-        rmseOut.push_back(eOut.get<double>());
-        rmseRaw.push_back(eRaw.get<double>());
+    const bool traced = o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
+    if (traced) {
+      source.traceGroundTruth(gb, {primary.radius, o.truthRays}, truth);
+      double sq = 0.0;
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < gb.viewDepth.size(); ++i) {
+        if (gb.viewDepth[i] > 0.0f) {
+          sq += static_cast<double>(truth.obscuranceError.pixels[i]) * truth.obscuranceError.pixels[i];
+          ++n;
+        }
       }
+      truthNoise.push_back(n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)));
     }
-    if (timed) {
-      msFrame.push_back(r.times.total);
-      taps.push_back(r.tapsPerPixel);
-      passSum += r.times;
-      ++timedFrames;
+    const FrameMasks* masks = nullptr;
+    if (everyFrame) {
+      masks = &history.push(metricFrameOf(gb, reference));
     }
-    perFrame.push_back({{"frame", f},
-                        {"cut", gb.camera.resetHistory},
-                        {"history_used", r.historyUsed},
-                        {"rmse_converged", eOut},
-                        {"rmse_raw_converged", eRaw},
-                        {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
-                        {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
-                        {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}});
+    const MetricFrame* previous = everyFrame ? history.previous() : nullptr;
+    const float farDepth = o.depth == DepthConvention::Standard ? 1.0f : 0.0f;
+    const auto geometry = geometryMask(gb.depth, farDepth);
 
+    for (auto& runPtr : runs) {
+      ConfigRun& run = *runPtr;
+      bool timed = false;
+      if (Status st = run.effect.render(gb, timed); !st) {
+        return Status::error(fmt::format("frame {} ({}): {}", f, run.config.name, st.message()));
+      }
+      const CpuFrameResult& r = run.effect.result();
+      std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc;
+      if (scored) {
+        eOut = rmse(r.ao, reference, geometry);
+        eRaw = rmse(r.rawAo, reference, geometry);
+      }
+      if (traced) {
+        eTruth = rmse(r.ao, truth.obscurance, geometry);
+        eTruthVis = rmse(r.ao, truth.visibility, geometry);
+      }
+      if (masks != nullptr) {
+        if (previous != nullptr && !run.previousAo.pixels.empty()) {
+          eFlicker = tsao::harness::flicker(r.ao, run.previousAo, reference, previous->reference, masks->previous);
+        }
+        eGhost = maskedRmse(r.ao, reference, masks->ghost);
+        eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
+        run.previousAo = r.ao;
+      }
+      run.rmseOut.push_back(eOut);
+      run.rmseRaw.push_back(eRaw);
+      run.rmseTruth.push_back(eTruth);
+      run.rmseTruthVisibility.push_back(eTruthVis);
+      run.flicker.push_back(eFlicker);
+      run.ghosting.push_back(eGhost);
+      run.disocclusion.push_back(eDisocc);
+      if (timed) {
+        run.ms.push_back(r.times.total);
+        run.taps.push_back(r.tapsPerPixel);
+        run.passSum += r.times;
+        ++run.timedFrames;
+      }
+      run.perFrame.push_back({{"frame", f},
+                              {"cut", gb.camera.resetHistory},
+                              {"history_used", r.historyUsed},
+                              {"rmse_converged", orNull(eOut)},
+                              {"rmse_raw_converged", orNull(eRaw)},
+                              {"rmse_raytraced", orNull(eTruth)},
+                              {"rmse_raytraced_visibility", orNull(eTruthVis)},
+                              {"flicker", orNull(eFlicker)},
+                              {"ghosting", orNull(eGhost)},
+                              {"disocclusion_error", orNull(eDisocc)},
+                              {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
+                              {"disoccluded_pixels",
+                               masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
+                              {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
+                              {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
+                              {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}});
+    }
+
+    // Images, animation and stills of the first configuration.
+    const CpuFrameResult& r = runs.front()->effect.result();
+    capture.animation.push_back(
+        greyStrip({&r.rawAo, &r.ao, &reference}, animStep, capture.animationWidth, capture.animationHeight));
+    if (f == o.frames - 1) {
+      capture.stillFrame = f;
+      capture.shaded = shade(gb, r.ao);
+      capture.raw = r.rawAo;
+      capture.ao = r.ao;
+      capture.reference = reference;
+      capture.truth = truth.obscurance;
+      capture.truthVisibility = truth.visibility;
+      capture.error = absoluteDifference(r.ao, reference);
+      capture.simDepth = r.depthSimilarity;
+      capture.simVelocity = r.velocitySimilarity;
+      capture.simSamples = r.samplesSimilarity;
+      capture.simCombined = r.similarity;
+      capture.moving = r.moving;
+    }
     if (o.writeImages) {
       const std::string file = fmt::format("frame_{:04d}.png", f);
-      const float mipMax = static_cast<float>(std::max(1, o.settings.mipLevels - 1));
+      const float mipMax = static_cast<float>(std::max(1, primary.mipLevels - 1));
       const std::pair<const Image*, float> images[] = {
-          {&r.ao, 1.0f},         {&r.rawAo, 1.0f},  {scored ? &reference : nullptr, 1.0f},
-          {&r.depthSimilarity, 1.0f}, {&r.velocitySimilarity, 1.0f}, {&r.samplesSimilarity, 1.0f},
-          {&r.similarity, 1.0f}, {&r.moving, 1.0f}, {&r.mipLevel, mipMax}};
+          {&r.ao, 1.0f},
+          {&r.rawAo, 1.0f},
+          {scored ? &reference : nullptr, 1.0f},
+          {&r.depthSimilarity, 1.0f},
+          {&r.velocitySimilarity, 1.0f},
+          {&r.samplesSimilarity, 1.0f},
+          {&r.similarity, 1.0f},
+          {&r.moving, 1.0f},
+          {&r.mipLevel, mipMax},
+          {traced ? &truth.obscurance : nullptr, 1.0f}};
       std::vector<Status> results(std::size(images));
       tbb::task_group tasks;
       for (std::size_t i = 0; i < std::size(images); ++i) {
@@ -306,39 +503,113 @@ Status runSequence(const RunOptions& o, nlohmann::json& report) {
   }
   progress.finish();
 
-  const double n = std::max(1, timedFrames);
   nlohmann::json folders = nlohmann::json::object();
   for (const ImageFolder& f : kFolders) {
     folders[f.name] = f.meaning;
   }
+  double noise = 0.0;
+  for (double v : truthNoise) {
+    noise += v / static_cast<double>(truthNoise.size());
+  }
+  nlohmann::json configs = nlohmann::json::array();
+  for (auto& runPtr : runs) {
+    ConfigRun& run = *runPtr;
+    const double n = std::max(1, run.timedFrames);
+    const auto first = static_cast<std::size_t>(firstScored);
+    std::vector<int> convergence = convergenceFrames(run.rmseOut, resets);
+    double msMean = 0.0;
+    double tapMean = 0.0;
+    for (std::size_t i = 0; i < run.ms.size(); ++i) {
+      msMean += run.ms[i] / n;
+      tapMean += run.taps[i] / n;
+    }
+    double convergenceMean = 0.0;
+    for (int c : convergence) {
+      convergenceMean += static_cast<double>(c) / static_cast<double>(convergence.size());
+    }
+    nlohmann::json summary = {
+        {"rmse_converged", meanFrom(run.rmseOut, first)},
+        {"rmse_raw_converged", meanFrom(run.rmseRaw, first)},
+        {"rmse_first_frame", firstScored},
+        {"taps_per_pixel", tapMean},
+        {"ms_per_frame", msMean},
+        {"ms_per_pass", passTimes(run.passSum / n)},
+        {"rmse_raytraced", meanFrom(run.rmseTruth, first)},
+        {"rmse_raytraced_visibility", meanFrom(run.rmseTruthVisibility, first)},
+        {"flicker", meanFrom(run.flicker, first)},
+        {"ghosting", meanFrom(run.ghosting, first)},
+        {"disocclusion_error", meanFrom(run.disocclusion, first)},
+        {"convergence_frames", convergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(convergenceMean)},
+        {"convergence_frames_per_shot", convergence},
+    };
+    configs.push_back({{"name", run.config.name},
+                       {"settings", settingsJson(run.config.settings)},
+                       {"summary", summary},
+                       {"per_frame", run.perFrame}});
+  }
+  const ConfigRun& head = *runs.front();
   report = {
       {"scene", o.scene},
       {"width", o.width},
       {"height", o.height},
       {"frames", o.frames},
       {"backend", o.backend},
-      {"device", effect.deviceName()},
+      {"device", head.effect.deviceName()},
       {"timing", o.backend == "cpu" ? "cpu wall clock" : "gpu timestamps"},
       {"depth_convention", depthConventionName(o.depth)},
       {"reference_taps", o.referenceTaps},
       {"reference_every", o.referenceEvery},
-      {"settings", settingsJson(o.settings)},
-      {"summary",
-       {{"rmse_converged", mean(rmseOut)},
-        {"rmse_raw_converged", mean(rmseRaw)},
-        {"rmse_first_frame", firstScored},
-        {"taps_per_pixel", mean(taps)},
-        {"ms_per_frame", mean(msFrame)},
-        {"ms_per_pass", passTimes(passSum / n)}}},
+      {"truth_rays", o.truthRays},
+      {"truth_every", o.truthEvery},
+      {"truth_standard_error", truthNoise.empty() ? nlohmann::json(nullptr) : nlohmann::json(noise)},
+      {"configuration", head.config.name},
+      {"settings", configs[0]["settings"]},
+      {"summary", configs[0]["summary"]},
       {"images", o.writeImages ? folders : nlohmann::json::object()},
-      {"per_frame", perFrame},
+      {"per_frame", configs[0]["per_frame"]},
   };
-  const auto path = o.out / "report.json";
-  std::ofstream file(path);
-  file << report.dump(2) << "\n";
-  file.close();
-  if (!file) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
+  comparison = report;
+  comparison.erase("per_frame");
+  comparison.erase("settings");
+  comparison.erase("summary");
+  comparison.erase("images");
+  comparison.erase("configuration");
+  comparison["configs"] = configs;
+
+  const std::pair<const char*, const nlohmann::json*> files[] = {{"report.json", &report},
+                                                                 {"compare.json", &comparison}};
+  for (const auto& [name, json] : files) {
+    const auto path = o.out / name;
+    std::ofstream file(path);
+    file << json->dump(2) << "\n";
+    file.close();
+    if (!file) {
+      return Status::error(fmt::format("cannot write {}", path.string()));
+    }
+  }
+  if (o.writeHtml) {
+    ReportPage page;
+    page.comparison = &comparison;
+    page.stills = {{"shaded scene (AO applied)", &capture.shaded, false},
+                   {"raw AO (this frame)", &capture.raw, false},
+                   {"output AO", &capture.ao, false},
+                   {"converged reference", &capture.reference, false},
+                   {"ray-traced obscurance", o.truthEvery > 0 ? &capture.truth : nullptr, false},
+                   {"ray-traced visibility", o.truthEvery > 0 ? &capture.truthVisibility : nullptr, false},
+                   {"|output - reference| (0 to 0.25)", &capture.error, true}};
+    page.debugViews = {{"disocclusion term", &capture.simDepth, false},
+                       {"velocity term", &capture.simVelocity, false},
+                       {"dangerous-samples term", &capture.simSamples, false},
+                       {"combined similarity (history weight)", &capture.simCombined, false},
+                       {"moving bit", &capture.moving, false}};
+    page.stillFrame = capture.stillFrame;
+    page.animation = &capture.animation;
+    page.animationWidth = capture.animationWidth;
+    page.animationHeight = capture.animationHeight;
+    page.animationCaption = "raw AO | output AO | converged reference, every frame, 30 fps";
+    if (Status st = writeReportHtml(o.out / "report.html", page); !st) {
+      return st;
+    }
   }
   return {};
 }

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+
+#include <stb/stb_image.h>
 
 #include <nlohmann/json.hpp>
 
@@ -123,6 +126,11 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"run hall --frames 0 --out /tmp/x", "frames 0"},
       {"run hall --depth sideways --out /tmp/x", "--depth 'sideways'"},
       {"run hall --reference-every 0 --out /tmp/x", "reference every 0 frames"},
+      {"run hall --truth-rays 12 --out /tmp/x", "truth rays 12: must be a multiple of 8"},
+      {"run hall --truth-every -1 --out /tmp/x", "truth every -1 frames"},
+      {"compare --presets seed,nosuch --out /tmp/x", "preset 'nosuch' is not known"},
+      {"compare --presets seed,seed --frames 1 --out /tmp/x", "configuration 'seed' is given twice"},
+      {"compare --presets sao --set tapCount=99 --out /tmp/x", "'tapCount' = 99 is out of range"},
       {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
   };
   for (const Case& c : cases) {
@@ -131,6 +139,95 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
   }
+}
+
+TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
+  fs::path out = freshDir("cli_compare");
+  CliRun r = runTsao("compare --size 160x90 --frames 10 --truth-every 5 --presets sao,seed,seed-no-temporal "
+                     "--no-images -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("seed-no-temporal"), std::string::npos) << r.output;
+  std::ifstream in(out / "compare.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["configs"].size(), 3u);
+  EXPECT_EQ(j["configs"][0]["name"], "sao");
+  EXPECT_EQ(j["configs"][0]["settings"]["tapCount"], 11);
+  EXPECT_EQ(j["configs"][0]["settings"]["temporal"], false);
+  EXPECT_EQ(j["configs"][1]["settings"]["tapCount"], 6);
+  EXPECT_EQ(j["configs"][2]["settings"]["temporal"], false);
+  for (const auto& c : j["configs"]) {
+    const auto& s = c["summary"];
+    for (const char* key : {"rmse_converged", "rmse_raw_converged", "taps_per_pixel", "ms_per_frame", "rmse_raytraced",
+                            "rmse_raytraced_visibility", "flicker", "ghosting", "disocclusion_error"}) {
+      EXPECT_TRUE(s[key].is_number()) << c["name"] << " " << key;
+    }
+    EXPECT_TRUE(s.contains("convergence_frames")) << c["name"];
+    // Truth on frames 0, 5 and the last (9).
+    for (int f = 0; f < 10; ++f) {
+      EXPECT_EQ(c["per_frame"][f]["rmse_raytraced"].is_number(), f == 0 || f == 5 || f == 9) << f;
+    }
+  }
+  EXPECT_GT(j["configs"][0]["summary"]["taps_per_pixel"].get<double>(),
+            j["configs"][1]["summary"]["taps_per_pixel"].get<double>());
+  // The same frames and references for every configuration: their ghost masks agree.
+  EXPECT_EQ(j["configs"][0]["per_frame"][6]["ghost_pixels"], j["configs"][1]["per_frame"][6]["ghost_pixels"]);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+}
+
+TEST(Cli, CompareListsItsPresets) {
+  CliRun r = runTsao("compare --list");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* name : {"sao ", "seed ", "seed-no-temporal", "seed-no-depth", "seed-no-velocity", "seed-no-samples",
+                           "seed-or-mips", "seed-min-smoothing", "seed-printed-combine", "seed-printed-ratio",
+                           "seed-clamped-accumulation", "seed-sao-blur", "seed-blur-history"}) {
+    EXPECT_NE(r.output.find(name), std::string::npos) << name;
+  }
+  EXPECT_NE(r.output.find("tapCount=11"), std::string::npos) << r.output;
+}
+
+// The report opens from disk in a real browser (Debian's chromium, headless): every image
+// decodes, no script error, and the page is not blank.
+TEST(Cli, ReportRendersInHeadlessChromium) {
+  const char* browser = "/usr/bin/chromium";
+  ASSERT_TRUE(fs::exists(browser)) << "chromium is needed for this test: apt-get install chromium (scripts/setup.sh "
+                                      "installs it)";
+  fs::path out = freshDir("cli_report");
+  CliRun r = runTsao("run hall --frames 6 --size 160x90 --truth-every 3 --no-images -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path shot = out / "shot.png";
+  CliRun b{0, {}};
+  {
+    std::string cmd = std::string(browser) +
+                      " --headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr --v=0"
+                      " --user-data-dir=" + (out / "profile").string() +
+                      " --window-size=1280,1600 --virtual-time-budget=5000 --screenshot=" + shot.string() + " file://" +
+                      fs::absolute(out / "report.html").string() + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, pipe) != nullptr) {
+      b.output += buf;
+    }
+    b.code = pclose(pipe);
+  }
+  EXPECT_EQ(b.code, 0) << b.output;
+  EXPECT_NE(b.output.find("tsao-report-ok: 13 images"), std::string::npos) << b.output;
+  EXPECT_EQ(b.output.find("tsao-report-error"), std::string::npos) << b.output;
+  EXPECT_EQ(b.output.find("Uncaught"), std::string::npos) << b.output;
+  int w = 0;
+  int h = 0;
+  int n = 0;
+  unsigned char* px = stbi_load(shot.c_str(), &w, &h, &n, 1);
+  ASSERT_NE(px, nullptr) << "no screenshot: " << b.output;
+  std::set<int> levels;
+  std::size_t dark = 0;
+  for (int i = 0; i < w * h; ++i) {
+    levels.insert(px[i]);
+    dark += px[i] < 128 ? 1 : 0;
+  }
+  stbi_image_free(px);
+  EXPECT_GT(levels.size(), 64u);                           // images and text, not a flat page
+  EXPECT_GT(dark, static_cast<std::size_t>(w * h / 200));  // something drawn in dark ink
 }
 
 TEST(Cli, UnwritableOutputFolderIsAnError) {

@@ -275,9 +275,11 @@ int main(int argc, char** argv) {
     const nlohmann::json defaults = tsao::harness::settingsJson(tsao::Settings{});
     for (const auto& p : tsao::harness::comparePresets()) {
       std::vector<std::string> changes;
-      for (const auto& [k, v] : tsao::harness::settingsJson(p.settings).items()) {
-        if (defaults[k] != v) {
-          changes.push_back(k + "=" + v.dump());
+      const nlohmann::json values = tsao::harness::settingsJson(p.settings);
+      for (const auto& item : values.items()) {
+        if (defaults[item.key()] != item.value()) {
+          const nlohmann::json& v = item.value();
+          changes.push_back(item.key() + "=" + (v.is_string() ? v.get<std::string>() : v.dump()));
         }
       }
       fmt::print("{:<26} {}\n", p.name, changes.empty() ? "the defaults" : fmt::format("{}", fmt::join(changes, " ")));

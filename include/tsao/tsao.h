@@ -63,7 +63,8 @@ enum class DepthRatio : int { Printed = 0, Symmetric = 1 };
 struct Settings {
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
-  float intensity = 1.0f;          // darkening strength; [0, 10]
+  float intensity = 0.4f;          // darkening strength; [0, 10]. 0.4 brings the converged
+                                   // estimate closest to ray-traced obscurance: docs/DECISIONS.md
   float bias = 0.01f;              // surface offset against self-occlusion; scene units; [0, 1]
   int tapCount = 6;                // depth taps per pixel per frame (article: 6); [1, 64]
   int spiralTurns = 5;             // spiral turns, best coprime with tapCount; [1, 64]

@@ -131,20 +131,16 @@ std::string plot(const nlohmann::json& configs, const std::string& key, const st
   for (std::size_t c = 0; c < configs.size(); ++c) {
     const std::string col = colour(c, configs.size());
     std::string path;
-    bool open = false;
     int count = 0;
     for (const auto& f : configs[c]["per_frame"]) {
-      if (!f.contains(key) || !f[key].is_number()) {
-        open = false;
-        continue;
+      if (f.contains(key) && f[key].is_number()) {  // sparse series are joined across their gaps
+        path += fmt::format("{}{:.1f},{:.1f} ", count == 0 ? "M" : "L", xOf(f["frame"].get<int>()), yOf(f[key].get<double>()));
+        ++count;
       }
-      ++count;
-      path += fmt::format("{}{:.1f},{:.1f} ", open ? "L" : "M", xOf(f["frame"].get<int>()), yOf(f[key].get<double>()));
-      open = true;
     }
     svg += fmt::format("<path d=\"{}\" stroke=\"{}\" class=\"series\"><title>{}</title></path>\n", path, col,
                        escape(configs[c]["name"].get<std::string>()));
-    if (count * 2 < frames) {  // sparse: mark the points
+    if (count < frames) {  // not every frame has a value: mark the ones that do
       for (const auto& f : configs[c]["per_frame"]) {
         if (f.contains(key) && f[key].is_number()) {
           svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>\n", xOf(f["frame"].get<int>()),
@@ -215,7 +211,8 @@ constexpr const char* kStyle = R"(
 body { font-family: system-ui, sans-serif; margin: 24px; color: #222; background: #fafafa; max-width: 1400px; }
 h1 { font-size: 1.5em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ccc; } h3 { font-size: 1em; margin: 0.2em 0; }
 .grid { display: flex; flex-wrap: wrap; gap: 12px; }
-figure { margin: 0; } figure img { max-width: 420px; width: 100%; image-rendering: pixelated; border: 1px solid #bbb; }
+figure { margin: 0; width: 320px; } figure img { width: 100%; border: 1px solid #bbb; }
+figure.wide { width: auto; } figure.wide img { width: auto; max-width: 100%; }
 figcaption { font-size: 0.85em; color: #555; }
 table { border-collapse: collapse; font-size: 0.9em; } td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
 thead th { background: #eee; } tbody th { text-align: left; } td.best { background: #d8f0d8; font-weight: bold; }
@@ -288,7 +285,7 @@ std::string reportHtml(const ReportPage& page) {
   html += "<h2>Animation</h2>\n";
   if (page.animation != nullptr && !page.animation->empty() && page.animationWidth > 0) {
     const std::string gif = encodeGreyGif(*page.animation, page.animationWidth, page.animationHeight, 3);
-    html += fmt::format("<figure><img id=\"animation\" alt=\"animation\" src=\"data:image/gif;base64,{}\"><figcaption>{} "
+    html += fmt::format("<figure class=\"wide\"><img id=\"animation\" alt=\"animation\" src=\"data:image/gif;base64,{}\"><figcaption>{} "
                         "(GIF made by tsao itself; no ffmpeg needed)</figcaption></figure>\n",
                         base64(gif), escape(page.animationCaption));
   } else {

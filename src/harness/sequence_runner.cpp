@@ -196,6 +196,8 @@ nlohmann::json settingsJson(const Settings& settings) {
       j[std::string(info.name)] = v == "true";
     } else if (!info.choices.empty()) {
       j[std::string(info.name)] = v;
+    } else if (info.isInt) {
+      j[std::string(info.name)] = std::stoi(v);
     } else {
       j[std::string(info.name)] = std::stod(v);
     }

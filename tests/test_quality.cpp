@@ -1,0 +1,314 @@
+// The quality harness: ray-traced ground truth against closed forms, metrics on synthetic
+// sequences with known answers, and the GIF encoder against a decoder.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <stb/stb_image.h>
+
+#include "harness/gbuffer.h"
+#include "harness/image_io.h"
+#include "harness/metrics.h"
+
+namespace tsao::harness {
+namespace {
+
+// A floor (top face at y = 0) meeting a wall (face at x = 0, facing -x), both far larger than
+// the ray length.
+Scene cornerScene() {
+  Scene s;
+  s.name = "corner-analytic";
+  s.staticMesh.addBox({-50.0f, -1.0f, -50.0f}, {50.0f, 0.0f, 50.0f});
+  s.staticMesh.addBox({0.0f, 0.0f, -50.0f}, {1.0f, 50.0f, 50.0f});
+  return s;
+}
+
+// A floor point at distance d from the wall, rays of length R: a cosine-weighted direction's
+// (x, z) is uniform on the unit disk, and it hits the wall within R when x > a = d / R. So the
+// occluded fraction is the disk segment's area over pi.
+double cornerVisibility(double a) { return 1.0 - (std::acos(a) - a * std::sqrt(1.0 - a * a)) / std::numbers::pi; }
+
+// The obscurance variant: a direction with x > a hits at t = d / x, so t^2 / R^2 = a^2 / x^2;
+// integrate the falloff (1 - a^2 / x^2)^3 over the segment (midpoint rule, 20000 strips).
+double cornerObscurance(double a) {
+  const int n = 20000;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = a + (1.0 - a) * (i + 0.5) / n;
+    const double f = 1.0 - a * a / (x * x);
+    sum += 2.0 * std::sqrt(1.0 - x * x) * f * f * f * (1.0 - a) / n;
+  }
+  return 1.0 - sum / std::numbers::pi;
+}
+
+TEST(GroundTruth, InnerCornerMatchesTheClosedFormWithinItsStatedError) {
+  GBufferSource source(cornerScene(), DepthConvention::Standard);
+  const float radius = 1.0f;
+  std::vector<glm::vec3> points;
+  std::vector<glm::vec3> normals;
+  const double distances[] = {0.05, 0.2, 0.45, 0.8, 3.0};
+  for (double d : distances) {
+    points.emplace_back(-static_cast<float>(d), 0.0f, 0.0f);
+    normals.emplace_back(0.0f, 1.0f, 0.0f);
+  }
+  std::vector<glm::vec4> v;
+  source.traceAtPoints(points, normals, {radius, 4096}, v);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double a = std::min(1.0, distances[i] / radius);
+    const double vis = cornerVisibility(a);
+    const double obs = cornerObscurance(a);
+    SCOPED_TRACE(testing::Message() << "distance " << distances[i]);
+    if (a >= 1.0) {  // the wall is out of reach: nothing is hit, and the estimate knows it is exact
+      EXPECT_EQ(v[i].x, 1.0f);
+      EXPECT_EQ(v[i].y, 1.0f);
+      EXPECT_EQ(v[i].z, 0.0f);
+      continue;
+    }
+    EXPECT_GT(v[i].z, 0.0f);
+    EXPECT_NEAR(v[i].x, vis, 3.0 * v[i].z + 1e-4);
+    EXPECT_NEAR(v[i].y, obs, 3.0 * v[i].w + 1e-4);
+    EXPECT_LT(v[i].y, 1.0f);
+    EXPECT_GT(v[i].y, v[i].x);  // the falloff weighs far hits less than full occlusion
+  }
+}
+
+TEST(GroundTruth, ErrorShrinksWithMoreRaysAndRepeatsExactly) {
+  GBufferSource source(cornerScene(), DepthConvention::Standard);
+  const std::vector<glm::vec3> p = {{-0.3f, 0.0f, 0.0f}};
+  const std::vector<glm::vec3> n = {{0.0f, 1.0f, 0.0f}};
+  std::vector<glm::vec4> few, many, again;
+  source.traceAtPoints(p, n, {1.0f, 256}, few);
+  source.traceAtPoints(p, n, {1.0f, 4096}, many);
+  source.traceAtPoints(p, n, {1.0f, 4096}, again);
+  EXPECT_NEAR(many[0].z / few[0].z, 0.25, 0.03);  // 1 / sqrt(16)
+  EXPECT_EQ(many[0], again[0]);
+}
+
+// --- Metrics on synthetic frames: an orthographic camera looking down -Z at a wall at z = -5.
+constexpr int kW = 64;
+constexpr int kH = 32;
+
+MetricFrame wallFrame(bool reset) {
+  MetricFrame f;
+  f.width = kW;
+  f.height = kH;
+  f.reset = reset;
+  f.view = glm::mat4(1.0f);
+  // One world unit per 4 pixels: x in [-8, 8], y in [-4, 4].
+  f.viewProjection = glm::orthoRH_ZO(-8.0f, 8.0f, -4.0f, 4.0f, 0.1f, 100.0f);
+  const std::size_t n = static_cast<std::size_t>(kW) * kH;
+  f.viewDepth.assign(n, 5.0f);
+  f.position.resize(n);
+  f.object.assign(n, 0);
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      f.position[static_cast<std::size_t>(y * kW + x)] = glm::vec3(-8.0f + (x + 0.5f) / 4.0f, -4.0f + (y + 0.5f) / 4.0f, -5.0f);
+    }
+  }
+  f.reference.resize(kW, kH);
+  std::fill(f.reference.pixels.begin(), f.reference.pixels.end(), 0.8f);
+  return f;
+}
+
+Image filled(float v) {
+  Image im;
+  im.resize(kW, kH);
+  std::fill(im.pixels.begin(), im.pixels.end(), v);
+  return im;
+}
+
+TEST(Metrics, AnUnchangingImageHasZeroFlickerAndAnAlternatingOneItsAmplitude) {
+  MetricHistory history(1.0f);
+  history.push(wallFrame(true));
+  const FrameMasks& m = history.push(wallFrame(false));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> noise(0.3f, 0.9f);
+  Image still = filled(0.0f);
+  for (float& v : still.pixels) {
+    v = noise(rng);
+  }
+  const Image ref = history.current().reference;
+  const auto same = flicker(still, still, ref, history.previous()->reference, m.previous);
+  ASSERT_TRUE(same.has_value());
+  EXPECT_EQ(*same, 0.0);
+  // Every pixel swings by 0.2 between the frames while the truth stays: flicker 0.2.
+  Image up = still;
+  Image down = still;
+  for (std::size_t i = 0; i < up.pixels.size(); ++i) {
+    up.pixels[i] += 0.1f;
+    down.pixels[i] -= 0.1f;
+  }
+  EXPECT_NEAR(*flicker(up, down, ref, ref, m.previous), 0.2, 1e-6);
+  // A change the reference makes too is not flicker.
+  EXPECT_NEAR(*flicker(up, down, up, down, m.previous), 0.0, 1e-6);
+}
+
+TEST(Metrics, AConstantOffsetHasThatRmseAndAnEmptyMaskHasNone) {
+  const Image ref = filled(0.6f);
+  const Image off = filled(0.7f);
+  std::vector<std::uint8_t> all(ref.pixels.size(), 1);
+  EXPECT_NEAR(*maskedRmse(off, ref, all), 0.1, 1e-6);
+  EXPECT_FALSE(maskedRmse(off, ref, std::vector<std::uint8_t>(ref.pixels.size(), 0)).has_value());
+}
+
+// A dark blob (an occluder's shadow) slides along the wall 2 px a frame; the output lags it.
+TEST(Metrics, ATrailingBlobGhostsOnlyWhereItTrails) {
+  const int blobRadius = 4;
+  auto blobFrame = [&](int t) {
+    MetricFrame f = wallFrame(t == 0);
+    const int cx = 8 + 2 * t;
+    const int cy = 12;
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= blobRadius * blobRadius) {
+          f.reference.at(x, y) = 0.4f;
+        }
+      }
+    }
+    f.moverSpheres = {glm::vec4(f.position[static_cast<std::size_t>(cy * kW + cx)] + glm::vec3(0, 0, 0.5f), 1.0f)};
+    return f;
+  };
+  MetricHistory history(1.0f);
+  double ghostWithTrail = 0.0;
+  for (int t = 0; t < 14; ++t) {
+    const FrameMasks& m = history.push(blobFrame(t));
+    const Image& ref = history.current().reference;
+    // The output still shows the blob where it was 3 frames ago.
+    Image lagging = ref;
+    const int lagX = 8 + 2 * std::max(0, t - 3);
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        if ((x - lagX) * (x - lagX) + (y - 12) * (y - 12) <= blobRadius * blobRadius) {
+          lagging.at(x, y) = 0.4f;
+        }
+      }
+    }
+    // A wrong patch far from the blob's path changes nothing.
+    Image laggingPlusFar = lagging;
+    for (int y = 28; y < 32; ++y) {
+      for (int x = 0; x < 8; ++x) {
+        laggingPlusFar.at(x, y) = 1.0f;
+      }
+    }
+    if (t == 0) {
+      EXPECT_EQ(m.ghostPixels, 0u);
+      continue;
+    }
+    ASSERT_GT(m.ghostPixels, 0u) << t;
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        if (m.ghost[static_cast<std::size_t>(y * kW + x)] != 0) {
+          EXPECT_LE(std::abs(y - 12), blobRadius) << "ghost pixel off the blob's path at " << x << "," << y;
+        }
+      }
+    }
+    EXPECT_EQ(*maskedRmse(ref, ref, m.ghost), 0.0);
+    const double g = *maskedRmse(lagging, ref, m.ghost);
+    EXPECT_EQ(g, *maskedRmse(laggingPlusFar, ref, m.ghost));
+    if (t >= 3) {
+      EXPECT_GT(g, 0.05) << t;
+    }
+    ghostWithTrail += g;
+  }
+  EXPECT_GT(ghostWithTrail, 0.0);
+}
+
+TEST(Metrics, ANearerBlobThatIsNotNearAMoverIsNotGhosting) {
+  MetricHistory history(1.0f);
+  history.push(wallFrame(true));
+  MetricFrame changed = wallFrame(false);
+  std::fill(changed.reference.pixels.begin(), changed.reference.pixels.end(), 0.5f);  // big change, no mover
+  const FrameMasks& m = history.push(std::move(changed));
+  EXPECT_EQ(m.ghostPixels, 0u);
+  EXPECT_EQ(m.disoccludedPixels, 0u);
+}
+
+// A panel (object 1, 2 world units in front of the wall) slides right 2 px a frame and
+// uncovers the wall behind it.
+TEST(Metrics, WallUncoveredWithinEightFramesIsDisoccluded) {
+  const int x0 = 4;
+  const int panel = 10;
+  auto frameAt = [&](int t) {
+    MetricFrame f = wallFrame(t == 0);
+    const glm::mat4 move = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f * static_cast<float>(t), 0.0f, 0.0f));
+    f.moverTransforms = {move};
+    for (int y = 0; y < kH; ++y) {
+      for (int x = x0 + 2 * t; x < x0 + 2 * t + panel && x < kW; ++x) {
+        const auto i = static_cast<std::size_t>(y * kW + x);
+        f.viewDepth[i] = 3.0f;
+        f.object[i] = 1;
+        f.position[i].z = -3.0f;
+      }
+    }
+    return f;
+  };
+  MetricHistory history(1.0f);
+  for (int t = 0; t <= 12; ++t) {
+    const FrameMasks& m = history.push(frameAt(t));
+    if (t < 10) {
+      continue;
+    }
+    for (int x = 0; x < kW; ++x) {
+      const auto i = static_cast<std::size_t>(5 * kW + x);
+      const bool onPanel = x >= x0 + 2 * t && x < x0 + 2 * t + panel;
+      const bool uncoveredRecently = x >= x0 + 2 * t - 16 && x < x0 + 2 * t;
+      EXPECT_EQ(m.disoccluded[i] != 0, !onPanel && uncoveredRecently) << "frame " << t << " column " << x;
+      if (!onPanel && !uncoveredRecently) {
+        EXPECT_GE(m.previous[i], 0) << "column " << x;
+      }
+    }
+  }
+}
+
+TEST(Metrics, ConvergenceCountsFramesUntilTheErrorSettles) {
+  std::vector<std::optional<double>> e = {1.0, 0.5, 0.3, 0.24, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2,  // shot 1
+                                          0.9, 0.22, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};           // shot 2
+  std::vector<bool> reset(e.size(), false);
+  reset[0] = true;
+  reset[10] = true;
+  const std::vector<int> c = convergenceFrames(e, reset);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0], 3);  // 0.24 <= 1.25 * 0.2
+  EXPECT_EQ(c[1], 1);
+  e[3] = std::nullopt;  // unscored frames are skipped
+  EXPECT_EQ(convergenceFrames(e, reset)[0], 4);
+}
+
+TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {
+  const int w = 97;
+  const int h = 61;
+  std::vector<std::vector<std::uint8_t>> frames(3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h));
+  std::mt19937 rng(3);
+  for (std::size_t i = 0; i < frames[0].size(); ++i) {
+    frames[0][i] = static_cast<std::uint8_t>(i % 251);      // long runs of new strings
+    frames[1][i] = static_cast<std::uint8_t>(rng() & 0xff);  // noise: the code table fills and resets
+    frames[2][i] = static_cast<std::uint8_t>(i / 400);       // long runs of one value
+  }
+  const std::string gif = encodeGreyGif(frames, w, h, 4);
+  int* delays = nullptr;
+  int gw = 0;
+  int gh = 0;
+  int gn = 0;
+  int comp = 0;
+  stbi_uc* decoded = stbi_load_gif_from_memory(reinterpret_cast<const stbi_uc*>(gif.data()), static_cast<int>(gif.size()),
+                                               &delays, &gw, &gh, &gn, &comp, 1);
+  ASSERT_NE(decoded, nullptr) << stbi_failure_reason();
+  ASSERT_EQ(gw, w);
+  ASSERT_EQ(gh, h);
+  ASSERT_EQ(gn, 3);
+  EXPECT_EQ(delays[0], 40);  // milliseconds
+  for (int f = 0; f < 3; ++f) {
+    for (std::size_t i = 0; i < frames[0].size(); ++i) {
+      ASSERT_EQ(decoded[static_cast<std::size_t>(f) * frames[0].size() + i], frames[static_cast<std::size_t>(f)][i])
+          << "frame " << f << " pixel " << i;
+    }
+  }
+  stbi_image_free(decoded);
+  stbi_image_free(delays);
+}
+
+}  // namespace
+}  // namespace tsao::harness

@@ -157,8 +157,13 @@ int runAndSummarize(const RunOptions& o) {
                report["device"].get<std::string>());
     printComparison(comparison);
     fmt::print("  comparison              {}\n", (o.out / "compare.json").string());
+    fmt::print("  report of '{}'        {}\n", comparison["configs"][0]["name"].get<std::string>(),
+               (o.out / "report.json").string());
+    if (o.writeImages) {
+      fmt::print("  frames and preview      {}\n", (o.out / "preview.png").string());
+    }
     if (o.writeHtml) {
-      fmt::print("  report                  {}\n", (o.out / "report.html").string());
+      fmt::print("  report page             {}   (open it in a browser)\n", (o.out / "report.html").string());
     }
     return 0;
   }

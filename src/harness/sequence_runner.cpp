@@ -165,6 +165,7 @@ struct Capture {
   int animationWidth = 0;
   int animationHeight = 0;
   int stillFrame = -1;
+  std::size_t stillMoving = 0;  // moving-object pixels in the still frame
   Image shaded, raw, ao, reference, truth, truthVisibility, error;
   Image simDepth, simVelocity, simSamples, simCombined, moving;
 };
@@ -259,6 +260,7 @@ const std::vector<NamedConfig>& comparePresets() {
       edit(s);
       p.push_back({name, s});
     };
+    add("seed", [](Settings&) {});  // the article's configuration: the library's defaults
     // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
     // rotation or dither, no history, its 4-tap stride-2 blur.
     add("sao", [](Settings& s) {
@@ -270,7 +272,6 @@ const std::vector<NamedConfig>& comparePresets() {
       s.blurRadius = 4;
       s.blurStride = 2;
     });
-    add("seed", [](Settings&) {});  // the article's configuration: the library's defaults
     add("seed-no-temporal", [](Settings& s) { s.temporal = false; });
     add("seed-no-depth", [](Settings& s) { s.depthTerm = false; });
     add("seed-no-velocity", [](Settings& s) { s.velocityTerm = false; });
@@ -450,8 +451,16 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
     const CpuFrameResult& r = runs.front()->effect.result();
     capture.animation.push_back(
         greyStrip({&r.rawAo, &r.ao, &reference}, animStep, capture.animationWidth, capture.animationHeight));
-    if (f == o.frames - 1) {
+    // Stills: of the frames with ground truth (or the last, without any), after the first
+    // scored frame, the one that shows the most of the moving objects.
+    std::size_t movingPixels = 0;
+    for (std::uint8_t m : gb.moving) {
+      movingPixels += m;
+    }
+    const bool candidate = (o.truthEvery > 0 ? traced : f == o.frames - 1) && (f >= firstScored || f == o.frames - 1);
+    if (candidate && (capture.stillFrame < 0 || movingPixels > capture.stillMoving)) {
       capture.stillFrame = f;
+      capture.stillMoving = movingPixels;
       capture.shaded = shade(gb, r.ao);
       capture.raw = r.rawAo;
       capture.ao = r.ao;

@@ -22,8 +22,8 @@ struct NamedConfig {
   std::vector<NamedConfig> configs; // several configurations, run on the same frames
 };
 
-// The presets of `tsao compare`, in report order: plain SAO, the article's configuration
-// ("seed": the library's defaults), its ablations, and each choice the article leaves open.
+// The presets of `tsao compare`, in report order: the article's configuration ("seed": the
+// library's defaults), plain SAO, the ablations, and each choice the article leaves open.
 const std::vector<NamedConfig>& comparePresets();
 
 // Looks a preset up by name; the error lists the known ones.

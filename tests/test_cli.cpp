@@ -211,9 +211,15 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     b.code = pclose(pipe);
   }
   EXPECT_EQ(b.code, 0) << b.output;
+  // Chromium logs every console message as a ":CONSOLE" line: the page's own success message
+  // must be the only one (no script error, no failed image, no warning).
+  std::size_t consoleLines = 0;
+  for (std::size_t at = b.output.find(":CONSOLE"); at != std::string::npos; at = b.output.find(":CONSOLE", at + 1)) {
+    ++consoleLines;
+  }
+  EXPECT_EQ(consoleLines, 1u) << b.output;
   EXPECT_NE(b.output.find("tsao-report-ok: 13 images"), std::string::npos) << b.output;
   EXPECT_EQ(b.output.find("tsao-report-error"), std::string::npos) << b.output;
-  EXPECT_EQ(b.output.find("Uncaught"), std::string::npos) << b.output;
   int w = 0;
   int h = 0;
   int n = 0;

@@ -7,6 +7,7 @@
 // Run: build/release/tsao_bench_vulkan [--frames N] [--device I] [--size WxH ...]
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,32 +26,52 @@ struct Row {
   int frames = 0;
 };
 
-// Mean GPU times over `frames` frames after 3 of warm-up.
-Status measure(harness::VulkanEffect& effect, const harness::GBuffer& first, const Settings& s, int frames, Row& row) {
-  harness::GBuffer gb = first;
-  harness::VulkanFrameResult r;
+// One configuration on its own context, so that it keeps its history while the others run.
+struct Config {
+  const char* name;
+  Settings settings;
+  bool fusedBlur = false;
+  std::unique_ptr<harness::VulkanEffect> effect;
+  harness::GBuffer gb;
   PassTimes sum;
   double taps = 0;
   int counted = 0;
   std::uint64_t last = ~0ull;
-  gb.camera.resetHistory = true;
+  Row row;
+};
+
+// Mean GPU times over `frames` frames after 4 of warm-up. The configurations take turns frame
+// by frame, so that a change of the machine's load (lavapipe shares the CPU) reaches all of
+// them alike and their ratios hold within one run.
+Status measureInterleaved(std::vector<Config*>& configs, const harness::GBuffer& first, int frames) {
+  for (Config* c : configs) {
+    c->gb = first;
+    c->gb.camera.resetHistory = true;
+    c->sum = PassTimes{};
+    c->counted = 0;
+    c->last = ~0ull;
+  }
+  harness::VulkanFrameResult r;
   for (int f = 0; f < frames + 4; ++f) {
-    gb.camera.frameIndex = first.camera.frameIndex + static_cast<std::uint64_t>(f) + 1000;
-    if (Status st = effect.render(s, gb, false, true, r); !st) {
-      return st;
-    }
-    gb.camera.resetHistory = false;
-    if (f >= 4 && r.haveTimes && r.times.frameIndex != last) {
-      last = r.times.frameIndex;
-      sum += r.times.passes;
-      taps = r.times.tapsPerPixel;
-      ++counted;
+    for (Config* c : configs) {
+      c->gb.camera.frameIndex = first.camera.frameIndex + static_cast<std::uint64_t>(f) + 1000;
+      if (Status st = c->effect->render(c->settings, c->gb, false, true, r, false); !st) {
+        return st;
+      }
+      c->gb.camera.resetHistory = false;
+      if (f >= 4 && r.haveTimes && r.times.frameIndex != c->last) {
+        c->last = r.times.frameIndex;
+        c->sum += r.times.passes;
+        c->taps = r.times.tapsPerPixel;
+        ++c->counted;
+      }
     }
   }
-  const double n = counted > 0 ? counted : 1;
-  row.mean = sum / n;
-  row.tapsPerPixel = taps;
-  row.frames = counted;
+  for (Config* c : configs) {
+    c->row.mean = c->sum / (c->counted > 0 ? c->counted : 1);
+    c->row.tapsPerPixel = c->taps;
+    c->row.frames = c->counted;
+  }
   return {};
 }
 
@@ -88,51 +109,46 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
     return 1;
   }
-  std::unique_ptr<harness::VulkanEffect> effect;
-  std::unique_ptr<harness::VulkanEffect> fusedEffect;  // the same, blurring in one dispatch
-  if (Status st = harness::VulkanEffect::create(*dev, effect); !st) {
-    std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
-    return 1;
+  Config article{"article (6 taps, temporal, blur r2)"};
+  Config plain{"plain SAO (11 taps, blur r4 s2)"};
+  Config fused{"article, fused blur (fusedBlur)"};
+  // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
+  // (its column is then 0), so the AO pass alone is timed in a run with accumulation off.
+  Config bare{"article, no temporal (ao = bare AO)"};
+  fused.fusedBlur = true;
+  plain.settings.tapCount = 11;
+  plain.settings.spiralTurns = 7;
+  plain.settings.temporal = false;
+  plain.settings.haltonRotation = false;
+  plain.settings.radiusDither = false;
+  plain.settings.blurRadius = 4;
+  plain.settings.blurStride = 2;
+  bare.settings.temporal = false;
+  std::vector<Config*> configs = {&article, &plain, &fused, &bare};
+  for (Config* c : configs) {
+    if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur); !st) {
+      std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
+      return 1;
+    }
   }
-  if (Status st = harness::VulkanEffect::create(*dev, fusedEffect, true); !st) {
-    std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
-    return 1;
-  }
-  std::printf("GPU: %s, %d timed frames per row (GPU timestamps, ms)\n\n", dev->deviceName().c_str(), frames);
-  Settings article;
-  Settings plain;
-  plain.tapCount = 11;
-  plain.spiralTurns = 7;
-  plain.temporal = false;
-  plain.haltonRotation = false;
-  plain.radiusDither = false;
-  plain.blurRadius = 4;
-  plain.blurStride = 2;
+  std::printf("GPU: %s, %d timed frames per row, rows interleaved frame by frame (GPU timestamps, ms)\n\n",
+              dev->deviceName().c_str(), frames);
   bool ok = true;
   for (auto [w, h] : sizes) {
     harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
     harness::GBuffer gb;
     source.render(10, w, h, gb);
-    Row a, p, af;
-    if (Status st = measure(*effect, gb, article, frames, a); !st) {
-      std::fprintf(stderr, "%s\n", st.message().c_str());
-      return 1;
-    }
-    if (Status st = measure(*fusedEffect, gb, article, frames, af); !st) {
-      std::fprintf(stderr, "%s\n", st.message().c_str());
-      return 1;
-    }
-    if (Status st = measure(*effect, gb, plain, frames, p); !st) {
+    if (Status st = measureInterleaved(configs, gb, frames); !st) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;
     }
     std::printf("%dx%d\n\n| configuration | taps/px | csz | mips | ao | temporal | blur | total |\n", w, h);
     std::printf("|---|---|---|---|---|---|---|---|\n");
-    print("article (6 taps, temporal, blur r2)", a);
-    print("plain SAO (11 taps, blur r4 s2)", p);
-    print("article, fused blur (fusedBlur)", af);
-    const double wholeOverAo = a.mean.total / a.mean.ao;
-    const double articleOverPlain = a.mean.total / p.mean.total;
+    for (const Config* c : configs) {
+      print(c->name, c->row);
+    }
+    const double wholeOverAo = article.row.mean.total / bare.row.mean.ao;
+    const double articleOverPlain = article.row.mean.total / plain.row.mean.total;
     std::printf("\nwhole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
                 wholeOverAo <= 1.8 ? "met" : "NOT met");
     std::printf("article / plain SAO = %.2f (target <= 0.7: %s)\n\n", articleOverPlain,
@@ -142,8 +158,9 @@ int main(int argc, char** argv) {
   std::printf("Bytes per pixel per pass (texel formats; each texel counted once, as if every\n"
               "neighbouring read hit the cache): csz reads 4 depth + 8 motion (R32G32F here, 4 as\n"
               "R16G16F) + 1 mask, writes 4; mips read and write 4 per texel of each level (0.33 of\n"
-              "the pixels in all); ao reads 4 + taps, writes 8 (RGBA16F); temporal reads 8 + 4 + 8 +\n"
-              "4 + 4, writes 4 (+8 with debug terms); blur x reads 4 + 4, writes 2; blur y reads\n"
+              "the pixels in all); ao without accumulation reads 4 + taps, writes 8 (RGBA16F); ao with\n"
+              "the temporal step fused reads 4 + taps + 8 motion + 4 history + 4 previous CSZ, writes\n"
+              "4 (+16 with debug images); blur x reads 4 + 4, writes 2; blur y reads\n"
               "2 + 4, writes the output (1, 2 or 4).\n");
   return ok ? 0 : 3;
 }

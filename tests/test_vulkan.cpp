@@ -167,6 +167,29 @@ TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   }
 }
 
+// An engine does not ask for the debug images; the AO dispatch then skips writing the raw AO
+// and the terms. The output must not change: the same frames with and without them, on two
+// contexts, agree exactly.
+TEST_F(Vulkan, OutputIsTheSameWithoutTheDebugImages) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  std::unique_ptr<harness::VulkanEffect> lean;
+  ASSERT_TRUE(harness::VulkanEffect::create(*device, lean).ok());
+  VulkanFrameResult withDebug;
+  VulkanFrameResult without;
+  for (int f = 0; f < 6; ++f) {
+    source.render(f, kW, kH, gb);
+    ASSERT_TRUE(effect->render(Settings{}, gb, false, true, withDebug).ok());
+    ASSERT_TRUE(lean->render(Settings{}, gb, false, true, without, false).ok());
+    EXPECT_EQ(diff(withDebug.ao, without.ao).max, 0.0) << "frame " << f;
+  }
+  double spread = 0.0;  // the output is not trivially constant
+  for (float v : without.ao.pixels) {
+    spread = std::max(spread, 1.0 - static_cast<double>(v));
+  }
+  EXPECT_GT(spread, 0.2);
+}
+
 TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {
   harness::Scene scene = harness::builtinScene();
   harness::GBufferSource source(scene, harness::DepthConvention::Standard);

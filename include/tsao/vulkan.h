@@ -75,13 +75,15 @@ struct FrameImages {
   ImageRef output;
   // Optional, for debugging: the similarity terms (depth, velocity, samples, combined):
   // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL. Not written when temporal is off.
+  // Giving it also makes the frame write the raw AO (rawAoImage), 16 B a pixel more.
   ImageRef terms;
 };
 
 // GPU time of each pass of one recorded frame (timestamps) and the taps it took.
 struct GpuFrameTimes {
   std::uint64_t frameIndex = 0;
-  PassTimes passes;         // milliseconds; validate is 0
+  PassTimes passes;         // milliseconds; validate is 0, and temporal is 0 because the
+                            // temporal step runs inside the AO dispatch (counted in ao)
   double tapsPerPixel = 0;  // counted by the AO pass
 };
 
@@ -104,8 +106,9 @@ class Context {
   virtual bool latestTimes(GpuFrameTimes& out) = 0;
 
   // Internal images, for tests and debugging: this frame's raw AO (RGBA16F: accumulation
-  // input, moving taps, mean mip, clamped AO) and CSZ level 0 (R32F), in layout GENERAL after
-  // the recorded frame has executed.
+  // input, moving taps, mean mip, clamped AO; written only on frames that give `terms` or run
+  // with temporal off) and CSZ level 0 (R32F), in layout GENERAL after the recorded frame has
+  // executed.
   virtual VkImage rawAoImage() const = 0;
   virtual VkImage cszImage() const = 0;
 };

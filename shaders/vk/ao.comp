@@ -1,22 +1,48 @@
 #version 450
 // Pass 3: the spiral taps. Reads CSZ (4 B + N taps of 4 B, mostly cached), normals (optional);
-// writes (accumulation input, moving taps, mean mip, clamped AO) as RGBA16F (8 B), and adds
-// the taps it took to a counter.
+// adds the taps it took to a counter.
+//   Without TSAO_FUSED_TEMPORAL (temporal accumulation off): writes (accumulation input, moving
+//   taps, mean mip, clamped AO) as RGBA16F (8 B), which the blur reads.
+//   With TSAO_FUSED_TEMPORAL (pass 3+4, accumulation on): also runs the reprojection and the
+//   similarity blend on the AO it just computed, in registers: reads motion (4-8 B), history
+//   (4 B, bilinear: 4 texels, mostly cached) and previous CSZ (4 B); writes the new history
+//   (AO, samples term: 4 B). The RGBA16F raw AO and the four terms (8 B each) are written only
+//   when the caller asked for the debug images.
 #include "frame.glsl"
 #include "shared/ao.h"
+#ifdef TSAO_FUSED_TEMPORAL
+#include "shared/temporal.h"
+#endif
 // Internal images are read with imageLoad: on lavapipe a storage load costs about half a
 // sampler texelFetch (docs/PERFORMANCE.md).
 layout(set = 0, binding = 1, r32f) uniform readonly image2D cszAtlas;  // every level, see mipOrigin
 layout(set = 0, binding = 2) uniform sampler2D normalTex;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image2D aoOut;
 layout(std430, set = 0, binding = 4) buffer Taps { uint taps[]; };
-layout(push_constant) uniform Push { uint tapSlot; } pc;
+layout(push_constant) uniform Push { uint tapSlot; uint writeDebug; } pc;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszAtlas, tsao_levelOrigin(mip, k) + t).x; }
 ivec2 tsao_mipSize(int mip) { return tsao_levelSize(mip, k); }
 vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, p, 0).xyz; }
 
 #include "shared/ao_taps.h"
+
+#ifdef TSAO_FUSED_TEMPORAL
+layout(set = 0, binding = 5) uniform sampler2D motionTex;
+layout(set = 0, binding = 6, rg16f) uniform readonly image2D historyTex;
+layout(set = 0, binding = 7, r32f) uniform readonly image2D prevCszTex;
+layout(set = 0, binding = 8, rg16f) uniform writeonly image2D historyOut;
+layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D termsOut;
+
+vec2 gCurrent;  // this pixel's (accumulation input, moving taps), just computed
+vec2 tsao_loadCurrent(ivec2 p) { return gCurrent; }
+float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }  // level 0 sits at the origin
+vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
+vec2 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xy; }
+float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
+
+#include "shared/temporal_taps.h"
+#endif
 
 shared uint groupTaps;
 
@@ -28,7 +54,18 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (!tsao_outside(p)) {
     TsaoAoResult r = tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
-    imageStore(aoOut, p, vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao));
+    vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
+#ifdef TSAO_FUSED_TEMPORAL
+    gCurrent = raw.xy;
+    TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
+    imageStore(historyOut, p, vec4(t.ao, t.samplesSim, 0.0f, 0.0f));
+    if (pc.writeDebug != 0u) {
+      imageStore(aoOut, p, raw);
+      imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
+    }
+#else
+    imageStore(aoOut, p, raw);
+#endif
     atomicAdd(groupTaps, uint(r.taps));
   }
   barrier();

@@ -84,7 +84,7 @@ Image channel(const std::vector<float>& data, int channels, int c, int w, int h)
 }  // namespace
 
 Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask,
-                            VulkanFrameResult& out) {
+                            VulkanFrameResult& out, bool debugImages) {
   const auto w = static_cast<std::uint32_t>(gb.width);
   const auto h = static_cast<std::uint32_t>(gb.height);
   if (Status st = ensureSize(w, h); !st) {
@@ -102,7 +102,9 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   images.depth = ref(depth_);
   images.motion = ref(motion_);
   images.output = ref(output_);
-  images.terms = ref(terms_);
+  if (debugImages) {
+    images.terms = ref(terms_);
+  }
   if (withMask) {
     if (Status st = device_.upload(mask_, gb.moving.data(), gb.moving.size(), ro); !st) {
       return st;
@@ -134,6 +136,10 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     return st;
   }
   out.ao = channel(data, 1, 0, iw, ih);
+  if (!debugImages) {
+    out.haveTimes = ctx_->latestTimes(out.times);
+    return {};
+  }
   if (Status st = device_.readback(ctx_->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, w, h, gen, data); !st) {
     return st;
   }

@@ -30,7 +30,10 @@ class VulkanEffect {
   static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false);
   ~VulkanEffect();
 
-  Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out);
+  // debugImages: also ask for (and read back) the raw AO, the similarity terms and CSZ; without
+  // them only the output is read back, and the frame costs what an engine's would.
+  Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out,
+                bool debugImages = true);
   vk::Context& context();
 
  private:

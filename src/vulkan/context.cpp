@@ -127,9 +127,11 @@ class ContextImpl final : public Context {
     const Spec specs[] = {
         {Shader::Csz, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
         {Shader::Mip, {B::Ubo, B::Storage}, 4, "tsao.mip"},
-        {Shader::Ao, {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 4, "tsao.ao"},
-        {Shader::Temporal, {B::Ubo, B::Storage, B::Storage, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
-         4, "tsao.temporal"},
+        {Shader::Ao, {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 8, "tsao.ao"},
+        {Shader::AoTemporal,
+         {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage, B::Storage,
+          B::Storage},
+         8, "tsao.ao_temporal"},
         {Shader::BlurX, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
         {Shader::BlurXRaw, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
         {Shader::BlurYR8, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
@@ -284,25 +286,27 @@ class ContextImpl final : public Context {
       computeBarrier(cmd);
     }
     stamp(cmd, slot, 2);
-    // 3. AO taps.
-    dispatch(cmd, pipes_[Shader::Ao], width_, height_,
-             {storage(csz_[cur].view),
-              sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen),
-              storage(rawAo_.view), storageBuffer(taps_.buffer)},
-             &slot, sizeof slot);
+    // 3. AO taps; with accumulation on, 3+4: the reprojection and similarity blend in the same
+    //    dispatch (ao.comp, TSAO_FUSED_TEMPORAL). The raw AO and the terms are written only for
+    //    callers that ask for the debug images (or, without accumulation, as the blur's input).
+    const std::uint32_t writeDebug = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
+    const std::uint32_t push[2] = {slot, writeDebug};
+    const Resource normals =
+        sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen);
+    if (settings.temporal) {
+      dispatch(cmd, pipes_[Shader::AoTemporal], width_, height_,
+               {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
+                sampled(images.motion.view, ro), storage(history_[prev].view), storage(csz_[prev].view),
+                storage(history_[cur].view), storage(images.terms.view ? images.terms.view : dummyColor_.view)},
+               push, sizeof push);
+    } else {
+      dispatch(cmd, pipes_[Shader::Ao], width_, height_,
+               {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
+               sizeof push);
+    }
     computeBarrier(cmd);
     stamp(cmd, slot, 3);
-    // 4. Temporal (skipped without accumulation: the blur then reads this frame's AO).
-    const std::uint32_t writeTerms = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
-    if (settings.temporal) {
-      dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
-               {storage(rawAo_.view), storage(csz_[cur].view), sampled(images.motion.view, ro),
-                storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
-                storage(images.terms.view ? images.terms.view : dummyColor_.view)},
-               &writeTerms, sizeof writeTerms);
-      computeBarrier(cmd);
-    }
-    stamp(cmd, slot, 4);
+    stamp(cmd, slot, 4);  // the temporal step has no time of its own: it is part of the AO dispatch
     // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
     //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
     const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;

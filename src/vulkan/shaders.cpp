@@ -12,8 +12,8 @@ const std::uint32_t kMip[] = {
 const std::uint32_t kAo[] = {
 #include "ao.inc"
 };
-const std::uint32_t kTemporal[] = {
-#include "temporal.inc"
+const std::uint32_t kAoTemporal[] = {
+#include "ao_temporal.inc"
 };
 const std::uint32_t kBlurX[] = {
 #include "blur_x.inc"
@@ -50,8 +50,8 @@ SpirvBlob spirv(Shader s) {
       return {kMip, sizeof kMip};
     case Shader::Ao:
       return {kAo, sizeof kAo};
-    case Shader::Temporal:
-      return {kTemporal, sizeof kTemporal};
+    case Shader::AoTemporal:
+      return {kAoTemporal, sizeof kAoTemporal};
     case Shader::BlurX:
       return {kBlurX, sizeof kBlurX};
     case Shader::BlurXRaw:

@@ -19,8 +19,7 @@ struct CliRun {
   std::string output;
 };
 
-CliRun runTsao(const std::string& args) {
-  std::string cmd = std::string(TSAO_CLI_PATH) + " " + args + " 2>&1";
+CliRun runCommand(const std::string& cmd) {
   CliRun r{0, {}};
   FILE* pipe = popen(cmd.c_str(), "r");
   char buf[4096];
@@ -31,6 +30,8 @@ CliRun runTsao(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+CliRun runTsao(const std::string& args) { return runCommand(std::string(TSAO_CLI_PATH) + " " + args + " 2>&1"); }
 
 fs::path freshDir(const std::string& name) {
   fs::path p = fs::path(TSAO_TEST_TMP) / name;
@@ -175,6 +176,19 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
 
+TEST(Cli, LabScenesRunByName) {
+  fs::path out = freshDir("cli_lab");
+  CliRun r = runTsao("compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "
+                     "--no-html -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out / "compare.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scene"], "rolling-ball");
+  EXPECT_TRUE(j["truth_standard_error"].is_null());
+  EXPECT_TRUE(j["configs"][0]["summary"]["rmse_raytraced"].is_null());
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+}
+
 TEST(Cli, CompareListsItsPresets) {
   CliRun r = runTsao("compare --list");
   ASSERT_EQ(r.code, 0) << r.output;
@@ -196,20 +210,11 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
   CliRun r = runTsao("run hall --frames 6 --size 160x90 --truth-every 3 --no-images -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path shot = out / "shot.png";
-  CliRun b{0, {}};
-  {
-    std::string cmd = std::string(browser) +
-                      " --headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr --v=0"
-                      " --user-data-dir=" + (out / "profile").string() +
-                      " --window-size=1280,1600 --virtual-time-budget=5000 --screenshot=" + shot.string() + " file://" +
-                      fs::absolute(out / "report.html").string() + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, pipe) != nullptr) {
-      b.output += buf;
-    }
-    b.code = pclose(pipe);
-  }
+  const CliRun b = runCommand(std::string(browser) +
+                              " --headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr"
+                              " --v=0 --user-data-dir=" + (out / "profile").string() +
+                              " --window-size=1280,1600 --virtual-time-budget=5000 --screenshot=" + shot.string() +
+                              " file://" + fs::absolute(out / "report.html").string() + " 2>&1");
   EXPECT_EQ(b.code, 0) << b.output;
   // Chromium logs every console message as a ":CONSOLE" line: the page's own success message
   // must be the only one (no script error, no failed image, no warning).

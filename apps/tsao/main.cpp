@@ -239,7 +239,8 @@ int main(int argc, char** argv) {
   CommonArgs runArgs;
   std::string scene = "hall";
   CLI::App* run = app.add_subcommand("run", "run the effect on a scene with chosen settings");
-  run->add_option("scene", scene, "scene name (built-in: hall)")->capture_default_str();
+  run->add_option("scene", scene, "scene name (built-in: hall, corner, rolling-ball, disocclusion)")
+      ->capture_default_str();
   addCommon(run, runArgs, "640x360", 32, "tsao-run", 8);
 
   CommonArgs compareArgs;
@@ -248,6 +249,9 @@ int main(int argc, char** argv) {
       "compare", "run several configurations on the same frames of the built-in scene and compare their cost, "
                  "error, flicker and ghosting (compare.json, report.html)");
   addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
+  std::string compareScene = "hall";
+  compare->add_option("--scene", compareScene, "built-in scene: hall, corner, rolling-ball, disocclusion")
+      ->capture_default_str();
   compare->add_option("--presets", presets, "comma-separated presets (default: all; `tsao compare --list` names them)");
   bool listPresets = false;
   compare->add_flag("--list", listPresets, "list the presets and what each changes, then exit");
@@ -295,7 +299,7 @@ int main(int argc, char** argv) {
   const bool isDemo = demo->parsed();
   const CommonArgs& args = isDemo ? demoArgs : compare->parsed() ? compareArgs : runArgs;
   RunOptions options;
-  if (Status st = toOptions(args, isDemo || compare->parsed() ? "hall" : scene, options); !st) {
+  if (Status st = toOptions(args, isDemo ? "hall" : compare->parsed() ? compareScene : scene, options); !st) {
     return fail(st.message());
   }
   std::vector<std::string> chosen;

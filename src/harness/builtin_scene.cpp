@@ -3,6 +3,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "harness/lab_scenes.h"
 #include "harness/scene.h"
 
 namespace tsao::harness {
@@ -194,6 +195,19 @@ Scene builtinScene() {
   return s;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"hall"}; }
+std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion"}; }
+
+Scene builtinScene(const std::string& name) {
+  if (name == "corner") {
+    return cornerScene();
+  }
+  if (name == "rolling-ball") {
+    return rollingBallScene();
+  }
+  if (name == "disocclusion") {
+    return disocclusionScene();
+  }
+  return builtinScene();
+}
 
 }  // namespace tsao::harness

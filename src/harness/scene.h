@@ -53,8 +53,12 @@ struct Scene {
 // (96 frames at 30 fps, repeating with a cut).
 Scene builtinScene();
 
-// Names of the built-in scenes, for --help and errors.
+// Names of the built-in scenes, for --help and errors: "hall" and the fixed-camera lab scenes
+// "corner", "rolling-ball" and "disocclusion" (lab_scenes.h).
 std::vector<std::string> builtinSceneNames();
+
+// A built-in scene by one of those names (anything else: "hall").
+Scene builtinScene(const std::string& name);
 
 }  // namespace tsao::harness
 

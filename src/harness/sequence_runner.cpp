@@ -345,7 +345,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
   }
   const Settings& primary = runs.front()->config.settings;
 
-  const Scene scene = builtinScene();
+  const Scene scene = builtinScene(o.scene);
   GBufferSource source(scene, o.depth);
   GBuffer gb;
   Image reference;

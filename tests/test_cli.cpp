@@ -132,6 +132,8 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"compare --presets seed,nosuch --out /tmp/x", "preset 'nosuch' is not known"},
       {"compare --presets seed,seed --frames 1 --out /tmp/x", "configuration 'seed' is given twice"},
       {"compare --presets sao --set tapCount=99 --out /tmp/x", "'tapCount' = 99 is out of range"},
+      {"compare --backend vulkan --presets seed-blur-history --out /tmp/x",
+       "configuration 'seed-blur-history': blurHistory=true is not supported by the Vulkan backend"},
       {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
   };
   for (const Case& c : cases) {

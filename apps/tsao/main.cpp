@@ -314,6 +314,10 @@ int main(int argc, char** argv) {
     }
     if (chosen.empty()) {
       for (const auto& p : tsao::harness::comparePresets()) {
+        if (args.backend == "vulkan" && p.settings.blurHistory) {
+          fmt::print(stderr, "tsao: note: preset '{}' left out: the Vulkan backend has no blurred history\n", p.name);
+          continue;
+        }
         chosen.push_back(p.name);
       }
     }

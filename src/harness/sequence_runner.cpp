@@ -240,6 +240,10 @@ Status checkRunOptions(const RunOptions& o) {
     return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
   }
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    if (o.backend == "vulkan" && o.configs[i].settings.blurHistory) {
+      return Status::error(fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
+                                       o.configs[i].name));
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (o.configs[i].name == o.configs[j].name) {
         return Status::error(fmt::format("configuration '{}' is given twice", o.configs[i].name));

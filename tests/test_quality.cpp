@@ -12,6 +12,7 @@
 #include "harness/gbuffer.h"
 #include "harness/image_io.h"
 #include "harness/metrics.h"
+#include "harness/sequence_runner.h"
 
 namespace tsao::harness {
 namespace {
@@ -308,6 +309,42 @@ TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {
   }
   stbi_image_free(decoded);
   stbi_image_free(delays);
+}
+
+TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
+  const auto& presets = comparePresets();
+  ASSERT_GE(presets.size(), 6u);
+  EXPECT_EQ(presets.front().name, "seed");
+  const nlohmann::json defaults = settingsJson(Settings{});
+  for (std::size_t i = 0; i < presets.size(); ++i) {
+    EXPECT_TRUE(presets[i].settings.validate().ok()) << presets[i].name;
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_NE(presets[i].name, presets[j].name);
+      EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
+    }
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "seed") << presets[i].name;
+  }
+  NamedConfig sao;
+  ASSERT_TRUE(findPreset("sao", sao).ok());
+  EXPECT_EQ(sao.settings.tapCount, 11);
+  EXPECT_FALSE(sao.settings.temporal);
+  EXPECT_FALSE(sao.settings.haltonRotation);
+}
+
+TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {
+  RunOptions o;
+  o.out = "unused";
+  Settings wider;
+  wider.radius = 2.0f;
+  o.configs = {{"seed", Settings{}}, {"wide", wider}};
+  const Status st = checkRunOptions(o);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("configuration 'wide': radius, intensity and bias must be the same"), std::string::npos)
+      << st.message();
+  o.configs = {{"seed", Settings{}}, {"seed", Settings{}}};
+  EXPECT_NE(checkRunOptions(o).message().find("'seed' is given twice"), std::string::npos);
+  o.configs = {{"seed", Settings{}}, {"other", Settings{}}};
+  EXPECT_TRUE(checkRunOptions(o).ok()) << checkRunOptions(o).message();
 }
 
 }  // namespace

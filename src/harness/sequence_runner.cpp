@@ -240,6 +240,14 @@ Status checkRunOptions(const RunOptions& o) {
     return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
   }
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    const Settings& a = o.configs[i].settings;
+    const Settings& first = o.configs.front().settings;
+    if (a.radius != first.radius || a.intensity != first.intensity || a.bias != first.bias) {
+      // The references and the truth are computed once, with the first configuration's estimator.
+      return Status::error(fmt::format("configuration '{}': radius, intensity and bias must be the same in every "
+                                       "configuration of a comparison (they define the references)",
+                                       o.configs[i].name));
+    }
     if (o.backend == "vulkan" && o.configs[i].settings.blurHistory) {
       return Status::error(fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
                                        o.configs[i].name));

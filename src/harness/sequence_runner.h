@@ -19,7 +19,8 @@ namespace tsao::harness {
 struct NamedConfig {
   std::string name;
   Settings settings;                // the configuration when `configs` is empty
-  std::vector<NamedConfig> configs; // several configurations, run on the same frames
+  std::vector<NamedConfig> configs; // several configurations, run on the same frames; they share
+                                    // radius, intensity and bias, which define the references
 };
 
 // The presets of `tsao compare`, in report order: the article's configuration ("seed": the
@@ -38,7 +39,8 @@ struct RunOptions {
   int device = -1;                  // Vulkan device index (`tsao info`), -1: the first suitable
   bool validation = false;          // Vulkan validation layers (slow); messages fail the run
   Settings settings;                // the configuration when `configs` is empty
-  std::vector<NamedConfig> configs; // several configurations, run on the same frames
+  std::vector<NamedConfig> configs; // several configurations, run on the same frames; they share
+                                    // radius, intensity and bias, which define the references
   DepthConvention depth = DepthConvention::Standard;
   bool inputNormals = false;        // hand the effect the G-buffer's normals (else from depth)
   bool movingMask = true;           // hand the effect the moving mask (else from motion)

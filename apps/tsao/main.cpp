@@ -84,7 +84,7 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
                   "compute the reference (and score RMSE) on every Nth frame and the last; flicker, "
                   "ghosting and disocclusion error need 1")
       ->capture_default_str();
-  app->add_option("--truth-rays", a.truthRays, "rays per pixel of the ray-traced ground truth (a multiple of 8)")
+  app->add_option("--truth-rays", a.truthRays, "rays per pixel of the ray-traced ground truth (a multiple of 8, >= 256)")
       ->capture_default_str();
   app->add_option("--truth-every", a.truthEvery, "ray-trace the ground truth on every Nth frame and the last; 0: never")
       ->capture_default_str();

@@ -12,7 +12,8 @@
 namespace tsao::harness {
 namespace {
 
-// Rays start this far above the surface (metres) so that they do not hit it again.
+// Rays start this far above the surface (metres) so that they do not hit it again: about 50x
+// the float rounding of a hit point 20 m from the origin, and 0.1% of the default radius.
 constexpr float kRayOffset = 1e-3f;
 
 // An orthonormal basis around unit n (Duff et al., "Building an Orthonormal Basis, Revisited").

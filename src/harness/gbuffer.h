@@ -44,7 +44,7 @@ struct GBuffer {
 // Ray-traced ground truth (definitions: docs/METRICS.md).
 struct TruthOptions {
   float radius = 1.0f;  // world-space ray length: the effect's radius
-  int rays = 256;       // cosine-weighted rays per pixel, a multiple of 8
+  int rays = 256;       // cosine-weighted rays per pixel, a multiple of 8 (the harness uses >= 256)
 };
 
 // Ambient occlusion and SAO-style obscurance at surface points, each with the standard error

@@ -233,8 +233,8 @@ Status checkRunOptions(const RunOptions& o) {
   if (o.referenceEvery < 1 || o.referenceEvery > 1000) {
     return Status::error(fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
   }
-  if (o.truthRays < 8 || o.truthRays > 65536 || o.truthRays % 8 != 0) {
-    return Status::error(fmt::format("truth rays {}: must be a multiple of 8 in [8, 65536]", o.truthRays));
+  if (o.truthRays < 256 || o.truthRays > 65536 || o.truthRays % 8 != 0) {
+    return Status::error(fmt::format("truth rays {}: must be a multiple of 8 in [256, 65536]", o.truthRays));
   }
   if (o.truthEvery < 0 || o.truthEvery > 100000) {
     return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));

@@ -463,13 +463,14 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
     const CpuFrameResult& r = runs.front()->effect.result();
     capture.animation.push_back(
         greyStrip({&r.rawAo, &r.ao, &reference}, animStep, capture.animationWidth, capture.animationHeight));
-    // Stills: of the frames with ground truth (or the last, without any), after the first
-    // scored frame, the one that shows the most of the moving objects.
+    // Stills: of the frames with a reference and ground truth (or the last, without truth),
+    // from the first scored frame on, the one that shows the most of the moving objects.
     std::size_t movingPixels = 0;
     for (std::uint8_t m : gb.moving) {
       movingPixels += m;
     }
-    const bool candidate = (o.truthEvery > 0 ? traced : f == o.frames - 1) && (f >= firstScored || f == o.frames - 1);
+    const bool candidate =
+        scored && (o.truthEvery > 0 ? traced : f == o.frames - 1) && (f >= firstScored || f == o.frames - 1);
     if (candidate && (capture.stillFrame < 0 || movingPixels > capture.stillMoving)) {
       capture.stillFrame = f;
       capture.stillMoving = movingPixels;

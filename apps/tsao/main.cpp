@@ -89,7 +89,7 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_option("--truth-every", a.truthEvery, "ray-trace the ground truth on every Nth frame and the last; 0: never")
       ->capture_default_str();
   app->add_flag("--no-html", a.noHtml, "do not write report.html");
-  app->add_flag("--no-images", a.noImages, "write report.json only, no PNG frames");
+  app->add_flag("--no-images", a.noImages, "no PNG frames or debug views (the reports are still written)");
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
   CommonArgs compareArgs;
   std::string presets;
   CLI::App* compare = app.add_subcommand(
-      "compare", "run several configurations on the same frames of the built-in scene and compare their cost, "
+      "compare", "run several configurations on the same frames of a built-in scene and compare their cost, "
                  "error, flicker and ghosting (compare.json, report.html)");
   addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
   std::string compareScene = "hall";

@@ -230,8 +230,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tsao 0.1.0");
 
   CommonArgs demoArgs;
-  CLI::App* demo = app.add_subcommand("demo", "run the effect on the built-in scene 'hall' and write frames, "
-                                              "debug views and report.json");
+  CLI::App* demo = app.add_subcommand("demo", "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' and "
+                                              "write report.html, report.json, compare.json, frames and debug views");
   // The reference on every frame and the ray-traced truth on every 24th: docs/PERFORMANCE.md
   // has how long the demo takes.
   addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 24);

@@ -76,8 +76,8 @@ Status measureInterleaved(std::vector<Config*>& configs, const harness::GBuffer&
 }
 
 void print(const char* name, const Row& r) {
-  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f |\n", name, r.tapsPerPixel,
-              r.mean.csz, r.mean.mips, r.mean.ao, r.mean.temporal, r.mean.blur, r.mean.total);
+  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f |\n", name, r.tapsPerPixel, r.mean.csz,
+              r.mean.mips, r.mean.ao, r.mean.temporal, r.mean.blur, r.mean.total);
 }
 
 }  // namespace
@@ -155,12 +155,13 @@ int main(int argc, char** argv) {
                 articleOverPlain <= 0.7 ? "met" : "NOT met");
     ok = ok && wholeOverAo <= 1.8 && articleOverPlain <= 0.7;
   }
-  std::printf("Bytes per pixel per pass (texel formats; each texel counted once, as if every\n"
-              "neighbouring read hit the cache): csz reads 4 depth + 8 motion (R32G32F here, 4 as\n"
-              "R16G16F) + 1 mask, writes 4; mips read and write 4 per texel of each level (0.33 of\n"
-              "the pixels in all); ao without accumulation reads 4 + taps, writes 8 (RGBA16F); ao with\n"
-              "the temporal step fused reads 4 + taps + 8 motion + 4 history + 4 previous CSZ, writes\n"
-              "4 (+16 with debug images); blur x reads 4 + 4, writes 2; blur y reads\n"
-              "2 + 4, writes the output (1, 2 or 4).\n");
+  std::printf(
+      "Bytes per pixel per pass (texel formats; each texel counted once, as if every\n"
+      "neighbouring read hit the cache): csz reads 4 depth + 8 motion (R32G32F here, 4 as\n"
+      "R16G16F) + 1 mask, writes 4; mips read and write 4 per texel of each level (0.33 of\n"
+      "the pixels in all); ao without accumulation reads 4 + taps, writes 8 (RGBA16F); ao with\n"
+      "the temporal step fused reads 4 + taps + 8 motion + 4 history + 4 previous CSZ, writes\n"
+      "4 (+16 with debug images); blur x reads 4 + 4, writes 2; blur y reads\n"
+      "2 + 4, writes the output (1, 2 or 4).\n");
   return ok ? 0 : 3;
 }

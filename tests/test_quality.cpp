@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <stb/stb_image.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "harness/gbuffer.h"
 #include "harness/image_io.h"
@@ -106,7 +106,8 @@ MetricFrame wallFrame(bool reset) {
   f.object.assign(n, 0);
   for (int y = 0; y < kH; ++y) {
     for (int x = 0; x < kW; ++x) {
-      f.position[static_cast<std::size_t>(y * kW + x)] = glm::vec3(-8.0f + (x + 0.5f) / 4.0f, -4.0f + (y + 0.5f) / 4.0f, -5.0f);
+      f.position[static_cast<std::size_t>(y * kW + x)] =
+          glm::vec3(-8.0f + (x + 0.5f) / 4.0f, -4.0f + (y + 0.5f) / 4.0f, -5.0f);
     }
   }
   f.reference.resize(kW, kH);
@@ -265,8 +266,8 @@ TEST(Metrics, WallUncoveredWithinEightFramesIsDisoccluded) {
 }
 
 TEST(Metrics, ConvergenceCountsFramesUntilTheErrorSettles) {
-  std::vector<std::optional<double>> e = {1.0, 0.5, 0.3, 0.24, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2,  // shot 1
-                                          0.9, 0.22, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};           // shot 2
+  std::vector<std::optional<double>> e = {1.0, 0.5,  0.3, 0.24, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2,  // shot 1
+                                          0.9, 0.22, 0.2, 0.2,  0.2, 0.2, 0.2, 0.2};           // shot 2
   std::vector<bool> reset(e.size(), false);
   reset[0] = true;
   reset[10] = true;
@@ -284,7 +285,7 @@ TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {
   std::vector<std::vector<std::uint8_t>> frames(3, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h));
   std::mt19937 rng(3);
   for (std::size_t i = 0; i < frames[0].size(); ++i) {
-    frames[0][i] = static_cast<std::uint8_t>(i % 251);      // long runs of new strings
+    frames[0][i] = static_cast<std::uint8_t>(i % 251);       // long runs of new strings
     frames[1][i] = static_cast<std::uint8_t>(rng() & 0xff);  // noise: the code table fills and resets
     frames[2][i] = static_cast<std::uint8_t>(i / 400);       // long runs of one value
   }
@@ -294,8 +295,8 @@ TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {
   int gh = 0;
   int gn = 0;
   int comp = 0;
-  stbi_uc* decoded = stbi_load_gif_from_memory(reinterpret_cast<const stbi_uc*>(gif.data()), static_cast<int>(gif.size()),
-                                               &delays, &gw, &gh, &gn, &comp, 1);
+  stbi_uc* decoded = stbi_load_gif_from_memory(reinterpret_cast<const stbi_uc*>(gif.data()),
+                                               static_cast<int>(gif.size()), &delays, &gw, &gh, &gn, &comp, 1);
   ASSERT_NE(decoded, nullptr) << stbi_failure_reason();
   ASSERT_EQ(gw, w);
   ASSERT_EQ(gh, h);

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "harness/sequence_runner.h"
 #ifdef TSAO_HAS_VULKAN
@@ -77,14 +77,14 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("--validation", a.validation, "run Vulkan with the validation layers; any message fails the run");
   app->add_option("--set", a.sets, "override a setting, NAME=VALUE (repeatable; see `tsao settings`)");
   app->add_option("--out", a.out, "output folder")->capture_default_str();
-  app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")
-      ->capture_default_str();
+  app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")->capture_default_str();
   app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
   app->add_option("--reference-every", a.referenceEvery,
                   "compute the reference (and score RMSE) on every Nth frame and the last; flicker, "
                   "ghosting and disocclusion error need 1")
       ->capture_default_str();
-  app->add_option("--truth-rays", a.truthRays, "rays per pixel of the ray-traced ground truth (a multiple of 8, >= 256)")
+  app->add_option("--truth-rays", a.truthRays,
+                  "rays per pixel of the ray-traced ground truth (a multiple of 8, >= 256)")
       ->capture_default_str();
   app->add_option("--truth-every", a.truthEvery, "ray-trace the ground truth on every Nth frame and the last; 0: never")
       ->capture_default_str();
@@ -115,8 +115,7 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   o.device = a.device;
   o.validation = a.validation;
   if (!tsao::harness::parseDepthConvention(a.depth, o.depth)) {
-    return Status::error(
-        fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
   }
   for (const std::string& kv : a.sets) {
     auto eq = kv.find('=');
@@ -174,8 +173,8 @@ int runAndSummarize(const RunOptions& o) {
   fmt::print("  effect ms per frame     {:.2f} ({})\n", s["ms_per_frame"].get<double>(),
              report["timing"].get<std::string>());
   fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+, every {}\n",
-             s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(),
-             s["rmse_first_frame"].get<int>(), o.referenceEvery);
+             s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(), s["rmse_first_frame"].get<int>(),
+             o.referenceEvery);
   fmt::print("  RMSE vs ray-traced      {} (obscurance), {} (visibility)\n", number(s["rmse_raytraced"]),
              number(s["rmse_raytraced_visibility"]));
   fmt::print("  flicker {}, ghosting {}, disocclusion error {}, convergence frames {}\n", number(s["flicker"]),
@@ -230,8 +229,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tsao 0.1.0");
 
   CommonArgs demoArgs;
-  CLI::App* demo = app.add_subcommand("demo", "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' and "
-                                              "write report.html, report.json, compare.json, frames and debug views");
+  CLI::App* demo =
+      app.add_subcommand("demo",
+                         "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' and "
+                         "write report.html, report.json, compare.json, frames and debug views");
   // The reference on every frame and the ray-traced truth on every 24th: docs/PERFORMANCE.md
   // has how long the demo takes.
   addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 24);
@@ -245,9 +246,10 @@ int main(int argc, char** argv) {
 
   CommonArgs compareArgs;
   std::string presets;
-  CLI::App* compare = app.add_subcommand(
-      "compare", "run several configurations on the same frames of a built-in scene and compare their cost, "
-                 "error, flicker and ghosting (compare.json, report.html)");
+  CLI::App* compare =
+      app.add_subcommand("compare",
+                         "run several configurations on the same frames of a built-in scene and compare their cost, "
+                         "error, flicker and ghosting (compare.json, report.html)");
   addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
   std::string compareScene = "hall";
   compare->add_option("--scene", compareScene, "built-in scene: hall, corner, rolling-ball, disocclusion")

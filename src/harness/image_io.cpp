@@ -196,8 +196,8 @@ std::vector<std::uint8_t> greyStrip(const std::vector<const Image*>& parts, int 
           }
         }
         const float v = std::clamp(sum / static_cast<float>(step * step), 0.0f, 1.0f);
-        out[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(p * (w + gap) + x)] =
-            static_cast<std::uint8_t>(std::lround(v * 255.0f));
+        out[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+            static_cast<std::size_t>(p * (w + gap) + x)] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
       }
     }
   }

@@ -220,8 +220,8 @@ std::vector<int> convergenceFrames(const std::vector<std::optional<double>>& err
       }
       if (!late.empty()) {
         std::sort(late.begin(), late.end());
-        const double steady = late.size() % 2 == 1 ? late[late.size() / 2]
-                                                   : 0.5 * (late[late.size() / 2 - 1] + late[late.size() / 2]);
+        const double steady =
+            late.size() % 2 == 1 ? late[late.size() / 2] : 0.5 * (late[late.size() / 2 - 1] + late[late.size() / 2]);
         for (const auto& [offset, e] : scored) {
           if (e <= factor * steady) {
             result.push_back(static_cast<int>(offset));

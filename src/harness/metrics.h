@@ -33,23 +33,22 @@ std::vector<std::uint8_t> geometryMask(const std::vector<float>& depth, float fa
 // current one last), excluding pixels on moving objects and background. MetricHistory's ghost
 // mask is the general form (any camera, exact motion).
 std::vector<std::uint8_t> trailMask(const std::vector<Image>& history, const std::vector<std::uint8_t>& moving,
-                                    const std::vector<std::uint8_t>& geometry, int window = 8,
-                                    float threshold = 0.05f);
+                                    const std::vector<std::uint8_t>& geometry, int window = 8, float threshold = 0.05f);
 
 // One frame as the metrics see it: where each pixel's surface is in the world, which object it
 // belongs to, and the converged reference. Built from the G-buffer (exact scene motion).
 struct MetricFrame {
   int width = 0;
   int height = 0;
-  bool reset = false;                 // first frame or a cut: earlier frames are not followed
+  bool reset = false;  // first frame or a cut: earlier frames are not followed
   glm::mat4 view{1.0f};
   glm::mat4 viewProjection{1.0f};
-  std::vector<float> viewDepth;       // camera distance; 0 for background
-  std::vector<glm::vec3> position;    // world-space surface point
-  std::vector<std::uint16_t> object;  // 0: static; i + 1: mover i
+  std::vector<float> viewDepth;            // camera distance; 0 for background
+  std::vector<glm::vec3> position;         // world-space surface point
+  std::vector<std::uint16_t> object;       // 0: static; i + 1: mover i
   std::vector<glm::mat4> moverTransforms;  // object to world, per mover
   std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius), per mover
-  Image reference;                    // converged reference AO
+  Image reference;                         // converged reference AO
 };
 
 MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference);
@@ -72,9 +71,9 @@ class Reprojector {
 // The per-frame masks shared by every configuration.
 struct FrameMasks {
   std::vector<std::uint8_t> geometry;
-  std::vector<std::int32_t> previous;    // pixel in the previous frame, -1 where not valid in both
-  std::vector<std::uint8_t> ghost;       // static surface whose reference changed because an object moved
-  std::vector<std::uint8_t> disoccluded; // hidden or outside the view in one of the last frames
+  std::vector<std::int32_t> previous;     // pixel in the previous frame, -1 where not valid in both
+  std::vector<std::uint8_t> ghost;        // static surface whose reference changed because an object moved
+  std::vector<std::uint8_t> disoccluded;  // hidden or outside the view in one of the last frames
   std::size_t ghostPixels = 0;
   std::size_t disoccludedPixels = 0;
 };

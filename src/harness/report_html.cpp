@@ -82,12 +82,14 @@ std::string figure(const ReportImage& im, int index) {
   }
   const std::string png = im.heat ? encodePng(heatRgb(*im.image), im.image->width, im.image->height, 3)
                                   : encodePng(toGrey8(*im.image), im.image->width, im.image->height, 1);
-  return fmt::format("<figure><img id=\"still{}\" alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
-                     index, escape(im.caption), base64(png), escape(im.caption));
+  return fmt::format(
+      "<figure><img id=\"still{}\" alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
+      index, escape(im.caption), base64(png), escape(im.caption));
 }
 
 std::string colour(std::size_t i, std::size_t n) {
-  return fmt::format("hsl({:.0f},70%,{}%)", 360.0 * static_cast<double>(i) / static_cast<double>(std::max<std::size_t>(n, 1)),
+  return fmt::format("hsl({:.0f},70%,{}%)",
+                     360.0 * static_cast<double>(i) / static_cast<double>(std::max<std::size_t>(n, 1)),
                      i % 2 == 0 ? 38 : 52);
 }
 
@@ -111,21 +113,27 @@ std::string plot(const nlohmann::json& configs, const std::string& key, const st
   top *= 1.1;
   auto xOf = [&](int frame) { return left + (w - left - 8.0) * frame / std::max(1, frames - 1); };
   auto yOf = [&](double v) { return 8.0 + (h - bottom - 8.0) * (1.0 - v / top); };
-  std::string svg = fmt::format("<svg viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"{}\">\n",
-                                w, h, w, h, escape(title));
-  svg += fmt::format("<line x1=\"{0}\" y1=\"8\" x2=\"{0}\" y2=\"{1}\" class=\"axis\"/><line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" class=\"axis\"/>\n",
-                     left, h - bottom, w - 8.0);
+  std::string svg =
+      fmt::format("<svg viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"{}\">\n", w, h, w, h,
+                  escape(title));
+  svg += fmt::format(
+      "<line x1=\"{0}\" y1=\"8\" x2=\"{0}\" y2=\"{1}\" class=\"axis\"/><line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" "
+      "y2=\"{1}\" class=\"axis\"/>\n",
+      left, h - bottom, w - 8.0);
   for (int i = 0; i <= 4; ++i) {
     const double v = top * i / 4.0;
-    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" class=\"tick\" text-anchor=\"end\">{:.3g}</text>\n", left - 4.0, yOf(v) + 4.0, v);
+    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" class=\"tick\" text-anchor=\"end\">{:.3g}</text>\n", left - 4.0,
+                       yOf(v) + 4.0, v);
   }
   for (int f = 0; f < frames; f += std::max(1, frames / 8)) {
-    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"tick\" text-anchor=\"middle\">{}</text>\n", xOf(f), h - 6.0, f);
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"tick\" text-anchor=\"middle\">{}</text>\n", xOf(f), h - 6.0,
+                       f);
   }
   const auto& first = configs[0]["per_frame"];
   for (const auto& f : first) {
     if (f["cut"].get<bool>() && f["frame"].get<int>() > 0) {
-      svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"8\" x2=\"{0:.1f}\" y2=\"{1}\" class=\"cut\"/>\n", xOf(f["frame"].get<int>()), h - bottom);
+      svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"8\" x2=\"{0:.1f}\" y2=\"{1}\" class=\"cut\"/>\n",
+                         xOf(f["frame"].get<int>()), h - bottom);
     }
   }
   for (std::size_t c = 0; c < configs.size(); ++c) {
@@ -134,7 +142,8 @@ std::string plot(const nlohmann::json& configs, const std::string& key, const st
     int count = 0;
     for (const auto& f : configs[c]["per_frame"]) {
       if (f.contains(key) && f[key].is_number()) {  // sparse series are joined across their gaps
-        path += fmt::format("{}{:.1f},{:.1f} ", count == 0 ? "M" : "L", xOf(f["frame"].get<int>()), yOf(f[key].get<double>()));
+        path += fmt::format("{}{:.1f},{:.1f} ", count == 0 ? "M" : "L", xOf(f["frame"].get<int>()),
+                            yOf(f[key].get<double>()));
         ++count;
       }
     }
@@ -143,8 +152,8 @@ std::string plot(const nlohmann::json& configs, const std::string& key, const st
     if (count < frames) {  // not every frame has a value: mark the ones that do
       for (const auto& f : configs[c]["per_frame"]) {
         if (f.contains(key) && f[key].is_number()) {
-          svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>\n", xOf(f["frame"].get<int>()),
-                             yOf(f[key].get<double>()), col);
+          svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>\n",
+                             xOf(f["frame"].get<int>()), yOf(f[key].get<double>()), col);
         }
       }
     }
@@ -157,7 +166,8 @@ std::string cell(const nlohmann::json& v, const char* format, bool best) {
   if (!v.is_number()) {
     return "<td>-</td>";
   }
-  return fmt::format("<td{}>{}</td>", best ? " class=\"best\"" : "", fmt::format(fmt::runtime(format), v.get<double>()));
+  return fmt::format("<td{}>{}</td>", best ? " class=\"best\"" : "",
+                     fmt::format(fmt::runtime(format), v.get<double>()));
 }
 
 struct Column {
@@ -242,25 +252,30 @@ std::string reportHtml(const ReportPage& page) {
   const nlohmann::json& configs = c["configs"];
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
   html += fmt::format("<title>tsao report: {} {}x{}</title>\n<style>{}</style>\n<script>{}</script>\n</head><body>\n",
-                      escape(c["scene"].get<std::string>()), c["width"].get<int>(), c["height"].get<int>(), kStyle, kScript);
-  html += fmt::format("<h1>tsao: {} at {}x{}, {} frames</h1>\n", escape(c["scene"].get<std::string>()), c["width"].get<int>(),
-                      c["height"].get<int>(), c["frames"].get<int>());
+                      escape(c["scene"].get<std::string>()), c["width"].get<int>(), c["height"].get<int>(), kStyle,
+                      kScript);
+  html += fmt::format("<h1>tsao: {} at {}x{}, {} frames</h1>\n", escape(c["scene"].get<std::string>()),
+                      c["width"].get<int>(), c["height"].get<int>(), c["frames"].get<int>());
   html += "<table class=\"meta\">\n";
   auto row = [&html](const std::string& k, const std::string& v) {
     html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", escape(k), escape(v));
   };
   row("backend", fmt::format("{} ({}), times from {}", c["backend"].get<std::string>(), c["device"].get<std::string>(),
                              c["timing"].get<std::string>()));
-  row("converged reference", fmt::format("{} taps, every {} frame(s)", c["reference_taps"].get<int>(), c["reference_every"].get<int>()));
+  row("converged reference",
+      fmt::format("{} taps, every {} frame(s)", c["reference_taps"].get<int>(), c["reference_every"].get<int>()));
   if (c["truth_every"].get<int>() > 0) {
-    row("ray-traced truth", fmt::format("{} cosine-weighted rays per pixel, every {} frames and the last; mean standard error {:.4f}",
-                                        c["truth_rays"].get<int>(), c["truth_every"].get<int>(),
-                                        c["truth_standard_error"].is_number() ? c["truth_standard_error"].get<double>() : 0.0));
+    row("ray-traced truth",
+        fmt::format("{} cosine-weighted rays per pixel, every {} frames and the last; mean standard error {:.4f}",
+                    c["truth_rays"].get<int>(), c["truth_every"].get<int>(),
+                    c["truth_standard_error"].is_number() ? c["truth_standard_error"].get<double>() : 0.0));
   } else {
     row("ray-traced truth", "not computed in this run (--truth-every 0)");
   }
   row("configurations", std::to_string(configs.size()));
-  html += "</table>\n<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the best value is green.</p>\n";
+  html +=
+      "</table>\n<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the "
+      "best value is green.</p>\n";
 
   html += "<h2>Comparison</h2>\n" + table(configs);
   html += "<p class=\"legend\">";
@@ -285,9 +300,11 @@ std::string reportHtml(const ReportPage& page) {
   html += "<h2>Animation</h2>\n";
   if (page.animation != nullptr && !page.animation->empty() && page.animationWidth > 0) {
     const std::string gif = encodeGreyGif(*page.animation, page.animationWidth, page.animationHeight, 3);
-    html += fmt::format("<figure class=\"wide\"><img id=\"animation\" alt=\"animation\" src=\"data:image/gif;base64,{}\"><figcaption>{} "
-                        "(GIF made by tsao itself; no ffmpeg needed)</figcaption></figure>\n",
-                        base64(gif), escape(page.animationCaption));
+    html += fmt::format(
+        "<figure class=\"wide\"><img id=\"animation\" alt=\"animation\" "
+        "src=\"data:image/gif;base64,{}\"><figcaption>{} "
+        "(GIF made by tsao itself; no ffmpeg needed)</figcaption></figure>\n",
+        base64(gif), escape(page.animationCaption));
   } else {
     html += "<p>No animation in this run.</p>\n";
   }

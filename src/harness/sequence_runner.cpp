@@ -137,7 +137,7 @@ nlohmann::json meanFrom(const Series& v, std::size_t first) {
 }
 
 nlohmann::json passTimes(const PassTimes& t) {
-  return {{"validate", t.validate}, {"csz", t.csz}, {"mips", t.mips}, {"ao", t.ao},
+  return {{"validate", t.validate}, {"csz", t.csz},  {"mips", t.mips}, {"ao", t.ao},
           {"temporal", t.temporal}, {"blur", t.blur}};
 }
 
@@ -209,7 +209,8 @@ nlohmann::json settingsJson(const Settings& settings) {
 Status checkRunOptions(const RunOptions& o) {
   auto names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), o.scene) == names.end()) {
-    return Status::error(fmt::format("scene '{}' is not a built-in scene (known: {})", o.scene, fmt::join(names, ", ")));
+    return Status::error(
+        fmt::format("scene '{}' is not a built-in scene (known: {})", o.scene, fmt::join(names, ", ")));
   }
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
     return Status::error(fmt::format("size {}x{}: width and height must be in [16, 8192]", o.width, o.height));
@@ -244,9 +245,10 @@ Status checkRunOptions(const RunOptions& o) {
     const Settings& first = o.configs.front().settings;
     if (a.radius != first.radius || a.intensity != first.intensity || a.bias != first.bias) {
       // The references and the truth are computed once, with the first configuration's estimator.
-      return Status::error(fmt::format("configuration '{}': radius, intensity and bias must be the same in every "
-                                       "configuration of a comparison (they define the references)",
-                                       o.configs[i].name));
+      return Status::error(
+          fmt::format("configuration '{}': radius, intensity and bias must be the same in every "
+                      "configuration of a comparison (they define the references)",
+                      o.configs[i].name));
     }
     if (o.backend == "vulkan" && o.configs[i].settings.blurHistory) {
       return Status::error(fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
@@ -441,22 +443,22 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
         run.passSum += r.times;
         ++run.timedFrames;
       }
-      run.perFrame.push_back({{"frame", f},
-                              {"cut", gb.camera.resetHistory},
-                              {"history_used", r.historyUsed},
-                              {"rmse_converged", orNull(eOut)},
-                              {"rmse_raw_converged", orNull(eRaw)},
-                              {"rmse_raytraced", orNull(eTruth)},
-                              {"rmse_raytraced_visibility", orNull(eTruthVis)},
-                              {"flicker", orNull(eFlicker)},
-                              {"ghosting", orNull(eGhost)},
-                              {"disocclusion_error", orNull(eDisocc)},
-                              {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
-                              {"disoccluded_pixels",
-                               masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
-                              {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
-                              {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
-                              {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}});
+      run.perFrame.push_back(
+          {{"frame", f},
+           {"cut", gb.camera.resetHistory},
+           {"history_used", r.historyUsed},
+           {"rmse_converged", orNull(eOut)},
+           {"rmse_raw_converged", orNull(eRaw)},
+           {"rmse_raytraced", orNull(eTruth)},
+           {"rmse_raytraced_visibility", orNull(eTruthVis)},
+           {"flicker", orNull(eFlicker)},
+           {"ghosting", orNull(eGhost)},
+           {"disocclusion_error", orNull(eDisocc)},
+           {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
+           {"disoccluded_pixels", masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
+           {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
+           {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
+           {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}});
     }
 
     // Images, animation and stills of the first configuration.
@@ -490,17 +492,16 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
     if (o.writeImages) {
       const std::string file = fmt::format("frame_{:04d}.png", f);
       const float mipMax = static_cast<float>(std::max(1, primary.mipLevels - 1));
-      const std::pair<const Image*, float> images[] = {
-          {&r.ao, 1.0f},
-          {&r.rawAo, 1.0f},
-          {scored ? &reference : nullptr, 1.0f},
-          {&r.depthSimilarity, 1.0f},
-          {&r.velocitySimilarity, 1.0f},
-          {&r.samplesSimilarity, 1.0f},
-          {&r.similarity, 1.0f},
-          {&r.moving, 1.0f},
-          {&r.mipLevel, mipMax},
-          {traced ? &truth.obscurance : nullptr, 1.0f}};
+      const std::pair<const Image*, float> images[] = {{&r.ao, 1.0f},
+                                                       {&r.rawAo, 1.0f},
+                                                       {scored ? &reference : nullptr, 1.0f},
+                                                       {&r.depthSimilarity, 1.0f},
+                                                       {&r.velocitySimilarity, 1.0f},
+                                                       {&r.samplesSimilarity, 1.0f},
+                                                       {&r.similarity, 1.0f},
+                                                       {&r.moving, 1.0f},
+                                                       {&r.mipLevel, mipMax},
+                                                       {traced ? &truth.obscurance : nullptr, 1.0f}};
       std::vector<Status> results(std::size(images));
       tbb::task_group tasks;
       for (std::size_t i = 0; i < std::size(images); ++i) {

@@ -18,9 +18,7 @@ namespace tsao::harness {
 // A named configuration of the effect.
 struct NamedConfig {
   std::string name;
-  Settings settings;                // the configuration when `configs` is empty
-  std::vector<NamedConfig> configs; // several configurations, run on the same frames; they share
-                                    // radius, intensity and bias, which define the references
+  Settings settings;
 };
 
 // The presets of `tsao compare`, in report order: the article's configuration ("seed": the
@@ -35,24 +33,24 @@ struct RunOptions {
   int width = 1280;
   int height = 720;
   int frames = 96;
-  std::string backend = "cpu";      // "cpu" or "vulkan"
-  int device = -1;                  // Vulkan device index (`tsao info`), -1: the first suitable
-  bool validation = false;          // Vulkan validation layers (slow); messages fail the run
-  Settings settings;                // the configuration when `configs` is empty
-  std::vector<NamedConfig> configs; // several configurations, run on the same frames; they share
-                                    // radius, intensity and bias, which define the references
+  std::string backend = "cpu";       // "cpu" or "vulkan"
+  int device = -1;                   // Vulkan device index (`tsao info`), -1: the first suitable
+  bool validation = false;           // Vulkan validation layers (slow); messages fail the run
+  Settings settings;                 // the configuration when `configs` is empty
+  std::vector<NamedConfig> configs;  // several configurations, run on the same frames; they share
+                                     // radius, intensity and bias, which define the references
   DepthConvention depth = DepthConvention::Standard;
-  bool inputNormals = false;        // hand the effect the G-buffer's normals (else from depth)
-  bool movingMask = true;           // hand the effect the moving mask (else from motion)
-  int referenceTaps = 256;          // taps of the converged reference
-  int referenceEvery = 1;           // compute the reference on every Nth frame (and the last);
-                                    // RMSE is scored on those frames only
-  int truthRays = 256;              // rays per pixel of the ray-traced ground truth
-  int truthEvery = 8;               // trace it on every Nth frame and the last; 0: never
-  bool writeImages = true;          // PNG frames and debug views (first configuration)
-  bool writeHtml = true;            // report.html
-  std::filesystem::path out;        // output folder (created)
-  bool progress = true;             // progress bar on stderr
+  bool inputNormals = false;  // hand the effect the G-buffer's normals (else from depth)
+  bool movingMask = true;     // hand the effect the moving mask (else from motion)
+  int referenceTaps = 256;    // taps of the converged reference
+  int referenceEvery = 1;     // compute the reference on every Nth frame (and the last);
+                              // RMSE is scored on those frames only
+  int truthRays = 256;        // rays per pixel of the ray-traced ground truth
+  int truthEvery = 8;         // trace it on every Nth frame and the last; 0: never
+  bool writeImages = true;    // PNG frames and debug views (first configuration)
+  bool writeHtml = true;      // report.html
+  std::filesystem::path out;  // output folder (created)
+  bool progress = true;       // progress bar on stderr
 };
 
 // Checks the options; names the bad one.

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include <stb/stb_image.h>
@@ -212,6 +213,22 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
   fs::path out = freshDir("cli_report");
   CliRun r = runTsao("run hall --frames 6 --size 160x90 --truth-every 3 --no-images -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
+  {
+    // Self-contained: no address the page would fetch; one plot per metric; every section.
+    std::ifstream page(out / "report.html");
+    const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(html.find("http://"), std::string::npos);
+    EXPECT_EQ(html.find("https://"), std::string::npos);
+    std::size_t plots = 0;
+    for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) {
+      ++plots;
+    }
+    EXPECT_EQ(plots, 7u);
+    for (const char* part : {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term",
+                             "moving bit", "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error"}) {
+      EXPECT_NE(html.find(part), std::string::npos) << part;
+    }
+  }
   const fs::path shot = out / "shot.png";
   const CliRun b = runCommand(std::string(browser) +
                               " --headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr"

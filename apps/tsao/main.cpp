@@ -95,6 +95,20 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
 }
 
+// Applies each --set NAME=VALUE to `settings`, in order.
+Status applySets(const std::vector<std::string>& sets, tsao::Settings& settings) {
+  for (const std::string& kv : sets) {
+    auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return Status::error(fmt::format("--set '{}': expected NAME=VALUE", kv));
+    }
+    if (Status st = tsao::setSetting(settings, kv.substr(0, eq), kv.substr(eq + 1)); !st) {
+      return Status::error(fmt::format("--set: {}", st.message()));
+    }
+  }
+  return {};
+}
+
 Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   o.scene = scene;
   if (Status st = parseSize(a.size, o.width, o.height); !st) {
@@ -117,14 +131,8 @@ Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
   if (!tsao::harness::parseDepthConvention(a.depth, o.depth)) {
     return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
   }
-  for (const std::string& kv : a.sets) {
-    auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      return Status::error(fmt::format("--set '{}': expected NAME=VALUE", kv));
-    }
-    if (Status st = tsao::setSetting(o.settings, kv.substr(0, eq), kv.substr(eq + 1)); !st) {
-      return Status::error(fmt::format("--set: {}", st.message()));
-    }
+  if (Status st = applySets(a.sets, o.settings); !st) {
+    return st;
   }
   return tsao::harness::checkRunOptions(o);
 }
@@ -330,9 +338,8 @@ int main(int argc, char** argv) {
       return fail("--presets: " + st.message());
     }
     // --set applies on top of every preset.
-    for (const std::string& kv : args.sets) {
-      const auto eq = kv.find('=');
-      (void)tsao::setSetting(config.settings, kv.substr(0, eq), kv.substr(eq + 1));  // checked in toOptions
+    if (Status st = applySets(args.sets, config.settings); !st) {
+      return fail(st.message());
     }
     if (Status st = config.settings.validate(); !st) {
       return fail(fmt::format("preset '{}' with --set: {}", name, st.message()));

@@ -123,6 +123,15 @@ using Series = std::vector<std::optional<double>>;
 
 nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+// One field of every frame's record, no value where the frame has none.
+Series seriesOf(const nlohmann::json& perFrame, const char* key) {
+  Series v;
+  for (const auto& f : perFrame) {
+    v.push_back(f[key].is_number() ? std::optional<double>(f[key].get<double>()) : std::nullopt);
+  }
+  return v;
+}
+
 // Mean of the values from frame `first` on; null when there are none.
 nlohmann::json meanFrom(const Series& v, std::size_t first) {
   double s = 0.0;
@@ -152,8 +161,6 @@ struct ConfigRun {
   RunOptions options;  // the run's options with this configuration's settings
   BackendRunner effect;
   Image previousAo;
-  Series rmseOut, rmseRaw, rmseTruth, rmseTruthVisibility, flicker, ghosting, disocclusion;
-  std::vector<double> ms, taps;
   PassTimes passSum;
   int timedFrames = 0;
   nlohmann::json perFrame = nlohmann::json::array();
@@ -430,16 +437,7 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
         eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
         run.previousAo = r.ao;
       }
-      run.rmseOut.push_back(eOut);
-      run.rmseRaw.push_back(eRaw);
-      run.rmseTruth.push_back(eTruth);
-      run.rmseTruthVisibility.push_back(eTruthVis);
-      run.flicker.push_back(eFlicker);
-      run.ghosting.push_back(eGhost);
-      run.disocclusion.push_back(eDisocc);
       if (timed) {
-        run.ms.push_back(r.times.total);
-        run.taps.push_back(r.tapsPerPixel);
         run.passSum += r.times;
         ++run.timedFrames;
       }
@@ -541,29 +539,28 @@ Status runSequence(const RunOptions& o, nlohmann::json& report, nlohmann::json& 
     ConfigRun& run = *runPtr;
     const double n = std::max(1, run.timedFrames);
     const auto first = static_cast<std::size_t>(firstScored);
-    std::vector<int> convergence = convergenceFrames(run.rmseOut, resets);
-    double msMean = 0.0;
-    double tapMean = 0.0;
-    for (std::size_t i = 0; i < run.ms.size(); ++i) {
-      msMean += run.ms[i] / n;
-      tapMean += run.taps[i] / n;
-    }
+    auto meanOf = [&run](const char* key, std::size_t from) { return meanFrom(seriesOf(run.perFrame, key), from); };
+    auto timedMean = [&meanOf](const char* key) {  // over every timed frame; 0 without any
+      const nlohmann::json m = meanOf(key, 0);
+      return m.is_null() ? nlohmann::json(0.0) : m;
+    };
+    std::vector<int> convergence = convergenceFrames(seriesOf(run.perFrame, "rmse_converged"), resets);
     double convergenceMean = 0.0;
     for (int c : convergence) {
       convergenceMean += static_cast<double>(c) / static_cast<double>(convergence.size());
     }
     nlohmann::json summary = {
-        {"rmse_converged", meanFrom(run.rmseOut, first)},
-        {"rmse_raw_converged", meanFrom(run.rmseRaw, first)},
+        {"rmse_converged", meanOf("rmse_converged", first)},
+        {"rmse_raw_converged", meanOf("rmse_raw_converged", first)},
         {"rmse_first_frame", firstScored},
-        {"taps_per_pixel", tapMean},
-        {"ms_per_frame", msMean},
+        {"taps_per_pixel", timedMean("taps_per_pixel")},
+        {"ms_per_frame", timedMean("ms")},
         {"ms_per_pass", passTimes(run.passSum / n)},
-        {"rmse_raytraced", meanFrom(run.rmseTruth, first)},
-        {"rmse_raytraced_visibility", meanFrom(run.rmseTruthVisibility, first)},
-        {"flicker", meanFrom(run.flicker, first)},
-        {"ghosting", meanFrom(run.ghosting, first)},
-        {"disocclusion_error", meanFrom(run.disocclusion, first)},
+        {"rmse_raytraced", meanOf("rmse_raytraced", first)},
+        {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
+        {"flicker", meanOf("flicker", first)},
+        {"ghosting", meanOf("ghosting", first)},
+        {"disocclusion_error", meanOf("disocclusion_error", first)},
         {"convergence_frames", convergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(convergenceMean)},
         {"convergence_frames_per_shot", convergence},
     };

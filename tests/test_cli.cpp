@@ -34,6 +34,11 @@ CliRun runCommand(const std::string& cmd) {
 
 CliRun runTsao(const std::string& args) { return runCommand(std::string(TSAO_CLI_PATH) + " " + args + " 2>&1"); }
 
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
 fs::path freshDir(const std::string& name) {
   fs::path p = fs::path(TSAO_TEST_TMP) / name;
   fs::remove_all(p);
@@ -58,8 +63,7 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
     EXPECT_TRUE(fs::exists(out / "reference" / frameFile(f))) << f;
   }
   EXPECT_TRUE(fs::exists(out / "preview.png"));
-  std::ifstream in(out / "report.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = readJson(out / "report.json");
   EXPECT_EQ(j["scene"], "hall");
   EXPECT_EQ(j["width"], 160);
   EXPECT_EQ(j["height"], 90);
@@ -91,8 +95,7 @@ TEST(Cli, RunAcceptsSettingsAndRecordsThem) {
   CliRun r = runTsao("run hall --frames 2 --size 64x36 -q --no-images --set tapCount=11 --set spiralTurns=7 "
                   "--set temporal=false --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(out / "report.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = readJson(out / "report.json");
   EXPECT_EQ(j["settings"]["tapCount"], 11);
   EXPECT_EQ(j["settings"]["temporal"], false);
   EXPECT_GT(j["summary"]["taps_per_pixel"].get<double>(), 6.0);
@@ -103,8 +106,7 @@ TEST(Cli, ReferenceEveryNthFrameScoresOnlyThoseFrames) {
   fs::path out = freshDir("cli_every");
   CliRun r = runTsao("run hall --frames 5 --size 64x36 -q --reference-every 2 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(out / "report.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = readJson(out / "report.json");
   for (int f = 0; f < 5; ++f) {
     // Frames 0, 2, 4 are scored (every 2nd, and the last).
     EXPECT_EQ(j["per_frame"][f]["rmse_converged"].is_null(), f % 2 == 1) << f;
@@ -152,8 +154,7 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
                      "--no-images -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("seed-no-temporal"), std::string::npos) << r.output;
-  std::ifstream in(out / "compare.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = readJson(out / "compare.json");
   ASSERT_EQ(j["configs"].size(), 3u);
   EXPECT_EQ(j["configs"][0]["name"], "sao");
   EXPECT_EQ(j["configs"][0]["settings"]["tapCount"], 11);
@@ -185,8 +186,7 @@ TEST(Cli, LabScenesRunByName) {
   CliRun r = runTsao("compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "
                      "--no-html -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(out / "compare.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = readJson(out / "compare.json");
   EXPECT_EQ(j["scene"], "rolling-ball");
   EXPECT_TRUE(j["truth_standard_error"].is_null());
   EXPECT_TRUE(j["configs"][0]["summary"]["rmse_raytraced"].is_null());

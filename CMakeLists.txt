@@ -122,18 +122,38 @@ if(TSAO_BUILD_HARNESS)
   find_package(embree 3 REQUIRED)
   find_package(nlohmann_json REQUIRED)
   find_package(CLI11 REQUIRED)
+  find_package(TinyGLTF REQUIRED)
+  find_package(OpenEXR REQUIRED CONFIG)
   add_library(tsao_harness STATIC
+    # frame sources: built-in scenes, glTF files with shots, engine captures
     src/harness/builtin_scene.cpp
     src/harness/lab_scenes.cpp
     src/harness/gbuffer.cpp
+    src/harness/gltf_accessor.cpp
+    src/harness/gltf_document.cpp
+    src/harness/gltf_scene.cpp
+    src/harness/shot.cpp
+    src/harness/shot_scene.cpp
+    src/harness/scene_source.cpp
+    src/harness/capture_format.cpp
+    src/harness/capture_source.cpp
+    # a run: configurations, metrics, outputs
+    src/harness/configurations.cpp
+    src/harness/metrics.cpp
+    src/harness/run_metrics.cpp
+    src/harness/run_outputs.cpp
+    src/harness/run.cpp
+    # files and reports
+    src/harness/exr_io.cpp
+    src/harness/file_bytes.cpp
+    src/harness/json_reader.cpp
     src/harness/image_io.cpp
     src/harness/report_html.cpp
-    src/harness/metrics.cpp
-    src/harness/sequence_runner.cpp
     src/harness/progress.cpp)
   target_include_directories(tsao_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_harness PUBLIC tsao glm::glm nlohmann_json::nlohmann_json fmt::fmt
-                                     PRIVATE embree TBB::tbb stb)
+                                     PRIVATE embree TBB::tbb stb TinyGLTF::TinyGLTF OpenEXR::OpenEXR
+                                             OpenEXR::OpenEXRUtil)
   target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
   if(TSAO_VULKAN)
     target_sources(tsao_harness PRIVATE src/harness/vulkan_device.cpp src/harness/vulkan_effect.cpp)

@@ -12,7 +12,7 @@
 #include "harness/gbuffer.h"
 #include "harness/image_io.h"
 #include "harness/metrics.h"
-#include "harness/sequence_runner.h"
+#include "harness/run.h"
 
 namespace tsao::harness {
 namespace {

@@ -1,5 +1,7 @@
-// The tsao command: `tsao demo` runs the main job on the built-in scene; `tsao run` runs a chosen
-// scene and configuration; `tsao settings` lists every setting with its default and range.
+// The tsao command: `tsao demo` runs the main job on the built-in scene (or a glTF file);
+// `tsao run` runs a chosen scene, glTF file or engine capture and configuration; `tsao compare`
+// runs several configurations on the same frames; `tsao capture` writes a capture folder from a
+// scene; `tsao settings` lists every setting with its default and range.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -7,7 +9,8 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "harness/sequence_runner.h"
+#include "harness/capture_source.h"
+#include "harness/run.h"
 #ifdef TSAO_HAS_VULKAN
 #include "harness/vulkan_device.h"
 #endif
@@ -62,6 +65,14 @@ struct CommonArgs {
   int truthRays = 256;
   int truthEvery = 8;
   bool noHtml = false;
+  bool exr = false;
+  std::string scene;    // built-in name or .gltf/.glb file
+  std::string shot;     // shot file
+  std::string capture;  // capture folder
+  // Which options were given (their defaults depend on the source).
+  const CLI::Option* sizeOption = nullptr;
+  const CLI::Option* framesOption = nullptr;
+  const CLI::Option* depthOption = nullptr;
 };
 
 void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int defaultFrames,
@@ -70,14 +81,19 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   a.frames = defaultFrames;
   a.out = defaultOut;
   a.truthEvery = defaultTruthEvery;
-  app->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
-  app->add_option("--frames", a.frames, "number of frames")->capture_default_str();
+  a.sizeOption = app->add_option("--size", a.size, "frame size WIDTHxHEIGHT (a capture: its own size)")
+                     ->capture_default_str();
+  a.framesOption =
+      app->add_option("--frames", a.frames, "number of frames (default: the shot's or the capture's, else this)")
+          ->capture_default_str();
   app->add_option("--backend", a.backend, "effect backend: cpu or vulkan")->capture_default_str();
   app->add_option("--device", a.device, "Vulkan device index from `tsao info` (default: the first suitable)");
   app->add_flag("--validation", a.validation, "run Vulkan with the validation layers; any message fails the run");
   app->add_option("--set", a.sets, "override a setting, NAME=VALUE (repeatable; see `tsao settings`)");
   app->add_option("--out", a.out, "output folder")->capture_default_str();
-  app->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")->capture_default_str();
+  a.depthOption =
+      app->add_option("--depth", a.depth, "scenes: the G-buffer's depth convention: standard, reversed, reversed-infinite")
+          ->capture_default_str();
   app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
   app->add_option("--reference-every", a.referenceEvery,
                   "compute the reference (and score RMSE) on every Nth frame and the last; flicker, "
@@ -90,6 +106,7 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
       ->capture_default_str();
   app->add_flag("--no-html", a.noHtml, "do not write report.html");
   app->add_flag("--no-images", a.noImages, "no PNG frames or debug views (the reports are still written)");
+  app->add_flag("--exr", a.exr, "also write the output AO of every frame as 32-bit float EXR (ao_exr/)");
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
@@ -109,27 +126,63 @@ Status applySets(const std::vector<std::string>& sets, tsao::Settings& settings)
   return {};
 }
 
-Status toOptions(const CommonArgs& a, const std::string& scene, RunOptions& o) {
-  o.scene = scene;
+// The run's input, as the options name it: a capture folder, a glTF file, or a built-in scene.
+Status toSourceSpec(const CommonArgs& a, tsao::harness::SourceSpec& spec) {
+  if (!tsao::harness::parseDepthConvention(a.depth, spec.depth)) {
+    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+  }
+  if (!a.capture.empty()) {
+    if (!a.scene.empty() || !a.shot.empty()) {
+      return Status::error("--capture reads an engine capture: it cannot be combined with a scene or --shot");
+    }
+    if (a.depthOption != nullptr && a.depthOption->count() > 0) {
+      return Status::error("--depth applies to scenes; a capture's projection matrices give its depth convention");
+    }
+    spec.captureDir = a.capture;
+    return {};
+  }
+  const std::string scene = a.scene.empty() ? "hall" : a.scene;
+  const std::filesystem::path path(scene);
+  const std::string ext = path.extension().string();
+  if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB") {
+    spec.sceneFile = path;
+  } else {
+    spec.builtin = scene;
+  }
+  spec.shotFile = a.shot;
+  return {};
+}
+
+// Options from the arguments and the opened source (its size, frame count and radius when the
+// arguments leave them out).
+Status toOptions(const CommonArgs& a, const tsao::harness::FrameSource& source, RunOptions& o) {
   if (Status st = parseSize(a.size, o.width, o.height); !st) {
     return st;
   }
+  if (const auto size = source.fixedSize(); size && a.sizeOption->count() == 0) {
+    o.width = size->x;
+    o.height = size->y;
+  }
   o.frames = a.frames;
-  o.backend = a.backend;
+  if (a.framesOption->count() == 0 && source.defaultFrameCount() > 0) {
+    o.frames = source.defaultFrameCount();
+  }
+  o.backend.backend = a.backend;
   o.out = a.out;
   o.referenceTaps = a.referenceTaps;
   o.referenceEvery = a.referenceEvery;
   o.writeImages = !a.noImages;
+  o.writeExr = a.exr;
   o.writeHtml = !a.noHtml;
   o.truthRays = a.truthRays;
   o.truthEvery = a.truthEvery;
   o.progress = !a.quiet;
-  o.inputNormals = a.inputNormals;
-  o.movingMask = !a.noMask;
-  o.device = a.device;
-  o.validation = a.validation;
-  if (!tsao::harness::parseDepthConvention(a.depth, o.depth)) {
-    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+  o.backend.inputNormals = a.inputNormals;
+  o.backend.movingMask = !a.noMask;
+  o.backend.device = a.device;
+  o.backend.validation = a.validation;
+  if (const auto radius = source.effectRadius()) {
+    o.settings.radius = *radius;  // the shot's; --set still wins
   }
   if (Status st = applySets(a.sets, o.settings); !st) {
     return st;
@@ -153,14 +206,18 @@ void printComparison(const nlohmann::json& comparison) {
   }
 }
 
-int runAndSummarize(const RunOptions& o) {
+int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
   nlohmann::json report;
   nlohmann::json comparison;
-  if (Status st = tsao::harness::runSequence(o, report, comparison); !st) {
+  if (Status st = tsao::harness::runSequence(o, source, report, comparison); !st) {
     return fail(st.message());
   }
+  const std::string scene = report["scene"].get<std::string>();
+  for (const auto& [metric, why] : report["unavailable_metrics"].items()) {
+    fmt::print("note: no {}: {}\n", metric, why.get<std::string>());
+  }
   if (comparison["configs"].size() > 1) {
-    fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", o.scene, o.width, o.height, o.frames, o.backend,
+    fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", scene, o.width, o.height, o.frames, o.backend.backend,
                report["device"].get<std::string>());
     printComparison(comparison);
     fmt::print("  comparison              {}\n", (o.out / "compare.json").string());
@@ -175,14 +232,13 @@ int runAndSummarize(const RunOptions& o) {
     return 0;
   }
   const auto& s = report["summary"];
-  fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", o.scene, o.width, o.height, o.frames, o.backend,
+  fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", scene, o.width, o.height, o.frames, o.backend.backend,
              report["device"].get<std::string>());
   fmt::print("  taps per pixel          {:.2f}\n", s["taps_per_pixel"].get<double>());
   fmt::print("  effect ms per frame     {:.2f} ({})\n", s["ms_per_frame"].get<double>(),
              report["timing"].get<std::string>());
-  fmt::print("  RMSE vs converged       {:.4f} (raw single frame {:.4f}), frames {}+, every {}\n",
-             s["rmse_converged"].get<double>(), s["rmse_raw_converged"].get<double>(), s["rmse_first_frame"].get<int>(),
-             o.referenceEvery);
+  fmt::print("  RMSE vs converged       {} (raw single frame {}), frames {}+, every {}\n", number(s["rmse_converged"]),
+             number(s["rmse_raw_converged"]), s["rmse_first_frame"].get<int>(), o.referenceEvery);
   fmt::print("  RMSE vs ray-traced      {} (obscurance), {} (visibility)\n", number(s["rmse_raytraced"]),
              number(s["rmse_raytraced_visibility"]));
   fmt::print("  flicker {}, ghosting {}, disocclusion error {}, convergence frames {}\n", number(s["flicker"]),
@@ -193,6 +249,9 @@ int runAndSummarize(const RunOptions& o) {
   }
   if (o.writeImages) {
     fmt::print("  preview                 {}\n", (o.out / "preview.png").string());
+  }
+  if (o.writeExr) {
+    fmt::print("  AO as EXR               {}\n", (o.out / "ao_exr").string());
   }
   return 0;
 }
@@ -229,6 +288,56 @@ int printInfo(int chosen) {
 #endif
 }
 
+
+// --scene, --shot and --capture: where a run's frames come from.
+void addSource(CLI::App* app, CommonArgs& a, bool withCapture) {
+  app->add_option("--scene", a.scene,
+                  "built-in scene (hall, corner, rolling-ball, disocclusion) or a glTF 2.0 file (.gltf, .glb); "
+                  "default: hall");
+  app->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera, cuts, frames, props, movers, scale");
+  if (withCapture) {
+    app->add_option("--capture", a.capture, "an engine capture folder (docs/INPUTS.md) instead of a scene");
+  }
+}
+
+// Opens the source the arguments name; the error names it.
+Status openSource(const CommonArgs& a, std::unique_ptr<tsao::harness::FrameSource>& source) {
+  tsao::harness::SourceSpec spec;
+  if (Status st = toSourceSpec(a, spec); !st) {
+    return st;
+  }
+  return tsao::harness::openFrameSource(spec, source);
+}
+
+int writeCaptureCommand(const CommonArgs& a) {
+  if (!a.capture.empty()) {
+    return fail("tsao capture writes a capture from a scene; --capture is for reading one");
+  }
+  std::unique_ptr<tsao::harness::FrameSource> source;
+  if (Status st = openSource(a, source); !st) {
+    return fail(st.message());
+  }
+  tsao::harness::CaptureWriteOptions o;
+  if (Status st = parseSize(a.size, o.width, o.height); !st) {
+    return fail(st.message());
+  }
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
+    return fail(fmt::format("size {}x{}: width and height must be in [16, 8192]", o.width, o.height));
+  }
+  o.frames = a.framesOption->count() == 0 && source->defaultFrameCount() > 0 ? source->defaultFrameCount() : a.frames;
+  if (o.frames < 1 || o.frames > 100000) {
+    return fail(fmt::format("frames {}: must be in [1, 100000]", o.frames));
+  }
+  o.out = a.out;
+  o.progress = !a.quiet;
+  if (Status st = tsao::harness::writeCapture(*source, o); !st) {
+    return fail(st.message());
+  }
+  fmt::print("capture of {} {}x{}, {} frames: {}\n", source->name(), o.width, o.height, o.frames,
+             (o.out / "capture.json").string());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -239,32 +348,52 @@ int main(int argc, char** argv) {
   CommonArgs demoArgs;
   CLI::App* demo =
       app.add_subcommand("demo",
-                         "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' and "
-                         "write report.html, report.json, compare.json, frames and debug views");
+                         "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' (or "
+                         "--scene FILE.glb) and write report.html, report.json, compare.json, frames and debug views");
   // The reference on every frame and the ray-traced truth on every 24th: docs/PERFORMANCE.md
   // has how long the demo takes.
   addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 24);
+  addSource(demo, demoArgs, false);
 
   CommonArgs runArgs;
-  std::string scene = "hall";
-  CLI::App* run = app.add_subcommand("run", "run the effect on a scene with chosen settings");
-  run->add_option("scene", scene, "scene name (built-in: hall, corner, rolling-ball, disocclusion)")
-      ->capture_default_str();
+  CLI::App* run =
+      app.add_subcommand("run", "run the effect with chosen settings on a scene, a glTF file or an engine capture");
+  run->add_option("scene", runArgs.scene, "built-in scene name or glTF file (the same as --scene)");
   addCommon(run, runArgs, "640x360", 32, "tsao-run", 8);
+  addSource(run, runArgs, true);
 
   CommonArgs compareArgs;
   std::string presets;
   CLI::App* compare =
       app.add_subcommand("compare",
-                         "run several configurations on the same frames of a built-in scene and compare their cost, "
-                         "error, flicker and ghosting (compare.json, report.html)");
+                         "run several configurations on the same frames of a scene, glTF file or capture and compare "
+                         "their cost, error, flicker and ghosting (compare.json, report.html)");
   addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
-  std::string compareScene = "hall";
-  compare->add_option("--scene", compareScene, "built-in scene: hall, corner, rolling-ball, disocclusion")
-      ->capture_default_str();
+  addSource(compare, compareArgs, true);
   compare->add_option("--presets", presets, "comma-separated presets (default: all; `tsao compare --list` names them)");
   bool listPresets = false;
   compare->add_flag("--list", listPresets, "list the presets and what each changes, then exit");
+
+  CommonArgs captureArgs;
+  CLI::App* captureCmd = app.add_subcommand(
+      "capture", "render a scene or glTF file into an engine-capture folder (EXR depth, motion, normals, mask, and "
+                 "camera JSON per frame; docs/INPUTS.md)");
+  captureCmd->add_option("scene", captureArgs.scene, "built-in scene name or glTF file (the same as --scene)");
+  captureArgs.size = "640x360";
+  captureArgs.frames = 32;
+  captureArgs.out = "tsao-capture";
+  captureArgs.sizeOption = captureCmd->add_option("--size", captureArgs.size, "frame size WIDTHxHEIGHT")
+                               ->capture_default_str();
+  captureArgs.framesOption =
+      captureCmd->add_option("--frames", captureArgs.frames, "number of frames (default: the shot's, else this)")
+          ->capture_default_str();
+  captureArgs.depthOption =
+      captureCmd->add_option("--depth", captureArgs.depth, "depth convention: standard, reversed, reversed-infinite")
+          ->capture_default_str();
+  captureCmd->add_option("--out", captureArgs.out, "capture folder (created; an earlier capture there is replaced)")
+      ->capture_default_str();
+  captureCmd->add_flag("-q,--quiet", captureArgs.quiet, "no progress bar");
+  addSource(captureCmd, captureArgs, false);
 
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
   int infoDevice = -1;
@@ -306,10 +435,18 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (captureCmd->parsed()) {
+    return writeCaptureCommand(captureArgs);
+  }
+
   const bool isDemo = demo->parsed();
   const CommonArgs& args = isDemo ? demoArgs : compare->parsed() ? compareArgs : runArgs;
+  std::unique_ptr<tsao::harness::FrameSource> source;
+  if (Status st = openSource(args, source); !st) {
+    return fail(st.message());
+  }
   RunOptions options;
-  if (Status st = toOptions(args, isDemo ? "hall" : compare->parsed() ? compareScene : scene, options); !st) {
+  if (Status st = toOptions(args, *source, options); !st) {
     return fail(st.message());
   }
   std::vector<std::string> chosen;
@@ -337,6 +474,9 @@ int main(int argc, char** argv) {
     if (Status st = tsao::harness::findPreset(name, config); !st) {
       return fail("--presets: " + st.message());
     }
+    if (const auto radius = source->effectRadius()) {
+      config.settings.radius = *radius;  // the shot's radius, under --set
+    }
     // --set applies on top of every preset.
     if (Status st = applySets(args.sets, config.settings); !st) {
       return fail(st.message());
@@ -346,5 +486,8 @@ int main(int argc, char** argv) {
     }
     options.configs.push_back(config);
   }
-  return runAndSummarize(options);
+  if (Status st = tsao::harness::checkRunOptions(options); !st) {
+    return fail(st.message());
+  }
+  return runAndSummarize(options, *source);
 }

@@ -14,8 +14,9 @@ void Mesh::addBox(glm::vec3 lo, glm::vec3 hi, const glm::mat4& transform) {
     glm::vec3 p((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
     positions.push_back(glm::vec3(transform * glm::vec4(p, 1.0f)));
   }
-  // Two triangles per face; corner indices by bit (x = 1, y = 2, z = 4).
-  static const unsigned faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  // Two triangles per face, counter-clockwise seen from outside (glTF's and Embree's front face);
+  // corner indices by bit (x = 1, y = 2, z = 4).
+  static const unsigned faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
   for (const auto& f : faces) {
     triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
     triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
@@ -37,8 +38,8 @@ void Mesh::addSphere(glm::vec3 centre, float radius, int segments, int rings) {
     for (unsigned s = 0; s < static_cast<unsigned>(segments); ++s) {
       unsigned a = base + r * row + s;
       unsigned b = a + row;
-      triangles.emplace_back(a, b, a + 1);
-      triangles.emplace_back(a + 1, b, b + 1);
+      triangles.emplace_back(a, a + 1, b);  // counter-clockwise seen from outside
+      triangles.emplace_back(a + 1, b + 1, b);
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "harness/gbuffer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -114,6 +115,15 @@ glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t 
 
 }  // namespace
 
+glm::mat4 viewMatrix(const CameraPose& pose) {
+  const glm::vec3 forward = glm::normalize(pose.target - pose.eye);
+  glm::vec3 up = glm::length(pose.up) > 0.0f ? glm::normalize(pose.up) : glm::vec3(0.0f, 1.0f, 0.0f);
+  if (std::abs(glm::dot(forward, up)) > 0.999f) {
+    up = std::abs(forward.z) < 0.9f ? glm::vec3(0.0f, 0.0f, 1.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+  }
+  return glm::lookAt(pose.eye, pose.target, up);
+}
+
 bool parseDepthConvention(std::string_view text, DepthConvention& out) {
   if (text == "standard") {
     out = DepthConvention::Standard;
@@ -168,10 +178,10 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask) const {
   in.camera = camera;
   in.depth = {depth.data(), width, height, 0};
   in.motion = {motion.data(), width, height, 0};
-  if (withMask) {
+  if (withMask && hasMovingMask) {
     in.movingMask = {moving.data(), width, height, 0};
   }
-  if (withNormals) {
+  if (withNormals && hasNormals) {
     in.normals = {normals.data(), width, height, 0};
   }
   return in;
@@ -186,6 +196,7 @@ struct GBufferSource::Impl {
   std::vector<RTCGeometry> instances;
   std::vector<unsigned> instanceIds;
   std::vector<glm::vec4> moverBounds;  // object-space bounding sphere of each mover
+  std::vector<glm::mat4> moverNow;     // each mover's transform as of the latest render()
 
   Impl(const Scene& s, DepthConvention c) : scene(s), convention(c) {
     device = rtcNewDevice(nullptr);
@@ -207,6 +218,7 @@ struct GBufferSource::Impl {
       moverScenes.push_back(sub);
       instances.push_back(inst);
       moverBounds.push_back(boundingSphere(m.mesh));
+      moverNow.push_back(identity);
     }
     rtcCommitScene(top);
   }
@@ -279,7 +291,7 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
 
   auto viewOf = [&](int f) {
     CameraPose pose = sc.camera(f);
-    return std::pair{glm::lookAt(pose.eye, pose.target, glm::vec3(0.0f, 1.0f, 0.0f)),
+    return std::pair{viewMatrix(pose),
                      makeProjection(pose.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, m.convention)};
   };
   const auto current = viewOf(frame);
@@ -305,11 +317,14 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
     rtcCommitGeometry(m.instances[i]);
   }
   rtcCommitScene(m.top);
+  m.moverNow = cur;
   out.moverTransforms = cur;
   out.moverSpheres.clear();
-  for (std::size_t i = 0; i < cur.size(); ++i) {  // rigid transforms: the radius is kept
+  for (std::size_t i = 0; i < cur.size(); ++i) {  // the radius grows with the largest axis scale
     const glm::vec4 b = m.moverBounds[i];
-    out.moverSpheres.emplace_back(glm::vec3(cur[i] * glm::vec4(glm::vec3(b), 1.0f)), b.w);
+    const float scale = std::max({glm::length(glm::vec3(cur[i][0])), glm::length(glm::vec3(cur[i][1])),
+                                  glm::length(glm::vec3(cur[i][2]))});
+    out.moverSpheres.emplace_back(glm::vec3(cur[i] * glm::vec4(glm::vec3(b), 1.0f)), b.w * scale);
   }
 
   out.width = width;
@@ -393,6 +408,43 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
       }
     }
   });
+}
+
+std::optional<RayHit> GBufferSource::castRay(glm::vec3 origin, glm::vec3 direction, float maxDistance) const {
+  const Impl& m = *impl_;
+  const float length = glm::length(direction);
+  if (!(length > 0.0f) || !(maxDistance > 0.0f)) {
+    return std::nullopt;
+  }
+  const glm::vec3 dir = direction / length;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = origin.x;
+  rh.ray.org_y = origin.y;
+  rh.ray.org_z = origin.z;
+  rh.ray.dir_x = dir.x;
+  rh.ray.dir_y = dir.y;
+  rh.ray.dir_z = dir.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = maxDistance;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(m.top, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    return std::nullopt;
+  }
+  glm::vec3 ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+    for (std::size_t k = 0; k < m.instanceIds.size(); ++k) {
+      if (m.instanceIds[k] == rh.hit.instID[0]) {
+        ng = glm::transpose(glm::mat3(glm::inverse(m.moverNow[k]))) * ng;
+      }
+    }
+  }
+  const float n = glm::length(ng);
+  return RayHit{rh.ray.tfar, n > 0.0f ? ng / n : glm::vec3(0.0f, 1.0f, 0.0f)};
 }
 
 void GBufferSource::traceAtPoints(const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,

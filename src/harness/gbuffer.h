@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,12 @@ struct GBuffer {
   std::vector<std::uint16_t> object;  // 0: static scene or background; i + 1: mover i
   std::vector<glm::mat4> moverTransforms;  // object to world of each mover at this frame
   std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius) of each mover
+  // A capture may come without normals or a moving mask; scenes always have both.
+  bool hasNormals = true;
+  bool hasMovingMask = true;
 
-  // Views for CpuEffect; normals only when `withNormals`.
+  // Views for CpuEffect; normals only when `withNormals`, the mask only when `withMask` (and
+  // only those the G-buffer has).
   CpuFrameInputs inputs(bool withNormals, bool withMask = true) const;
 };
 
@@ -54,6 +59,13 @@ struct TruthImages {
   Image obscurance;        // 1 - mean of SAO's falloff (1 - t^2 / r^2)^3 over the rays
   Image visibilityError;   // standard error of `visibility`
   Image obscuranceError;   // standard error of `obscurance`
+};
+
+// The first surface along a ray.
+struct RayHit {
+  float distance = 0.0f;
+  glm::vec3 normal{0.0f};  // unit geometric normal, world space, outward from the front face
+                           // (counter-clockwise winding, glTF's convention)
 };
 
 class GBufferSource {
@@ -76,6 +88,10 @@ class GBufferSource {
   // TruthImages' fields.
   void traceAtPoints(const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
                      const TruthOptions& options, std::vector<glm::vec4>& out);
+
+  // The first surface along the ray within `maxDistance`, in the scene as of the latest render()
+  // (or as built, before any); empty when it hits nothing. `direction` need not be unit length.
+  std::optional<RayHit> castRay(glm::vec3 origin, glm::vec3 direction, float maxDistance) const;
 
  private:
   struct Impl;

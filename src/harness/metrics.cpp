@@ -60,8 +60,13 @@ std::optional<double> maskedRmse(const Image& a, const Image& b, const std::vect
   return std::nullopt;
 }
 
-MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference) {
+MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference, bool exactMotion) {
   MetricFrame f;
+  f.exactMotion = exactMotion;
+  if (!exactMotion) {
+    f.motion = gb.motion;
+    f.moving = gb.moving;
+  }
   f.width = gb.width;
   f.height = gb.height;
   f.reset = gb.camera.resetHistory;
@@ -111,6 +116,37 @@ std::int32_t Reprojector::locate(std::size_t pixel) const {
   return static_cast<std::int32_t>(q);
 }
 
+std::int32_t Reprojector::locateByMotion(std::size_t pixel) const {
+  if (now_.viewDepth[pixel] <= 0.0f) {
+    return -1;
+  }
+  const auto x = static_cast<int>(pixel % static_cast<std::size_t>(now_.width));
+  const auto y = static_cast<int>(pixel / static_cast<std::size_t>(now_.width));
+  const glm::vec2 mv = now_.motion[pixel];
+  const float u = static_cast<float>(x) + 0.5f + mv.x * static_cast<float>(now_.width);
+  const float v = static_cast<float>(y) + 0.5f + mv.y * static_cast<float>(now_.height);
+  if (!(u >= 0.0f && v >= 0.0f && u < static_cast<float>(past_.width) && v < static_cast<float>(past_.height))) {
+    return -1;
+  }
+  const auto q = static_cast<std::size_t>(static_cast<int>(v)) * static_cast<std::size_t>(past_.width) +
+                 static_cast<std::size_t>(static_cast<int>(u));
+  const float seen = past_.viewDepth[q];
+  if (seen <= 0.0f) {
+    return -1;
+  }
+  const bool moving = !now_.moving.empty() && now_.moving[pixel] != 0;
+  const bool wasMoving = !past_.moving.empty() && past_.moving[q] != 0;
+  if (moving != wasMoving) {
+    return -1;
+  }
+  if (moving) {
+    const float z = now_.viewDepth[pixel];
+    return std::abs(seen - z) <= 0.05f * z ? static_cast<std::int32_t>(q) : -1;
+  }
+  const float expected = -(past_.view * glm::vec4(now_.position[pixel], 1.0f)).z;
+  return std::abs(seen - expected) <= 0.02f * expected ? static_cast<std::int32_t>(q) : -1;
+}
+
 MetricHistory::MetricHistory(float effectRadius, int window, float threshold)
     : effectRadius_(effectRadius), window_(window), threshold_(threshold) {}
 
@@ -142,15 +178,31 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
     m.geometry[i] = now.viewDepth[i] > 0.0f ? 1 : 0;
   }
   const auto count = static_cast<int>(frames_.size());
+  // Without exact motion a point is followed one frame at a time along the motion vectors:
+  // `chain` holds where each pixel's surface is in the frame reached so far.
+  std::vector<std::int32_t> chain;
+  if (!now.exactMotion) {
+    chain.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      chain[i] = static_cast<std::int32_t>(i);
+    }
+  }
   for (int back = 1; back < count; ++back) {
     const MetricFrame& past = frames_[static_cast<std::size_t>(count - 1 - back)];
+    const MetricFrame& later = frames_[static_cast<std::size_t>(count - back)];
     const Reprojector reprojector(now, past);
+    const Reprojector step(later, past);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         if (m.geometry[i] == 0) {
           continue;
         }
-        const std::int32_t q = reprojector.locate(i);
+        std::int32_t q = -1;
+        if (now.exactMotion) {
+          q = reprojector.locate(i);
+        } else if (chain[i] >= 0) {
+          q = chain[i] = step.locateByMotion(static_cast<std::size_t>(chain[i]));
+        }
         if (back == 1) {
           m.previous[i] = q;
         }

@@ -36,7 +36,8 @@ std::vector<std::uint8_t> trailMask(const std::vector<Image>& history, const std
                                     const std::vector<std::uint8_t>& geometry, int window = 8, float threshold = 0.05f);
 
 // One frame as the metrics see it: where each pixel's surface is in the world, which object it
-// belongs to, and the converged reference. Built from the G-buffer (exact scene motion).
+// belongs to, and the converged reference. Built from the G-buffer: with exact scene motion
+// when the source has a scene, else (a capture) from its motion vectors and moving mask.
 struct MetricFrame {
   int width = 0;
   int height = 0;
@@ -49,9 +50,13 @@ struct MetricFrame {
   std::vector<glm::mat4> moverTransforms;  // object to world, per mover
   std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius), per mover
   Image reference;                         // converged reference AO
+  bool exactMotion = true;                 // false: follow `motion` (a capture)
+  std::vector<glm::vec2> motion;           // uv_prev - uv (motion mode only)
+  std::vector<std::uint8_t> moving;        // moving mask (motion mode only)
 };
 
-MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference);
+// `exactMotion`: the G-buffer comes from a scene (positions, object ids, mover transforms).
+MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference, bool exactMotion = true);
 
 // Follows the surface points of frame `now` back to frame `past`.
 class Reprojector {
@@ -61,6 +66,10 @@ class Reprojector {
   // outside the view, or hidden (the nearest pixel's camera distance differs by more than 2%
   // or shows another object), or `pixel` is background.
   std::int32_t locate(std::size_t pixel) const;
+  // The same by `now`'s motion vectors, for frames without exact motion (`past` must be the
+  // frame just before `now`): a static pixel must land where `past` saw its world point at
+  // the expected distance (2%), a moving one on a moving pixel within 5% of its distance.
+  std::int32_t locateByMotion(std::size_t pixel) const;
 
  private:
   const MetricFrame& now_;

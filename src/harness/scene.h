@@ -33,7 +33,12 @@ struct CameraPose {
   glm::vec3 eye{0.0f};
   glm::vec3 target{0.0f, 0.0f, -1.0f};
   float fovYDegrees = 60.0f;
+  glm::vec3 up{0.0f, 1.0f, 0.0f};  // need not be exact; only its part across the view direction counts
 };
+
+// The view matrix of a pose (right-handed, looking down -Z). When `up` is along the view
+// direction another up is taken, so every pose with eye != target has a view.
+glm::mat4 viewMatrix(const CameraPose& pose);
 
 struct Scene {
   std::string name;

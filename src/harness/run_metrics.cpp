@@ -1,0 +1,177 @@
+#include "harness/run_metrics.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace tsao::harness {
+namespace {
+
+using Series = std::vector<std::optional<double>>;
+
+nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+// One field of every frame's record, no value where the frame has none.
+Series seriesOf(const nlohmann::json& perFrame, const char* key) {
+  Series v;
+  for (const auto& f : perFrame) {
+    v.push_back(f[key].is_number() ? std::optional<double>(f[key].get<double>()) : std::nullopt);
+  }
+  return v;
+}
+
+// Mean of the values from frame `first` on; null when there are none.
+nlohmann::json meanFrom(const Series& v, std::size_t first) {
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t i = first; i < v.size(); ++i) {
+    if (v[i]) {
+      s += *v[i];
+      ++n;
+    }
+  }
+  return n == 0 ? nlohmann::json(nullptr) : nlohmann::json(s / n);
+}
+
+nlohmann::json passTimes(const PassTimes& t) {
+  return {{"validate", t.validate}, {"csz", t.csz},  {"mips", t.mips}, {"ao", t.ao},
+          {"temporal", t.temporal}, {"blur", t.blur}};
+}
+
+}  // namespace
+
+RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const Settings& primary)
+    : options_(options),
+      source_(source),
+      primary_(primary),
+      history_(primary.radius),
+      firstScored_(options.frames > 8 ? 8 : 0) {}
+
+Status RunMetrics::prepare(int f, const GBuffer& gb) {
+  const RunOptions& o = options_;
+  frame_ = f;
+  cut_ = gb.camera.resetHistory;
+  resets_.push_back(cut_);
+  geometry_.assign(gb.viewDepth.size(), 0);
+  for (std::size_t i = 0; i < geometry_.size(); ++i) {
+    geometry_[i] = gb.viewDepth[i] > 0.0f ? 1 : 0;
+  }
+  scored_ = f % o.referenceEvery == 0 || f == o.frames - 1;
+  if (scored_) {
+    const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
+    if (Status st = convergedReference(primary_, in, o.referenceTaps, reference_); !st) {
+      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    }
+  }
+  traced_ = source_.hasScene() && o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
+  if (traced_) {
+    if (Status st = source_.traceGroundTruth(gb, {primary_.radius, o.truthRays}, truth_); !st) {
+      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    }
+    double sq = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < geometry_.size(); ++i) {
+      if (geometry_[i] != 0) {
+        sq += static_cast<double>(truth_.obscuranceError.pixels[i]) * truth_.obscuranceError.pixels[i];
+        ++n;
+      }
+    }
+    truthNoise_.push_back(n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)));
+  }
+  // Flicker, ghosting and disocclusion follow surfaces through consecutive references.
+  masks_ = nullptr;
+  previous_ = nullptr;
+  if (o.referenceEvery == 1) {
+    masks_ = &history_.push(metricFrameOf(gb, reference_, source_.hasScene()));
+    previous_ = history_.previous();
+  }
+  return {};
+}
+
+nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& previousAo) const {
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc;
+  if (scored_) {
+    eOut = rmse(r.ao, reference_, geometry_);
+    eRaw = rmse(r.rawAo, reference_, geometry_);
+  }
+  if (traced_) {
+    eTruth = rmse(r.ao, truth_.obscurance, geometry_);
+    eTruthVis = rmse(r.ao, truth_.visibility, geometry_);
+  }
+  if (masks_ != nullptr) {
+    if (previous_ != nullptr && !previousAo.pixels.empty()) {
+      eFlicker = flicker(r.ao, previousAo, reference_, previous_->reference, masks_->previous);
+    }
+    eGhost = maskedRmse(r.ao, reference_, masks_->ghost);
+    eDisocc = maskedRmse(r.ao, reference_, masks_->disoccluded);
+    previousAo = r.ao;
+  }
+  return {{"frame", frame_},
+          {"cut", cut_},
+          {"history_used", r.historyUsed},
+          {"rmse_converged", orNull(eOut)},
+          {"rmse_raw_converged", orNull(eRaw)},
+          {"rmse_raytraced", orNull(eTruth)},
+          {"rmse_raytraced_visibility", orNull(eTruthVis)},
+          {"flicker", orNull(eFlicker)},
+          {"ghosting", orNull(eGhost)},
+          {"disocclusion_error", orNull(eDisocc)},
+          {"ghost_pixels", masks_ ? nlohmann::json(masks_->ghostPixels) : nlohmann::json(nullptr)},
+          {"disoccluded_pixels", masks_ ? nlohmann::json(masks_->disoccludedPixels) : nlohmann::json(nullptr)},
+          {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
+          {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
+          {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame) const {
+  const auto first = static_cast<std::size_t>(firstScored_);
+  auto meanOf = [&perFrame](const char* key, std::size_t from) { return meanFrom(seriesOf(perFrame, key), from); };
+  auto timedMean = [&meanOf](const char* key) {  // over every timed frame; 0 without any
+    const nlohmann::json m = meanOf(key, 0);
+    return m.is_null() ? nlohmann::json(0.0) : m;
+  };
+  PassTimes sum;
+  int timed = 0;
+  for (const auto& f : perFrame) {
+    if (f["ms_per_pass"].is_object()) {
+      const auto& p = f["ms_per_pass"];
+      sum += PassTimes{p["validate"].get<double>(), p["csz"].get<double>(),      p["mips"].get<double>(),
+                       p["ao"].get<double>(),       p["temporal"].get<double>(), p["blur"].get<double>(),
+                       f["ms"].get<double>()};
+      ++timed;
+    }
+  }
+  std::vector<int> convergence = convergenceFrames(seriesOf(perFrame, "rmse_converged"), resets_);
+  double convergenceMean = 0.0;
+  for (int c : convergence) {
+    convergenceMean += static_cast<double>(c) / static_cast<double>(convergence.size());
+  }
+  return {
+      {"rmse_converged", meanOf("rmse_converged", first)},
+      {"rmse_raw_converged", meanOf("rmse_raw_converged", first)},
+      {"rmse_first_frame", firstScored_},
+      {"taps_per_pixel", timedMean("taps_per_pixel")},
+      {"ms_per_frame", timedMean("ms")},
+      {"ms_per_pass", passTimes(sum / std::max(1, timed))},
+      {"rmse_raytraced", meanOf("rmse_raytraced", first)},
+      {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
+      {"flicker", meanOf("flicker", first)},
+      {"ghosting", meanOf("ghosting", first)},
+      {"disocclusion_error", meanOf("disocclusion_error", first)},
+      {"convergence_frames", convergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(convergenceMean)},
+      {"convergence_frames_per_shot", convergence},
+  };
+}
+
+std::optional<double> RunMetrics::truthStandardError() const {
+  if (truthNoise_.empty()) {
+    return std::nullopt;
+  }
+  double noise = 0.0;
+  for (double v : truthNoise_) {
+    noise += v / static_cast<double>(truthNoise_.size());
+  }
+  return noise;
+}
+
+}  // namespace tsao::harness

@@ -1,0 +1,65 @@
+// The metrics step of a run: per frame, the references every configuration is scored against
+// (converged reference, ray-traced truth where the source has a scene) and the masks that
+// follow surfaces through time; per configuration and frame, one record of every metric; per
+// configuration, the summary. Definitions: docs/METRICS.md.
+#ifndef TSAO_HARNESS_RUN_METRICS_H
+#define TSAO_HARNESS_RUN_METRICS_H
+
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/frame_source.h"
+#include "harness/metrics.h"
+#include "harness/run.h"
+
+namespace tsao::harness {
+
+class RunMetrics {
+ public:
+  // `primary`: the settings whose radius, intensity and bias define the references.
+  RunMetrics(const RunOptions& options, FrameSource& source, const Settings& primary);
+
+  // Computes frame `f`'s references and masks from its G-buffer.
+  Status prepare(int f, const GBuffer& gb);
+
+  // One configuration's record for the prepared frame; `previousAo` is that configuration's
+  // output of the frame before (empty at the start), updated here.
+  nlohmann::json score(const CpuFrameResult& r, bool timed, Image& previousAo) const;
+
+  // A configuration's summary from its per-frame records (means from `firstScored()` on).
+  nlohmann::json summary(const nlohmann::json& perFrame) const;
+
+  bool scored() const { return scored_; }  // this frame has a converged reference
+  bool traced() const { return traced_; }  // this frame has ray-traced truth
+  bool tracesTruth() const { return source_.hasScene() && options_.truthEvery > 0; }  // some frames will
+  const Image& reference() const { return reference_; }
+  const TruthImages& truth() const { return truth_; }
+  int frame() const { return frame_; }
+  int firstScored() const { return firstScored_; }
+  // RMS of the truth's standard error, mean over traced frames; empty without truth.
+  std::optional<double> truthStandardError() const;
+
+ private:
+  const RunOptions& options_;
+  FrameSource& source_;
+  Settings primary_;
+  MetricHistory history_;
+  int firstScored_;
+  int frame_ = -1;
+  bool cut_ = false;
+  bool scored_ = false;
+  bool traced_ = false;
+  Image reference_;
+  TruthImages truth_;
+  const FrameMasks* masks_ = nullptr;
+  const MetricFrame* previous_ = nullptr;
+  std::vector<std::uint8_t> geometry_;
+  std::vector<bool> resets_;
+  std::vector<double> truthNoise_;
+};
+
+}  // namespace tsao::harness
+
+#endif

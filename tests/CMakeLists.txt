@@ -7,10 +7,12 @@ add_executable(tsao_tests
   test_temporal.cpp
   test_pipeline.cpp
   test_inputs.cpp
-  test_quality.cpp)
+  test_quality.cpp
+  test_gltf.cpp)
 target_include_directories(tsao_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(tsao_tests PRIVATE tsao_harness GTest::gtest_main TBB::tbb stb)
 target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})
+target_compile_definitions(tsao_tests PRIVATE TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(tsao_tests DISCOVERY_TIMEOUT 60)
 
 if(TSAO_VULKAN)

@@ -32,6 +32,9 @@ Image sideBySide(const std::vector<const Image*>& parts, int gap);
 // Parts with no pixels are left white.
 std::vector<std::uint8_t> greyStrip(const std::vector<const Image*>& parts, int step, int& width, int& height);
 
+// Standard base64 (RFC 4648, with padding) of `bytes`: data URIs.
+std::string base64(const std::string& bytes);
+
 // |a - b| per pixel.
 Image absoluteDifference(const Image& a, const Image& b);
 

@@ -260,8 +260,9 @@ std::string captureCameraJson(const CaptureCamera& c) {
   return j.dump(2) + "\n";
 }
 
-Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const CaptureCamera& camera,
-                          const CaptureCamera* previous, const std::string& name, GBuffer& out) {
+Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const std::string& name,
+                          const CaptureCamera& camera, const std::string& cameraName, const CaptureCamera* previous,
+                          GBuffer& out) {
   const CaptureConventions& c = manifest.conventions;
   if (exr.width != manifest.width || exr.height != manifest.height) {
     return Status::error(fmt::format("{}: the image is {}x{}, but the capture is {}x{} (every frame must have the "
@@ -275,13 +276,13 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
 
   glm::mat4 view;
   glm::mat4 proj;
-  if (Status st = convertCamera(c, camera, name, view, proj); !st) {
+  if (Status st = convertCamera(c, camera, cameraName, view, proj); !st) {
     return st;
   }
   glm::mat4 prevView = view;
   glm::mat4 prevProj = proj;
   if (previous != nullptr) {
-    if (Status st = convertCamera(c, *previous, name + " (previous frame's camera)", prevView, prevProj); !st) {
+    if (Status st = convertCamera(c, *previous, cameraName + " (previous frame's camera)", prevView, prevProj); !st) {
       return st;
     }
   }

@@ -73,9 +73,10 @@ std::string captureFrameStem(int index);
 // matrices (row-major, left-handed, y-up NDC), motion (units, direction, y, jitter) and normals
 // (world to view), checks every value, and derives camera distance and world position from the
 // depth (the metrics' geometry). `previous`: the last frame's camera (null on the first frame
-// or a cut). `name`: the frame's file, for messages.
-Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const CaptureCamera& camera,
-                          const CaptureCamera* previous, const std::string& name, GBuffer& out);
+// or a cut). `name`, `cameraName`: the frame's two files, for messages.
+Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const std::string& name,
+                          const CaptureCamera& camera, const std::string& cameraName, const CaptureCamera* previous,
+                          GBuffer& out);
 
 }  // namespace tsao::harness
 

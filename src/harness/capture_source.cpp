@@ -89,7 +89,7 @@ class CaptureSource : public FrameSource {
       return st;
     }
     const CaptureCamera* previous = follows && !camera.cut ? &*previous_ : nullptr;
-    if (Status st = decodeCaptureFrame(manifest_, exr, camera, previous, exrPath.string(), out); !st) {
+    if (Status st = decodeCaptureFrame(manifest_, exr, exrPath.string(), camera, jsonPath.string(), previous, out); !st) {
       return st;
     }
     if (index == 0) {

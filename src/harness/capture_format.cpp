@@ -351,33 +351,6 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
     }
   }
 
-  const int normalChannels = static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) +
-                                              exr.channels.count(c.normalZ));
-  if (normalChannels != 0 && normalChannels != 3) {
-    return Status::error(fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
-                                     c.normalX, c.normalY, c.normalZ, normalChannels));
-  }
-  out.hasNormals = normalChannels == 3;
-  out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
-  if (out.hasNormals) {
-    const auto& nx = exr.channels.at(c.normalX);
-    const auto& ny = exr.channels.at(c.normalY);
-    const auto& nz = exr.channels.at(c.normalZ);
-    const glm::mat3 toView(view);
-    for (std::size_t i = 0; i < n; ++i) {
-      glm::vec3 v(nx[i], ny[i], nz[i]);
-      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-        return Status::error(fmt::format("{}: normal channels, pixel {} are not finite", name,
-                                         pixelOf(static_cast<long long>(i))));
-      }
-      if (c.worldNormals) {
-        v = toView * v;
-      }
-      const float len = glm::length(v);
-      out.normals[i] = len > 0.0f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
-    }
-  }
-
   // Camera distance and world position of every pixel, for the metrics' masks.
   const DepthModel model = depthModelOf(proj, camera.depthRange);
   const glm::mat4 invView = glm::inverse(view);
@@ -399,6 +372,41 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       out.object[i] = out.moving[i];
     }
   }
+  const int normalChannels = static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) +
+                                              exr.channels.count(c.normalZ));
+  if (normalChannels != 0 && normalChannels != 3) {
+    return Status::error(fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
+                                     c.normalX, c.normalY, c.normalZ, normalChannels));
+  }
+  out.hasNormals = normalChannels == 3;
+  out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
+  if (out.hasNormals) {
+    const auto& nx = exr.channels.at(c.normalX);
+    const auto& ny = exr.channels.at(c.normalY);
+    const auto& nz = exr.channels.at(c.normalZ);
+    const glm::mat3 toView(view);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (out.viewDepth[i] <= 0.0f) {
+        continue;  // background: engines often write zeros there
+      }
+      glm::vec3 v(nx[i], ny[i], nz[i]);
+      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+        return Status::error(fmt::format("{}: normal channels, pixel {} are not finite", name,
+                                         pixelOf(static_cast<long long>(i))));
+      }
+      if (c.worldNormals) {
+        v = toView * v;
+      }
+      // Unit normals pass through bit for bit; others (quantized, world-space) are normalized.
+      const float len = glm::length(v);
+      if (!(len > 0.0f)) {
+        return Status::error(fmt::format("{}: normal channels, pixel {} hold a zero vector", name,
+                                         pixelOf(static_cast<long long>(i))));
+      }
+      out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
+    }
+  }
+
   return {};
 }
 

@@ -261,6 +261,137 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
   EXPECT_GT(dark, static_cast<std::size_t>(w * h / 200));  // something drawn in dark ink
 }
 
+// A glTF file as a user's scene: a floor and a box, written by the test.
+fs::path writeSmallScene(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"mesh": 0, "scale": [8, 0.2, 8], "translation": [-4, -0.2, -4]}, {"mesh": 0, "translation": [0, 0, -1]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3"},
+                  {"bufferView": 1, "componentType": 5121, "count": 36, "type": "SCALAR"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 36}],
+    "buffers": [{"byteLength": 132, "uri": "box.bin"}]})";
+  std::ofstream(dir / "box.gltf") << gltf;
+  std::vector<unsigned char> bin;
+  for (int i = 0; i < 8; ++i) {
+    const float p[3] = {static_cast<float>(i & 1), static_cast<float>((i >> 1) & 1), static_cast<float>((i >> 2) & 1)};
+    const auto* b = reinterpret_cast<const unsigned char*>(p);
+    bin.insert(bin.end(), b, b + 12);
+  }
+  const unsigned char idx[36] = {0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4,
+                                 2, 6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6};
+  bin.insert(bin.end(), idx, idx + 36);
+  std::ofstream(dir / "box.bin", std::ios::binary).write(reinterpret_cast<const char*>(bin.data()),
+                                                         static_cast<std::streamsize>(bin.size()));
+  return dir / "box.gltf";
+}
+
+TEST(Cli, GltfScenesRunWithTheDefaultShotAndWithAShotFile) {
+  const fs::path dir = freshDir("cli_gltf");
+  const fs::path scene = writeSmallScene(dir);
+  CliRun r = runTsao("run --scene " + scene.string() + " --frames 3 --size 96x54 --truth-every 2 --no-images -q --out " +
+                     (dir / "default").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json j = readJson(dir / "default" / "report.json");
+  EXPECT_EQ(j["status"], "complete");
+  EXPECT_EQ(j["source"]["kind"], "gltf");
+  EXPECT_EQ(j["source"]["scene"]["triangles"], 24);
+  EXPECT_EQ(j["source"]["shot"]["shot"], "default (no shot file)");
+  EXPECT_EQ(j["source"]["shot"]["props"][0]["name"], "default ball");
+  EXPECT_TRUE(j["summary"]["rmse_raytraced"].is_number());
+  std::ofstream(dir / "shot.json") << R"({"frames": 4, "radius": 0.5,
+    "camera": {"orbit": {"center": [0.5, 0.5, -0.5], "radius": 3, "height": 1.5, "degrees_per_second": 30}},
+    "props": [{"shape": "sphere", "size": 0.25, "path": {"type": "line", "from": [-1, 0.25, 0.5], "to": [2, 0.25, 0.5]}}]})";
+  r = runTsao("run " + scene.string() + " --shot " + (dir / "shot.json").string() +
+              " --size 96x54 --truth-every 0 --no-images -q --out " + (dir / "shot").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  j = readJson(dir / "shot" / "report.json");
+  EXPECT_EQ(j["frames"], 4);  // the shot's frame count
+  EXPECT_EQ(j["settings"]["radius"], 0.5);  // the shot's radius
+  EXPECT_EQ(j["source"]["shot"]["camera"]["kind"], "orbit");
+  EXPECT_TRUE(j["unavailable_metrics"].contains("rmse_raytraced"));
+  // The demo takes a scene file too.
+  r = runTsao("demo --scene " + scene.string() + " --frames 2 --size 64x36 --truth-every 0 --no-images --no-html -q "
+              "--out " + (dir / "demo").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readJson(dir / "demo" / "compare.json")["configs"].size(), 3u);
+}
+
+TEST(Cli, CaptureThenRunTheCaptureOnBothBackendsWithExrOutput) {
+  const fs::path dir = freshDir("cli_capture");
+  CliRun r = runTsao("capture hall --frames 4 --size 64x36 -q --out " + (dir / "cap").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "cap" / "capture.json"));
+  EXPECT_TRUE(fs::exists(dir / "cap" / "frame_0003.exr"));
+  for (const char* backend : {"cpu", "vulkan --validation"}) {
+    const fs::path out = dir / (std::string("run_") + (backend[0] == 'c' ? "cpu" : "vulkan"));
+    r = runTsao("run --capture " + (dir / "cap").string() + " --backend " + backend + " --exr --no-images -q --out " +
+                out.string());
+    ASSERT_EQ(r.code, 0) << backend << "\n" << r.output;
+    const nlohmann::json j = readJson(out / "report.json");
+    EXPECT_EQ(j["source"]["kind"], "capture");
+    EXPECT_EQ(j["width"], 64);  // the capture's size and frame count, without --size or --frames
+    EXPECT_EQ(j["frames"], 4);
+    EXPECT_TRUE(j["summary"]["rmse_converged"].is_number());
+    EXPECT_TRUE(j["summary"]["flicker"].is_number());
+    EXPECT_TRUE(j["summary"]["rmse_raytraced"].is_null());
+    EXPECT_TRUE(j["unavailable_metrics"].contains("ghosting"));
+    EXPECT_NE(r.output.find("note: no ghosting"), std::string::npos) << r.output;
+    for (int f = 0; f < 4; ++f) {
+      EXPECT_TRUE(fs::exists(out / "ao_exr" / ("frame_000" + std::to_string(f) + ".exr"))) << backend << f;
+    }
+    EXPECT_TRUE(j["images"].contains("ao_exr"));
+  }
+}
+
+TEST(Cli, ARunThatFailsPartWaySaysSoAndLeavesNoCompleteLookingReport) {
+  const fs::path dir = freshDir("cli_partial");
+  ASSERT_EQ(runTsao("capture hall --frames 5 --size 64x36 -q --out " + (dir / "cap").string()).code, 0);
+  // A good run first, so that the folder holds a complete report that must not survive.
+  ASSERT_EQ(runTsao("run --capture " + (dir / "cap").string() + " -q --out " + (dir / "out").string()).code, 0);
+  ASSERT_TRUE(fs::exists(dir / "out" / "report.html"));
+  std::ofstream(dir / "cap" / "frame_0003.exr") << "broken";
+  const CliRun r = runTsao("run --capture " + (dir / "cap").string() + " -q --out " + (dir / "out").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("frame_0003.exr: not an OpenEXR file"), std::string::npos) << r.output;
+  const nlohmann::json j = readJson(dir / "out" / "report.json");
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["frames_completed"], 3);
+  EXPECT_NE(j["error"].get<std::string>().find("frame_0003.exr"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "compare.json"));
+}
+
+TEST(Cli, BadInputsGiveOneClearErrorAndNonZeroExit) {
+  const fs::path dir = freshDir("cli_bad_inputs");
+  ASSERT_EQ(runTsao("capture corner --frames 2 --size 32x18 -q --out " + (dir / "cap").string()).code, 0);
+  std::ofstream(dir / "bad_shot.json") << R"({"frames": 4, "fov": 60})";
+  const std::string cap = (dir / "cap").string();
+  const std::pair<std::string, const char*> cases[] = {
+      {"run --scene /nonexistent/scene.glb --out /tmp/x", "/nonexistent/scene.glb: no such file"},
+      {"run --capture /nonexistent/cap --out /tmp/x", "/nonexistent/cap: no such folder"},
+      {"run --capture " + cap + " --shot x.json --out /tmp/x", "cannot be combined with a scene or --shot"},
+      {"run --capture " + cap + " --depth reversed --out /tmp/x", "--depth applies to scenes"},
+      {"run --capture " + cap + " --size 64x36 --out /tmp/x", "is 32x18; the run asks for 64x36"},
+      {"run --capture " + cap + " --frames 9 --out /tmp/x", "has 2 frames; the run asks for 9"},
+      {"run --capture " + cap + " --normals --frames 1 --out " + (dir / "n").string(), "(opened)"},
+      {"run hall --shot " + (dir / "bad_shot.json").string() + " --out /tmp/x", "bad_shot.json: fov: unknown key"},
+      {"run hall --shot /nonexistent/shot.json --out /tmp/x", "/nonexistent/shot.json: no such file"},
+      {"capture --capture " + cap + " --out /tmp/x", "The following argument was not expected: --capture"},
+      {"capture hall --size 8x8 --out /tmp/x", "size 8x8"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const CliRun r = runTsao(args);
+    if (std::string(expect) == "(opened)") {
+      EXPECT_EQ(r.code, 0) << args << "\n" << r.output;  // a capture with normals takes --normals
+      continue;
+    }
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_NE(r.output.find(expect), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << args;
+  }
+}
+
 TEST(Cli, UnwritableOutputFolderIsAnError) {
   CliRun r = runTsao("run hall --frames 1 --size 32x32 -q --out /proc/tsao-cannot-write");
   EXPECT_NE(r.code, 0);

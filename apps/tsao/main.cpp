@@ -310,9 +310,6 @@ Status openSource(const CommonArgs& a, std::unique_ptr<tsao::harness::FrameSourc
 }
 
 int writeCaptureCommand(const CommonArgs& a) {
-  if (!a.capture.empty()) {
-    return fail("tsao capture writes a capture from a scene; --capture is for reading one");
-  }
   std::unique_ptr<tsao::harness::FrameSource> source;
   if (Status st = openSource(a, source); !st) {
     return fail(st.message());

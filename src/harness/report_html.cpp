@@ -190,6 +190,45 @@ std::string table(const nlohmann::json& configs) {
   return t;
 }
 
+// One line on where the frames came from (report.json's `source`, docs/REPORT.md).
+std::string sourceSummary(const nlohmann::json& s) {
+  const std::string kind = s.value("kind", "");
+  if (kind == "capture") {
+    return fmt::format("engine capture {} ({}x{}, {} frames{}{}{})", s.value("folder", ""), s.value("width", 0),
+                       s.value("height", 0), s.value("frames", 0), s.value("source", "").empty() ? "" : ", from ",
+                       s.value("source", ""),
+                       s.value("has_normals", false) ? ", with normals" : ", normals from depth");
+  }
+  if (kind == "gltf") {
+    const nlohmann::json& sc = s["scene"];
+    return fmt::format("glTF file {}: {} triangles, {} moving object(s) from the file, scale {}", s.value("file", ""),
+                       sc.value("triangles", 0), sc.value("moving_objects", 0), sc.value("scale", 1.0));
+  }
+  return fmt::format("built-in scene {}", s.value("name", ""));
+}
+
+// What the shot (or the default rules) chose: the camera and the props.
+std::string shotSummary(const nlohmann::json& shot) {
+  std::string text = shot.value("shot", "");
+  if (shot.contains("camera")) {
+    const nlohmann::json& cam = shot["camera"];
+    text += fmt::format("; camera: {}", cam.value("kind", ""));
+    if (cam.contains("why")) {
+      text += fmt::format(" ({})", cam["why"].get<std::string>());
+    }
+  }
+  if (shot.contains("props")) {
+    for (const auto& p : shot["props"]) {
+      text += fmt::format("; prop '{}' ({}{}{})", p.value("name", ""), p.value("shape", ""),
+                          p.contains("placement") ? ", " : "", p.value("placement", ""));
+    }
+  }
+  if (shot.contains("cuts") && !shot["cuts"].empty()) {
+    text += fmt::format("; cuts at {}", shot["cuts"].dump());
+  }
+  return text;
+}
+
 constexpr const char* kStyle = R"(
 body { font-family: system-ui, sans-serif; margin: 24px; color: #222; background: #fafafa; max-width: 1400px; }
 h1 { font-size: 1.5em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ccc; } h3 { font-size: 1em; margin: 0.2em 0; }
@@ -243,11 +282,33 @@ std::string reportHtml(const ReportPage& page) {
                     c["truth_rays"].get<int>(), c["truth_every"].get<int>(),
                     c["truth_standard_error"].is_number() ? c["truth_standard_error"].get<double>() : 0.0));
   } else {
-    row("ray-traced truth", "not computed in this run (--truth-every 0)");
+    const bool why = c.contains("unavailable_metrics") && c["unavailable_metrics"].contains("rmse_raytraced");
+    row("ray-traced truth", why ? "not available: " + c["unavailable_metrics"]["rmse_raytraced"].get<std::string>()
+                                : std::string("not computed in this run (--truth-every 0)"));
   }
   row("configurations", std::to_string(configs.size()));
+  if (c.contains("source")) {
+    const nlohmann::json& src = c["source"];
+    row("source", sourceSummary(src));
+    if (src.contains("shot")) {
+      row("shot", shotSummary(src["shot"]));
+    }
+    if (src.contains("scene") && src["scene"].contains("notes")) {
+      for (const auto& note : src["scene"]["notes"]) {
+        row("note", note.get<std::string>());
+      }
+    }
+  }
+  html += "</table>\n";
+  if (c.contains("unavailable_metrics") && !c["unavailable_metrics"].empty()) {
+    html += "<h2>Metrics this run could not have</h2>\n<ul>\n";
+    for (const auto& [metric, why] : c["unavailable_metrics"].items()) {
+      html += fmt::format("<li><b>{}</b>: {}</li>\n", escape(metric), escape(why.get<std::string>()));
+    }
+    html += "</ul>\n";
+  }
   html +=
-      "</table>\n<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the "
+      "<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the "
       "best value is green.</p>\n";
 
   html += "<h2>Comparison</h2>\n" + table(configs);

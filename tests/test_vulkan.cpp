@@ -12,6 +12,7 @@
 #include "harness/scene.h"
 #include "harness/vulkan_device.h"
 #include "harness/vulkan_effect.h"
+#include "soak.h"
 #include "tsao/cpu.h"
 
 namespace {
@@ -316,6 +317,22 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   Status created = vk::createContext(empty, &none);
   EXPECT_FALSE(created.ok());
   EXPECT_EQ(none, nullptr);
+}
+
+// Soak on Vulkan: 500 frames of the still corner, then 500 of the hall, with validation on
+// (tests/soak.h says what is checked and why); only the output is read back, as an engine runs.
+TEST_F(Vulkan, SoakFiveHundredFramesNoNanNoDriftBoundedMemory) {
+  const Settings settings;
+  VulkanFrameResult r;
+  test::soak(
+      [&](const harness::GBuffer& gb, Image& ao) {
+        if (Status st = effect->render(settings, gb, false, true, r, false); !st) {
+          return st;
+        }
+        ao = r.ao;
+        return Status();
+      },
+      500, 500);
 }
 
 }  // namespace

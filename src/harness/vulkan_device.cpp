@@ -130,9 +130,38 @@ struct VulkanDevice::Impl {
   VkQueue queue = VK_NULL_HANDLE;
   std::uint32_t family = 0;
   VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
   VkPhysicalDeviceMemoryProperties memory{};
   std::string name;
   std::vector<std::string> messages;
+  // One host-visible staging buffer per direction, kept and grown as needed: a buffer made and
+  // freed per upload costs an allocation every frame, and the validation layer (1.3.239) keeps
+  // state for every handle it has seen (the soak test measured 75 KiB a frame with it).
+  struct Staging {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    void* mapped = nullptr;
+    VkDeviceSize size = 0;
+  };
+  Staging up, down;
+
+  Status staging(Staging& s, VkDeviceSize size, VkBufferUsageFlags usage) {
+    if (s.size >= size) {
+      return {};
+    }
+    release(s);
+    if (Status st = buffer(size, usage, s.buffer, s.memory, &s.mapped); !st) {
+      return st;
+    }
+    s.size = size;
+    return {};
+  }
+
+  void release(Staging& s) {
+    if (s.buffer) vkDestroyBuffer(device, s.buffer, nullptr);
+    if (s.memory) vkFreeMemory(device, s.memory, nullptr);
+    s = Staging{};
+  }
 
   int memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) const {
     for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
@@ -174,6 +203,8 @@ VulkanDevice::~VulkanDevice() {
   Impl& m = *impl_;
   if (m.device) {
     vkDeviceWaitIdle(m.device);
+    m.release(m.up);
+    m.release(m.down);
     if (m.pool) vkDestroyCommandPool(m.device, m.pool, nullptr);
     vkDestroyDevice(m.device, nullptr);
   }
@@ -335,14 +366,19 @@ void VulkanDevice::clearValidationMessages() { impl_->messages.clear(); }
 
 Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
   Impl& m = *impl_;
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = m.pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  if (VkResult r = vkAllocateCommandBuffers(m.device, &ai, &cmd); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkAllocateCommandBuffers"));
+  // One command buffer, re-recorded for every submit (submits are synchronous): per-submit
+  // allocations would leave the validation layer tracking a new handle every time.
+  if (m.cmd == VK_NULL_HANDLE) {
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = m.pool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    if (VkResult r = vkAllocateCommandBuffers(m.device, &ai, &m.cmd); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkAllocateCommandBuffers"));
+    }
   }
+  VkCommandBuffer cmd = m.cmd;
+  vkResetCommandBuffer(cmd, VK_COMMAND_BUFFER_RESET_RELEASE_RESOURCES_BIT);
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   vkBeginCommandBuffer(cmd, &bi);
@@ -355,7 +391,6 @@ Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
   if (r == VK_SUCCESS) {
     r = vkQueueWaitIdle(m.queue);
   }
-  vkFreeCommandBuffers(m.device, m.pool, 1, &cmd);
   return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkQueueSubmit"));
 }
 
@@ -429,13 +464,11 @@ Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size
   if (size != expect) {
     return Status::error(fmt::format("upload: {} bytes given, the image holds {}", size, expect));
   }
-  VkBuffer staging = VK_NULL_HANDLE;
-  VkDeviceMemory mem = VK_NULL_HANDLE;
-  void* mapped = nullptr;
-  if (Status st = m.buffer(size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, staging, mem, &mapped); !st) {
+  if (Status st = m.staging(m.up, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT); !st) {
     return st;
   }
-  std::memcpy(mapped, bytes, size);
+  const VkBuffer staging = m.up.buffer;
+  std::memcpy(m.up.mapped, bytes, size);
   Status st = submit([&](VkCommandBuffer cmd) {
     VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
     b.srcAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
@@ -458,8 +491,6 @@ Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
                          nullptr, 1, &b);
   });
-  vkDestroyBuffer(m.device, staging, nullptr);
-  vkFreeMemory(m.device, mem, nullptr);
   return st;
 }
 
@@ -471,12 +502,11 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
     return Status::error("readback: unsupported format");
   }
   const std::size_t size = static_cast<std::size_t>(w) * h * tb;
-  VkBuffer staging = VK_NULL_HANDLE;
-  VkDeviceMemory mem = VK_NULL_HANDLE;
-  void* mapped = nullptr;
-  if (Status st = m.buffer(size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, staging, mem, &mapped); !st) {
+  if (Status st = m.staging(m.down, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !st) {
     return st;
   }
+  const VkBuffer staging = m.down.buffer;
+  void* mapped = m.down.mapped;
   Status st = submit([&](VkCommandBuffer cmd) {
     VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
     b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
@@ -526,8 +556,6 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
         break;
     }
   }
-  vkDestroyBuffer(m.device, staging, nullptr);
-  vkFreeMemory(m.device, mem, nullptr);
   return st;
 }
 

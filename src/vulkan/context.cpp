@@ -41,7 +41,11 @@ struct Pipeline {
   VkPipeline pipeline = VK_NULL_HANDLE;
 };
 
-enum Binding : int { Ubo, Sampled, Storage, StorageBuffer };
+// Binding 0 of every pass holds the per-frame constants, as a read-only storage buffer rather
+// than a uniform buffer: lavapipe (Mesa 22.3) inlines uniform-buffer values into the shader and
+// compiles a new variant at every dispatch, keeping each until the pipeline is destroyed (0.45
+// MiB a frame, without bound; measured in docs/VULKAN.md).
+enum Binding : int { Constants, Sampled, Storage, StorageBuffer };
 
 bool oneOf(VkFormat f, std::initializer_list<VkFormat> list) {
   for (VkFormat g : list) {
@@ -125,21 +129,21 @@ class ContextImpl final : public Context {
       const char* label;
     };
     const Spec specs[] = {
-        {Shader::Csz, {B::Ubo, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
-        {Shader::Mip, {B::Ubo, B::Storage}, 4, "tsao.mip"},
-        {Shader::Ao, {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 8, "tsao.ao"},
+        {Shader::Csz, {B::Constants, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
+        {Shader::Mip, {B::Constants, B::Storage}, 4, "tsao.mip"},
+        {Shader::Ao, {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 8, "tsao.ao"},
         {Shader::AoTemporal,
-         {B::Ubo, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage, B::Storage,
+         {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage, B::Storage,
           B::Storage},
          8, "tsao.ao_temporal"},
-        {Shader::BlurX, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
-        {Shader::BlurXRaw, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
-        {Shader::BlurYR8, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
-        {Shader::BlurYR16F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
-        {Shader::BlurYR32F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
-        {Shader::Blur2dR8, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
-        {Shader::Blur2dR16F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
-        {Shader::Blur2dR32F, {B::Ubo, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
+        {Shader::BlurX, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
+        {Shader::BlurXRaw, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
+        {Shader::BlurYR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
+        {Shader::BlurYR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
+        {Shader::BlurYR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
+        {Shader::Blur2dR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
+        {Shader::Blur2dR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
+        {Shader::Blur2dR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
     };
     for (const Spec& s : specs) {
       if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label); !st) {
@@ -147,8 +151,8 @@ class ContextImpl final : public Context {
       }
     }
 
-    if (Status st = makeBuffer(sizeof(TsaoConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                               false, ubo_, "tsao.constants");
+    if (Status st = makeBuffer(sizeof(TsaoConstants), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                               false, constants_, "tsao.constants");
         !st) {
       return st;
     }
@@ -262,10 +266,10 @@ class ContextImpl final : public Context {
     memoryBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_MEMORY_READ_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    fn_.vkCmdUpdateBuffer(cmd, ubo_.buffer, 0, sizeof k, &k);
+    fn_.vkCmdUpdateBuffer(cmd, constants_.buffer, 0, sizeof k, &k);
     fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_UNIFORM_READ_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     stamp(cmd, slot, 0);
 
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -461,7 +465,7 @@ class ContextImpl final : public Context {
     Pipeline& p = pipes_[shader];
     std::vector<VkDescriptorSetLayoutBinding> b;
     for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-      VkDescriptorType t = bindings[i] == Ubo       ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+      VkDescriptorType t = bindings[i] == Constants ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
                            : bindings[i] == Sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
                            : bindings[i] == Storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
                                                     : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -569,17 +573,17 @@ class ContextImpl final : public Context {
     return r;
   }
 
-  // Binds `p`, pushes the UBO as binding 0 and `resources` as bindings 1.., and dispatches.
+  // Binds `p`, pushes the constants as binding 0 and `resources` as bindings 1.., and dispatches.
   void dispatch(VkCommandBuffer cmd, const Pipeline& p, std::uint32_t w, std::uint32_t h,
                 std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
     std::array<VkWriteDescriptorSet, 10> writes{};
     std::array<Resource, 10> res{};
-    VkDescriptorBufferInfo uboInfo{ubo_.buffer, 0, sizeof(TsaoConstants)};
+    VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, sizeof(TsaoConstants)};
     writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[0].dstBinding = 0;
     writes[0].descriptorCount = 1;
-    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    writes[0].pBufferInfo = &uboInfo;
+    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[0].pBufferInfo = &constantsInfo;
     std::uint32_t n = 1;
     for (const Resource& r : resources) {
       res[n] = r;
@@ -696,7 +700,7 @@ class ContextImpl final : public Context {
     releaseFrameImages();
     destroyImage(dummyMask_);
     destroyImage(dummyColor_);
-    for (Buffer* b : {&ubo_, &taps_}) {
+    for (Buffer* b : {&constants_, &taps_}) {
       if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
       if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());
     }
@@ -722,7 +726,7 @@ class ContextImpl final : public Context {
   bool timestamps_ = false;
   VkSampler sampler_ = VK_NULL_HANDLE;
   Pipelines pipes_;
-  Buffer ubo_;
+  Buffer constants_;
   Buffer taps_;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   Image dummyMask_, dummyColor_;

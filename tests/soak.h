@@ -1,0 +1,110 @@
+// The soak test shared by the CPU and Vulkan backends: many frames of a still camera on a static
+// scene (the mean AO must not drift) and of the moving hall (no NaN ever), with the process's
+// resident memory sampled to show it stays bounded.
+#ifndef TSAO_TESTS_SOAK_H
+#define TSAO_TESTS_SOAK_H
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <unistd.h>
+
+#include "harness/frame_source.h"
+#include "harness/gbuffer.h"
+#include "tsao/cpu.h"
+
+namespace tsao::test {
+
+// Resident set size of this process, in MiB (/proc/self/statm).
+inline double residentMiB() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0;
+  long resident = 0;
+  statm >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+inline bool allFinite(const Image& im) {
+  for (float v : im.pixels) {
+    if (!std::isfinite(v)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+inline double meanOf(const Image& im) {
+  double s = 0.0;
+  for (float v : im.pixels) {
+    s += v;
+  }
+  return s / static_cast<double>(im.pixels.size());
+}
+
+// Renders one frame on the backend under test and returns its output AO.
+using RenderFrame = std::function<Status(const harness::GBuffer&, Image&)>;
+
+// Tolerances, and why: with a still camera the history converges in about 30 frames (history
+// weight 0.9) and the Halton rotation repeats every 8 frames, so after frame 64 the mean AO of
+// an 8-frame window is a fixed point; anything beyond float rounding (1e-4 over the whole
+// image) would be a drift of the accumulation. Memory: the effect allocates per size, once;
+// from frame 100 of each part to its end, 8 MiB of growth would be a leak of at least 4 KiB a
+// frame (lavapipe's per-dispatch shader variants, docs/VULKAN.md, were 450 KiB a frame).
+inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
+  const int w = 64;
+  const int h = 36;
+  std::unique_ptr<harness::FrameSource> corner;
+  harness::SourceSpec spec;
+  spec.builtin = "corner";  // fixed camera, no moving objects
+  ASSERT_TRUE(harness::openFrameSource(spec, corner));
+  harness::GBuffer still;
+  ASSERT_TRUE(corner->frame(0, w, h, still));
+  Image ao;
+  std::vector<double> windowMeans;  // mean AO of each 8-frame window
+  double window = 0.0;
+  double memoryAfterWarmUp = 0.0;
+  for (int f = 0; f < stillFrames; ++f) {
+    still.camera.frameIndex = static_cast<std::uint64_t>(f);
+    still.camera.resetHistory = f == 0;
+    ASSERT_TRUE(render(still, ao)) << "frame " << f;
+    ASSERT_TRUE(allFinite(ao)) << "still frame " << f;
+    window += meanOf(ao) / 8.0;
+    if (f % 8 == 7) {
+      windowMeans.push_back(window);
+      window = 0.0;
+    }
+    if (f == 100) {
+      memoryAfterWarmUp = residentMiB();
+    }
+  }
+  const double settled = windowMeans[8];  // frames 64-71
+  double drift = 0.0;
+  for (std::size_t i = 8; i < windowMeans.size(); ++i) {
+    drift = std::max(drift, std::abs(windowMeans[i] - settled));
+  }
+  EXPECT_LT(drift, 1e-4) << "mean AO of frames 64-71: " << settled;
+  EXPECT_LT(residentMiB() - memoryAfterWarmUp, 8.0) << "still camera: resident memory after frame 100 "
+                                                    << memoryAfterWarmUp << " MiB";
+  EXPECT_LT(settled, 0.99);  // there is occlusion to keep (the corner and the box)
+
+  spec.builtin = "hall";  // a moving camera, cuts, moving objects
+  std::unique_ptr<harness::FrameSource> hall;
+  ASSERT_TRUE(harness::openFrameSource(spec, hall));
+  harness::GBuffer gb;
+  for (int f = 0; f < movingFrames; ++f) {
+    ASSERT_TRUE(hall->frame(f, w, h, gb));
+    ASSERT_TRUE(render(gb, ao)) << "frame " << f;
+    ASSERT_TRUE(allFinite(ao)) << "hall frame " << f;
+    if (f == 100) {
+      memoryAfterWarmUp = residentMiB();
+    }
+  }
+  EXPECT_LT(residentMiB() - memoryAfterWarmUp, 8.0) << "hall: resident memory after frame 100 " << memoryAfterWarmUp
+                                                    << " MiB";
+}
+
+}  // namespace tsao::test
+
+#endif

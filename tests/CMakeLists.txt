@@ -24,7 +24,13 @@ if(TSAO_VULKAN)
   target_include_directories(tsao_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_vulkan_tests PRIVATE tsao_harness GTest::gtest_main)
   target_compile_options(tsao_vulkan_tests PRIVATE ${TSAO_WARNINGS})
-  gtest_discover_tests(tsao_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan)
+  # Under ASan, lavapipe and the validation layer leak small blocks and are unloaded before
+  # LeakSanitizer reports, so they cannot be suppressed by name; the validation layer itself
+  # reports every Vulkan object the tests leak.
+  if(TSAO_SANITIZE)
+    set(TSAO_VULKAN_TEST_ENV ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  gtest_discover_tests(tsao_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
 endif()
 
 add_executable(tsao_cli_tests test_cli.cpp)
@@ -50,7 +56,8 @@ endif()
 
 # Consumption: an outside project (examples/vulkan_integration) builds against tsao through
 # find_package after `cmake --install`, and through add_subdirectory, and records the effect.
-if(TSAO_VULKAN)
+# Not in the sanitizer build, whose library needs the sanitizer runtime at link time.
+if(TSAO_VULKAN AND NOT TSAO_SANITIZE)
   foreach(mode find_package add_subdirectory)
     add_test(NAME Consumption.${mode}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumption/consume.sh ${mode} ${PROJECT_SOURCE_DIR}

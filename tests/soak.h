@@ -13,6 +13,7 @@
 
 #include "harness/frame_source.h"
 #include "harness/gbuffer.h"
+#include "sanitizer.h"
 #include "tsao/cpu.h"
 
 namespace tsao::test {
@@ -52,6 +53,14 @@ using RenderFrame = std::function<Status(const harness::GBuffer&, Image&)>;
 // image) would be a drift of the accumulation. Memory: the effect allocates per size, once;
 // from frame 100 of each part to its end, 8 MiB of growth would be a leak of at least 4 KiB a
 // frame (lavapipe's per-dispatch shader variants, docs/VULKAN.md, were 450 KiB a frame).
+// Under AddressSanitizer freed memory sits in its quarantine, so resident memory says nothing
+// there; LeakSanitizer checks for leaks at exit instead.
+inline void expectBoundedMemory(double before, const char* part) {
+  if (!TSAO_TEST_ASAN) {
+    EXPECT_LT(residentMiB() - before, 8.0) << part << ": resident memory after frame 100 " << before << " MiB";
+  }
+}
+
 inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
   const int w = 64;
   const int h = 36;
@@ -85,8 +94,7 @@ inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
     drift = std::max(drift, std::abs(windowMeans[i] - settled));
   }
   EXPECT_LT(drift, 1e-4) << "mean AO of frames 64-71: " << settled;
-  EXPECT_LT(residentMiB() - memoryAfterWarmUp, 8.0) << "still camera: resident memory after frame 100 "
-                                                    << memoryAfterWarmUp << " MiB";
+  expectBoundedMemory(memoryAfterWarmUp, "still camera");
   EXPECT_LT(settled, 0.99);  // there is occlusion to keep (the corner and the box)
 
   spec.builtin = "hall";  // a moving camera, cuts, moving objects
@@ -101,8 +109,7 @@ inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
       memoryAfterWarmUp = residentMiB();
     }
   }
-  EXPECT_LT(residentMiB() - memoryAfterWarmUp, 8.0) << "hall: resident memory after frame 100 " << memoryAfterWarmUp
-                                                    << " MiB";
+  expectBoundedMemory(memoryAfterWarmUp, "hall");
 }
 
 }  // namespace tsao::test

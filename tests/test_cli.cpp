@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sanitizer.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,7 +34,15 @@ CliRun runCommand(const std::string& cmd) {
   return r;
 }
 
-CliRun runTsao(const std::string& args) { return runCommand(std::string(TSAO_CLI_PATH) + " " + args + " 2>&1"); }
+// In the ASan build, runs on the Vulkan backend do not check for leaks: lavapipe and the
+// validation layer leak small blocks and are unloaded before LeakSanitizer reports, so their
+// leaks cannot be told from ours by name (the validation layer reports any Vulkan object we
+// leak).
+CliRun runTsao(const std::string& args) {
+  const bool vulkan = args.find("--backend vulkan") != std::string::npos;
+  const std::string env = TSAO_TEST_ASAN && vulkan ? "ASAN_OPTIONS=detect_leaks=0 " : "";
+  return runCommand(env + std::string(TSAO_CLI_PATH) + " " + args + " 2>&1");
+}
 
 nlohmann::json readJson(const fs::path& path) {
   std::ifstream in(path);

@@ -65,6 +65,7 @@ TEST(Shot, MistakesAreErrorsThatNameTheKey) {
   const std::pair<const char*, const char*> cases[] = {
       {"[1, 2]", "shot.json: the file: expected an object, got an array"},
       {"{\"frames\": 10,}", "shot.json: not valid JSON"},
+      {"{\"frames\": 1e999}", "shot.json: not valid JSON"},  // out of double range (found by fuzz_shot)
       {R"({"frame": 10})", "shot.json: frame: unknown key (known here: comment, frames"},
       {R"({"frames": "ten"})", "shot.json: frames: expected a whole number, got a string"},
       {R"({"frames": 0})", "shot.json: frames: 0 is out of range [1, 100000]"},
@@ -210,6 +211,12 @@ TEST(Shot, MoversAndFileCamerasMustExist) {
     "movers": [{"node": "Crate", "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})");
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source)) << tsao::harness::openFrameSource(spec, source).message();
   EXPECT_EQ(source->description()["scene"]["moving_objects"], 1);
+  // No "props" key: the default ball rolls too; "props": [] means none.
+  EXPECT_EQ(source->description()["shot"]["props"].size(), 1u);
+  spec.shotFile = writeFile("noprops.json", R"({"props": []})");
+  std::unique_ptr<tsao::harness::FrameSource> bare;
+  ASSERT_TRUE(tsao::harness::openFrameSource(spec, bare));
+  EXPECT_TRUE(bare->description()["shot"]["props"].empty());
   tsao::harness::GBuffer gb;
   ASSERT_TRUE(source->frame(0, 48, 27, gb));
   ASSERT_TRUE(source->frame(3, 48, 27, gb));

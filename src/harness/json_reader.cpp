@@ -30,7 +30,7 @@ std::string jsonTypeName(const json& j) {
 Status parseJsonText(std::string_view text, const std::string& name, json& out) {
   try {
     out = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     const std::string what = e.what();
     const auto at = what.find("parse error");
     return Status::error(

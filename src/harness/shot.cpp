@@ -302,6 +302,7 @@ Status parseShot(std::string_view text, const std::string& name, Shot& out) {
     }
   }
   if (const json* props = r.raw("props"); props != nullptr && st) {
+    out.propsGiven = true;
     readProps(*props, st, out);
   }
   if (const json* movers = r.raw("movers"); movers != nullptr && st) {

@@ -87,6 +87,7 @@ struct Shot {
   bool animations = true;  // play the scene file's own animations
   std::vector<ShotMover> movers;
   std::vector<ShotProp> props;
+  bool propsGiven = false;  // "props" present (even empty); absent: a glTF scene gets the default ball
 };
 
 // Parses shot JSON; `name` starts every message.

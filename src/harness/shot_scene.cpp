@@ -387,8 +387,8 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
   chosen["near"] = scene.nearPlane;
   chosen["far"] = scene.farPlane;
 
-  if (shot == nullptr) {
-    if (doc != nullptr) {
+  if (shot == nullptr || !shot->propsGiven) {
+    if (doc != nullptr) {  // a file without movers of ours gets the default ball
       if (!probe) {
         probe.emplace(staticOnly(scene), DepthConvention::Standard);
       }

@@ -366,9 +366,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       }
       const glm::vec2 ndc((static_cast<float>(x) + 0.5f) / static_cast<float>(w) * 2.0f - 1.0f,
                           (static_cast<float>(y) + 0.5f) / static_cast<float>(h) * 2.0f - 1.0f);
-      const glm::vec3 dirView((ndc.x + proj[2][0]) / proj[0][0], (ndc.y + proj[2][1]) / proj[1][1], -1.0f);
       out.viewDepth[i] = static_cast<float>(z);
-      out.position[i] = glm::vec3(invView * glm::vec4(dirView * static_cast<float>(z), 1.0f));
+      out.position[i] = glm::vec3(invView * glm::vec4(viewDirection(ndc, proj) * static_cast<float>(z), 1.0f));
       out.object[i] = out.moving[i];
     }
   }

@@ -113,7 +113,28 @@ glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t 
           static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))};
 }
 
+// A ray for rtcIntersect1 (no hit yet).
+RTCRayHit rayHit(glm::vec3 org, glm::vec3 dir, float tnear, float tfar) {
+  RTCRayHit rh{};
+  rh.ray.org_x = org.x;
+  rh.ray.org_y = org.y;
+  rh.ray.org_z = org.z;
+  rh.ray.dir_x = dir.x;
+  rh.ray.dir_y = dir.y;
+  rh.ray.dir_z = dir.z;
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 }  // namespace
+
+glm::vec3 viewDirection(glm::vec2 ndc, const glm::mat4& proj) {
+  return {(ndc.x + proj[2][0]) / proj[0][0], (ndc.y + proj[2][1]) / proj[1][1], -1.0f};
+}
 
 glm::mat4 viewMatrix(const CameraPose& pose) {
   const glm::vec3 forward = glm::normalize(pose.target - pose.eye);
@@ -354,20 +375,9 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
                            (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
         const glm::vec2 ndc = uv * 2.0f - 1.0f;
         // View-space direction with z = -1, so the ray parameter is the camera distance.
-        const glm::vec3 dirView((ndc.x + proj[2][0]) / proj[0][0], (ndc.y + proj[2][1]) / proj[1][1], -1.0f);
+        const glm::vec3 dirView = viewDirection(ndc, proj);
         const glm::vec3 dir = glm::mat3(invView) * dirView;
-        RTCRayHit rh{};
-        rh.ray.org_x = eye.x;
-        rh.ray.org_y = eye.y;
-        rh.ray.org_z = eye.z;
-        rh.ray.dir_x = dir.x;
-        rh.ray.dir_y = dir.y;
-        rh.ray.dir_z = dir.z;
-        rh.ray.tnear = sc.nearPlane;
-        rh.ray.tfar = tFar;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCRayHit rh = rayHit(eye, dir, sc.nearPlane, tFar);
         rtcIntersect1(m.top, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
           out.depth[i] = static_cast<float>(farDepth);
@@ -419,18 +429,7 @@ std::optional<RayHit> GBufferSource::castRay(glm::vec3 origin, glm::vec3 directi
   const glm::vec3 dir = direction / length;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh{};
-  rh.ray.org_x = origin.x;
-  rh.ray.org_y = origin.y;
-  rh.ray.org_z = origin.z;
-  rh.ray.dir_x = dir.x;
-  rh.ray.dir_y = dir.y;
-  rh.ray.dir_z = dir.z;
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = maxDistance;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = rayHit(origin, dir, 0.0f, maxDistance);
   rtcIntersect1(m.top, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
     return std::nullopt;

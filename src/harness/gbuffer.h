@@ -20,6 +20,10 @@ enum class DepthConvention { Standard, Reversed, ReversedInfinite };
 bool parseDepthConvention(std::string_view text, DepthConvention& out);
 std::string depthConventionName(DepthConvention c);
 
+// The view-space direction (z = -1, so its parameter is the camera distance) through `ndc`
+// under perspective projection `proj`.
+glm::vec3 viewDirection(glm::vec2 ndc, const glm::mat4& proj);
+
 // A Vulkan-style projection (NDC z in [0, 1], y flipped so NDC y = -1 is the first row).
 glm::mat4 makeProjection(float fovYDegrees, float aspect, float nearPlane, float farPlane, DepthConvention c);
 

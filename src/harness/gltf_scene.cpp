@@ -118,7 +118,7 @@ Status buildGltfScene(const std::shared_ptr<const GltfDocument>& doc, const Gltf
           {"moving_objects", out.movers.size()},
           {"animation_seconds", doc->animationSeconds()},
           {"animations_played", o.animate && doc->animationSeconds() > 0.0},
-          {"scale", o.scale},
+          {"scale", std::stod(fmt::format("{}", o.scale))},  // the float's shortest form: 0.003, not 0.0030000000261
           {"notes", doc->notes()}};
   return {};
 }

@@ -413,7 +413,7 @@ struct GltfBuilder {
       if (gn.skin >= 0 && gn.mesh >= 0) {
         doc.notes_.push_back(fmt::format("{}: skinned mesh drawn in its bind pose (tsao does not skin)", what));
       }
-      float m[16];
+      float m[16] = {};
       if (!gn.matrix.empty()) {
         if (Status st = vectorOf(gn.matrix, 16, what + " matrix", m); !st) {
           return st;

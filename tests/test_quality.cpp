@@ -261,22 +261,67 @@ TEST(Metrics, WallUncoveredWithinEightFramesIsDisoccluded) {
       if (!onPanel && !uncoveredRecently) {
         EXPECT_GE(m.previous[i], 0) << "column " << x;
       }
+      // Age: frames since the wall there was uncovered (at frame (x - x0) / 2 + 1); since frame
+      // 0 on the panel and where it has not been (left of its start, ahead of it).
+      const bool neverCovered = x < x0 || x >= x0 + 2 * t + panel;
+      const int expectedAge = onPanel || neverCovered ? t : t - ((x - x0) / 2 + 1);
+      EXPECT_EQ(m.age[i], expectedAge) << "frame " << t << " column " << x;
     }
   }
 }
 
-TEST(Metrics, ConvergenceCountsFramesUntilTheErrorSettles) {
-  std::vector<std::optional<double>> e = {1.0, 0.5,  0.3, 0.24, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2,  // shot 1
-                                          0.9, 0.22, 0.2, 0.2,  0.2, 0.2, 0.2, 0.2};           // shot 2
-  std::vector<bool> reset(e.size(), false);
-  reset[0] = true;
-  reset[10] = true;
-  const std::vector<int> c = convergenceFrames(e, reset);
-  ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c[0], 3);  // 0.24 <= 1.25 * 0.2
-  EXPECT_EQ(c[1], 1);
-  e[3] = std::nullopt;  // unscored frames are skipped
-  EXPECT_EQ(convergenceFrames(e, reset)[0], 4);
+// Points followed from the frame they appear: a configuration whose error there halves every
+// frame converges with a half-life of one frame; one whose error stays where it started does
+// not converge at all.
+TEST(Metrics, ConvergenceSeparatesAConfigurationThatConvergesFromOneThatDoesNot) {
+  const int n = 64;
+  Image ref;
+  ref.resize(n, 1);
+  FrameMasks masks;
+  masks.age.assign(n, 0);
+  masks.previous.assign(n, -1);
+  ConvergenceCurve converging;
+  ConvergenceCurve flat;
+  for (int shot = 0; shot < 2; ++shot) {
+    converging.startShot();
+    flat.startShot();
+    for (int a = 0; a <= 20; ++a) {  // a still view: every point stays where it is
+      for (int i = 0; i < n; ++i) {
+        masks.age[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(a);
+        masks.previous[static_cast<std::size_t>(i)] = a == 0 ? -1 : i;
+      }
+      Image ao = ref;
+      Image same = ref;
+      for (int i = 0; i < n; ++i) {
+        const float sign = i % 2 == 0 ? 1.0f : -1.0f;  // errors of both signs: RMSE as stated
+        ao.pixels[static_cast<std::size_t>(i)] += sign * (0.02f + 0.2f * std::pow(0.5f, static_cast<float>(a)));
+        same.pixels[static_cast<std::size_t>(i)] += sign * 0.1f;
+      }
+      converging.add(ao, ref, masks);
+      flat.add(same, ref, masks);
+    }
+  }
+  EXPECT_EQ(converging.cohort(), 2.0 * n);  // every point of both shots reached age 16
+  // E(0) = 0.22, E(1) = 0.12, E(16) = 0.02 (and 3e-6): the excess halves each frame.
+  ASSERT_TRUE(converging.halfLife().has_value());
+  EXPECT_NEAR(*converging.halfLife(), 1.0, 0.01);
+  EXPECT_NEAR(*converging.gain(), 1.0 - 0.02 / 0.22, 0.002);
+  EXPECT_NEAR(*converging.curve()[1], 0.12, 1e-6);
+  ASSERT_EQ(converging.halfLifePerShot().size(), 2u);
+  EXPECT_NEAR(*converging.halfLifePerShot()[1], 1.0, 0.01);
+  EXPECT_FALSE(flat.halfLife().has_value());
+  EXPECT_NEAR(*flat.gain(), 0.0, 1e-6);
+  // A point that disappears before age 16 is not part of the cohort.
+  ConvergenceCurve broken;
+  for (int a = 0; a <= 20; ++a) {
+    for (int i = 0; i < n; ++i) {
+      masks.age[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(a % 10);
+      masks.previous[static_cast<std::size_t>(i)] = a % 10 == 0 ? -1 : i;
+    }
+    broken.add(ref, ref, masks);
+  }
+  EXPECT_EQ(broken.cohort(), 0.0);
+  EXPECT_FALSE(broken.curve()[0].has_value());
 }
 
 TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {

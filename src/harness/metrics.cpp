@@ -162,6 +162,7 @@ bool MetricHistory::nearMover(const glm::vec3& p, const MetricFrame& f) const {
 const FrameMasks& MetricHistory::push(MetricFrame frame) {
   if (frame.reset) {
     frames_.clear();
+    lastAge_.clear();
   }
   frames_.push_back(std::move(frame));
   while (static_cast<int>(frames_.size()) > window_ + 1) {
@@ -224,6 +225,19 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
     m.ghostPixels += m.ghost[i];
     m.disoccludedPixels += m.disoccluded[i];
   }
+  // Ages follow the previous-frame pixel: the previous frame's age there, plus one.
+  std::vector<std::uint16_t> age(n, kBackgroundAge);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.geometry[i] == 0) {
+      continue;
+    }
+    const std::int32_t q = m.previous[i];
+    const std::uint16_t before =
+        q >= 0 && !lastAge_.empty() ? lastAge_[static_cast<std::size_t>(q)] : kBackgroundAge;
+    age[i] = before == kBackgroundAge ? 0 : static_cast<std::uint16_t>(std::min<int>(before + 1, 0xFFFE));
+  }
+  m.age = age;
+  lastAge_ = std::move(age);
   return m;
 }
 
@@ -247,44 +261,96 @@ std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image&
   return sum / static_cast<double>(count);
 }
 
-std::vector<int> convergenceFrames(const std::vector<std::optional<double>>& error, const std::vector<bool>& reset,
-                                   double factor) {
-  std::vector<int> result;
-  std::size_t start = 0;
-  while (start < error.size()) {
-    std::size_t end = start + 1;
-    while (end < error.size() && !reset[end]) {
-      ++end;
-    }
-    std::vector<std::pair<std::size_t, double>> scored;
-    for (std::size_t f = start; f < end; ++f) {
-      if (error[f]) {
-        scored.emplace_back(f - start, *error[f]);
-      }
-    }
-    if (scored.size() >= 4) {
-      const std::size_t half = (end - start) / 2;
-      std::vector<double> late;
-      for (const auto& [offset, e] : scored) {
-        if (offset >= half) {
-          late.push_back(e);
-        }
-      }
-      if (!late.empty()) {
-        std::sort(late.begin(), late.end());
-        const double steady =
-            late.size() % 2 == 1 ? late[late.size() / 2] : 0.5 * (late[late.size() / 2 - 1] + late[late.size() / 2]);
-        for (const auto& [offset, e] : scored) {
-          if (e <= factor * steady) {
-            result.push_back(static_cast<int>(offset));
-            break;
-          }
-        }
-      }
-    }
-    start = end;
+void ConvergenceCurve::startShot() {
+  shots_.emplace_back();
+  tracks_.clear();
+}
+
+void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameMasks& masks) {
+  if (shots_.empty()) {
+    startShot();
   }
-  return result;
+  Bins& shot = shots_.back();
+  const std::size_t n = masks.age.size();
+  std::vector<Track> now(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint16_t a = masks.age[i];
+    if (a == kBackgroundAge || a > kMaxAge) {
+      continue;
+    }
+    const float e = ao.pixels[i] - reference.pixels[i];
+    if (a == 0) {
+      now[i].error[0] = e;
+      continue;
+    }
+    const std::int32_t q = masks.previous[i];
+    if (q < 0 || static_cast<std::size_t>(q) >= tracks_.size()) {
+      continue;  // cannot happen with a consistent age; nothing to follow
+    }
+    now[i] = tracks_[static_cast<std::size_t>(q)];
+    for (int k = 1; k < 6; ++k) {
+      if (kAges[k] == a) {
+        now[i].error[k] = e;
+      }
+    }
+    if (a == kMaxAge) {
+      for (Bins* b : {&all_, &shot}) {
+        for (int k = 0; k < 6; ++k) {
+          b->squared[k] += static_cast<double>(now[i].error[k]) * now[i].error[k];
+        }
+        b->count += 1.0;
+      }
+    }
+  }
+  tracks_ = std::move(now);
+}
+
+std::vector<std::optional<double>> ConvergenceCurve::curve() const {
+  std::vector<std::optional<double>> c;
+  for (int k = 0; k < 6; ++k) {
+    c.push_back(all_.count > 0.0 ? std::optional<double>(std::sqrt(all_.squared[k] / all_.count)) : std::nullopt);
+  }
+  return c;
+}
+
+std::optional<double> ConvergenceCurve::gain() const {
+  if (all_.count <= 0.0 || all_.squared[0] <= 0.0) {
+    return std::nullopt;
+  }
+  return 1.0 - std::sqrt(all_.squared[5] / all_.squared[0]);
+}
+
+std::optional<double> ConvergenceCurve::halfLifeOf(const Bins& b) {
+  if (b.count <= 0.0 || b.squared[0] <= 0.0) {
+    return std::nullopt;
+  }
+  double e[6];
+  for (int k = 0; k < 6; ++k) {
+    e[k] = std::sqrt(b.squared[k] / b.count);
+  }
+  if (1.0 - e[5] / e[0] < 0.1) {
+    return std::nullopt;
+  }
+  const double target = 0.5 * (e[0] - e[5]);
+  for (int k = 1; k < 6; ++k) {
+    const double before = e[k - 1] - e[5];
+    const double excess = e[k] - e[5];
+    if (excess <= target) {
+      const double t = before > excess ? (before - target) / (before - excess) : 1.0;
+      return kAges[k - 1] + t * (kAges[k] - kAges[k - 1]);
+    }
+  }
+  return static_cast<double>(kMaxAge);
+}
+
+std::optional<double> ConvergenceCurve::halfLife() const { return halfLifeOf(all_); }
+
+std::vector<std::optional<double>> ConvergenceCurve::halfLifePerShot() const {
+  std::vector<std::optional<double>> out;
+  for (const Bins& b : shots_) {
+    out.push_back(halfLifeOf(b));
+  }
+  return out;
 }
 
 }  // namespace tsao::harness

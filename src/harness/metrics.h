@@ -83,9 +83,15 @@ struct FrameMasks {
   std::vector<std::int32_t> previous;     // pixel in the previous frame, -1 where not valid in both
   std::vector<std::uint8_t> ghost;        // static surface whose reference changed because an object moved
   std::vector<std::uint8_t> disoccluded;  // hidden or outside the view in one of the last frames
+  // Frames each pixel's surface has been followed without a break: 0 on the frame it appears
+  // (frame 0, a cut, or not visible in the previous frame), +1 each frame it stays visible.
+  // kBackgroundAge on background.
+  std::vector<std::uint16_t> age;
   std::size_t ghostPixels = 0;
   std::size_t disoccludedPixels = 0;
 };
+
+constexpr std::uint16_t kBackgroundAge = 0xFFFF;
 
 // Keeps the last `window` frames (never across a reset) and derives each new frame's masks.
 class MetricHistory {
@@ -105,6 +111,7 @@ class MetricHistory {
   float threshold_;
   std::deque<MetricFrame> frames_;
   FrameMasks masks_;
+  std::vector<std::uint16_t> lastAge_;  // the previous frame's ages (empty after a reset)
 };
 
 // Mean over pixels with previous[i] >= 0 of |(ao_t - ao_t-1) - (ref_t - ref_t-1)|, the previous
@@ -112,11 +119,47 @@ class MetricHistory {
 std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
                               const std::vector<std::int32_t>& previous);
 
-// For each shot (a reset to the frame before the next): frames after the reset until the error
-// is within `factor` of the shot's steady error, the median over its second half. Shots with
-// fewer than 4 scored frames are left out. `error` may have gaps (unscored frames).
-std::vector<int> convergenceFrames(const std::vector<std::optional<double>>& error, const std::vector<bool>& reset,
-                                   double factor = 1.25);
+// How fast a configuration's error falls once a surface appears (after a cut or a
+// disocclusion): each surface point is followed from the frame it appears (age 0,
+// FrameMasks::age) for kMaxAge frames, its error against the converged reference kept at
+// ages 0, 1, 2, 4, 8 and 16; the points that stay visible that long form the cohort whose RMSE
+// at each age is the curve. Following the same points removes what differs between new pixels
+// and old ones (silhouettes, screen edges), so a configuration without history gives a flat
+// curve (docs/METRICS.md).
+class ConvergenceCurve {
+ public:
+  static constexpr int kMaxAge = 16;
+  static constexpr int kAges[6] = {0, 1, 2, 4, 8, 16};
+  // Starts a new shot (a reset): later frames also count towards its own curve.
+  void startShot();
+  // Adds one frame: the output AO, the reference, the masks (ages and previous pixels).
+  void add(const Image& ao, const Image& reference, const FrameMasks& masks);
+  // The cohort's RMSE at each of kAges; no value before any point has reached kMaxAge.
+  std::vector<std::optional<double>> curve() const;
+  // 1 - E(16) / E(0): the share of a new surface's first-frame error that history removes
+  // (about 0 without history).
+  std::optional<double> gain() const;
+  // The half-life of the excess E(a) - E(16): the age (interpolated between kAges) where it
+  // falls to half its value at age 0. No value when the gain is under 0.1 (the error does not
+  // fall: nothing converges) or no point reached age 16.
+  std::optional<double> halfLife() const;
+  std::vector<std::optional<double>> halfLifePerShot() const;
+  // Points that completed the 16 frames.
+  double cohort() const { return all_.count; }
+
+ private:
+  struct Bins {
+    double squared[6] = {};
+    double count = 0;
+  };
+  struct Track {
+    float error[6];
+  };
+  static std::optional<double> halfLifeOf(const Bins& b);
+  Bins all_;
+  std::vector<Bins> shots_;
+  std::vector<Track> tracks_;  // per pixel of the last frame
+};
 
 }  // namespace tsao::harness
 

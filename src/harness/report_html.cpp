@@ -159,7 +159,8 @@ constexpr Column kColumns[] = {
     {"flicker", "flicker", "{:.4f}", true},
     {"ghosting", "ghosting", "{:.4f}", true},
     {"disocclusion_error", "disocclusion error", "{:.4f}", true},
-    {"convergence_frames", "convergence frames", "{:.1f}", true},
+    {"convergence_frames", "convergence half-life (frames)", "{:.1f}", true},
+    {"convergence_gain", "convergence gain", "{:.2f}", false},
 };
 
 std::string table(const nlohmann::json& configs) {
@@ -168,12 +169,15 @@ std::string table(const nlohmann::json& configs) {
     t += fmt::format("<th>{}</th>", c.title);
   }
   t += "</tr></thead><tbody>\n";
-  std::vector<double> best(std::size(kColumns), 1e300);
+  std::vector<double> best(std::size(kColumns));
+  for (std::size_t i = 0; i < std::size(kColumns); ++i) {
+    best[i] = kColumns[i].lowerIsBetter ? 1e300 : -1e300;
+  }
   for (const auto& cfg : configs) {
     for (std::size_t i = 0; i < std::size(kColumns); ++i) {
       const auto& v = cfg["summary"][kColumns[i].key];
       if (v.is_number()) {
-        best[i] = std::min(best[i], v.get<double>());
+        best[i] = kColumns[i].lowerIsBetter ? std::min(best[i], v.get<double>()) : std::max(best[i], v.get<double>());
       }
     }
   }
@@ -188,6 +192,65 @@ std::string table(const nlohmann::json& configs) {
   }
   t += "</tbody></table>\n";
   return t;
+}
+
+// The convergence curves: each configuration's RMSE against the converged reference at ages
+// 0, 1, 2, 4, 8, 16 frames of the surface points that stayed visible that long.
+std::string convergencePlot(const nlohmann::json& configs) {
+  const char* ages[] = {"0", "1", "2", "4", "8", "16"};
+  double top = 0.0;
+  for (const auto& c : configs) {
+    if (!c["summary"].contains("convergence_curve")) {
+      continue;
+    }
+    for (const char* a : ages) {
+      const auto& v = c["summary"]["convergence_curve"][a];
+      top = v.is_number() ? std::max(top, v.get<double>()) : top;
+    }
+  }
+  if (top <= 0.0) {
+    return "";
+  }
+  top *= 1.1;
+  const double w = 420.0;
+  const double h = 200.0;
+  const double left = 56.0;
+  const double bottom = 24.0;
+  auto xOf = [&](int k) { return left + (w - left - 12.0) * k / 5.0; };
+  auto yOf = [&](double v) { return 8.0 + (h - bottom - 8.0) * (1.0 - v / top); };
+  std::string svg = fmt::format(
+      "<svg viewBox=\"0 0 {0} {1}\" width=\"{0}\" height=\"{1}\" role=\"img\" aria-label=\"convergence\">\n", w, h);
+  svg += fmt::format(
+      "<line x1=\"{0}\" y1=\"8\" x2=\"{0}\" y2=\"{1}\" class=\"axis\"/><line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" "
+      "y2=\"{1}\" class=\"axis\"/>\n",
+      left, h - bottom, w - 8.0);
+  for (int i = 0; i <= 4; ++i) {
+    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" class=\"tick\" text-anchor=\"end\">{:.3g}</text>\n", left - 4.0,
+                       yOf(top * i / 4.0) + 4.0, top * i / 4.0);
+  }
+  for (int k = 0; k < 6; ++k) {
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"tick\" text-anchor=\"middle\">{}</text>\n", xOf(k),
+                       h - 6.0, ages[k]);
+  }
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    const auto& s = configs[c]["summary"];
+    if (!s.contains("convergence_curve")) {
+      continue;
+    }
+    std::string path;
+    for (int k = 0; k < 6; ++k) {
+      const auto& v = s["convergence_curve"][ages[k]];
+      if (v.is_number()) {
+        path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", xOf(k), yOf(v.get<double>()));
+      }
+    }
+    svg += fmt::format("<path d=\"{}\" stroke=\"{}\" class=\"series\"><title>{}</title></path>\n", path,
+                       colour(c, configs.size()), escape(configs[c]["name"].get<std::string>()));
+  }
+  svg += "</svg>\n";
+  return "<div class=\"plot\"><h3>Convergence: RMSE vs converged reference by frames since a surface appeared (the "
+         "same points at every age)</h3>\n" +
+         svg + "</div>\n";
 }
 
 // One line on where the frames came from (report.json's `source`, docs/REPORT.md).
@@ -312,6 +375,7 @@ std::string reportHtml(const ReportPage& page) {
       "best value is green.</p>\n";
 
   html += "<h2>Comparison</h2>\n" + table(configs);
+  html += convergencePlot(configs);
   html += "<p class=\"legend\">";
   for (std::size_t i = 0; i < configs.size(); ++i) {
     html += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", colour(i, configs.size()),

@@ -14,6 +14,7 @@ struct ConfigRun {
   NamedConfig config;
   ConfigEffect effect;
   Image previousAo;
+  ConvergenceCurve convergence;
   nlohmann::json perFrame = nlohmann::json::array();
 };
 
@@ -178,7 +179,7 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
       if (Status st = run->effect.render(gb, timed); !st) {
         return fail(Status::error(fmt::format("frame {} ({}): {}", f, run->config.name, st.message())));
       }
-      run->perFrame.push_back(metrics.score(run->effect.result(), timed, run->previousAo));
+      run->perFrame.push_back(metrics.score(run->effect.result(), timed, run->previousAo, run->convergence));
     }
     // The first configuration's images.
     if (Status st = outputs.frame(gb, runs.front()->effect.result(), metrics); !st) {
@@ -193,7 +194,7 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   for (auto& run : runs) {
     configs.push_back({{"name", run->config.name},
                        {"settings", settingsJson(run->config.settings)},
-                       {"summary", metrics.summary(run->perFrame)},
+                       {"summary", metrics.summary(run->perFrame, run->convergence)},
                        {"per_frame", run->perFrame}});
   }
   const std::optional<double> noise = metrics.truthStandardError();

@@ -51,7 +51,6 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   const RunOptions& o = options_;
   frame_ = f;
   cut_ = gb.camera.resetHistory;
-  resets_.push_back(cut_);
   geometry_.assign(gb.viewDepth.size(), 0);
   for (std::size_t i = 0; i < geometry_.size(); ++i) {
     geometry_[i] = gb.viewDepth[i] > 0.0f ? 1 : 0;
@@ -88,7 +87,8 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   return {};
 }
 
-nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& previousAo) const {
+nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& previousAo,
+                                 ConvergenceCurve& convergence) const {
   std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc;
   if (scored_) {
     eOut = rmse(r.ao, reference_, geometry_);
@@ -105,6 +105,10 @@ nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& pre
     eGhost = maskedRmse(r.ao, reference_, masks_->ghost);
     eDisocc = maskedRmse(r.ao, reference_, masks_->disoccluded);
     previousAo = r.ao;
+    if (cut_) {
+      convergence.startShot();
+    }
+    convergence.add(r.ao, reference_, *masks_);
   }
   return {{"frame", frame_},
           {"cut", cut_},
@@ -123,7 +127,7 @@ nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& pre
           {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}};
 }
 
-nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame) const {
+nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const ConvergenceCurve& convergence) const {
   const auto first = static_cast<std::size_t>(firstScored_);
   auto meanOf = [&perFrame](const char* key, std::size_t from) { return meanFrom(seriesOf(perFrame, key), from); };
   auto timedMean = [&meanOf](const char* key) {  // over every timed frame; 0 without any
@@ -141,10 +145,14 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame) const {
       ++timed;
     }
   }
-  std::vector<int> convergence = convergenceFrames(seriesOf(perFrame, "rmse_converged"), resets_);
-  double convergenceMean = 0.0;
-  for (int c : convergence) {
-    convergenceMean += static_cast<double>(c) / static_cast<double>(convergence.size());
+  const std::vector<std::optional<double>> curve = convergence.curve();
+  nlohmann::json curveJson = nlohmann::json::object();
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    curveJson[std::to_string(ConvergenceCurve::kAges[k])] = orNull(curve[k]);
+  }
+  nlohmann::json perShot = nlohmann::json::array();
+  for (const auto& h : convergence.halfLifePerShot()) {
+    perShot.push_back(orNull(h));
   }
   return {
       {"rmse_converged", meanOf("rmse_converged", first)},
@@ -158,8 +166,11 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame) const {
       {"flicker", meanOf("flicker", first)},
       {"ghosting", meanOf("ghosting", first)},
       {"disocclusion_error", meanOf("disocclusion_error", first)},
-      {"convergence_frames", convergence.empty() ? nlohmann::json(nullptr) : nlohmann::json(convergenceMean)},
-      {"convergence_frames_per_shot", convergence},
+      {"convergence_frames", orNull(convergence.halfLife())},
+      {"convergence_gain", orNull(convergence.gain())},
+      {"convergence_curve", curveJson},
+      {"convergence_cohort", convergence.cohort()},
+      {"convergence_frames_per_shot", perShot},
   };
 }
 

@@ -25,11 +25,13 @@ class RunMetrics {
   Status prepare(int f, const GBuffer& gb);
 
   // One configuration's record for the prepared frame; `previousAo` is that configuration's
-  // output of the frame before (empty at the start), updated here.
-  nlohmann::json score(const CpuFrameResult& r, bool timed, Image& previousAo) const;
+  // output of the frame before (empty at the start), updated here, and `convergence` its
+  // error by pixel age, to which the frame is added.
+  nlohmann::json score(const CpuFrameResult& r, bool timed, Image& previousAo, ConvergenceCurve& convergence) const;
 
-  // A configuration's summary from its per-frame records (means from `firstScored()` on).
-  nlohmann::json summary(const nlohmann::json& perFrame) const;
+  // A configuration's summary from its per-frame records (means from `firstScored()` on) and
+  // its convergence curve.
+  nlohmann::json summary(const nlohmann::json& perFrame, const ConvergenceCurve& convergence) const;
 
   bool scored() const { return scored_; }  // this frame has a converged reference
   bool traced() const { return traced_; }  // this frame has ray-traced truth
@@ -56,7 +58,6 @@ class RunMetrics {
   const FrameMasks* masks_ = nullptr;
   const MetricFrame* previous_ = nullptr;
   std::vector<std::uint8_t> geometry_;
-  std::vector<bool> resets_;
   std::vector<double> truthNoise_;
 };
 

@@ -116,16 +116,21 @@ Status RunOutputs::frame(const GBuffer& gb, const CpuFrameResult& r, const RunMe
   const Image& reference = metrics.reference();
   const int animStep = std::max(1, (o_.width + 319) / 320);  // strips of at most 320 px a panel
   animation_.push_back(greyStrip({&r.rawAo, &r.ao, &reference}, animStep, animationWidth_, animationHeight_));
-  // Stills: of the frames with a reference and ground truth (or the last, without truth), from
-  // the first scored frame on, the one that shows the most of the moving objects.
+  // Stills: of the frames with history (not a cut, so the similarity views show something), a
+  // reference and ground truth (or the last, without truth), from the first scored frame on,
+  // the one that shows the most of the moving objects.
   std::size_t movingPixels = 0;
   for (std::uint8_t m : gb.moving) {
     movingPixels += m;
   }
   const bool last = f == o_.frames - 1;
+  const bool withHistory = !gb.camera.resetHistory;
   const bool candidate = metrics.scored() && (metrics.tracesTruth() ? metrics.traced() : last) &&
-                         (f >= metrics.firstScored() || last);
-  if (candidate && (stills_.frame < 0 || movingPixels > stills_.moving)) {
+                         (f >= metrics.firstScored() || last) && (withHistory || stills_.frame < 0);
+  const bool better = stills_.frame < 0 || (withHistory && !stills_.withHistory) ||
+                      (withHistory == stills_.withHistory && movingPixels > stills_.moving);
+  if (candidate && better) {
+    stills_.withHistory = withHistory;
     stills_.frame = f;
     stills_.moving = movingPixels;
     stills_.shaded = shade(gb, r.ao);

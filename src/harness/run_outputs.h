@@ -35,6 +35,7 @@ class RunOutputs {
  private:
   struct Stills {
     int frame = -1;
+    bool withHistory = false;  // not a cut: the similarity terms show something
     std::size_t moving = 0;  // moving-object pixels in the still frame
     Image shaded, raw, ao, reference, truth, truthVisibility, error;
     Image simDepth, simVelocity, simSamples, simCombined, moving_;

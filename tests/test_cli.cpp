@@ -402,6 +402,20 @@ TEST(Cli, BadInputsGiveOneClearErrorAndNonZeroExit) {
   }
 }
 
+// The report's stills come from a frame with history: of the traced frames 0, 64 (the hall's
+// cut) and 65, frame 0 is before the scored frames and 64 has no history.
+TEST(Cli, ReportStillsComeFromAFrameWithHistory) {
+  const fs::path out = freshDir("cli_stills");
+  const CliRun r = runTsao("run hall --frames 66 --size 64x36 --truth-every 64 --no-images -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream page(out / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("Stills: frame 65,"), std::string::npos);
+  const nlohmann::json j = readJson(out / "report.json");
+  EXPECT_TRUE(j["per_frame"][64]["cut"].get<bool>());
+  EXPECT_TRUE(j["per_frame"][64]["rmse_raytraced"].is_number());
+}
+
 TEST(Cli, UnwritableOutputFolderIsAnError) {
   CliRun r = runTsao("run hall --frames 1 --size 32x32 -q --out /proc/tsao-cannot-write");
   EXPECT_NE(r.code, 0);

@@ -48,17 +48,29 @@ find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 
+# The blue-noise table of the stbn and r2-blue sample sequences, generated at build time.
+add_executable(tsao_make_blue_noise tools/make_blue_noise.cpp)
+set(TSAO_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(OUTPUT ${TSAO_GENERATED_DIR}/blue_noise.inc
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${TSAO_GENERATED_DIR}
+  COMMAND tsao_make_blue_noise ${TSAO_GENERATED_DIR}/blue_noise.inc
+  DEPENDS tsao_make_blue_noise
+  COMMENT "Generating the 32x32x16 spatiotemporal blue-noise table"
+  VERBATIM)
+
 # --- libtsao: the effect (settings, constants, CPU backend) ---
 add_library(tsao
   src/core/settings.cpp
   src/core/sequences.cpp
+  src/core/blue_noise.cpp
+  ${TSAO_GENERATED_DIR}/blue_noise.inc
   src/core/frame_constants.cpp
   src/cpu/stages.cpp
   src/cpu/cpu_effect.cpp)
 add_library(tsao::tsao ALIAS tsao)
 target_include_directories(tsao
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${TSAO_GENERATED_DIR})
 target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # glm's vectors alias x/r/s in unions, which keeps GCC from holding them in registers; plain
 # members made the CPU backend faster (272 -> 235 ms at 1080p, docs/PERFORMANCE.md). Public: every translation

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <vector>
 
+#include "core/frame_constants.h"
 #include "shared/ao.h"
+#include "shared/noise.h"
 #include "tsao/tsao.h"
 
 namespace {
@@ -114,6 +116,110 @@ TEST(Spiral, PixelSpinIsSpreadOverTheCircle) {
   for (int o : octants) {
     EXPECT_GT(o, 4096 / 8 / 2);
     EXPECT_LT(o, 4096 / 8 * 2);
+  }
+}
+
+// The integer IGN equals the float formula fract(52.9829189 * fract(0.06711056 x + 0.00583715 y))
+// to within the float formula's own rounding.
+TEST(Sequences, IntegerIgnMatchesTheFloatFormula) {
+  double worst = 0.0;
+  for (int y = 0; y < 720; y += 7) {
+    for (int x = 0; x < 1280; x += 5) {
+      const double inner = 0.06711056 * x + 0.00583715 * y;
+      const double expected = std::fmod(52.9829189 * (inner - std::floor(inner)), 1.0);
+      const double got = tsao_unitFromBits(tsao_ignBits(ivec2(x, y), 0u));
+      const double d = std::abs(got - expected);
+      worst = std::max(worst, std::min(d, 1.0 - d));  // both ends of [0, 1) are one value
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+// The Hilbert index visits every texel of the 64x64 square once, each step to a 4-neighbour.
+TEST(Sequences, HilbertIndexIsAContinuousBijection) {
+  std::vector<ivec2> at(4096, ivec2(-1));
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const uint d = tsao_hilbertIndex(ivec2(x, y));
+      ASSERT_LT(d, 4096u);
+      ASSERT_EQ(at[d].x, -1) << "index " << d << " twice";
+      at[d] = ivec2(x, y);
+    }
+  }
+  for (std::size_t d = 1; d < at.size(); ++d) {
+    EXPECT_EQ(std::abs(at[d].x - at[d - 1].x) + std::abs(at[d].y - at[d - 1].y), 1) << "step " << d;
+  }
+  EXPECT_EQ(tsao_hilbertIndex(ivec2(64 + 3, 5)), tsao_hilbertIndex(ivec2(3, 5)));  // it tiles
+}
+
+// The blue-noise table holds every value equally often, and neighbours differ more than in white
+// noise, both across a slice and along a pixel's frames (blue in space and in time); white noise
+// gives a mean absolute difference of 256 / 3 = 85.3.
+TEST(Sequences, BlueNoiseTableIsBlueInSpaceAndTime) {
+  const int n = TSAO_BLUE_NOISE_SIZE;
+  const int d = TSAO_BLUE_NOISE_SLICES;
+  std::vector<int> histogram(256, 0);
+  double spatial = 0.0;
+  double temporal = 0.0;
+  for (int t = 0; t < d; ++t) {
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const int v = static_cast<int>(tsao_blueNoiseByte((t * n + y) * n + x));
+        histogram[static_cast<std::size_t>(v)]++;
+        spatial += std::abs(v - static_cast<int>(tsao_blueNoiseByte((t * n + y) * n + (x + 1) % n)));
+        temporal += std::abs(v - static_cast<int>(tsao_blueNoiseByte((((t + 1) % d) * n + y) * n + x)));
+      }
+    }
+  }
+  for (int c : histogram) {
+    EXPECT_EQ(c, n * n * d / 256);
+  }
+  const double cells = static_cast<double>(n * n * d);
+  EXPECT_GT(spatial / cells, 95.0);
+  EXPECT_GT(temporal / cells, 105.0);
+}
+
+// Each sequence's numbers are in [0, 1), change from frame to frame, and (but for the
+// article's) ignore the three switches it replaces.
+TEST(Sequences, EverySequenceTurnsAndOffsetsTheTapsPerPixelAndFrame) {
+  for (tsao::SampleSequence seq : {tsao::SampleSequence::Ign, tsao::SampleSequence::R2Blue,
+                                   tsao::SampleSequence::Stbn, tsao::SampleSequence::HilbertR2}) {
+    tsao::Settings s;
+    s.sampleSequence = seq;
+    tsao::FrameShape shape{64, 64};
+    TsaoConstants k0{};
+    TsaoConstants k1{};
+    tsao::FrameCamera cam;
+    cam.projection = glm::mat4(0.0f);
+    cam.projection[0][0] = 1.0f;
+    cam.projection[1][1] = -1.0f;
+    cam.projection[2][3] = -1.0f;
+    cam.projection[3][2] = 0.1f;
+    cam.prevProjection = cam.projection;
+    const tsao::Status st0 = tsao::deriveConstants(s, cam, shape, k0);
+    ASSERT_TRUE(st0) << st0.message();
+    cam.frameIndex = 1;
+    ASSERT_TRUE(tsao::deriveConstants(s, cam, shape, k1));
+    int changed = 0;
+    for (int i = 0; i < 64; ++i) {
+      const ivec2 p(i * 7 % 64, i * 13 % 64);
+      const vec2 a = tsao_sequenceSample(p, k0);
+      const vec2 b = tsao_sequenceSample(p, k1);
+      EXPECT_GE(a.x, 0.0f);
+      EXPECT_LT(a.x, 1.0f);
+      EXPECT_GE(a.y, 0.0f);
+      EXPECT_LT(a.y, 1.0f);
+      changed += a.x != b.x && a.y != b.y ? 1 : 0;
+      EXPECT_EQ(tsao_effectPattern(p, k0).radiusOffset, a.y);
+    }
+    EXPECT_EQ(changed, 64) << "sequence " << static_cast<int>(seq);
+    s.pixelSpin = false;
+    s.radiusDither = false;
+    s.haltonRotation = false;
+    TsaoConstants k2{};
+    cam.frameIndex = 0;
+    ASSERT_TRUE(tsao::deriveConstants(s, cam, shape, k2));
+    EXPECT_EQ(tsao_effectPattern(ivec2(5, 9), k2).startAngle, tsao_effectPattern(ivec2(5, 9), k0).startAngle);
   }
 }
 

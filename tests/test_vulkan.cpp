@@ -144,6 +144,32 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
   }
 }
 
+// Every sample sequence draws the same numbers on both backends (they are exact integers):
+// raw AO and output agree as with the default over 17 frames (past the blue noise's 16).
+TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  for (SampleSequence seq : {SampleSequence::Ign, SampleSequence::R2Blue, SampleSequence::Stbn,
+                             SampleSequence::HilbertR2}) {
+    Settings s;
+    s.sampleSequence = seq;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+    VulkanFrameResult gpu;
+    for (int f = 0; f < 17; ++f) {
+      source.render(f, kW, kH, gb);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+      if (f % 4 == 0 || f == 16) {
+        EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 1e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
+      }
+    }
+  }
+}
+
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   harness::Scene scene = harness::builtinScene();

@@ -55,6 +55,15 @@ enum class SamplesSmoothing : int { Min = 0, Max = 1 };
 // Similarity combination: the article's printed form, or the normalized one (docs/ALGORITHM.md).
 enum class SimilarityCombine : int { Printed = 0, Normalized = 1 };
 
+// How taps are spread over pixels and frames (shaders/shared/noise.h, docs/DECISIONS.md).
+enum class SampleSequence : int {
+  HaltonBayer = 0,  // the article's: base-3 Halton rotation, SAO's pixel spin, 4x4 Bayer radius dither
+  Ign = 1,          // interleaved gradient noise, moved along the diagonal each frame
+  R2Blue = 2,       // R2 from frame to frame over a per-pixel blue-noise offset
+  Stbn = 3,         // spatiotemporal blue noise (32x32x16, generated at build time)
+  HilbertR2 = 4,    // R2 along a 64x64 Hilbert curve (XeGTAO's)
+};
+
 // Disocclusion ratio: prev/current as printed, or min/max of the two (symmetric).
 enum class DepthRatio : int { Printed = 0, Symmetric = 1 };
 
@@ -72,6 +81,9 @@ struct Settings {
   bool haltonRotation = true;      // per-frame spiral rotation from base-3 Halton (8 terms)
   bool pixelSpin = true;           // per-pixel spiral rotation (SAO's hash)
   bool radiusDither = true;        // 4x4 Bayer offset of the tap radius
+  SampleSequence sampleSequence = SampleSequence::HaltonBayer;  // what turns and offsets the taps
+                                   // per pixel and frame; any but halton-bayer replaces the
+                                   // three switches above
   MovingBitMips movingBitMips = MovingBitMips::Sampled;  // measured: docs/DECISIONS.md
 
   // --- Temporal reprojection (the article's similarity function) ---

@@ -11,6 +11,7 @@
 #define TSAO_SHARED_AO_H
 
 #include "depth.h"
+#include "noise.h"
 
 TSAO_BEGIN
 
@@ -52,11 +53,18 @@ TSAO_FN TsaoTapPattern tsao_makePattern(int count, float radiusOffset, float sta
   return pat;
 }
 
-// The effect's pattern at a pixel: spiral with `turns` turns, per-pixel spin, per-frame Halton
-// rotation and Bayer radius dither (each switchable by TSAO_OPT_* bits).
+// The effect's pattern at a pixel: spiral with `turns` turns, turned and offset by the sample
+// sequence. The article's (halton-bayer): per-frame Halton rotation, per-pixel spin and Bayer
+// radius dither, each switchable by TSAO_OPT_* bits; any other sequence (noise.h) turns the
+// spiral by a full turn times its first number and offsets the radii by its second.
 TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
   float turns = c.aoPattern.z;
   float n = c.aoPattern.y;
+  float angleStep = turns * 2.0f * TSAO_PI / n;
+  if (c.sequence.x != TSAO_SEQ_HALTON_BAYER) {
+    vec2 u = tsao_sequenceSample(pixel, c);
+    return tsao_makePattern(int(n), u.y, 2.0f * TSAO_PI * u.x + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
+  }
   float spin = c.aoPattern.w;
   if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
     spin += tsao_pixelSpin(pixel);
@@ -65,7 +73,6 @@ TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c)
   if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
     radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
-  float angleStep = turns * 2.0f * TSAO_PI / n;
   return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
 }
 

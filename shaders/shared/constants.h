@@ -69,6 +69,11 @@ struct TsaoConstants {
   // mipOrigin[i].xy, level 2i+1 at mipOrigin[i].zw (level 0 at the origin, the others in a
   // column to its right). One image, so a per-pixel level never selects a resource.
   ivec4 mipOrigin[4];
+  // The sample sequence (noise.h): x its kind (TSAO_SEQ_*), y this frame's blue-noise slice,
+  // z this frame's Hilbert-curve offset.
+  ivec4 sequence;
+  // This frame's phases as 2^32 fractions (uint bits): x the IGN phase, y and z the R2 offsets.
+  ivec4 sequenceOffsets;
   // Current view space to previous view space (camera motion only).
   mat4 viewToPrevView;
   // Current view space to previous clip space: reprojection by camera motion only.

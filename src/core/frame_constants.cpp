@@ -7,6 +7,8 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
 
+#include "shared/noise.h"
+
 namespace tsao {
 namespace {
 
@@ -150,6 +152,22 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= shape.maskGiven ? shader::TSAO_OPT_MASK_INPUT : 0;
   o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
+
+  // The sample sequence's per-frame parts (shaders/shared/noise.h), as exact integers.
+  const std::uint64_t f = cam.frameIndex;
+  k.sequence = glm::ivec4(static_cast<int>(s.sampleSequence),
+                          static_cast<int>(f % static_cast<std::uint64_t>(shader::TSAO_BLUE_NOISE_SLICES)),
+                          static_cast<int>(288u * static_cast<std::uint32_t>(f % 64)), 0);
+  // IGN's phase: 5.588238 pixels a frame along both axes, frames modulo 64 (Jimenez et al.):
+  // 5.588238 * (0.06711056 + 0.00583715) of the inner fraction, as a 2^32 fraction.
+  const double ignPhase = 5.588238 * static_cast<double>(f % 64) * (0.06711056 + 0.00583715);
+  const auto fraction = [](double x) {
+    return static_cast<int>(static_cast<std::uint32_t>(std::llround((x - std::floor(x)) * 4294967296.0) & 0xFFFFFFFFu));
+  };
+  // R2's frame offsets n * (0.7548776662, 0.5698402910), exact in 32-bit wrap-around.
+  const auto n = static_cast<std::uint32_t>(f);
+  k.sequenceOffsets = glm::ivec4(fraction(ignPhase), static_cast<int>(n * shader::TSAO_R2_A),
+                                 static_cast<int>(n * shader::TSAO_R2_B), 0);
 
   const glm::mat4 toPrev = cam.prevView * glm::inverse(cam.view);
   k.viewToPrevView = toPrev;

@@ -70,6 +70,8 @@ const std::vector<Row>& rows() {
       flag("haltonRotation", "per-frame spiral rotation from base-3 Halton", &Settings::haltonRotation),
       flag("pixelSpin", "per-pixel spiral rotation (SAO hash)", &Settings::pixelSpin),
       flag("radiusDither", "4x4 Bayer offset of each tap's radius", &Settings::radiusDither),
+      choice("sampleSequence", "how taps turn per pixel and frame (others replace the three switches above)",
+             &Settings::sampleSequence, {"halton-bayer", "ign", "r2-blue", "stbn", "hilbert-r2"}),
       choice("movingBitMips", "how depth mips carry the moving bit", &Settings::movingBitMips, {"sampled", "or"}),
       flag("temporal", "accumulate AO through time", &Settings::temporal),
       flag("linearAccumulation", "accumulate unclamped 1 - obscurance; clamp at output",

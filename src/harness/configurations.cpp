@@ -44,6 +44,11 @@ const std::vector<NamedConfig>& comparePresets() {
       s.blurStride = 2;
     });
     add("seed-blur-history", [](Settings& s) { s.blurHistory = true; });
+    // The other sample sequences (shaders/shared/noise.h).
+    add("seed-ign", [](Settings& s) { s.sampleSequence = SampleSequence::Ign; });
+    add("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
+    add("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
+    add("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
     return p;
   }();
   return presets;

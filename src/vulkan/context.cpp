@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/frame_constants.h"
+#include "shared/noise.h"
 #include "tsao/vulkan.h"
 #include "vulkan/device_fns.h"
 #include "vulkan/shaders.h"
@@ -15,6 +16,11 @@ namespace tsao::vk {
 namespace {
 
 constexpr std::uint32_t kFramesInFlight = 4;    // timestamp and tap-counter slots
+// The constants buffer: this frame's TsaoConstants, then the blue-noise table (shaders/vk/frame.glsl).
+constexpr std::uint32_t kNoiseBytes =
+    shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SLICES;
+constexpr VkDeviceSize kConstantsBytes = sizeof(TsaoConstants) + kNoiseBytes;
+static_assert(sizeof(TsaoConstants) % 4 == 0 && kNoiseBytes <= 65536, "vkCmdUpdateBuffer limits");
 constexpr std::uint32_t kTimestampsPerFrame = 6;  // start, after csz, mips, ao, temporal, blur
 constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
 constexpr std::int32_t kMaxFusedApron = 8;         // TSAO_APRON_MAX in shaders/vk/blur2d.comp
@@ -151,7 +157,7 @@ class ContextImpl final : public Context {
       }
     }
 
-    if (Status st = makeBuffer(sizeof(TsaoConstants), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+    if (Status st = makeBuffer(kConstantsBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                false, constants_, "tsao.constants");
         !st) {
       return st;
@@ -267,6 +273,10 @@ class ContextImpl final : public Context {
                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     fn_.vkCmdUpdateBuffer(cmd, constants_.buffer, 0, sizeof k, &k);
+    if (!noiseUploaded_) {  // once: the table never changes
+      fn_.vkCmdUpdateBuffer(cmd, constants_.buffer, sizeof(TsaoConstants), kNoiseBytes, shader::tsao_blueNoiseTable);
+      noiseUploaded_ = true;
+    }
     fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
@@ -578,7 +588,7 @@ class ContextImpl final : public Context {
                 std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
     std::array<VkWriteDescriptorSet, 10> writes{};
     std::array<Resource, 10> res{};
-    VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, sizeof(TsaoConstants)};
+    VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, kConstantsBytes};
     writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[0].dstBinding = 0;
     writes[0].descriptorCount = 1;
@@ -727,6 +737,7 @@ class ContextImpl final : public Context {
   VkSampler sampler_ = VK_NULL_HANDLE;
   Pipelines pipes_;
   Buffer constants_;
+  bool noiseUploaded_ = false;
   Buffer taps_;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   Image dummyMask_, dummyColor_;

@@ -9,12 +9,13 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "shared/blur.h"
 #include "shared/temporal.h"
 
-layout(std140, binding = 0) uniform Frame { TsaoConstants k; };
+layout(std430, binding = 0) readonly buffer Frame { TsaoConstants k; uint noise[]; };
 layout(binding = 1, r32f) uniform readonly image2D cszMips[8];
 layout(binding = 2, r32f) uniform writeonly image2D result;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszMips[mip], t).x; }
 ivec2 tsao_mipSize(int mip) { return imageSize(cszMips[mip]); }
+uint tsao_blueNoiseByte(int i) { return (noise[i >> 2] >> (8u * uint(i & 3))) & 255u; }
 vec3 tsao_loadNormal(ivec2 p) { return vec3(0.0f, 0.0f, imageLoad(cszMips[2], p).x); }
 vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(cszMips[1], p).x, abs(imageLoad(cszMips[0], p).x)); }
 vec2 tsao_loadCurrent(ivec2 p) { return vec2(imageLoad(cszMips[3], p).x, 0.0f); }

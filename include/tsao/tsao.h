@@ -55,6 +55,12 @@ enum class SamplesSmoothing : int { Min = 0, Max = 1 };
 // Similarity combination: the article's printed form, or the normalized one (docs/ALGORITHM.md).
 enum class SimilarityCombine : int { Printed = 0, Normalized = 1 };
 
+// The per-pixel estimator: SAO's obscurance over a spiral, or GTAO's horizon-based visibility.
+enum class Estimator : int {
+  Sao = 0,   // McGuire et al. 2012, the article's
+  Gtao = 1,  // Jimenez et al. 2016: slices, horizons on both sides, cosine-weighted visibility
+};
+
 // How taps are spread over pixels and frames (shaders/shared/noise.h, docs/DECISIONS.md).
 enum class SampleSequence : int {
   HaltonBayer = 0,  // the article's: base-3 Halton rotation, SAO's pixel spin, 4x4 Bayer radius dither
@@ -70,6 +76,14 @@ enum class DepthRatio : int { Printed = 0, Symmetric = 1 };
 // Every setting of the effect. Each field: meaning; unit; range; default. Settings are
 // validated on every frame (validate()); `tsao run --set NAME=VALUE` uses the same names.
 struct Settings {
+  // --- The estimator ---
+  Estimator estimator = Estimator::Sao;
+  int gtaoSlices = 1;              // GTAO slices per pixel per frame; tapCount / (2 * slices)
+                                   // steps on each side of a slice; [1, 16]
+  float gtaoPower = 1.0f;          // GTAO: visibility^power (1: the estimate as is); [0.1, 10]
+  float gtaoFalloff = 0.615f;      // GTAO: share of the radius over which an occluder fades out
+                                   // toward the radius (XeGTAO's default); [0.01, 1]
+
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
   float intensity = 0.4f;          // darkening strength; [0, 10]. 0.4 brings the converged

@@ -11,6 +11,7 @@
 #define TSAO_SHARED_AO_H
 
 #include "depth.h"
+#include "gtao.h"
 #include "noise.h"
 
 TSAO_BEGIN
@@ -74,6 +75,26 @@ TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c)
     radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
+}
+
+// The two numbers of a pixel's pattern this frame for estimators that are not a spiral (GTAO):
+// x turns the slices (a fraction of their full range), y offsets the steps. The article's
+// sequence gives its Halton rotation plus the pixel spin (as a fraction of a turn) and its
+// Bayer offset; the others their two numbers (noise.h).
+TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
+  if (c.sequence.x != TSAO_SEQ_HALTON_BAYER) {
+    return tsao_sequenceSample(pixel, c);
+  }
+  float turn = c.aoPattern.w;
+  if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
+    turn += tsao_pixelSpin(pixel);
+  }
+  turn = turn * (1.0f / (2.0f * TSAO_PI));
+  float offset = 0.5f;
+  if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
+    offset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
+  }
+  return vec2(turn - floor(turn), offset);
 }
 
 // SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.

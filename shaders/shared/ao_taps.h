@@ -75,3 +75,70 @@ TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TS
   }
   return tsao_ambientObscurance(p, px.c, px.n, px.ssRadius, pattern, k);
 }
+
+// GTAO at a pixel (gtao.h): `slices` slices turned by angleOffset (a fraction of the half turn
+// they share), `steps` steps a side offset by stepOffset; 2 * slices * steps depth taps.
+TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffset, int slices, int steps,
+                                      TSAO_IN(TsaoConstants) k) {
+  TsaoAoPixel px = tsao_aoSetup(p, k);
+  TsaoAoResult r;
+  r.ao = 1.0f;
+  r.linear = 1.0f;
+  r.movingTaps = 0.0f;
+  r.meanMip = 0.0f;
+  r.taps = 0.0f;
+  if (px.background) {
+    return r;
+  }
+  vec3 viewVec = normalize(-px.c);
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  float visibility = 0.0f;
+  float moving = 0.0f;
+  float mipSum = 0.0f;
+  for (int slice = 0; slice < slices; ++slice) {
+    TsaoGtaoSlice s = tsao_gtaoSlice((float(slice) + angleOffset) / float(slices) * TSAO_PI, viewVec, px.n);
+    vec2 low = tsao_gtaoLowHorizons(s);
+    vec2 horizon = low;
+    for (int j = 0; j < steps; ++j) {
+      float dist = tsao_gtaoStepDistance(j, steps, stepOffset, px.ssRadius, k);
+      int mip = tsao_tapMip(dist, k.size.z);
+      ivec2 mipSize = tsao_mipSize(mip);
+      for (int side = 0; side < 2; ++side) {
+        float sign = side == 0 ? 1.0f : -1.0f;
+        ivec2 tap = p + ivec2(floor(sign * s.screenDir.x * dist + 0.5f), floor(sign * s.screenDir.y * dist + 0.5f));
+        tap = clamp(tap, ivec2(0), last);
+        ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
+        float csz = tsao_loadCsz(texel, mip);
+        vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
+        if (side == 0) {
+          horizon.x = max(horizon.x, tsao_gtaoHorizonCos(q - px.c, viewVec, low.x, k));
+        } else {
+          horizon.y = max(horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
+        }
+        moving += tsao_cszMoving(csz) ? 1.0f : 0.0f;
+        mipSum += float(mip);
+      }
+    }
+    visibility += tsao_gtaoSliceVisibility(s, horizon);
+  }
+  float tapCount = float(2 * slices * steps);
+  // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):
+  // only the mean over slice angles is the visibility, so the temporal filter accumulates the
+  // unclamped value and the output is clamped (as SAO's with linearAccumulation).
+  visibility = pow(max(visibility / float(slices), 1e-6f), k.gtaoParams.z);
+  r.ao = tsao_saturate(visibility);
+  r.linear = visibility;
+  r.movingTaps = moving;
+  r.meanMip = mipSum / tapCount;
+  r.taps = tapCount;
+  return r;
+}
+
+// The effect's AO at a pixel with the estimator the settings choose.
+TSAO_FN TsaoAoResult tsao_effectAoAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_GTAO)) {
+    vec2 u = tsao_patternNumbers(p, k);
+    return tsao_gtaoAtPixel(p, u.x, u.y, k.gtaoCounts.x, k.gtaoCounts.y, k);
+  }
+  return tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
+}

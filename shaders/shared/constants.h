@@ -23,6 +23,7 @@ TSAO_CONST int TSAO_OPT_NORMALS_INPUT = 1024; // normals come from the input ima
 TSAO_CONST int TSAO_OPT_LINEAR = 2048;        // accumulate 1 - obscurance unclamped; clamp at output
 TSAO_CONST int TSAO_OPT_MASK_INPUT = 4096;    // the moving bit comes from the input mask
 TSAO_CONST int TSAO_OPT_TEMPORAL = 8192;      // temporal accumulation enabled
+TSAO_CONST int TSAO_OPT_GTAO = 16384;         // the GTAO estimator instead of SAO's
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;
@@ -69,6 +70,11 @@ struct TsaoConstants {
   // mipOrigin[i].xy, level 2i+1 at mipOrigin[i].zw (level 0 at the origin, the others in a
   // column to its right). One image, so a per-pixel level never selects a resource.
   ivec4 mipOrigin[4];
+  // GTAO (gtao.h): x, y the falloff weight's slope and offset per unit distance, z the power
+  // on visibility, w the shortest step (pixels).
+  vec4 gtaoParams;
+  // GTAO: x slices per pixel per frame, y steps on each side of a slice.
+  ivec4 gtaoCounts;
   // The sample sequence (noise.h): x its kind (TSAO_SEQ_*), y this frame's blue-noise slice,
   // z this frame's Hilbert-curve offset.
   ivec4 sequence;

@@ -53,7 +53,7 @@ void main() {
   barrier();
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (!tsao_outside(p)) {
-    TsaoAoResult r = tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
+    TsaoAoResult r = tsao_effectAoAtPixel(p, k);
     vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
 #ifdef TSAO_FUSED_TEMPORAL
     gCurrent = raw.xy;

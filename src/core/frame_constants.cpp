@@ -151,7 +151,14 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= (s.linearAccumulation && s.temporal) ? shader::TSAO_OPT_LINEAR : 0;
   o |= shape.maskGiven ? shader::TSAO_OPT_MASK_INPUT : 0;
   o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
+  o |= s.estimator == Estimator::Gtao ? shader::TSAO_OPT_GTAO : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
+
+  // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.
+  const float falloffRange = s.gtaoFalloff * r;
+  const float falloffFrom = r - falloffRange;
+  k.gtaoParams = glm::vec4(-1.0f / falloffRange, falloffFrom / falloffRange + 1.0f, s.gtaoPower, 1.3f);
+  k.gtaoCounts = glm::ivec4(s.gtaoSlices, std::max(1, s.tapCount / (2 * s.gtaoSlices)), 0, 0);
 
   // The sample sequence's per-frame parts (shaders/shared/noise.h), as exact integers.
   const std::uint64_t f = cam.frameIndex;

@@ -61,6 +61,13 @@ Row choice(std::string_view name, std::string_view help, E Settings::*field, std
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> table = {
+      choice("estimator", "per-pixel estimator: SAO's obscurance or GTAO's visibility", &Settings::estimator,
+             {"sao", "gtao"}),
+      number("gtaoSlices", "GTAO slices per pixel per frame, tapCount / (2 slices) steps a side, [1, 16]",
+             &Settings::gtaoSlices, 1, 16),
+      number("gtaoPower", "GTAO visibility^power, [0.1, 10]", &Settings::gtaoPower, 0.1, 10),
+      number("gtaoFalloff", "GTAO: share of the radius over which occluders fade out, [0.01, 1]",
+             &Settings::gtaoFalloff, 0.01, 1),
       number("radius", "world-space sample radius, scene units, (0, 100]", &Settings::radius, 1e-6, 100),
       number("intensity", "darkening strength, [0, 10]", &Settings::intensity, 0, 10),
       number("bias", "surface offset against self-occlusion, scene units, [0, 1]", &Settings::bias, 0, 1),
@@ -218,6 +225,12 @@ Status Settings::validate() const {
                                        formatNumber(v, r.info.isInt), formatNumber(r.min, r.info.isInt),
                                        formatNumber(r.max, r.info.isInt)));
     }
+  }
+  if (estimator == Estimator::Gtao && tapCount % (2 * gtaoSlices) != 0) {
+    return Status::error(fmt::format(
+        "setting 'tapCount' = {} is not a multiple of 2 * 'gtaoSlices' = {}: GTAO takes the same number of steps "
+        "on both sides of every slice",
+        tapCount, 2 * gtaoSlices));
   }
   if (highVelocitySimilarity > lowVelocitySimilarity) {
     return Status::error(fmt::format("setting 'highVelocitySimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",

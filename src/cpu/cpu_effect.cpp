@@ -158,8 +158,9 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   r.times.mips = msSince(t);
 
   t = Clock::now();
-  double taps = cpu::computeAo(in, k, m.levels, nullptr,
-                               cpu::AoImages{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel});
+  const cpu::AoImages images{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel};
+  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(in, k, m.levels, nullptr, images)
+                                                            : cpu::computeAo(in, k, m.levels, nullptr, images);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
@@ -209,6 +210,14 @@ Status convergedReference(const Settings& settings, const CpuFrameInputs& in, in
   cpu::buildCsz(in, k, levels[0], moving);
   cpu::buildMips(k, levels);
   out.resize(shape.width, shape.height);
+  if (settings.estimator == Estimator::Gtao) {
+    // Evenly turned slices and evenly placed steps: taps / 16 slices (at least 2), the rest steps.
+    cpu::GtaoPattern pattern;
+    pattern.slices = std::max(2, std::min(16, taps / 16));
+    pattern.steps = std::max(1, taps / (2 * pattern.slices));
+    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, nullptr, nullptr, nullptr});
+    return {};
+  }
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
   const shader::TsaoTapPattern pattern =

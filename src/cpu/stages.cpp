@@ -200,11 +200,11 @@ __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, co
   }
 }
 
-double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
-  // One flat copy of the chain (1.33x level 0) for the vectorized tap loop.
+// The AO kernel over one flat copy of the CSZ chain (1.33x level 0), so that a vectorized tap
+// loop gathers from one base pointer; `flat` keeps the copy alive.
+static shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels,
+                                   std::vector<float>& flat) {
   shader::AoKernel kernel;
-  std::vector<float> flat;
   int offset = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
     kernel.offset[l] = offset;
@@ -218,6 +218,27 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
   }
   kernel.data = flat.data();
   kernel.normals = &in.normals;
+  return kernel;
+}
+
+// Writes one pixel's result into the images the caller asked for.
+static void store(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y) {
+  out.ao->at(x, y) = r.ao;
+  if (out.accumulate != nullptr) {
+    out.accumulate->at(x, y) = shader::tsao_accumulationInput(r, k);
+  }
+  if (out.movingTaps != nullptr) {
+    out.movingTaps->at(x, y) = r.movingTaps;
+  }
+  if (out.mipLevel != nullptr) {
+    out.mipLevel->at(x, y) = r.meanMip;
+  }
+}
+
+double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
+  std::vector<float> flat;
+  const shader::AoKernel kernel = flatKernel(in, levels, flat);
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   const int w = k.size.x;
   const int count = fixedPattern ? fixedPattern->count : static_cast<int>(k.aoPattern.y);
@@ -263,16 +284,35 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
       s.moving = moving[x];
       s.mipSum = mipSum[x];
       const shader::TsaoAoResult r = shader::tsao_aoFinish(s, background[x] != 0.0f, count, k);
-      out.ao->at(x, y) = r.ao;
-      if (out.accumulate != nullptr) {
-        out.accumulate->at(x, y) = shader::tsao_accumulationInput(r, k);
-      }
-      if (out.movingTaps != nullptr) {
-        out.movingTaps->at(x, y) = r.movingTaps;
-      }
-      if (out.mipLevel != nullptr) {
-        out.mipLevel->at(x, y) = r.meanMip;
-      }
+      store(r, k, out, x, y);
+      taps += r.taps;
+    }
+    rowTaps[static_cast<std::size_t>(y)] = taps;
+  });
+  double total = 0;
+  for (double t : rowTaps) {
+    total += t;
+  }
+  return total;
+}
+
+double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                   const GtaoPattern* fixedPattern, const AoImages& out) {
+  std::vector<float> flat;
+  const shader::AoKernel kernel = flatKernel(in, levels, flat);
+  std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
+  parallelRows(k.size.y, [&](int y) {
+    // Scalar per pixel: the horizon search keeps a running maximum per side, which the
+    // spiral's row-in-SIMD-lanes form (computeAo) does not fit yet.
+    shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
+    double taps = 0;
+    for (int x = 0; x < k.size.x; ++x) {
+      const ivec2 p(x, y);
+      const shader::TsaoAoResult r =
+          fixedPattern != nullptr
+              ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
+              : kern.tsao_effectAoAtPixel(p, k);
+      store(r, k, out, x, y);
       taps += r.taps;
     }
     rowTaps[static_cast<std::size_t>(y)] = taps;

@@ -36,6 +36,18 @@ struct AoImages {
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out);
 
+// The converged GTAO reference's pattern: slices over the half turn at fixed angles, steps at
+// fixed offsets.
+struct GtaoPattern {
+  int slices = 16;
+  int steps = 8;
+};
+
+// GTAO at every pixel (shaders/shared/gtao.h), with the effect's slices and steps this frame or,
+// when `fixedPattern` is given, that pattern. Returns the depth taps taken.
+double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                   const GtaoPattern* fixedPattern, const AoImages& out);
+
 // Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch).
 void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image& tmp, Image& dst);
 

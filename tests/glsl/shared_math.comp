@@ -34,7 +34,8 @@ void main() {
   float mip = tsao_mipValue(csz, csz, csz, csz, csz, true);
   ivec2 src = tsao_mipSourceTexel(p);
   TsaoAoResult ao = tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
+  TsaoAoResult gtao = tsao_effectAoAtPixel(p, k);
   TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
   float b = tsao_blurAtPixel(p, ivec2(1, 0), 2, k);
-  imageStore(result, p, vec4(b + mip + float(src.x) + tsao_accumulationInput(ao, k), t.ao, float(tsao_bayer4(p)), 1.0f));
+  imageStore(result, p, vec4(b + mip + float(src.x) + tsao_accumulationInput(ao, k) + gtao.ao, t.ao, float(tsao_bayer4(p)), 1.0f));
 }

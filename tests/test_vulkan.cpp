@@ -170,6 +170,35 @@ TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
   }
 }
 
+// GTAO (estimator=gtao) draws the same slices and horizons on both backends, with and without
+// linear accumulation (where the power is applied after the blur), over frames whose slice
+// angles differ.
+TEST_F(Vulkan, ParityHoldsForGtao) {
+  harness::Scene scene = harness::builtinScene();
+  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  for (auto [slices, linear, power] : {std::tuple{1, true, 1.5f}, std::tuple{3, false, 1.0f}, std::tuple{1, false, 2.0f}}) {
+    Settings s;
+    s.estimator = Estimator::Gtao;
+    s.gtaoSlices = slices;
+    s.linearAccumulation = linear;
+    s.gtaoPower = power;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+    VulkanFrameResult gpu;
+    for (int f = 0; f < 9; ++f) {
+      source.render(f, kW, kH, gb);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+      if (f % 4 == 0) {
+        EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 2e-3) << "slices " << slices << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "slices " << slices << " frame " << f;
+      }
+    }
+  }
+}
+
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   harness::Scene scene = harness::builtinScene();

@@ -81,8 +81,10 @@ struct Settings {
   int gtaoSlices = 1;              // GTAO slices per pixel per frame; tapCount / (2 * slices)
                                    // steps on each side of a slice; [1, 16]
   float gtaoPower = 1.0f;          // GTAO: visibility^power (1: the estimate as is); [0.1, 10]
-  float gtaoFalloff = 0.615f;      // GTAO: share of the radius over which an occluder fades out
-                                   // toward the radius (XeGTAO's default); [0.01, 1]
+  float gtaoFalloff = 0.05f;       // GTAO: share of the radius over which an occluder fades out
+                                   // toward the radius; [0.01, 1]. Near the ray-traced truth's
+                                   // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
+                                   // corner scene (docs/DECISIONS.md, "GTAO")
 
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]

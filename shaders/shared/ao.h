@@ -123,6 +123,17 @@ struct TsaoAoResult {
   float taps;         // depth taps taken
 };
 
+// The output from the accumulated (and blurred) value: clamped to [0, 1]; for GTAO with
+// linear accumulation also raised to gtaoPower here, after the average, since a power of each
+// frame's noisy estimate would not average to the power of the mean.
+TSAO_FN float tsao_outputValue(float v, TSAO_IN(TsaoConstants) k) {
+  float o = tsao_saturate(v);
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_GTAO) && tsao_hasFlag(k.options.x, TSAO_OPT_LINEAR)) {
+    o = pow(max(o, 1e-6f), k.gtaoParams.z);
+  }
+  return o;
+}
+
 // What the temporal pass accumulates from this frame's AO: the unclamped value with
 // TSAO_OPT_LINEAR (docs/ALGORITHM.md, decision 4), SAO's clamped one otherwise.
 TSAO_FN float tsao_accumulationInput(TsaoAoResult r, TSAO_IN(TsaoConstants) k) {

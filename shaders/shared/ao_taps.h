@@ -124,9 +124,9 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
   float tapCount = float(2 * slices * steps);
   // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):
   // only the mean over slice angles is the visibility, so the temporal filter accumulates the
-  // unclamped value and the output is clamped (as SAO's with linearAccumulation).
-  visibility = pow(max(visibility / float(slices), 1e-6f), k.gtaoParams.z);
-  r.ao = tsao_saturate(visibility);
+  // unclamped value, and the output is clamped and raised to gtaoPower (tsao_outputValue).
+  visibility = visibility / float(slices);
+  r.ao = pow(max(tsao_saturate(visibility), 1e-6f), k.gtaoParams.z);
   r.linear = visibility;
   r.movingTaps = moving;
   r.meanMip = mipSum / tapCount;

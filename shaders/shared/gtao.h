@@ -15,7 +15,7 @@ TSAO_BEGIN
 
 // acos with the same float operations on every backend (GPU acos is loosely specified): the
 // degree-1 approximation of Lagarde (max error 1e-3 rad) refined by one Newton step on cos,
-// which brings it under 2e-6 rad.
+// which brings it under 2e-5 rad (the worst near |x| = 1, where acos is steepest).
 TSAO_FN float tsao_acos(float x) {
   float ax = min(abs(x), 1.0f);
   float r = (-0.156583f * ax + 1.5707963f) * sqrt(1.0f - ax);

@@ -3,6 +3,7 @@
 // 2R+1 taps mostly cached) and CSZ (4 B a tap); writes 2 B (x pass) or the output (y pass,
 // clamped to [0, 1], in the format TSAO_OUT_FORMAT).
 #include "frame.glsl"
+#include "shared/ao.h"
 #include "shared/blur.h"
 layout(set = 0, binding = 1, TSAO_SRC_FORMAT) uniform readonly image2D srcTex;
 layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;
@@ -20,7 +21,7 @@ void main() {
   }
   float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), pc.radius, k);
   if (TSAO_BLUR_AXIS == 1) {
-    v = tsao_saturate(v);
+    v = tsao_outputValue(v, k);
   }
   imageStore(dst, p, vec4(v));
 }

@@ -5,6 +5,7 @@
 // (clamped, TSAO_OUT_FORMAT). Same arithmetic as two separate passes: edge clamping maps onto
 // tile cells that hold the clamped texels.
 #include "frame.glsl"
+#include "shared/ao.h"
 #include "shared/blur.h"
 layout(set = 0, binding = 1, TSAO_SRC_FORMAT) uniform readonly image2D srcTex;  // .x: the AO to blur
 layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;             // CSZ atlas
@@ -50,6 +51,6 @@ void main() {
   gStage = 1;
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (!tsao_outside(p)) {
-    imageStore(dst, p, vec4(tsao_saturate(tsao_blurAtPixel(p, ivec2(0, 1), pc.radius, k))));
+    imageStore(dst, p, vec4(tsao_outputValue(tsao_blurAtPixel(p, ivec2(0, 1), pc.radius, k), k)));
   }
 }

@@ -176,7 +176,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
     r.ao.pixels = m.accumulated.pixels;
   }
   for (float& v : r.ao.pixels) {
-    v = std::clamp(v, 0.0f, 1.0f);
+    v = shader::tsao_outputValue(v, k);
   }
   r.times.blur = msSince(t);
 

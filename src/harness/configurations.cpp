@@ -9,6 +9,10 @@
 
 namespace tsao::harness {
 
+// The GTAO presets' power: between the corner scene's best converged value (1.25) and the
+// hall's temporal one (1.5); tuned on those two only (docs/DECISIONS.md, "GTAO").
+constexpr float kGtaoPresetPower = 1.25f;
+
 const std::vector<NamedConfig>& comparePresets() {
   static const std::vector<NamedConfig> presets = [] {
     std::vector<NamedConfig> p;
@@ -49,6 +53,22 @@ const std::vector<NamedConfig>& comparePresets() {
     add("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     add("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
     add("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
+    // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
+    // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
+    auto gtao = [](Settings& s) {
+      s.estimator = Estimator::Gtao;
+      s.sampleSequence = SampleSequence::Ign;
+      s.gtaoPower = kGtaoPresetPower;
+    };
+    add("gtao", gtao);
+    add("gtao-no-temporal", [&](Settings& s) {
+      gtao(s);
+      s.temporal = false;
+    });
+    add("gtao-halton-bayer", [&](Settings& s) {
+      gtao(s);
+      s.sampleSequence = SampleSequence::HaltonBayer;
+    });
     return p;
   }();
   return presets;

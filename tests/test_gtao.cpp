@@ -1,0 +1,122 @@
+// GTAO (estimator=gtao): the shared slice math against closed forms, and the estimator on a
+// scene against the ray-traced visibility it estimates.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "harness/gbuffer.h"
+#include "harness/lab_scenes.h"
+#include "harness/metrics.h"
+#include "shared/gtao.h"
+#include "tsao/cpu.h"
+
+namespace tsao {
+namespace {
+
+using shader::vec2;
+using shader::vec3;
+
+TEST(Gtao, AcosMatchesTheLibraryEverywhere) {
+  double worst = 0.0;
+  for (int i = 0; i <= 200000; ++i) {
+    const float x = -1.0f + static_cast<float>(i) / 100000.0f;
+    worst = std::max(worst, std::abs(static_cast<double>(shader::tsao_acos(x)) - std::acos(static_cast<double>(x))));
+  }
+  EXPECT_LT(worst, 2e-5);
+}
+
+// With no occluder (horizons at the tangent plane) the mean over a half turn of slices is 1
+// for any normal facing the viewer (one slice's value is not: a slice holding a tilted normal
+// counts for more than one across it). With a horizon straight up on both sides nothing is visible.
+TEST(Gtao, OpenHemisphereIsFullyVisibleAndAClosedOneIsNot) {
+  const vec3 viewVec(0.0f, 0.0f, 1.0f);
+  for (vec3 n : {vec3(0.0f, 0.0f, 1.0f), vec3(0.6f, 0.0f, 0.8f), vec3(0.3f, -0.5f, std::sqrt(0.66f))}) {
+    double mean = 0.0;
+    const int slices = 256;
+    for (int i = 0; i < slices; ++i) {
+      const float angle = (static_cast<float>(i) + 0.5f) / slices * std::numbers::pi_v<float>;
+      const shader::TsaoGtaoSlice s = shader::tsao_gtaoSlice(angle, viewVec, n);
+      mean += shader::tsao_gtaoSliceVisibility(s, shader::tsao_gtaoLowHorizons(s)) / slices;
+      EXPECT_NEAR(shader::tsao_gtaoSliceVisibility(s, vec2(1.0f, 1.0f)), 0.0f, 1e-4f);
+    }
+    EXPECT_NEAR(mean, 1.0, 2e-3) << "normal " << n.x << " " << n.y << " " << n.z;
+  }
+}
+
+// A normal facing the viewer, one side's horizon at elevation e (its angle from the view vector
+// pi/2 - e, cosine sin e): that side keeps the integral of cos t sin t up to pi/2 - e, cos^2(e)
+// / 2, of the open side's 1/2.
+TEST(Gtao, OneRaisedHorizonHidesItsCosineWeightedShare) {
+  const vec3 viewVec(0.0f, 0.0f, 1.0f);
+  const vec3 n(0.0f, 0.0f, 1.0f);
+  const shader::TsaoGtaoSlice s = shader::tsao_gtaoSlice(0.0f, viewVec, n);
+  for (float e : {0.0f, 0.3f, 0.7f, 1.2f}) {
+    const float v = shader::tsao_gtaoSliceVisibility(s, vec2(std::sin(e), 0.0f));
+    EXPECT_NEAR(v, 0.5f + 0.5f * std::cos(e) * std::cos(e), 1e-4f) << "elevation " << e;
+  }
+}
+
+// On the corner scene the converged GTAO estimate is close to the ray-traced visibility and
+// closer to it than SAO's converged obscurance is; open floor far from the walls is unoccluded.
+TEST(Gtao, ConvergedEstimateTracksTheRayTracedVisibility) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 320, 180, gb);
+  harness::TruthImages truth;
+  source.traceGroundTruth(gb, {1.0f, 512}, truth);
+  const auto mask = harness::geometryMask(gb.depth, 1.0f);
+
+  Settings gtao;
+  gtao.estimator = Estimator::Gtao;
+  Image gtaoRef;
+  ASSERT_TRUE(convergedReference(gtao, gb.inputs(false), 256, gtaoRef).ok());
+  Image saoRef;
+  ASSERT_TRUE(convergedReference(Settings{}, gb.inputs(false), 256, saoRef).ok());
+  const double gtaoError = harness::rmse(gtaoRef, truth.visibility, mask);
+  const double saoError = harness::rmse(saoRef, truth.visibility, mask);
+  RecordProperty("gtao_rmse", std::to_string(gtaoError));
+  RecordProperty("sao_rmse", std::to_string(saoError));
+  EXPECT_LT(gtaoError, 0.05);
+  EXPECT_LT(gtaoError, 0.6 * saoError);
+
+  // Unoccluded pixels (no ray hit anything): GTAO sees them as open.
+  double open = 0.0;
+  int openCount = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i] && truth.visibility.pixels[i] == 1.0f) {
+      open += gtaoRef.pixels[i];
+      ++openCount;
+    }
+  }
+  ASSERT_GT(openCount, 1000);
+  EXPECT_GT(open / openCount, 0.97);
+}
+
+// Six taps a frame (one slice of three steps a side) accumulated through time on a still view
+// reach the converged estimate: the slice angles cover the half turn evenly over frames and
+// the unclamped mean is what accumulates, so the history's error ends far below one frame's.
+TEST(Gtao, TemporalAccumulationConvergesToTheConvergedEstimate) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  Settings s;
+  s.estimator = Estimator::Gtao;
+  s.blur = false;
+  CpuEffect cpu;
+  Image ref;
+  double firstRaw = 0.0;
+  for (int f = 0; f < 48; ++f) {
+    source.render(f, 160, 90, gb);
+    ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+    if (f == 0) {
+      ASSERT_TRUE(convergedReference(s, gb.inputs(false), 256, ref).ok());
+      firstRaw = harness::rmse(cpu.result().rawAo, ref, harness::geometryMask(gb.depth, 1.0f));
+    }
+  }
+  const double accumulated = harness::rmse(cpu.result().ao, ref, harness::geometryMask(gb.depth, 1.0f));
+  EXPECT_GT(firstRaw, 0.05);
+  EXPECT_LT(accumulated, 0.35 * firstRaw);
+}
+
+}  // namespace
+}  // namespace tsao

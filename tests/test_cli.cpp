@@ -191,6 +191,27 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
 
+// Each estimator is scored against its own converged reference: GTAO's numbers are the same
+// compared alone and after SAO, and the truth (one for all) is the same in both.
+TEST(Cli, CompareScoresEachEstimatorAgainstItsOwnReference) {
+  fs::path mixed = freshDir("cli_compare_mixed");
+  fs::path alone = freshDir("cli_compare_gtao");
+  const std::string common = "compare --size 160x90 --frames 6 --truth-every 5 --no-images --no-html -q ";
+  CliRun r = runTsao(common + "--presets seed,gtao --out " + mixed.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = runTsao(common + "--presets gtao,gtao-no-temporal --out " + alone.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json m = readJson(mixed / "compare.json");
+  const nlohmann::json a = readJson(alone / "compare.json");
+  ASSERT_EQ(m["configs"][1]["name"], "gtao");
+  ASSERT_EQ(a["configs"][0]["name"], "gtao");
+  for (const char* key : {"rmse_converged", "rmse_raw_converged", "rmse_raytraced_visibility", "flicker", "ghosting"}) {
+    EXPECT_EQ(m["configs"][1]["summary"][key], a["configs"][0]["summary"][key]) << key;
+  }
+  // SAO against GTAO's reference would be far off; against its own it is not.
+  EXPECT_LT(m["configs"][0]["summary"]["rmse_converged"].get<double>(), 0.08);
+}
+
 TEST(Cli, LabScenesRunByName) {
   fs::path out = freshDir("cli_lab");
   CliRun r = runTsao("compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "

@@ -103,7 +103,7 @@ Status checkRunOptions(const RunOptions& o) {
     const Settings& a = o.configs[i].settings;
     const Settings& first = o.configs.front().settings;
     if (a.radius != first.radius || a.intensity != first.intensity || a.bias != first.bias) {
-      // The references and the truth are computed once, with the first configuration's estimator.
+      // The truth is traced once, and each estimator's converged reference once (RunMetrics).
       return Status::error(
           fmt::format("configuration '{}': radius, intensity and bias must be the same in every "
                       "configuration of a comparison (they define the references)",
@@ -157,7 +157,11 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   if (Status st = startConfigurations(o, runs); !st) {
     return fail(st);
   }
-  RunMetrics metrics(o, source, runs.front()->config.settings);
+  std::vector<Settings> settings;
+  for (const auto& run : runs) {
+    settings.push_back(run->config.settings);
+  }
+  RunMetrics metrics(o, source, settings);
   Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", source.name(), o.width, o.height, runs.size(),
                                 runs.size() == 1 ? "" : "s"),
                     o.frames, o.progress);
@@ -174,12 +178,13 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
       return fail(st);
     }
     // Every configuration on the same frame, each scored.
-    for (auto& run : runs) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      ConfigRun& run = *runs[i];
       bool timed = false;
-      if (Status st = run->effect.render(gb, timed); !st) {
-        return fail(Status::error(fmt::format("frame {} ({}): {}", f, run->config.name, st.message())));
+      if (Status st = run.effect.render(gb, timed); !st) {
+        return fail(Status::error(fmt::format("frame {} ({}): {}", f, run.config.name, st.message())));
       }
-      run->perFrame.push_back(metrics.score(run->effect.result(), timed, run->previousAo, run->convergence));
+      run.perFrame.push_back(metrics.score(i, run.effect.result(), timed, run.previousAo, run.convergence));
     }
     // The first configuration's images.
     if (Status st = outputs.frame(gb, runs.front()->effect.result(), metrics); !st) {

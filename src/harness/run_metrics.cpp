@@ -40,12 +40,26 @@ nlohmann::json passTimes(const PassTimes& t) {
 
 }  // namespace
 
-RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const Settings& primary)
-    : options_(options),
-      source_(source),
-      primary_(primary),
-      history_(primary.radius),
-      firstScored_(options.frames > 8 ? 8 : 0) {}
+bool sameReference(const Settings& a, const Settings& b) {
+  if (a.estimator != b.estimator) {
+    return false;
+  }
+  return a.estimator != Estimator::Gtao || (a.gtaoPower == b.gtaoPower && a.gtaoFalloff == b.gtaoFalloff);
+}
+
+RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs)
+    : options_(options), source_(source), primary_(configs.at(0)), firstScored_(options.frames > 8 ? 8 : 0) {
+  for (const Settings& c : configs) {
+    std::size_t t = 0;
+    while (t < tracks_.size() && !sameReference(tracks_[t].settings, c)) {
+      ++t;
+    }
+    if (t == tracks_.size()) {
+      tracks_.push_back(Track{c, MetricHistory(c.radius), Image(), nullptr, nullptr});
+    }
+    trackOf_.push_back(t);
+  }
+}
 
 Status RunMetrics::prepare(int f, const GBuffer& gb) {
   const RunOptions& o = options_;
@@ -58,8 +72,10 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   scored_ = f % o.referenceEvery == 0 || f == o.frames - 1;
   if (scored_) {
     const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
-    if (Status st = convergedReference(primary_, in, o.referenceTaps, reference_); !st) {
-      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+    for (Track& t : tracks_) {
+      if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
+        return Status::error(fmt::format("frame {}: {}", f, st.message()));
+      }
     }
   }
   traced_ = source_.hasScene() && o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
@@ -78,37 +94,42 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     truthNoise_.push_back(n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)));
   }
   // Flicker, ghosting and disocclusion follow surfaces through consecutive references.
-  masks_ = nullptr;
-  previous_ = nullptr;
-  if (o.referenceEvery == 1) {
-    masks_ = &history_.push(metricFrameOf(gb, reference_, source_.hasScene()));
-    previous_ = history_.previous();
+  for (Track& t : tracks_) {
+    t.masks = nullptr;
+    t.previous = nullptr;
+    if (o.referenceEvery == 1) {
+      t.masks = &t.history.push(metricFrameOf(gb, t.reference, source_.hasScene()));
+      t.previous = t.history.previous();
+    }
   }
   return {};
 }
 
-nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& previousAo,
+nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bool timed, Image& previousAo,
                                  ConvergenceCurve& convergence) const {
+  const Track& track = tracks_.at(trackOf_.at(config));
+  const Image& reference = track.reference;
+  const FrameMasks* masks = track.masks;
   std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc;
   if (scored_) {
-    eOut = rmse(r.ao, reference_, geometry_);
-    eRaw = rmse(r.rawAo, reference_, geometry_);
+    eOut = rmse(r.ao, reference, geometry_);
+    eRaw = rmse(r.rawAo, reference, geometry_);
   }
   if (traced_) {
     eTruth = rmse(r.ao, truth_.obscurance, geometry_);
     eTruthVis = rmse(r.ao, truth_.visibility, geometry_);
   }
-  if (masks_ != nullptr) {
-    if (previous_ != nullptr && !previousAo.pixels.empty()) {
-      eFlicker = flicker(r.ao, previousAo, reference_, previous_->reference, masks_->previous);
+  if (masks != nullptr) {
+    if (track.previous != nullptr && !previousAo.pixels.empty()) {
+      eFlicker = flicker(r.ao, previousAo, reference, track.previous->reference, masks->previous);
     }
-    eGhost = maskedRmse(r.ao, reference_, masks_->ghost);
-    eDisocc = maskedRmse(r.ao, reference_, masks_->disoccluded);
+    eGhost = maskedRmse(r.ao, reference, masks->ghost);
+    eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
     previousAo = r.ao;
     if (cut_) {
       convergence.startShot();
     }
-    convergence.add(r.ao, reference_, *masks_);
+    convergence.add(r.ao, reference, *masks);
   }
   return {{"frame", frame_},
           {"cut", cut_},
@@ -120,8 +141,8 @@ nlohmann::json RunMetrics::score(const CpuFrameResult& r, bool timed, Image& pre
           {"flicker", orNull(eFlicker)},
           {"ghosting", orNull(eGhost)},
           {"disocclusion_error", orNull(eDisocc)},
-          {"ghost_pixels", masks_ ? nlohmann::json(masks_->ghostPixels) : nlohmann::json(nullptr)},
-          {"disoccluded_pixels", masks_ ? nlohmann::json(masks_->disoccludedPixels) : nlohmann::json(nullptr)},
+          {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
+          {"disoccluded_pixels", masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
           {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
           {"ms", timed ? nlohmann::json(r.times.total) : nlohmann::json(nullptr)},
           {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}};

@@ -16,10 +16,17 @@
 
 namespace tsao::harness {
 
+// Whether two configurations' converged references are the same image: the same estimator and,
+// for GTAO, the same power and falloff (radius, intensity and bias are shared by every
+// configuration of a run: checkRunOptions).
+bool sameReference(const Settings& a, const Settings& b);
+
 class RunMetrics {
  public:
-  // `primary`: the settings whose radius, intensity and bias define the references.
-  RunMetrics(const RunOptions& options, FrameSource& source, const Settings& primary);
+  // `configs`: every configuration's settings, in the order score() is given them; the first
+  // one's radius defines the truth. Configurations whose converged references differ
+  // (sameReference) are each scored against their own, with their own masks.
+  RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs);
 
   // Computes frame `f`'s references and masks from its G-buffer.
   Status prepare(int f, const GBuffer& gb);
@@ -27,7 +34,8 @@ class RunMetrics {
   // One configuration's record for the prepared frame; `previousAo` is that configuration's
   // output of the frame before (empty at the start), updated here, and `convergence` its
   // error by pixel age, to which the frame is added.
-  nlohmann::json score(const CpuFrameResult& r, bool timed, Image& previousAo, ConvergenceCurve& convergence) const;
+  nlohmann::json score(std::size_t config, const CpuFrameResult& r, bool timed, Image& previousAo,
+                       ConvergenceCurve& convergence) const;
 
   // A configuration's summary from its per-frame records (means from `firstScored()` on) and
   // its convergence curve.
@@ -36,7 +44,7 @@ class RunMetrics {
   bool scored() const { return scored_; }  // this frame has a converged reference
   bool traced() const { return traced_; }  // this frame has ray-traced truth
   bool tracesTruth() const { return source_.hasScene() && options_.truthEvery > 0; }  // some frames will
-  const Image& reference() const { return reference_; }
+  const Image& reference() const { return tracks_.front().reference; }  // the first configuration's
   const TruthImages& truth() const { return truth_; }
   int frame() const { return frame_; }
   int firstScored() const { return firstScored_; }
@@ -46,17 +54,23 @@ class RunMetrics {
  private:
   const RunOptions& options_;
   FrameSource& source_;
+  // One converged reference and the masks that follow it through time.
+  struct Track {
+    Settings settings;
+    MetricHistory history;
+    Image reference;
+    const FrameMasks* masks = nullptr;
+    const MetricFrame* previous = nullptr;
+  };
   Settings primary_;
-  MetricHistory history_;
+  std::vector<Track> tracks_;
+  std::vector<std::size_t> trackOf_;  // by configuration
   int firstScored_;
   int frame_ = -1;
   bool cut_ = false;
   bool scored_ = false;
   bool traced_ = false;
-  Image reference_;
   TruthImages truth_;
-  const FrameMasks* masks_ = nullptr;
-  const MetricFrame* previous_ = nullptr;
   std::vector<std::uint8_t> geometry_;
   std::vector<double> truthNoise_;
 };

@@ -92,4 +92,37 @@ TEST(TemporalBlend, BlendsTowardHistoryBySimilarity) {
   EXPECT_NEAR(t.similarity, 0.1f, 1e-6f);
 }
 
+// With the history's frame count, a still pixel's output is the plain mean of its frames until
+// it holds 1 / (1 - LOW) of them, then the exponential average at LOW; a disoccluded pixel
+// starts over. Without it the weight is LOW from the second frame on.
+TEST(HistoryConfidence, AStillPixelAveragesItsFirstFramesEquallyThenKeepsLow) {
+  const int all = TSAO_OPT_DEPTH_TERM | TSAO_OPT_VELOCITY_TERM | TSAO_OPT_SAMPLES_TERM | TSAO_OPT_SAMPLES_MAX;
+  for (bool confidence : {true, false}) {
+    TsaoConstants k = temporalConstants(all | (confidence ? TSAO_OPT_CONFIDENCE : 0));
+    float history = 0.0f;
+    float count = 0.0f;
+    double sum = 0.0;
+    for (int f = 0; f < 30; ++f) {
+      const float current = (f % 3 == 0) ? 0.3f : 0.6f + 0.01f * static_cast<float>(f);
+      sum += current;
+      const bool valid = f > 0;
+      TsaoTemporalTerms t = tsao_temporalBlend(current, 0.0f, 4.0f, 4.0f, history, 0.0f, 0.0f, valid, k);
+      t = tsao_historyConfidence(t, current, history, valid ? count : 0.0f, k);
+      EXPECT_EQ(t.count, static_cast<float>(f + 1));
+      if (confidence && f < 9) {
+        EXPECT_NEAR(t.ao, sum / (f + 1), 1e-5) << "frame " << f;
+        EXPECT_NEAR(t.similarity, f / (f + 1.0f), 1e-6f);
+      } else {
+        EXPECT_FLOAT_EQ(t.similarity, f == 0 ? 0.0f : 0.9f) << "frame " << f;
+      }
+      history = t.ao;
+      count = t.count;
+    }
+    // Disoccluded (the stored distance is another surface's): the count starts over.
+    TsaoTemporalTerms t = tsao_temporalBlend(0.5f, 0.0f, 4.0f, 16.0f, history, 0.0f, 0.0f, true, k);
+    t = tsao_historyConfidence(t, 0.5f, history, count, k);
+    EXPECT_LT(t.count, 1.2f);
+  }
+}
+
 }  // namespace

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "harness/gbuffer.h"
+#include "harness/lab_scenes.h"
 #include "harness/scene.h"
 #include "harness/vulkan_device.h"
 #include "harness/vulkan_effect.h"
@@ -141,6 +142,28 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
     ASSERT_TRUE(st.ok()) << st.message();
     EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 1e-3) << "frame " << f;
     EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "frame " << f;
+  }
+}
+
+// The local-rejection choices (moving taps in range, the samples term's disocclusion, the
+// history's frame count) agree on both backends over frames where a ball rolls past a wall.
+TEST_F(Vulkan, ParityHoldsForTheLocalRejectionChoices) {
+  harness::GBufferSource source(harness::rollingBallScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  Settings s;
+  s.movingSamplesInRange = true;
+  s.samplesHistoryDisocclusion = true;
+  s.historyConfidence = true;
+  CpuEffect cpu;
+  std::unique_ptr<harness::VulkanEffect> fresh;
+  ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+  VulkanFrameResult gpu;
+  for (int f = 0; f < 12; ++f) {
+    source.render(f, kW, kH, gb);
+    ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+    ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+    EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "frame " << f;
+    EXPECT_LT(diff(gpu.similarity, cpu.result().similarity).max, 5e-3) << "frame " << f;
   }
 }
 

@@ -195,14 +195,15 @@ std::string number(const nlohmann::json& v, const char* format = "{:.4f}") {
 }
 
 void printComparison(const nlohmann::json& comparison) {
-  fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", "configuration", "taps/px", "ms/frame",
-             "rmse_conv", "rmse_rt", "flicker", "ghosting", "disocc", "conv");
+  fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", "configuration", "taps/px",
+             "ms/frame", "rmse_conv", "rmse_rt", "rmse_vis", "flicker", "ghosting", "disocc", "far_err", "conv");
   for (const auto& c : comparison["configs"]) {
     const auto& s = c["summary"];
-    fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", c["name"].get<std::string>(),
+    fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", c["name"].get<std::string>(),
                number(s["taps_per_pixel"], "{:.2f}"), number(s["ms_per_frame"], "{:.2f}"), number(s["rmse_converged"]),
-               number(s["rmse_raytraced"]), number(s["flicker"]), number(s["ghosting"]),
-               number(s["disocclusion_error"]), number(s["convergence_frames"], "{:.1f}"));
+               number(s["rmse_raytraced"]), number(s["rmse_raytraced_visibility"]), number(s["flicker"]),
+               number(s["ghosting"]), number(s["disocclusion_error"]), number(s["far_error"]),
+               number(s["convergence_frames"], "{:.1f}"));
   }
 }
 
@@ -243,6 +244,10 @@ int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
              number(s["rmse_raytraced_visibility"]));
   fmt::print("  flicker {}, ghosting {}, disocclusion error {}, convergence frames {}\n", number(s["flicker"]),
              number(s["ghosting"]), number(s["disocclusion_error"]), number(s["convergence_frames"], "{:.1f}"));
+  if (!s["far_error"].is_null()) {
+    fmt::print("  far from movers         error {}, history weight {}\n", number(s["far_error"]),
+               number(s["far_history_weight"], "{:.3f}"));
+  }
   fmt::print("  report                  {}\n", (o.out / "report.json").string());
   if (o.writeHtml) {
     fmt::print("  report page             {}\n", (o.out / "report.html").string());
@@ -292,7 +297,7 @@ int printInfo(int chosen) {
 // --scene, --shot and --capture: where a run's frames come from.
 void addSource(CLI::App* app, CommonArgs& a, bool withCapture) {
   app->add_option("--scene", a.scene,
-                  "built-in scene (hall, corner, rolling-ball, disocclusion) or a glTF 2.0 file (.gltf, .glb); "
+                  "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF 2.0 file (.gltf, .glb); "
                   "default: hall");
   app->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera, cuts, frames, props, movers, scale");
   if (withCapture) {

@@ -97,6 +97,17 @@ TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
   return vec2(turn - floor(turn), offset);
 }
 
+// Whether a tap counts toward num_moving_samples: it read a moving texel and, with
+// TSAO_OPT_MOVING_IN_RANGE, its point lies within the radius of the pixel's (the only taps
+// that can occlude it; a mover far in front of the pixel's surface cannot).
+TSAO_FN bool tsao_tapCountsAsMoving(float csz, vec3 c, vec3 q, TSAO_IN(TsaoConstants) k) {
+  if (!tsao_cszMoving(csz)) {
+    return false;
+  }
+  vec3 v = q - c;
+  return !tsao_hasFlag(k.options.x, TSAO_OPT_MOVING_IN_RANGE) || dot(v, v) < k.aoParams.y;
+}
+
 // SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.
 // floor(log2(x)) is the float's unbiased exponent for x >= 1 (read from its bits: the same on
 // CPU and GPU, and vectorizable); radii below one pixel read level 0.

@@ -20,7 +20,7 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
   vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
   TsaoAoState r;
   r.sum = s.sum + tsao_tapContribution(c, n, q, k.aoParams.y, k.aoParams.z);
-  r.moving = s.moving + (tsao_cszMoving(csz) ? 1.0f : 0.0f);
+  r.moving = s.moving + (tsao_tapCountsAsMoving(csz, c, q, k) ? 1.0f : 0.0f);
   r.mipSum = s.mipSum + float(mip);
   // Incremental rotation: one cos/sin per pixel (the pattern's), a complex multiply per tap.
   r.dir = vec2(s.dir.x * step.x - s.dir.y * step.y, s.dir.x * step.y + s.dir.y * step.x);
@@ -115,7 +115,7 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
         } else {
           horizon.y = max(horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
         }
-        moving += tsao_cszMoving(csz) ? 1.0f : 0.0f;
+        moving += tsao_tapCountsAsMoving(csz, px.c, q, k) ? 1.0f : 0.0f;
         mipSum += float(mip);
       }
     }

@@ -24,6 +24,9 @@ TSAO_CONST int TSAO_OPT_LINEAR = 2048;        // accumulate 1 - obscurance uncla
 TSAO_CONST int TSAO_OPT_MASK_INPUT = 4096;    // the moving bit comes from the input mask
 TSAO_CONST int TSAO_OPT_TEMPORAL = 8192;      // temporal accumulation enabled
 TSAO_CONST int TSAO_OPT_GTAO = 16384;         // the GTAO estimator instead of SAO's
+TSAO_CONST int TSAO_OPT_MOVING_IN_RANGE = 32768;  // count only moving taps within the radius
+TSAO_CONST int TSAO_OPT_SAMPLES_DISOCCLUSION = 65536;  // the stored samples term is weighted by the disocclusion term
+TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the frames it holds (running mean first)
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;

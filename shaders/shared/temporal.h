@@ -56,6 +56,7 @@ struct TsaoTemporalTerms {
   float samplesSim;
   float similarity;  // history weight of the exponential moving average
   float ao;          // lerp(current, history, similarity)
+  float count;       // frames the new history holds (tsao_historyConfidence)
 };
 
 // Everything one pixel's reprojection decides. `historyValid`: the reprojected position is on
@@ -77,6 +78,9 @@ TSAO_FN TsaoTemporalTerms tsao_temporalBlend(float currentAo, float movingTaps, 
     current = tsao_currentSamplesTerm(movingTaps, k.samplesParams.x, low, k.samplesParams.y);
   }
   float prev = historyValid ? prevSamples : 0.0f;
+  if (tsao_hasFlag(o, TSAO_OPT_SAMPLES_DISOCCLUSION)) {
+    prev *= t.depthSim;  // the stored term belongs to the surface the history came from
+  }
   t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_hasFlag(o, TSAO_OPT_SAMPLES_MAX));
   t.similarity = tsao_combineSimilarity(t.depthSim, t.velocitySim, t.samplesSim, low, high,
                                         tsao_hasFlag(o, TSAO_OPT_COMBINE_PRINTED));
@@ -84,6 +88,23 @@ TSAO_FN TsaoTemporalTerms tsao_temporalBlend(float currentAo, float movingTaps, 
     t.similarity = 0.0f;
   }
   t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
+  t.count = 1.0f;
+  return t;
+}
+
+// The history's frame count: `historyCount` frames held, discounted by how far the similarity
+// trusts it (similarity / LOW), plus this frame; at most 255. With TSAO_OPT_CONFIDENCE the
+// weight is also capped at m / (m + 1) for a discounted count m, so a new surface averages its
+// first frames equally (1/2, 2/3, ...) instead of keeping its first frame's noise at LOW^n.
+TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float currentAo, float historyAo,
+                                                 float historyCount, TSAO_IN(TsaoConstants) k) {
+  float low = k.temporalParams.z;
+  float m = low > 0.0f ? historyCount * min(t.similarity / low, 1.0f) : 0.0f;
+  t.count = min(m + 1.0f, 255.0f);
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_CONFIDENCE)) {
+    t.similarity = min(t.similarity, m / (m + 1.0f));
+    t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
+  }
   return t;
 }
 

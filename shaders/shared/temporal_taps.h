@@ -4,7 +4,7 @@
 //   vec2 tsao_loadCurrent(ivec2 p)   -- (this frame's AO, moving taps)
 //   float tsao_loadCurrentZ(ivec2 p) -- this frame's camera distance
 //   vec2 tsao_loadMotion(ivec2 p)    -- motion vector, uv_prev = uv + mv
-//   vec2 tsao_loadHistory(ivec2 p)   -- previous (AO, samples term)
+//   vec3 tsao_loadHistory(ivec2 p)   -- previous (AO, samples term, frame count)
 //   float tsao_loadPrevZ(ivec2 p)    -- previous camera distance
 
 // Bilinear history AO at a pixel position (centres at +0.5), edge-clamped, from four texels.
@@ -38,7 +38,8 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
   // Loaded unconditionally (the positions are clamped), then selected.
   float loadedZ = tsao_loadPrevZ(pp);
-  float loadedSamples = tsao_loadHistory(pp).y;
+  vec3 loaded = tsao_loadHistory(pp);
+  float loadedSamples = loaded.y;
   float loadedAo = tsao_historyBilinear(prevPos, k);
   float prevZ = valid ? loadedZ : 1.0f;
   float prevSamples = valid ? loadedSamples : 0.0f;
@@ -49,6 +50,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
                     k.viewToPrevView[3].z;
   float speed = length(vec2(mv.x * size.x, mv.y * size.y));
   TsaoTemporalTerms t = tsao_temporalBlend(cur.x, cur.y, -prevViewZ, prevZ, historyAo, prevSamples, speed, valid, k);
+  t = tsao_historyConfidence(t, cur.x, historyAo, valid ? loaded.z : 0.0f, k);
   t.depthSim = (!valid && useHistory) ? 0.0f : t.depthSim;
   bool passThrough = !temporal;
   t.depthSim = passThrough ? 1.0f : t.depthSim;
@@ -56,10 +58,12 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   t.samplesSim = passThrough ? 0.0f : t.samplesSim;
   t.similarity = passThrough ? 0.0f : t.similarity;
   t.ao = passThrough ? cur.x : t.ao;
+  t.count = passThrough ? 0.0f : t.count;
   t.depthSim = background ? 0.0f : t.depthSim;
   t.velocitySim = background ? 0.0f : t.velocitySim;
   t.samplesSim = background ? 0.0f : t.samplesSim;
   t.similarity = background ? 0.0f : t.similarity;
   t.ao = background ? 1.0f : t.ao;
+  t.count = background ? 0.0f : t.count;
   return t;
 }

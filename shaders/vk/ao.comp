@@ -29,16 +29,16 @@ vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, p, 0).xyz; }
 
 #ifdef TSAO_FUSED_TEMPORAL
 layout(set = 0, binding = 5) uniform sampler2D motionTex;
-layout(set = 0, binding = 6, rg16f) uniform readonly image2D historyTex;
+layout(set = 0, binding = 6, rgba16f) uniform readonly image2D historyTex;
 layout(set = 0, binding = 7, r32f) uniform readonly image2D prevCszTex;
-layout(set = 0, binding = 8, rg16f) uniform writeonly image2D historyOut;
+layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D termsOut;
 
 vec2 gCurrent;  // this pixel's (accumulation input, moving taps), just computed
 vec2 tsao_loadCurrent(ivec2 p) { return gCurrent; }
 float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }  // level 0 sits at the origin
 vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
-vec2 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xy; }
+vec3 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xyz; }
 float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
 
 #include "shared/temporal_taps.h"
@@ -58,7 +58,7 @@ void main() {
 #ifdef TSAO_FUSED_TEMPORAL
     gCurrent = raw.xy;
     TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
-    imageStore(historyOut, p, vec4(t.ao, t.samplesSim, 0.0f, 0.0f));
+    imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
     if (pc.writeDebug != 0u) {
       imageStore(aoOut, p, raw);
       imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));

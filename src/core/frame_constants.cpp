@@ -152,6 +152,9 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= shape.maskGiven ? shader::TSAO_OPT_MASK_INPUT : 0;
   o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
   o |= s.estimator == Estimator::Gtao ? shader::TSAO_OPT_GTAO : 0;
+  o |= s.movingSamplesInRange ? shader::TSAO_OPT_MOVING_IN_RANGE : 0;
+  o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
+  o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
 
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.

@@ -34,6 +34,8 @@ struct CpuEffect::Impl {
   // History: the previous frame's AO, samples term and camera distance.
   Image historyAo;
   Image historySamples;
+  Image historyCount;  // frames each pixel's history holds
+  Image count;         // this frame's, stored as historyCount
   Image historyZ;
   bool haveHistory = false;
   std::uint64_t lastFrameIndex = 0;
@@ -41,14 +43,14 @@ struct CpuEffect::Impl {
   void allocate(int w, int h, int mipLevels) {
     for (Image* im : {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
                       &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
-                      &result.mipLevel, &linearAo, &accumulated, &blurTmp}) {
+                      &result.mipLevel, &linearAo, &accumulated, &blurTmp, &count}) {
       if (im->width != w || im->height != h) {
         im->resize(w, h);
       }
     }
     // The history exists at every size (zeros until a frame is stored): the temporal step reads
     // it unconditionally and selects, so it must be addressable even when not valid.
-    for (Image* im : {&historyAo, &historySamples, &historyZ}) {
+    for (Image* im : {&historyAo, &historySamples, &historyCount, &historyZ}) {
       if (im->width != w || im->height != h) {
         im->resize(w, h);
       }
@@ -73,13 +75,14 @@ struct CpuEffect::Impl {
     kernel.motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
     kernel.historyAoData = historyAo.pixels.data();
     kernel.historySamplesData = historySamples.pixels.data();
+    kernel.historyCountData = historyCount.pixels.data();
     kernel.historyZData = historyZ.pixels.data();
     kernel.width = k.size.x;
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
       temporalRow(kernel, k, y, k.size.x, accumulated.pixels.data() + row, result.samplesSimilarity.pixels.data() + row,
                   result.depthSimilarity.pixels.data() + row, result.velocitySimilarity.pixels.data() + row,
-                  result.similarity.pixels.data() + row);
+                  result.similarity.pixels.data() + row, count.pixels.data() + row);
     });
   }
 
@@ -87,7 +90,7 @@ struct CpuEffect::Impl {
   // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp).
   __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k, int y, int w,
                           float* __restrict ao, float* __restrict samples, float* __restrict depthSim,
-                          float* __restrict velocitySim, float* __restrict similarity) {
+                          float* __restrict velocitySim, float* __restrict similarity, float* __restrict count) {
     shader::TemporalKernel kern = kern0;
 #pragma omp simd
     for (int x = 0; x < w; ++x) {
@@ -97,6 +100,7 @@ struct CpuEffect::Impl {
       depthSim[x] = t.depthSim;
       velocitySim[x] = t.velocitySim;
       similarity[x] = t.similarity;
+      count[x] = t.count;
     }
   }
 
@@ -104,6 +108,7 @@ struct CpuEffect::Impl {
     const Image& ao = s.blurHistory ? result.ao : accumulated;
     historyAo = ao;
     historySamples = result.samplesSimilarity;
+    historyCount = count;
     const Image& csz = levels[0];
     historyZ.resize(csz.width, csz.height);
     for (std::size_t i = 0; i < csz.pixels.size(); ++i) {

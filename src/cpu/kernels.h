@@ -58,6 +58,7 @@ struct TemporalKernel {
   int motionStride = 0;
   const float* historyAoData = nullptr;
   const float* historySamplesData = nullptr;
+  const float* historyCountData = nullptr;
   const float* historyZData = nullptr;
   int width = 0;
 
@@ -71,9 +72,9 @@ struct TemporalKernel {
     const float* m = &motionData[p.y * motionStride + p.x].x;
     return vec2(m[0], m[1]);
   }
-  vec2 tsao_loadHistory(ivec2 p) const {
+  vec3 tsao_loadHistory(ivec2 p) const {
     const int i = p.y * width + p.x;
-    return vec2(historyAoData[i], historySamplesData[i]);
+    return vec3(historyAoData[i], historySamplesData[i], historyCountData[i]);
   }
   float tsao_loadPrevZ(ivec2 p) const { return historyZData[p.y * width + p.x]; }
 

@@ -196,7 +196,7 @@ Scene builtinScene() {
   return s;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion"}; }
+std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass"}; }
 
 Scene builtinScene(const std::string& name) {
   if (name == "corner") {
@@ -207,6 +207,9 @@ Scene builtinScene(const std::string& name) {
   }
   if (name == "disocclusion") {
     return disocclusionScene();
+  }
+  if (name == "close-pass") {
+    return closePassScene();
   }
   return builtinScene();
 }

@@ -53,6 +53,22 @@ const std::vector<NamedConfig>& comparePresets() {
     add("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     add("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
     add("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
+    // Rejection kept local to where the history is wrong, and the history's frame count
+    // (docs/ALGORITHM.md, decisions 8-10).
+    add("seed-moving-in-range", [](Settings& s) { s.movingSamplesInRange = true; });
+    add("seed-samples-disocclusion", [](Settings& s) { s.samplesHistoryDisocclusion = true; });
+    add("seed-confidence", [](Settings& s) { s.historyConfidence = true; });
+    add("seed-local", [](Settings& s) {
+      s.movingSamplesInRange = true;
+      s.samplesHistoryDisocclusion = true;
+      s.historyConfidence = true;
+    });
+    add("seed-local-ign", [](Settings& s) {
+      s.movingSamplesInRange = true;
+      s.samplesHistoryDisocclusion = true;
+      s.historyConfidence = true;
+      s.sampleSequence = SampleSequence::Ign;
+    });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
     // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
     auto gtao = [](Settings& s) {

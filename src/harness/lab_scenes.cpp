@@ -48,4 +48,21 @@ Scene disocclusionScene() {
   return s;
 }
 
+Scene closePassScene() {
+  Scene s = cornerScene();
+  s.name = "close-pass";
+  const CameraPose pose = s.camera(0);
+  const glm::vec3 forward = glm::normalize(pose.target - pose.eye);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f)));
+  const glm::vec3 centre = pose.eye + 1.2f * forward;
+  MovingObject ball;
+  ball.name = "ball";
+  ball.mesh.addSphere({0.0f, 0.0f, 0.0f}, 0.25f);
+  ball.transform = [centre, right](double t) {
+    return glm::translate(glm::mat4(1.0f), centre + right * (-1.8f + 1.7f * static_cast<float>(t)));
+  };
+  s.movers.push_back(std::move(ball));
+  return s;
+}
+
 }  // namespace tsao::harness

@@ -13,6 +13,10 @@ Scene cornerScene();
 Scene rollingBallScene();
 // cornerScene with a crate in front of the back wall for frames 0-9, gone from frame 10 on.
 Scene disocclusionScene();
+// cornerScene with a ball (r 0.25 m) crossing the view 1.2 m in front of the camera at
+// 1.7 m/s, in view from about frame 10 to 55: a mover close to the camera, far in front of
+// the walls, whose taps touch most of the frame but whose occlusion reaches none of it.
+Scene closePassScene();
 
 }  // namespace tsao::harness
 

@@ -150,9 +150,9 @@ std::int32_t Reprojector::locateByMotion(std::size_t pixel) const {
 MetricHistory::MetricHistory(float effectRadius, int window, float threshold)
     : effectRadius_(effectRadius), window_(window), threshold_(threshold) {}
 
-bool MetricHistory::nearMover(const glm::vec3& p, const MetricFrame& f) const {
+bool MetricHistory::nearMover(const glm::vec3& p, const MetricFrame& f, float margin) const {
   for (const glm::vec4& s : f.moverSpheres) {
-    if (glm::length(p - glm::vec3(s)) < s.w + effectRadius_) {
+    if (glm::length(p - glm::vec3(s)) < s.w + margin) {
       return true;
     }
   }
@@ -213,17 +213,32 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
         }
         if (now.object[i] == 0 && m.ghost[i] == 0 &&
             std::abs(now.reference.pixels[i] - past.reference.pixels[static_cast<std::size_t>(q)]) > threshold_ &&
-            (nearMover(now.position[i], now) || nearMover(now.position[i], past))) {
+            (nearMover(now.position[i], now, effectRadius_) || nearMover(now.position[i], past, effectRadius_))) {
           m.ghost[i] = 1;
         }
       }
     });
   }
+  m.farFromMovers.assign(n, 0);
+  if (!now.moverSpheres.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.geometry[i] == 0 || now.object[i] != 0 || m.ghost[i] != 0 || m.disoccluded[i] != 0) {
+        continue;
+      }
+      bool far = true;
+      for (const MetricFrame& f : frames_) {
+        far = far && !nearMover(now.position[i], f, 2.0f * effectRadius_);
+      }
+      m.farFromMovers[i] = far ? 1 : 0;
+    }
+  }
   m.ghostPixels = 0;
   m.disoccludedPixels = 0;
+  m.farPixels = 0;
   for (std::size_t i = 0; i < n; ++i) {
     m.ghostPixels += m.ghost[i];
     m.disoccludedPixels += m.disoccluded[i];
+    m.farPixels += m.farFromMovers[i];
   }
   // Ages follow the previous-frame pixel: the previous frame's age there, plus one.
   std::vector<std::uint16_t> age(n, kBackgroundAge);

@@ -87,8 +87,15 @@ struct FrameMasks {
   // (frame 0, a cut, or not visible in the previous frame), +1 each frame it stays visible.
   // kBackgroundAge on background.
   std::vector<std::uint16_t> age;
+  // Static surface out of every mover's reach: more than twice the effect radius from each
+  // mover's bounding sphere in this frame and in each frame of the window, and neither ghost
+  // nor disoccluded. Its history is as good as a still scene's, so history rejected there is
+  // rejected for nothing. Empty (no pixel) in frames without movers and in captures, which
+  // have no mover spheres.
+  std::vector<std::uint8_t> farFromMovers;
   std::size_t ghostPixels = 0;
   std::size_t disoccludedPixels = 0;
+  std::size_t farPixels = 0;
 };
 
 constexpr std::uint16_t kBackgroundAge = 0xFFFF;
@@ -105,7 +112,7 @@ class MetricHistory {
   const MetricFrame* previous() const { return frames_.size() >= 2 ? &frames_[frames_.size() - 2] : nullptr; }
 
  private:
-  bool nearMover(const glm::vec3& p, const MetricFrame& f) const;
+  bool nearMover(const glm::vec3& p, const MetricFrame& f, float margin) const;
   float effectRadius_;
   int window_;
   float threshold_;

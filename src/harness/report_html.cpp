@@ -159,6 +159,8 @@ constexpr Column kColumns[] = {
     {"flicker", "flicker", "{:.4f}", true},
     {"ghosting", "ghosting", "{:.4f}", true},
     {"disocclusion_error", "disocclusion error", "{:.4f}", true},
+    {"far_error", "error far from movers", "{:.4f}", true},
+    {"far_history_weight", "history weight far from movers", "{:.3f}", false},
     {"convergence_frames", "convergence half-life (frames)", "{:.1f}", true},
     {"convergence_gain", "convergence gain", "{:.2f}", false},
 };
@@ -416,6 +418,7 @@ std::string reportHtml(const ReportPage& page) {
       {"flicker", "flicker"},
       {"ghosting", "ghosting"},
       {"disocclusion_error", "disocclusion error"},
+      {"far_history_weight", "history weight far from movers"},
       {"ms", "effect ms per frame"},
   };
   for (const auto& [key, title] : plots) {

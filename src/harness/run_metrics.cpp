@@ -110,7 +110,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
-  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc;
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
@@ -125,6 +125,16 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
     }
     eGhost = maskedRmse(r.ao, reference, masks->ghost);
     eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
+    if (masks->farPixels > 0) {
+      eFar = maskedRmse(r.ao, reference, masks->farFromMovers);
+      if (r.historyUsed && r.similarity.pixels.size() == masks->farFromMovers.size()) {
+        double sum = 0.0;
+        for (std::size_t i = 0; i < masks->farFromMovers.size(); ++i) {
+          sum += masks->farFromMovers[i] != 0 ? r.similarity.pixels[i] : 0.0f;
+        }
+        farWeight = sum / static_cast<double>(masks->farPixels);
+      }
+    }
     previousAo = r.ao;
     if (cut_) {
       convergence.startShot();
@@ -141,6 +151,9 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"flicker", orNull(eFlicker)},
           {"ghosting", orNull(eGhost)},
           {"disocclusion_error", orNull(eDisocc)},
+          {"far_error", orNull(eFar)},
+          {"far_history_weight", orNull(farWeight)},
+          {"far_pixels", masks ? nlohmann::json(masks->farPixels) : nlohmann::json(nullptr)},
           {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
           {"disoccluded_pixels", masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
           {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
@@ -187,6 +200,8 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"flicker", meanOf("flicker", first)},
       {"ghosting", meanOf("ghosting", first)},
       {"disocclusion_error", meanOf("disocclusion_error", first)},
+      {"far_error", meanOf("far_error", first)},
+      {"far_history_weight", meanOf("far_history_weight", first)},
       {"convergence_frames", orNull(convergence.halfLife())},
       {"convergence_gain", orNull(convergence.gain())},
       {"convergence_curve", curveJson},

@@ -207,7 +207,7 @@ class ContextImpl final : public Context {
           !st) {
         return st;
       }
-      if (Status st = makeImage(w, h, VK_FORMAT_R16G16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
+      if (Status st = makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
           !st) {
         return st;
       }
@@ -334,7 +334,8 @@ class ContextImpl final : public Context {
       dispatch(cmd, pipes_[s2d], width_, height_,
                {storage(blurIn), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
     } else {
-      // The x pass reads the history (RG16F) or, without accumulation, the raw AO (RGBA16F).
+      // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
+      // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
       dispatch(cmd, pipes_[sx], width_, height_,

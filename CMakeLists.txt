@@ -163,6 +163,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/run_metrics.cpp
     src/harness/run_outputs.cpp
     src/harness/run.cpp
+    src/harness/tune.cpp
     # files and reports
     src/harness/exr_io.cpp
     src/harness/file_bytes.cpp
@@ -179,7 +180,7 @@ if(TSAO_BUILD_HARNESS)
     target_sources(tsao_harness PRIVATE src/harness/vulkan_device.cpp src/harness/vulkan_effect.cpp)
   endif()
 
-  add_executable(tsao_cli apps/tsao/main.cpp)
+  add_executable(tsao_cli apps/tsao/main.cpp apps/tsao/cli_util.cpp apps/tsao/tune_command.cpp)
   set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)
   target_link_libraries(tsao_cli PRIVATE tsao_harness CLI11::CLI11 fmt::fmt)
   target_compile_options(tsao_cli PRIVATE ${TSAO_WARNINGS})

@@ -212,6 +212,57 @@ TEST(Cli, CompareScoresEachEstimatorAgainstItsOwnReference) {
   EXPECT_LT(m["configs"][0]["summary"]["rmse_converged"].get<double>(), 0.08);
 }
 
+// tsao tune: every searched constant gets a step whose tried values surround the start; the
+// search only moves to a better training objective, so the tuned one is at most the base's 1;
+// the held-out scenes are scored with the tuned settings; the Markdown names both tables.
+TEST(Cli, TuneSearchesTheConstantsAndScoresHeldOutScenes) {
+  fs::path out = freshDir("cli_tune");
+  CliRun r = runTsao("tune --train rolling-ball --held-out corner --size 96x54 --frames 8 --truth-every 4 --rounds 1 "
+                     "--params lowVelocitySimilarity,intensity -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = readJson(out / "tune.json");
+  ASSERT_EQ(j["steps"].size(), 2u);
+  EXPECT_EQ(j["steps"][0]["param"], "lowVelocitySimilarity");
+  EXPECT_EQ(j["steps"][1]["param"], "intensity");
+  for (const auto& step : j["steps"]) {
+    double below = 0, above = 0;
+    for (const auto& t : step["tried"]) {
+      (t["value"].get<double>() < step["from"].get<double>() ? below : above) += 1;
+    }
+    EXPECT_GE(below, 1) << step["param"];
+    EXPECT_GE(above, 1) << step["param"];
+  }
+  EXPECT_LE(j["objective"]["train"].get<double>(), 1.0);
+  EXPECT_EQ(j["tables"]["train"][0]["scene"], "rolling-ball");
+  EXPECT_EQ(j["tables"]["held_out"][0]["scene"], "corner");
+  EXPECT_TRUE(j["tables"]["held_out"][0]["tuned"]["error"].is_number());
+  EXPECT_TRUE(j["tables"]["held_out"][0]["base"]["ghosting"].is_null());  // no movers in the corner
+  EXPECT_TRUE(j["held_out_improved"].is_boolean());
+  std::ifstream md(out / "tune.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Training scenes"), std::string::npos);
+  EXPECT_NE(text.find("## Held-out scenes"), std::string::npos);
+}
+
+TEST(Cli, TuneRejectsBadOptionsWithOneClearError) {
+  const std::string base = "tune --size 96x54 --frames 4 -q --out " + freshDir("cli_tune_bad").string() + " ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--train ''", "--train: at least one training scene"},
+      {"--params radius", "'radius' cannot be tuned"},
+      {"--weights error=abc", "'abc' is not a number"},
+      {"--weights speed=1", "expected NAME=NUMBER"},
+      {"--weights error=0,flicker=0,ghosting=0", "at least one weight must be positive"},
+      {"--train nowhere.glb", "nowhere.glb"},
+      {"--rounds 0", "--rounds 0"},
+      {"--preset nope", "preset 'nope' is not known"},
+  };
+  for (const auto& [args, expected] : cases) {
+    CliRun r = runTsao(base + args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << ": " << r.output;
+  }
+}
+
 TEST(Cli, LabScenesRunByName) {
   fs::path out = freshDir("cli_lab");
   CliRun r = runTsao("compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "

@@ -385,8 +385,13 @@ TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {
   o.configs = {{"seed", Settings{}}, {"wide", wider}};
   const Status st = checkRunOptions(o);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("configuration 'wide': radius, intensity and bias must be the same"), std::string::npos)
+  EXPECT_NE(st.message().find("configuration 'wide': the radius must be the same"), std::string::npos)
       << st.message();
+  // Intensity defines only the converged reference, which each configuration gets its own of.
+  Settings darker;
+  darker.intensity = 0.8f;
+  o.configs = {{"seed", Settings{}}, {"darker", darker}};
+  EXPECT_TRUE(checkRunOptions(o).ok()) << checkRunOptions(o).message();
   o.configs = {{"seed", Settings{}}, {"seed", Settings{}}};
   EXPECT_NE(checkRunOptions(o).message().find("'seed' is given twice"), std::string::npos);
   o.configs = {{"seed", Settings{}}, {"other", Settings{}}};

@@ -1,7 +1,8 @@
 // The tsao command: `tsao demo` runs the main job on the built-in scene (or a glTF file);
 // `tsao run` runs a chosen scene, glTF file or engine capture and configuration; `tsao compare`
 // runs several configurations on the same frames; `tsao capture` writes a capture folder from a
-// scene; `tsao settings` lists every setting with its default and range.
+// scene; `tsao tune` searches the temporal constants on training scenes and scores them on
+// held-out ones; `tsao settings` lists every setting with its default and range.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -9,7 +10,9 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "cli_util.h"
 #include "harness/capture_source.h"
+#include "tune_command.h"
 #include "harness/run.h"
 #ifdef TSAO_HAS_VULKAN
 #include "harness/vulkan_device.h"
@@ -18,34 +21,11 @@
 namespace {
 
 using tsao::Status;
+using tsao::cli::applySets;
+using tsao::cli::fail;
+using tsao::cli::parseSize;
 using tsao::harness::RunOptions;
 
-int fail(const std::string& message) {
-  fmt::print(stderr, "tsao: error: {}\n", message);
-  return 1;
-}
-
-Status parseSize(const std::string& text, int& w, int& h) {
-  auto x = text.find('x');
-  try {
-    if (x == std::string::npos) {
-      throw std::invalid_argument("no x");
-    }
-    std::size_t used = 0;
-    w = std::stoi(text.substr(0, x), &used);
-    if (used != x) {
-      throw std::invalid_argument("junk");
-    }
-    std::string rest = text.substr(x + 1);
-    h = std::stoi(rest, &used);
-    if (used != rest.size()) {
-      throw std::invalid_argument("junk");
-    }
-  } catch (const std::exception&) {
-    return Status::error(fmt::format("--size '{}': expected WIDTHxHEIGHT, for example 1280x720", text));
-  }
-  return {};
-}
 
 struct CommonArgs {
   std::string size;
@@ -112,19 +92,6 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
 }
 
-// Applies each --set NAME=VALUE to `settings`, in order.
-Status applySets(const std::vector<std::string>& sets, tsao::Settings& settings) {
-  for (const std::string& kv : sets) {
-    auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      return Status::error(fmt::format("--set '{}': expected NAME=VALUE", kv));
-    }
-    if (Status st = tsao::setSetting(settings, kv.substr(0, eq), kv.substr(eq + 1)); !st) {
-      return Status::error(fmt::format("--set: {}", st.message()));
-    }
-  }
-  return {};
-}
 
 // The run's input, as the options name it: a capture folder, a glTF file, or a built-in scene.
 Status toSourceSpec(const CommonArgs& a, tsao::harness::SourceSpec& spec) {
@@ -397,6 +364,9 @@ int main(int argc, char** argv) {
   captureCmd->add_flag("-q,--quiet", captureArgs.quiet, "no progress bar");
   addSource(captureCmd, captureArgs, false);
 
+  tsao::cli::TuneArgs tuneArgs;
+  CLI::App* tuneCmd = tsao::cli::addTuneCommand(app, tuneArgs);
+
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
   int infoDevice = -1;
   CLI::App* infoCmd = app.add_subcommand("info", "list the Vulkan devices and which one tsao would use");
@@ -437,6 +407,10 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (tuneCmd->parsed()) {
+    return tsao::cli::runTuneCommand(tuneArgs);
+  }
+
   if (captureCmd->parsed()) {
     return writeCaptureCommand(captureArgs);
   }
@@ -455,12 +429,7 @@ int main(int argc, char** argv) {
   if (isDemo) {
     chosen = {"seed", "sao", "seed-no-temporal"};  // the demo's report compares the article with what it replaced
   } else if (compare->parsed()) {
-    std::string rest = presets;
-    while (!rest.empty()) {
-      const auto comma = rest.find(',');
-      chosen.push_back(rest.substr(0, comma));
-      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-    }
+    chosen = tsao::cli::splitList(presets);
     if (chosen.empty()) {
       for (const auto& p : tsao::harness::comparePresets()) {
         if (args.backend == "vulkan" && p.settings.blurHistory) {

@@ -102,11 +102,12 @@ Status checkRunOptions(const RunOptions& o) {
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
     const Settings& a = o.configs[i].settings;
     const Settings& first = o.configs.front().settings;
-    if (a.radius != first.radius || a.intensity != first.intensity || a.bias != first.bias) {
-      // The truth is traced once, and each estimator's converged reference once (RunMetrics).
+    if (a.radius != first.radius) {
+      // The truth is traced once, with the radius; each distinct converged reference once
+      // (RunMetrics, sameReference).
       return Status::error(
-          fmt::format("configuration '{}': radius, intensity and bias must be the same in every "
-                      "configuration of a comparison (they define the references)",
+          fmt::format("configuration '{}': the radius must be the same in every configuration of a "
+                      "comparison (it defines the ray-traced truth)",
                       o.configs[i].name));
     }
     if (o.backend.backend == "vulkan" && o.configs[i].settings.blurHistory) {

@@ -25,7 +25,7 @@ struct RunOptions {
   BackendOptions backend;            // cpu or vulkan, normals and mask handed to the effect
   Settings settings;                 // the configuration when `configs` is empty
   std::vector<NamedConfig> configs;  // several configurations, run on the same frames; they share
-                                     // radius, intensity and bias, which define the references
+                                     // the radius, which defines the ray-traced truth
   int referenceTaps = 256;    // taps of the converged reference
   int referenceEvery = 1;     // compute the reference on every Nth frame (and the last);
                               // RMSE is scored on those frames only

@@ -44,7 +44,10 @@ bool sameReference(const Settings& a, const Settings& b) {
   if (a.estimator != b.estimator) {
     return false;
   }
-  return a.estimator != Estimator::Gtao || (a.gtaoPower == b.gtaoPower && a.gtaoFalloff == b.gtaoFalloff);
+  if (a.estimator == Estimator::Gtao) {
+    return a.gtaoPower == b.gtaoPower && a.gtaoFalloff == b.gtaoFalloff;
+  }
+  return a.intensity == b.intensity && a.bias == b.bias;
 }
 
 RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs)

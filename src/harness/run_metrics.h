@@ -16,9 +16,9 @@
 
 namespace tsao::harness {
 
-// Whether two configurations' converged references are the same image: the same estimator and,
-// for GTAO, the same power and falloff (radius, intensity and bias are shared by every
-// configuration of a run: checkRunOptions).
+// Whether two configurations' converged references are the same image: the same estimator and
+// its parameters (SAO: intensity and bias; GTAO: power and falloff). The radius is shared by
+// every configuration of a run (checkRunOptions).
 bool sameReference(const Settings& a, const Settings& b);
 
 class RunMetrics {

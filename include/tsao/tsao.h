@@ -119,15 +119,15 @@ struct Settings {
   float samplesSmoothing = 0.9f;         // lerp factor toward the previous samples term; [0, 1]
   bool movingSamplesInRange = false;     // count only moving taps within the radius of the pixel
                                          // (those that can occlude it), not every tap that
-                                         // lands on a mover's pixels: docs/ALGORITHM.md, decision 8
+                                         // lands on a mover's pixels: docs/ALGORITHM.md, decision 9
   bool samplesHistoryDisocclusion = false;  // the stored samples term is history too: weight it
                                             // by the disocclusion term, so a surface uncovered
                                             // by a mover does not inherit the mover's term
-                                            // (docs/ALGORITHM.md, decision 9)
+                                            // (docs/ALGORITHM.md, decision 10)
   bool historyConfidence = false;  // count the frames each pixel's history holds and cap its
                                    // weight at n / (n + 1): a running mean after a cut or a
                                    // disocclusion, the exponential average after 1 / (1 - LOW)
-                                   // frames (docs/ALGORITHM.md, decision 10)
+                                   // frames (docs/ALGORITHM.md, decision 11)
   SamplesSmoothing samplesSmoothingMode = SamplesSmoothing::Max;
   SimilarityCombine combine = SimilarityCombine::Normalized;
   float motionMovingThreshold = 0.25f;   // pixels of non-camera motion that mark a pixel moving

@@ -54,7 +54,7 @@ const std::vector<NamedConfig>& comparePresets() {
     add("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
     add("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
     // Rejection kept local to where the history is wrong, and the history's frame count
-    // (docs/ALGORITHM.md, decisions 8-10).
+    // (docs/ALGORITHM.md, decisions 9-11).
     add("seed-moving-in-range", [](Settings& s) { s.movingSamplesInRange = true; });
     add("seed-samples-disocclusion", [](Settings& s) { s.samplesHistoryDisocclusion = true; });
     add("seed-confidence", [](Settings& s) { s.historyConfidence = true; });

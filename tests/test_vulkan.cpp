@@ -145,15 +145,17 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
   }
 }
 
-// The local-rejection choices (moving taps in range, the samples term's disocclusion, the
-// history's frame count) agree on both backends over frames where a ball rolls past a wall.
-TEST_F(Vulkan, ParityHoldsForTheLocalRejectionChoices) {
+// The history choices (moving taps in range, the samples term's disocclusion, the history's
+// frame count, the Catmull-Rom fetch) agree on both backends over frames where a ball rolls
+// past a wall.
+TEST_F(Vulkan, ParityHoldsForTheHistoryChoices) {
   harness::GBufferSource source(harness::rollingBallScene(), harness::DepthConvention::Standard);
   harness::GBuffer gb;
   Settings s;
   s.movingSamplesInRange = true;
   s.samplesHistoryDisocclusion = true;
   s.historyConfidence = true;
+  s.cubicHistory = true;
   CpuEffect cpu;
   std::unique_ptr<harness::VulkanEffect> fresh;
   ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());

@@ -128,6 +128,9 @@ struct Settings {
                                    // weight at n / (n + 1): a running mean after a cut or a
                                    // disocclusion, the exponential average after 1 / (1 - LOW)
                                    // frames (docs/ALGORITHM.md, decision 11)
+  bool cubicHistory = false;       // fetch the history with a Catmull-Rom filter (16 texels,
+                                   // clamped to the 4 nearest) instead of bilinear, which blurs
+                                   // the history a little more every frame the view moves
   SamplesSmoothing samplesSmoothingMode = SamplesSmoothing::Max;
   SimilarityCombine combine = SimilarityCombine::Normalized;
   float motionMovingThreshold = 0.25f;   // pixels of non-camera motion that mark a pixel moving

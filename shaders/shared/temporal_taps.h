@@ -20,6 +20,42 @@ TSAO_FN float tsao_historyBilinear(vec2 pos, TSAO_IN(TsaoConstants) k) {
   return tsao_lerp(a, b, t.y);
 }
 
+// Catmull-Rom weights of the four texels around a sample at fraction t of the way from the
+// second to the third.
+TSAO_FN vec4 tsao_catmullRomWeights(float t) {
+  return vec4(t * (-0.5f + t * (1.0f - 0.5f * t)), 1.0f + t * t * (-2.5f + 1.5f * t),
+              t * (0.5f + t * (2.0f - 1.5f * t)), t * t * (-0.5f + 0.5f * t));
+}
+
+// Catmull-Rom history AO at a pixel position over the 4x4 texels around it, edge-clamped, then
+// clamped to the range of the 4 nearest (the filter's overshoot at edges would invent AO).
+// Repeated bilinear resampling blurs a moving view's history a little more every frame; this
+// keeps its detail (docs/DECISIONS.md, "History filter").
+TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
+  vec2 f = pos - vec2(0.5f);
+  vec2 f0 = floor(f);
+  vec2 t = f - f0;
+  ivec2 base = ivec2(f0);
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  vec4 wx = tsao_catmullRomWeights(t.x);
+  vec4 wy = tsao_catmullRomWeights(t.y);
+  float sum = 0.0f;
+  float lo = 1e30f;
+  float hi = -1e30f;
+  for (int j = 0; j < 4; ++j) {
+    float row = 0.0f;
+    for (int i = 0; i < 4; ++i) {
+      float v = tsao_loadHistory(clamp(base + ivec2(i - 1, j - 1), ivec2(0), last)).x;
+      row += v * (i == 0 ? wx.x : i == 1 ? wx.y : i == 2 ? wx.z : wx.w);
+      bool near = (i == 1 || i == 2) && (j == 1 || j == 2);
+      lo = near ? min(lo, v) : lo;
+      hi = near ? max(hi, v) : hi;
+    }
+    sum += row * (j == 0 ? wy.x : j == 1 ? wy.y : j == 2 ? wy.z : wy.w);
+  }
+  return clamp(sum, lo, hi);
+}
+
 // Straight-line on purpose (no early return, every load in bounds): the CPU backend runs it
 // over a row in SIMD lanes. Background: AO 1, all terms 0. Temporal off: this frame's AO, depth
 // term 1. Otherwise the blend; where the history is invalid (reset, off screen) its weight is 0,
@@ -40,7 +76,8 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   float loadedZ = tsao_loadPrevZ(pp);
   vec3 loaded = tsao_loadHistory(pp);
   float loadedSamples = loaded.y;
-  float loadedAo = tsao_historyBilinear(prevPos, k);
+  float loadedAo = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
+                                                                    : tsao_historyBilinear(prevPos, k);
   float prevZ = valid ? loadedZ : 1.0f;
   float prevSamples = valid ? loadedSamples : 0.0f;
   float historyAo = valid ? loadedAo : cur.x;

@@ -155,6 +155,7 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= s.movingSamplesInRange ? shader::TSAO_OPT_MOVING_IN_RANGE : 0;
   o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
+  o |= s.cubicHistory ? shader::TSAO_OPT_CUBIC_HISTORY : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
 
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.

@@ -106,6 +106,7 @@ const std::vector<Row>& rows() {
            &Settings::samplesHistoryDisocclusion),
       flag("historyConfidence", "cap the history weight at n / (n + 1) for a history of n frames (running mean first)",
            &Settings::historyConfidence),
+      flag("cubicHistory", "fetch the history with a clamped Catmull-Rom filter instead of bilinear", &Settings::cubicHistory),
       choice("samplesSmoothingMode", "dangerous-samples smoothing keeps min (printed) or max",
              &Settings::samplesSmoothingMode, {"min", "max"}),
       choice("combine", "similarity combination: printed or normalized", &Settings::combine,

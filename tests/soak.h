@@ -71,7 +71,9 @@ inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
   harness::GBuffer still;
   ASSERT_TRUE(corner->frame(0, w, h, still));
   Image ao;
-  std::vector<double> windowMeans;  // mean AO of each 8-frame window
+  // Mean AO of each 64-frame window: long enough that the sample sequence's frame-to-frame
+  // noise averages out (IGN does not repeat every 8 frames as the article's Halton does).
+  std::vector<double> windowMeans;
   double window = 0.0;
   double memoryAfterWarmUp = 0.0;
   for (int f = 0; f < stillFrames; ++f) {
@@ -79,8 +81,8 @@ inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
     still.camera.resetHistory = f == 0;
     ASSERT_TRUE(render(still, ao)) << "frame " << f;
     ASSERT_TRUE(allFinite(ao)) << "still frame " << f;
-    window += meanOf(ao) / 8.0;
-    if (f % 8 == 7) {
+    window += meanOf(ao) / 64.0;
+    if (f % 64 == 63) {
       windowMeans.push_back(window);
       window = 0.0;
     }
@@ -88,12 +90,12 @@ inline void soak(const RenderFrame& render, int stillFrames, int movingFrames) {
       memoryAfterWarmUp = residentMiB();
     }
   }
-  const double settled = windowMeans[8];  // frames 64-71
+  const double settled = windowMeans[1];  // frames 64-127
   double drift = 0.0;
-  for (std::size_t i = 8; i < windowMeans.size(); ++i) {
+  for (std::size_t i = 1; i < windowMeans.size(); ++i) {
     drift = std::max(drift, std::abs(windowMeans[i] - settled));
   }
-  EXPECT_LT(drift, 1e-4) << "mean AO of frames 64-71: " << settled;
+  EXPECT_LT(drift, 1e-4) << "mean AO of frames 64-127: " << settled;
   expectBoundedMemory(memoryAfterWarmUp, "still camera");
   EXPECT_LT(settled, 0.99);  // there is occlusion to keep (the corner and the box)
 

@@ -360,7 +360,7 @@ TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {
 TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
   const auto& presets = comparePresets();
   ASSERT_GE(presets.size(), 6u);
-  EXPECT_EQ(presets.front().name, "seed");
+  EXPECT_EQ(presets.front().name, "default");
   const nlohmann::json defaults = settingsJson(Settings{});
   for (std::size_t i = 0; i < presets.size(); ++i) {
     EXPECT_TRUE(presets[i].settings.validate().ok()) << presets[i].name;
@@ -368,13 +368,21 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
       EXPECT_NE(presets[i].name, presets[j].name);
       EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
     }
-    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "seed") << presets[i].name;
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default") << presets[i].name;
   }
   NamedConfig sao;
   ASSERT_TRUE(findPreset("sao", sao).ok());
   EXPECT_EQ(sao.settings.tapCount, 11);
   EXPECT_FALSE(sao.settings.temporal);
   EXPECT_FALSE(sao.settings.haltonRotation);
+  // seed is the article's configuration whatever the defaults: its sequence and constants.
+  NamedConfig seed;
+  ASSERT_TRUE(findPreset("seed", seed).ok());
+  EXPECT_EQ(seed.settings.sampleSequence, SampleSequence::HaltonBayer);
+  EXPECT_FALSE(seed.settings.historyConfidence);
+  EXPECT_FLOAT_EQ(seed.settings.lowVelocitySimilarity, 0.9f);
+  EXPECT_FLOAT_EQ(seed.settings.highVelocitySimilarity, 0.3f);
+  EXPECT_FLOAT_EQ(seed.settings.intensity, 0.4f);
 }
 
 TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {

@@ -297,7 +297,8 @@ TEST_F(Vulkan, ResizeStartsWithoutHistory) {
   ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
   source.render(1, kW, kH, gb);
   ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.5f);
+  // The second frame uses its one frame of history (historyConfidence: weight 1/2).
+  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.4f);
   source.render(2, kW / 2, kH / 2, gb);
   ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
   EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);

@@ -427,7 +427,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> chosen;
   if (isDemo) {
-    chosen = {"seed", "sao", "seed-no-temporal"};  // the demo's report compares the article with what it replaced
+    // The demo's report: tsao's defaults against the article's configuration and plain SAO.
+    chosen = {"default", "seed", "sao"};
   } else if (compare->parsed()) {
     chosen = tsao::cli::splitList(presets);
     if (chosen.empty()) {

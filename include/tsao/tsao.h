@@ -97,7 +97,7 @@ struct Settings {
   bool haltonRotation = true;      // per-frame spiral rotation from base-3 Halton (8 terms)
   bool pixelSpin = true;           // per-pixel spiral rotation (SAO's hash)
   bool radiusDither = true;        // 4x4 Bayer offset of the tap radius
-  SampleSequence sampleSequence = SampleSequence::HaltonBayer;  // what turns and offsets the taps
+  SampleSequence sampleSequence = SampleSequence::Ign;  // what turns and offsets the taps
                                    // per pixel and frame; any but halton-bayer replaces the
                                    // three switches above
   MovingBitMips movingBitMips = MovingBitMips::Sampled;  // measured: docs/DECISIONS.md
@@ -124,7 +124,7 @@ struct Settings {
                                             // by the disocclusion term, so a surface uncovered
                                             // by a mover does not inherit the mover's term
                                             // (docs/ALGORITHM.md, decision 10)
-  bool historyConfidence = false;  // count the frames each pixel's history holds and cap its
+  bool historyConfidence = true;   // count the frames each pixel's history holds and cap its
                                    // weight at n / (n + 1): a running mean after a cut or a
                                    // disocclusion, the exponential average after 1 / (1 - LOW)
                                    // frames (docs/ALGORITHM.md, decision 11)

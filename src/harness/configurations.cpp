@@ -13,6 +13,21 @@ namespace tsao::harness {
 // hall's temporal one (1.5); tuned on those two only (docs/DECISIONS.md, "GTAO").
 constexpr float kGtaoPresetPower = 1.25f;
 
+// The article's configuration, whatever the library's defaults become: its sample sequence,
+// no frame count in the history, and the constants as first set by hand on the hall.
+void articleConfiguration(Settings& s) {
+  s.sampleSequence = SampleSequence::HaltonBayer;
+  s.historyConfidence = false;
+  s.lowVelocitySimilarity = 0.9f;
+  s.highVelocitySimilarity = 0.3f;
+  s.velocityScalar = 0.05f;
+  s.movingSamplesScalar = 0.5f;
+  s.movingSamplesMinSimilarity = 0.1f;
+  s.samplesSmoothing = 0.9f;
+  s.depthMinSimilarity = 0.0f;
+  s.intensity = 0.4f;
+}
+
 const std::vector<NamedConfig>& comparePresets() {
   static const std::vector<NamedConfig> presets = [] {
     std::vector<NamedConfig> p;
@@ -21,10 +36,18 @@ const std::vector<NamedConfig>& comparePresets() {
       edit(s);
       p.push_back({name, s});
     };
-    add("seed", [](Settings&) {});  // the article's configuration: the library's defaults
+    // The article's configuration with one change.
+    auto seed = [&add](const char* name, auto edit) {
+      add(name, [&edit](Settings& s) {
+        articleConfiguration(s);
+        edit(s);
+      });
+    };
+    add("default", [](Settings&) {});  // the library's defaults (docs/DECISIONS.md says why each)
+    seed("seed", [](Settings&) {});    // the article's configuration
     // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
     // rotation or dither, no history, its 4-tap stride-2 blur.
-    add("sao", [](Settings& s) {
+    seed("sao", [](Settings& s) {
       s.tapCount = 11;
       s.spiralTurns = 7;
       s.haltonRotation = false;
@@ -33,42 +56,43 @@ const std::vector<NamedConfig>& comparePresets() {
       s.blurRadius = 4;
       s.blurStride = 2;
     });
-    add("seed-no-temporal", [](Settings& s) { s.temporal = false; });
-    add("seed-no-depth", [](Settings& s) { s.depthTerm = false; });
-    add("seed-no-velocity", [](Settings& s) { s.velocityTerm = false; });
-    add("seed-no-samples", [](Settings& s) { s.samplesTerm = false; });
+    seed("seed-no-temporal", [](Settings& s) { s.temporal = false; });
+    seed("seed-no-depth", [](Settings& s) { s.depthTerm = false; });
+    seed("seed-no-velocity", [](Settings& s) { s.velocityTerm = false; });
+    seed("seed-no-samples", [](Settings& s) { s.samplesTerm = false; });
     // Each choice the article leaves open, the other way (docs/ALGORITHM.md, DECISIONS.md).
-    add("seed-or-mips", [](Settings& s) { s.movingBitMips = MovingBitMips::Or; });
-    add("seed-min-smoothing", [](Settings& s) { s.samplesSmoothingMode = SamplesSmoothing::Min; });
-    add("seed-printed-combine", [](Settings& s) { s.combine = SimilarityCombine::Printed; });
-    add("seed-printed-ratio", [](Settings& s) { s.depthRatio = DepthRatio::Printed; });
-    add("seed-clamped-accumulation", [](Settings& s) { s.linearAccumulation = false; });
-    add("seed-sao-blur", [](Settings& s) {
+    seed("seed-or-mips", [](Settings& s) { s.movingBitMips = MovingBitMips::Or; });
+    seed("seed-min-smoothing", [](Settings& s) { s.samplesSmoothingMode = SamplesSmoothing::Min; });
+    seed("seed-printed-combine", [](Settings& s) { s.combine = SimilarityCombine::Printed; });
+    seed("seed-printed-ratio", [](Settings& s) { s.depthRatio = DepthRatio::Printed; });
+    seed("seed-clamped-accumulation", [](Settings& s) { s.linearAccumulation = false; });
+    seed("seed-sao-blur", [](Settings& s) {
       s.blurRadius = 4;
       s.blurStride = 2;
     });
-    add("seed-blur-history", [](Settings& s) { s.blurHistory = true; });
+    seed("seed-blur-history", [](Settings& s) { s.blurHistory = true; });
     // The other sample sequences (shaders/shared/noise.h).
-    add("seed-ign", [](Settings& s) { s.sampleSequence = SampleSequence::Ign; });
-    add("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
-    add("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
-    add("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
-    // Rejection kept local to where the history is wrong, and the history's frame count
-    // (docs/ALGORITHM.md, decisions 9-11).
-    add("seed-moving-in-range", [](Settings& s) { s.movingSamplesInRange = true; });
-    add("seed-samples-disocclusion", [](Settings& s) { s.samplesHistoryDisocclusion = true; });
-    add("seed-confidence", [](Settings& s) { s.historyConfidence = true; });
-    add("seed-local", [](Settings& s) {
+    seed("seed-ign", [](Settings& s) { s.sampleSequence = SampleSequence::Ign; });
+    seed("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
+    seed("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
+    seed("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
+    // Rejection kept local to where the history is wrong, the history's frame count, its
+    // filter (docs/ALGORITHM.md, decisions 9-12).
+    seed("seed-moving-in-range", [](Settings& s) { s.movingSamplesInRange = true; });
+    seed("seed-samples-disocclusion", [](Settings& s) { s.samplesHistoryDisocclusion = true; });
+    seed("seed-confidence", [](Settings& s) { s.historyConfidence = true; });
+    seed("seed-cubic-history", [](Settings& s) { s.cubicHistory = true; });
+    seed("seed-local", [](Settings& s) {
       s.movingSamplesInRange = true;
       s.samplesHistoryDisocclusion = true;
       s.historyConfidence = true;
     });
-    add("seed-local-ign", [](Settings& s) {
+    // The defaults with each history choice that is not one of them.
+    add("default-local", [](Settings& s) {
       s.movingSamplesInRange = true;
       s.samplesHistoryDisocclusion = true;
-      s.historyConfidence = true;
-      s.sampleSequence = SampleSequence::Ign;
     });
+    add("default-cubic-history", [](Settings& s) { s.cubicHistory = true; });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
     // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
     auto gtao = [](Settings& s) {

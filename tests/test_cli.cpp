@@ -238,6 +238,15 @@ TEST(Cli, TuneSearchesTheConstantsAndScoresHeldOutScenes) {
   EXPECT_TRUE(j["tables"]["held_out"][0]["tuned"]["error"].is_number());
   EXPECT_TRUE(j["tables"]["held_out"][0]["base"]["ghosting"].is_null());  // no movers in the corner
   EXPECT_TRUE(j["held_out_improved"].is_boolean());
+  // Each score carries its reference's darkening, which follows the intensity.
+  const double darkBase = j["tables"]["train"][0]["base"]["darkening"].get<double>();
+  const double darkTuned = j["tables"]["train"][0]["tuned"]["darkening"].get<double>();
+  EXPECT_GT(darkBase, 0.0);
+  const double iBase = j["base_settings"]["intensity"].get<double>();
+  const double iTuned = j["tuned_settings"]["intensity"].get<double>();
+  if (iTuned != iBase) {
+    EXPECT_EQ(iTuned < iBase, darkTuned < darkBase) << iBase << " -> " << iTuned;
+  }
   std::ifstream md(out / "tune.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("## Training scenes"), std::string::npos);

@@ -13,6 +13,7 @@
 #include "harness/image_io.h"
 #include "harness/metrics.h"
 #include "harness/run.h"
+#include "harness/tune.h"
 
 namespace tsao::harness {
 namespace {
@@ -322,6 +323,30 @@ TEST(Metrics, ConvergenceSeparatesAConfigurationThatConvergesFromOneThatDoesNot)
   }
   EXPECT_EQ(broken.cohort(), 0.0);
   EXPECT_FALSE(broken.curve()[0].has_value());
+}
+
+TEST(Metrics, DarkeningIsTheMeanOcclusionOverTheMask) {
+  Image ao;
+  ao.resize(4, 1);
+  ao.pixels = {1.0f, 0.5f, 0.25f, 0.0f};
+  EXPECT_DOUBLE_EQ(*meanDarkening(ao, {1, 1, 1, 0}), (0.0 + 0.5 + 0.75) / 3.0);
+  EXPECT_FALSE(meanDarkening(ao, {0, 0, 0, 0}).has_value());
+}
+
+// Halving every AO difference and the darkening with it (a lighter intensity) is no gain;
+// less flicker at the same darkening is.
+TEST(Tune, ALighterIntensityDoesNotCountAsLessFlicker) {
+  const TuneWeights w{1.0, 0.5, 1.0};
+  const TuneScores base{0.05, 0.010, 0.080, 0.20};
+  EXPECT_DOUBLE_EQ(tuneObjective(base, base, w), 1.0);
+  const TuneScores lighter{0.05, 0.005, 0.040, 0.10};
+  EXPECT_NEAR(tuneObjective(lighter, base, w), 1.0, 1e-12);
+  const TuneScores steadier{0.05, 0.005, 0.080, 0.20};
+  EXPECT_NEAR(tuneObjective(steadier, base, w), (1.0 + 0.25 + 1.0) / 2.5, 1e-12);
+  // A scene without movers: ghosting is left out of both sides.
+  const TuneScores still{0.04, 0.010, std::nullopt, 0.20};
+  const TuneScores stillBase{0.05, 0.010, std::nullopt, 0.20};
+  EXPECT_NEAR(tuneObjective(still, stillBase, w), (0.8 + 0.5) / 1.5, 1e-12);
 }
 
 TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {

@@ -93,6 +93,16 @@ const std::vector<NamedConfig>& comparePresets() {
       s.samplesHistoryDisocclusion = true;
     });
     add("default-cubic-history", [](Settings& s) { s.cubicHistory = true; });
+    // The defaults with the article's hand-set constants: where `tsao tune` started from.
+    add("default-untuned", [](Settings& s) {
+      Settings article;
+      articleConfiguration(article);
+      s.intensity = article.intensity;
+      s.velocityScalar = article.velocityScalar;
+      s.lowVelocitySimilarity = article.lowVelocitySimilarity;
+      s.highVelocitySimilarity = article.highVelocitySimilarity;
+      s.samplesSmoothing = article.samplesSmoothing;
+    });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
     // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
     auto gtao = [](Settings& s) {

@@ -24,6 +24,18 @@ double rmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mas
   return count == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(count));
 }
 
+std::optional<double> meanDarkening(const Image& ao, const std::vector<std::uint8_t>& mask) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < ao.pixels.size() && i < mask.size(); ++i) {
+    if (mask[i] != 0) {
+      sum += 1.0 - static_cast<double>(ao.pixels[i]);
+      ++count;
+    }
+  }
+  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+}
+
 std::vector<std::uint8_t> geometryMask(const std::vector<float>& depth, float farDepth) {
   std::vector<std::uint8_t> m(depth.size());
   for (std::size_t i = 0; i < depth.size(); ++i) {

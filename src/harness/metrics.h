@@ -25,6 +25,11 @@ double rmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mas
 // The same, but "no value" when no pixel is selected.
 std::optional<double> maskedRmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask);
 
+// Mean of 1 - ao over the pixels where mask is non-zero: how much an AO image darkens. Flicker
+// and ghosting scale with it, so comparisons across intensities divide by it. No value when no
+// pixel is selected.
+std::optional<double> meanDarkening(const Image& ao, const std::vector<std::uint8_t>& mask);
+
 // The mask of pixels that hold geometry (hardware depth differs from the far value).
 std::vector<std::uint8_t> geometryMask(const std::vector<float>& depth, float farDepth);
 

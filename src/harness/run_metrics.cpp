@@ -113,10 +113,11 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
-  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight;
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
+    darkening = meanDarkening(reference, geometry_);
   }
   if (traced_) {
     eTruth = rmse(r.ao, truth_.obscurance, geometry_);
@@ -157,6 +158,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"far_error", orNull(eFar)},
           {"far_history_weight", orNull(farWeight)},
           {"far_pixels", masks ? nlohmann::json(masks->farPixels) : nlohmann::json(nullptr)},
+          {"reference_darkening", orNull(darkening)},
           {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
           {"disoccluded_pixels", masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
           {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
@@ -205,6 +207,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"disocclusion_error", meanOf("disocclusion_error", first)},
       {"far_error", meanOf("far_error", first)},
       {"far_history_weight", meanOf("far_history_weight", first)},
+      {"reference_darkening", meanOf("reference_darkening", first)},
       {"convergence_frames", orNull(convergence.halfLife())},
       {"convergence_gain", orNull(convergence.gain())},
       {"convergence_curve", curveJson},

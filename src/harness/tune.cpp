@@ -78,40 +78,21 @@ std::string sceneLabel(const SourceSpec& spec) {
   return label;
 }
 
-// The metrics a scene is scored on, per configuration.
-struct Scores {
-  std::optional<double> error, flicker, ghosting;
-};
-
 std::optional<double> numberOf(const nlohmann::json& v) {
   return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
 }
 
-Scores scoresOf(const nlohmann::json& summary, bool gtao) {
+TuneScores scoresOf(const nlohmann::json& summary, bool gtao) {
   return {numberOf(summary[gtao ? "rmse_raytraced_visibility" : "rmse_raytraced"]), numberOf(summary["flicker"]),
-          numberOf(summary["ghosting"])};
+          numberOf(summary["ghosting"]), numberOf(summary["reference_darkening"])};
 }
 
-nlohmann::json scoresJson(const Scores& s) {
+nlohmann::json scoresJson(const TuneScores& s) {
   auto j = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"error", j(s.error)}, {"flicker", j(s.flicker)}, {"ghosting", j(s.ghosting)}};
-}
-
-// The weighted mean of the ratios to the base over the metrics both have (base values of 0
-// are skipped: nothing to improve on).
-double objectiveOf(const Scores& s, const Scores& base, const TuneWeights& w) {
-  double sum = 0.0;
-  double weight = 0.0;
-  auto add = [&](const std::optional<double>& v, const std::optional<double>& b, double wt) {
-    if (v && b && *b > 0.0 && wt > 0.0) {
-      sum += wt * *v / *b;
-      weight += wt;
-    }
-  };
-  add(s.error, base.error, w.error);
-  add(s.flicker, base.flicker, w.flicker);
-  add(s.ghosting, base.ghosting, w.ghosting);
-  return weight > 0.0 ? sum / weight : 1.0;
+  return {{"error", j(s.error)},
+          {"flicker", j(s.flicker)},
+          {"ghosting", j(s.ghosting)},
+          {"darkening", j(s.darkening)}};
 }
 
 class Evaluator {
@@ -120,7 +101,7 @@ class Evaluator {
       : o_(o), sources_(sources), labels_(std::move(labels)) {}
 
   // Every configuration on scene `i`'s frames, in one run; their scores in order.
-  Status run(std::size_t i, const std::vector<Settings>& configs, std::vector<Scores>& out) {
+  Status run(std::size_t i, const std::vector<Settings>& configs, std::vector<TuneScores>& out) {
     RunOptions r;
     r.width = o_.width;
     r.height = o_.height;
@@ -175,7 +156,9 @@ std::string markdownOf(const nlohmann::json& result) {
   std::string md = fmt::format("# tsao tune: {}\n\n", result["base"].get<std::string>());
   md += fmt::format("Objective: per scene, the weighted mean of each metric's ratio to the base ({} x {}, {} x "
                     "flicker, {} x ghosting), over the metrics the scene has; then the mean over scenes. "
-                    "Lower is better; the base is 1.\n\n",
+                    "Flicker and ghosting are compared per unit of each configuration's mean darkening "
+                    "(1 - AO of its converged reference), so a lighter intensity does not count as less "
+                    "flicker. Lower is better; the base is 1.\n\n",
                     result["weights"]["error"].get<double>(), result["error_metric"].get<std::string>(),
                     result["weights"]["flicker"].get<double>(), result["weights"]["ghosting"].get<double>());
   md += "Changed settings:";
@@ -194,14 +177,16 @@ std::string markdownOf(const nlohmann::json& result) {
       continue;
     }
     md += fmt::format("## {}\n\n| scene | error base | error tuned | flicker base | flicker tuned | ghosting base | "
-                      "ghosting tuned | objective |\n|---|---|---|---|---|---|---|---|\n",
+                      "ghosting tuned | darkening base | darkening tuned | objective |\n"
+                      "|---|---|---|---|---|---|---|---|---|---|\n",
                       std::string(set) == "train" ? "Training scenes" : "Held-out scenes");
     for (const auto& r : rows) {
       auto v = [](const nlohmann::json& x) { return numberOf(x); };
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", r["scene"].get<std::string>(),
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", r["scene"].get<std::string>(),
                         fmtOr(v(r["base"]["error"])), fmtOr(v(r["tuned"]["error"])), fmtOr(v(r["base"]["flicker"])),
                         fmtOr(v(r["tuned"]["flicker"])), fmtOr(v(r["base"]["ghosting"])),
-                        fmtOr(v(r["tuned"]["ghosting"])), r["objective"].get<double>());
+                        fmtOr(v(r["tuned"]["ghosting"])), fmtOr(v(r["base"]["darkening"])),
+                        fmtOr(v(r["tuned"]["darkening"])), r["objective"].get<double>());
     }
     md += fmt::format("\nMean objective: {:.3f}\n\n", result["objective"][set].get<double>());
   }
@@ -209,6 +194,28 @@ std::string markdownOf(const nlohmann::json& result) {
 }
 
 }  // namespace
+
+// The weighted mean of the ratios to the base over the metrics both have (base values of 0
+// are skipped: nothing to improve on). Flicker and ghosting are differences of AO values, so
+// they shrink with the intensity (or grow with GTAO's power) whatever the filter does: their
+// ratios are taken per unit of each configuration's own darkening. The error is against the
+// ray-traced truth, which does not move with the intensity, so it is taken as it is.
+double tuneObjective(const TuneScores& s, const TuneScores& base, const TuneWeights& w) {
+  double sum = 0.0;
+  double weight = 0.0;
+  const double scale =
+      s.darkening && base.darkening && *s.darkening > 0.0 && *base.darkening > 0.0 ? *base.darkening / *s.darkening : 1.0;
+  auto add = [&](const std::optional<double>& v, const std::optional<double>& b, double wt, double k) {
+    if (v && b && *b > 0.0 && wt > 0.0) {
+      sum += wt * k * *v / *b;
+      weight += wt;
+    }
+  };
+  add(s.error, base.error, w.error, 1.0);
+  add(s.flicker, base.flicker, w.flicker, scale);
+  add(s.ghosting, base.ghosting, w.ghosting, scale);
+  return weight > 0.0 ? sum / weight : 1.0;
+}
 
 std::vector<std::string> tuneParameters(const Settings& base) {
   std::vector<std::string> p = {"lowVelocitySimilarity",      "highVelocitySimilarity", "velocityScalar",
@@ -296,24 +303,24 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
   const bool gtao = o.base.settings.estimator == Estimator::Gtao;
 
   // The base on every scene (training and held out): what the ratios divide by.
-  std::vector<Scores> base(sources.size());
+  std::vector<TuneScores> base(sources.size());
   for (std::size_t i = 0; i < sources.size(); ++i) {
-    std::vector<Scores> s;
+    std::vector<TuneScores> s;
     if (Status st = eval.run(i, {o.base.settings}, s); !st) {
       return st;
     }
     base[i] = s.front();
   }
-  auto meanObjective = [&](const std::vector<Scores>& scores, std::size_t from, std::size_t to) {
+  auto meanObjective = [&](const std::vector<TuneScores>& scores, std::size_t from, std::size_t to) {
     double sum = 0.0;
     for (std::size_t i = from; i < to; ++i) {
-      sum += objectiveOf(scores[i], base[i], o.weights);
+      sum += tuneObjective(scores[i], base[i], o.weights);
     }
     return to > from ? sum / static_cast<double>(to - from) : 1.0;
   };
 
   Settings current = o.base.settings;
-  std::vector<Scores> currentScores(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(trainCount));
+  std::vector<TuneScores> currentScores(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(trainCount));
   double currentObjective = 1.0;
   nlohmann::json steps = nlohmann::json::array();
   const std::vector<std::string> params = o.params.empty() ? tuneParameters(o.base.settings) : o.params;
@@ -325,9 +332,9 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
         continue;
       }
       // Each candidate's scores on every training scene, one run per scene.
-      std::vector<std::vector<Scores>> perCandidate(candidates.size(), std::vector<Scores>(trainCount));
+      std::vector<std::vector<TuneScores>> perCandidate(candidates.size(), std::vector<TuneScores>(trainCount));
       for (std::size_t i = 0; i < trainCount; ++i) {
-        std::vector<Scores> s;
+        std::vector<TuneScores> s;
         if (Status st = eval.run(i, candidates, s); !st) {
           return st;
         }
@@ -365,12 +372,12 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
   }
 
   // The tuned settings on the held-out scenes, and both tables.
-  std::vector<Scores> tuned(sources.size());
+  std::vector<TuneScores> tuned(sources.size());
   for (std::size_t i = 0; i < trainCount; ++i) {
     tuned[i] = currentScores[i];
   }
   for (std::size_t i = trainCount; i < sources.size(); ++i) {
-    std::vector<Scores> s;
+    std::vector<TuneScores> s;
     if (Status st = eval.run(i, {current}, s); !st) {
       return st;
     }
@@ -381,7 +388,7 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
     tables[i < trainCount ? "train" : "held_out"].push_back({{"scene", labels[i]},
                                                               {"base", scoresJson(base[i])},
                                                               {"tuned", scoresJson(tuned[i])},
-                                                              {"objective", objectiveOf(tuned[i], base[i], o.weights)}});
+                                                              {"objective", tuneObjective(tuned[i], base[i], o.weights)}});
   }
   const double heldOut = meanObjective(tuned, trainCount, sources.size());
   result = {{"base", o.base.name},

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,18 @@ struct TuneWeights {
   double flicker = 0.5;  // flicker
   double ghosting = 0.5; // ghosting
 };
+
+// One configuration's scores on one scene, and the mean darkening (1 - AO) of its converged
+// reference: flicker and ghosting are differences of AO values and shrink with the darkening
+// (a lower intensity) whatever the filter does, so the objective compares them per unit of it.
+// The error is against the ray-traced truth, which does not move with the intensity.
+struct TuneScores {
+  std::optional<double> error, flicker, ghosting, darkening;
+};
+
+// The scene's objective of `s` against `base`: 1 when equal, lower is better. Metrics either
+// lacks (or the base has at 0) are left out.
+double tuneObjective(const TuneScores& s, const TuneScores& base, const TuneWeights& w);
 
 struct TuneOptions {
   std::vector<SourceSpec> train;    // at least one

@@ -88,9 +88,9 @@ struct Settings {
 
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
-  float intensity = 0.286f;        // darkening strength; [0, 10]. Tuned by `tsao tune` with
-                                   // the similarity constants below (docs/TUNING.md); the
-                                   // article's hand-set 0.4 darkens the glTF scenes too much
+  float intensity = 0.36f;         // darkening strength; [0, 10]. From `tsao tune` (0.358):
+                                   // closer to the ray-traced obscurance than 0.4 on all eight
+                                   // scenes measured, most on the glTF ones (docs/TUNING.md)
   float bias = 0.01f;              // surface offset against self-occlusion; scene units; [0, 1]
   int tapCount = 6;                // depth taps per pixel per frame (article: 6); [1, 64]
   int spiralTurns = 5;             // spiral turns, best coprime with tapCount; [1, 64]
@@ -112,16 +112,15 @@ struct Settings {
   bool samplesTerm = true;         // dangerous-samples term
   float depthMinSimilarity = 0.0f;       // DEPTH_MIN_SIMILARITY; [0, 1]
   DepthRatio depthRatio = DepthRatio::Symmetric;
-  // The three velocity constants and samplesSmoothing were tuned by `tsao tune` on the hall,
-  // rolling-ball, close-pass and disocclusion scenes and checked on corner, Sponza, the
-  // Conference room and the Cornell box (docs/TUNING.md); the article's values: 0.05, 0.9,
-  // 0.3 and 0.9 (the `seed` preset).
-  float velocityScalar = 0.1f;           // VELOCITY_SCALAR; per pixel/frame; [0, 10]
-  float lowVelocitySimilarity = 0.98f;   // LOW_VELOCITY_SIMILARITY: history weight when still; [0, 0.99]
-  float highVelocitySimilarity = 0.2f;   // HIGH_VELOCITY_SIMILARITY; [0, lowVelocitySimilarity]
+  // The similarity constants were set by hand on the hall; `tsao tune` found no change that
+  // improves every held-out scene (LOW 0.98 and smoothing 0.825 help the training scenes and
+  // ghost more on the Cornell box), so they stay (docs/TUNING.md).
+  float velocityScalar = 0.05f;          // VELOCITY_SCALAR; per pixel/frame; [0, 10]
+  float lowVelocitySimilarity = 0.9f;    // LOW_VELOCITY_SIMILARITY: history weight when still; [0, 0.99]
+  float highVelocitySimilarity = 0.3f;   // HIGH_VELOCITY_SIMILARITY; [0, lowVelocitySimilarity]
   float movingSamplesScalar = 0.5f;      // MOVING_SAMPLES_SCALAR, per moving tap; [0, 10]
   float movingSamplesMinSimilarity = 0.1f;  // MOVING_SAMPLES_MIN_SIMILARITY; [0, lowVelocitySimilarity]
-  float samplesSmoothing = 0.825f;       // lerp factor toward the previous samples term; [0, 1]
+  float samplesSmoothing = 0.9f;         // lerp factor toward the previous samples term; [0, 1]
   bool movingSamplesInRange = false;     // count only moving taps within the radius of the pixel
                                          // (those that can occlude it), not every tap that
                                          // lands on a mover's pixels: docs/ALGORITHM.md, decision 9

@@ -93,7 +93,8 @@ const std::vector<NamedConfig>& comparePresets() {
       s.samplesHistoryDisocclusion = true;
     });
     add("default-cubic-history", [](Settings& s) { s.cubicHistory = true; });
-    // The defaults with the article's hand-set constants: where `tsao tune` started from.
+    // The defaults with the article's hand-set constants and intensity: where `tsao tune`
+    // started from (docs/TUNING.md).
     add("default-untuned", [](Settings& s) {
       Settings article;
       articleConfiguration(article);
@@ -101,7 +102,10 @@ const std::vector<NamedConfig>& comparePresets() {
       s.velocityScalar = article.velocityScalar;
       s.lowVelocitySimilarity = article.lowVelocitySimilarity;
       s.highVelocitySimilarity = article.highVelocitySimilarity;
+      s.movingSamplesScalar = article.movingSamplesScalar;
+      s.movingSamplesMinSimilarity = article.movingSamplesMinSimilarity;
       s.samplesSmoothing = article.samplesSmoothing;
+      s.depthMinSimilarity = article.depthMinSimilarity;
     });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
     // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".

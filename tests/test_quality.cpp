@@ -12,6 +12,7 @@
 #include "harness/gbuffer.h"
 #include "harness/image_io.h"
 #include "harness/metrics.h"
+#include "harness/progress.h"
 #include "harness/run.h"
 #include "harness/tune.h"
 
@@ -347,6 +348,27 @@ TEST(Tune, ALighterIntensityDoesNotCountAsLessFlicker) {
   const TuneScores still{0.04, 0.010, std::nullopt, 0.20};
   const TuneScores stillBase{0.05, 0.010, std::nullopt, 0.20};
   EXPECT_NEAR(tuneObjective(still, stillBase, w), (0.8 + 0.5) / 1.5, 1e-12);
+}
+
+// A run whose first frame traces the truth (10 s) and whose others do not (1 s) except every
+// 24th: after frame 0 alone there is no honest estimate (no plain frame measured yet); after
+// frame 1 each kind is extrapolated on its own, not frame 0's cost times every frame left.
+TEST(Progress, TimeLeftMeasuresEachKindOfFrameOnItsOwn) {
+  std::vector<int> kinds(96, 0);
+  for (int f = 0; f < 96; f += 24) {
+    kinds[static_cast<std::size_t>(f)] = 1;
+  }
+  kinds.back() = 1;
+  EXPECT_FALSE(secondsLeft(kinds, {10.0}).has_value());
+  // 95 frames left: 4 traced (24, 48, 72, 95), 90 plain after frame 1.
+  EXPECT_DOUBLE_EQ(*secondsLeft(kinds, {10.0, 1.0}), 4 * 10.0 + 90 * 1.0);
+  std::vector<double> done;
+  for (std::size_t f = 0; f < 95; ++f) {
+    done.push_back(kinds[f] != 0 ? 10.0 + static_cast<double>(f) / 24.0 : 1.0);  // 10, 11, 12, 13
+  }
+  EXPECT_DOUBLE_EQ(*secondsLeft(kinds, done), 11.5);  // the last, traced frame: their mean
+  done.push_back(9.0);
+  EXPECT_DOUBLE_EQ(*secondsLeft(kinds, done), 0.0);
 }
 
 TEST(ImageIo, GifDecodesToTheFramesItWasGiven) {

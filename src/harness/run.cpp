@@ -163,9 +163,15 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
     settings.push_back(run->config.settings);
   }
   RunMetrics metrics(o, source, settings);
+  // Frames that trace the truth or compute the reference cost many times the others: the
+  // estimate of the time left measures each kind on its own.
+  std::vector<int> frameKinds;
+  for (int f = 0; f < o.frames; ++f) {
+    frameKinds.push_back((tracedFrame(o, source, f) ? 2 : 0) + (scoredFrame(o, f) ? 1 : 0));
+  }
   Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", source.name(), o.width, o.height, runs.size(),
                                 runs.size() == 1 ? "" : "s"),
-                    o.frames, o.progress);
+                    frameKinds, o.progress);
   GBuffer gb;
   for (int f = 0; f < o.frames; ++f) {
     // The frame from its source, then its references and masks.

@@ -50,6 +50,12 @@ bool sameReference(const Settings& a, const Settings& b) {
   return a.intensity == b.intensity && a.bias == b.bias;
 }
 
+bool scoredFrame(const RunOptions& o, int f) { return f % o.referenceEvery == 0 || f == o.frames - 1; }
+
+bool tracedFrame(const RunOptions& o, const FrameSource& source, int f) {
+  return source.hasScene() && o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
+}
+
 RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs)
     : options_(options), source_(source), primary_(configs.at(0)), firstScored_(options.frames > 8 ? 8 : 0) {
   for (const Settings& c : configs) {
@@ -72,7 +78,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   for (std::size_t i = 0; i < geometry_.size(); ++i) {
     geometry_[i] = gb.viewDepth[i] > 0.0f ? 1 : 0;
   }
-  scored_ = f % o.referenceEvery == 0 || f == o.frames - 1;
+  scored_ = scoredFrame(o, f);
   if (scored_) {
     const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
     for (Track& t : tracks_) {
@@ -81,7 +87,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
       }
     }
   }
-  traced_ = source_.hasScene() && o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
+  traced_ = tracedFrame(o, source_, f);
   if (traced_) {
     if (Status st = source_.traceGroundTruth(gb, {primary_.radius, o.truthRays}, truth_); !st) {
       return Status::error(fmt::format("frame {}: {}", f, st.message()));

@@ -21,6 +21,12 @@ namespace tsao::harness {
 // every configuration of a run (checkRunOptions).
 bool sameReference(const Settings& a, const Settings& b);
 
+// Whether frame `f` of a run gets the converged reference (every `referenceEvery`th and the
+// last) and the ray-traced truth (every `truthEvery`th and the last, when the source has a
+// scene): the frames that cost the most.
+bool scoredFrame(const RunOptions& o, int f);
+bool tracedFrame(const RunOptions& o, const FrameSource& source, int f);
+
 class RunMetrics {
  public:
   // `configs`: every configuration's settings, in the order score() is given them; the first

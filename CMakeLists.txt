@@ -144,6 +144,7 @@ if(TSAO_BUILD_HARNESS)
   find_package(CLI11 REQUIRED)
   find_package(TinyGLTF REQUIRED)
   find_package(OpenEXR REQUIRED CONFIG)
+  find_package(GIF 5 REQUIRED)
   add_library(tsao_harness STATIC
     # frame sources: built-in scenes, glTF files with shots, engine captures
     src/harness/builtin_scene.cpp
@@ -174,7 +175,7 @@ if(TSAO_BUILD_HARNESS)
   target_include_directories(tsao_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_harness PUBLIC tsao glm::glm nlohmann_json::nlohmann_json fmt::fmt
                                      PRIVATE embree TBB::tbb stb TinyGLTF::TinyGLTF OpenEXR::OpenEXR
-                                             OpenEXR::OpenEXRUtil)
+                                             OpenEXR::OpenEXRUtil GIF::GIF)
   target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
   if(TSAO_VULKAN)
     target_sources(tsao_harness PRIVATE src/harness/vulkan_device.cpp src/harness/vulkan_effect.cpp)

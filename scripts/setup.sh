@@ -9,7 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   glslc spirv-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
-  libtinygltf-dev libopenexr-dev assimp-testmodels
+  libtinygltf-dev libopenexr-dev libgif-dev assimp-testmodels
   chromium fonts-liberation
 )
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <gif_lib.h>
 #include <stb/stb_image_write.h>
 
 namespace tsao::harness {
@@ -38,119 +39,54 @@ std::string encodePng(const std::vector<std::uint8_t>& pixels, int width, int he
 
 namespace {
 
-// GIF's variable-width LZW codes, packed least significant bit first into sub-blocks of at
-// most 255 bytes.
-class GifBitWriter {
- public:
-  explicit GifBitWriter(std::string& out) : out_(out) {}
-  void write(std::uint32_t code, int bits) {
-    acc_ |= code << count_;
-    count_ += bits;
-    while (count_ >= 8) {
-      push(static_cast<char>(acc_ & 0xffu));
-      acc_ >>= 8;
-      count_ -= 8;
-    }
-  }
-  void finish() {
-    if (count_ > 0) {
-      push(static_cast<char>(acc_ & 0xffu));
-    }
-    flushBlock();
-    out_.push_back('\0');  // block terminator
-  }
-
- private:
-  void push(char byte) {
-    block_.push_back(byte);
-    if (block_.size() == 255) {
-      flushBlock();
-    }
-  }
-  void flushBlock() {
-    if (!block_.empty()) {
-      out_.push_back(static_cast<char>(block_.size()));
-      out_ += block_;
-      block_.clear();
-    }
-  }
-  std::string& out_;
-  std::string block_;
-  std::uint32_t acc_ = 0;
-  int count_ = 0;
-};
-
-void putLe16(std::string& out, int v) {
-  out.push_back(static_cast<char>(v & 0xff));
-  out.push_back(static_cast<char>((v >> 8) & 0xff));
-}
-
-void lzwEncode(const std::vector<std::uint8_t>& pixels, std::string& out) {
-  constexpr int kMinCodeSize = 8;
-  constexpr std::uint32_t kClear = 256;
-  constexpr std::uint32_t kEnd = 257;
-  constexpr std::uint32_t kMaxCode = 4095;
-  out.push_back(static_cast<char>(kMinCodeSize));
-  GifBitWriter bits(out);
-  // next[code * 256 + byte]: the code of that string plus that byte, 0 when not yet defined.
-  std::vector<std::uint16_t> next(4096u * 256u, 0);
-  int codeSize = kMinCodeSize + 1;
-  std::uint32_t lastCode = kEnd;
-  bits.write(kClear, codeSize);
-  std::uint32_t current = pixels.empty() ? 0 : pixels[0];
-  for (std::size_t i = 1; i < pixels.size(); ++i) {
-    const std::uint32_t byte = pixels[i];
-    const std::uint16_t known = next[current * 256u + byte];
-    if (known != 0) {
-      current = known;
-      continue;
-    }
-    bits.write(current, codeSize);
-    ++lastCode;
-    next[current * 256u + byte] = static_cast<std::uint16_t>(lastCode);
-    if (lastCode >= (1u << codeSize)) {
-      ++codeSize;
-    }
-    if (lastCode == kMaxCode) {
-      bits.write(kClear, codeSize);
-      std::fill(next.begin(), next.end(), 0);
-      codeSize = kMinCodeSize + 1;
-      lastCode = kEnd;
-    }
-    current = byte;
-  }
-  bits.write(current, codeSize);
-  bits.write(kEnd, codeSize);
-  bits.finish();
+// giflib writes through this: appends to the std::string in UserData.
+int appendToString(GifFileType* gif, const GifByteType* bytes, int count) {
+  static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(count));
+  return count;
 }
 
 }  // namespace
 
 std::string encodeGreyGif(const std::vector<std::vector<std::uint8_t>>& frames, int width, int height, int delayCs) {
-  std::string out = "GIF89a";
-  putLe16(out, width);
-  putLe16(out, height);
-  out.push_back(static_cast<char>(0xf7));  // global colour table of 256 entries, 8-bit colour
-  out.push_back('\0');                     // background colour index
-  out.push_back('\0');                     // square pixels
+  std::string out;
+  int error = 0;
+  GifFileType* gif = EGifOpen(&out, appendToString, &error);
+  if (gif == nullptr) {
+    return {};
+  }
+  EGifSetGifVersion(gif, true);  // GIF89a: delays and the loop extension
+  std::vector<GifColorType> grey(256);
   for (int i = 0; i < 256; ++i) {
-    out.append(3, static_cast<char>(i));
+    const auto v = static_cast<GifByteType>(i);
+    grey[static_cast<std::size_t>(i)] = {v, v, v};
   }
-  out += std::string("\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00", 19);  // loop forever
+  ColorMapObject* palette = GifMakeMapObject(256, grey.data());
+  bool ok = palette != nullptr && EGifPutScreenDesc(gif, width, height, 8, 0, palette) == GIF_OK;
+  GifFreeMapObject(palette);  // the screen descriptor keeps its own copy
+  // The Netscape application extension: loop forever.
+  static const GifByteType kNetscape[] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
+  static const GifByteType kLoop[] = {1, 0, 0};
+  ok = ok && EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
+       EGifPutExtensionBlock(gif, sizeof(kNetscape), kNetscape) == GIF_OK &&
+       EGifPutExtensionBlock(gif, sizeof(kLoop), kLoop) == GIF_OK && EGifPutExtensionTrailer(gif) == GIF_OK;
+  GraphicsControlBlock gcb{};
+  gcb.DisposalMode = DISPOSAL_UNSPECIFIED;
+  gcb.DelayTime = delayCs;
+  gcb.TransparentColor = NO_TRANSPARENT_COLOR;
+  GifByteType control[4];
+  const std::size_t controlSize = EGifGCBToExtension(&gcb, control);
+  std::vector<GifPixelType> line;
   for (const auto& frame : frames) {
-    out += std::string("\x21\xf9\x04\x00", 4);  // graphic control: no transparency
-    putLe16(out, delayCs);
-    out += std::string("\x00\x00", 2);
-    out.push_back(',');  // image descriptor at (0, 0), full size, no local palette
-    putLe16(out, 0);
-    putLe16(out, 0);
-    putLe16(out, width);
-    putLe16(out, height);
-    out.push_back('\0');
-    lzwEncode(frame, out);
+    if (!ok) {
+      break;
+    }
+    line.assign(frame.begin(), frame.end());
+    ok = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(controlSize), control) == GIF_OK &&
+         EGifPutImageDesc(gif, 0, 0, width, height, false, nullptr) == GIF_OK &&
+         EGifPutLine(gif, line.data(), static_cast<int>(line.size())) == GIF_OK;
   }
-  out.push_back(';');
-  return out;
+  ok = EGifCloseFile(gif, &error) == GIF_OK && ok;
+  return ok ? out : std::string();
 }
 
 Image sideBySide(const std::vector<const Image*>& parts, int gap) {

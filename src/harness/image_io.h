@@ -1,5 +1,5 @@
 // Image output of the harness: PNG files and in-memory PNG and GIF encodings (stb_image_write
-// from Debian's libstb; the GIF encoder is ours), and the small image operations the report uses.
+// from Debian's libstb, giflib), and the small image operations the report uses.
 #ifndef TSAO_HARNESS_IMAGE_IO_H
 #define TSAO_HARNESS_IMAGE_IO_H
 
@@ -22,7 +22,7 @@ std::vector<std::uint8_t> toGrey8(const Image& image, float lo = 0.0f, float hi 
 std::string encodePng(const std::vector<std::uint8_t>& pixels, int width, int height, int channels);
 
 // An animated, looping GIF of 8-bit grey frames (all width x height), `delayCs` hundredths of a
-// second each: LZW-coded with a 256-level grey palette.
+// second each, with a 256-level grey palette (giflib). Empty if giflib fails (out of memory).
 std::string encodeGreyGif(const std::vector<std::vector<std::uint8_t>>& frames, int width, int height, int delayCs);
 
 // Images (same size) side by side, separated by `gap` white columns.

@@ -398,12 +398,14 @@ std::string reportHtml(const ReportPage& page) {
   html += "</div>\n";
 
   html += "<h2>Animation</h2>\n";
-  if (page.animation != nullptr && !page.animation->empty() && page.animationWidth > 0) {
-    const std::string gif = encodeGreyGif(*page.animation, page.animationWidth, page.animationHeight, 3);
+  const std::string gif = page.animation != nullptr && !page.animation->empty() && page.animationWidth > 0
+                              ? encodeGreyGif(*page.animation, page.animationWidth, page.animationHeight, 3)
+                              : std::string();
+  if (!gif.empty()) {
     html += fmt::format(
         "<figure class=\"wide\"><img id=\"animation\" alt=\"animation\" "
         "src=\"data:image/gif;base64,{}\"><figcaption>{} "
-        "(GIF made by tsao itself; no ffmpeg needed)</figcaption></figure>\n",
+        "(GIF encoded by giflib; no ffmpeg needed)</figcaption></figure>\n",
         base64(gif), escape(page.animationCaption));
   } else {
     html += "<p>No animation in this run.</p>\n";

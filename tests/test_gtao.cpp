@@ -118,5 +118,34 @@ TEST(Gtao, TemporalAccumulationConvergesToTheConvergedEstimate) {
   EXPECT_LT(accumulated, 0.35 * firstRaw);
 }
 
+// The harness computes SAO's reference once at intensity 1 and derives every configuration's
+// from it: that must equal computing each directly, including where the clamp at 0 bites.
+TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 160, 90, gb);
+  Settings one;
+  one.intensity = 1.0f;
+  Image clampedOne;
+  Image linear;
+  ASSERT_TRUE(convergedReference(one, gb.inputs(false), 256, clampedOne, &linear).ok());
+  ASSERT_EQ(linear.pixels.size(), clampedOne.pixels.size());
+  int clampedPixels = 0;
+  for (float intensity : {0.36f, 0.4f, 3.0f}) {
+    Settings s;
+    s.intensity = intensity;
+    Image direct;
+    ASSERT_TRUE(convergedReference(s, gb.inputs(false), 256, direct).ok());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < direct.pixels.size(); ++i) {
+      const float derived = std::max(0.0f, 1.0f - intensity * (1.0f - linear.pixels[i]));
+      worst = std::max(worst, static_cast<double>(std::abs(derived - direct.pixels[i])));
+      clampedPixels += direct.pixels[i] == 0.0f ? 1 : 0;
+    }
+    EXPECT_LT(worst, 1e-5) << "intensity " << intensity;
+  }
+  EXPECT_GT(clampedPixels, 0);  // intensity 3 darkens the corner's crease to 0: the clamp is exercised
+}
+
 }  // namespace
 }  // namespace tsao

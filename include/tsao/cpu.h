@@ -97,7 +97,11 @@ class CpuEffect {
 // The converged screen-space reference: the same estimator with `taps` taps (golden-angle
 // spiral, evenly covering the disk in angle and radius), no per-pixel or per-frame rotation, no
 // dither, no history, no blur. What the effect's estimator converges to. taps: [16, 4096].
-Status convergedReference(const Settings& settings, const CpuFrameInputs& inputs, int taps, Image& out);
+// `linear`, when given, also gets the value before SAO's clamp at 0 (`1 - obscurance`, which
+// is linear in the intensity: the reference at intensity I is max(0, 1 - I * (1 - linear))
+// for linear computed at intensity 1); for GTAO the unclamped value the history accumulates.
+Status convergedReference(const Settings& settings, const CpuFrameInputs& inputs, int taps, Image& out,
+                          Image* linear = nullptr);
 
 }  // namespace tsao
 

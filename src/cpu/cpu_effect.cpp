@@ -191,7 +191,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   return {};
 }
 
-Status convergedReference(const Settings& settings, const CpuFrameInputs& in, int taps, Image& out) {
+Status convergedReference(const Settings& requested, const CpuFrameInputs& in, int taps, Image& out, Image* linear) {
   if (taps < 16 || taps > 4096) {
     return Status::error(fmt::format("converged reference: {} taps is out of range [16, 4096]", taps));
   }
@@ -203,6 +203,8 @@ Status convergedReference(const Settings& settings, const CpuFrameInputs& in, in
   shape.height = in.depth.height;
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
+  Settings settings = requested;
+  settings.linearAccumulation = settings.linearAccumulation || linear != nullptr;  // what `linear` holds
   TsaoConstants k{};
   if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
     return st;
@@ -215,19 +217,22 @@ Status convergedReference(const Settings& settings, const CpuFrameInputs& in, in
   cpu::buildCsz(in, k, levels[0], moving);
   cpu::buildMips(k, levels);
   out.resize(shape.width, shape.height);
+  if (linear != nullptr) {
+    linear->resize(shape.width, shape.height);
+  }
   if (settings.estimator == Estimator::Gtao) {
     // Evenly turned slices and evenly placed steps: taps / 16 slices (at least 2), the rest steps.
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));
     pattern.steps = std::max(1, taps / (2 * pattern.slices));
-    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, nullptr, nullptr, nullptr});
+    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr});
     return {};
   }
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
   const shader::TsaoTapPattern pattern =
       shader::tsao_makePattern(taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden)));
-  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, nullptr, nullptr, nullptr});
+  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr});
   return {};
 }
 

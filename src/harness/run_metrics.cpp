@@ -1,5 +1,6 @@
 #include "harness/run_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -81,9 +82,32 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   scored_ = scoredFrame(o, f);
   if (scored_) {
     const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
+    // SAO's reference is linear in the intensity before its clamp at 0: one set of taps at
+    // intensity 1 serves every SAO configuration with the same bias (the most expensive step
+    // of a comparison that mixes intensities, like the demo's).
+    std::vector<std::pair<float, Image>> unit;  // bias, 1 - obscurance at intensity 1
     for (Track& t : tracks_) {
-      if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
-        return Status::error(fmt::format("frame {}: {}", f, st.message()));
+      if (t.settings.estimator != Estimator::Sao) {
+        if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
+          return Status::error(fmt::format("frame {}: {}", f, st.message()));
+        }
+        continue;
+      }
+      auto shared = std::find_if(unit.begin(), unit.end(), [&](const auto& u) { return u.first == t.settings.bias; });
+      if (shared == unit.end()) {
+        Settings one = t.settings;
+        one.intensity = 1.0f;
+        Image clamped;
+        unit.emplace_back(t.settings.bias, Image());
+        if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().second); !st) {
+          return Status::error(fmt::format("frame {}: {}", f, st.message()));
+        }
+        shared = unit.end() - 1;
+      }
+      const Image& linear = shared->second;
+      t.reference.resize(linear.width, linear.height);
+      for (std::size_t i = 0; i < linear.pixels.size(); ++i) {
+        t.reference.pixels[i] = std::max(0.0f, 1.0f - t.settings.intensity * (1.0f - linear.pixels[i]));
       }
     }
   }

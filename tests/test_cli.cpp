@@ -55,6 +55,30 @@ fs::path freshDir(const std::string& name) {
   return p;
 }
 
+// The demo's size is 480x270 unless --full (1280x720) or --size says otherwise; compare runs
+// four presets unless told which, or 'all'.
+TEST(Cli, DemoAndCompareDefaultsAndTheirFullForms) {
+  const std::string quick = " --frames 1 --truth-every 0 --no-images --no-html -q --out ";
+  fs::path out = freshDir("cli_demo_sizes");
+  ASSERT_EQ(runTsao("demo" + quick + (out / "a").string()).code, 0);
+  EXPECT_EQ(readJson(out / "a" / "report.json")["width"], 480);
+  EXPECT_EQ(readJson(out / "a" / "report.json")["height"], 270);
+  ASSERT_EQ(runTsao("demo --full" + quick + (out / "b").string()).code, 0);
+  EXPECT_EQ(readJson(out / "b" / "report.json")["width"], 1280);
+  ASSERT_EQ(runTsao("demo --full --size 320x180" + quick + (out / "c").string()).code, 0);
+  EXPECT_EQ(readJson(out / "c" / "report.json")["width"], 320);
+  ASSERT_EQ(runTsao("compare --size 64x36" + quick + (out / "d").string()).code, 0);
+  std::vector<std::string> names;
+  const nlohmann::json compared = readJson(out / "d" / "compare.json");
+  for (const auto& c : compared["configs"]) {
+    names.push_back(c["name"].get<std::string>());
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"default", "seed", "sao", "seed-no-temporal"}));
+  CliRun all = runTsao("compare --presets all --size 64x36" + quick + (out / "e").string());
+  ASSERT_EQ(all.code, 0) << all.output;
+  EXPECT_GT(readJson(out / "e" / "compare.json")["configs"].size(), 20u);
+}
+
 TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
   fs::path out = freshDir("cli_demo");
   CliRun r = runTsao("demo --frames 4 --size 160x90 -q --out " + out.string());

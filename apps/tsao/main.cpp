@@ -317,12 +317,16 @@ int main(int argc, char** argv) {
   CommonArgs demoArgs;
   CLI::App* demo =
       app.add_subcommand("demo",
-                         "run the article's configuration, plain SAO and no-temporal on the built-in scene 'hall' (or "
-                         "--scene FILE.glb) and write report.html, report.json, compare.json, frames and debug views");
-  // The reference on every frame and the ray-traced truth on every 24th: docs/PERFORMANCE.md
-  // has how long the demo takes.
-  addCommon(demo, demoArgs, "1280x720", 96, "tsao-demo", 24);
+                         "run tsao's defaults, the article's configuration and plain SAO on the built-in scene 'hall' "
+                         "(or --scene FILE.glb) and write report.html, report.json, compare.json, frames and debug "
+                         "views");
+  // The hall's whole 96-frame path (dolly, fast pan, cut, orbit) with the reference on every
+  // frame and the truth on every 24th, at 480x270: a seventh of the time of 1280x720 with
+  // every report section (docs/PERFORMANCE.md, "tsao demo"); --full for 1280x720.
+  addCommon(demo, demoArgs, "480x270", 96, "tsao-demo", 24);
   addSource(demo, demoArgs, false);
+  bool demoFull = false;
+  demo->add_flag("--full", demoFull, "1280x720 (as the demo was before 2026-12-16); --size still wins");
 
   CommonArgs runArgs;
   CLI::App* run =
@@ -337,9 +341,11 @@ int main(int argc, char** argv) {
       app.add_subcommand("compare",
                          "run several configurations on the same frames of a scene, glTF file or capture and compare "
                          "their cost, error, flicker and ghosting (compare.json, report.html)");
-  addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 8);
+  addCommon(compare, compareArgs, "640x360", 64, "tsao-compare", 16);
   addSource(compare, compareArgs, true);
-  compare->add_option("--presets", presets, "comma-separated presets (default: all; `tsao compare --list` names them)");
+  compare->add_option("--presets", presets,
+                      "comma-separated presets, or 'all' (default: default,seed,sao,seed-no-temporal; `tsao compare "
+                      "--list` names them all)");
   bool listPresets = false;
   compare->add_flag("--list", listPresets, "list the presets and what each changes, then exit");
 
@@ -415,6 +421,9 @@ int main(int argc, char** argv) {
     return writeCaptureCommand(captureArgs);
   }
 
+  if (demo->parsed() && demoFull && demoArgs.sizeOption->count() == 0) {
+    demoArgs.size = "1280x720";
+  }
   const bool isDemo = demo->parsed();
   const CommonArgs& args = isDemo ? demoArgs : compare->parsed() ? compareArgs : runArgs;
   std::unique_ptr<tsao::harness::FrameSource> source;
@@ -431,7 +440,10 @@ int main(int argc, char** argv) {
     chosen = {"default", "seed", "sao"};
   } else if (compare->parsed()) {
     chosen = tsao::cli::splitList(presets);
-    if (chosen.empty()) {
+    if (presets.empty()) {
+      chosen = {"default", "seed", "sao", "seed-no-temporal"};  // the library against the article and SAO
+    } else if (chosen.size() == 1 && chosen.front() == "all") {
+      chosen.clear();
       for (const auto& p : tsao::harness::comparePresets()) {
         if (args.backend == "vulkan" && p.settings.blurHistory) {
           fmt::print(stderr, "tsao: note: preset '{}' left out: the Vulkan backend has no blurred history\n", p.name);

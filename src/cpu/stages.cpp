@@ -1,6 +1,7 @@
 #include "cpu/stages.h"
 
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -289,11 +290,7 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     }
     rowTaps[static_cast<std::size_t>(y)] = taps;
   });
-  double total = 0;
-  for (double t : rowTaps) {
-    total += t;
-  }
-  return total;
+  return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
 }
 
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
@@ -317,11 +314,7 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
     }
     rowTaps[static_cast<std::size_t>(y)] = taps;
   });
-  double total = 0;
-  for (double t : rowTaps) {
-    total += t;
-  }
-  return total;
+  return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
 }
 
 // One blur tap (`r` taps from the centre) over a row, in SIMD lanes (see tapsOverRow).

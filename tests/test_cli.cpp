@@ -74,6 +74,20 @@ TEST(Cli, DemoAndCompareDefaultsAndTheirFullForms) {
     names.push_back(c["name"].get<std::string>());
   }
   EXPECT_EQ(names, (std::vector<std::string>{"default", "seed", "sao", "seed-no-temporal"}));
+  // Where the time went: every step's seconds, none more than the whole, the references'
+  // throughput where they ran (no truth with --truth-every 0).
+  const nlohmann::json report = readJson(out / "d" / "report.json");
+  const auto& h = report["harness_seconds"];
+  double parts = 0.0;
+  for (const char* step : {"gbuffer", "reference", "truth", "masks", "metrics_other", "effect", "images"}) {
+    ASSERT_TRUE(h[step].is_number()) << step;
+    EXPECT_GE(h[step].get<double>(), 0.0) << step;
+    parts += h[step].get<double>();
+  }
+  EXPECT_LE(parts, h["frames"].get<double>() * 1.001 + 1e-3);
+  EXPECT_GT(h["reference"].get<double>(), 0.0);
+  EXPECT_GT(report["reference_taps_per_second"].get<double>(), 0.0);
+  EXPECT_TRUE(report["truth_rays_per_second"].is_null());
   CliRun all = runTsao("compare --presets all --size 64x36" + quick + (out / "e").string());
   ASSERT_EQ(all.code, 0) << all.output;
   EXPECT_GT(readJson(out / "e" / "compare.json")["configs"].size(), 20u);

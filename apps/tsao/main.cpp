@@ -174,6 +174,21 @@ void printComparison(const nlohmann::json& comparison) {
   }
 }
 
+// Where the run's time went, and the references' throughput (report.json, harness_seconds).
+void printHarnessTimes(const nlohmann::json& report) {
+  const auto& h = report["harness_seconds"];
+  auto mega = [](const nlohmann::json& v, const char* what) {
+    return v.is_number() ? fmt::format("{:.0f} M {}/s", v.get<double>() / 1e6, what) : std::string("none");
+  };
+  fmt::print("  harness seconds         {:.1f} in all: g-buffer {:.1f}, reference {:.1f} ({}), truth {:.1f} ({}), "
+             "masks {:.1f}, effect {:.1f}, other metrics {:.1f}, images {:.1f}\n",
+             h["frames"].get<double>(), h["gbuffer"].get<double>(), h["reference"].get<double>(),
+             mega(report["reference_taps_per_second"], "taps"), h["truth"].get<double>(),
+             mega(report["truth_rays_per_second"], "rays"),
+             h["masks"].get<double>(), h["effect"].get<double>(), h["metrics_other"].get<double>(),
+             h["images"].get<double>());
+}
+
 int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
   nlohmann::json report;
   nlohmann::json comparison;
@@ -188,6 +203,7 @@ int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
     fmt::print("scene {} {}x{}, {} frames, backend {} ({})\n", scene, o.width, o.height, o.frames, o.backend.backend,
                report["device"].get<std::string>());
     printComparison(comparison);
+    printHarnessTimes(report);
     fmt::print("  comparison              {}\n", (o.out / "compare.json").string());
     fmt::print("  report of '{}'        {}\n", comparison["configs"][0]["name"].get<std::string>(),
                (o.out / "report.json").string());
@@ -215,6 +231,7 @@ int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
     fmt::print("  far from movers         error {}, history weight {}\n", number(s["far_error"]),
                number(s["far_history_weight"], "{:.3f}"));
   }
+  printHarnessTimes(report);
   fmt::print("  report                  {}\n", (o.out / "report.json").string());
   if (o.writeHtml) {
     fmt::print("  report page             {}\n", (o.out / "report.html").string());

@@ -1,5 +1,8 @@
 #include "harness/run.h"
 
+#include <algorithm>
+#include <chrono>
+
 #include <fmt/format.h>
 
 #include "harness/progress.h"
@@ -172,29 +175,43 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", source.name(), o.width, o.height, runs.size(),
                                 runs.size() == 1 ? "" : "s"),
                     frameKinds, o.progress);
+  // Where the time goes, by step (the references' share is RunMetrics::costs()).
+  using Clock = std::chrono::steady_clock;
+  double gbufferSeconds = 0.0, prepareSeconds = 0.0, effectSeconds = 0.0, scoreSeconds = 0.0, imageSeconds = 0.0;
+  auto timed = [](double& seconds, auto&& step) {
+    const Clock::time_point start = Clock::now();
+    Status st = step();
+    seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    return st;
+  };
+  const Clock::time_point runStart = Clock::now();
   GBuffer gb;
   for (int f = 0; f < o.frames; ++f) {
     // The frame from its source, then its references and masks.
-    if (Status st = source.frame(f, o.width, o.height, gb); !st) {
+    if (Status st = timed(gbufferSeconds, [&] { return source.frame(f, o.width, o.height, gb); }); !st) {
       return fail(st);
     }
     if (o.backend.inputNormals && !gb.hasNormals) {
       return fail(Status::error(fmt::format("--normals: {} has no normals to hand the effect", source.name())));
     }
-    if (Status st = metrics.prepare(f, gb); !st) {
+    if (Status st = timed(prepareSeconds, [&] { return metrics.prepare(f, gb); }); !st) {
       return fail(st);
     }
     // Every configuration on the same frame, each scored.
     for (std::size_t i = 0; i < runs.size(); ++i) {
       ConfigRun& run = *runs[i];
-      bool timed = false;
-      if (Status st = run.effect.render(gb, timed); !st) {
+      bool effectTimed = false;
+      if (Status st = timed(effectSeconds, [&] { return run.effect.render(gb, effectTimed); }); !st) {
         return fail(Status::error(fmt::format("frame {} ({}): {}", f, run.config.name, st.message())));
       }
-      run.perFrame.push_back(metrics.score(i, run.effect.result(), timed, run.previousAo, run.convergence));
+      timed(scoreSeconds, [&] {
+        run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
+        return Status();
+      });
     }
     // The first configuration's images.
-    if (Status st = outputs.frame(gb, runs.front()->effect.result(), metrics); !st) {
+    if (Status st = timed(imageSeconds, [&] { return outputs.frame(gb, runs.front()->effect.result(), metrics); });
+        !st) {
       return fail(st);
     }
     done = f + 1;
@@ -219,8 +236,28 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   report["summary"] = configs[0]["summary"];
   report["images"] = outputs.folders();
   report["per_frame"] = configs[0]["per_frame"];
+  const RunMetrics::Costs& costs = metrics.costs();
+  auto perSecond = [](double work, double seconds) {
+    return seconds > 0.0 ? nlohmann::json(work / seconds) : nlohmann::json(nullptr);
+  };
+  report["harness_seconds"] = {
+      {"frames", std::chrono::duration<double>(Clock::now() - runStart).count()},
+      {"gbuffer", gbufferSeconds},
+      {"reference", costs.referenceSeconds},
+      {"truth", costs.truthSeconds},
+      {"masks", costs.masksSeconds},
+      {"metrics_other", std::max(0.0, prepareSeconds - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) +
+                            scoreSeconds},
+      {"effect", effectSeconds},
+      {"images", imageSeconds},
+  };
+  report["reference_taps_per_second"] = perSecond(costs.referenceTaps, costs.referenceSeconds);
+  report["truth_rays_per_second"] = perSecond(costs.truthRays, costs.truthSeconds);
   comparison = fields;
   comparison["status"] = "complete";
+  for (const char* key : {"harness_seconds", "reference_taps_per_second", "truth_rays_per_second"}) {
+    comparison[key] = report[key];
+  }
   comparison["truth_standard_error"] = report["truth_standard_error"];
   comparison["configs"] = configs;
   if (Status st = outputs.finish(report, comparison); !st) {

@@ -1,6 +1,7 @@
 #include "harness/run_metrics.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -79,8 +80,15 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   for (std::size_t i = 0; i < geometry_.size(); ++i) {
     geometry_[i] = gb.viewDepth[i] > 0.0f ? 1 : 0;
   }
+  std::size_t geometryPixels = 0;
+  for (std::uint8_t g : geometry_) {
+    geometryPixels += g;
+  }
+  using Clock = std::chrono::steady_clock;
+  auto secondsSince = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   scored_ = scoredFrame(o, f);
   if (scored_) {
+    const Clock::time_point start = Clock::now();
     const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
     // SAO's reference is linear in the intensity before its clamp at 0: one set of taps at
     // intensity 1 serves every SAO configuration with the same bias (the most expensive step
@@ -110,12 +118,19 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         t.reference.pixels[i] = std::max(0.0f, 1.0f - t.settings.intensity * (1.0f - linear.pixels[i]));
       }
     }
+    const std::size_t computed = unit.size() + static_cast<std::size_t>(std::count_if(
+        tracks_.begin(), tracks_.end(), [](const Track& t) { return t.settings.estimator != Estimator::Sao; }));
+    costs_.referenceTaps += static_cast<double>(computed * geometryPixels) * o.referenceTaps;
+    costs_.referenceSeconds += secondsSince(start);
   }
   traced_ = tracedFrame(o, source_, f);
   if (traced_) {
+    const Clock::time_point start = Clock::now();
     if (Status st = source_.traceGroundTruth(gb, {primary_.radius, o.truthRays}, truth_); !st) {
       return Status::error(fmt::format("frame {}: {}", f, st.message()));
     }
+    costs_.truthSeconds += secondsSince(start);
+    costs_.truthRays += static_cast<double>(geometryPixels) * o.truthRays;
     double sq = 0.0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < geometry_.size(); ++i) {
@@ -127,6 +142,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     truthNoise_.push_back(n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)));
   }
   // Flicker, ghosting and disocclusion follow surfaces through consecutive references.
+  const Clock::time_point masksStart = Clock::now();
   for (Track& t : tracks_) {
     t.masks = nullptr;
     t.previous = nullptr;
@@ -135,6 +151,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
       t.previous = t.history.previous();
     }
   }
+  costs_.masksSeconds += secondsSince(masksStart);
   return {};
 }
 

@@ -57,6 +57,18 @@ class RunMetrics {
   // RMS of the truth's standard error, mean over traced frames; empty without truth.
   std::optional<double> truthStandardError() const;
 
+  // What the references cost so far: wall seconds and the work done (depth taps of the
+  // converged references, rays of the truth, over pixels with geometry), and the seconds the
+  // masks that follow surfaces took.
+  struct Costs {
+    double referenceSeconds = 0.0;
+    double referenceTaps = 0.0;
+    double truthSeconds = 0.0;
+    double truthRays = 0.0;
+    double masksSeconds = 0.0;
+  };
+  const Costs& costs() const { return costs_; }
+
  private:
   const RunOptions& options_;
   FrameSource& source_;
@@ -79,6 +91,7 @@ class RunMetrics {
   TruthImages truth_;
   std::vector<std::uint8_t> geometry_;
   std::vector<double> truthNoise_;
+  Costs costs_;
 };
 
 }  // namespace tsao::harness

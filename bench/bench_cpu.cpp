@@ -1,14 +1,55 @@
 // Google Benchmark of the CPU backend at 1920x1080 on the built-in scene (not a test).
 // Run: build/release/tsao_bench_cpu --benchmark_counters_tabular=true
 // Each iteration renders one frame of the effect on a G-buffer rendered once beforehand;
-// counters are mean milliseconds per pass and the counted taps per pixel.
+// counters are mean milliseconds per pass, the counted taps per pixel, and the memory floor
+// (memoryFloorMs) with the effect's multiple of it.
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
 
 #include "harness/gbuffer.h"
 #include "harness/scene.h"
 #include "tsao/cpu.h"
 
 namespace {
+
+// The memory floor (issue 10): the time these cores take to stream the bytes the effect cannot
+// avoid touching, in the CPU backend's own formats, with a plain loop over buffers of that
+// size: read depth (4 B), motion (8 B) and the history (AO, samples term, frame count, camera
+// distance: 16 B); write the AO (4 B) and the history (16 B). 48 bytes a pixel; the best of
+// `repeats` passes, parallel over rows like the effect.
+double memoryFloorMs(int w, int h, int repeats) {
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  std::vector<float> depth(n, 0.5f), motion(2 * n, 0.001f), historyIn(4 * n, 0.25f), ao(n), historyOut(4 * n);
+  double best = 1e30;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y < rows.end(); ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+        for (std::size_t i = row; i < row + static_cast<std::size_t>(w); ++i) {
+          const float v = depth[i] + motion[2 * i] + motion[2 * i + 1];
+          const float* hin = &historyIn[4 * i];
+          float* hout = &historyOut[4 * i];
+          ao[i] = v + hin[0];
+          hout[0] = hin[0] + v;
+          hout[1] = hin[1];
+          hout[2] = hin[2] + 1.0f;
+          hout[3] = hin[3];
+        }
+      }
+    });
+    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(ao.data());
+    benchmark::DoNotOptimize(historyOut.data());
+    benchmark::ClobberMemory();
+  }
+  return best;
+}
 
 void runEffect(benchmark::State& state, tsao::Settings settings) {
   const int w = static_cast<int>(state.range(0));
@@ -46,6 +87,10 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
   state.counters["ms_blur"] = mean.blur;
   state.counters["ms_total"] = mean.total;
   state.counters["taps_per_pixel"] = taps;
+  // Measured beside the effect, in the same run: how far above the memory floor it is.
+  const double floorMs = memoryFloorMs(w, h, 20);
+  state.counters["ms_memory_floor"] = floorMs;
+  state.counters["x_memory_floor"] = mean.total / floorMs;
 }
 
 void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }

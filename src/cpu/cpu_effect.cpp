@@ -110,7 +110,9 @@ struct CpuEffect::Impl {
     historySamples = result.samplesSimilarity;
     historyCount = count;
     const Image& csz = levels[0];
-    historyZ.resize(csz.width, csz.height);
+    if (historyZ.width != csz.width || historyZ.height != csz.height) {
+      historyZ.resize(csz.width, csz.height);
+    }
     for (std::size_t i = 0; i < csz.pixels.size(); ++i) {
       historyZ.pixels[i] = std::abs(csz.pixels[i]);
     }

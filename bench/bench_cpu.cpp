@@ -87,6 +87,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
   state.counters["ms_blur"] = mean.blur;
   state.counters["ms_total"] = mean.total;
   state.counters["taps_per_pixel"] = taps;
+  state.counters["mb_held"] = static_cast<double>(effect.memoryBytes()) / 1e6;
   // Measured beside the effect, in the same run: how far above the memory floor it is.
   const double floorMs = memoryFloorMs(w, h, 20);
   state.counters["ms_memory_floor"] = floorMs;

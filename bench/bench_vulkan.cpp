@@ -149,7 +149,10 @@ int main(int argc, char** argv) {
     }
     const double wholeOverAo = article.row.mean.total / bare.row.mean.ao;
     const double articleOverPlain = article.row.mean.total / plain.row.mean.total;
-    std::printf("\nwhole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
+    std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,
+                static_cast<double>(article.effect->context().deviceMemoryBytes()) / 1e6,
+                static_cast<double>(article.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
+    std::printf("whole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
                 wholeOverAo <= 1.8 ? "met" : "NOT met");
     std::printf("article / plain SAO = %.2f (target <= 0.7: %s)\n\n", articleOverPlain,
                 articleOverPlain <= 0.7 ? "met" : "NOT met");

@@ -193,3 +193,26 @@ TEST(Pipeline, TapsPerPixelIsCountedNotCopied) {
 }
 
 }  // namespace
+
+namespace {
+
+// What the CPU effect holds grows with the frame: at least its 17 full-size float images (the
+// result's nine, four intermediates, four of history) and the CSZ chain (1.33x), about 73
+// bytes a pixel; and about 4x for 4x the pixels.
+TEST(Pipeline, ReportsTheMemoryItHolds) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  CpuEffect effect;
+  EXPECT_EQ(effect.memoryBytes(), 0u);
+  std::uint64_t bytes[2] = {};
+  const int sizes[2][2] = {{kW, kH}, {2 * kW, 2 * kH}};
+  for (int i = 0; i < 2; ++i) {
+    harness::GBuffer gb;
+    source.render(0, sizes[i][0], sizes[i][1], gb);
+    ASSERT_TRUE(effect.render(Settings{}, gb.inputs(false)).ok());
+    bytes[i] = effect.memoryBytes();
+  }
+  EXPECT_GE(bytes[0], static_cast<std::uint64_t>(kW * kH) * 17u * 4u);
+  EXPECT_NEAR(static_cast<double>(bytes[1]) / static_cast<double>(bytes[0]), 4.0, 0.2);
+}
+
+}  // namespace

@@ -323,6 +323,27 @@ TEST_F(Vulkan, NamesItsObjectsWhenDebugUtilsIsEnabled) {
 
 // Misuse: each call fails with a readable message and records nothing (the validation layer,
 // watching the submitted command buffer, stays silent).
+// What a context holds grows with the frame's pixels: at least the bytes its per-pixel images
+// need (two CSZ atlases of 1.5x R32F, two RGBA16F histories, the RGBA16F raw AO, the R16F blur
+// intermediate: 12 + 16 + 8 + 2 = 38 bytes a pixel), and about 4x for 4x the pixels.
+TEST_F(Vulkan, ReportsTheDeviceMemoryItHolds) {
+  vk::ContextCreateInfo info;
+  info.instance = device->instance();
+  info.physicalDevice = device->physicalDevice();
+  info.device = device->device();
+  info.queueFamilyIndex = device->queueFamily();
+  vk::Context* ctx = nullptr;
+  ASSERT_TRUE(vk::createContext(info, &ctx).ok());
+  const std::uint64_t empty = ctx->deviceMemoryBytes();
+  ASSERT_TRUE(ctx->resize(320, 180).ok());
+  const std::uint64_t small = ctx->deviceMemoryBytes() - empty;
+  ASSERT_TRUE(ctx->resize(640, 360).ok());
+  const std::uint64_t large = ctx->deviceMemoryBytes() - empty;
+  vk::destroyContext(ctx);
+  EXPECT_GE(small, 320u * 180u * 38u);
+  EXPECT_NEAR(static_cast<double>(large) / static_cast<double>(small), 4.0, 0.2);
+}
+
 TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   vk::ContextCreateInfo info;
   info.instance = device->instance();

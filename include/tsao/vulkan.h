@@ -111,6 +111,9 @@ class Context {
   // executed.
   virtual VkImage rawAoImage() const = 0;
   virtual VkImage cszImage() const = 0;
+  // Device memory the context holds now (every image and buffer it allocated, as the driver
+  // sized them): what it costs at the current size (docs/VULKAN.md has the 1080p figure).
+  virtual std::uint64_t deviceMemoryBytes() const = 0;
 };
 
 // Creates a context: loads device functions, checks the device's requirements, builds the

@@ -125,6 +125,21 @@ CpuEffect::~CpuEffect() = default;
 
 const CpuFrameResult& CpuEffect::result() const { return impl_->result; }
 
+std::uint64_t CpuEffect::memoryBytes() const {
+  const Impl& m = *impl_;
+  const CpuFrameResult& r = m.result;
+  std::uint64_t total = 0;
+  for (const Image* im : {&r.ao, &r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity,
+                          &r.similarity, &r.moving, &r.movingTaps, &r.mipLevel, &m.linearAo, &m.accumulated,
+                          &m.blurTmp, &m.count, &m.historyAo, &m.historySamples, &m.historyCount, &m.historyZ}) {
+    total += im->pixels.capacity() * sizeof(float);
+  }
+  for (const Image& level : m.levels) {
+    total += level.pixels.capacity() * sizeof(float);
+  }
+  return total;
+}
+
 void CpuEffect::resetHistory() { impl_->haveHistory = false; }
 
 Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {

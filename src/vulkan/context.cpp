@@ -32,12 +32,14 @@ std::string vkError(VkResult r, std::string_view what) {
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize bytes = 0;  // the allocation's size
   VkImageView view = VK_NULL_HANDLE;  // one level: the CSZ mips share an atlas (docs/VULKAN.md)
 };
 
 struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize bytes = 0;  // the allocation's size
   void* mapped = nullptr;
 };
 
@@ -371,6 +373,13 @@ class ContextImpl final : public Context {
 
   VkImage rawAoImage() const override { return rawAo_.image; }
   VkImage cszImage() const override { return csz_[lastCur_].image; }
+  std::uint64_t deviceMemoryBytes() const override {
+    std::uint64_t total = constants_.bytes + taps_.bytes;
+    for (const Image* im : allImages_) {
+      total += im->bytes;
+    }
+    return total;
+  }
 
  private:
   VkDevice dev() const { return info_.device; }
@@ -424,6 +433,7 @@ class ContextImpl final : public Context {
     if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
       return Status::error(vkError(r, "vkAllocateMemory " + label));
     }
+    out.bytes = req.size;
     fn_.vkBindImageMemory(dev(), out.image, out.memory, 0);
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image;
@@ -462,6 +472,7 @@ class ContextImpl final : public Context {
     if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
       return Status::error(vkError(r, "vkAllocateMemory " + label));
     }
+    out.bytes = req.size;
     fn_.vkBindBufferMemory(dev(), out.buffer, out.memory, 0);
     if (hostVisible) {
       fn_.vkMapMemory(dev(), out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);

@@ -32,6 +32,13 @@ set(TSAO_CPU_ARCH "x86-64-v3" CACHE STRING "-march for the CPU backend (empty: c
 if(TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=${TSAO_CPU_ARCH})
 endif()
+# GCC fuses a * b + c across statements by default (-ffp-contract=fast): with it, GTAO's raw
+# AO on the CPU differs from the Vulkan backend's by up to 0.12 on some pixels (one slice of
+# three steps a side reacts to a rounding at a depth edge; Vulkan.ParityHoldsForGtao fails).
+# clang fuses only within one expression and matches; so does GCC with contraction off.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-ffp-contract=off)
+endif()
 if(TSAO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -73,7 +73,8 @@ std::vector<Settings> candidatesOf(const Settings& current, const ParamRule& rul
 std::string sceneLabel(const SourceSpec& spec) {
   std::string label = spec.sceneFile.empty() ? spec.builtin : spec.sceneFile.filename().string();
   if (!spec.shotFile.empty()) {
-    label += "@" + spec.shotFile.filename().string();
+    label += '@';  // two appends: GCC 12 sees a false -Wrestrict overlap in `label += "@" + name`
+    label += spec.shotFile.filename().string();
   }
   return label;
 }

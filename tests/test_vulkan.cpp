@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <tuple>
+
+#include <fmt/format.h>
 
 #include "harness/gbuffer.h"
 #include "harness/lab_scenes.h"
@@ -40,6 +43,23 @@ class Vulkan : public ::testing::Test {
       for (const std::string& m : device->validationMessages()) {
         ADD_FAILURE() << "validation: " << m;
       }
+    }
+  }
+  // Frames [0, frames) of `source` through a fresh CPU effect and a fresh Vulkan context (with
+  // the fused blur or not), both with `s`; `check(f, gpu, cpu)` after each frame.
+  void renderBoth(harness::GBufferSource& source, const Settings& s, int frames,
+                  const std::function<void(int, const VulkanFrameResult&, const CpuFrameResult&)>& check,
+                  bool fusedBlur = false) {
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh, fusedBlur).ok());
+    harness::GBuffer gb;
+    VulkanFrameResult gpu;
+    for (int f = 0; f < frames; ++f) {
+      source.render(f, kW, kH, gb);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
+      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+      check(f, gpu, cpu.result());
     }
   }
   std::unique_ptr<harness::VulkanDevice> device;
@@ -150,48 +170,31 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
 // past a wall.
 TEST_F(Vulkan, ParityHoldsForTheHistoryChoices) {
   harness::GBufferSource source(harness::rollingBallScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
   Settings s;
   s.movingSamplesInRange = true;
   s.samplesHistoryDisocclusion = true;
   s.historyConfidence = true;
   s.cubicHistory = true;
-  CpuEffect cpu;
-  std::unique_ptr<harness::VulkanEffect> fresh;
-  ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
-  VulkanFrameResult gpu;
-  for (int f = 0; f < 12; ++f) {
-    source.render(f, kW, kH, gb);
-    ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
-    ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
-    EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "frame " << f;
-    EXPECT_LT(diff(gpu.similarity, cpu.result().similarity).max, 5e-3) << "frame " << f;
-  }
+  renderBoth(source, s, 12, [](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+    EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << "frame " << f;
+    EXPECT_LT(diff(gpu.similarity, cpu.similarity).max, 5e-3) << "frame " << f;
+  });
 }
 
 // Every sample sequence draws the same numbers on both backends (they are exact integers):
 // raw AO and output agree as with the default over 17 frames (past the blue noise's 16).
 TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
-  harness::Scene scene = harness::builtinScene();
-  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
-  harness::GBuffer gb;
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
   for (SampleSequence seq : {SampleSequence::Ign, SampleSequence::R2Blue, SampleSequence::Stbn,
                              SampleSequence::HilbertR2}) {
     Settings s;
     s.sampleSequence = seq;
-    CpuEffect cpu;
-    std::unique_ptr<harness::VulkanEffect> fresh;
-    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
-    VulkanFrameResult gpu;
-    for (int f = 0; f < 17; ++f) {
-      source.render(f, kW, kH, gb);
-      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
-      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+    renderBoth(source, s, 17, [seq](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
       if (f % 4 == 0 || f == 16) {
-        EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 1e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
+        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).max, 1e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << "sequence " << static_cast<int>(seq) << " frame " << f;
       }
-    }
+    });
   }
 }
 
@@ -199,52 +202,35 @@ TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
 // linear accumulation (where the power is applied after the blur), over frames whose slice
 // angles differ.
 TEST_F(Vulkan, ParityHoldsForGtao) {
-  harness::Scene scene = harness::builtinScene();
-  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
-  harness::GBuffer gb;
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
   for (auto [slices, linear, power] : {std::tuple{1, true, 1.5f}, std::tuple{3, false, 1.0f}, std::tuple{1, false, 2.0f}}) {
     Settings s;
     s.estimator = Estimator::Gtao;
     s.gtaoSlices = slices;
     s.linearAccumulation = linear;
     s.gtaoPower = power;
-    CpuEffect cpu;
-    std::unique_ptr<harness::VulkanEffect> fresh;
-    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
-    VulkanFrameResult gpu;
-    for (int f = 0; f < 9; ++f) {
-      source.render(f, kW, kH, gb);
-      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
-      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
+    const int n = slices;
+    renderBoth(source, s, 9, [n](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
       if (f % 4 == 0) {
-        EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 2e-3) << "slices " << slices << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << "slices " << slices << " frame " << f;
+        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).max, 2e-3) << "slices " << n << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << "slices " << n << " frame " << f;
       }
-    }
+    });
   }
 }
 
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
-  harness::Scene scene = harness::builtinScene();
-  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
-  harness::GBuffer gb;
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
   for (auto [radius, stride, fused] : {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true},
                                        std::tuple{4, 2, false}}) {
     Settings s;
     s.blurRadius = radius;
     s.blurStride = stride;
-    CpuEffect cpu;
-    std::unique_ptr<harness::VulkanEffect> fresh;
-    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh, fused).ok());
-    VulkanFrameResult gpu;
-    for (int f = 0; f < 3; ++f) {
-      source.render(f, kW, kH, gb);
-      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
-      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
-      EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3)
-          << "radius " << radius << " stride " << stride << " fused " << fused;
-    }
+    const std::string what = fmt::format("radius {} stride {} fused {}", radius, stride, fused);
+    renderBoth(source, s, 3, [&what](int, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+      EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << what;
+    }, fused);
   }
 }
 

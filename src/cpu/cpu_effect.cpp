@@ -1,4 +1,5 @@
 // CpuEffect: runs the passes of src/cpu/stages.h in order and owns the history.
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -40,17 +41,18 @@ struct CpuEffect::Impl {
   bool haveHistory = false;
   std::uint64_t lastFrameIndex = 0;
 
+  // Every image of the frame's size: the result's, the intermediates and the history. The
+  // history exists at every size (zeros until a frame is stored): the temporal step reads it
+  // unconditionally and selects, so it must be addressable even when not valid.
+  std::array<Image*, 17> fullSizeImages() {
+    return {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
+            &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
+            &result.mipLevel, &linearAo, &accumulated, &blurTmp, &count,
+            &historyAo, &historySamples, &historyCount, &historyZ};
+  }
+
   void allocate(int w, int h, int mipLevels) {
-    for (Image* im : {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
-                      &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
-                      &result.mipLevel, &linearAo, &accumulated, &blurTmp, &count}) {
-      if (im->width != w || im->height != h) {
-        im->resize(w, h);
-      }
-    }
-    // The history exists at every size (zeros until a frame is stored): the temporal step reads
-    // it unconditionally and selects, so it must be addressable even when not valid.
-    for (Image* im : {&historyAo, &historySamples, &historyCount, &historyZ}) {
+    for (Image* im : fullSizeImages()) {
       if (im->width != w || im->height != h) {
         im->resize(w, h);
       }
@@ -126,12 +128,9 @@ CpuEffect::~CpuEffect() = default;
 const CpuFrameResult& CpuEffect::result() const { return impl_->result; }
 
 std::uint64_t CpuEffect::memoryBytes() const {
-  const Impl& m = *impl_;
-  const CpuFrameResult& r = m.result;
+  Impl& m = *impl_;
   std::uint64_t total = 0;
-  for (const Image* im : {&r.ao, &r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity,
-                          &r.similarity, &r.moving, &r.movingTaps, &r.mipLevel, &m.linearAo, &m.accumulated,
-                          &m.blurTmp, &m.count, &m.historyAo, &m.historySamples, &m.historyCount, &m.historyZ}) {
+  for (const Image* im : m.fullSizeImages()) {
     total += im->pixels.capacity() * sizeof(float);
   }
   for (const Image& level : m.levels) {

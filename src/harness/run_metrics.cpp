@@ -94,11 +94,13 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     // intensity 1 serves every SAO configuration with the same bias (the most expensive step
     // of a comparison that mixes intensities, like the demo's).
     std::vector<std::pair<float, Image>> unit;  // bias, 1 - obscurance at intensity 1
+    std::size_t computed = 0;                     // references traced this frame
     for (Track& t : tracks_) {
       if (t.settings.estimator != Estimator::Sao) {
         if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
           return Status::error(fmt::format("frame {}: {}", f, st.message()));
         }
+        ++computed;
         continue;
       }
       auto shared = std::find_if(unit.begin(), unit.end(), [&](const auto& u) { return u.first == t.settings.bias; });
@@ -110,6 +112,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().second); !st) {
           return Status::error(fmt::format("frame {}: {}", f, st.message()));
         }
+        ++computed;
         shared = unit.end() - 1;
       }
       const Image& linear = shared->second;
@@ -118,8 +121,6 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         t.reference.pixels[i] = std::max(0.0f, 1.0f - t.settings.intensity * (1.0f - linear.pixels[i]));
       }
     }
-    const std::size_t computed = unit.size() + static_cast<std::size_t>(std::count_if(
-        tracks_.begin(), tracks_.end(), [](const Track& t) { return t.settings.estimator != Estimator::Sao; }));
     costs_.referenceTaps += static_cast<double>(computed * geometryPixels) * o.referenceTaps;
     costs_.referenceSeconds += secondsSince(start);
   }

@@ -307,13 +307,7 @@ int writeCaptureCommand(const CommonArgs& a) {
   if (Status st = parseSize(a.size, o.width, o.height); !st) {
     return fail(st.message());
   }
-  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
-    return fail(fmt::format("size {}x{}: width and height must be in [16, 8192]", o.width, o.height));
-  }
   o.frames = a.framesOption->count() == 0 && source->defaultFrameCount() > 0 ? source->defaultFrameCount() : a.frames;
-  if (o.frames < 1 || o.frames > 100000) {
-    return fail(fmt::format("frames {}: must be in [1, 100000]", o.frames));
-  }
   o.out = a.out;
   o.progress = !a.quiet;
   if (Status st = tsao::harness::writeCapture(*source, o); !st) {

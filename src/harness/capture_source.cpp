@@ -7,6 +7,7 @@
 
 #include "harness/file_bytes.h"
 #include "harness/progress.h"
+#include "harness/run.h"
 
 namespace tsao::harness {
 namespace {
@@ -156,6 +157,9 @@ Status openCaptureSource(const fs::path& dir, std::unique_ptr<FrameSource>& out)
 }
 
 Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
+  if (Status st = checkFrameRange(o.width, o.height, o.frames); !st) {
+    return st;
+  }
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) {

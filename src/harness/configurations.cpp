@@ -96,16 +96,10 @@ const std::vector<NamedConfig>& comparePresets() {
     // The defaults with the article's hand-set constants and intensity: where `tsao tune`
     // started from (docs/TUNING.md).
     add("default-untuned", [](Settings& s) {
-      Settings article;
-      articleConfiguration(article);
-      s.intensity = article.intensity;
-      s.velocityScalar = article.velocityScalar;
-      s.lowVelocitySimilarity = article.lowVelocitySimilarity;
-      s.highVelocitySimilarity = article.highVelocitySimilarity;
-      s.movingSamplesScalar = article.movingSamplesScalar;
-      s.movingSamplesMinSimilarity = article.movingSamplesMinSimilarity;
-      s.samplesSmoothing = article.samplesSmoothing;
-      s.depthMinSimilarity = article.depthMinSimilarity;
+      const Settings defaults;
+      articleConfiguration(s);
+      s.sampleSequence = defaults.sampleSequence;
+      s.historyConfidence = defaults.historyConfidence;
     });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
     // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".

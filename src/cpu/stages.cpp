@@ -166,24 +166,15 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
   }
 }
 
-// The per-pixel set-up of one row (tsao_aoSetup, the tap pattern, tsao_aoBegin), shaped like
-// tapsOverRow. kEffect: the effect's per-pixel pattern, else `fixed` at every pixel.
-template <bool kEffect>
+// The per-pixel set-up of one row (tsao_aoSetup), shaped like tapsOverRow.
 __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k, int y, int w,
-                                               shader::TsaoTapPattern fixed, float* __restrict cx, float* __restrict cy,
-                                               float* __restrict cz, float* __restrict nx, float* __restrict ny,
-                                               float* __restrict nz, float* __restrict radius,
-                                               float* __restrict radiusOffset, float* __restrict dx,
-                                               float* __restrict dy, float* __restrict sum, float* __restrict moving,
-                                               float* __restrict mipSum, float* __restrict background) {
+                                               float* __restrict cx, float* __restrict cy, float* __restrict cz,
+                                               float* __restrict nx, float* __restrict ny, float* __restrict nz,
+                                               float* __restrict radius, float* __restrict background) {
   shader::AoKernel kern = kern0;
-  // Not vectorized yet: with `omp simd` clang 14 reports "could not determine number of loop
-  // iterations" for this loop (and the forced pragma fails the build), so it runs scalar.
+#pragma omp simd
   for (int x = 0; x < w; ++x) {
-    const ivec2 p(x, y);
-    const shader::TsaoAoPixel px = kern.tsao_aoSetup(p, k);
-    const shader::TsaoTapPattern pat = kEffect ? shader::tsao_effectPattern(p, k) : fixed;
-    const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
+    const shader::TsaoAoPixel px = kern.tsao_aoSetup(ivec2(x, y), k);
     cx[x] = px.c.x;
     cy[x] = px.c.y;
     cz[x] = px.c.z;
@@ -191,8 +182,25 @@ __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, co
     ny[x] = px.n.y;
     nz[x] = px.n.z;
     radius[x] = px.ssRadius;
-    radiusOffset[x] = pat.radiusOffset;
     background[x] = px.background ? 1.0f : 0.0f;
+  }
+}
+
+// The start of one row's tap loop: the tap pattern at each pixel (`fixed`, or the effect's
+// with sample sequence kSequence: a constant here, so that the sequence's branches fold away
+// and the loop runs in SIMD lanes) and tsao_aoBegin.
+template <int kSequence>
+__attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, int w,
+                                               const shader::TsaoTapPattern* fixed, float* __restrict radiusOffset,
+                                               float* __restrict dx, float* __restrict dy, float* __restrict sum,
+                                               float* __restrict moving, float* __restrict mipSum) {
+  TsaoConstants k = k0;
+  k.sequence.x = kSequence;
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    const shader::TsaoTapPattern pat = fixed != nullptr ? *fixed : shader::tsao_effectPattern(ivec2(x, y), k);
+    const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
+    radiusOffset[x] = pat.radiusOffset;
     dx[x] = s.dir.x;
     dy[x] = s.dir.y;
     sum[x] = s.sum;
@@ -268,12 +276,23 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     float* __restrict moving = rows[11].data();
     float* __restrict mipSum = rows[12].data();
     float* __restrict background = rows[13].data();
-    if (fixedPattern != nullptr) {
-      setupRow<false>(kern, k, y, w, *fixedPattern, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
-                      mipSum, background);
-    } else {
-      setupRow<true>(kern, k, y, w, shader::TsaoTapPattern{}, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum,
-                     moving, mipSum, background);
+    setupRow(kern, k, y, w, cx, cy, cz, nx, ny, nz, radius, background);
+    switch (k.sequence.x) {
+      case shader::TSAO_SEQ_HALTON_BAYER:
+        beginRow<shader::TSAO_SEQ_HALTON_BAYER>(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+        break;
+      case shader::TSAO_SEQ_IGN:
+        beginRow<shader::TSAO_SEQ_IGN>(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+        break;
+      case shader::TSAO_SEQ_R2_BLUE:
+        beginRow<shader::TSAO_SEQ_R2_BLUE>(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+        break;
+      case shader::TSAO_SEQ_STBN:
+        beginRow<shader::TSAO_SEQ_STBN>(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+        break;
+      default:
+        beginRow<shader::TSAO_SEQ_HILBERT_R2>(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+        break;
     }
     tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
                 mipSum);

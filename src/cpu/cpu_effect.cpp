@@ -82,18 +82,25 @@ struct CpuEffect::Impl {
     kernel.width = k.size.x;
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
-      temporalRow(kernel, k, y, k.size.x, accumulated.pixels.data() + row, result.samplesSimilarity.pixels.data() + row,
+      const bool cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY);
+      (cubic ? temporalRow<true> : temporalRow<false>)(kernel, k, y, k.size.x, accumulated.pixels.data() + row, result.samplesSimilarity.pixels.data() + row,
                   result.depthSimilarity.pixels.data() + row, result.velocitySimilarity.pixels.data() + row,
                   result.similarity.pixels.data() + row, count.pixels.data() + row);
     });
   }
 
   // The shared temporal step over a row in SIMD lanes: out of line, restrict-qualified outputs,
-  // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp).
-  __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k, int y, int w,
-                          float* __restrict ao, float* __restrict samples, float* __restrict depthSim,
-                          float* __restrict velocitySim, float* __restrict similarity, float* __restrict count) {
+  // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp). The history filter
+  // (kCubic) is a constant of each instance: a vectorizer would otherwise evaluate both
+  // filters at every pixel and select.
+  template <bool kCubic>
+  __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k0, int y,
+                                                    int w, float* __restrict ao, float* __restrict samples,
+                                                    float* __restrict depthSim, float* __restrict velocitySim,
+                                                    float* __restrict similarity, float* __restrict count) {
     shader::TemporalKernel kern = kern0;
+    TsaoConstants k = k0;
+    k.options.x = kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
 #pragma omp simd
     for (int x = 0; x < w; ++x) {
       const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);

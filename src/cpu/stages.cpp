@@ -336,11 +336,15 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
   return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
 }
 
-// One blur tap (`r` taps from the centre) over a row, in SIMD lanes (see tapsOverRow).
+// One blur tap (`r` taps from the centre) over a row, in SIMD lanes (see tapsOverRow). The axis
+// is a constant of each instance: along columns the taps of a row are then one contiguous
+// load, not a gather.
+template <bool kVertical>
 __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k, int y,
-                                                     int w, ivec2 axis, int r, float gauss, float* __restrict key,
+                                                     int w, int r, float gauss, float* __restrict key,
                                                      float* __restrict sum, float* __restrict total) {
   shader::BlurKernel kern = kern0;
+  const ivec2 axis = kVertical ? ivec2(0, 1) : ivec2(1, 0);
 #pragma omp simd
   for (int x = 0; x < w; ++x) {
     shader::TsaoBlurState s;
@@ -379,7 +383,8 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
       }
       for (int r = -radius; r <= radius; ++r) {
         if (r != 0) {
-          blurTapOverRow(kernel, k, y, w, axis, r, shader::tsao_blurGauss(r, k), key, sum, total);
+          (axis.y != 0 ? blurTapOverRow<true> : blurTapOverRow<false>)(kernel, k, y, w, r, shader::tsao_blurGauss(r, k),
+                                                                       key, sum, total);
         }
       }
       for (int x = 0; x < w; ++x) {

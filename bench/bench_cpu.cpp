@@ -109,6 +109,31 @@ void BM_PlainSao11(benchmark::State& state) {
 
 }  // namespace
 
+// The ray-traced truth (issue 10, goal 3): the harness's own rate (making, tracing and tallying
+// 256 rays a pixel, as traceGroundTruth does) against Embree's alone on the same rays, by
+// 8-wide packets and by its stream path (GBufferSource::measureTracePaths). 480x270, the demo's
+// size, frame 30 of the hall.
+void BM_Truth(benchmark::State& state) {
+  tsao::harness::GBufferSource source(tsao::harness::builtinScene(), tsao::harness::DepthConvention::Standard);
+  tsao::harness::GBuffer gb;
+  source.render(30, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb);
+  const tsao::harness::TruthOptions options{1.0f, 256};
+  tsao::harness::TruthImages truth;
+  double rays = 0;
+  for (auto _ : state) {
+    source.traceGroundTruth(gb, options, truth);
+    benchmark::DoNotOptimize(truth.visibility.pixels.data());
+  }
+  for (float d : gb.viewDepth) {
+    rays += d > 0.0f ? options.rays : 0;
+  }
+  const tsao::harness::TraceRates embree = source.measureTracePaths(gb, options);
+  state.counters["harness_mrays_s"] = benchmark::Counter(rays * state.iterations() / 1e6, benchmark::Counter::kIsRate);
+  state.counters["embree_packet8_mrays_s"] = embree.packet8 / 1e6;
+  state.counters["embree_stream_mrays_s"] = embree.stream / 1e6;
+}
+
 BENCHMARK(BM_Article)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK_MAIN();

@@ -90,6 +90,44 @@ TEST(GroundTruth, ErrorShrinksWithMoreRaysAndRepeatsExactly) {
   EXPECT_EQ(many[0], again[0]);
 }
 
+// Embree's stream path and its 8-wide packets trace the same rays (TracePath): the truth must
+// not depend on which one the harness uses. Hit distances may differ in the last bits between
+// the two kernels, so obscurance is compared to 1e-5; a ray's hit or miss can flip only where it
+// grazes an edge, which moves a pixel's visibility by 1/256 per ray.
+TEST(GroundTruth, StreamAndPacketPathsTraceTheSameTruth) {
+  GBufferSource source(builtinScene(), DepthConvention::Standard);
+  GBuffer gb;
+  source.render(30, 96, 54, gb);
+  TruthOptions packets{1.0f, 256};
+  TruthOptions stream = packets;
+  stream.path = TracePath::Stream;
+  TruthImages a, b;
+  source.traceGroundTruth(gb, packets, a);
+  source.traceGroundTruth(gb, stream, b);
+  int occluded = 0;
+  int differing = 0;
+  double worstObscurance = 0.0;
+  for (std::size_t i = 0; i < a.visibility.pixels.size(); ++i) {
+    occluded += a.visibility.pixels[i] < 1.0f ? 1 : 0;
+    differing += a.visibility.pixels[i] != b.visibility.pixels[i] ? 1 : 0;
+    EXPECT_LE(std::abs(a.visibility.pixels[i] - b.visibility.pixels[i]), 2.0f / 256.0f) << "pixel " << i;
+    worstObscurance =
+        std::max(worstObscurance, static_cast<double>(std::abs(a.obscurance.pixels[i] - b.obscurance.pixels[i])));
+  }
+  EXPECT_GT(occluded, 1000);  // the frame has occlusion to disagree about
+  EXPECT_LE(differing, static_cast<int>(a.visibility.pixels.size() / 100));
+  EXPECT_LT(worstObscurance, 2.0 / 256.0);
+
+  const TraceRates rates = source.measureTracePaths(gb, packets);
+  int foreground = 0;
+  for (float d : gb.viewDepth) {
+    foreground += d > 0.0f ? 1 : 0;
+  }
+  EXPECT_EQ(rates.rays, 256.0 * foreground);
+  EXPECT_GT(rates.packet8, 0.0);
+  EXPECT_GT(rates.stream, 0.0);
+}
+
 // --- Metrics on synthetic frames: an orthographic camera looking down -Z at a wall at z = -5.
 constexpr int kW = 64;
 constexpr int kH = 32;

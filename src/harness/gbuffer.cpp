@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
+#include <functional>
 #include <stdexcept>
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
 namespace tsao::harness {
@@ -46,62 +51,81 @@ float radicalInverse2(std::uint32_t i) {
   return static_cast<float>(i) * 0x1p-32f;
 }
 
-// The ground truth at one point: (visibility, obscurance, their standard errors). Rays are a
-// Hammersley set mapped to the cosine-weighted hemisphere, shifted per point by `seed`
-// (Cranley-Patterson rotation), traced eight at a time.
-glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o) {
+// The truth's rays at one point: a Hammersley set mapped to the cosine-weighted hemisphere,
+// shifted per point by `seed` (Cranley-Patterson rotation). Ray i lands in lane i % 8 of packet
+// i / 8 (the layout rtcIntersect8 reads).
+void truthRays(glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o, RTCRayHit8* packets) {
   glm::vec3 t;
   glm::vec3 b;
   basisAround(n, t, b);
   const float shiftX = unitFloat(hash32(seed));
   const float shiftY = unitFloat(hash32(seed ^ 0x9e3779b9u));
   const glm::vec3 org = p + n * kRayOffset;
-  const float r2 = o.radius * o.radius;
+  for (int i = 0; i < o.rays; ++i) {
+    RTCRayHit8& rh = packets[i / 8];
+    const int lane = i % 8;
+    float u = (static_cast<float>(i) + 0.5f) / static_cast<float>(o.rays) + shiftX;
+    float v = radicalInverse2(static_cast<std::uint32_t>(i)) + shiftY;
+    u -= std::floor(u);
+    v -= std::floor(v);
+    const float radial = std::sqrt(u);
+    const float phi = 6.28318530718f * v;
+    const glm::vec3 d =
+        t * (radial * std::cos(phi)) + b * (radial * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1.0f - u));
+    rh.ray.org_x[lane] = org.x;
+    rh.ray.org_y[lane] = org.y;
+    rh.ray.org_z[lane] = org.z;
+    rh.ray.dir_x[lane] = d.x;
+    rh.ray.dir_y[lane] = d.y;
+    rh.ray.dir_z[lane] = d.z;
+    rh.ray.tnear[lane] = 0.0f;
+    rh.ray.tfar[lane] = o.radius;
+    rh.ray.time[lane] = 0.0f;
+    rh.ray.mask[lane] = 0xFFFFFFFFu;
+    rh.ray.id[lane] = static_cast<unsigned>(i);
+    rh.ray.flags[lane] = 0;
+    rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+  }
+}
+
+// Traces `count` packets of eight through Embree by the chosen path.
+void traceRays(RTCScene scene, TracePath path, RTCRayHit8* packets, int count) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  if (path == TracePath::Stream) {
+    // The stream path (rtcIntersectNp would need separate arrays; NM takes the packets as
+    // they are), told the rays are incoherent, as a hemisphere's rays are.
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    rtcIntersectNM(scene, &ctx, reinterpret_cast<RTCRayHitN*>(packets), 8, static_cast<unsigned>(count),
+                   sizeof(RTCRayHit8));
+    return;
+  }
   alignas(32) const int valid[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  for (int i = 0; i < count; ++i) {
+    rtcIntersect8(valid, scene, &ctx, &packets[i]);
+  }
+}
+
+// The ground truth at one point from its traced rays: (visibility, obscurance, their standard
+// errors).
+glm::vec4 tallyTruth(const RTCRayHit8* packets, const TruthOptions& o) {
+  const float r2 = o.radius * o.radius;
   double hits = 0.0;
   double obscured = 0.0;
   double obscuredSq = 0.0;
-  for (int first = 0; first < o.rays; first += 8) {
-    RTCRayHit8 rh;
-    for (int lane = 0; lane < 8; ++lane) {
-      const auto i = static_cast<std::uint32_t>(first + lane);
-      float u = (static_cast<float>(i) + 0.5f) / static_cast<float>(o.rays) + shiftX;
-      float v = radicalInverse2(i) + shiftY;
-      u -= std::floor(u);
-      v -= std::floor(v);
-      const float radial = std::sqrt(u);
-      const float phi = 6.28318530718f * v;
-      const glm::vec3 d = t * (radial * std::cos(phi)) + b * (radial * std::sin(phi)) +
-                          n * std::sqrt(std::max(0.0f, 1.0f - u));
-      rh.ray.org_x[lane] = org.x;
-      rh.ray.org_y[lane] = org.y;
-      rh.ray.org_z[lane] = org.z;
-      rh.ray.dir_x[lane] = d.x;
-      rh.ray.dir_y[lane] = d.y;
-      rh.ray.dir_z[lane] = d.z;
-      rh.ray.tnear[lane] = 0.0f;
-      rh.ray.tfar[lane] = o.radius;
-      rh.ray.time[lane] = 0.0f;
-      rh.ray.mask[lane] = 0xFFFFFFFFu;
-      rh.ray.id[lane] = i;
-      rh.ray.flags[lane] = 0;
-      rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+  for (int i = 0; i < o.rays; ++i) {
+    const RTCRayHit8& rh = packets[i / 8];
+    const int lane = i % 8;
+    if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
+      continue;
     }
-    rtcIntersect8(valid, scene, &ctx, &rh);
-    for (int lane = 0; lane < 8; ++lane) {
-      if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-        continue;
-      }
-      const float dist = rh.ray.tfar[lane];
-      const float f = std::max(0.0f, 1.0f - dist * dist / r2);
-      const double rho = static_cast<double>(f) * f * f;
-      hits += 1.0;
-      obscured += rho;
-      obscuredSq += rho * rho;
-    }
+    const float dist = rh.ray.tfar[lane];
+    const float f = std::max(0.0f, 1.0f - dist * dist / r2);
+    const double rho = static_cast<double>(f) * f * f;
+    hits += 1.0;
+    obscured += rho;
+    obscuredSq += rho * rho;
   }
   const double count = o.rays;
   const double hitMean = hits / count;
@@ -111,6 +135,21 @@ glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t 
   const double obsVar = std::max(0.0, obscuredSq / count - obsMean * obsMean) * count / (count - 1.0);
   return {static_cast<float>(1.0 - hitMean), static_cast<float>(1.0 - obsMean),
           static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))};
+}
+
+// Per-thread packet storage for one point's rays.
+std::vector<RTCRayHit8>& packetBuffer(const TruthOptions& o) {
+  thread_local std::vector<RTCRayHit8> packets;
+  packets.resize(static_cast<std::size_t>(o.rays / 8));
+  return packets;
+}
+
+// The ground truth at one point (rays: truthRays; result: tallyTruth).
+glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o) {
+  std::vector<RTCRayHit8>& packets = packetBuffer(o);
+  truthRays(p, n, seed, o, packets.data());
+  traceRays(scene, o.path, packets.data(), o.rays / 8);
+  return tallyTruth(packets.data(), o);
 }
 
 // A ray for rtcIntersect1 (no hit yet).
@@ -480,6 +519,49 @@ void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& opti
       }
     }
   });
+}
+
+}  // namespace tsao::harness
+
+namespace tsao::harness {
+
+TraceRates GBufferSource::measureTracePaths(const GBuffer& gb, const TruthOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  TraceRates rates;
+  const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));
+  const int packetsPerPoint = options.rays / 8;
+  for (TracePath path : {TracePath::Packet8, TracePath::Stream}) {
+    // Trace time only: every thread sums the time spent inside Embree, not making the rays.
+    tbb::combinable<double> seconds([] { return 0.0; });
+    tbb::combinable<double> rays([] { return 0.0; });
+    const auto wall0 = Clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, gb.height, 4), [&](const tbb::blocked_range<int>& r) {
+      std::vector<RTCRayHit8>& packets = packetBuffer(options);
+      for (int y = r.begin(); y != r.end(); ++y) {
+        for (int x = 0; x < gb.width; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gb.width) + x;
+          if (gb.viewDepth[i] <= 0.0f) {
+            continue;
+          }
+          truthRays(gb.position[i], glm::normalize(viewToWorld * gb.normals[i]), static_cast<std::uint32_t>(i), options,
+                    packets.data());
+          const auto t0 = Clock::now();
+          traceRays(impl_->top, path, packets.data(), packetsPerPoint);
+          seconds.local() += std::chrono::duration<double>(Clock::now() - t0).count();
+          rays.local() += options.rays;
+        }
+      }
+    });
+    const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+    const double traced = rays.combine(std::plus<>());
+    const double threadSeconds = seconds.combine(std::plus<>());
+    const double concurrency = threadSeconds > 0.0 ? std::max(1.0, threadSeconds / wall) : 1.0;
+    // Rays a second of the trace alone, at the concurrency the loop reached.
+    const double rate = threadSeconds > 0.0 ? traced * concurrency / threadSeconds : 0.0;
+    (path == TracePath::Stream ? rates.stream : rates.packet8) = rate;
+    rates.rays = traced;
+  }
+  return rates;
 }
 
 }  // namespace tsao::harness

@@ -50,10 +50,24 @@ struct GBuffer {
   CpuFrameInputs inputs(bool withNormals, bool withMask = true) const;
 };
 
+// How the truth's rays go through Embree: packets of eight (rtcIntersect8), or Embree's stream
+// path (rtcIntersectNM, incoherent). The same rays and the same hits either way; the harness
+// traces packets, which measured as fast (docs/PERFORMANCE.md).
+enum class TracePath { Packet8, Stream };
+
 // Ray-traced ground truth (definitions: docs/METRICS.md).
 struct TruthOptions {
   float radius = 1.0f;  // world-space ray length: the effect's radius
   int rays = 256;       // cosine-weighted rays per pixel, a multiple of 8 (the harness uses >= 256)
+  TracePath path = TracePath::Packet8;
+};
+
+// Rays a second inside Embree alone (not making the rays, not tallying them) by each path, over
+// the truth's rays of one frame (GBufferSource::measureTracePaths).
+struct TraceRates {
+  double rays = 0;     // rays traced by each path
+  double packet8 = 0;  // rays a second, packets of eight
+  double stream = 0;   // rays a second, the stream path
 };
 
 // Ambient occlusion and SAO-style obscurance at surface points, each with the standard error
@@ -86,6 +100,10 @@ class GBufferSource {
   // The ground truth at every pixel of `gb`, which must be this source's latest render();
   // background pixels are 1 with error 0. Deterministic: the same frame gives the same images.
   void traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out);
+
+  // What Embree reaches on the truth's rays of `gb` (this source's latest render()), by each
+  // trace path: the hardware's figure that the harness's truth rate is measured against.
+  TraceRates measureTracePaths(const GBuffer& gb, const TruthOptions& options);
 
   // The same estimator at given world points and unit normals, in the scene as of the latest
   // render() (or as built, before any): fills the four values of each point, in the order of

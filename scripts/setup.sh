@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   glslc spirv-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   libtinygltf-dev libopenexr-dev libgif-dev assimp-testmodels
+  libglfw3-dev libimgui-dev xvfb xauth
   chromium fonts-liberation
 )
 

@@ -13,6 +13,9 @@
 #include "cli_util.h"
 #include "harness/capture_source.h"
 #include "tune_command.h"
+#if TSAO_HAS_VIEWER
+#include "view_command.h"
+#endif
 #include "harness/run.h"
 #ifdef TSAO_HAS_VULKAN
 #include "harness/vulkan_device.h"
@@ -384,6 +387,11 @@ int main(int argc, char** argv) {
   tsao::cli::TuneArgs tuneArgs;
   CLI::App* tuneCmd = tsao::cli::addTuneCommand(app, tuneArgs);
 
+#if TSAO_HAS_VIEWER
+  tsao::cli::ViewArgs viewArgs;
+  CLI::App* viewCmd = tsao::cli::addViewCommand(app, viewArgs);
+#endif
+
   CLI::App* settings = app.add_subcommand("settings", "list every setting with its default and range");
   int infoDevice = -1;
   CLI::App* infoCmd = app.add_subcommand("info", "list the Vulkan devices and which one tsao would use");
@@ -427,6 +435,12 @@ int main(int argc, char** argv) {
   if (tuneCmd->parsed()) {
     return tsao::cli::runTuneCommand(tuneArgs);
   }
+
+#if TSAO_HAS_VIEWER
+  if (viewCmd->parsed()) {
+    return tsao::cli::runViewCommand(viewArgs);
+  }
+#endif
 
   if (captureCmd->parsed()) {
     return writeCaptureCommand(captureArgs);

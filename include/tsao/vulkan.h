@@ -54,13 +54,19 @@ struct ImageRef {
   VkFormat format = VK_FORMAT_UNDEFINED;
   std::uint32_t width = 0;
   std::uint32_t height = 0;
+  // The layout the image is in while the frame executes. UNDEFINED (the default) means the
+  // image's usual layout below; only the depth image has a choice.
+  VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
 };
 
 // The images of one frame. All must have the same size as resize() gave.
 struct FrameImages {
-  // Required. Hardware depth: VK_FORMAT_D32_SFLOAT (depth aspect view) or VK_FORMAT_R32_SFLOAT;
-  // usage SAMPLED; layout on entry and exit SHADER_READ_ONLY_OPTIMAL (or, for D32,
-  // DEPTH_STENCIL_READ_ONLY_OPTIMAL / DEPTH_READ_ONLY_OPTIMAL).
+  // Required. Hardware depth, straight from the depth attachment: VK_FORMAT_D32_SFLOAT,
+  // D32_SFLOAT_S8_UINT, D24_UNORM_S8_UINT or D16_UNORM (a view of the depth aspect only), or
+  // VK_FORMAT_R32_SFLOAT; usage SAMPLED. Layout on entry and exit: SHADER_READ_ONLY_OPTIMAL
+  // (the default), or for a depth format DEPTH_STENCIL_READ_ONLY_OPTIMAL (what a depth-stencil
+  // attachment is left in after a render pass that only reads it later) or DEPTH_READ_ONLY_OPTIMAL
+  // (separateDepthStencilLayouts): say which in `depth.layout`.
   ImageRef depth;
   // Required. Motion in UV units (uv_prev = uv + mv): R16G16_SFLOAT or R32G32_SFLOAT; usage
   // SAMPLED; layout SHADER_READ_ONLY_OPTIMAL.

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/gbuffer.h"
+#include "harness/scene.h"
 #include "tsao/tsao.h"
 
 namespace tsao::harness {
@@ -49,6 +50,9 @@ class FrameSource {
   // True when G-buffers carry exact scene motion (world positions, object ids, the movers'
   // transforms and bounds) and traceGroundTruth works.
   virtual bool hasScene() const = 0;
+  // The scene itself (meshes, movers, camera path) when there is one, for renderers of their
+  // own (tsao view); null for captures.
+  virtual const Scene* scene() const { return nullptr; }
   // The ray-traced ground truth of the latest frame (see GBufferSource::traceGroundTruth).
   virtual Status traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out);
 

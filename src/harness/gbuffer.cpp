@@ -340,39 +340,42 @@ GBufferSource::GBufferSource(const Scene& scene, DepthConvention convention)
     : impl_(std::make_unique<Impl>(scene, convention)) {}
 GBufferSource::~GBufferSource() = default;
 
-void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
-  Impl& m = *impl_;
-  const Scene& sc = m.scene;
+FrameState frameState(const Scene& sc, int frame, int width, int height, DepthConvention convention) {
+  FrameState s;
   const bool cut = frame == 0 || sc.isCut(frame);
   const int prevFrame = cut ? frame : frame - 1;
   const double t = frame / sc.framesPerSecond;
   const double tPrev = prevFrame / sc.framesPerSecond;
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
-
-  auto viewOf = [&](int f) {
-    CameraPose pose = sc.camera(f);
-    return std::pair{viewMatrix(pose),
-                     makeProjection(pose.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, m.convention)};
+  auto cameraOf = [&](int f, glm::mat4& view, glm::mat4& proj) {
+    const CameraPose pose = sc.camera(f);
+    view = viewMatrix(pose);
+    proj = makeProjection(pose.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, convention);
   };
-  const auto current = viewOf(frame);
-  const auto previous = viewOf(prevFrame);
-  const glm::mat4 view = current.first;
-  const glm::mat4 proj = current.second;
-  const glm::mat4 prevView = previous.first;
-  const glm::mat4 prevProj = previous.second;
-  out.camera.view = view;
-  out.camera.projection = proj;
-  out.camera.prevView = prevView;
-  out.camera.prevProjection = prevProj;
-  out.camera.frameIndex = static_cast<std::uint64_t>(frame);
-  out.camera.resetHistory = cut;
-  out.camera.depthRange = DepthRange::ZeroToOne;
+  cameraOf(frame, s.camera.view, s.camera.projection);
+  cameraOf(prevFrame, s.camera.prevView, s.camera.prevProjection);
+  s.camera.frameIndex = static_cast<std::uint64_t>(frame);
+  s.camera.resetHistory = cut;
+  s.camera.depthRange = DepthRange::ZeroToOne;
+  for (const MovingObject& mover : sc.movers) {
+    s.movers.push_back(mover.transform(t));
+    s.prevMovers.push_back(mover.transform(tPrev));
+  }
+  return s;
+}
 
-  std::vector<glm::mat4> cur;
-  std::vector<glm::mat4> prev;
+void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
+  Impl& m = *impl_;
+  const Scene& sc = m.scene;
+  const FrameState state = frameState(sc, frame, width, height, m.convention);
+  const glm::mat4 view = state.camera.view;
+  const glm::mat4 proj = state.camera.projection;
+  const glm::mat4 prevView = state.camera.prevView;
+  const glm::mat4 prevProj = state.camera.prevProjection;
+  out.camera = state.camera;
+  const std::vector<glm::mat4>& cur = state.movers;
+  const std::vector<glm::mat4>& prev = state.prevMovers;
   for (std::size_t i = 0; i < sc.movers.size(); ++i) {
-    cur.push_back(sc.movers[i].transform(t));
-    prev.push_back(sc.movers[i].transform(tPrev));
     rtcSetGeometryTransform(m.instances[i], 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(cur[i]));
     rtcCommitGeometry(m.instances[i]);
   }

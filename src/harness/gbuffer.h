@@ -27,6 +27,16 @@ glm::vec3 viewDirection(glm::vec2 ndc, const glm::mat4& proj);
 // A Vulkan-style projection (NDC z in [0, 1], y flipped so NDC y = -1 is the first row).
 glm::mat4 makeProjection(float fovYDegrees, float aspect, float nearPlane, float farPlane, DepthConvention c);
 
+// What a frame of a scene shows, for any renderer of it: the camera of this frame and the
+// previous one (the same at frame 0 and at cuts, with resetHistory set), and each mover's
+// object-to-world transform now and at the previous frame.
+struct FrameState {
+  FrameCamera camera;
+  std::vector<glm::mat4> movers;
+  std::vector<glm::mat4> prevMovers;
+};
+FrameState frameState(const Scene& scene, int frame, int width, int height, DepthConvention convention);
+
 struct GBuffer {
   int width = 0;
   int height = 0;

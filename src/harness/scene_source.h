@@ -24,6 +24,7 @@ class SceneSource : public FrameSource {
   // Renders the frame; fails when nothing is in view or the camera is inside geometry.
   Status frame(int index, int width, int height, GBuffer& out) override;
   bool hasScene() const override { return true; }
+  const Scene* scene() const override { return &scene_; }
   Status traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) override;
 
  private:

@@ -43,13 +43,14 @@ bool hasExtension(VkPhysicalDevice pd, const char* name) {
   return false;
 }
 
-int computeFamily(VkPhysicalDevice pd) {
+int computeFamily(VkPhysicalDevice pd, bool graphics = false) {
   std::uint32_t n = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
   std::vector<VkQueueFamilyProperties> f(n);
   vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, f.data());
+  const VkQueueFlags want = VK_QUEUE_COMPUTE_BIT | (graphics ? VK_QUEUE_GRAPHICS_BIT : 0);
   for (std::uint32_t i = 0; i < n; ++i) {
-    if ((f[i].queueFlags & VK_QUEUE_COMPUTE_BIT) != 0 && f[i].timestampValidBits > 0) {
+    if ((f[i].queueFlags & want) == want && f[i].timestampValidBits > 0) {
       return static_cast<int>(i);
     }
   }
@@ -86,8 +87,11 @@ std::size_t texelBytes(VkFormat f) {
       return 2;
     case VK_FORMAT_R32_SFLOAT:
     case VK_FORMAT_D32_SFLOAT:
+    case VK_FORMAT_D32_SFLOAT_S8_UINT:  // its depth aspect, as a copy lays it out
+    case VK_FORMAT_D24_UNORM_S8_UINT:   // the same: 24 bits of depth in 32
     case VK_FORMAT_R16G16_SFLOAT:
     case VK_FORMAT_R8G8B8A8_SNORM:
+    case VK_FORMAT_R8G8B8A8_UNORM:
       return 4;
     case VK_FORMAT_R32G32_SFLOAT:
     case VK_FORMAT_R16G16B16A16_SFLOAT:
@@ -283,6 +287,9 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
     features.pNext = &mci;
     ci.pNext = &features;
   }
+  for (const std::string& e : o.instanceExtensions) {
+    extensions.push_back(e.c_str());
+  }
   ci.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
   ci.ppEnabledLayerNames = layers.data();
   ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
@@ -329,19 +336,30 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
     }
   }
   m.name = describe(m.physical).name;
-  m.family = static_cast<std::uint32_t>(computeFamily(m.physical));
+  const int family = computeFamily(m.physical, o.graphics);
+  if (family < 0) {
+    return Status::error(fmt::format("Vulkan: {} has no queue family with graphics, compute and timestamps",
+                                     m.name));
+  }
+  m.family = static_cast<std::uint32_t>(family);
+  if (o.swapchain && !hasExtension(m.physical, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+    return Status::error(fmt::format("Vulkan: {} cannot present to a window (no VK_KHR_swapchain)", m.name));
+  }
   vkGetPhysicalDeviceMemoryProperties(m.physical, &m.memory);
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo q{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
   q.queueFamilyIndex = m.family;
   q.queueCount = 1;
   q.pQueuePriorities = &priority;
-  const char* deviceExtensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  std::vector<const char*> deviceExtensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  if (o.swapchain) {
+    deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  }
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &q;
-  dci.enabledExtensionCount = 1;
-  dci.ppEnabledExtensionNames = deviceExtensions;
+  dci.enabledExtensionCount = static_cast<std::uint32_t>(deviceExtensions.size());
+  dci.ppEnabledExtensionNames = deviceExtensions.data();
   if (VkResult r = vkCreateDevice(m.physical, &dci, nullptr, &m.device); r != VK_SUCCESS) {
     return Status::error(vkFail(r, "vkCreateDevice"));
   }
@@ -360,6 +378,86 @@ VkInstance VulkanDevice::instance() const { return impl_->instance; }
 VkPhysicalDevice VulkanDevice::physicalDevice() const { return impl_->physical; }
 VkDevice VulkanDevice::device() const { return impl_->device; }
 std::uint32_t VulkanDevice::queueFamily() const { return impl_->family; }
+VkQueue VulkanDevice::queue() const { return impl_->queue; }
+
+bool VulkanDevice::supportsFormat(VkFormat format, VkFormatFeatureFlags features) const {
+  VkFormatProperties p;
+  vkGetPhysicalDeviceFormatProperties(impl_->physical, format, &p);
+  return (p.optimalTilingFeatures & features) == features;
+}
+
+bool isDepthFormat(VkFormat f) {
+  return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D32_SFLOAT_S8_UINT || f == VK_FORMAT_D24_UNORM_S8_UINT ||
+         f == VK_FORMAT_D16_UNORM;
+}
+
+VkImageAspectFlags imageAspects(VkFormat f) {
+  if (f == VK_FORMAT_D32_SFLOAT_S8_UINT || f == VK_FORMAT_D24_UNORM_S8_UINT) {
+    return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
+  }
+  return isDepthFormat(f) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+}
+
+Status VulkanDevice::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, DeviceBuffer& out,
+                                  const void* bytes) {
+  Impl& m = *impl_;
+  out = DeviceBuffer{};
+  out.size = size;
+  VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  ci.size = size;
+  ci.usage = usage | (hostVisible ? 0 : VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  if (VkResult r = vkCreateBuffer(m.device, &ci, nullptr, &out.buffer); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkCreateBuffer"));
+  }
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(m.device, out.buffer, &req);
+  const VkMemoryPropertyFlags props = hostVisible
+                                          ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                          : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+  const int type = m.memoryType(req.memoryTypeBits, props);
+  if (type < 0) {
+    return Status::error("Vulkan: no memory type for a buffer");
+  }
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+  if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkAllocateMemory"));
+  }
+  vkBindBufferMemory(m.device, out.buffer, out.memory, 0);
+  if (hostVisible) {
+    vkMapMemory(m.device, out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);
+    if (bytes != nullptr) {
+      std::memcpy(out.mapped, bytes, size);
+    }
+    return {};
+  }
+  if (bytes == nullptr) {
+    return {};
+  }
+  if (Status st = m.staging(m.up, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT); !st) {
+    return st;
+  }
+  std::memcpy(m.up.mapped, bytes, size);
+  const VkBuffer staging = m.up.buffer;
+  return submit([&](VkCommandBuffer cmd) {
+    VkBufferCopy c{0, 0, size};
+    vkCmdCopyBuffer(cmd, staging, out.buffer, 1, &c);
+    VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &b, 0, nullptr,
+                         0, nullptr);
+  });
+}
+
+void VulkanDevice::destroyBuffer(DeviceBuffer& b) {
+  Impl& m = *impl_;
+  vkDeviceWaitIdle(m.device);
+  if (b.buffer) vkDestroyBuffer(m.device, b.buffer, nullptr);
+  if (b.memory) vkFreeMemory(m.device, b.memory, nullptr);
+  b = DeviceBuffer{};
+}
 const std::string& VulkanDevice::deviceName() const { return impl_->name; }
 const std::vector<std::string>& VulkanDevice::validationMessages() const { return impl_->messages; }
 void VulkanDevice::clearValidationMessages() { impl_->messages.clear(); }
@@ -421,12 +519,12 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }
   vkBindImageMemory(m.device, out.image, out.memory, 0);
-  const bool depth = format == VK_FORMAT_D32_SFLOAT;
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = out.image;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
   vi.format = format;
-  vi.subresourceRange = {depth ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  // A depth-stencil image's view shows its depth aspect only: what a shader samples.
+  vi.subresourceRange = {isDepthFormat(format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
   if (VkResult r = vkCreateImageView(m.device, &vi, nullptr, &out.view); r != VK_SUCCESS) {
     return Status::error(vkFail(r, "vkCreateImageView"));
   }
@@ -437,7 +535,7 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
     b.newLayout = layout;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = out.image;
-    b.subresourceRange = vi.subresourceRange;
+    b.subresourceRange = {imageAspects(format), 0, 1, 0, 1};
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
                          nullptr, 1, &b);
   });
@@ -453,8 +551,9 @@ void VulkanDevice::destroyImage(DeviceImage& im) {
 }
 
 namespace {
+// The aspect a copy reads or writes: depth for depth formats (stencil is never copied).
 VkImageAspectFlags aspectOf(VkFormat f) {
-  return f == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+  return isDepthFormat(f) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 }  // namespace
 
@@ -542,6 +641,20 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
         out.resize(texels);
         for (std::size_t i = 0; i < texels; ++i) out[i] = p[i] / 255.0f;
         break;
+      case VK_FORMAT_R8_UINT:
+        out.resize(texels);
+        for (std::size_t i = 0; i < texels; ++i) out[i] = p[i];
+        break;
+      case VK_FORMAT_R8G8B8A8_UNORM:
+        out.resize(4 * texels);
+        for (std::size_t i = 0; i < 4 * texels; ++i) out[i] = p[i] / 255.0f;
+        break;
+      case VK_FORMAT_D24_UNORM_S8_UINT: {
+        out.resize(texels);
+        const auto* wp = reinterpret_cast<const std::uint32_t*>(p);
+        for (std::size_t i = 0; i < texels; ++i) out[i] = static_cast<float>(wp[i] & 0xFFFFFFu) / 16777215.0f;
+        break;
+      }
       case VK_FORMAT_R16_SFLOAT:
       case VK_FORMAT_R16G16_SFLOAT:
       case VK_FORMAT_R16G16B16A16_SFLOAT: {

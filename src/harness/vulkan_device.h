@@ -19,6 +19,11 @@ namespace tsao::harness {
 struct VulkanDeviceOptions {
   bool validation = false;  // Khronos validation + synchronization validation
   int deviceIndex = -1;     // -1: the first device with the features tsao needs
+  // For a renderer (tsao view): a queue family with graphics as well as compute, these extra
+  // instance extensions (a window system's surface), and VK_KHR_swapchain on the device.
+  bool graphics = false;
+  std::vector<std::string> instanceExtensions;
+  bool swapchain = false;
 };
 
 struct VulkanDeviceInfo {
@@ -33,7 +38,19 @@ struct VulkanDeviceInfo {
 // loader finds none.
 Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out);
 
-// A device-local image of the harness, with a view.
+// Whether `format` has a depth (and maybe a stencil) aspect; the aspects its image holds.
+bool isDepthFormat(VkFormat format);
+VkImageAspectFlags imageAspects(VkFormat format);
+
+// A buffer of the harness: device-local, or host-visible and mapped.
+struct DeviceBuffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize size = 0;
+  void* mapped = nullptr;  // host-visible buffers only
+};
+
+// A device-local image of the harness, with a view (of the depth aspect for depth formats).
 struct DeviceImage {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -52,7 +69,10 @@ class VulkanDevice {
   VkPhysicalDevice physicalDevice() const;
   VkDevice device() const;
   std::uint32_t queueFamily() const;
+  VkQueue queue() const;
   const std::string& deviceName() const;
+  // Whether the device can use `format` as an optimally tiled image with `features`.
+  bool supportsFormat(VkFormat format, VkFormatFeatureFlags features) const;
 
   // Validation messages (warnings and errors) seen so far, and clearing them.
   const std::vector<std::string>& validationMessages() const;
@@ -62,6 +82,11 @@ class VulkanDevice {
   Status createImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage, VkImageLayout layout,
                      DeviceImage& out);
   void destroyImage(DeviceImage& image);
+  // A buffer of `size` bytes; host-visible (and mapped) or device-local, with `bytes` (if any)
+  // copied in through the staging buffer.
+  Status createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, DeviceBuffer& out,
+                      const void* bytes = nullptr);
+  void destroyBuffer(DeviceBuffer& buffer);
   // Writes `bytes` (tightly packed texels) into the image, leaving it in `layout`.
   Status upload(DeviceImage& image, const void* bytes, std::size_t size, VkImageLayout layout);
   // Reads mip level `level` of any image of ours or tsao's (layout given) as floats, one

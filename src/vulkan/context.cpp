@@ -288,7 +288,8 @@ class ContextImpl final : public Context {
     const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
     // 1. CSZ.
     dispatch(cmd, pipes_[Shader::Csz], width_, height_,
-             {sampled(images.depth.view, ro), sampled(images.motion.view, ro),
+             {sampled(images.depth.view, images.depth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.depth.layout : ro),
+              sampled(images.motion.view, ro),
               sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view,
                       images.movingMask.view ? ro : gen),
               storage(csz_[cur].view)},
@@ -552,8 +553,29 @@ class ContextImpl final : public Context {
       }
       return {};
     };
-    if (Status st = check(im.depth, "depth", true, {VK_FORMAT_D32_SFLOAT, VK_FORMAT_R32_SFLOAT}); !st) {
+    if (Status st = check(im.depth, "depth", true,
+                          {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT,
+                           VK_FORMAT_D16_UNORM, VK_FORMAT_R32_SFLOAT});
+        !st) {
       return st;
+    }
+    const bool depthFormat = im.depth.format != VK_FORMAT_R32_SFLOAT;
+    const VkImageLayout dl = im.depth.layout;
+    if (!(dl == VK_IMAGE_LAYOUT_UNDEFINED || dl == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
+          (depthFormat && (dl == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL ||
+                           dl == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)))) {
+      return Status::error(fmt::format("record: the depth image's layout {} is not one tsao reads it in "
+                                       "(SHADER_READ_ONLY_OPTIMAL; for a depth format also "
+                                       "DEPTH_STENCIL_READ_ONLY_OPTIMAL or DEPTH_READ_ONLY_OPTIMAL)",
+                                       static_cast<int>(dl)));
+    }
+    for (auto [r, what] : {std::pair{&im.motion, "motion"}, {&im.movingMask, "moving mask"}, {&im.normals, "normals"},
+                           {&im.output, "output"}, {&im.terms, "terms"}}) {
+      if (r->layout != VK_IMAGE_LAYOUT_UNDEFINED) {
+        return Status::error(fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
+                                         "ImageRef::layout UNDEFINED",
+                                         what));
+      }
     }
     if (Status st = check(im.motion, "motion", true, {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT}); !st) {
       return st;

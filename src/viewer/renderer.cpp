@@ -1,0 +1,781 @@
+#include "viewer/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_inverse.hpp>
+
+namespace tsao::viewer {
+namespace {
+
+const std::uint32_t kGbufferVert[] = {
+#include "viewer_gbuffer_vert.inc"
+};
+const std::uint32_t kGbufferFrag[] = {
+#include "viewer_gbuffer_frag.inc"
+};
+const std::uint32_t kComposite[] = {
+#include "viewer_composite.inc"
+};
+
+std::string vkFail(VkResult r, std::string_view what) {
+  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
+}
+
+// The G-buffer's colour attachments: motion (uv_prev - uv), view-space normals, moving mask.
+constexpr VkFormat kMotionFormat = VK_FORMAT_R16G16_SFLOAT;
+constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kMaskFormat = VK_FORMAT_R8_UINT;
+constexpr VkFormat kAoFormat = VK_FORMAT_R16_SFLOAT;
+constexpr VkFormat kTermsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kPictureFormat = VK_FORMAT_R8G8B8A8_UNORM;
+constexpr std::uint32_t kStamps = 5;  // frame start, after the G-buffer, after A, after B, end
+
+// One object's constants, as gbuffer.vert reads them (std430).
+struct ObjectData {
+  glm::mat4 clip;
+  glm::mat4 prevClip;
+  glm::mat4 view;
+  glm::mat4 normalToView;
+  glm::vec4 flags;
+};
+
+struct DrawPush {
+  std::uint32_t object;
+  float width;
+  float height;
+};
+
+struct CompositePush {
+  std::int32_t view;
+  std::int32_t split;
+  float farDepth;
+  float mipLevels;
+};
+
+// One mesh flattened for drawing: three vertices a triangle, each with the triangle's normal.
+std::vector<float> flatVertices(const harness::Mesh& mesh) {
+  std::vector<float> v;
+  v.reserve(mesh.triangles.size() * 18);
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::vec3 a = mesh.positions[t.x];
+    const glm::vec3 b = mesh.positions[t.y];
+    const glm::vec3 c = mesh.positions[t.z];
+    glm::vec3 n = glm::cross(b - a, c - a);
+    const float len = glm::length(n);
+    n = len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+    for (const glm::vec3& p : {a, b, c}) {
+      v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+const std::vector<std::string_view>& viewModeNames() {
+  static const std::vector<std::string_view> names = {
+      "shaded",     "ao",        "raw-ao",    "depth-similarity", "velocity-similarity", "samples-similarity",
+      "similarity", "moving-bit", "mip-level", "normals",          "motion",              "moving-mask"};
+  return names;
+}
+
+bool parseViewMode(std::string_view name, ViewMode& out) {
+  const auto& names = viewModeNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    return false;
+  }
+  out = static_cast<ViewMode>(it - names.begin());
+  return true;
+}
+
+bool viewNeedsDebugImages(ViewMode m) {
+  return m == ViewMode::RawAo || m == ViewMode::DepthSimilarity || m == ViewMode::VelocitySimilarity ||
+         m == ViewMode::SamplesSimilarity || m == ViewMode::Similarity || m == ViewMode::MipLevel;
+}
+
+struct Renderer::Impl {
+  harness::VulkanDevice& dev;
+  RendererOptions options;
+  VkDevice device = VK_NULL_HANDLE;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+
+  // Size-independent objects.
+  VkRenderPass renderPass = VK_NULL_HANDLE;
+  VkDescriptorSetLayout drawSetLayout = VK_NULL_HANDLE;
+  VkPipelineLayout drawLayout = VK_NULL_HANDLE;
+  VkPipeline drawPipeline = VK_NULL_HANDLE;
+  VkDescriptorSetLayout compositeSetLayout = VK_NULL_HANDLE;
+  VkPipelineLayout compositeLayout = VK_NULL_HANDLE;
+  VkPipeline compositePipeline = VK_NULL_HANDLE;
+  VkQueryPool queries = VK_NULL_HANDLE;
+  PFN_vkCmdPushDescriptorSetKHR pushDescriptors = nullptr;
+  double timestampMs = 0;  // milliseconds per timestamp tick
+  vk::Context* ctxA = nullptr;
+  vk::Context* ctxB = nullptr;
+
+  // The scene: one vertex buffer per object (0: the static mesh, i + 1: mover i).
+  struct Object {
+    harness::DeviceBuffer vertices;
+    std::uint32_t vertexCount = 0;
+  };
+  std::vector<Object> objects;
+  std::vector<harness::DeviceBuffer> objectData;  // per slot, host-visible ObjectData per object
+
+  // Size-dependent objects.
+  harness::DeviceImage depth, motion, normals, mask, aoA, aoB, terms, picture;
+  VkFramebuffer framebuffer = VK_NULL_HANDLE;
+  VkImageView rawAoView = VK_NULL_HANDLE;  // views of tsao A's internal images (debug views)
+  VkImageView cszView = VK_NULL_HANDLE;
+  std::vector<bool> slotRecorded;
+  std::vector<bool> slotHadB;
+  bool historyReset = true;
+
+  explicit Impl(harness::VulkanDevice& d) : dev(d), device(d.device()) {}
+
+  ~Impl() {
+    if (device == VK_NULL_HANDLE) {
+      return;
+    }
+    vkDeviceWaitIdle(device);
+    destroySized();
+    destroyScene();
+    vk::destroyContext(ctxA);
+    vk::destroyContext(ctxB);
+    if (queries) vkDestroyQueryPool(device, queries, nullptr);
+    if (compositePipeline) vkDestroyPipeline(device, compositePipeline, nullptr);
+    if (compositeLayout) vkDestroyPipelineLayout(device, compositeLayout, nullptr);
+    if (compositeSetLayout) vkDestroyDescriptorSetLayout(device, compositeSetLayout, nullptr);
+    if (drawPipeline) vkDestroyPipeline(device, drawPipeline, nullptr);
+    if (drawLayout) vkDestroyPipelineLayout(device, drawLayout, nullptr);
+    if (drawSetLayout) vkDestroyDescriptorSetLayout(device, drawSetLayout, nullptr);
+    if (renderPass) vkDestroyRenderPass(device, renderPass, nullptr);
+  }
+
+  bool reversed() const { return options.convention != harness::DepthConvention::Standard; }
+  float farDepth() const { return reversed() ? 0.0f : 1.0f; }
+
+  // --- creation ---------------------------------------------------------------------------
+
+  Status createRenderPass() {
+    // Attachments: 0 motion, 1 normals, 2 mask, 3 depth. Each starts UNDEFINED (cleared: what
+    // the previous frame left is not needed) and ends in the read-only layout tsao samples it
+    // in, so the render pass itself does the transitions; the dependencies order the previous
+    // frame's compute reads before this frame's writes, and these writes before any compute.
+    std::array<VkAttachmentDescription, 4> a{};
+    const VkFormat formats[4] = {kMotionFormat, kNormalFormat, kMaskFormat, options.depthFormat};
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      a[i].format = formats[i];
+      a[i].samples = VK_SAMPLE_COUNT_1_BIT;
+      a[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      a[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      a[i].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      a[i].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+      a[i].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      a[i].finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    }
+    a[3].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+    const VkAttachmentReference colour[3] = {{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
+                                             {1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
+                                             {2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}};
+    const VkAttachmentReference depthRef{3, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.colorAttachmentCount = 3;
+    sub.pColorAttachments = colour;
+    sub.pDepthStencilAttachment = &depthRef;
+    std::array<VkSubpassDependency, 2> deps{};
+    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    deps[0].dstSubpass = 0;
+    deps[0].srcStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;  // last frame's tsao and composite reads
+    deps[0].srcAccessMask = 0;                                      // write after read: execution order only
+    deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                           VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
+    deps[1].srcSubpass = 0;
+    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[1].dstStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;  // tsao and the composite sample them
+    deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    ci.attachmentCount = static_cast<std::uint32_t>(a.size());
+    ci.pAttachments = a.data();
+    ci.subpassCount = 1;
+    ci.pSubpasses = &sub;
+    ci.dependencyCount = static_cast<std::uint32_t>(deps.size());
+    ci.pDependencies = deps.data();
+    if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &renderPass); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateRenderPass"));
+    }
+    return {};
+  }
+
+  Status shaderModule(const std::uint32_t* code, std::size_t bytes, VkShaderModule& out) {
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = bytes;
+    ci.pCode = code;
+    if (VkResult r = vkCreateShaderModule(device, &ci, nullptr, &out); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateShaderModule"));
+    }
+    return {};
+  }
+
+  Status setLayout(std::initializer_list<VkDescriptorType> types, VkShaderStageFlags stages,
+                   VkDescriptorSetLayout& out) {
+    std::vector<VkDescriptorSetLayoutBinding> b;
+    for (VkDescriptorType t : types) {
+      b.push_back({static_cast<std::uint32_t>(b.size()), t, 1, stages, nullptr});
+    }
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+    ci.bindingCount = static_cast<std::uint32_t>(b.size());
+    ci.pBindings = b.data();
+    if (VkResult r = vkCreateDescriptorSetLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateDescriptorSetLayout"));
+    }
+    return {};
+  }
+
+  Status pipelineLayout(VkDescriptorSetLayout set, VkShaderStageFlags stages, std::uint32_t pushBytes,
+                        VkPipelineLayout& out) {
+    VkPushConstantRange range{stages, 0, pushBytes};
+    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    ci.setLayoutCount = 1;
+    ci.pSetLayouts = &set;
+    ci.pushConstantRangeCount = 1;
+    ci.pPushConstantRanges = &range;
+    if (VkResult r = vkCreatePipelineLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreatePipelineLayout"));
+    }
+    return {};
+  }
+
+  Status createDrawPipeline() {
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    if (Status st = setLayout({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, VK_SHADER_STAGE_VERTEX_BIT, drawSetLayout); !st) {
+      return st;
+    }
+    if (Status st = pipelineLayout(drawSetLayout, stages, sizeof(DrawPush), drawLayout); !st) {
+      return st;
+    }
+    VkShaderModule vert = VK_NULL_HANDLE;
+    VkShaderModule frag = VK_NULL_HANDLE;
+    if (Status st = shaderModule(kGbufferVert, sizeof kGbufferVert, vert); !st) {
+      return st;
+    }
+    if (Status st = shaderModule(kGbufferFrag, sizeof kGbufferFrag, frag); !st) {
+      vkDestroyShaderModule(device, vert, nullptr);
+      return st;
+    }
+    VkPipelineShaderStageCreateInfo ss[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+                                             {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    ss[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    ss[0].module = vert;
+    ss[0].pName = "main";
+    ss[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    ss[1].module = frag;
+    ss[1].pName = "main";
+    const VkVertexInputBindingDescription binding{0, 6 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX};
+    const VkVertexInputAttributeDescription attrs[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 3 * sizeof(float)}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vi.vertexBindingDescriptionCount = 1;
+    vi.pVertexBindingDescriptions = &binding;
+    vi.vertexAttributeDescriptionCount = 2;
+    vi.pVertexAttributeDescriptions = attrs;
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = VK_CULL_MODE_NONE;  // Embree's G-buffer sees both faces, so do we
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = VK_TRUE;
+    ds.depthWriteEnable = VK_TRUE;
+    ds.depthCompareOp = reversed() ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
+    VkPipelineColorBlendAttachmentState blend[3]{};
+    for (auto& b : blend) {
+      b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                         VK_COLOR_COMPONENT_A_BIT;
+    }
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = 3;
+    cb.pAttachments = blend;
+    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    ci.stageCount = 2;
+    ci.pStages = ss;
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = drawLayout;
+    ci.renderPass = renderPass;
+    VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &drawPipeline);
+    vkDestroyShaderModule(device, vert, nullptr);
+    vkDestroyShaderModule(device, frag, nullptr);
+    return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkCreateGraphicsPipelines"));
+  }
+
+  Status createCompositePipeline() {
+    const VkDescriptorType si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+    const VkDescriptorType sa = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+    if (Status st = setLayout({si, si, si, sa, sa, si, si, si, sa, sa}, VK_SHADER_STAGE_COMPUTE_BIT,
+                              compositeSetLayout);
+        !st) {
+      return st;
+    }
+    if (Status st = pipelineLayout(compositeSetLayout, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(CompositePush),
+                                   compositeLayout);
+        !st) {
+      return st;
+    }
+    VkShaderModule module = VK_NULL_HANDLE;
+    if (Status st = shaderModule(kComposite, sizeof kComposite, module); !st) {
+      return st;
+    }
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module;
+    ci.stage.pName = "main";
+    ci.layout = compositeLayout;
+    VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &compositePipeline);
+    vkDestroyShaderModule(device, module, nullptr);
+    return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkCreateComputePipelines"));
+  }
+
+  Status create() {
+    const VkFormatFeatureFlags depthFeatures =
+        VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT;
+    if (!harness::isDepthFormat(options.depthFormat) || !dev.supportsFormat(options.depthFormat, depthFeatures)) {
+      return Status::error(fmt::format("depth format {}: {} cannot use it as a sampled depth attachment",
+                                       static_cast<int>(options.depthFormat), dev.deviceName()));
+    }
+    if (options.framesInFlight < 1 || options.framesInFlight > 4) {
+      return Status::error(fmt::format("frames in flight {}: must be 1 to 4", options.framesInFlight));
+    }
+    pushDescriptors = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
+        vkGetDeviceProcAddr(device, "vkCmdPushDescriptorSetKHR"));
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(dev.physicalDevice(), &props);
+    timestampMs = static_cast<double>(props.limits.timestampPeriod) * 1e-6;
+    for (auto step : {&Impl::createRenderPass, &Impl::createDrawPipeline, &Impl::createCompositePipeline}) {
+      if (Status st = (this->*step)(); !st) {
+        return st;
+      }
+    }
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = kStamps * static_cast<std::uint32_t>(options.framesInFlight);
+    if (VkResult r = vkCreateQueryPool(device, &qi, nullptr, &queries); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateQueryPool"));
+    }
+    slotRecorded.assign(static_cast<std::size_t>(options.framesInFlight), false);
+    slotHadB.assign(static_cast<std::size_t>(options.framesInFlight), false);
+    vk::ContextCreateInfo info;
+    info.instance = dev.instance();
+    info.physicalDevice = dev.physicalDevice();
+    info.device = device;
+    info.queueFamilyIndex = dev.queueFamily();
+    if (Status st = vk::createContext(info, &ctxA); !st) {
+      return st;
+    }
+    return vk::createContext(info, &ctxB);
+  }
+
+  // --- the scene ----------------------------------------------------------------------------
+
+  void destroyScene() {
+    for (Object& o : objects) {
+      dev.destroyBuffer(o.vertices);
+    }
+    objects.clear();
+    for (harness::DeviceBuffer& b : objectData) {
+      dev.destroyBuffer(b);
+    }
+    objectData.clear();
+  }
+
+  Status setScene(const harness::Scene& scene) {
+    vkDeviceWaitIdle(device);
+    destroyScene();
+    std::vector<const harness::Mesh*> meshes = {&scene.staticMesh};
+    for (const harness::MovingObject& m : scene.movers) {
+      meshes.push_back(&m.mesh);
+    }
+    for (const harness::Mesh* mesh : meshes) {
+      Object o;
+      const std::vector<float> v = flatVertices(*mesh);
+      o.vertexCount = static_cast<std::uint32_t>(v.size() / 6);
+      if (!v.empty()) {
+        if (Status st = dev.createBuffer(v.size() * sizeof(float), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, false,
+                                         o.vertices, v.data());
+            !st) {
+          return st;
+        }
+      }
+      objects.push_back(o);
+    }
+    for (int s = 0; s < options.framesInFlight; ++s) {
+      harness::DeviceBuffer b;
+      if (Status st = dev.createBuffer(objects.size() * sizeof(ObjectData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, b);
+          !st) {
+        return st;
+      }
+      objectData.push_back(b);
+    }
+    historyReset = true;
+    return {};
+  }
+
+  // --- size-dependent objects ---------------------------------------------------------------
+
+  void destroySized() {
+    for (harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &picture}) {
+      if (im->image) {
+        dev.destroyImage(*im);
+      }
+    }
+    if (framebuffer) vkDestroyFramebuffer(device, framebuffer, nullptr);
+    if (rawAoView) vkDestroyImageView(device, rawAoView, nullptr);
+    if (cszView) vkDestroyImageView(device, cszView, nullptr);
+    framebuffer = VK_NULL_HANDLE;
+    rawAoView = VK_NULL_HANDLE;
+    cszView = VK_NULL_HANDLE;
+  }
+
+  Status view(VkImage image, VkFormat format, VkImageView& out) {
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = image;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = format;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    if (VkResult r = vkCreateImageView(device, &vi, nullptr, &out); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateImageView"));
+    }
+    return {};
+  }
+
+  Status resize(std::uint32_t w, std::uint32_t h) {
+    if (w == 0 || h == 0) {
+      return Status::error(fmt::format("viewer size {}x{}: width and height must be positive", w, h));
+    }
+    vkDeviceWaitIdle(device);
+    destroySized();
+    const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
+    struct Spec {
+      harness::DeviceImage* image;
+      VkFormat format;
+      VkImageUsageFlags usage;
+      VkImageLayout layout;
+    };
+    const Spec specs[] = {
+        {&depth, options.depthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+         VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL},
+        {&motion, kMotionFormat, attach, ro},
+        {&normals, kNormalFormat, attach, ro},
+        {&mask, kMaskFormat, attach, ro},
+        {&aoA, kAoFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
+        {&aoB, kAoFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
+        {&terms, kTermsFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
+        {&picture, kPictureFormat, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
+    };
+    for (const Spec& s : specs) {
+      if (Status st = dev.createImage(w, h, s.format, s.usage, s.layout, *s.image); !st) {
+        return st;
+      }
+    }
+    const VkImageView views[4] = {motion.view, normals.view, mask.view, depth.view};
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = renderPass;
+    fi.attachmentCount = 4;
+    fi.pAttachments = views;
+    fi.width = w;
+    fi.height = h;
+    fi.layers = 1;
+    if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkCreateFramebuffer"));
+    }
+    for (vk::Context* ctx : {ctxA, ctxB}) {
+      if (Status st = ctx->resize(w, h); !st) {
+        return st;
+      }
+    }
+    if (Status st = view(ctxA->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, rawAoView); !st) {
+      return st;
+    }
+    if (Status st = view(ctxA->cszImage(), VK_FORMAT_R32_SFLOAT, cszView); !st) {
+      return st;
+    }
+    width = w;
+    height = h;
+    std::fill(slotRecorded.begin(), slotRecorded.end(), false);
+    historyReset = true;
+    return {};
+  }
+
+  // --- a frame ------------------------------------------------------------------------------
+
+  vk::ImageRef ref(const harness::DeviceImage& im, VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED) const {
+    vk::ImageRef r{im.view, im.format, im.width, im.height};
+    r.layout = layout;
+    return r;
+  }
+
+  void writeObjects(int slot, const harness::FrameState& s) {
+    auto* data = static_cast<ObjectData*>(objectData[static_cast<std::size_t>(slot)].mapped);
+    const glm::mat4 viewProj = s.camera.projection * s.camera.view;
+    const glm::mat4 prevViewProj = s.camera.prevProjection * s.camera.prevView;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const bool mover = i > 0;
+      const glm::mat4 model = mover && i - 1 < s.movers.size() ? s.movers[i - 1] : glm::mat4(1.0f);
+      const glm::mat4 prevModel = mover && i - 1 < s.prevMovers.size() ? s.prevMovers[i - 1] : glm::mat4(1.0f);
+      ObjectData& o = data[i];
+      o.clip = viewProj * model;
+      o.prevClip = prevViewProj * prevModel;
+      o.view = s.camera.view * model;
+      o.normalToView = glm::mat4(glm::inverseTranspose(glm::mat3(o.view)));
+      o.flags = glm::vec4(mover ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f);
+    }
+  }
+
+  void recordGBuffer(VkCommandBuffer cmd, int slot) {
+    std::array<VkClearValue, 4> clear{};
+    clear[1].color = {{0.0f, 0.0f, 1.0f, 0.0f}};
+    clear[3].depthStencil = {farDepth(), 0};
+    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    bi.renderPass = renderPass;
+    bi.framebuffer = framebuffer;
+    bi.renderArea = {{0, 0}, {width, height}};
+    bi.clearValueCount = static_cast<std::uint32_t>(clear.size());
+    bi.pClearValues = clear.data();
+    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, drawPipeline);
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {width, height}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    VkDescriptorBufferInfo buffer{objectData[static_cast<std::size_t>(slot)].buffer, 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = 0;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = &buffer;
+    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, drawLayout, 0, 1, &w);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (objects[i].vertexCount == 0) {
+        continue;
+      }
+      const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(width), static_cast<float>(height)};
+      vkCmdPushConstants(cmd, drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
+                         &push);
+      const VkDeviceSize offset = 0;
+      vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
+      vkCmdDraw(cmd, objects[i].vertexCount, 1, 0, 0);
+    }
+    vkCmdEndRenderPass(cmd);
+  }
+
+  void recordComposite(VkCommandBuffer cmd, const FrameRequest& rq, const Settings& a) {
+    // tsao's record() ends with a barrier that makes its output visible to every later stage;
+    // its internal images (raw AO, CSZ) are read here too, so one more compute-to-compute
+    // barrier covers those. The picture's previous reader was a transfer (copy or blit).
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    // The picture: from the transfer source layout the last frame left it in (its contents are
+    // not needed: every texel is written) to GENERAL for the composite's stores.
+    VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    ib.srcAccessMask = 0;
+    ib.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    ib.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    ib.newLayout = VK_IMAGE_LAYOUT_GENERAL;
+    ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    ib.image = picture.image;
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 1, &ib);
+    auto storage = [](VkImageView v) {
+      return VkDescriptorImageInfo{VK_NULL_HANDLE, v, VK_IMAGE_LAYOUT_GENERAL};
+    };
+    auto sampled = [](VkImageView v, VkImageLayout l) { return VkDescriptorImageInfo{VK_NULL_HANDLE, v, l}; };
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const std::array<VkDescriptorImageInfo, 10> infos = {
+        storage(picture.view),
+        storage(aoA.view),
+        storage(rq.b != nullptr ? aoB.view : aoA.view),
+        sampled(normals.view, ro),
+        sampled(depth.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL),
+        storage(terms.view),
+        storage(rawAoView),
+        storage(cszView),
+        sampled(mask.view, ro),
+        sampled(motion.view, ro),
+    };
+    std::array<VkWriteDescriptorSet, 10> writes{};
+    for (std::size_t i = 0; i < writes.size(); ++i) {
+      writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      writes[i].dstBinding = static_cast<std::uint32_t>(i);
+      writes[i].descriptorCount = 1;
+      writes[i].descriptorType = infos[i].imageLayout == VK_IMAGE_LAYOUT_GENERAL ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                                                                                  : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+      writes[i].pImageInfo = &infos[i];
+    }
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compositePipeline);
+    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compositeLayout, 0, static_cast<std::uint32_t>(writes.size()),
+                    writes.data());
+    const CompositePush push{static_cast<std::int32_t>(rq.view),
+                             rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
+                             static_cast<float>(a.mipLevels)};
+    vkCmdPushConstants(cmd, compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
+    // The picture goes to a transfer next (the swapchain blit, or a copy to the host).
+    ib.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    ib.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    ib.oldLayout = VK_IMAGE_LAYOUT_GENERAL;
+    ib.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &ib);
+  }
+
+  Status record(VkCommandBuffer cmd, const FrameRequest& rq) {
+    if (width == 0 || objects.empty()) {
+      return Status::error("viewer: record before resize() and setScene()");
+    }
+    if (rq.slot < 0 || rq.slot >= options.framesInFlight) {
+      return Status::error(fmt::format("viewer: slot {} is out of range [0, {})", rq.slot, options.framesInFlight));
+    }
+    writeObjects(rq.slot, rq.state);
+    const std::uint32_t q0 = static_cast<std::uint32_t>(rq.slot) * kStamps;
+    vkCmdResetQueryPool(cmd, queries, q0, kStamps);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, q0);
+    recordGBuffer(cmd, rq.slot);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
+
+    FrameCamera camera = rq.state.camera;
+    camera.resetHistory = camera.resetHistory || historyReset;
+    vk::FrameImages images;
+    images.depth = ref(depth, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL);
+    images.motion = ref(motion);
+    images.movingMask = ref(mask);
+    if (options.normals) {
+      images.normals = ref(normals);
+    }
+    images.output = ref(aoA);
+    if (viewNeedsDebugImages(rq.view)) {
+      images.terms = ref(terms);
+    }
+    if (Status st = ctxA->record(cmd, rq.a, camera, images); !st) {
+      return Status::error("configuration A: " + st.message());
+    }
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 2);
+    if (rq.b != nullptr) {
+      images.output = ref(aoB);
+      images.terms = vk::ImageRef{};
+      if (Status st = ctxB->record(cmd, *rq.b, camera, images); !st) {
+        return Status::error("configuration B: " + st.message());
+      }
+    }
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 3);
+    recordComposite(cmd, rq, rq.a);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 4);
+    slotRecorded[static_cast<std::size_t>(rq.slot)] = true;
+    slotHadB[static_cast<std::size_t>(rq.slot)] = rq.b != nullptr;
+    historyReset = false;
+    return {};
+  }
+
+  Status readTimes(int slot, FrameTimes& out) {
+    out = FrameTimes{};
+    if (slot < 0 || slot >= options.framesInFlight || !slotRecorded[static_cast<std::size_t>(slot)]) {
+      return Status::error("viewer: no frame recorded in that slot");
+    }
+    std::array<std::uint64_t, kStamps> t{};
+    VkResult r = vkGetQueryPoolResults(device, queries, static_cast<std::uint32_t>(slot) * kStamps, kStamps,
+                                       sizeof t, t.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT);
+    if (r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkGetQueryPoolResults"));
+    }
+    auto ms = [&](int a, int b) { return static_cast<double>(t[b] - t[a]) * timestampMs; };
+    out.gbuffer = ms(0, 1);
+    out.tsaoA = ms(1, 2);
+    out.tsaoB = ms(2, 3);
+    out.composite = ms(3, 4);
+    out.total = ms(0, 4);
+    out.havePasses = ctxA->latestTimes(out.passesA);
+    return {};
+  }
+
+  std::size_t liveObjects() const {
+    std::size_t n = 0;
+    for (const void* h : {static_cast<const void*>(renderPass), static_cast<const void*>(drawSetLayout),
+                          static_cast<const void*>(drawLayout), static_cast<const void*>(drawPipeline),
+                          static_cast<const void*>(compositeSetLayout), static_cast<const void*>(compositeLayout),
+                          static_cast<const void*>(compositePipeline), static_cast<const void*>(queries),
+                          static_cast<const void*>(framebuffer), static_cast<const void*>(rawAoView),
+                          static_cast<const void*>(cszView)}) {
+      n += h != nullptr ? 1 : 0;
+    }
+    for (const harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &picture}) {
+      n += im->image != VK_NULL_HANDLE ? 3 : 0;  // image, memory, view
+    }
+    for (const Object& o : objects) {
+      n += o.vertices.buffer != VK_NULL_HANDLE ? 2 : 0;
+    }
+    n += 2 * objectData.size();
+    return n;
+  }
+};
+
+Renderer::Renderer() = default;
+Renderer::~Renderer() = default;
+
+Status Renderer::create(harness::VulkanDevice& device, const RendererOptions& options,
+                        std::unique_ptr<Renderer>& out) {
+  std::unique_ptr<Renderer> r(new Renderer());
+  r->impl_ = std::make_unique<Impl>(device);
+  r->impl_->options = options;
+  if (Status st = r->impl_->create(); !st) {
+    return st;
+  }
+  out = std::move(r);
+  return {};
+}
+
+Status Renderer::setScene(const harness::Scene& scene) { return impl_->setScene(scene); }
+Status Renderer::resize(std::uint32_t w, std::uint32_t h) { return impl_->resize(w, h); }
+std::uint32_t Renderer::width() const { return impl_->width; }
+std::uint32_t Renderer::height() const { return impl_->height; }
+Status Renderer::record(VkCommandBuffer cmd, const FrameRequest& request) { return impl_->record(cmd, request); }
+Status Renderer::readTimes(int slot, FrameTimes& out) { return impl_->readTimes(slot, out); }
+const harness::DeviceImage& Renderer::picture() const { return impl_->picture; }
+const harness::DeviceImage& Renderer::depth() const { return impl_->depth; }
+const harness::DeviceImage& Renderer::motion() const { return impl_->motion; }
+const harness::DeviceImage& Renderer::normals() const { return impl_->normals; }
+const harness::DeviceImage& Renderer::movingMask() const { return impl_->mask; }
+const harness::DeviceImage& Renderer::aoA() const { return impl_->aoA; }
+std::size_t Renderer::liveObjects() const { return impl_->liveObjects(); }
+
+}  // namespace tsao::viewer

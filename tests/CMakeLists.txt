@@ -32,6 +32,11 @@ if(TSAO_VULKAN)
     set(TSAO_VULKAN_TEST_ENV ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
   endif()
   gtest_discover_tests(tsao_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
+
+  add_executable(tsao_viewer_tests test_viewer.cpp)
+  target_link_libraries(tsao_viewer_tests PRIVATE tsao_viewer GTest::gtest_main)
+  target_compile_options(tsao_viewer_tests PRIVATE ${TSAO_WARNINGS})
+  gtest_discover_tests(tsao_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
 endif()
 
 add_executable(tsao_cli_tests test_cli.cpp)

@@ -576,7 +576,7 @@ Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size
     b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = im.image;
-    b.subresourceRange = {aspectOf(im.format), 0, 1, 0, 1};
+    b.subresourceRange = {imageAspects(im.format), 0, 1, 0, 1};  // layouts: every aspect
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
                          nullptr, 1, &b);
     VkBufferImageCopy c{};
@@ -614,7 +614,7 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
     b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = image;
-    b.subresourceRange = {aspectOf(format), level, 1, 0, 1};
+    b.subresourceRange = {imageAspects(format), level, 1, 0, 1};  // layouts: every aspect
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
                          nullptr, 1, &b);
     VkBufferImageCopy c{};

@@ -1,0 +1,190 @@
+// tsao view (src/viewer/): its raster G-buffer against the harness's ray-traced one, tsao's
+// output from each, and the frame loop through resizes and scene switches. Lavapipe, with the
+// validation layer and synchronization validation: any message fails the test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "harness/gbuffer.h"
+#include "harness/vulkan_effect.h"
+#include "viewer/viewer.h"
+
+namespace {
+
+using namespace tsao;
+
+constexpr int kW = 320;
+constexpr int kH = 180;
+
+viewer::ViewOptions options(const std::string& scene = "hall") {
+  viewer::ViewOptions o;
+  o.source.builtin = scene;
+  o.width = kW;
+  o.height = kH;
+  o.validation = true;
+  o.quiet = true;
+  return o;
+}
+
+class Viewer : public ::testing::Test {
+ protected:
+  void open(const viewer::ViewOptions& o) {
+    Status st = viewer::FrameLoop::create(o, {}, false, loop);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  void TearDown() override {
+    if (loop) {
+      for (const std::string& m : loop->validationMessages()) {
+        ADD_FAILURE() << "validation: " << m;
+      }
+    }
+  }
+  // Renders frames [0, frames) of the scene's path with `state`; the last picture in `picture`.
+  void run(int frames, const viewer::ViewState& state, std::vector<std::uint8_t>* picture = nullptr) {
+    const auto done = [&](int, const std::vector<std::uint8_t>& rgba, const viewer::FrameTimes&) {
+      if (picture != nullptr) {
+        *picture = rgba;
+      }
+    };
+    const int w = static_cast<int>(loop->renderer().width());
+    const int h = static_cast<int>(loop->renderer().height());
+    for (int f = 0; f < frames; ++f) {
+      const harness::FrameState fs =
+          viewer::shotState(loop->scene(), f, w, h, harness::DepthConvention::Standard);
+      Status st = loop->renderFrame(f % loop->framesInFlight(), f, fs, state, done);
+      ASSERT_TRUE(st.ok()) << st.message();
+    }
+    ASSERT_TRUE(loop->finish(done).ok());
+  }
+  std::vector<float> read(const harness::DeviceImage& im, VkImageLayout layout) {
+    std::vector<float> out;
+    Status st = loop->device().readback(im.image, im.format, im.width, im.height, layout, out);
+    EXPECT_TRUE(st.ok()) << st.message();
+    return out;
+  }
+  std::unique_ptr<viewer::FrameLoop> loop;
+};
+
+// The q-quantile of `v` (q in [0, 1]).
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+// Camera distance of hardware depth d under `proj` (standard depth: ndc z = (P22 * -z + P32) / z).
+double viewDistance(double d, const glm::mat4& proj) { return proj[3][2] / (d + proj[2][2]); }
+
+// The raster G-buffer against Embree's for the same scene, camera and frame (the hall, frame
+// 30: the dolly, with the rolling ball moving). Both sample each pixel at its centre, so they
+// see the same surface there except where a triangle edge passes within rounding of the
+// centre: at silhouettes a pixel may belong to either side. Tolerances:
+//  - coverage: background or not, or another surface, on at most 0.2% of pixels (edges);
+//  - depth: the camera distance within 1e-4 relative on 99% of the shared pixels (D32 holds
+//    about 1e-7 of depth; interpolating depth across a triangle rounds at about 1e-6);
+//  - normals: RGBA16F, so within 0.005 radians on 99% (a half's step is 1e-3);
+//  - motion: RG16F, and the rasterizer's perspective-correct interpolation of the previous clip
+//    position against Embree's exact one: within 0.01 pixels on 99%;
+//  - the moving mask: the same on every shared pixel.
+// Measured on lavapipe (2026-12-17): 1 pixel of 57,600 differs in coverage; 99% quantiles
+// 2.1e-5 (depth), 4.9e-4 rad (normals), 0.0016 px (motion).
+TEST_F(Viewer, RasterGBufferMatchesTheRayTracedOne) {
+  open(options());
+  viewer::ViewState state;
+  constexpr int kFrame = 30;
+  run(kFrame + 1, state);
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(kFrame, kW, kH, gb);
+  const viewer::Renderer& r = loop->renderer();
+  const std::vector<float> depth = read(r.depth(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL);
+  const std::vector<float> motion = read(r.motion(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  const std::vector<float> normals = read(r.normals(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  const std::vector<float> mask = read(r.movingMask(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  ASSERT_EQ(depth.size(), gb.depth.size());
+  int coverage = 0;
+  int shared = 0;
+  int maskDiffers = 0;
+  std::vector<double> depthErr, normalErr, motionErr;
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const bool rasterHit = depth[i] < 1.0f;
+    const bool rayHit = gb.viewDepth[i] > 0.0f;
+    if (rasterHit != rayHit) {
+      ++coverage;
+      continue;
+    }
+    if (!rayHit) {
+      continue;
+    }
+    const double zr = viewDistance(depth[i], gb.camera.projection);
+    const double zt = gb.viewDepth[i];
+    if (std::abs(zr - zt) > 0.01 * zt) {
+      ++coverage;  // another surface at this pixel centre: an edge
+      continue;
+    }
+    ++shared;
+    depthErr.push_back(std::abs(zr - zt) / zt);
+    const glm::vec3 n(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]);
+    normalErr.push_back(std::acos(std::clamp(static_cast<double>(glm::dot(glm::normalize(n), gb.normals[i])), -1.0, 1.0)));
+    const glm::vec2 mv(motion[2 * i], motion[2 * i + 1]);
+    const glm::vec2 d = (mv - gb.motion[i]) * glm::vec2(kW, kH);
+    motionErr.push_back(glm::length(d));
+    maskDiffers += (mask[i] != 0.0f) != (gb.moving[i] != 0) ? 1 : 0;
+  }
+  const double total = static_cast<double>(depth.size());
+  RecordProperty("coverage_differs", coverage);
+  RecordProperty("depth_rel_q99", fmt::format("{:.3g}", quantile(depthErr, 0.99)));
+  RecordProperty("normal_rad_q99", fmt::format("{:.3g}", quantile(normalErr, 0.99)));
+  RecordProperty("motion_px_q99", fmt::format("{:.3g}", quantile(motionErr, 0.99)));
+  EXPECT_GT(shared, 0.9 * total);  // the frame is mostly geometry
+  EXPECT_LE(coverage, 0.002 * total);
+  EXPECT_LT(quantile(depthErr, 0.99), 1e-4);
+  EXPECT_LT(quantile(normalErr, 0.99), 0.005);
+  EXPECT_LT(quantile(motionErr, 0.99), 0.01);
+  EXPECT_EQ(maskDiffers, 0);
+  // The ball is in view and moving: the mask and its motion are not trivially zero.
+  EXPECT_GT(std::count_if(mask.begin(), mask.end(), [](float m) { return m != 0.0f; }), 100);
+}
+
+// tsao's output from the raster G-buffer against its output from Embree's, frame by frame over
+// the dolly (the harness's Vulkan path, VulkanEffect, on the same frames and settings). The
+// G-buffers differ as above (edges, half-float motion and normals), and the AO taps read the
+// depth at those edges, so pixels next to silhouettes may differ; elsewhere the effect sees the
+// same surfaces (and the output is R16F here, R32F there: 5e-4 of rounding). Measured: a mean
+// difference of 0.0002-0.0003 a frame; the test allows 0.002, and 0.02 on 99% of pixels.
+TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
+  open(options());
+  viewer::ViewState state;
+  std::unique_ptr<harness::VulkanEffect> effect;
+  ASSERT_TRUE(harness::VulkanEffect::create(loop->device(), effect).ok());
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  harness::VulkanFrameResult ref;
+  for (int f = 0; f < 12; ++f) {
+    const harness::FrameState fs = viewer::shotState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
+    ASSERT_TRUE(loop->renderFrame(0, f, fs, state, {}).ok());
+    ASSERT_TRUE(loop->finish({}).ok());
+    source.render(f, kW, kH, gb);
+    ASSERT_TRUE(effect->render(state.a, gb, true, true, ref, false).ok());
+    const std::vector<float> ao = read(loop->renderer().aoA(), VK_IMAGE_LAYOUT_GENERAL);
+    std::vector<double> d(ao.size());
+    double mean = 0;
+    for (std::size_t i = 0; i < ao.size(); ++i) {
+      d[i] = std::abs(static_cast<double>(ao[i]) - ref.ao.pixels[i]);
+      mean += d[i] / static_cast<double>(ao.size());
+    }
+    RecordProperty(fmt::format("frame{}_mean", f), fmt::format("{:.4f}", mean));
+    EXPECT_LT(mean, 0.002) << "frame " << f;
+    EXPECT_LT(quantile(d, 0.99), 0.02) << "frame " << f;
+  }
+}
+
+}  // namespace

@@ -187,4 +187,59 @@ TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
   }
 }
 
+// A resize in the middle of a run, and a scene switch and back: every frame renders, nothing
+// is left behind (the renderer's objects and the device's images and buffers are as many as
+// before), and the validation layer says nothing (TearDown).
+TEST_F(Viewer, ResizeAndSceneSwitchLeaveNothingBehind) {
+  open(options());
+  viewer::ViewState state;
+  std::vector<std::uint8_t> picture;
+  run(4, state, &picture);
+  const std::size_t objects = loop->renderer().liveObjects();
+  const std::int64_t allocations = loop->device().liveAllocations();
+  ASSERT_TRUE(loop->renderer().resize(256, 144).ok());
+  run(4, state, &picture);
+  EXPECT_EQ(picture.size(), 256u * 144u * 4u);
+  ASSERT_TRUE(loop->renderer().resize(kW, kH).ok());
+  harness::SourceSpec corner;
+  corner.builtin = "corner";
+  ASSERT_TRUE(loop->openScene(corner).ok());
+  run(4, state, &picture);
+  harness::SourceSpec hall;
+  ASSERT_TRUE(loop->openScene(hall).ok());
+  run(4, state, &picture);
+  EXPECT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
+  EXPECT_EQ(loop->renderer().liveObjects(), objects);
+  EXPECT_EQ(loop->device().liveAllocations(), allocations);
+  // A capture has no geometry to draw: a clear error, and the scene stays.
+  harness::SourceSpec capture;
+  capture.captureDir = "/nonexistent";
+  const Status st = loop->openScene(capture);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("capture"), std::string::npos);
+  run(1, state, &picture);
+}
+
+// Every view the panel offers renders, and the settings change goes through ViewState::set,
+// the panel's path: an out-of-range value is refused and changes nothing.
+TEST_F(Viewer, EveryViewRendersAndBadSettingsAreRefused) {
+  open(options());
+  viewer::ViewState state;
+  for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
+    state.view = static_cast<viewer::ViewMode>(v);
+    std::vector<std::uint8_t> picture;
+    run(3, state, &picture);
+    ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
+    const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
+    EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture";
+  }
+  const float before = state.a.intensity;
+  EXPECT_FALSE(state.set("intensity", "-1").ok());
+  EXPECT_FALSE(state.set("noSuchSetting", "1").ok());
+  EXPECT_EQ(state.a.intensity, before);
+  EXPECT_TRUE(state.set("intensity", "0.5").ok());
+  EXPECT_EQ(state.a.intensity, 0.5f);
+  EXPECT_FALSE(state.set("intensity", "0.5", true).ok());  // no configuration B
+}
+
 }  // namespace

@@ -340,27 +340,29 @@ GBufferSource::GBufferSource(const Scene& scene, DepthConvention convention)
     : impl_(std::make_unique<Impl>(scene, convention)) {}
 GBufferSource::~GBufferSource() = default;
 
-FrameState frameState(const Scene& sc, int frame, int width, int height, DepthConvention convention) {
+FrameState poseState(const Scene& sc, const CameraPose& now, const CameraPose& before, double t, double tPrev,
+                     int width, int height, DepthConvention convention) {
   FrameState s;
-  const bool cut = frame == 0 || sc.isCut(frame);
-  const int prevFrame = cut ? frame : frame - 1;
-  const double t = frame / sc.framesPerSecond;
-  const double tPrev = prevFrame / sc.framesPerSecond;
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  auto cameraOf = [&](int f, glm::mat4& view, glm::mat4& proj) {
-    const CameraPose pose = sc.camera(f);
-    view = viewMatrix(pose);
-    proj = makeProjection(pose.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, convention);
-  };
-  cameraOf(frame, s.camera.view, s.camera.projection);
-  cameraOf(prevFrame, s.camera.prevView, s.camera.prevProjection);
-  s.camera.frameIndex = static_cast<std::uint64_t>(frame);
-  s.camera.resetHistory = cut;
+  s.camera.view = viewMatrix(now);
+  s.camera.projection = makeProjection(now.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, convention);
+  s.camera.prevView = viewMatrix(before);
+  s.camera.prevProjection = makeProjection(before.fovYDegrees, aspect, sc.nearPlane, sc.farPlane, convention);
   s.camera.depthRange = DepthRange::ZeroToOne;
   for (const MovingObject& mover : sc.movers) {
     s.movers.push_back(mover.transform(t));
     s.prevMovers.push_back(mover.transform(tPrev));
   }
+  return s;
+}
+
+FrameState frameState(const Scene& sc, int frame, int width, int height, DepthConvention convention) {
+  const bool cut = frame == 0 || sc.isCut(frame);
+  const int prevFrame = cut ? frame : frame - 1;
+  FrameState s = poseState(sc, sc.camera(frame), sc.camera(prevFrame), frame / sc.framesPerSecond,
+                           prevFrame / sc.framesPerSecond, width, height, convention);
+  s.camera.frameIndex = static_cast<std::uint64_t>(frame);
+  s.camera.resetHistory = cut;
   return s;
 }
 

@@ -36,6 +36,10 @@ struct FrameState {
   std::vector<glm::mat4> prevMovers;
 };
 FrameState frameState(const Scene& scene, int frame, int width, int height, DepthConvention convention);
+// The same for any camera (a person flying it): this and the previous pose, the movers at times
+// t and tPrev (seconds); frameIndex 0 and no reset, for the caller to set.
+FrameState poseState(const Scene& scene, const CameraPose& now, const CameraPose& before, double t, double tPrev,
+                     int width, int height, DepthConvention convention);
 
 struct GBuffer {
   int width = 0;

@@ -138,6 +138,7 @@ struct VulkanDevice::Impl {
   VkPhysicalDeviceMemoryProperties memory{};
   std::string name;
   std::vector<std::string> messages;
+  std::int64_t live = 0;  // images and buffers made by createImage / createBuffer, not yet destroyed
   // One host-visible staging buffer per direction, kept and grown as needed: a buffer made and
   // freed per upload costs an allocation every frame, and the validation layer (1.3.239) keeps
   // state for every handle it has seen (the soak test measured 75 KiB a frame with it).
@@ -379,6 +380,7 @@ VkPhysicalDevice VulkanDevice::physicalDevice() const { return impl_->physical; 
 VkDevice VulkanDevice::device() const { return impl_->device; }
 std::uint32_t VulkanDevice::queueFamily() const { return impl_->family; }
 VkQueue VulkanDevice::queue() const { return impl_->queue; }
+std::int64_t VulkanDevice::liveAllocations() const { return impl_->live; }
 
 bool VulkanDevice::supportsFormat(VkFormat format, VkFormatFeatureFlags features) const {
   VkFormatProperties p;
@@ -425,6 +427,7 @@ Status VulkanDevice::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, b
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }
   vkBindBufferMemory(m.device, out.buffer, out.memory, 0);
+  ++m.live;
   if (hostVisible) {
     vkMapMemory(m.device, out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);
     if (bytes != nullptr) {
@@ -456,6 +459,7 @@ void VulkanDevice::destroyBuffer(DeviceBuffer& b) {
   vkDeviceWaitIdle(m.device);
   if (b.buffer) vkDestroyBuffer(m.device, b.buffer, nullptr);
   if (b.memory) vkFreeMemory(m.device, b.memory, nullptr);
+  if (b.buffer) --m.live;
   b = DeviceBuffer{};
 }
 const std::string& VulkanDevice::deviceName() const { return impl_->name; }
@@ -519,6 +523,7 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }
   vkBindImageMemory(m.device, out.image, out.memory, 0);
+  ++m.live;
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = out.image;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
@@ -547,6 +552,7 @@ void VulkanDevice::destroyImage(DeviceImage& im) {
   if (im.view) vkDestroyImageView(m.device, im.view, nullptr);
   if (im.image) vkDestroyImage(m.device, im.image, nullptr);
   if (im.memory) vkFreeMemory(m.device, im.memory, nullptr);
+  if (im.image) --m.live;
   im = DeviceImage{};
 }
 

@@ -70,6 +70,9 @@ class VulkanDevice {
   VkDevice device() const;
   std::uint32_t queueFamily() const;
   VkQueue queue() const;
+  // Images and buffers made by createImage and createBuffer and not yet destroyed: the same
+  // before and after work that should leave nothing behind.
+  std::int64_t liveAllocations() const;
   const std::string& deviceName() const;
   // Whether the device can use `format` as an optimally tiled image with `features`.
   bool supportsFormat(VkFormat format, VkFormatFeatureFlags features) const;

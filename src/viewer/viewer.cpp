@@ -251,6 +251,13 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
   return {};
 }
 
+Status FrameLoop::waitSlot(int slot, const Done& done) {
+  if (slot < 0 || slot >= framesInFlight()) {
+    return Status::error(fmt::format("viewer: slot {} is out of range", slot));
+  }
+  return impl_->collect(impl_->slots[static_cast<std::size_t>(slot)], slot, done);
+}
+
 Status FrameLoop::finish(const Done& done) {
   for (std::size_t i = 0; i < impl_->slots.size(); ++i) {
     if (Status st = impl_->collect(impl_->slots[i], static_cast<int>(i), done); !st) {

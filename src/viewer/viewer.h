@@ -83,6 +83,8 @@ class FrameLoop {
   Status renderFrame(int slot, int frame, const harness::FrameState& frameState, const ViewState& state,
                      const Done& done, const std::function<void(VkCommandBuffer)>& extra = {},
                      VkSemaphore wait = VK_NULL_HANDLE, VkSemaphore signal = VK_NULL_HANDLE);
+  // Waits for `slot`'s frame in flight, if any, and hands out its picture and times.
+  Status waitSlot(int slot, const Done& done);
   // Waits for every slot and hands out the pictures still pending.
   Status finish(const Done& done);
   // Validation messages so far (with options.validation).

@@ -76,6 +76,8 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
   v->add_flag("--headless", a.headless, "render offscreen: no window, the frames go to --out");
   v->add_flag("--no-frames", a.noFrames, "headless: write only the last picture, settings and times");
   v->add_flag("-q,--quiet", a.quiet, "no progress");
+  v->add_option("--close-after", a.closeAfter,
+                "windowed: close after this many frames, saving the window with its panel as OUT/window.png");
   return v;
 }
 
@@ -143,7 +145,10 @@ int runViewCommand(const ViewArgs& a) {
     return 0;
   }
 #if TSAO_HAS_WINDOW
-  if (Status st = viewer::runWindow(o); !st) {
+  if (a.closeAfter < 0) {
+    return fail(fmt::format("--close-after {}: must be positive", a.closeAfter));
+  }
+  if (Status st = viewer::runWindow(o, a.closeAfter); !st) {
     return fail(st.message());
   }
   return 0;

@@ -29,6 +29,7 @@ struct ViewArgs {
   bool headless = false;
   bool noFrames = false;
   bool quiet = false;
+  int closeAfter = 0;
 };
 
 CLI::App* addViewCommand(CLI::App& app, ViewArgs& args);

@@ -82,6 +82,9 @@ struct Window::Impl {
   bool imguiStarted = false;
   bool needRecreate = false;
   int recreations = 0;
+  bool canReadScreen = false;
+  std::filesystem::path windowShotPath;  // non-empty: the next frame's screen goes there
+  harness::DeviceBuffer screenBuffer;
 
   ViewState state;
   CameraMode mode = CameraMode::Shot;
@@ -114,6 +117,7 @@ struct Window::Impl {
         ImGui::DestroyContext();
       }
       destroySwapchain();
+      loop->device().destroyBuffer(screenBuffer);
       for (VkSemaphore s : acquired) vkDestroySemaphore(device, s, nullptr);
       if (uiPool) vkDestroyDescriptorPool(device, uiPool, nullptr);
       if (uiPass) vkDestroyRenderPass(device, uiPass, nullptr);
@@ -216,7 +220,9 @@ struct Window::Impl {
     ci.imageColorSpace = surfaceFormat.colorSpace;
     ci.imageExtent = extent;
     ci.imageArrayLayers = 1;
-    ci.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    ci.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                    (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT);  // windowShot
+    canReadScreen = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
     ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
     ci.preTransform = caps.currentTransform;
     ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -450,7 +456,8 @@ struct Window::Impl {
 
   void panel() {
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(380, 560), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(440, std::min(560.0f, static_cast<float>(extent.height) - 16.0f)),
+                             ImGuiCond_FirstUseEver);
     ImGui::Begin("tsao");
     ImGui::Text("%s  %ux%u  frame %d", loop->device().deviceName().c_str(), extent.width, extent.height, shotFrame);
     const auto& modes = viewModeNames();
@@ -610,6 +617,12 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   m.state.view = options.view;
   m.state.split = options.split;
   for (const auto& p : harness::comparePresets()) {
+    if (p.name == options.aName) {
+      m.presetA = static_cast<int>(m.presetNames.size());
+    }
+    if (options.b && p.name == options.bName) {
+      m.presetB = static_cast<int>(m.presetNames.size());
+    }
     m.presetNames.push_back(p.name);
   }
   m.sceneChanged();
@@ -676,6 +689,16 @@ Status Window::step(bool& open) {
   }
   const harness::FrameState fs = m.nextState();
   const VkImage target = m.images[image];
+  const bool readScreen = !m.windowShotPath.empty() && m.canReadScreen;
+  if (readScreen) {
+    const VkDeviceSize bytes = VkDeviceSize{m.extent.width} * m.extent.height * 4;
+    if (m.screenBuffer.size != bytes) {
+      m.loop->device().destroyBuffer(m.screenBuffer);
+      if (Status st = m.loop->device().createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, m.screenBuffer); !st) {
+        return st;
+      }
+    }
+  }
   const auto present = [&](VkCommandBuffer cmd) {
     // The swapchain image: whatever it held is replaced by the picture (UNDEFINED), blitted as a
     // transfer destination, then a colour attachment for the panel, then presented.
@@ -710,6 +733,29 @@ Status Window::step(bool& open) {
     vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
     ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
+    if (readScreen) {  // the whole window, panel included, for windowShot
+      b.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+      b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+      b.oldLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+      b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
+                           nullptr, 0, nullptr, 1, &b);
+      VkBufferImageCopy c{};
+      c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      c.imageExtent = {m.extent.width, m.extent.height, 1};
+      vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m.screenBuffer.buffer, 1, &c);
+      b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+      b.dstAccessMask = 0;
+      b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      b.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0, 0, nullptr, 0,
+                           nullptr, 1, &b);
+      VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+      hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+      hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
+                           nullptr);
+    }
   };
   if (Status st = m.loop->renderFrame(slot, m.framesRendered, fs, m.state, done, present,
                                       m.acquired[static_cast<std::size_t>(slot)], m.rendered[image]);
@@ -732,8 +778,28 @@ Status Window::step(bool& open) {
   if (gImGuiResult != VK_SUCCESS) {
     return Status::error(vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
   }
+  if (!m.windowShotPath.empty()) {
+    const std::filesystem::path path = m.windowShotPath;
+    m.windowShotPath.clear();
+    if (!readScreen) {
+      return Status::error("Vulkan: this window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
+    }
+    if (Status st = m.loop->finish(done); !st) {
+      return st;
+    }
+    const auto* p = static_cast<const std::uint8_t*>(m.screenBuffer.mapped);
+    std::vector<std::uint8_t> rgba(p, p + m.screenBuffer.size);
+    if (m.surfaceFormat.format == VK_FORMAT_B8G8R8A8_UNORM || m.surfaceFormat.format == VK_FORMAT_B8G8R8A8_SRGB) {
+      for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
+        std::swap(rgba[i], rgba[i + 2]);
+      }
+    }
+    return writePicture(path, rgba, static_cast<int>(m.extent.width), static_cast<int>(m.extent.height));
+  }
   return {};
 }
+
+void Window::windowShot(const std::filesystem::path& path) { impl_->windowShotPath = path; }
 
 ViewState& Window::state() { return impl_->state; }
 
@@ -812,15 +878,23 @@ int Window::swapchainRecreations() const { return impl_->recreations; }
 FrameLoop& Window::loop() { return *impl_->loop; }
 const FrameTimes& Window::lastTimes() const { return impl_->last; }
 
-Status runWindow(const ViewOptions& options) {
+Status runWindow(const ViewOptions& options, int closeAfter) {
   std::unique_ptr<Window> window;
   if (Status st = Window::create(options, window); !st) {
     return st;
   }
   bool open = true;
   while (open) {
+    if (closeAfter > 0 && window->framesRendered() == closeAfter - 1) {
+      std::error_code ec;
+      std::filesystem::create_directories(options.out, ec);
+      window->windowShot(options.out / "window.png");
+    }
     if (Status st = window->step(open); !st) {
       return st;
+    }
+    if (closeAfter > 0 && window->framesRendered() >= closeAfter) {
+      break;
     }
   }
   if (!window->loop().validationMessages().empty()) {

@@ -32,6 +32,8 @@ class Window {
   // Writes the picture on screen (without the panel) as screenshot_NNNN.png, and the settings
   // as screenshot_NNNN.json, into options.out; `written` is the PNG's path.
   Status screenshot(std::filesystem::path& written);
+  // The next step() also saves the whole window, panel included, to `path` (a PNG).
+  void windowShot(const std::filesystem::path& path);
   Status switchScene(const harness::SourceSpec& spec);
   void requestSize(int width, int height);  // as a person dragging the window's corner
 
@@ -46,8 +48,10 @@ class Window {
   std::unique_ptr<Impl> impl_;
 };
 
-// `tsao view` without --headless: the window until it is closed (Esc or its close button).
-Status runWindow(const ViewOptions& options);
+// `tsao view` without --headless: the window until it is closed (Esc or its close button), or,
+// with closeAfter > 0, for that many frames, saving the window (panel included) as
+// options.out/window.png before it closes.
+Status runWindow(const ViewOptions& options, int closeAfter = 0);
 
 }  // namespace tsao::viewer
 

@@ -9,6 +9,7 @@
 
 #include <stb/stb_image.h>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "sanitizer.h"
@@ -39,7 +40,7 @@ CliRun runCommand(const std::string& cmd) {
 // leaks cannot be told from ours by name (the validation layer reports any Vulkan object we
 // leak).
 CliRun runTsao(const std::string& args) {
-  const bool vulkan = args.find("--backend vulkan") != std::string::npos;
+  const bool vulkan = args.find("--backend vulkan") != std::string::npos || args.rfind("view", 0) == 0;
   const std::string env = TSAO_TEST_ASAN && vulkan ? "ASAN_OPTIONS=detect_leaks=0 " : "";
   return runCommand(env + std::string(TSAO_CLI_PATH) + " " + args + " 2>&1");
 }
@@ -187,6 +188,61 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"compare --backend vulkan --presets seed-blur-history --out /tmp/x",
        "configuration 'seed-blur-history': blurHistory=true is not supported by the Vulkan backend"},
       {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
+  };
+  for (const Case& c : cases) {
+    CliRun r = runTsao(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
+  }
+}
+
+// tsao view --headless: the shot's frames through the raster G-buffer and tsao, with an A/B
+// split and a depth-stencil attachment, validation on; every frame, the last picture, the
+// settings and the times are written.
+TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
+  const fs::path out = freshDir("cli_view");
+  CliRun r = runTsao("view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
+                     "--depth-format d32s8 -q --out " + out.string() + " --backend vulkan");
+  ASSERT_NE(r.code, 0);  // --backend is not an option of view: one clear error
+  EXPECT_NE(r.output.find("--backend"), std::string::npos) << r.output;
+  r = runTsao("view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
+              "--depth-format d32s8 -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("g-buffer"), std::string::npos) << r.output;
+  for (int f = 0; f < 6; ++f) {
+    EXPECT_TRUE(fs::exists(out / fmt::format("frame_{:04d}.png", f))) << f;
+  }
+  int w = 0, h = 0, n = 0;
+  unsigned char* px = stbi_load((out / "view.png").string().c_str(), &w, &h, &n, 3);
+  ASSERT_NE(px, nullptr);
+  EXPECT_EQ(w, 160);
+  EXPECT_EQ(h, 90);
+  stbi_image_free(px);
+  const nlohmann::json settings = readJson(out / "settings.json");
+  EXPECT_NEAR(settings["b"]["intensity"].get<double>(), 0.8, 1e-6);
+  EXPECT_EQ(settings["view"], "shaded");
+  const nlohmann::json times = readJson(out / "times.json");
+  EXPECT_GT(times["ms_tsao_a"].get<double>(), 0.0);
+  EXPECT_GT(times["ms_tsao_b"].get<double>(), 0.0);
+  EXPECT_GT(times["ms_gbuffer"].get<double>(), 0.0);
+}
+
+TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
+  struct Case {
+    const char* args;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"view --headless --size 0x0 --out /tmp/x", "size 0x0"},
+      {"view --headless --view sideways --out /tmp/x", "--view 'sideways'"},
+      {"view --headless --depth-format d99 --out /tmp/x", "--depth-format 'd99'"},
+      {"view --headless --split 1.5 --out /tmp/x", "--split 1.5"},
+      {"view --headless --set-b radius=2 --out /tmp/x", "--set-b needs --compare"},
+      {"view --headless --compare nosuch --out /tmp/x", "preset 'nosuch' is not known"},
+      {"view --headless --set radius=-1 --out /tmp/x", "'radius' = -1 is out of range"},
+      {"view --headless nowhere --out /tmp/x", "scene 'nowhere' is not a built-in scene"},
+      {"view --headless --frames -2 --out /tmp/x", "--frames -2"},
   };
   for (const Case& c : cases) {
     CliRun r = runTsao(c.args);

@@ -375,6 +375,12 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   im = good;
   im.motion = {};
   expectError(Settings{}, cam, im, "motion image is missing");
+  im = good;  // an R32F depth copy is read in SHADER_READ_ONLY_OPTIMAL only
+  im.depth.layout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+  expectError(Settings{}, cam, im, "depth image's layout");
+  im = good;
+  im.motion.layout = VK_IMAGE_LAYOUT_GENERAL;
+  expectError(Settings{}, cam, im, "motion image's layout is fixed");
   Settings bad;
   bad.tapCount = 0;
   expectError(bad, cam, good, "tapCount");

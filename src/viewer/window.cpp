@@ -1,6 +1,7 @@
 #include "viewer/window.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -884,7 +885,13 @@ Status runWindow(const ViewOptions& options, int closeAfter) {
     return st;
   }
   bool open = true;
+  // Frame time as a person sees it: wall clock between presents, after the first few frames.
+  constexpr int kWarmUp = 3;
+  auto t0 = std::chrono::steady_clock::now();
   while (open) {
+    if (window->framesRendered() == kWarmUp) {
+      t0 = std::chrono::steady_clock::now();
+    }
     if (closeAfter > 0 && window->framesRendered() == closeAfter - 1) {
       std::error_code ec;
       std::filesystem::create_directories(options.out, ec);
@@ -896,6 +903,14 @@ Status runWindow(const ViewOptions& options, int closeAfter) {
     if (closeAfter > 0 && window->framesRendered() >= closeAfter) {
       break;
     }
+  }
+  const int timed = window->framesRendered() - kWarmUp;
+  if (timed > 0 && !options.quiet) {
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / timed;
+    const FrameTimes& t = window->lastTimes();
+    fmt::print("tsao view: {} frames, {:.1f} ms a frame ({:.1f} fps); last GPU ms: g-buffer {:.2f}, tsao {:.2f}, "
+               "composite {:.2f}\n",
+               window->framesRendered(), ms, 1000.0 / ms, t.gbuffer, t.tsaoA + t.tsaoB, t.composite);
   }
   if (!window->loop().validationMessages().empty()) {
     return Status::error(fmt::format("{} validation message(s); the first: {}",

@@ -96,8 +96,19 @@ double viewDistance(double d, const glm::mat4& proj) { return proj[3][2] / (d + 
 //  - the moving mask: the same on every shared pixel.
 // Measured on lavapipe (2026-12-17): 1 pixel of 57,600 differs in coverage; 99% quantiles
 // 2.1e-5 (depth), 4.9e-4 rad (normals), 0.0016 px (motion).
-TEST_F(Viewer, RasterGBufferMatchesTheRayTracedOne) {
-  open(options());
+// The same holds for each depth attachment format an engine may hand tsao (each one the device
+// has): D32_SFLOAT, and the depth-stencil formats D32_SFLOAT_S8_UINT and D24_UNORM_S8_UINT
+// (24-bit depth: about 1e-5 of the camera distance at 10 m, inside the 1e-4).
+class RasterFormats : public Viewer, public ::testing::WithParamInterface<VkFormat> {};
+
+TEST_P(RasterFormats, RasterGBufferMatchesTheRayTracedOne) {
+  viewer::ViewOptions o = options();
+  o.renderer.depthFormat = GetParam();
+  Status created = viewer::FrameLoop::create(o, {}, false, loop);
+  if (!created.ok() && created.message().find("cannot use it") != std::string::npos) {
+    GTEST_SKIP() << created.message();
+  }
+  ASSERT_TRUE(created.ok()) << created.message();
   viewer::ViewState state;
   constexpr int kFrame = 30;
   run(kFrame + 1, state);
@@ -153,6 +164,15 @@ TEST_F(Viewer, RasterGBufferMatchesTheRayTracedOne) {
   // The ball is in view and moving: the mask and its motion are not trivially zero.
   EXPECT_GT(std::count_if(mask.begin(), mask.end(), [](float m) { return m != 0.0f; }), 100);
 }
+
+INSTANTIATE_TEST_SUITE_P(DepthFormats, RasterFormats,
+                         ::testing::Values(VK_FORMAT_D32_SFLOAT, VK_FORMAT_D32_SFLOAT_S8_UINT,
+                                           VK_FORMAT_D24_UNORM_S8_UINT),
+                         [](const ::testing::TestParamInfo<VkFormat>& info) {
+                           return info.param == VK_FORMAT_D32_SFLOAT           ? std::string("D32")
+                                  : info.param == VK_FORMAT_D32_SFLOAT_S8_UINT ? std::string("D32S8")
+                                                                               : std::string("D24S8");
+                         });
 
 // tsao's output from the raster G-buffer against its output from Embree's, frame by frame over
 // the dolly (the harness's Vulkan path, VulkanEffect, on the same frames and settings). The

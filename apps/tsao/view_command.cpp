@@ -136,8 +136,7 @@ int runViewCommand(const ViewArgs& a) {
     if (Status st = viewer::runHeadless(o, t); !st) {
       return fail(st.message());
     }
-    fmt::print("tsao view: {} frames at {}x{} in {}\n", o.frames > 0 ? o.frames : 96, o.width, o.height,
-               o.out.string());
+    fmt::print("tsao view: {} frames at {}x{} in {}\n", t.rendered, o.width, o.height, o.out.string());
     fmt::print("  GPU ms a frame (mean of {}): g-buffer {:.2f}, tsao {:.2f}{}, composite {:.2f}, all {:.2f}; wall "
                "{:.2f} ms ({:.1f} fps)\n",
                t.frames, t.gbuffer, t.tsaoA, o.b ? fmt::format(" + B {:.2f}", t.tsaoB) : std::string(), t.composite,

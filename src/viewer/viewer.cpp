@@ -164,6 +164,10 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
 harness::VulkanDevice& FrameLoop::device() { return *impl_->device; }
 Renderer& FrameLoop::renderer() { return *impl_->renderer; }
 const harness::Scene& FrameLoop::scene() const { return *impl_->source->scene(); }
+int FrameLoop::shotFrames() const {
+  const int n = impl_->source->defaultFrameCount();
+  return n > 0 ? n : 96;
+}
 int FrameLoop::framesInFlight() const { return static_cast<int>(impl_->slots.size()); }
 const std::vector<std::string>& FrameLoop::validationMessages() const { return impl_->device->validationMessages(); }
 
@@ -313,7 +317,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
     return st;
   }
   const harness::Scene& scene = loop->scene();
-  const int frames = o.frames > 0 ? o.frames : 96;
+  const int frames = o.frames > 0 ? o.frames : loop->shotFrames();
   ViewState state;
   state.a = o.a;
   state.b = o.b;
@@ -367,6 +371,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
   if (!writeError) {
     return writeError;
   }
+  times.rendered = frames;
   if (!loop->validationMessages().empty()) {
     return Status::error(fmt::format("{} validation message(s); the first: {}", loop->validationMessages().size(),
                                      loop->validationMessages().front()));

@@ -36,7 +36,8 @@ struct ViewOptions {
 
 // The times of a run (milliseconds per frame, means over the frames after the first few).
 struct ViewTimes {
-  int frames = 0;
+  int rendered = 0;  // frames rendered
+  int frames = 0;    // frames timed (the first few are left out)
   double gbuffer = 0;
   double tsaoA = 0;
   double tsaoB = 0;
@@ -70,6 +71,8 @@ class FrameLoop {
   harness::VulkanDevice& device();
   Renderer& renderer();
   const harness::Scene& scene() const;
+  // Frames of the scene's path: the shot's count, else 96 (tsao demo's).
+  int shotFrames() const;
   int framesInFlight() const;
 
   // Opens another scene (a scene switch): the renderer's meshes and tsao's history start over.

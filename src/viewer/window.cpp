@@ -103,7 +103,9 @@ struct Window::Impl {
   int framesRendered = 0;
   int screenshots = 0;
   FrameTimes last;
-  std::deque<float> history;
+  // The last 200 frames' GPU times: the G-buffer, tsao (A and B), the composite, the frame.
+  static constexpr int kSeries = 4;
+  std::deque<float> history[kSeries];
   std::string message;  // the panel's last error or note
   std::vector<std::string_view> presetNames;
   int presetA = -1;
@@ -335,7 +337,7 @@ struct Window::Impl {
     const auto [lo, hi] = harness::sceneBounds(sc);
     sceneSize = std::max(glm::length(hi - lo), 0.1f);
     shotFrame = 0;
-    shotFrames = options.frames > 0 ? options.frames : 96;
+    shotFrames = options.frames > 0 ? options.frames : loop->shotFrames();
     fly = Fly::from(sc.camera(0));
     lastPose = sc.camera(0);
     flyTime = 0.0;
@@ -496,9 +498,13 @@ struct Window::Impl {
       const PassTimes& p = last.passesA.passes;
       ImGui::Text("tsao A: csz %.2f  mips %.2f  ao %.2f  blur %.2f", p.csz, p.mips, p.ao, p.blur);
     }
-    std::vector<float> values(history.begin(), history.end());
-    ImGui::PlotLines("##times", values.data(), static_cast<int>(values.size()), 0, "frame ms", 0.0f, FLT_MAX,
-                     ImVec2(0, 60));
+    const char* labels[kSeries] = {"g-buffer", "tsao", "composite", "frame"};
+    for (int i = 0; i < kSeries; ++i) {
+      const std::vector<float> values(history[i].begin(), history[i].end());
+      const std::string overlay = fmt::format("{} {:.2f} ms", labels[i], values.empty() ? 0.0f : values.back());
+      ImGui::PlotLines(fmt::format("##times{}", i).c_str(), values.data(), static_cast<int>(values.size()), 0,
+                       overlay.c_str(), 0.0f, FLT_MAX, ImVec2(0, 32));
+    }
     if (!message.empty()) {
       ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1.0f), "%s", message.c_str());
     }
@@ -670,9 +676,12 @@ Status Window::step(bool& open) {
   // The slot's previous frame must be done before its semaphore is signalled again.
   const auto done = [&](int, const std::vector<std::uint8_t>&, const FrameTimes& t) {
     m.last = t;
-    m.history.push_back(static_cast<float>(t.total));
-    if (m.history.size() > 200) {
-      m.history.pop_front();
+    const double values[Impl::kSeries] = {t.gbuffer, t.tsaoA + t.tsaoB, t.composite, t.total};
+    for (int i = 0; i < Impl::kSeries; ++i) {
+      m.history[i].push_back(static_cast<float>(values[i]));
+      if (m.history[i].size() > 200) {
+        m.history[i].pop_front();
+      }
     }
   };
   if (Status st = m.loop->waitSlot(slot, done); !st) {

@@ -103,7 +103,8 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
     return std::string(name);
   };
-  for (const char* folder : {"ao", "raw", "sim_depth", "sim_velocity", "sim_samples", "sim_combined", "moving", "mip"}) {
+  for (const char* folder :
+       {"ao", "raw", "sim_depth", "sim_velocity", "sim_samples", "sim_combined", "moving", "mip"}) {
     for (int f = 0; f < 4; ++f) {
       EXPECT_TRUE(fs::exists(out / folder / frameFile(f))) << folder << "/" << frameFile(f);
     }
@@ -141,8 +142,10 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
 
 TEST(Cli, RunAcceptsSettingsAndRecordsThem) {
   fs::path out = freshDir("cli_run");
-  CliRun r = runTsao("run hall --frames 2 --size 64x36 -q --no-images --set tapCount=11 --set spiralTurns=7 "
-                  "--set temporal=false --out " + out.string());
+  CliRun r = runTsao(
+      "run hall --frames 2 --size 64x36 -q --no-images --set tapCount=11 --set spiralTurns=7 "
+      "--set temporal=false --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = readJson(out / "report.json");
   EXPECT_EQ(j["settings"]["tapCount"], 11);
@@ -202,12 +205,16 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
 // settings and the times are written.
 TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
   const fs::path out = freshDir("cli_view");
-  CliRun r = runTsao("view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
-                     "--depth-format d32s8 -q --out " + out.string() + " --backend vulkan");
+  CliRun r = runTsao(
+      "view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
+      "--depth-format d32s8 -q --out " +
+      out.string() + " --backend vulkan");
   ASSERT_NE(r.code, 0);  // --backend is not an option of view: one clear error
   EXPECT_NE(r.output.find("--backend"), std::string::npos) << r.output;
-  r = runTsao("view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
-              "--depth-format d32s8 -q --out " + out.string());
+  r = runTsao(
+      "view --headless --validation --frames 6 --size 160x90 --compare seed --set-b intensity=0.8 "
+      "--depth-format d32s8 -q --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("g-buffer"), std::string::npos) << r.output;
   for (int f = 0; f < 6; ++f) {
@@ -254,8 +261,10 @@ TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
 
 TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
   fs::path out = freshDir("cli_compare");
-  CliRun r = runTsao("compare --size 160x90 --frames 10 --truth-every 5 --presets sao,seed,seed-no-temporal "
-                     "--no-images -q --out " + out.string());
+  CliRun r = runTsao(
+      "compare --size 160x90 --frames 10 --truth-every 5 --presets sao,seed,seed-no-temporal "
+      "--no-images -q --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("seed-no-temporal"), std::string::npos) << r.output;
   const nlohmann::json j = readJson(out / "compare.json");
@@ -311,8 +320,10 @@ TEST(Cli, CompareScoresEachEstimatorAgainstItsOwnReference) {
 // the held-out scenes are scored with the tuned settings; the Markdown names both tables.
 TEST(Cli, TuneSearchesTheConstantsAndScoresHeldOutScenes) {
   fs::path out = freshDir("cli_tune");
-  CliRun r = runTsao("tune --train rolling-ball --held-out corner --size 96x54 --frames 8 --truth-every 4 --rounds 1 "
-                     "--params lowVelocitySimilarity,intensity -q --out " + out.string());
+  CliRun r = runTsao(
+      "tune --train rolling-ball --held-out corner --size 96x54 --frames 8 --truth-every 4 --rounds 1 "
+      "--params lowVelocitySimilarity,intensity -q --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = readJson(out / "tune.json");
   ASSERT_EQ(j["steps"].size(), 2u);
@@ -368,8 +379,10 @@ TEST(Cli, TuneRejectsBadOptionsWithOneClearError) {
 
 TEST(Cli, LabScenesRunByName) {
   fs::path out = freshDir("cli_lab");
-  CliRun r = runTsao("compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "
-                     "--no-html -q --out " + out.string());
+  CliRun r = runTsao(
+      "compare --scene rolling-ball --presets seed --frames 3 --size 96x54 --truth-every 0 --no-images "
+      "--no-html -q --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = readJson(out / "compare.json");
   EXPECT_EQ(j["scene"], "rolling-ball");
@@ -409,16 +422,17 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
       ++plots;
     }
     EXPECT_EQ(plots, 8u);
-    for (const char* part : {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term",
-                             "moving bit", "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error",
-                             "history weight far from movers"}) {
+    for (const char* part :
+         {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term", "moving bit",
+          "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error", "history weight far from movers"}) {
       EXPECT_NE(html.find(part), std::string::npos) << part;
     }
   }
   const fs::path shot = out / "shot.png";
   const CliRun b = runCommand(std::string(browser) +
                               " --headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr"
-                              " --v=0 --user-data-dir=" + (out / "profile").string() +
+                              " --v=0 --user-data-dir=" +
+                              (out / "profile").string() +
                               " --window-size=1280,1600 --virtual-time-budget=5000 --screenshot=" + shot.string() +
                               " file://" + fs::absolute(out / "report.html").string() + " 2>&1");
   EXPECT_EQ(b.code, 0) << b.output;
@@ -467,16 +481,16 @@ fs::path writeSmallScene(const fs::path& dir) {
   const unsigned char idx[36] = {0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4,
                                  2, 6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6};
   bin.insert(bin.end(), idx, idx + 36);
-  std::ofstream(dir / "box.bin", std::ios::binary).write(reinterpret_cast<const char*>(bin.data()),
-                                                         static_cast<std::streamsize>(bin.size()));
+  std::ofstream(dir / "box.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
   return dir / "box.gltf";
 }
 
 TEST(Cli, GltfScenesRunWithTheDefaultShotAndWithAShotFile) {
   const fs::path dir = freshDir("cli_gltf");
   const fs::path scene = writeSmallScene(dir);
-  CliRun r = runTsao("run --scene " + scene.string() + " --frames 3 --size 96x54 --truth-every 2 --no-images -q --out " +
-                     (dir / "default").string());
+  CliRun r = runTsao("run --scene " + scene.string() +
+                     " --frames 3 --size 96x54 --truth-every 2 --no-images -q --out " + (dir / "default").string());
   ASSERT_EQ(r.code, 0) << r.output;
   nlohmann::json j = readJson(dir / "default" / "report.json");
   EXPECT_EQ(j["status"], "complete");
@@ -492,13 +506,15 @@ TEST(Cli, GltfScenesRunWithTheDefaultShotAndWithAShotFile) {
               " --size 96x54 --truth-every 0 --no-images -q --out " + (dir / "shot").string());
   ASSERT_EQ(r.code, 0) << r.output;
   j = readJson(dir / "shot" / "report.json");
-  EXPECT_EQ(j["frames"], 4);  // the shot's frame count
+  EXPECT_EQ(j["frames"], 4);                // the shot's frame count
   EXPECT_EQ(j["settings"]["radius"], 0.5);  // the shot's radius
   EXPECT_EQ(j["source"]["shot"]["camera"]["kind"], "orbit");
   EXPECT_TRUE(j["unavailable_metrics"].contains("rmse_raytraced"));
   // The demo takes a scene file too.
-  r = runTsao("demo --scene " + scene.string() + " --frames 2 --size 64x36 --truth-every 0 --no-images --no-html -q "
-              "--out " + (dir / "demo").string());
+  r = runTsao("demo --scene " + scene.string() +
+              " --frames 2 --size 64x36 --truth-every 0 --no-images --no-html -q "
+              "--out " +
+              (dir / "demo").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(readJson(dir / "demo" / "compare.json")["configs"].size(), 3u);
 }

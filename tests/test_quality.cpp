@@ -478,8 +478,7 @@ TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {
   o.configs = {{"seed", Settings{}}, {"wide", wider}};
   const Status st = checkRunOptions(o);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("configuration 'wide': the radius must be the same"), std::string::npos)
-      << st.message();
+  EXPECT_NE(st.message().find("configuration 'wide': the radius must be the same"), std::string::npos) << st.message();
   // Intensity defines only the converged reference, which each configuration gets its own of.
   Settings darker;
   darker.intensity = 0.8f;

@@ -55,8 +55,7 @@ class Viewer : public ::testing::Test {
     const int w = static_cast<int>(loop->renderer().width());
     const int h = static_cast<int>(loop->renderer().height());
     for (int f = 0; f < frames; ++f) {
-      const harness::FrameState fs =
-          viewer::shotState(loop->scene(), f, w, h, harness::DepthConvention::Standard);
+      const harness::FrameState fs = viewer::shotState(loop->scene(), f, w, h, harness::DepthConvention::Standard);
       Status st = loop->renderFrame(f % loop->framesInFlight(), f, fs, state, done);
       ASSERT_TRUE(st.ok()) << st.message();
     }
@@ -144,7 +143,8 @@ TEST_P(RasterFormats, RasterGBufferMatchesTheRayTracedOne) {
     ++shared;
     depthErr.push_back(std::abs(zr - zt) / zt);
     const glm::vec3 n(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]);
-    normalErr.push_back(std::acos(std::clamp(static_cast<double>(glm::dot(glm::normalize(n), gb.normals[i])), -1.0, 1.0)));
+    normalErr.push_back(
+        std::acos(std::clamp(static_cast<double>(glm::dot(glm::normalize(n), gb.normals[i])), -1.0, 1.0)));
     const glm::vec2 mv(motion[2 * i], motion[2 * i + 1]);
     const glm::vec2 d = (mv - gb.motion[i]) * glm::vec2(kW, kH);
     motionErr.push_back(glm::length(d));

@@ -78,7 +78,7 @@ TEST(Window, RendersAShotChangesASettingAndSavesScreenshots) {
   steps(*w, 30);
   EXPECT_EQ(w->framesRendered(), 30);
   EXPECT_GT(w->lastTimes().total, 0.0);  // GPU times reach the panel
-  w->setPaused(true);  // both screenshots of the same frame of the shot
+  w->setPaused(true);                    // both screenshots of the same frame of the shot
   std::filesystem::path first;
   ASSERT_TRUE(w->screenshot(first).ok());
   ASSERT_TRUE(w->setSetting("intensity", "0").ok());

@@ -52,8 +52,9 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
       "a small Vulkan deferred renderer with tsao in its frame: fly through a scene and tune the effect live in a "
       "window, or --headless to render the shot's frames to PNG files");
   v->add_option("scene", a.scene, "built-in scene name or glTF file (the same as --scene)");
-  v->add_option("--scene", a.scene, "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF "
-                                    "2.0 file (.gltf, .glb); default: hall");
+  v->add_option("--scene", a.scene,
+                "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF "
+                "2.0 file (.gltf, .glb); default: hall");
   v->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera path, frames, props, movers, scale");
   v->add_option("--size", a.size, "picture size WIDTHxHEIGHT (the window's first size)")->capture_default_str();
   v->add_option("--frames", a.frames, "headless: frames to render (default: the shot's, else 96)");
@@ -137,10 +138,11 @@ int runViewCommand(const ViewArgs& a) {
       return fail(st.message());
     }
     fmt::print("tsao view: {} frames at {}x{} in {}\n", t.rendered, o.width, o.height, o.out.string());
-    fmt::print("  GPU ms a frame (mean of {}): g-buffer {:.2f}, tsao {:.2f}{}, composite {:.2f}, all {:.2f}; wall "
-               "{:.2f} ms ({:.1f} fps)\n",
-               t.frames, t.gbuffer, t.tsaoA, o.b ? fmt::format(" + B {:.2f}", t.tsaoB) : std::string(), t.composite,
-               t.gpuTotal, t.wall, t.wall > 0 ? 1000.0 / t.wall : 0.0);
+    fmt::print(
+        "  GPU ms a frame (mean of {}): g-buffer {:.2f}, tsao {:.2f}{}, composite {:.2f}, all {:.2f}; wall "
+        "{:.2f} ms ({:.1f} fps)\n",
+        t.frames, t.gbuffer, t.tsaoA, o.b ? fmt::format(" + B {:.2f}", t.tsaoB) : std::string(), t.composite,
+        t.gpuTotal, t.wall, t.wall > 0 ? 1000.0 / t.wall : 0.0);
     return 0;
   }
 #if TSAO_HAS_WINDOW

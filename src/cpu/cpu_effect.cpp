@@ -20,9 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 }  // namespace
 
@@ -45,10 +43,23 @@ struct CpuEffect::Impl {
   // history exists at every size (zeros until a frame is stored): the temporal step reads it
   // unconditionally and selects, so it must be addressable even when not valid.
   std::array<Image*, 17> fullSizeImages() {
-    return {&result.ao, &result.rawAo, &result.depthSimilarity, &result.velocitySimilarity,
-            &result.samplesSimilarity, &result.similarity, &result.moving, &result.movingTaps,
-            &result.mipLevel, &linearAo, &accumulated, &blurTmp, &count,
-            &historyAo, &historySamples, &historyCount, &historyZ};
+    return {&result.ao,
+            &result.rawAo,
+            &result.depthSimilarity,
+            &result.velocitySimilarity,
+            &result.samplesSimilarity,
+            &result.similarity,
+            &result.moving,
+            &result.movingTaps,
+            &result.mipLevel,
+            &linearAo,
+            &accumulated,
+            &blurTmp,
+            &count,
+            &historyAo,
+            &historySamples,
+            &historyCount,
+            &historyZ};
   }
 
   void allocate(int w, int h, int mipLevels) {
@@ -83,9 +94,12 @@ struct CpuEffect::Impl {
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
       const bool cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY);
-      (cubic ? temporalRow<true> : temporalRow<false>)(kernel, k, y, k.size.x, accumulated.pixels.data() + row, result.samplesSimilarity.pixels.data() + row,
-                  result.depthSimilarity.pixels.data() + row, result.velocitySimilarity.pixels.data() + row,
-                  result.similarity.pixels.data() + row, count.pixels.data() + row);
+      (cubic ? temporalRow<true> : temporalRow<false>)(kernel, k, y, k.size.x, accumulated.pixels.data() + row,
+                                                       result.samplesSimilarity.pixels.data() + row,
+                                                       result.depthSimilarity.pixels.data() + row,
+                                                       result.velocitySimilarity.pixels.data() + row,
+                                                       result.similarity.pixels.data() + row,
+                                                       count.pixels.data() + row);
     });
   }
 
@@ -100,7 +114,8 @@ struct CpuEffect::Impl {
                                                     float* __restrict similarity, float* __restrict count) {
     shader::TemporalKernel kern = kern0;
     TsaoConstants k = k0;
-    k.options.x = kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
+    k.options.x =
+        kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
 #pragma omp simd
     for (int x = 0; x < w; ++x) {
       const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
@@ -158,9 +173,9 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   const int h = in.depth.height;
   const bool sizeMatches = m.historyAo.width == w && m.historyAo.height == h;
   if (m.haveHistory && !in.camera.resetHistory && in.camera.frameIndex != m.lastFrameIndex + 1) {
-    return Status::error(fmt::format(
-        "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
-        in.camera.frameIndex, m.lastFrameIndex));
+    return Status::error(
+        fmt::format("frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
+                    in.camera.frameIndex, m.lastFrameIndex));
   }
   FrameShape shape;
   shape.width = w;

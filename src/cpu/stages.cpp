@@ -29,8 +29,8 @@ namespace {
 template <class T>
 Status checkSize(const ImageView<T>& v, std::string_view name, int w, int h) {
   if (v.width != w || v.height != h) {
-    return Status::error(fmt::format("{} image is {}x{} but the depth image is {}x{}: sizes must match", name,
-                                     v.width, v.height, w, h));
+    return Status::error(
+        fmt::format("{} image is {}x{} but the depth image is {}x{}: sizes must match", name, v.width, v.height, w, h));
   }
   if (v.stride != 0 && v.stride < v.width) {
     return Status::error(fmt::format("{} image: stride {} is smaller than its width {}", name, v.stride, v.width));
@@ -83,8 +83,9 @@ Status validateInputs(const CpuFrameInputs& in) {
   }
   ivec2 p = findBad(in.depth, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
   if (p.x >= 0) {
-    return Status::error(fmt::format("depth image: pixel ({}, {}) holds {}; hardware depth must be finite and in [0, 1]",
-                                     p.x, p.y, in.depth.at(p.x, p.y)));
+    return Status::error(
+        fmt::format("depth image: pixel ({}, {}) holds {}; hardware depth must be finite and in [0, 1]", p.x, p.y,
+                    in.depth.at(p.x, p.y)));
   }
   p = findBad(in.motion, [](glm::vec2 m) { return !std::isfinite(m.x) || !std::isfinite(m.y); });
   if (p.x >= 0) {
@@ -155,8 +156,8 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
       s.sum = sum[x];
       s.moving = moving[x];
       s.mipSum = mipSum[x];
-      s = kern.tsao_aoTap(s, t, ivec2(x, y), vec3(cx[x], cy[x], cz[x]), vec3(nx[x], ny[x], nz[x]), radius[x],
-                          offset[x], invCount, step, k);
+      s = kern.tsao_aoTap(s, t, ivec2(x, y), vec3(cx[x], cy[x], cz[x]), vec3(nx[x], ny[x], nz[x]), radius[x], offset[x],
+                          invCount, step, k);
       dx[x] = s.dir.x;
       dy[x] = s.dir.y;
       sum[x] = s.sum;
@@ -325,9 +326,8 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
     for (int x = 0; x < k.size.x; ++x) {
       const ivec2 p(x, y);
       const shader::TsaoAoResult r =
-          fixedPattern != nullptr
-              ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
-              : kern.tsao_effectAoAtPixel(p, k);
+          fixedPattern != nullptr ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
+                                  : kern.tsao_effectAoAtPixel(p, k);
       store(r, k, out, x, y);
       taps += r.taps;
     }

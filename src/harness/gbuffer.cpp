@@ -1,19 +1,19 @@
 #include "harness/gbuffer.h"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <vector>
 
 #include <embree3/rtcore.h>
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/type_ptr.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 namespace tsao::harness {
 namespace {
@@ -387,8 +387,8 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
   out.moverSpheres.clear();
   for (std::size_t i = 0; i < cur.size(); ++i) {  // the radius grows with the largest axis scale
     const glm::vec4 b = m.moverBounds[i];
-    const float scale = std::max({glm::length(glm::vec3(cur[i][0])), glm::length(glm::vec3(cur[i][1])),
-                                  glm::length(glm::vec3(cur[i][2]))});
+    const float scale = std::max(
+        {glm::length(glm::vec3(cur[i][0])), glm::length(glm::vec3(cur[i][1])), glm::length(glm::vec3(cur[i][2]))});
     out.moverSpheres.emplace_back(glm::vec3(cur[i] * glm::vec4(glm::vec3(b), 1.0f)), b.w * scale);
   }
 
@@ -508,22 +508,23 @@ void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& opti
   std::fill(out.visibilityError.pixels.begin(), out.visibilityError.pixels.end(), 0.0f);
   std::fill(out.obscuranceError.pixels.begin(), out.obscuranceError.pixels.end(), 0.0f);
   const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));  // rigid view matrix
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, gb.height, 4, 0, gb.width, 32), [&](const tbb::blocked_range2d<int>& r) {
-    for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
-      for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gb.width) + x;
-        if (gb.viewDepth[i] <= 0.0f) {
-          continue;
+  tbb::parallel_for(
+      tbb::blocked_range2d<int>(0, gb.height, 4, 0, gb.width, 32), [&](const tbb::blocked_range2d<int>& r) {
+        for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
+          for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(gb.width) + x;
+            if (gb.viewDepth[i] <= 0.0f) {
+              continue;
+            }
+            const glm::vec3 n = glm::normalize(viewToWorld * gb.normals[i]);
+            const glm::vec4 v = traceOnePoint(impl_->top, gb.position[i], n, static_cast<std::uint32_t>(i), options);
+            out.visibility.pixels[i] = v.x;
+            out.obscurance.pixels[i] = v.y;
+            out.visibilityError.pixels[i] = v.z;
+            out.obscuranceError.pixels[i] = v.w;
+          }
         }
-        const glm::vec3 n = glm::normalize(viewToWorld * gb.normals[i]);
-        const glm::vec4 v = traceOnePoint(impl_->top, gb.position[i], n, static_cast<std::uint32_t>(i), options);
-        out.visibility.pixels[i] = v.x;
-        out.obscurance.pixels[i] = v.y;
-        out.visibilityError.pixels[i] = v.z;
-        out.obscuranceError.pixels[i] = v.w;
-      }
-    }
-  });
+      });
 }
 
 }  // namespace tsao::harness

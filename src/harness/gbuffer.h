@@ -44,15 +44,15 @@ FrameState poseState(const Scene& scene, const CameraPose& now, const CameraPose
 struct GBuffer {
   int width = 0;
   int height = 0;
-  FrameCamera camera;               // matrices of this frame and the previous one
-  std::vector<float> depth;         // hardware depth
-  std::vector<glm::vec2> motion;    // uv_prev - uv
-  std::vector<std::uint8_t> moving; // 1 on moving objects
-  std::vector<glm::vec3> normals;   // view space, facing the camera
-  std::vector<float> viewDepth;     // camera distance (metres); 0 for background
+  FrameCamera camera;                // matrices of this frame and the previous one
+  std::vector<float> depth;          // hardware depth
+  std::vector<glm::vec2> motion;     // uv_prev - uv
+  std::vector<std::uint8_t> moving;  // 1 on moving objects
+  std::vector<glm::vec3> normals;    // view space, facing the camera
+  std::vector<float> viewDepth;      // camera distance (metres); 0 for background
   // What the quality metrics need to follow surface points through time (docs/METRICS.md).
-  std::vector<glm::vec3> position;  // world-space surface point; 0 for background
-  std::vector<std::uint16_t> object;  // 0: static scene or background; i + 1: mover i
+  std::vector<glm::vec3> position;         // world-space surface point; 0 for background
+  std::vector<std::uint16_t> object;       // 0: static scene or background; i + 1: mover i
   std::vector<glm::mat4> moverTransforms;  // object to world of each mover at this frame
   std::vector<glm::vec4> moverSpheres;     // world bounding sphere (centre, radius) of each mover
   // A capture may come without normals or a moving mask; scenes always have both.
@@ -87,10 +87,10 @@ struct TraceRates {
 // Ambient occlusion and SAO-style obscurance at surface points, each with the standard error
 // of its Monte Carlo estimate (sample standard deviation / sqrt(rays)).
 struct TruthImages {
-  Image visibility;        // 1 - fraction of rays that hit within the radius
-  Image obscurance;        // 1 - mean of SAO's falloff (1 - t^2 / r^2)^3 over the rays
-  Image visibilityError;   // standard error of `visibility`
-  Image obscuranceError;   // standard error of `obscurance`
+  Image visibility;       // 1 - fraction of rays that hit within the radius
+  Image obscurance;       // 1 - mean of SAO's falloff (1 - t^2 / r^2)^3 over the rays
+  Image visibilityError;  // standard error of `visibility`
+  Image obscuranceError;  // standard error of `obscurance`
 };
 
 // The first surface along a ray.

@@ -229,8 +229,8 @@ Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out) {
   ci.pApplicationInfo = &app;
   VkInstance instance = VK_NULL_HANDLE;
   if (VkResult r = vkCreateInstance(&ci, nullptr, &instance); r != VK_SUCCESS) {
-    return Status::error(fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r),
-                                     kInstallHint));
+    return Status::error(
+        fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r), kInstallHint));
   }
   std::uint32_t n = 0;
   vkEnumeratePhysicalDevices(instance, &n, nullptr);
@@ -258,8 +258,7 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
   const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
   VkDebugUtilsMessengerCreateInfoEXT mci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-  mci.messageSeverity =
-      VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  mci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   mci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
   mci.pfnUserCallback = onMessage;
@@ -296,8 +295,8 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
   ci.ppEnabledExtensionNames = extensions.data();
   if (VkResult r = vkCreateInstance(&ci, nullptr, &m.instance); r != VK_SUCCESS) {
-    return Status::error(fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r),
-                                     kInstallHint));
+    return Status::error(
+        fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r), kInstallHint));
   }
   if (o.validation) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
@@ -315,13 +314,13 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   }
   if (o.deviceIndex >= 0) {
     if (o.deviceIndex >= static_cast<int>(pds.size())) {
-      return Status::error(fmt::format("Vulkan: device {} does not exist ({} found; see `tsao info`)", o.deviceIndex,
-                                       pds.size()));
+      return Status::error(
+          fmt::format("Vulkan: device {} does not exist ({} found; see `tsao info`)", o.deviceIndex, pds.size()));
     }
     VulkanDeviceInfo info = describe(pds[static_cast<std::size_t>(o.deviceIndex)]);
     if (!info.suitable) {
-      return Status::error(fmt::format("Vulkan: device {} ({}) cannot run tsao: {}", o.deviceIndex, info.name,
-                                       info.whyNot));
+      return Status::error(
+          fmt::format("Vulkan: device {} ({}) cannot run tsao: {}", o.deviceIndex, info.name, info.whyNot));
     }
     m.physical = pds[static_cast<std::size_t>(o.deviceIndex)];
   } else {
@@ -332,15 +331,15 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
       }
     }
     if (m.physical == VK_NULL_HANDLE) {
-      return Status::error("Vulkan: no device supports what tsao needs (Vulkan 1.2, VK_KHR_push_descriptor); "
-                           "see `tsao info`");
+      return Status::error(
+          "Vulkan: no device supports what tsao needs (Vulkan 1.2, VK_KHR_push_descriptor); "
+          "see `tsao info`");
     }
   }
   m.name = describe(m.physical).name;
   const int family = computeFamily(m.physical, o.graphics);
   if (family < 0) {
-    return Status::error(fmt::format("Vulkan: {} has no queue family with graphics, compute and timestamps",
-                                     m.name));
+    return Status::error(fmt::format("Vulkan: {} has no queue family with graphics, compute and timestamps", m.name));
   }
   m.family = static_cast<std::uint32_t>(family);
   if (o.swapchain && !hasExtension(m.physical, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
@@ -518,7 +517,8 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
   vkGetImageMemoryRequirements(m.device, out.image, &req);
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
-  ai.memoryTypeIndex = static_cast<std::uint32_t>(m.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+  ai.memoryTypeIndex =
+      static_cast<std::uint32_t>(m.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
   if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }

@@ -76,9 +76,18 @@ std::vector<float> flatVertices(const harness::Mesh& mesh) {
 }  // namespace
 
 const std::vector<std::string_view>& viewModeNames() {
-  static const std::vector<std::string_view> names = {
-      "shaded",     "ao",        "raw-ao",    "depth-similarity", "velocity-similarity", "samples-similarity",
-      "similarity", "moving-bit", "mip-level", "normals",          "motion",              "moving-mask"};
+  static const std::vector<std::string_view> names = {"shaded",
+                                                      "ao",
+                                                      "raw-ao",
+                                                      "depth-similarity",
+                                                      "velocity-similarity",
+                                                      "samples-similarity",
+                                                      "similarity",
+                                                      "moving-bit",
+                                                      "mip-level",
+                                                      "normals",
+                                                      "motion",
+                                                      "moving-mask"};
   return names;
 }
 
@@ -192,7 +201,7 @@ struct Renderer::Impl {
     deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
     deps[0].dstSubpass = 0;
     deps[0].srcStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;  // last frame's tsao and composite reads
-    deps[0].srcAccessMask = 0;                                      // write after read: execution order only
+    deps[0].srcAccessMask = 0;                                    // write after read: execution order only
     deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                            VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
     deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
@@ -307,8 +316,8 @@ struct Renderer::Impl {
     ds.depthCompareOp = reversed() ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
     VkPipelineColorBlendAttachmentState blend[3]{};
     for (auto& b : blend) {
-      b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                         VK_COLOR_COMPONENT_A_BIT;
+      b.colorWriteMask =
+          VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     }
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = 3;
@@ -339,13 +348,13 @@ struct Renderer::Impl {
   Status createCompositePipeline() {
     const VkDescriptorType si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
     const VkDescriptorType sa = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
-    if (Status st = setLayout({si, si, si, sa, sa, si, si, si, sa, sa}, VK_SHADER_STAGE_COMPUTE_BIT,
-                              compositeSetLayout);
+    if (Status st =
+            setLayout({si, si, si, sa, sa, si, si, si, sa, sa}, VK_SHADER_STAGE_COMPUTE_BIT, compositeSetLayout);
         !st) {
       return st;
     }
-    if (Status st = pipelineLayout(compositeSetLayout, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(CompositePush),
-                                   compositeLayout);
+    if (Status st =
+            pipelineLayout(compositeSetLayout, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(CompositePush), compositeLayout);
         !st) {
       return st;
     }
@@ -374,8 +383,8 @@ struct Renderer::Impl {
     if (options.framesInFlight < 1 || options.framesInFlight > 4) {
       return Status::error(fmt::format("frames in flight {}: must be 1 to 4", options.framesInFlight));
     }
-    pushDescriptors = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
-        vkGetDeviceProcAddr(device, "vkCmdPushDescriptorSetKHR"));
+    pushDescriptors =
+        reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(device, "vkCmdPushDescriptorSetKHR"));
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(dev.physicalDevice(), &props);
     timestampMs = static_cast<double>(props.limits.timestampPeriod) * 1e-6;
@@ -428,8 +437,8 @@ struct Renderer::Impl {
       const std::vector<float> v = flatVertices(*mesh);
       o.vertexCount = static_cast<std::uint32_t>(v.size() / 6);
       if (!v.empty()) {
-        if (Status st = dev.createBuffer(v.size() * sizeof(float), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, false,
-                                         o.vertices, v.data());
+        if (Status st = dev.createBuffer(v.size() * sizeof(float), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, false, o.vertices,
+                                         v.data());
             !st) {
           return st;
         }
@@ -438,7 +447,8 @@ struct Renderer::Impl {
     }
     for (int s = 0; s < options.framesInFlight; ++s) {
       harness::DeviceBuffer b;
-      if (Status st = dev.createBuffer(objects.size() * sizeof(ObjectData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, b);
+      if (Status st =
+              dev.createBuffer(objects.size() * sizeof(ObjectData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, b);
           !st) {
         return st;
       }
@@ -617,9 +627,7 @@ struct Renderer::Impl {
     ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 1, &ib);
-    auto storage = [](VkImageView v) {
-      return VkDescriptorImageInfo{VK_NULL_HANDLE, v, VK_IMAGE_LAYOUT_GENERAL};
-    };
+    auto storage = [](VkImageView v) { return VkDescriptorImageInfo{VK_NULL_HANDLE, v, VK_IMAGE_LAYOUT_GENERAL}; };
     auto sampled = [](VkImageView v, VkImageLayout l) { return VkDescriptorImageInfo{VK_NULL_HANDLE, v, l}; };
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const std::array<VkDescriptorImageInfo, 10> infos = {
@@ -640,7 +648,7 @@ struct Renderer::Impl {
       writes[i].dstBinding = static_cast<std::uint32_t>(i);
       writes[i].descriptorCount = 1;
       writes[i].descriptorType = infos[i].imageLayout == VK_IMAGE_LAYOUT_GENERAL ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
-                                                                                  : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+                                                                                 : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
       writes[i].pImageInfo = &infos[i];
     }
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compositePipeline);
@@ -713,8 +721,8 @@ struct Renderer::Impl {
       return Status::error("viewer: no frame recorded in that slot");
     }
     std::array<std::uint64_t, kStamps> t{};
-    VkResult r = vkGetQueryPoolResults(device, queries, static_cast<std::uint32_t>(slot) * kStamps, kStamps,
-                                       sizeof t, t.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT);
+    VkResult r = vkGetQueryPoolResults(device, queries, static_cast<std::uint32_t>(slot) * kStamps, kStamps, sizeof t,
+                                       t.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT);
     if (r != VK_SUCCESS) {
       return Status::error(vkFail(r, "vkGetQueryPoolResults"));
     }
@@ -752,8 +760,7 @@ struct Renderer::Impl {
 Renderer::Renderer() = default;
 Renderer::~Renderer() = default;
 
-Status Renderer::create(harness::VulkanDevice& device, const RendererOptions& options,
-                        std::unique_ptr<Renderer>& out) {
+Status Renderer::create(harness::VulkanDevice& device, const RendererOptions& options, std::unique_ptr<Renderer>& out) {
   std::unique_ptr<Renderer> r(new Renderer());
   r->impl_ = std::make_unique<Impl>(device);
   r->impl_->options = options;

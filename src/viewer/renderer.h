@@ -20,18 +20,18 @@ namespace tsao::viewer {
 
 // What the picture shows. The debug views show configuration A.
 enum class ViewMode {
-  Shaded,              // grey surfaces lit by a sky light that the AO scales, and a sun
-  Ao,                  // tsao's output
-  RawAo,               // this frame's AO before the temporal filter and the blur
-  DepthSimilarity,     // the temporal filter's terms (ALGORITHM.md)
+  Shaded,           // grey surfaces lit by a sky light that the AO scales, and a sun
+  Ao,               // tsao's output
+  RawAo,            // this frame's AO before the temporal filter and the blur
+  DepthSimilarity,  // the temporal filter's terms (ALGORITHM.md)
   VelocitySimilarity,
   SamplesSimilarity,
   Similarity,
-  MovingBit,           // red where the CSZ's moving bit is set
-  MipLevel,            // mean mip level of the taps
-  Normals,             // the G-buffer's view-space normals
-  Motion,              // the G-buffer's motion vectors
-  MovingMask,          // the G-buffer's moving mask
+  MovingBit,   // red where the CSZ's moving bit is set
+  MipLevel,    // mean mip level of the taps
+  Normals,     // the G-buffer's view-space normals
+  Motion,      // the G-buffer's motion vectors
+  MovingMask,  // the G-buffer's moving mask
 };
 
 // The names `--view` and the panel use, in ViewMode's order ("shaded", "ao", "raw-ao", ...).
@@ -45,17 +45,17 @@ struct RendererOptions {
   // format (D32_SFLOAT_S8_UINT, D24_UNORM_S8_UINT) as engines often use.
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   harness::DepthConvention convention = harness::DepthConvention::Standard;
-  bool normals = true;        // give tsao the G-buffer's normals (else it reconstructs them)
-  int framesInFlight = 2;     // slots of per-frame buffers and timestamps
+  bool normals = true;     // give tsao the G-buffer's normals (else it reconstructs them)
+  int framesInFlight = 2;  // slots of per-frame buffers and timestamps
 };
 
 // One frame's work for record(): what to draw and with which settings.
 struct FrameRequest {
-  int slot = 0;                      // frame-in-flight slot, < framesInFlight
-  harness::FrameState state;         // camera and mover transforms (harness::frameState)
-  Settings a;                        // configuration A
-  const Settings* b = nullptr;       // configuration B: with `split`, right of the split line
-  int split = 0;                     // first column of B (B given)
+  int slot = 0;                 // frame-in-flight slot, < framesInFlight
+  harness::FrameState state;    // camera and mover transforms (harness::frameState)
+  Settings a;                   // configuration A
+  const Settings* b = nullptr;  // configuration B: with `split`, right of the split line
+  int split = 0;                // first column of B (B given)
   ViewMode view = ViewMode::Shaded;
 };
 

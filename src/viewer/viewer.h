@@ -16,21 +16,21 @@
 namespace tsao::viewer {
 
 struct ViewOptions {
-  harness::SourceSpec source;         // built-in scene, glTF file, shot
+  harness::SourceSpec source;  // built-in scene, glTF file, shot
   int width = 640;
   int height = 360;
-  int frames = 0;                     // 0: the shot's count, else 96
+  int frames = 0;  // 0: the shot's count, else 96
   std::filesystem::path out = "tsao-view";
-  Settings a;                         // configuration A (the defaults, a preset, --set)
+  Settings a;  // configuration A (the defaults, a preset, --set)
   std::string aName = "default";
-  std::optional<Settings> b;          // configuration B, shown right of the split line
+  std::optional<Settings> b;  // configuration B, shown right of the split line
   std::string bName;
-  float split = 0.5f;                 // where the split line is, as a fraction of the width
+  float split = 0.5f;  // where the split line is, as a fraction of the width
   ViewMode view = ViewMode::Shaded;
   bool validation = false;
   int deviceIndex = -1;
   RendererOptions renderer;
-  bool writeFrames = true;            // headless: write every frame's PNG (else only the last)
+  bool writeFrames = true;  // headless: write every frame's PNG (else only the last)
   bool quiet = false;
 };
 
@@ -43,8 +43,8 @@ struct ViewTimes {
   double tsaoB = 0;
   double composite = 0;
   double gpuTotal = 0;
-  double wall = 0;       // wall clock per frame, CPU recording and submission included
-  PassTimes passesA;     // tsao's passes of A (GPU timestamps)
+  double wall = 0;    // wall clock per frame, CPU recording and submission included
+  PassTimes passesA;  // tsao's passes of A (GPU timestamps)
 };
 
 // A frame's settings and view as the panel or a key changed them: the one path every change
@@ -64,8 +64,8 @@ struct ViewState {
 // host-visible copy of its picture. A window adds its swapchain work through `extra`.
 class FrameLoop {
  public:
-  static Status create(const ViewOptions& options, const std::vector<std::string>& instanceExtensions,
-                       bool swapchain, std::unique_ptr<FrameLoop>& out);
+  static Status create(const ViewOptions& options, const std::vector<std::string>& instanceExtensions, bool swapchain,
+                       std::unique_ptr<FrameLoop>& out);
   ~FrameLoop();
 
   harness::VulkanDevice& device();

@@ -387,9 +387,7 @@ struct Window::Impl {
     const float speed = sceneSize * 0.15f * dt * (io.KeyShift ? 4.0f : 1.0f);
     const glm::vec3 f = fly.forward();
     const glm::vec3 right = glm::normalize(glm::cross(f, glm::vec3(0.0f, 1.0f, 0.0f)));
-    auto axis = [&](int plus, int minus) {
-      return static_cast<float>(down(plus)) - static_cast<float>(down(minus));
-    };
+    auto axis = [&](int plus, int minus) { return static_cast<float>(down(plus)) - static_cast<float>(down(minus)); };
     fly.eye += f * speed * axis(GLFW_KEY_W, GLFW_KEY_S);
     fly.eye += right * speed * axis(GLFW_KEY_D, GLFW_KEY_A);
     fly.eye.y += speed * axis(GLFW_KEY_E, GLFW_KEY_Q);
@@ -600,8 +598,8 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   vkGetPhysicalDeviceSurfaceSupportKHR(m.loop->device().physicalDevice(), m.loop->device().queueFamily(), m.surface,
                                        &present);
   if (!present) {
-    return Status::error(fmt::format("Vulkan: {} cannot present to this window from its compute queue",
-                                     m.loop->device().deviceName()));
+    return Status::error(
+        fmt::format("Vulkan: {} cannot present to this window from its compute queue", m.loop->device().deviceName()));
   }
   for (int i = 0; i < m.loop->framesInFlight(); ++i) {
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
@@ -704,7 +702,8 @@ Status Window::step(bool& open) {
     const VkDeviceSize bytes = VkDeviceSize{m.extent.width} * m.extent.height * 4;
     if (m.screenBuffer.size != bytes) {
       m.loop->device().destroyBuffer(m.screenBuffer);
-      if (Status st = m.loop->device().createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, m.screenBuffer); !st) {
+      if (Status st = m.loop->device().createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, m.screenBuffer);
+          !st) {
         return st;
       }
     }
@@ -833,8 +832,8 @@ Status Window::screenshot(std::filesystem::path& written) {
   std::error_code ec;
   std::filesystem::create_directories(m.options.out, ec);
   if (ec) {
-    return Status::error(fmt::format("{}: cannot create the screenshot folder: {}", m.options.out.string(),
-                                     ec.message()));
+    return Status::error(
+        fmt::format("{}: cannot create the screenshot folder: {}", m.options.out.string(), ec.message()));
   }
   // The picture of the current state, rendered once more offscreen and read back.
   if (Status st = m.loop->finish({}); !st) {
@@ -917,9 +916,10 @@ Status runWindow(const ViewOptions& options, int closeAfter) {
   if (timed > 0 && !options.quiet) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / timed;
     const FrameTimes& t = window->lastTimes();
-    fmt::print("tsao view: {} frames, {:.1f} ms a frame ({:.1f} fps); last GPU ms: g-buffer {:.2f}, tsao {:.2f}, "
-               "composite {:.2f}\n",
-               window->framesRendered(), ms, 1000.0 / ms, t.gbuffer, t.tsaoA + t.tsaoB, t.composite);
+    fmt::print(
+        "tsao view: {} frames, {:.1f} ms a frame ({:.1f} fps); last GPU ms: g-buffer {:.2f}, tsao {:.2f}, "
+        "composite {:.2f}\n",
+        window->framesRendered(), ms, 1000.0 / ms, t.gbuffer, t.tsaoA + t.tsaoB, t.composite);
   }
   if (!window->loop().validationMessages().empty()) {
     return Status::error(fmt::format("{} validation message(s); the first: {}",

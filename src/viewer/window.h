@@ -27,7 +27,7 @@ class Window {
   ViewState& state();
   Status setSetting(std::string_view name, std::string_view value, bool ofB = false);
   void setPaused(bool paused);
-  void singleStep();                 // with the shot paused: one frame forward
+  void singleStep();  // with the shot paused: one frame forward
   void setCameraMode(CameraMode mode);
   // Writes the picture on screen (without the panel) as screenshot_NNNN.png, and the settings
   // as screenshot_NNNN.json, into options.out; `written` is the PNG's path.

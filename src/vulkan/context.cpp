@@ -15,7 +15,7 @@
 namespace tsao::vk {
 namespace {
 
-constexpr std::uint32_t kFramesInFlight = 4;    // timestamp and tap-counter slots
+constexpr std::uint32_t kFramesInFlight = 4;  // timestamp and tap-counter slots
 // The constants buffer: this frame's TsaoConstants, then the blue-noise table (shaders/vk/frame.glsl).
 constexpr std::uint32_t kNoiseBytes =
     shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SLICES;
@@ -23,7 +23,7 @@ constexpr VkDeviceSize kConstantsBytes = sizeof(TsaoConstants) + kNoiseBytes;
 static_assert(sizeof(TsaoConstants) % 4 == 0 && kNoiseBytes <= 65536, "vkCmdUpdateBuffer limits");
 constexpr std::uint32_t kTimestampsPerFrame = 6;  // start, after csz, mips, ao, temporal, blur
 constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
-constexpr std::int32_t kMaxFusedApron = 8;         // TSAO_APRON_MAX in shaders/vk/blur2d.comp
+constexpr std::int32_t kMaxFusedApron = 8;        // TSAO_APRON_MAX in shaders/vk/blur2d.comp
 
 std::string vkError(VkResult r, std::string_view what) {
   return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
@@ -32,7 +32,7 @@ std::string vkError(VkResult r, std::string_view what) {
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  VkDeviceSize bytes = 0;  // the allocation's size
+  VkDeviceSize bytes = 0;             // the allocation's size
   VkImageView view = VK_NULL_HANDLE;  // one level: the CSZ mips share an atlas (docs/VULKAN.md)
 };
 
@@ -75,8 +75,8 @@ class ContextImpl final : public Context {
     }
     PFN_vkGetInstanceProcAddr gipa = info.getInstanceProcAddr ? info.getInstanceProcAddr : vkGetInstanceProcAddr;
     PFN_vkGetDeviceProcAddr gdpa = info.getDeviceProcAddr ? info.getDeviceProcAddr : vkGetDeviceProcAddr;
-    auto getProps = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties>(
-        gipa(info.instance, "vkGetPhysicalDeviceProperties"));
+    auto getProps =
+        reinterpret_cast<PFN_vkGetPhysicalDeviceProperties>(gipa(info.instance, "vkGetPhysicalDeviceProperties"));
     auto getMem = reinterpret_cast<PFN_vkGetPhysicalDeviceMemoryProperties>(
         gipa(info.instance, "vkGetPhysicalDeviceMemoryProperties"));
     auto getQueues = reinterpret_cast<PFN_vkGetPhysicalDeviceQueueFamilyProperties>(
@@ -87,18 +87,18 @@ class ContextImpl final : public Context {
 #define TSAO_VK_LOAD(name) fn_.name = reinterpret_cast<PFN_##name>(gdpa(info.device, #name));
     TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_LOAD)
 #undef TSAO_VK_LOAD
-#define TSAO_VK_CHECK(name)                                                                                 \
-  if (fn_.name == nullptr) {                                                                                \
-    return Status::error(std::string("createContext: device function " #name " is missing") +               \
-                         (std::string_view(#name) == "vkCmdPushDescriptorSetKHR"                            \
-                              ? " (enable the device extension VK_KHR_push_descriptor)"                     \
-                              : ""));                                                                       \
+#define TSAO_VK_CHECK(name)                                                                   \
+  if (fn_.name == nullptr) {                                                                  \
+    return Status::error(std::string("createContext: device function " #name " is missing") + \
+                         (std::string_view(#name) == "vkCmdPushDescriptorSetKHR"              \
+                              ? " (enable the device extension VK_KHR_push_descriptor)"       \
+                              : ""));                                                         \
   }
     TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_CHECK)
 #undef TSAO_VK_CHECK
     if (info.debugUtils) {
-      setName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
-          gipa(info.instance, "vkSetDebugUtilsObjectNameEXT"));
+      setName_ =
+          reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(gipa(info.instance, "vkSetDebugUtilsObjectNameEXT"));
     }
     VkPhysicalDeviceProperties props{};
     getProps(info.physicalDevice, &props);
@@ -114,7 +114,8 @@ class ContextImpl final : public Context {
     getQueues(info.physicalDevice, &familyCount, families.data());
     if (info.queueFamilyIndex >= familyCount ||
         (families[info.queueFamilyIndex].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
-      return Status::error(fmt::format("createContext: queue family {} does not support compute", info.queueFamilyIndex));
+      return Status::error(
+          fmt::format("createContext: queue family {} does not support compute", info.queueFamilyIndex));
     }
     timestamps_ = families[info.queueFamilyIndex].timestampValidBits > 0 && timestampPeriodNs_ > 0.0f;
     getMem(info.physicalDevice, &memory_);
@@ -141,9 +142,10 @@ class ContextImpl final : public Context {
         {Shader::Mip, {B::Constants, B::Storage}, 4, "tsao.mip"},
         {Shader::Ao, {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 8, "tsao.ao"},
         {Shader::AoTemporal,
-         {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage, B::Storage,
-          B::Storage},
-         8, "tsao.ao_temporal"},
+         {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage,
+          B::Storage, B::Storage},
+         8,
+         "tsao.ao_temporal"},
         {Shader::BlurX, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
         {Shader::BlurXRaw, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
         {Shader::BlurYR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
@@ -180,7 +182,8 @@ class ContextImpl final : public Context {
       name(VK_OBJECT_TYPE_QUERY_POOL, queries_, "tsao.timestamps");
     }
     // 1x1 stand-ins for optional inputs the frame does not give.
-    if (Status st = makeImage(1, 1, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, dummyMask_, "tsao.dummy_mask"); !st) {
+    if (Status st = makeImage(1, 1, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, dummyMask_, "tsao.dummy_mask");
+        !st) {
       return st;
     }
     if (Status st = makeImage(1, 1, VK_FORMAT_R16G16B16A16_SFLOAT,
@@ -209,7 +212,8 @@ class ContextImpl final : public Context {
           !st) {
         return st;
       }
-      if (Status st = makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
+      if (Status st =
+              makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
           !st) {
         return st;
       }
@@ -237,8 +241,9 @@ class ContextImpl final : public Context {
       return st;
     }
     if (settings.blurHistory) {
-      return Status::error("setting 'blurHistory' = true is not supported by the Vulkan backend "
-                           "(measured worse, docs/DECISIONS.md); use false");
+      return Status::error(
+          "setting 'blurHistory' = true is not supported by the Vulkan backend "
+          "(measured worse, docs/DECISIONS.md); use false");
     }
     if (haveHistory_ && !camera.resetHistory && camera.frameIndex != lastFrameIndex_ + 1) {
       return Status::error(fmt::format(
@@ -280,20 +285,20 @@ class ContextImpl final : public Context {
       noiseUploaded_ = true;
     }
     fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     stamp(cmd, slot, 0);
 
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
     // 1. CSZ.
-    dispatch(cmd, pipes_[Shader::Csz], width_, height_,
-             {sampled(images.depth.view, images.depth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.depth.layout : ro),
-              sampled(images.motion.view, ro),
-              sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view,
-                      images.movingMask.view ? ro : gen),
-              storage(csz_[cur].view)},
-             nullptr, 0);
+    dispatch(
+        cmd, pipes_[Shader::Csz], width_, height_,
+        {sampled(images.depth.view, images.depth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.depth.layout : ro),
+         sampled(images.motion.view, ro),
+         sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view, images.movingMask.view ? ro : gen),
+         storage(csz_[cur].view)},
+        nullptr, 0);
     computeBarrier(cmd);
     stamp(cmd, slot, 1);
     // 2. Mips, one level a dispatch, in the atlas.
@@ -341,13 +346,12 @@ class ContextImpl final : public Context {
       // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
-      dispatch(cmd, pipes_[sx], width_, height_,
-               {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view)}, &xRadius, sizeof xRadius);
+      dispatch(cmd, pipes_[sx], width_, height_, {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view)},
+               &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
       dispatch(cmd, pipes_[sy], width_, height_,
-               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view)}, &radius,
-               sizeof radius);
+               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -407,8 +411,8 @@ class ContextImpl final : public Context {
     return -1;
   }
 
-  Status makeImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
-                   Image& out, const std::string& label) {
+  Status makeImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage, Image& out,
+                   const std::string& label) {
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.imageType = VK_IMAGE_TYPE_2D;
     ci.format = format;
@@ -543,9 +547,10 @@ class ContextImpl final : public Context {
                         : Status{};
       }
       if (!oneOf(r.format, formats)) {
-        return Status::error(fmt::format("record: the {} image has format {}, which tsao does not accept for it "
-                                         "(see tsao/vulkan.h)",
-                                         what, static_cast<int>(r.format)));
+        return Status::error(
+            fmt::format("record: the {} image has format {}, which tsao does not accept for it "
+                        "(see tsao/vulkan.h)",
+                        what, static_cast<int>(r.format)));
       }
       if (r.width != width_ || r.height != height_) {
         return Status::error(fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}", what,
@@ -562,19 +567,24 @@ class ContextImpl final : public Context {
     const bool depthFormat = im.depth.format != VK_FORMAT_R32_SFLOAT;
     const VkImageLayout dl = im.depth.layout;
     if (!(dl == VK_IMAGE_LAYOUT_UNDEFINED || dl == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
-          (depthFormat && (dl == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL ||
-                           dl == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)))) {
-      return Status::error(fmt::format("record: the depth image's layout {} is not one tsao reads it in "
-                                       "(SHADER_READ_ONLY_OPTIMAL; for a depth format also "
-                                       "DEPTH_STENCIL_READ_ONLY_OPTIMAL or DEPTH_READ_ONLY_OPTIMAL)",
-                                       static_cast<int>(dl)));
+          (depthFormat &&
+           (dl == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL || dl == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)))) {
+      return Status::error(
+          fmt::format("record: the depth image's layout {} is not one tsao reads it in "
+                      "(SHADER_READ_ONLY_OPTIMAL; for a depth format also "
+                      "DEPTH_STENCIL_READ_ONLY_OPTIMAL or DEPTH_READ_ONLY_OPTIMAL)",
+                      static_cast<int>(dl)));
     }
-    for (auto [r, what] : {std::pair{&im.motion, "motion"}, {&im.movingMask, "moving mask"}, {&im.normals, "normals"},
-                           {&im.output, "output"}, {&im.terms, "terms"}}) {
+    for (auto [r, what] : {std::pair{&im.motion, "motion"},
+                           {&im.movingMask, "moving mask"},
+                           {&im.normals, "normals"},
+                           {&im.output, "output"},
+                           {&im.terms, "terms"}}) {
       if (r->layout != VK_IMAGE_LAYOUT_UNDEFINED) {
-        return Status::error(fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
-                                         "ImageRef::layout UNDEFINED",
-                                         what));
+        return Status::error(
+            fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
+                        "ImageRef::layout UNDEFINED",
+                        what));
       }
     }
     if (Status st = check(im.motion, "motion", true, {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT}); !st) {
@@ -594,7 +604,6 @@ class ContextImpl final : public Context {
     }
     return check(im.terms, "terms", false, {VK_FORMAT_R16G16B16A16_SFLOAT});
   }
-
 
   struct Resource {
     VkDescriptorType type;

@@ -168,10 +168,10 @@ TEST_P(RasterFormats, RasterGBufferMatchesTheRayTracedOne) {
 INSTANTIATE_TEST_SUITE_P(DepthFormats, RasterFormats,
                          ::testing::Values(VK_FORMAT_D32_SFLOAT, VK_FORMAT_D32_SFLOAT_S8_UINT,
                                            VK_FORMAT_D24_UNORM_S8_UINT),
-                         [](const ::testing::TestParamInfo<VkFormat>& info) {
-                           return info.param == VK_FORMAT_D32_SFLOAT           ? std::string("D32")
-                                  : info.param == VK_FORMAT_D32_SFLOAT_S8_UINT ? std::string("D32S8")
-                                                                               : std::string("D24S8");
+                         [](const ::testing::TestParamInfo<VkFormat>& p) {
+                           return p.param == VK_FORMAT_D32_SFLOAT           ? std::string("D32")
+                                  : p.param == VK_FORMAT_D32_SFLOAT_S8_UINT ? std::string("D32S8")
+                                                                            : std::string("D24S8");
                          });
 
 // tsao's output from the raster G-buffer against its output from Embree's, frame by frame over

@@ -150,6 +150,11 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
   for (int t = 0; t < count; ++t) {
 #pragma omp simd
+    // Two vectors of pixels at a time: their emulated gathers overlap (AO pass 9% faster,
+    // docs/PERFORMANCE.md, 2026-12-17).
+#ifdef __clang__
+#pragma clang loop interleave_count(2)
+#endif
     for (int x = 0; x < w; ++x) {
       shader::TsaoAoState s;
       s.dir = vec2(dx[x], dy[x]);

@@ -5,15 +5,16 @@
 #include <fmt/format.h>
 
 namespace tsao::harness {
+
+std::string vkFail(VkResult r, std::string_view what) {
+  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
+}
+
 namespace {
 
 constexpr const char* kInstallHint =
     "no Vulkan device found. Install a driver; on Debian, Mesa's CPU implementation (lavapipe): "
     "apt-get install mesa-vulkan-drivers libvulkan1 (scripts/setup.sh does this)";
-
-std::string vkFail(VkResult r, std::string_view what) {
-  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
-}
 
 std::string typeName(VkPhysicalDeviceType t) {
   switch (t) {
@@ -599,6 +600,35 @@ Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size
   return st;
 }
 
+void recordCopyToHost(VkCommandBuffer cmd, VkImage image, VkFormat format, std::uint32_t w, std::uint32_t h,
+                      VkImageLayout layout, VkBuffer buffer, std::uint32_t level) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+  b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+  b.oldLayout = layout;
+  b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {imageAspects(format), level, 1, 0, 1};  // layouts: every aspect
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                       nullptr, 1, &b);
+  VkBufferImageCopy c{};
+  c.imageSubresource = {aspectOf(format), level, 0, 1};
+  c.imageExtent = {w, h, 1};
+  vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &c);
+  b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+  b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+  b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+  b.newLayout = layout;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
+                       nullptr, 1, &b);
+  VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
+                       nullptr);
+}
+
 Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, std::uint32_t h, VkImageLayout layout,
                               std::vector<float>& out, std::uint32_t level) {
   Impl& m = *impl_;
@@ -612,33 +642,7 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
   }
   const VkBuffer staging = m.down.buffer;
   void* mapped = m.down.mapped;
-  Status st = submit([&](VkCommandBuffer cmd) {
-    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-    b.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
-    b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-    b.oldLayout = layout;
-    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {imageAspects(format), level, 1, 0, 1};  // layouts: every aspect
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
-                         nullptr, 1, &b);
-    VkBufferImageCopy c{};
-    c.imageSubresource = {aspectOf(format), level, 0, 1};
-    c.imageExtent = {w, h, 1};
-    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &c);
-    b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-    b.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    b.newLayout = layout;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0,
-                         nullptr, 1, &b);
-    VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
-                         nullptr);
-  });
+  Status st = submit([&](VkCommandBuffer cmd) { recordCopyToHost(cmd, image, format, w, h, layout, staging, level); });
   if (st) {
     const auto* p = static_cast<const std::uint8_t*>(mapped);
     const std::size_t texels = static_cast<std::size_t>(w) * h;

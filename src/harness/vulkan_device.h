@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tsao/tsao.h"
@@ -37,6 +38,15 @@ struct VulkanDeviceInfo {
 // Lists the physical devices and whether tsao can use each. Fails with install advice when the
 // loader finds none.
 Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out);
+
+// "Vulkan: WHAT failed (VkResult N)": the harness's and the viewer's message for a failed call.
+std::string vkFail(VkResult r, std::string_view what);
+
+// Records a copy of mip `level` of `image` (in `layout`, and left in it) into `buffer`, with the
+// barriers that make earlier writes of any stage visible to the copy and the copy visible to
+// the host, which may read `buffer` once the command buffer's fence has signalled.
+void recordCopyToHost(VkCommandBuffer cmd, VkImage image, VkFormat format, std::uint32_t w, std::uint32_t h,
+                      VkImageLayout layout, VkBuffer buffer, std::uint32_t level = 0);
 
 // Whether `format` has a depth (and maybe a stencil) aspect; the aspects its image holds.
 bool isDepthFormat(VkFormat format);

@@ -20,10 +20,6 @@ const std::uint32_t kComposite[] = {
 #include "viewer_composite.inc"
 };
 
-std::string vkFail(VkResult r, std::string_view what) {
-  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
-}
-
 // The G-buffer's colour attachments: motion (uv_prev - uv), view-space normals, moving mask.
 constexpr VkFormat kMotionFormat = VK_FORMAT_R16G16_SFLOAT;
 constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -220,7 +216,7 @@ struct Renderer::Impl {
     ci.dependencyCount = static_cast<std::uint32_t>(deps.size());
     ci.pDependencies = deps.data();
     if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &renderPass); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateRenderPass"));
+      return Status::error(harness::vkFail(r, "vkCreateRenderPass"));
     }
     return {};
   }
@@ -230,7 +226,7 @@ struct Renderer::Impl {
     ci.codeSize = bytes;
     ci.pCode = code;
     if (VkResult r = vkCreateShaderModule(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateShaderModule"));
+      return Status::error(harness::vkFail(r, "vkCreateShaderModule"));
     }
     return {};
   }
@@ -246,7 +242,7 @@ struct Renderer::Impl {
     ci.bindingCount = static_cast<std::uint32_t>(b.size());
     ci.pBindings = b.data();
     if (VkResult r = vkCreateDescriptorSetLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateDescriptorSetLayout"));
+      return Status::error(harness::vkFail(r, "vkCreateDescriptorSetLayout"));
     }
     return {};
   }
@@ -260,7 +256,7 @@ struct Renderer::Impl {
     ci.pushConstantRangeCount = 1;
     ci.pPushConstantRanges = &range;
     if (VkResult r = vkCreatePipelineLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreatePipelineLayout"));
+      return Status::error(harness::vkFail(r, "vkCreatePipelineLayout"));
     }
     return {};
   }
@@ -342,7 +338,7 @@ struct Renderer::Impl {
     VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &drawPipeline);
     vkDestroyShaderModule(device, vert, nullptr);
     vkDestroyShaderModule(device, frag, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkCreateGraphicsPipelines"));
+    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateGraphicsPipelines"));
   }
 
   Status createCompositePipeline() {
@@ -370,7 +366,7 @@ struct Renderer::Impl {
     ci.layout = compositeLayout;
     VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &compositePipeline);
     vkDestroyShaderModule(device, module, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkCreateComputePipelines"));
+    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateComputePipelines"));
   }
 
   Status create() {
@@ -397,7 +393,7 @@ struct Renderer::Impl {
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qi.queryCount = kStamps * static_cast<std::uint32_t>(options.framesInFlight);
     if (VkResult r = vkCreateQueryPool(device, &qi, nullptr, &queries); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateQueryPool"));
+      return Status::error(harness::vkFail(r, "vkCreateQueryPool"));
     }
     slotRecorded.assign(static_cast<std::size_t>(options.framesInFlight), false);
     slotHadB.assign(static_cast<std::size_t>(options.framesInFlight), false);
@@ -481,7 +477,7 @@ struct Renderer::Impl {
     vi.format = format;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     if (VkResult r = vkCreateImageView(device, &vi, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateImageView"));
+      return Status::error(harness::vkFail(r, "vkCreateImageView"));
     }
     return {};
   }
@@ -526,7 +522,7 @@ struct Renderer::Impl {
     fi.height = h;
     fi.layers = 1;
     if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateFramebuffer"));
+      return Status::error(harness::vkFail(r, "vkCreateFramebuffer"));
     }
     for (vk::Context* ctx : {ctxA, ctxB}) {
       if (Status st = ctx->resize(w, h); !st) {
@@ -724,7 +720,7 @@ struct Renderer::Impl {
     VkResult r = vkGetQueryPoolResults(device, queries, static_cast<std::uint32_t>(slot) * kStamps, kStamps, sizeof t,
                                        t.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT);
     if (r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkGetQueryPoolResults"));
+      return Status::error(harness::vkFail(r, "vkGetQueryPoolResults"));
     }
     auto ms = [&](int a, int b) { return static_cast<double>(t[b] - t[a]) * timestampMs; };
     out.gbuffer = ms(0, 1);

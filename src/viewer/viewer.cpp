@@ -12,13 +12,7 @@
 #include "harness/image_io.h"
 
 namespace tsao::viewer {
-namespace {
-
-std::string vkFail(VkResult r, std::string_view what) {
-  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Status ViewState::set(std::string_view name, std::string_view value, bool ofB) {
   if (ofB && !b) {
@@ -89,7 +83,7 @@ struct FrameLoop::Impl {
     }
     VkDevice d = device->device();
     if (VkResult r = vkWaitForFences(d, 1, &s.fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkWaitForFences"));
+      return Status::error(harness::vkFail(r, "vkWaitForFences"));
     }
     FrameTimes times;
     if (Status st = renderer->readTimes(index, times); !st) {
@@ -138,7 +132,7 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = m.device->queueFamily();
   if (VkResult r = vkCreateCommandPool(d, &pci, nullptr, &m.pool); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateCommandPool"));
+    return Status::error(harness::vkFail(r, "vkCreateCommandPool"));
   }
   m.slots.resize(static_cast<std::size_t>(o.renderer.framesInFlight));
   for (Impl::Slot& s : m.slots) {
@@ -147,11 +141,11 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     if (VkResult r = vkAllocateCommandBuffers(d, &ai, &s.cmd); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkAllocateCommandBuffers"));
+      return Status::error(harness::vkFail(r, "vkAllocateCommandBuffers"));
     }
     VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     if (VkResult r = vkCreateFence(d, &fi, nullptr, &s.fence); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateFence"));
+      return Status::error(harness::vkFail(r, "vkCreateFence"));
     }
   }
   if (Status st = m.allocateReadback(); !st) {
@@ -223,21 +217,14 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
   s.copied = static_cast<bool>(done);
   if (s.copied) {
     const harness::DeviceImage& pic = m.renderer->picture();
-    VkBufferImageCopy c{};
-    c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.imageExtent = {pic.width, pic.height, 1};
-    vkCmdCopyImageToBuffer(s.cmd, pic.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.readback.buffer, 1, &c);
-    VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(s.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
-                         nullptr);
+    harness::recordCopyToHost(s.cmd, pic.image, pic.format, pic.width, pic.height, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                              s.readback.buffer);
   }
   if (extra) {
     extra(s.cmd);
   }
   if (VkResult r = vkEndCommandBuffer(s.cmd); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkEndCommandBuffer"));
+    return Status::error(harness::vkFail(r, "vkEndCommandBuffer"));
   }
   const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -249,7 +236,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
   si.signalSemaphoreCount = signal != VK_NULL_HANDLE ? 1 : 0;
   si.pSignalSemaphores = &signal;
   if (VkResult r = vkQueueSubmit(m.device->queue(), 1, &si, s.fence); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkQueueSubmit"));
+    return Status::error(harness::vkFail(r, "vkQueueSubmit"));
   }
   s.frame = frame;
   return {};

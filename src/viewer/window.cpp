@@ -19,10 +19,6 @@
 namespace tsao::viewer {
 namespace {
 
-std::string vkFail(VkResult r, std::string_view what) {
-  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
-}
-
 // Dear ImGui's Vulkan backend reports through this; tsao's checks are its own.
 VkResult gImGuiResult = VK_SUCCESS;
 void onImGuiResult(VkResult r) {
@@ -192,7 +188,7 @@ struct Window::Impl {
     ci.dependencyCount = 1;
     ci.pDependencies = &dep;
     if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &uiPass); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateRenderPass"));
+      return Status::error(harness::vkFail(r, "vkCreateRenderPass"));
     }
     return {};
   }
@@ -232,7 +228,7 @@ struct Window::Impl {
     ci.presentMode = VK_PRESENT_MODE_FIFO_KHR;  // always there; vsync
     ci.clipped = VK_TRUE;
     if (VkResult r = vkCreateSwapchainKHR(device, &ci, nullptr, &swapchain); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateSwapchainKHR"));
+      return Status::error(harness::vkFail(r, "vkCreateSwapchainKHR"));
     }
     vkGetSwapchainImagesKHR(device, swapchain, &count, nullptr);
     images.resize(count);
@@ -245,7 +241,7 @@ struct Window::Impl {
       vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       VkImageView v = VK_NULL_HANDLE;
       if (VkResult r = vkCreateImageView(device, &vi, nullptr, &v); r != VK_SUCCESS) {
-        return Status::error(vkFail(r, "vkCreateImageView"));
+        return Status::error(harness::vkFail(r, "vkCreateImageView"));
       }
       views.push_back(v);
       VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
@@ -257,7 +253,7 @@ struct Window::Impl {
       fi.layers = 1;
       VkFramebuffer fb = VK_NULL_HANDLE;
       if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &fb); r != VK_SUCCESS) {
-        return Status::error(vkFail(r, "vkCreateFramebuffer"));
+        return Status::error(harness::vkFail(r, "vkCreateFramebuffer"));
       }
       framebuffers.push_back(fb);
       VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
@@ -308,7 +304,7 @@ struct Window::Impl {
     pi.poolSizeCount = 1;
     pi.pPoolSizes = sizes;
     if (VkResult r = vkCreateDescriptorPool(device, &pi, nullptr, &uiPool); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateDescriptorPool"));
+      return Status::error(harness::vkFail(r, "vkCreateDescriptorPool"));
     }
     ImGui_ImplVulkan_InitInfo info{};
     info.Instance = instance;
@@ -592,7 +588,7 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   m.instance = m.loop->device().instance();
   m.device = m.loop->device().device();
   if (VkResult r = glfwCreateWindowSurface(m.instance, m.window, nullptr, &m.surface); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "glfwCreateWindowSurface"));
+    return Status::error(harness::vkFail(r, "glfwCreateWindowSurface"));
   }
   VkBool32 present = VK_FALSE;
   vkGetPhysicalDeviceSurfaceSupportKHR(m.loop->device().physicalDevice(), m.loop->device().queueFamily(), m.surface,
@@ -693,7 +689,7 @@ Status Window::step(bool& open) {
     return {};
   }
   if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) {
-    return Status::error(vkFail(r, "vkAcquireNextImageKHR"));
+    return Status::error(harness::vkFail(r, "vkAcquireNextImageKHR"));
   }
   const harness::FrameState fs = m.nextState();
   const VkImage target = m.images[image];
@@ -743,27 +739,8 @@ Status Window::step(bool& open) {
     ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
     if (readScreen) {  // the whole window, panel included, for windowShot
-      b.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-      b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-      b.oldLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-      b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
-                           nullptr, 0, nullptr, 1, &b);
-      VkBufferImageCopy c{};
-      c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      c.imageExtent = {m.extent.width, m.extent.height, 1};
-      vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m.screenBuffer.buffer, 1, &c);
-      b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-      b.dstAccessMask = 0;
-      b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-      b.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0, 0, nullptr, 0,
-                           nullptr, 1, &b);
-      VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-      hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-      hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
-                           nullptr);
+      harness::recordCopyToHost(cmd, target, m.surfaceFormat.format, m.extent.width, m.extent.height,
+                                VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, m.screenBuffer.buffer);
     }
   };
   if (Status st = m.loop->renderFrame(slot, m.framesRendered, fs, m.state, done, present,
@@ -782,10 +759,10 @@ Status Window::step(bool& open) {
   if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
     m.needRecreate = true;
   } else if (r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkQueuePresentKHR"));
+    return Status::error(harness::vkFail(r, "vkQueuePresentKHR"));
   }
   if (gImGuiResult != VK_SUCCESS) {
-    return Status::error(vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
+    return Status::error(harness::vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
   }
   if (!m.windowShotPath.empty()) {
     const std::filesystem::path path = m.windowShotPath;

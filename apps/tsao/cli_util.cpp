@@ -1,11 +1,29 @@
 #include "cli_util.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace tsao::cli {
+
+Status parseDepthOption(const std::string& text, harness::DepthConvention& out) {
+  if (!harness::parseDepthConvention(text, out)) {
+    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", text));
+  }
+  return {};
+}
+
+void setSceneArgument(const std::string& scene, harness::SourceSpec& spec) {
+  const std::filesystem::path path(scene.empty() ? "hall" : scene);
+  const std::string ext = path.extension().string();
+  if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB") {
+    spec.sceneFile = path;
+  } else {
+    spec.builtin = path.string();
+  }
+}
 
 int fail(const std::string& message) {
   fmt::print(stderr, "tsao: error: {}\n", message);

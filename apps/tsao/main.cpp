@@ -29,7 +29,6 @@ using tsao::cli::fail;
 using tsao::cli::parseSize;
 using tsao::harness::RunOptions;
 
-
 struct CommonArgs {
   std::string size;
   int frames = 0;
@@ -64,8 +63,8 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   a.frames = defaultFrames;
   a.out = defaultOut;
   a.truthEvery = defaultTruthEvery;
-  a.sizeOption = app->add_option("--size", a.size, "frame size WIDTHxHEIGHT (a capture: its own size)")
-                     ->capture_default_str();
+  a.sizeOption =
+      app->add_option("--size", a.size, "frame size WIDTHxHEIGHT (a capture: its own size)")->capture_default_str();
   a.framesOption =
       app->add_option("--frames", a.frames, "number of frames (default: the shot's or the capture's, else this)")
           ->capture_default_str();
@@ -74,9 +73,9 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("--validation", a.validation, "run Vulkan with the validation layers; any message fails the run");
   app->add_option("--set", a.sets, "override a setting, NAME=VALUE (repeatable; see `tsao settings`)");
   app->add_option("--out", a.out, "output folder")->capture_default_str();
-  a.depthOption =
-      app->add_option("--depth", a.depth, "scenes: the G-buffer's depth convention: standard, reversed, reversed-infinite")
-          ->capture_default_str();
+  a.depthOption = app->add_option("--depth", a.depth,
+                                  "scenes: the G-buffer's depth convention: standard, reversed, reversed-infinite")
+                      ->capture_default_str();
   app->add_option("--reference-taps", a.referenceTaps, "taps of the converged reference")->capture_default_str();
   app->add_option("--reference-every", a.referenceEvery,
                   "compute the reference (and score RMSE) on every Nth frame and the last; flicker, "
@@ -95,11 +94,10 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
 }
 
-
 // The run's input, as the options name it: a capture folder, a glTF file, or a built-in scene.
 Status toSourceSpec(const CommonArgs& a, tsao::harness::SourceSpec& spec) {
-  if (!tsao::harness::parseDepthConvention(a.depth, spec.depth)) {
-    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+  if (Status st = tsao::cli::parseDepthOption(a.depth, spec.depth); !st) {
+    return st;
   }
   if (!a.capture.empty()) {
     if (!a.scene.empty() || !a.shot.empty()) {
@@ -111,14 +109,7 @@ Status toSourceSpec(const CommonArgs& a, tsao::harness::SourceSpec& spec) {
     spec.captureDir = a.capture;
     return {};
   }
-  const std::string scene = a.scene.empty() ? "hall" : a.scene;
-  const std::filesystem::path path(scene);
-  const std::string ext = path.extension().string();
-  if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB") {
-    spec.sceneFile = path;
-  } else {
-    spec.builtin = scene;
-  }
+  tsao::cli::setSceneArgument(a.scene, spec);
   spec.shotFile = a.shot;
   return {};
 }
@@ -183,13 +174,13 @@ void printHarnessTimes(const nlohmann::json& report) {
   auto mega = [](const nlohmann::json& v, const char* what) {
     return v.is_number() ? fmt::format("{:.0f} M {}/s", v.get<double>() / 1e6, what) : std::string("none");
   };
-  fmt::print("  harness seconds         {:.1f} in all: g-buffer {:.1f}, reference {:.1f} ({}), truth {:.1f} ({}), "
-             "masks {:.1f}, effect {:.1f}, other metrics {:.1f}, images {:.1f}\n",
-             h["frames"].get<double>(), h["gbuffer"].get<double>(), h["reference"].get<double>(),
-             mega(report["reference_taps_per_second"], "taps"), h["truth"].get<double>(),
-             mega(report["truth_rays_per_second"], "rays"),
-             h["masks"].get<double>(), h["effect"].get<double>(), h["metrics_other"].get<double>(),
-             h["images"].get<double>());
+  fmt::print(
+      "  harness seconds         {:.1f} in all: g-buffer {:.1f}, reference {:.1f} ({}), truth {:.1f} ({}), "
+      "masks {:.1f}, effect {:.1f}, other metrics {:.1f}, images {:.1f}\n",
+      h["frames"].get<double>(), h["gbuffer"].get<double>(), h["reference"].get<double>(),
+      mega(report["reference_taps_per_second"], "taps"), h["truth"].get<double>(),
+      mega(report["truth_rays_per_second"], "rays"), h["masks"].get<double>(), h["effect"].get<double>(),
+      h["metrics_other"].get<double>(), h["images"].get<double>());
 }
 
 int runAndSummarize(const RunOptions& o, tsao::harness::FrameSource& source) {
@@ -280,12 +271,12 @@ int printInfo(int chosen) {
 #endif
 }
 
-
 // --scene, --shot and --capture: where a run's frames come from.
 void addSource(CLI::App* app, CommonArgs& a, bool withCapture) {
-  app->add_option("--scene", a.scene,
-                  "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF 2.0 file (.gltf, .glb); "
-                  "default: hall");
+  app->add_option(
+      "--scene", a.scene,
+      "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF 2.0 file (.gltf, .glb); "
+      "default: hall");
   app->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera, cuts, frames, props, movers, scale");
   if (withCapture) {
     app->add_option("--capture", a.capture, "an engine capture folder (docs/INPUTS.md) instead of a scene");
@@ -365,14 +356,15 @@ int main(int argc, char** argv) {
 
   CommonArgs captureArgs;
   CLI::App* captureCmd = app.add_subcommand(
-      "capture", "render a scene or glTF file into an engine-capture folder (EXR depth, motion, normals, mask, and "
-                 "camera JSON per frame; docs/INPUTS.md)");
+      "capture",
+      "render a scene or glTF file into an engine-capture folder (EXR depth, motion, normals, mask, and "
+      "camera JSON per frame; docs/INPUTS.md)");
   captureCmd->add_option("scene", captureArgs.scene, "built-in scene name or glTF file (the same as --scene)");
   captureArgs.size = "640x360";
   captureArgs.frames = 32;
   captureArgs.out = "tsao-capture";
-  captureArgs.sizeOption = captureCmd->add_option("--size", captureArgs.size, "frame size WIDTHxHEIGHT")
-                               ->capture_default_str();
+  captureArgs.sizeOption =
+      captureCmd->add_option("--size", captureArgs.size, "frame size WIDTHxHEIGHT")->capture_default_str();
   captureArgs.framesOption =
       captureCmd->add_option("--frames", captureArgs.frames, "number of frames (default: the shot's, else this)")
           ->capture_default_str();

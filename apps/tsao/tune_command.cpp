@@ -42,9 +42,13 @@ Status weightsOf(const std::string& text, harness::TuneWeights& w) {
   for (const std::string& item : splitList(text)) {
     const auto eq = item.find('=');
     const std::string name = item.substr(0, eq);
-    double* slot = name == "error" ? &w.error : name == "flicker" ? &w.flicker : name == "ghosting" ? &w.ghosting : nullptr;
+    double* slot = name == "error"      ? &w.error
+                   : name == "flicker"  ? &w.flicker
+                   : name == "ghosting" ? &w.ghosting
+                                        : nullptr;
     if (eq == std::string::npos || slot == nullptr) {
-      return Status::error(fmt::format("--weights '{}': expected NAME=NUMBER with NAME error, flicker or ghosting", item));
+      return Status::error(
+          fmt::format("--weights '{}': expected NAME=NUMBER with NAME error, flicker or ghosting", item));
     }
     try {
       std::size_t used = 0;
@@ -63,9 +67,10 @@ Status weightsOf(const std::string& text, harness::TuneWeights& w) {
 
 CLI::App* addTuneCommand(CLI::App& app, TuneArgs& a) {
   CLI::App* cmd = app.add_subcommand(
-      "tune", "search the temporal filter's constants (and the intensity or GTAO power) for the lowest weighted "
-              "error, flicker and ghosting on training scenes, and score the result on held-out scenes "
-              "(tune.json, tune.md; docs/TUNING.md)");
+      "tune",
+      "search the temporal filter's constants (and the intensity or GTAO power) for the lowest weighted "
+      "error, flicker and ghosting on training scenes, and score the result on held-out scenes "
+      "(tune.json, tune.md; docs/TUNING.md)");
   cmd->add_option("--train", a.train, "comma-separated training scenes: built-in names, glTF files, or FILE@SHOT.json")
       ->capture_default_str();
   cmd->add_option("--held-out", a.heldOut, "comma-separated scenes left out of the training (may be empty)")

@@ -87,17 +87,10 @@ int runViewCommand(const ViewArgs& a) {
   if (Status st = parseSize(a.size, o.width, o.height); !st) {
     return fail(st.message());
   }
-  const std::string scene = a.scene.empty() ? "hall" : a.scene;
-  const std::filesystem::path path(scene);
-  const std::string ext = path.extension().string();
-  if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB") {
-    o.source.sceneFile = path;
-  } else {
-    o.source.builtin = scene;
-  }
+  setSceneArgument(a.scene, o.source);
   o.source.shotFile = a.shot;
-  if (!harness::parseDepthConvention(a.depth, o.source.depth)) {
-    return fail(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", a.depth));
+  if (Status st = parseDepthOption(a.depth, o.source.depth); !st) {
+    return fail(st.message());
   }
   o.renderer.convention = o.source.depth;
   if (Status st = parseDepthFormat(a.depthFormat, o.renderer.depthFormat); !st) {

@@ -55,7 +55,7 @@ class Viewer : public ::testing::Test {
     const int w = static_cast<int>(loop->renderer().width());
     const int h = static_cast<int>(loop->renderer().height());
     for (int f = 0; f < frames; ++f) {
-      const harness::FrameState fs = viewer::shotState(loop->scene(), f, w, h, harness::DepthConvention::Standard);
+      const harness::FrameState fs = harness::frameState(loop->scene(), f, w, h, harness::DepthConvention::Standard);
       Status st = loop->renderFrame(f % loop->framesInFlight(), f, fs, state, done);
       ASSERT_TRUE(st.ok()) << st.message();
     }
@@ -189,7 +189,7 @@ TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
   harness::GBuffer gb;
   harness::VulkanFrameResult ref;
   for (int f = 0; f < 12; ++f) {
-    const harness::FrameState fs = viewer::shotState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
+    const harness::FrameState fs = harness::frameState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
     ASSERT_TRUE(loop->renderFrame(0, f, fs, state, {}).ok());
     ASSERT_TRUE(loop->finish({}).ok());
     source.render(f, kW, kH, gb);

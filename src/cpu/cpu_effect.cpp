@@ -91,15 +91,13 @@ struct CpuEffect::Impl {
     kernel.historyCountData = historyCount.pixels.data();
     kernel.historyZData = historyZ.pixels.data();
     kernel.width = k.size.x;
+    const auto row =
+        shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY) ? temporalRow<true> : temporalRow<false>;
     cpu::parallelRows(k.size.y, [&](int y) {
-      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
-      const bool cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY);
-      (cubic ? temporalRow<true> : temporalRow<false>)(kernel, k, y, k.size.x, accumulated.pixels.data() + row,
-                                                       result.samplesSimilarity.pixels.data() + row,
-                                                       result.depthSimilarity.pixels.data() + row,
-                                                       result.velocitySimilarity.pixels.data() + row,
-                                                       result.similarity.pixels.data() + row,
-                                                       count.pixels.data() + row);
+      const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
+      row(kernel, k, y, k.size.x, accumulated.pixels.data() + first, result.samplesSimilarity.pixels.data() + first,
+          result.depthSimilarity.pixels.data() + first, result.velocitySimilarity.pixels.data() + first,
+          result.similarity.pixels.data() + first, count.pixels.data() + first);
     });
   }
 

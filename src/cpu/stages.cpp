@@ -357,6 +357,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
   const int w = k.size.x;
   const int radius = static_cast<int>(k.blurParams.w);
   auto pass = [&](const Image& from, Image& to, ivec2 axis) {
+    const auto tapRow = axis.y != 0 ? blurTapOverRow<true> : blurTapOverRow<false>;
     parallelRows(k.size.y, [&](int y) {
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
@@ -379,8 +380,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
       }
       for (int r = -radius; r <= radius; ++r) {
         if (r != 0) {
-          (axis.y != 0 ? blurTapOverRow<true> : blurTapOverRow<false>)(kernel, k, y, w, r, shader::tsao_blurGauss(r, k),
-                                                                       key, sum, total);
+          tapRow(kernel, k, y, w, r, shader::tsao_blurGauss(r, k), key, sum, total);
         }
       }
       for (int x = 0; x < w; ++x) {

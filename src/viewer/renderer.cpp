@@ -604,7 +604,7 @@ struct Renderer::Impl {
     vkCmdEndRenderPass(cmd);
   }
 
-  void recordComposite(VkCommandBuffer cmd, const FrameRequest& rq, const Settings& a) {
+  void recordComposite(VkCommandBuffer cmd, const FrameRequest& rq) {
     // tsao's record() ends with a barrier that makes its output visible to every later stage;
     // its internal images (raw AO, CSZ) are read here too, so one more compute-to-compute
     // barrier covers those. The picture's previous reader was a transfer (copy or blit).
@@ -652,7 +652,7 @@ struct Renderer::Impl {
                     writes.data());
     const CompositePush push{static_cast<std::int32_t>(rq.view),
                              rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
-                             static_cast<float>(a.mipLevels)};
+                             static_cast<float>(rq.a.mipLevels)};
     vkCmdPushConstants(cmd, compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
     // The picture goes to a transfer next (the swapchain blit, or a copy to the host).
@@ -703,7 +703,7 @@ struct Renderer::Impl {
       }
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 3);
-    recordComposite(cmd, rq, rq.a);
+    recordComposite(cmd, rq);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 4);
     slotRecorded[static_cast<std::size_t>(rq.slot)] = true;
     slotHadB[static_cast<std::size_t>(rq.slot)] = rq.b != nullptr;

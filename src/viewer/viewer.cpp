@@ -30,11 +30,6 @@ Status ViewState::set(std::string_view name, std::string_view value, bool ofB) {
   return {};
 }
 
-harness::FrameState shotState(const harness::Scene& scene, int frame, int width, int height,
-                              harness::DepthConvention convention) {
-  return harness::frameState(scene, frame, width, height, convention);
-}
-
 struct FrameLoop::Impl {
   std::unique_ptr<harness::VulkanDevice> device;
   std::unique_ptr<Renderer> renderer;
@@ -340,7 +335,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
     if (f == warmUp) {
       tWarm = std::chrono::steady_clock::now();
     }
-    const harness::FrameState fs = shotState(scene, f, o.width, o.height, o.renderer.convention);
+    const harness::FrameState fs = harness::frameState(scene, f, o.width, o.height, o.renderer.convention);
     if (Status st = loop->renderFrame(f % loop->framesInFlight(), f, fs, state, done); !st) {
       return Status::error(fmt::format("frame {}: {}", f, st.message()));
     }

@@ -99,11 +99,6 @@ class FrameLoop {
   std::unique_ptr<Impl> impl_;
 };
 
-// The scene's state at `frame` for a w x h picture (the shot's camera, the movers), as the
-// harness's G-buffer sees it.
-harness::FrameState shotState(const harness::Scene& scene, int frame, int width, int height,
-                              harness::DepthConvention convention);
-
 // `tsao view --headless`: renders the frames offscreen and writes them (frame_NNNN.png), the
 // last picture (view.png), the settings (settings.json) and the times (times.json) to
 // options.out. Prints a summary unless quiet.

@@ -342,6 +342,14 @@ struct Window::Impl {
 
   // --- input and the panel ------------------------------------------------------------------
 
+  // Flying starts from where the shot's camera is now.
+  void setMode(CameraMode next) {
+    if (next == CameraMode::Fly && mode != CameraMode::Fly) {
+      fly = Fly::from(loop->scene().camera(shotFrame));
+    }
+    mode = next;
+  }
+
   // GLFW's key state (Dear ImGui 1.86 names only a few keys), and presses since the last frame.
   std::map<int, bool> keyWasDown;
   bool down(int key) const { return glfwGetKey(window, key) == GLFW_PRESS; }
@@ -368,10 +376,7 @@ struct Window::Impl {
       stepOnce = true;
     }
     if (pressed(GLFW_KEY_TAB)) {
-      mode = mode == CameraMode::Shot ? CameraMode::Fly : CameraMode::Shot;
-      if (mode == CameraMode::Fly) {
-        fly = Fly::from(loop->scene().camera(shotFrame));
-      }
+      setMode(mode == CameraMode::Shot ? CameraMode::Fly : CameraMode::Shot);
     }
     if (mode != CameraMode::Fly) {
       return shot;
@@ -475,10 +480,7 @@ struct Window::Impl {
     ImGui::SameLine();
     bool flying = mode == CameraMode::Fly;
     if (ImGui::Checkbox("fly (Tab)", &flying)) {
-      mode = flying ? CameraMode::Fly : CameraMode::Shot;
-      if (flying) {
-        fly = Fly::from(loop->scene().camera(shotFrame));
-      }
+      setMode(flying ? CameraMode::Fly : CameraMode::Shot);
     }
     if (ImGui::Button("screenshot (F12)")) {
       std::filesystem::path p;
@@ -535,7 +537,7 @@ struct Window::Impl {
         shotFrame = (shotFrame + 1) % shotFrames;
       }
       if (advance) {
-        fs = shotState(sc, shotFrame, w, h, options.renderer.convention);
+        fs = harness::frameState(sc, shotFrame, w, h, options.renderer.convention);
       } else {  // held still: the same camera and movers as the previous frame
         const harness::CameraPose p = sc.camera(shotFrame);
         const double t = shotFrame / sc.framesPerSecond;
@@ -796,13 +798,7 @@ Status Window::setSetting(std::string_view name, std::string_view value, bool of
 void Window::setPaused(bool paused) { impl_->state.paused = paused; }
 void Window::singleStep() { impl_->stepOnce = true; }
 
-void Window::setCameraMode(CameraMode mode) {
-  Impl& m = *impl_;
-  if (mode == CameraMode::Fly && m.mode != CameraMode::Fly) {
-    m.fly = Fly::from(m.loop->scene().camera(m.shotFrame));
-  }
-  m.mode = mode;
-}
+void Window::setCameraMode(CameraMode mode) { impl_->setMode(mode); }
 
 Status Window::screenshot(std::filesystem::path& written) {
   Impl& m = *impl_;

@@ -166,12 +166,24 @@ TEST(Cli, ReferenceEveryNthFrameScoresOnlyThoseFrames) {
   }
 }
 
+// A command line that must fail: a non-zero exit, an error naming `expect`, and no crash.
+struct ErrorCase {
+  const char* args;
+  const char* expect;
+};
+
+template <std::size_t N>
+void expectOneClearError(const ErrorCase (&cases)[N]) {
+  for (const ErrorCase& c : cases) {
+    CliRun r = runTsao(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
+  }
+}
+
 TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
-  struct Case {
-    const char* args;
-    const char* expect;
-  };
-  const Case cases[] = {
+  const ErrorCase cases[] = {
       {"run hall --size 0x0 --out /tmp/x", "size 0x0"},
       {"run hall --size 12by3 --out /tmp/x", "expected WIDTHxHEIGHT"},
       {"run hall --set radius=-1 --out /tmp/x", "'radius' = -1 is out of range"},
@@ -192,12 +204,7 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
        "configuration 'seed-blur-history': blurHistory=true is not supported by the Vulkan backend"},
       {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
   };
-  for (const Case& c : cases) {
-    CliRun r = runTsao(c.args);
-    EXPECT_NE(r.code, 0) << c.args;
-    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
-    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
-  }
+  expectOneClearError(cases);
 }
 
 // tsao view --headless: the shot's frames through the raster G-buffer and tsao, with an A/B
@@ -236,11 +243,7 @@ TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
 }
 
 TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
-  struct Case {
-    const char* args;
-    const char* expect;
-  };
-  const Case cases[] = {
+  const ErrorCase cases[] = {
       {"view --headless --size 0x0 --out /tmp/x", "size 0x0"},
       {"view --headless --view sideways --out /tmp/x", "--view 'sideways'"},
       {"view --headless --depth-format d99 --out /tmp/x", "--depth-format 'd99'"},
@@ -251,12 +254,7 @@ TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
       {"view --headless nowhere --out /tmp/x", "scene 'nowhere' is not a built-in scene"},
       {"view --headless --frames -2 --out /tmp/x", "--frames -2"},
   };
-  for (const Case& c : cases) {
-    CliRun r = runTsao(c.args);
-    EXPECT_NE(r.code, 0) << c.args;
-    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
-    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
-  }
+  expectOneClearError(cases);
 }
 
 TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {

@@ -119,16 +119,14 @@ void BM_Truth(benchmark::State& state) {
   source.render(30, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb);
   const tsao::harness::TruthOptions options{1.0f, 256};
   tsao::harness::TruthImages truth;
-  double rays = 0;
   for (auto _ : state) {
     source.traceGroundTruth(gb, options, truth);
     benchmark::DoNotOptimize(truth.visibility.pixels.data());
   }
-  for (float d : gb.viewDepth) {
-    rays += d > 0.0f ? options.rays : 0;
-  }
+  // measureTracePaths traces the same rays as the truth: its count is the truth's.
   const tsao::harness::TraceRates embree = source.measureTracePaths(gb, options);
-  state.counters["harness_mrays_s"] = benchmark::Counter(rays * state.iterations() / 1e6, benchmark::Counter::kIsRate);
+  state.counters["harness_mrays_s"] =
+      benchmark::Counter(embree.rays * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
   state.counters["embree_packet8_mrays_s"] = embree.packet8 / 1e6;
   state.counters["embree_stream_mrays_s"] = embree.stream / 1e6;
 }

@@ -58,17 +58,14 @@ struct FrameLoop::Impl {
     renderer.reset();
   }
 
-  Status allocateReadback() {
+  // The slot's host copy of the picture at the renderer's size (it may have been resized).
+  Status allocateReadback(Slot& s) {
     const VkDeviceSize bytes = VkDeviceSize{renderer->width()} * renderer->height() * 4;
-    for (Slot& s : slots) {
-      if (s.readback.size != bytes) {
-        device->destroyBuffer(s.readback);
-        if (Status st = device->createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, s.readback); !st) {
-          return st;
-        }
-      }
+    if (s.readback.size == bytes) {
+      return {};
     }
-    return {};
+    device->destroyBuffer(s.readback);
+    return device->createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, s.readback);
   }
 
   // Waits for the slot's frame and hands out its picture and times.
@@ -143,9 +140,6 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
       return Status::error(harness::vkFail(r, "vkCreateFence"));
     }
   }
-  if (Status st = m.allocateReadback(); !st) {
-    return st;
-  }
   out = std::move(loop);
   return {};
 }
@@ -189,7 +183,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
   if (Status st = m.collect(s, slotIndex, done); !st) {
     return st;
   }
-  if (Status st = m.allocateReadback(); !st) {  // after a resize
+  if (Status st = m.allocateReadback(s); !st) {
     return st;
   }
   VkDevice d = m.device->device();

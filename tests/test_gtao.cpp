@@ -147,5 +147,34 @@ TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
   EXPECT_GT(clampedPixels, 0);  // intensity 3 darkens the corner's crease to 0: the clamp is exercised
 }
 
+// The unclamped value must come back whatever the configuration accumulates: a configuration
+// without temporal accumulation (plain SAO, `seed-no-temporal`) once got SAO's clamped value
+// at intensity 1 instead, so its derived reference was too bright wherever the unit-intensity
+// obscurance passes 1, and a comparison that listed it first scored every configuration against
+// that (48-tap SAO: 0.0404 instead of 0.0175 on the hall; docs/DECISIONS.md).
+TEST(Reference, UnclampedValueDoesNotDependOnTemporalAccumulation) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 160, 90, gb);
+  Settings accumulating;
+  accumulating.intensity = 1.0f;
+  Settings still = accumulating;
+  still.temporal = false;
+  Image clamped;
+  Image linearAccumulating;
+  Image linearStill;
+  ASSERT_TRUE(convergedReference(accumulating, gb.inputs(false), 256, clamped, &linearAccumulating).ok());
+  ASSERT_TRUE(convergedReference(still, gb.inputs(false), 256, clamped, &linearStill).ok());
+  ASSERT_EQ(linearStill.pixels.size(), linearAccumulating.pixels.size());
+  int belowZero = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < linearStill.pixels.size(); ++i) {
+    worst = std::max(worst, static_cast<double>(std::abs(linearStill.pixels[i] - linearAccumulating.pixels[i])));
+    belowZero += linearAccumulating.pixels[i] < 0.0f ? 1 : 0;
+  }
+  EXPECT_EQ(worst, 0.0);
+  EXPECT_GT(belowZero, 0);  // the corner's crease is obscured past 1 at intensity 1: the clamp would bite
+}
+
 }  // namespace
 }  // namespace tsao

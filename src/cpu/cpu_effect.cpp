@@ -239,11 +239,15 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   shape.height = in.depth.height;
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
-  Settings settings = requested;
-  settings.linearAccumulation = settings.linearAccumulation || linear != nullptr;  // what `linear` holds
   TsaoConstants k{};
-  if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
+  if (Status st = deriveConstants(requested, in.camera, shape, k); !st) {
     return st;
+  }
+  if (linear != nullptr) {
+    // What `linear` holds: 1 - obscurance before the clamp, whatever the configuration
+    // accumulates (without temporal accumulation the bit is off, and the clamped value would
+    // come back; docs/DECISIONS.md, "The 48-tap reference").
+    k.options.x |= shader::TSAO_OPT_LINEAR;
   }
   std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
   for (int l = 0; l < k.size.z; ++l) {
@@ -256,7 +260,7 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   if (linear != nullptr) {
     linear->resize(shape.width, shape.height);
   }
-  if (settings.estimator == Estimator::Gtao) {
+  if (requested.estimator == Estimator::Gtao) {
     // Evenly turned slices and evenly placed steps: taps / 16 slices (at least 2), the rest steps.
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));

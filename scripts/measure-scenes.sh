@@ -8,6 +8,8 @@
 # e.g. scripts/measure-scenes.sh /tmp/m default,seed,sao --set intensity=0.4
 # The hall runs at 640x360 for 96 frames (truth every 24), the others at 320x180 for 64 (truth
 # every 16); each scene's compare.json lands in OUT/SCENE/. Prints each scene's table.
+# TSAO_MEASURE_HALL and TSAO_MEASURE_SCENES replace those options (for example
+# "--size 640x360 --frames 64 --truth-every 16" for both: every scene at one size).
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
   sed -n 2,10p "$0" | sed 's/^# \{0,1\}//'
@@ -29,8 +31,9 @@ run() {
   echo "== $name"
   "$tsao" compare -q --no-images --no-html --presets "$presets" --out "$out/$name" "$@"
 }
-small=(--size 320x180 --frames 64 --truth-every 16)
-run hall --scene hall --size 640x360 --frames 96 --truth-every 24 "$@"
+read -r -a small <<<"${TSAO_MEASURE_SCENES:---size 320x180 --frames 64 --truth-every 16}"
+read -r -a hall <<<"${TSAO_MEASURE_HALL:---size 640x360 --frames 96 --truth-every 24}"
+run hall --scene hall "${hall[@]}" "$@"
 for s in close-pass rolling-ball disocclusion corner; do
   run "$s" --scene "$s" "${small[@]}" "$@"
 done

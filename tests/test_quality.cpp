@@ -364,6 +364,55 @@ TEST(Metrics, ConvergenceSeparatesAConfigurationThatConvergesFromOneThatDoesNot)
   EXPECT_FALSE(broken.curve()[0].has_value());
 }
 
+// Lag and convergence answer different questions, so they must separate three filters on the
+// same points under a reference that drifts (as a moving camera's screen-space reference does,
+// 0.004 a frame on the hall): a running mean of everything it saw (its error grows with age:
+// lag), one that follows the reference while its noise halves every frame (converges, no lag),
+// and the single-frame estimate itself (no history: neither).
+TEST(Metrics, LagSeparatesAHistoryThatFallsBehindFromOneThatConverges) {
+  const int n = 64;
+  FrameMasks masks;
+  masks.age.assign(n, 0);
+  masks.previous.assign(n, -1);
+  ConvergenceCurve lagging;
+  ConvergenceCurve following;
+  ConvergenceCurve single;
+  Image ref;
+  ref.resize(n, 1);
+  Image mean = ref;
+  for (int a = 0; a <= 20; ++a) {
+    Image raw = ref;
+    Image follow = ref;
+    for (int i = 0; i < n; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      masks.age[u] = static_cast<std::uint16_t>(a);
+      masks.previous[u] = a == 0 ? -1 : i;
+      ref.pixels[u] = 0.5f + 0.01f * static_cast<float>(a);  // the drift
+      const float sign = i % 2 == 0 ? 1.0f : -1.0f;
+      raw.pixels[u] = ref.pixels[u] + sign * 0.1f;  // one frame's noise, the same at every age
+      mean.pixels[u] = (mean.pixels[u] * static_cast<float>(a) + raw.pixels[u]) / static_cast<float>(a + 1);
+      follow.pixels[u] = ref.pixels[u] + sign * (0.02f + 0.2f * std::pow(0.5f, static_cast<float>(a)));
+    }
+    lagging.add(mean, ref, masks, &raw);
+    following.add(follow, ref, masks, &raw);
+    single.add(raw, ref, masks, &raw);
+  }
+  // The running mean keeps the noise (0.1) and trails the drift by 0.005 a frame of age:
+  // E(a) = sqrt(0.1^2 + (0.005 a)^2), so E(16) / E(4) = 0.12806 / 0.10198.
+  ASSERT_TRUE(lagging.lag().has_value());
+  EXPECT_NEAR(*lagging.lag(), 0.12806 / 0.10198 - 1.0, 0.002);
+  EXPECT_LT(*lagging.gain(), 0.0) << "its error grows: convergence alone calls it 'no value'";
+  EXPECT_FALSE(lagging.halfLife().has_value());
+  // The follower: E(16) / E(4) = 0.02 / 0.0325, a fall, and a half-life of one frame.
+  EXPECT_NEAR(*following.lag(), 0.02 / 0.0325 - 1.0, 0.01);
+  EXPECT_NEAR(*following.halfLife(), 1.0, 0.01);
+  EXPECT_NEAR(*single.lag(), 0.0, 1e-6);
+  EXPECT_FALSE(single.halfLife().has_value());
+  ConvergenceCurve noRaw;  // no baseline given: no value
+  noRaw.add(ref, ref, masks);
+  EXPECT_FALSE(noRaw.lag().has_value());
+}
+
 TEST(Metrics, DarkeningIsTheMeanOcclusionOverTheMask) {
   Image ao;
   ao.resize(4, 1);

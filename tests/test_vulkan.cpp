@@ -181,6 +181,44 @@ TEST_F(Vulkan, ParityHoldsForTheHistoryChoices) {
   });
 }
 
+// The accumulating filter (its own temporal dispatch on Vulkan) agrees with the CPU over frames
+// where a ball rolls past a wall: the output, the history weight and the footprint and clamp
+// terms, with either clamp window, the Catmull-Rom fetch or not, the fused blur or the two-pass
+// one (both read each pixel's history length for the blur's strength). Same tolerances as the
+// article's filter: its history is RGBA16F too.
+TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
+  harness::GBufferSource source(harness::rollingBallScene(), harness::DepthConvention::Standard);
+  for (auto [radius, cubic, fused] : {std::tuple{1, true, true}, std::tuple{2, false, false}}) {
+    Settings s;
+    s.temporalFilter = TemporalFilter::Accumulate;
+    s.historyClampRadius = radius;
+    s.cubicHistory = cubic;
+    s.blurHistoryScale = 1.0f;
+    s.blurMinStrength = 0.1f;
+    const std::string what = fmt::format("window {} cubic {} fused {}", radius, cubic, fused);
+    double historyWeight = 0.0;
+    renderBoth(
+        source, s, 12,
+        [&](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+          EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << what << " frame " << f;
+          EXPECT_LT(diff(gpu.depthSimilarity, cpu.depthSimilarity).max, 5e-3) << what << " frame " << f;
+          // The clamp's term and the weight after it are step-like where the history meets the
+          // box's edge, and the GPU's box comes from the RGBA16F raw AO (the CPU's from floats):
+          // a few pixels flip. The output above is every pixel within 5e-3 all the same.
+          for (auto [g, c] : {std::pair{&gpu.similarity, &cpu.similarity},
+                              {&gpu.velocitySimilarity, &cpu.velocitySimilarity}}) {
+            const Diff d = diff(*g, *c, 0.99);  // measured: 99% within 1.2e-3, mean under 4.3e-4
+            EXPECT_LT(d.quantile, 5e-3) << what << " frame " << f;
+            EXPECT_LT(d.mean, 1e-3) << what << " frame " << f;
+          }
+          historyWeight = std::max(historyWeight, static_cast<double>(*std::max_element(cpu.similarity.pixels.begin(),
+                                                                                         cpu.similarity.pixels.end())));
+        },
+        fused);
+    EXPECT_GT(historyWeight, 0.9) << what << ": the history grew to 11 frames somewhere (weight 10/11)";
+  }
+}
+
 // Every sample sequence draws the same numbers on both backends (they are exact integers):
 // raw AO and output agree as with the default over 17 frames (past the blue noise's 16).
 TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {

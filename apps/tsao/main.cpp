@@ -275,7 +275,7 @@ int printInfo(int chosen) {
 void addSource(CLI::App* app, CommonArgs& a, bool withCapture) {
   app->add_option(
       "--scene", a.scene,
-      "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass) or a glTF 2.0 file (.gltf, .glb); "
+      "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass, still-cut) or a glTF 2.0 file (.gltf, .glb); "
       "default: hall");
   app->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera, cuts, frames, props, movers, scale");
   if (withCapture) {

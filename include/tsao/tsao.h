@@ -73,6 +73,15 @@ enum class SampleSequence : int {
 // Disocclusion ratio: prev/current as printed, or min/max of the two (symmetric).
 enum class DepthRatio : int { Printed = 0, Symmetric = 1 };
 
+// The temporal filter (shaders/shared/temporal.h, docs/ALGORITHM.md, "The accumulating filter").
+enum class TemporalFilter : int {
+  Article = 0,     // the article's similarity function: an exponential average whose weight
+                   // the depth, velocity and dangerous-samples terms lower
+  Accumulate = 1,  // a running mean over up to historyFrames frames: history rejected by its
+                   // depth footprint, clamped to the current AO's local statistics, shortened by
+                   // anti-lag and the dangerous-samples term; the blur steps back as it grows
+};
+
 // Every setting of the effect. Each field: meaning; unit; range; default. Settings are
 // validated on every frame (validate()); `tsao run --set NAME=VALUE` uses the same names.
 struct Settings {
@@ -139,6 +148,26 @@ struct Settings {
   SimilarityCombine combine = SimilarityCombine::Normalized;
   float motionMovingThreshold = 0.25f;   // pixels of non-camera motion that mark a pixel moving
                                          // when no moving mask is given; [0, 100]
+
+  // --- The accumulating filter (temporalFilter = accumulate) ---
+  // It replaces the depth, velocity and combination terms above; the dangerous-samples
+  // settings, cubicHistory and the blur settings still apply. Tuned on the hall and the lab
+  // scenes, checked on the glTF scenes (docs/DECISIONS.md, "The accumulating filter").
+  TemporalFilter temporalFilter = TemporalFilter::Article;
+  int historyFrames = 32;          // most frames the running mean holds: the history weight's
+                                   // ceiling is (n - 1) / n; [2, 255]
+  float footprintTolerance = 0.01f;  // a history texel is the same surface when its camera
+                                   // distance is within this share of the expected one, plus
+                                   // the local depth slope (NRD's 1%); [0.001, 1]
+  float historyClampSigma = 1.5f;  // clamp the history to mean +- this many standard deviations
+                                   // of this frame's AO around the pixel; 0: no clamp; [0, 10]
+  int historyClampRadius = 1;      // the window of that mean: (2r + 1)^2 pixels; [1, 2]
+  float antiLag = 1.0f;            // shorten the history by the share of the clamp's half-width
+                                   // the clamp moved it, times this; 0: off; [0, 10]
+  float blurHistoryScale = 0.0f;   // blur strength 1 / sqrt(1 + frames * this) of the history's
+                                   // frame count (its off-centre weights); 0: the full blur at
+                                   // every age; [0, 10]
+  float blurMinStrength = 0.25f;   // the least blur strength that scale leaves; [0, 1]
 
   // --- Bilateral blur (SAO) ---
   bool blur = true;                // separable depth-aware blur of the output

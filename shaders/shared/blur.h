@@ -25,17 +25,28 @@ TSAO_FN float tsao_blurWeight(float g, float sharpness, float tapKey, float key)
 
 // Running sums of the blur loop (blur_taps.h).
 struct TsaoBlurState {
-  float key;    // the centre's blur key
-  float sum;    // weighted AO
-  float total;  // weights
+  float key;       // the centre's blur key
+  float sum;       // weighted AO
+  float total;     // weights
+  float strength;  // factor on every off-centre weight (tsao_blurStrength)
 };
 
-TSAO_FN TsaoBlurState tsao_blurBegin(float centreAo, float centreZ, TSAO_IN(TsaoConstants) k) {
+// How strongly the blur acts on a pixel whose history holds `frames` frames: 1 / sqrt(1 +
+// frames * scale), at least the floor (k.accumBlur.xy). A running mean of n frames has 1/sqrt(n)
+// of one frame's noise, so a blur kept at full strength after convergence only costs detail and
+// converged error; NRD's ReBLUR shrinks its radius by the same law. 1 without accumulation.
+TSAO_FN float tsao_blurStrength(float frames, TSAO_IN(TsaoConstants) k) {
+  float n = tsao_hasFlag(k.options.x, TSAO_OPT_TEMPORAL) ? max(frames, 0.0f) : 0.0f;
+  return max(k.accumBlur.y, inversesqrt(1.0f + n * k.accumBlur.x));
+}
+
+TSAO_FN TsaoBlurState tsao_blurBegin(float centreAo, float centreZ, float centreFrames, TSAO_IN(TsaoConstants) k) {
   TsaoBlurState s;
   float wc = 0.3f + tsao_blurGauss(0, k);
   s.key = tsao_blurKey(centreZ);
   s.sum = centreAo * wc;
   s.total = wc;
+  s.strength = tsao_blurStrength(centreFrames, k);
   return s;
 }
 

@@ -1,6 +1,8 @@
 // The bilateral blur loop along one axis. Included where its accessor is in scope (see ao.h
 // for the pattern); requires blur.h at file scope.
 //   vec2 tsao_loadBlurTap(ivec2 pixel) -- (ao, camera distance) at a pixel, pixel already clamped.
+//   float tsao_loadBlurFrames(ivec2 pixel) -- frames the pixel's history holds (read at the centre
+//                                             only, for tsao_blurStrength).
 // Written as begin / one tap / end (like the AO taps) so that a CPU can run one tap over a row
 // of pixels in SIMD lanes; tsao_blurAxis is the plain loop.
 
@@ -11,19 +13,20 @@ TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int
   int stride = int(k.blurParams.z);
   ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
   vec2 tap = tsao_loadBlurTap(p);
-  float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key);
+  float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key) * s.strength;
   w = tsao_isBackground(tap.y) ? 0.0f : w;
   TsaoBlurState o;
   o.key = s.key;
   o.sum = s.sum + tap.x * w;
   o.total = s.total + w;
+  o.strength = s.strength;
   return o;
 }
 
 // radius: taps on each side (k.blurParams.w; 0 copies the centre).
 TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, int radius, float centreAo, float centreZ,
                             TSAO_IN(TsaoConstants) k) {
-  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, k);
+  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, tsao_loadBlurFrames(pixel), k);
   for (int r = -radius; r <= radius; ++r) {
     if (r != 0) {
       s = tsao_blurTap(s, pixel, axis, r, tsao_blurGauss(r, k), k);

@@ -28,6 +28,7 @@ TSAO_CONST int TSAO_OPT_MOVING_IN_RANGE = 32768;  // count only moving taps with
 TSAO_CONST int TSAO_OPT_SAMPLES_DISOCCLUSION = 65536;  // the stored samples term is weighted by the disocclusion term
 TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the frames it holds (running mean first)
 TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, not bilinear
+TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;  // the accumulating filter, not the article's similarity
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;
@@ -84,6 +85,12 @@ struct TsaoConstants {
   ivec4 sequence;
   // This frame's phases as 2^32 fractions (uint bits): x the IGN phase, y and z the R2 offsets.
   ivec4 sequenceOffsets;
+  // The accumulating filter (temporal.h): x most frames held, y clamp sigma (0: none),
+  // z footprint tolerance (share of the distance), w anti-lag.
+  vec4 accumParams;
+  // x the blur's history scale (0: full strength), y its least strength, z the clamp window's
+  // radius (pixels), w unused.
+  vec4 accumBlur;
   // Current view space to previous view space (camera motion only).
   mat4 viewToPrevView;
   // Current view space to previous clip space: reprojection by camera motion only.

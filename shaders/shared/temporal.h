@@ -108,6 +108,58 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
   return t;
 }
 
+// ---- The accumulating filter (TSAO_OPT_ACCUMULATE; docs/ALGORITHM.md, "The accumulating
+// filter") ----
+// A running mean whose length is a frame count, not a fixed exponential weight: a new surface
+// averages its frames equally (1/2, 2/3, ...) up to `historyFrames`, and nothing lowers the
+// weight of a history that reprojects onto the same surface because the camera moves (no peer
+// does; NRD's ReBLUR and HDRP's GTAO reject by geometry and by the signal instead). What
+// shortens the history is what says it is wrong: its depth footprint, how far a clamp to this
+// frame's local statistics moved it, and the dangerous-samples term.
+
+// Anti-lag: the frames a clamped history still counts as, shortened by the share of the clamp
+// window's half-width the clamp had to move it (a history far outside this frame's statistics
+// is stale, so the running mean restarts; NRD's SIGMA and AMD's shadow denoiser scale their
+// frame counts by the same distance).
+TSAO_FN float tsao_antiLag(float frames, float moved, float halfWidth, float strength) {
+  return frames * tsao_saturate(1.0f - strength * moved / max(halfWidth, 1e-3f));
+}
+
+// The frames a history may count as when the dangerous-samples term allows it a weight of at
+// most 1 - samples: n / (n + 1) <= 1 - samples.
+TSAO_FN float tsao_samplesFrames(float frames, float samples) {
+  float cap = 1.0f - samples;
+  return min(frames, cap / max(1.0f - cap, 1e-4f));
+}
+
+// The blend of the accumulating filter. `historyAo` is already clamped, `moved` how far the
+// clamp moved it and `halfWidth` the clamp's half-width (0 and 1 without a clamp), `frames` the
+// frames the footprint's valid texels hold, discounted by `quality` (the valid share of the
+// footprint's bilinear weights).
+TSAO_FN TsaoTemporalTerms tsao_accumulateBlend(float currentAo, float movingTaps, float historyAo, float frames,
+                                               float moved, float halfWidth, float quality, float prevSamples,
+                                               bool historyValid, TSAO_IN(TsaoConstants) k) {
+  TsaoTemporalTerms t;
+  int o = k.options.x;
+  float maxFrames = k.accumParams.x;
+  t.depthSim = historyValid ? quality : 0.0f;
+  t.velocitySim = historyValid ? tsao_saturate(moved / max(halfWidth, 1e-3f)) : 0.0f;
+  // The dangerous-samples term with LOW = 1: at most 1 - MOVING_SAMPLES_MIN_SIMILARITY.
+  float current = tsao_hasFlag(o, TSAO_OPT_SAMPLES_TERM)
+                      ? tsao_currentSamplesTerm(movingTaps, k.samplesParams.x, 1.0f, k.samplesParams.y)
+                      : 0.0f;
+  float prev = historyValid ? prevSamples * quality : 0.0f;
+  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_hasFlag(o, TSAO_OPT_SAMPLES_MAX));
+  float n = historyValid ? frames * quality : 0.0f;
+  n = tsao_antiLag(n, moved, halfWidth, k.accumParams.w);
+  n = tsao_samplesFrames(n, t.samplesSim);
+  n = min(n, maxFrames - 1.0f);
+  t.similarity = n / (n + 1.0f);
+  t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
+  t.count = n + 1.0f;
+  return t;
+}
+
 TSAO_END
 
 #endif

@@ -6,6 +6,8 @@
 //   vec2 tsao_loadMotion(ivec2 p)    -- motion vector, uv_prev = uv + mv
 //   vec3 tsao_loadHistory(ivec2 p)   -- previous (AO, samples term, frame count)
 //   float tsao_loadPrevZ(ivec2 p)    -- previous camera distance
+// The accumulating filter (TSAO_OPT_ACCUMULATE) also reads this frame's AO and camera distance
+// around p, so its accessors must serve any p, not only the pixel being filtered.
 
 // Bilinear history AO at a pixel position (centres at +0.5), edge-clamped, from four texels.
 TSAO_FN float tsao_historyBilinear(vec2 pos, TSAO_IN(TsaoConstants) k) {
@@ -56,6 +58,98 @@ TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
   return clamp(sum, lo, hi);
 }
 
+// The history under a bilinear footprint at `pos` whose texels are the same surface: each of
+// the four texels counts when its camera distance is within `tolerance` of `expectedZ`; the
+// valid texels' bilinear weights are renormalized (NRD's footprint; a texel across an edge
+// would otherwise mix another surface's AO in).
+struct TsaoFootprint {
+  float ao;       // history AO of the valid texels (bilinear, renormalized)
+  float samples;  // their stored samples term
+  float frames;   // their frame count
+  float quality;  // the valid share of the bilinear weights, in [0, 1]
+  bool full;      // all four texels valid (a Catmull-Rom fetch is then safe)
+};
+
+TSAO_FN TsaoFootprint tsao_historyFootprint(vec2 pos, float expectedZ, float tolerance, TSAO_IN(TsaoConstants) k) {
+  vec2 f = pos - vec2(0.5f);
+  vec2 f0 = floor(f);
+  vec2 t = f - f0;
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  ivec2 p0 = clamp(ivec2(f0), ivec2(0), last);
+  ivec2 p1 = clamp(ivec2(f0) + ivec2(1), ivec2(0), last);
+  ivec2 q1 = ivec2(p1.x, p0.y);
+  ivec2 q2 = ivec2(p0.x, p1.y);
+  vec3 h0 = tsao_loadHistory(p0);
+  vec3 h1 = tsao_loadHistory(q1);
+  vec3 h2 = tsao_loadHistory(q2);
+  vec3 h3 = tsao_loadHistory(p1);
+  float v0 = abs(tsao_loadPrevZ(p0) - expectedZ) <= tolerance ? 1.0f : 0.0f;
+  float v1 = abs(tsao_loadPrevZ(q1) - expectedZ) <= tolerance ? 1.0f : 0.0f;
+  float v2 = abs(tsao_loadPrevZ(q2) - expectedZ) <= tolerance ? 1.0f : 0.0f;
+  float v3 = abs(tsao_loadPrevZ(p1) - expectedZ) <= tolerance ? 1.0f : 0.0f;
+  float w0 = (1.0f - t.x) * (1.0f - t.y) * v0;
+  float w1 = t.x * (1.0f - t.y) * v1;
+  float w2 = (1.0f - t.x) * t.y * v2;
+  float w3 = t.x * t.y * v3;
+  float sum = w0 + w1 + w2 + w3;
+  float inv = sum > 1e-4f ? 1.0f / sum : 0.0f;
+  TsaoFootprint fp;
+  fp.ao = (w0 * h0.x + w1 * h1.x + w2 * h2.x + w3 * h3.x) * inv;
+  fp.samples = (w0 * h0.y + w1 * h1.y + w2 * h2.y + w3 * h3.y) * inv;
+  fp.frames = (w0 * h0.z + w1 * h1.z + w2 * h2.z + w3 * h3.z) * inv;
+  fp.quality = sum > 1e-4f ? sum : 0.0f;
+  fp.full = v0 + v1 + v2 + v3 > 3.5f;
+  return fp;
+}
+
+// Mean and standard deviation of this frame's AO over the (2r + 1)^2 pixels around p
+// (edge-clamped): the box the accumulating filter clamps the history to (HDRP's GTAO clamps to
+// a 3x3 box, NRD to mean +- 1.1-2 sigma).
+TSAO_FN vec2 tsao_currentStatistics(ivec2 p, int r, TSAO_IN(TsaoConstants) k) {
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  float sum = 0.0f;
+  float sum2 = 0.0f;
+  for (int j = -r; j <= r; ++j) {
+    for (int i = -r; i <= r; ++i) {
+      float v = tsao_loadCurrent(clamp(p + ivec2(i, j), ivec2(0), last)).x;
+      sum += v;
+      sum2 += v * v;
+    }
+  }
+  float n = float((2 * r + 1) * (2 * r + 1));
+  float mean = sum / n;
+  return vec2(mean, sqrt(max(sum2 / n - mean * mean, 0.0f)));
+}
+
+// The depth slope at p (camera distance per pixel, each axis's smaller one-sided difference,
+// so that a silhouette beside p does not count): how much a history texel up to a pixel away
+// may differ from the distance expected at the reprojected point on a slanted surface.
+TSAO_FN float tsao_depthSlope(ivec2 p, float z, TSAO_IN(TsaoConstants) k) {
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  float l = abs(tsao_loadCurrentZ(clamp(p - ivec2(1, 0), ivec2(0), last)) - z);
+  float r = abs(tsao_loadCurrentZ(clamp(p + ivec2(1, 0), ivec2(0), last)) - z);
+  float d = abs(tsao_loadCurrentZ(clamp(p - ivec2(0, 1), ivec2(0), last)) - z);
+  float u = abs(tsao_loadCurrentZ(clamp(p + ivec2(0, 1), ivec2(0), last)) - z);
+  return min(l, r) + min(d, u);
+}
+
+// The accumulating filter at one pixel, from what tsao_temporalAtPixel derived: the footprint,
+// the clamp and the blend (temporal.h).
+TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec2 prevPos, float expectedZ, bool valid,
+                                                 TSAO_IN(TsaoConstants) k) {
+  float tolerance = k.accumParams.z * expectedZ + tsao_depthSlope(p, z, k);
+  TsaoFootprint fp = tsao_historyFootprint(prevPos, expectedZ, tolerance, k);
+  bool cubic = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) && fp.full;
+  float history = cubic ? tsao_historyCatmullRom(prevPos, k) : fp.ao;
+  bool clampOn = k.accumParams.y > 0.0f;
+  vec2 stats = tsao_currentStatistics(p, int(k.accumBlur.z), k);
+  float halfWidth = clampOn ? k.accumParams.y * stats.y + 0.01f : 1.0f;
+  float clamped = clampOn ? clamp(history, stats.x - halfWidth, stats.x + halfWidth) : history;
+  bool historyValid = valid && fp.quality > 0.0f;
+  return tsao_accumulateBlend(cur.x, cur.y, historyValid ? clamped : cur.x, fp.frames, abs(history - clamped),
+                              halfWidth, fp.quality, fp.samples, historyValid, k);
+}
+
 // Straight-line on purpose (no early return, every load in bounds): the CPU backend runs it
 // over a row in SIMD lanes. Background: AO 1, all terms 0. Temporal off: this frame's AO, depth
 // term 1. Otherwise the blend; where the history is invalid (reset, off screen) its weight is 0,
@@ -71,23 +165,27 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   vec2 prevPos = tsao_previousPixelPos(p, mv, size);
   bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
   bool valid = useHistory && inside;
-  ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
-  // Loaded unconditionally (the positions are clamped), then selected.
-  float loadedZ = tsao_loadPrevZ(pp);
-  vec3 loaded = tsao_loadHistory(pp);
-  float loadedSamples = loaded.y;
-  float loadedAo = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
-                                                                    : tsao_historyBilinear(prevPos, k);
-  float prevZ = valid ? loadedZ : 1.0f;
-  float prevSamples = valid ? loadedSamples : 0.0f;
-  float historyAo = valid ? loadedAo : cur.x;
   vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
   // This point's distance from the previous camera: row z of viewToPrevView, written out.
   float prevViewZ = k.viewToPrevView[0].z * c.x + k.viewToPrevView[1].z * c.y + k.viewToPrevView[2].z * c.z +
                     k.viewToPrevView[3].z;
-  float speed = length(vec2(mv.x * size.x, mv.y * size.y));
-  TsaoTemporalTerms t = tsao_temporalBlend(cur.x, cur.y, -prevViewZ, prevZ, historyAo, prevSamples, speed, valid, k);
-  t = tsao_historyConfidence(t, cur.x, historyAo, valid ? loaded.z : 0.0f, k);
+  TsaoTemporalTerms t;
+  if (tsao_hasFlag(k.options.x, TSAO_OPT_ACCUMULATE)) {
+    t = tsao_accumulateAtPixel(p, cur, z, prevPos, -prevViewZ, valid, k);
+  } else {
+    ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+    // Loaded unconditionally (the positions are clamped), then selected.
+    float loadedZ = tsao_loadPrevZ(pp);
+    vec3 loaded = tsao_loadHistory(pp);
+    float loadedAo = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
+                                                                      : tsao_historyBilinear(prevPos, k);
+    float prevZ = valid ? loadedZ : 1.0f;
+    float prevSamples = valid ? loaded.y : 0.0f;
+    float historyAo = valid ? loadedAo : cur.x;
+    float speed = length(vec2(mv.x * size.x, mv.y * size.y));
+    t = tsao_temporalBlend(cur.x, cur.y, -prevViewZ, prevZ, historyAo, prevSamples, speed, valid, k);
+    t = tsao_historyConfidence(t, cur.x, historyAo, valid ? loaded.z : 0.0f, k);
+  }
   t.depthSim = (!valid && useHistory) ? 0.0f : t.depthSim;
   bool passThrough = !temporal;
   t.depthSim = passThrough ? 1.0f : t.depthSim;

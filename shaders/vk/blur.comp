@@ -1,16 +1,20 @@
 #version 450
 // Pass 5/6: the bilateral blur along one axis (TSAO_BLUR_AXIS 0: x, 1: y). Reads AO (2-4 B,
 // 2R+1 taps mostly cached) and CSZ (4 B a tap); writes 2 B (x pass) or the output (y pass,
-// clamped to [0, 1], in the format TSAO_OUT_FORMAT).
+// clamped to [0, 1], in the format TSAO_OUT_FORMAT); reads the centre's history length (2 B).
 #include "frame.glsl"
 #include "shared/ao.h"
 #include "shared/blur.h"
 layout(set = 0, binding = 1, TSAO_SRC_FORMAT) uniform readonly image2D srcTex;
 layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;
 layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
+// The history (AO, samples term, frames): each pixel's frame count sets its blur strength
+// (tsao_blurStrength; read only with accumulation on, which is when the history is written).
+layout(set = 0, binding = 4, rgba16f) uniform readonly image2D historyTex;
 layout(push_constant) uniform Push { int radius; } pc;  // 0: copy (blur off)
 
 vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(srcTex, p).x, abs(imageLoad(cszTex, p).x)); }
+float tsao_loadBlurFrames(ivec2 p) { return imageLoad(historyTex, p).z; }
 
 #include "shared/blur_taps.h"
 

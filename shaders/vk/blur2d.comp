@@ -27,6 +27,9 @@ vec2 tsao_loadBlurTap(ivec2 p) {
   return vec2(gStage == 0 ? sAo[t.y][t.x] : sX[t.y][t.x - gApron], sZ[t.y][t.x]);
 }
 
+// The history's frame count at a pixel (its blur strength): srcTex is the history here.
+float tsao_loadBlurFrames(ivec2 p) { return imageLoad(srcTex, p).z; }
+
 #include "shared/blur_taps.h"
 
 void main() {

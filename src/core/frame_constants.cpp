@@ -110,6 +110,9 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   k.samplesParams =
       glm::vec4(s.movingSamplesScalar, s.movingSamplesMinSimilarity, s.samplesSmoothing, s.motionMovingThreshold);
 
+  k.accumParams = glm::vec4(static_cast<float>(s.historyFrames), s.historyClampSigma, s.footprintTolerance, s.antiLag);
+  k.accumBlur = glm::vec4(s.blurHistoryScale, s.blurMinStrength, static_cast<float>(s.historyClampRadius), 0.0f);
+
   k.blurParams = glm::vec4(s.blurSharpness, 0.0f, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
   float gauss[3 * 4] = {};  // TsaoConstants.blurGauss: r = 0..TSAO_MAX_BLUR_RADIUS
   static_assert(3 * 4 > shader::TSAO_MAX_BLUR_RADIUS);
@@ -156,6 +159,7 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
   o |= s.cubicHistory ? shader::TSAO_OPT_CUBIC_HISTORY : 0;
+  o |= s.temporalFilter == TemporalFilter::Accumulate ? shader::TSAO_OPT_ACCUMULATE : 0;
   k.options = glm::ivec4(o, 0, 0, 0);
 
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.

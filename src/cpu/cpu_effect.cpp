@@ -91,8 +91,15 @@ struct CpuEffect::Impl {
     kernel.historyCountData = historyCount.pixels.data();
     kernel.historyZData = historyZ.pixels.data();
     kernel.width = k.size.x;
-    const auto row =
-        shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY) ? temporalRow<true> : temporalRow<false>;
+    // The row loop for this frame's filter, history fetch and clamp window (see temporalRow).
+    using Row = decltype(&temporalRow<false, false, 1>);
+    constexpr Row kArticle[2] = {&temporalRow<false, false, 1>, &temporalRow<true, false, 1>};
+    constexpr Row kAccumulate[2][2] = {{&temporalRow<false, true, 1>, &temporalRow<true, true, 1>},
+                                       {&temporalRow<false, true, 2>, &temporalRow<true, true, 2>}};
+    const int cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY) ? 1 : 0;
+    const Row row = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_ACCUMULATE)
+                        ? kAccumulate[k.accumBlur.z > 1.5f ? 1 : 0][cubic]
+                        : kArticle[cubic];
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
       row(kernel, k, y, k.size.x, accumulated.pixels.data() + first, result.samplesSimilarity.pixels.data() + first,
@@ -103,9 +110,10 @@ struct CpuEffect::Impl {
 
   // The shared temporal step over a row in SIMD lanes: out of line, restrict-qualified outputs,
   // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp). The history filter
-  // (kCubic) is a constant of each instance: a vectorizer would otherwise evaluate both
-  // filters at every pixel and select.
-  template <bool kCubic>
+  // (kCubic) and the temporal filter (kAccumulate) are constants of each instance: a vectorizer
+  // would otherwise evaluate both at every pixel and select. So is the clamp window's radius
+  // (kRadius): a loop bound the vectorizer cannot see stops it.
+  template <bool kCubic, bool kAccumulate, int kRadius>
   __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k0, int y,
                                                     int w, float* __restrict ao, float* __restrict samples,
                                                     float* __restrict depthSim, float* __restrict velocitySim,
@@ -114,6 +122,9 @@ struct CpuEffect::Impl {
     TsaoConstants k = k0;
     k.options.x =
         kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
+    k.options.x =
+        kAccumulate ? (k.options.x | shader::TSAO_OPT_ACCUMULATE) : (k.options.x & ~shader::TSAO_OPT_ACCUMULATE);
+    k.accumBlur.z = static_cast<float>(kRadius);
 #pragma omp simd
     for (int x = 0; x < w; ++x) {
       const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
@@ -212,7 +223,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   t = Clock::now();
   if (settings.blur) {
-    cpu::blurImage(k, m.accumulated, m.levels[0], m.blurTmp, r.ao);
+    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.blurTmp, r.ao);
   } else {
     r.ao.pixels = m.accumulated.pixels;
   }

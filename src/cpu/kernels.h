@@ -33,17 +33,19 @@ struct AoKernel {
 #include "shared/ao_taps.h"
 };
 
-// Reads (ao, camera distance) for the bilateral blur from two full-size images (plain
-// pointers, so that a vectorized row loop can gather).
+// Reads (ao, camera distance) for the bilateral blur from two full-size images, and each
+// pixel's history length from a third (plain pointers, so that a vectorized row loop can gather).
 struct BlurKernel {
   const float* ao = nullptr;
   const float* csz = nullptr;
+  const float* frames = nullptr;  // the history's frame count; null: none (0 frames)
   int width = 0;
 
   vec2 tsao_loadBlurTap(ivec2 p) const {
     const int i = p.y * width + p.x;
     return vec2(ao[i], abs(csz[i]));
   }
+  float tsao_loadBlurFrames(ivec2 p) const { return frames != nullptr ? frames[p.y * width + p.x] : 0.0f; }
 
 #include "shared/blur_taps.h"
 };

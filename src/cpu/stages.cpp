@@ -337,8 +337,9 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
 // load, not a gather.
 template <bool kVertical>
 __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k, int y,
-                                                     int w, int r, float gauss, float* __restrict key,
-                                                     float* __restrict sum, float* __restrict total) {
+                                                     int w, int r, float gauss, const float* __restrict key,
+                                                     const float* __restrict strength, float* __restrict sum,
+                                                     float* __restrict total) {
   shader::BlurKernel kern = kern0;
   const ivec2 axis = kVertical ? ivec2(0, 1) : ivec2(1, 0);
 #pragma omp simd
@@ -347,13 +348,15 @@ __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& k
     s.key = key[x];
     s.sum = sum[x];
     s.total = total[x];
+    s.strength = strength[x];
     s = kern.tsao_blurTap(s, ivec2(x, y), axis, r, gauss, k);
     sum[x] = s.sum;
     total[x] = s.total;
   }
 }
 
-void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image& tmp, Image& dst) {
+void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const Image* frames, Image& tmp,
+               Image& dst) {
   const int w = k.size.x;
   const int radius = static_cast<int>(k.blurParams.w);
   auto pass = [&](const Image& from, Image& to, ivec2 axis) {
@@ -362,25 +365,29 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
       kernel.csz = csz.pixels.data();
+      kernel.frames = frames != nullptr ? frames->pixels.data() : nullptr;
       kernel.width = w;
       // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.
-      thread_local std::vector<float> rows[3];
+      thread_local std::vector<float> rows[4];
       for (auto& r : rows) {
         r.resize(static_cast<std::size_t>(w));
       }
       float* key = rows[0].data();
       float* sum = rows[1].data();
       float* total = rows[2].data();
+      float* strength = rows[3].data();
       for (int x = 0; x < w; ++x) {
         const vec2 centre = kernel.tsao_loadBlurTap(ivec2(x, y));
-        const shader::TsaoBlurState s = shader::tsao_blurBegin(centre.x, centre.y, k);
+        const shader::TsaoBlurState s =
+            shader::tsao_blurBegin(centre.x, centre.y, kernel.tsao_loadBlurFrames(ivec2(x, y)), k);
         key[x] = s.key;
         sum[x] = s.sum;
         total[x] = s.total;
+        strength[x] = s.strength;
       }
       for (int r = -radius; r <= radius; ++r) {
         if (r != 0) {
-          tapRow(kernel, k, y, w, r, shader::tsao_blurGauss(r, k), key, sum, total);
+          tapRow(kernel, k, y, w, r, shader::tsao_blurGauss(r, k), key, strength, sum, total);
         }
       }
       for (int x = 0; x < w; ++x) {
@@ -389,6 +396,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image
         s.key = key[x];
         s.sum = sum[x];
         s.total = total[x];
+        s.strength = strength[x];
         to.at(x, y) = background ? 1.0f : shader::tsao_blurEnd(s);
       }
     });

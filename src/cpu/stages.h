@@ -48,8 +48,9 @@ struct GtaoPattern {
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                    const GtaoPattern* fixedPattern, const AoImages& out);
 
-// Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch).
-void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, Image& tmp, Image& dst);
+// Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch); `frames`, when given,
+// holds each pixel's history length, which sets its blur strength (tsao_blurStrength).
+void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const Image* frames, Image& tmp, Image& dst);
 
 }  // namespace tsao::cpu
 

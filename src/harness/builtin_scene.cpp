@@ -196,7 +196,8 @@ Scene builtinScene() {
   return s;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass"}; }
+std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut"};
+}
 
 Scene builtinScene(const std::string& name) {
   if (name == "corner") {
@@ -210,6 +211,9 @@ Scene builtinScene(const std::string& name) {
   }
   if (name == "close-pass") {
     return closePassScene();
+  }
+  if (name == "still-cut") {
+    return stillCutScene();
   }
   return builtinScene();
 }

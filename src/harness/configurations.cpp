@@ -28,6 +28,18 @@ void articleConfiguration(Settings& s) {
   s.intensity = 0.4f;
 }
 
+// The accumulating filter as measured best on the hall (docs/DECISIONS.md, "The accumulating
+// filter"): 10 frames at most (longer lags behind the screen-space reference, which changes by
+// 0.004 a frame at a followed point under the hall's camera), a Catmull-Rom history where its
+// footprint is whole, and a blur that steps back to nothing as the history grows.
+static void accumulatingFilter(Settings& s) {
+  s.temporalFilter = TemporalFilter::Accumulate;
+  s.historyFrames = 10;
+  s.cubicHistory = true;
+  s.blurHistoryScale = 1.0f;
+  s.blurMinStrength = 0.0f;
+}
+
 const std::vector<NamedConfig>& comparePresets() {
   static const std::vector<NamedConfig> presets = [] {
     std::vector<NamedConfig> p;
@@ -44,6 +56,18 @@ const std::vector<NamedConfig>& comparePresets() {
       });
     };
     add("default", [](Settings&) {});  // the library's defaults (docs/DECISIONS.md says why each)
+    // The defaults as they were on 2026-12-17, before the accumulating filter: every table can
+    // show old against new, whatever the defaults become.
+    add("default-2026-12", [](Settings& s) {
+      s.temporalFilter = TemporalFilter::Article;
+      s.sampleSequence = SampleSequence::Ign;
+      s.historyConfidence = true;
+      s.cubicHistory = false;
+      s.intensity = 0.36f;
+      s.blurHistoryScale = 0.0f;
+      s.blurRadius = 2;
+      s.blurStride = 1;
+    });
     seed("seed", [](Settings&) {});    // the article's configuration
     // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
     // rotation or dither, no history, its 4-tap stride-2 blur.
@@ -117,6 +141,24 @@ const std::vector<NamedConfig>& comparePresets() {
       gtao(s);
       s.sampleSequence = SampleSequence::HaltonBayer;
     });
+    // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
+    // accumulating filter"), then each of its rules taken out alone.
+    add("accumulate", accumulatingFilter);
+    auto acc = [&add](const char* name, auto edit) {
+      add(name, [&edit](Settings& s) {
+        accumulatingFilter(s);
+        edit(s);
+      });
+    };
+    acc("accumulate-16", [](Settings& s) { s.historyFrames = 16; });
+    acc("accumulate-32", [](Settings& s) { s.historyFrames = 32; });
+    acc("accumulate-no-clamp", [](Settings& s) { s.historyClampSigma = 0.0f; });
+    acc("accumulate-no-anti-lag", [](Settings& s) { s.antiLag = 0.0f; });
+    acc("accumulate-no-samples", [](Settings& s) { s.samplesTerm = false; });
+    acc("accumulate-full-blur", [](Settings& s) { s.blurHistoryScale = 0.0f; });
+    acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
+    acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
+    acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
     return p;
   }();
   return presets;

@@ -65,4 +65,21 @@ Scene closePassScene() {
   return s;
 }
 
+Scene stillCutScene() {
+  Scene s = cornerScene();
+  s.name = "still-cut";
+  const CameraPose first = s.camera(0);
+  s.camera = [first](int frame) {
+    if (frame < kStillCutFrame) {
+      return first;
+    }
+    CameraPose p;  // the other side of the box, lower: most of the view is new after the cut
+    p.eye = {-2.5f, 1.0f, 0.5f};
+    p.target = {-0.2f, 0.4f, -3.6f};
+    return p;
+  };
+  s.isCut = [](int frame) { return frame == kStillCutFrame; };
+  return s;
+}
+
 }  // namespace tsao::harness

@@ -17,6 +17,11 @@ Scene disocclusionScene();
 // 1.7 m/s, in view from about frame 10 to 55: a mover close to the camera, far in front of
 // the walls, whose taps touch most of the frame but whose occlusion reaches none of it.
 Scene closePassScene();
+// cornerScene seen by a still camera that cuts at frame kStillCutFrame to another still view:
+// how fast each configuration converges after a cut, with no motion to lag behind (its
+// convergence half-life must be a number for every configuration with history).
+constexpr int kStillCutFrame = 24;
+Scene stillCutScene();
 
 }  // namespace tsao::harness
 

@@ -128,6 +128,45 @@ std::int32_t Reprojector::locate(std::size_t pixel) const {
   return static_cast<std::int32_t>(q);
 }
 
+bool Reprojector::footprint(std::size_t pixel, std::int32_t (&q)[4], float (&w)[4]) const {
+  if (now_.viewDepth[pixel] <= 0.0f) {
+    return false;
+  }
+  const std::uint16_t object = now_.object[pixel];
+  if (object >= pastFromNow_.size()) {
+    return false;
+  }
+  const glm::vec4 p = pastFromNow_[object] * glm::vec4(now_.position[pixel], 1.0f);
+  const glm::vec4 clip = past_.viewProjection * p;
+  if (clip.w <= 0.0f) {
+    return false;
+  }
+  const float u = (clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.width) - 0.5f;
+  const float v = (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.height) - 0.5f;
+  const float x0 = std::floor(u);
+  const float y0 = std::floor(v);
+  if (!(x0 >= 0.0f && y0 >= 0.0f && x0 + 1.0f < static_cast<float>(past_.width) &&
+        y0 + 1.0f < static_cast<float>(past_.height))) {
+    return false;
+  }
+  const float tx = u - x0;
+  const float ty = v - y0;
+  const float expected = -(past_.view * p).z;
+  const auto base = static_cast<std::size_t>(y0) * static_cast<std::size_t>(past_.width) + static_cast<std::size_t>(x0);
+  const std::size_t at[4] = {base, base + 1, base + static_cast<std::size_t>(past_.width),
+                             base + static_cast<std::size_t>(past_.width) + 1};
+  const float weight[4] = {(1.0f - tx) * (1.0f - ty), tx * (1.0f - ty), (1.0f - tx) * ty, tx * ty};
+  for (int k = 0; k < 4; ++k) {
+    const float seen = past_.viewDepth[at[k]];
+    if (seen <= 0.0f || past_.object[at[k]] != object || std::abs(seen - expected) > 0.02f * expected) {
+      return false;
+    }
+    q[k] = static_cast<std::int32_t>(at[k]);
+    w[k] = weight[k];
+  }
+  return true;
+}
+
 std::int32_t Reprojector::locateByMotion(std::size_t pixel) const {
   if (now_.viewDepth[pixel] <= 0.0f) {
     return -1;
@@ -185,6 +224,7 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
   FrameMasks& m = masks_;
   m.geometry.assign(n, 0);
   m.previous.assign(n, -1);
+  m.previousFootprint.assign(n, PreviousFootprint{});
   m.ghost.assign(n, 0);
   m.disoccluded.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -218,6 +258,10 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
         }
         if (back == 1) {
           m.previous[i] = q;
+          PreviousFootprint& fp = m.previousFootprint[i];
+          if (now.exactMotion && q >= 0 && !reprojector.footprint(i, fp.q, fp.w)) {
+            fp = PreviousFootprint{};
+          }
         }
         if (q < 0) {
           m.disoccluded[i] = 1;
@@ -268,6 +312,57 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
   return m;
 }
 
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef, const std::vector<std::int32_t>& previous) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < previous.size(); ++i) {
+    if (previous[i] >= 0) {
+      sum += std::abs(static_cast<double>(ref.pixels[i]) - prevRef.pixels[static_cast<std::size_t>(previous[i])]);
+      ++count;
+    }
+  }
+  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+}
+
+namespace {
+
+double resampled(const Image& im, const PreviousFootprint& fp) {
+  return static_cast<double>(fp.w[0]) * im.pixels[static_cast<std::size_t>(fp.q[0])] +
+         static_cast<double>(fp.w[1]) * im.pixels[static_cast<std::size_t>(fp.q[1])] +
+         static_cast<double>(fp.w[2]) * im.pixels[static_cast<std::size_t>(fp.q[2])] +
+         static_cast<double>(fp.w[3]) * im.pixels[static_cast<std::size_t>(fp.q[3])];
+}
+
+}  // namespace
+
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
+                                      const std::vector<PreviousFootprint>& previous) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < previous.size(); ++i) {
+    if (previous[i].q[0] >= 0) {
+      sum += std::abs(static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i]));
+      ++count;
+    }
+  }
+  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+}
+
+std::optional<double> flickerResampled(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
+                                       const std::vector<PreviousFootprint>& previous) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < previous.size(); ++i) {
+    if (previous[i].q[0] >= 0) {
+      const double change = static_cast<double>(ao.pixels[i]) - resampled(prevAo, previous[i]);
+      const double trueChange = static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i]);
+      sum += std::abs(change - trueChange);
+      ++count;
+    }
+  }
+  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+}
+
 std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
                               const std::vector<std::int32_t>& previous) {
   double sum = 0.0;
@@ -293,10 +388,11 @@ void ConvergenceCurve::startShot() {
   tracks_.clear();
 }
 
-void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameMasks& masks) {
+void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameMasks& masks, const Image* raw) {
   if (shots_.empty()) {
     startShot();
   }
+  haveRaw_ = raw != nullptr;
   Bins& shot = shots_.back();
   const std::size_t n = masks.age.size();
   std::vector<Track> now(n);
@@ -306,8 +402,10 @@ void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameM
       continue;
     }
     const float e = ao.pixels[i] - reference.pixels[i];
+    const float er = raw != nullptr ? raw->pixels[i] - reference.pixels[i] : 0.0f;
     if (a == 0) {
       now[i].error[0] = e;
+      now[i].rawError[0] = er;
       continue;
     }
     const std::int32_t q = masks.previous[i];
@@ -318,12 +416,14 @@ void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameM
     for (int k = 1; k < 6; ++k) {
       if (kAges[k] == a) {
         now[i].error[k] = e;
+        now[i].rawError[k] = er;
       }
     }
     if (a == kMaxAge) {
       for (Bins* b : {&all_, &shot}) {
         for (int k = 0; k < 6; ++k) {
           b->squared[k] += static_cast<double>(now[i].error[k]) * now[i].error[k];
+          b->rawSquared[k] += static_cast<double>(now[i].rawError[k]) * now[i].rawError[k];
         }
         b->count += 1.0;
       }
@@ -371,6 +471,15 @@ std::optional<double> ConvergenceCurve::halfLifeOf(const Bins& b) {
 }
 
 std::optional<double> ConvergenceCurve::halfLife() const { return halfLifeOf(all_); }
+
+std::optional<double> ConvergenceCurve::lag() const {
+  constexpr int kFrom = 3;  // kAges[3] = 4
+  const Bins& b = all_;
+  if (!haveRaw_ || b.count <= 0.0 || b.squared[kFrom] <= 0.0 || b.rawSquared[kFrom] <= 0.0) {
+    return std::nullopt;
+  }
+  return std::sqrt(b.squared[5] / b.squared[kFrom]) - std::sqrt(b.rawSquared[5] / b.rawSquared[kFrom]);
+}
 
 std::vector<std::optional<double>> ConvergenceCurve::halfLifePerShot() const {
   std::vector<std::optional<double>> out;

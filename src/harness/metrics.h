@@ -75,6 +75,11 @@ class Reprojector {
   // frame just before `now`): a static pixel must land where `past` saw its world point at
   // the expected distance (2%), a moving one on a moving pixel within 5% of its distance.
   std::int32_t locateByMotion(std::size_t pixel) const;
+  // The four pixels of `past` around the exact point where it saw the surface at `pixel` of
+  // `now`, with their bilinear weights (pixel centres at +0.5): false unless all four show
+  // the same object at the expected camera distance (2%), so that resampling them stays on
+  // the surface. Exact motion only.
+  bool footprint(std::size_t pixel, std::int32_t (&q)[4], float (&w)[4]) const;
 
  private:
   const MetricFrame& now_;
@@ -82,10 +87,19 @@ class Reprojector {
   std::vector<glm::mat4> pastFromNow_;  // per object id: world now -> world then
 };
 
+// Where a surface point was in the previous frame, as four pixels and bilinear weights.
+struct PreviousFootprint {
+  std::int32_t q[4] = {-1, -1, -1, -1};  // q[0] < 0: not resampled (see Reprojector::footprint)
+  float w[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+};
+
 // The per-frame masks shared by every configuration.
 struct FrameMasks {
   std::vector<std::uint8_t> geometry;
   std::vector<std::int32_t> previous;     // pixel in the previous frame, -1 where not valid in both
+  // The same point resampled: the previous frame's four pixels around it (exact motion only;
+  // q[0] < 0 where they do not all show the surface, and for captures).
+  std::vector<PreviousFootprint> previousFootprint;
   std::vector<std::uint8_t> ghost;        // static surface whose reference changed because an object moved
   std::vector<std::uint8_t> disoccluded;  // hidden or outside the view in one of the last frames
   // Frames each pixel's surface has been followed without a break: 0 on the frame it appears
@@ -126,6 +140,23 @@ class MetricHistory {
   std::vector<std::uint16_t> lastAge_;  // the previous frame's ages (empty after a reset)
 };
 
+// Mean over pixels with previous[i] >= 0 of |ref_t - ref_t-1|, the previous frame's value taken
+// at previous[i]: how much the converged reference itself changes at a followed surface point
+// from one frame to the next. A history can only be as right as the past frames' references
+// are like this one's; no value when no pixel is valid in both frames.
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef, const std::vector<std::int32_t>& previous);
+// The same with the previous frame resampled at the exact point (PreviousFootprint).
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
+                                      const std::vector<PreviousFootprint>& previous);
+
+// flicker() with the previous frame's values resampled at the exact point the surface was at
+// (bilinear over FrameMasks::previousFootprint) instead of taken at the nearest pixel. The
+// nearest pixel is up to half a pixel off, so under a moving camera any output that is not the
+// reference itself differs from it there by the reference's own gradient: a floor that no
+// filter can pass (docs/METRICS.md, "Flicker under motion").
+std::optional<double> flickerResampled(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
+                                       const std::vector<PreviousFootprint>& previous);
+
 // Mean over pixels with previous[i] >= 0 of |(ao_t - ao_t-1) - (ref_t - ref_t-1)|, the previous
 // frame's values taken at previous[i]. No value when no pixel is valid in both frames.
 std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
@@ -144,8 +175,10 @@ class ConvergenceCurve {
   static constexpr int kAges[6] = {0, 1, 2, 4, 8, 16};
   // Starts a new shot (a reset): later frames also count towards its own curve.
   void startShot();
-  // Adds one frame: the output AO, the reference, the masks (ages and previous pixels).
-  void add(const Image& ao, const Image& reference, const FrameMasks& masks);
+  // Adds one frame: the output AO, the reference, the masks (ages and previous pixels), and
+  // optionally the single-frame (raw) AO, whose error on the same cohort is the no-history
+  // baseline of lag().
+  void add(const Image& ao, const Image& reference, const FrameMasks& masks, const Image* raw = nullptr);
   // The cohort's RMSE at each of kAges; no value before any point has reached kMaxAge.
   std::vector<std::optional<double>> curve() const;
   // 1 - E(16) / E(0): the share of a new surface's first-frame error that history removes
@@ -156,17 +189,27 @@ class ConvergenceCurve {
   // fall: nothing converges) or no point reached age 16.
   std::optional<double> halfLife() const;
   std::vector<std::optional<double>> halfLifePerShot() const;
+  // Lag: how much more the cohort's error grows from age 4 to age 16 than the single-frame
+  // estimate's does on the same points, E(16) / E(4) - E_raw(16) / E_raw(4). A history that
+  // keeps up with what it averages stays at or below 0 (its error falls or holds as the points
+  // age); one that falls behind a changing reference (a moving camera, a moving shadow) is
+  // above 0. The raw ratio removes what the points' own content does as they age (they move
+  // toward the screen's edge, say). No value without raw AO or before a point reached age 16.
+  std::optional<double> lag() const;
   // Points that completed the 16 frames.
   double cohort() const { return all_.count; }
 
  private:
   struct Bins {
     double squared[6] = {};
+    double rawSquared[6] = {};
     double count = 0;
   };
   struct Track {
     float error[6];
+    float rawError[6];
   };
+  bool haveRaw_ = false;
   static std::optional<double> halfLifeOf(const Bins& b);
   Bins all_;
   std::vector<Bins> shots_;

@@ -396,6 +396,18 @@ std::string reportHtml(const ReportPage& page) {
     html += figure(im, index++);
   }
   html += "</div>\n";
+  if (!page.motionStills.empty()) {
+    html += fmt::format(
+        "<h2>Under motion: frame {}, configuration '{}' (static surfaces move {:.1f} pixels a frame)</h2>\n"
+        "<p>The frame with the fastest camera among those with a converged reference and the ray-traced truth: "
+        "what a history does while the view moves (smear, beading, lag) shows here, beside what it should "
+        "converge to.</p>\n<div class=\"grid\">\n",
+        page.motionFrame, escape(configs[0]["name"].get<std::string>()), page.motionSpeed);
+    for (const ReportImage& im : page.motionStills) {
+      html += figure(im, index++);
+    }
+    html += "</div>\n";
+  }
 
   html += "<h2>Animation</h2>\n";
   const std::string gif = page.animation != nullptr && !page.animation->empty() && page.animationWidth > 0

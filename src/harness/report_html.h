@@ -26,6 +26,11 @@ struct ReportPage {
   std::vector<ReportImage> stills;
   std::vector<ReportImage> debugViews;
   int stillFrame = 0;
+  // The frame under the fastest camera (of those with a reference and the truth): output,
+  // reference and truth side by side, where smear and beading show. Empty: no such frame.
+  std::vector<ReportImage> motionStills;
+  int motionFrame = -1;
+  double motionSpeed = 0.0;  // mean screen speed of the static surfaces there, pixels a frame
   const std::vector<std::vector<std::uint8_t>>* animation = nullptr;  // 8-bit grey frames
   int animationWidth = 0;
   int animationHeight = 0;

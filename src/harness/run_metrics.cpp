@@ -161,7 +161,8 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
-  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening;
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening, refChange,
+      eFlickerResampled, refChangeResampled;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
@@ -174,6 +175,10 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   if (masks != nullptr) {
     if (track.previous != nullptr && !previousAo.pixels.empty()) {
       eFlicker = flicker(r.ao, previousAo, reference, track.previous->reference, masks->previous);
+      refChange = referenceChange(reference, track.previous->reference, masks->previous);
+      eFlickerResampled =
+          flickerResampled(r.ao, previousAo, reference, track.previous->reference, masks->previousFootprint);
+      refChangeResampled = referenceChange(reference, track.previous->reference, masks->previousFootprint);
     }
     eGhost = maskedRmse(r.ao, reference, masks->ghost);
     eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
@@ -191,7 +196,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
     if (cut_) {
       convergence.startShot();
     }
-    convergence.add(r.ao, reference, *masks);
+    convergence.add(r.ao, reference, *masks, &r.rawAo);
   }
   return {{"frame", frame_},
           {"cut", cut_},
@@ -201,12 +206,15 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"rmse_raytraced", orNull(eTruth)},
           {"rmse_raytraced_visibility", orNull(eTruthVis)},
           {"flicker", orNull(eFlicker)},
+          {"flicker_resampled", orNull(eFlickerResampled)},
           {"ghosting", orNull(eGhost)},
           {"disocclusion_error", orNull(eDisocc)},
           {"far_error", orNull(eFar)},
           {"far_history_weight", orNull(farWeight)},
           {"far_pixels", masks ? nlohmann::json(masks->farPixels) : nlohmann::json(nullptr)},
           {"reference_darkening", orNull(darkening)},
+          {"reference_change", orNull(refChange)},
+          {"reference_change_resampled", orNull(refChangeResampled)},
           {"ghost_pixels", masks ? nlohmann::json(masks->ghostPixels) : nlohmann::json(nullptr)},
           {"disoccluded_pixels", masks ? nlohmann::json(masks->disoccludedPixels) : nlohmann::json(nullptr)},
           {"taps_per_pixel", timed ? nlohmann::json(r.tapsPerPixel) : nlohmann::json(nullptr)},
@@ -251,13 +259,17 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"rmse_raytraced", meanOf("rmse_raytraced", first)},
       {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
       {"flicker", meanOf("flicker", first)},
+      {"flicker_resampled", meanOf("flicker_resampled", first)},
       {"ghosting", meanOf("ghosting", first)},
       {"disocclusion_error", meanOf("disocclusion_error", first)},
       {"far_error", meanOf("far_error", first)},
       {"far_history_weight", meanOf("far_history_weight", first)},
       {"reference_darkening", meanOf("reference_darkening", first)},
+      {"reference_change", meanOf("reference_change", first)},
+      {"reference_change_resampled", meanOf("reference_change_resampled", first)},
       {"convergence_frames", orNull(convergence.halfLife())},
       {"convergence_gain", orNull(convergence.gain())},
+      {"lag", orNull(convergence.lag())},
       {"convergence_curve", curveJson},
       {"convergence_cohort", convergence.cohort()},
       {"convergence_frames_per_shot", perShot},

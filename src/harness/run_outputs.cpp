@@ -24,10 +24,10 @@ constexpr ImageFolder kFolders[] = {
     {"ao", "output AO (1 = unoccluded)"},
     {"raw", "raw single-frame AO, before temporal accumulation and blur"},
     {"reference", "converged screen-space reference"},
-    {"sim_depth", "disocclusion term of the similarity"},
-    {"sim_velocity", "velocity term of the similarity"},
+    {"sim_depth", "disocclusion term of the similarity (temporalFilter=accumulate: the history footprint's valid share)"},
+    {"sim_velocity", "velocity term of the similarity (accumulate: the share of its half-width the clamp moved the history)"},
     {"sim_samples", "dangerous-samples term (smoothed)"},
-    {"sim_combined", "combined similarity: the history weight"},
+    {"sim_combined", "combined similarity: the history weight (accumulate: n / (n + 1) for a history of n frames)"},
     {"moving", "moving bit"},
     {"mip", "mean mip level of the taps (black 0, white = last level)"},
     {"truth", "ray-traced obscurance (frames with ground truth only)"},
@@ -62,6 +62,19 @@ Image shade(const GBuffer& gb, const Image& ao) {
     out.pixels[i] = ao.pixels[i] * (0.3f + 0.6f * lambert);
   }
   return out;
+}
+
+// Mean screen speed (pixels a frame) of the static surfaces: how fast the camera moves the view.
+double staticSpeed(const GBuffer& gb) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < gb.motion.size(); ++i) {
+    if (gb.viewDepth[i] > 0.0f && gb.moving[i] == 0) {
+      sum += glm::length(gb.motion[i] * glm::vec2(static_cast<float>(gb.width), static_cast<float>(gb.height)));
+      ++count;
+    }
+  }
+  return count == 0 ? 0.0 : sum / static_cast<double>(count);
 }
 
 }  // namespace
@@ -146,6 +159,17 @@ Status RunOutputs::frame(const GBuffer& gb, const CpuFrameResult& r, const RunMe
     stills_.simCombined = r.similarity;
     stills_.moving_ = r.moving;
   }
+  if (metrics.scored() && metrics.traced() && withHistory && f >= metrics.firstScored()) {
+    const double speed = staticSpeed(gb);
+    if (speed > motion_.speed) {
+      motion_.frame = f;
+      motion_.speed = speed;
+      motion_.ao = r.ao;
+      motion_.reference = reference;
+      motion_.truth = metrics.truth().obscurance;
+      motion_.error = absoluteDifference(r.ao, reference);
+    }
+  }
   const std::string stem = fmt::format("frame_{:04d}", f);
   if (o_.writeExr) {
     if (Status st = writeExr(o_.out / kExrFolder.name / (stem + ".exr"), r.ao.width, r.ao.height,
@@ -206,12 +230,25 @@ Status RunOutputs::finish(const nlohmann::json& report, const nlohmann::json& co
                    {"ray-traced obscurance", truth ? &stills_.truth : nullptr, false},
                    {"ray-traced visibility", truth ? &stills_.truthVisibility : nullptr, false},
                    {"|output - reference| (0 to 0.25)", &stills_.error, true}};
-    page.debugViews = {{"disocclusion term", &stills_.simDepth, false},
-                       {"velocity term", &stills_.simVelocity, false},
-                       {"dangerous-samples term", &stills_.simSamples, false},
-                       {"combined similarity (history weight)", &stills_.simCombined, false},
-                       {"moving bit", &stills_.moving_, false}};
+    const bool accumulate = runConfigs(o_).front().settings.temporalFilter == TemporalFilter::Accumulate;
+    page.debugViews = {
+        {accumulate ? "history footprint (valid share of its bilinear weights)" : "disocclusion term", &stills_.simDepth,
+         false},
+        {accumulate ? "clamp (share of its half-width the clamp moved the history)" : "velocity term",
+         &stills_.simVelocity, false},
+        {"dangerous-samples term", &stills_.simSamples, false},
+        {accumulate ? "history weight n / (n + 1)" : "combined similarity (history weight)", &stills_.simCombined,
+         false},
+        {"moving bit", &stills_.moving_, false}};
     page.stillFrame = stills_.frame;
+    if (motion_.frame >= 0 && motion_.speed >= 0.5) {  // a still camera has no such frame
+      page.motionFrame = motion_.frame;
+      page.motionSpeed = motion_.speed;
+      page.motionStills = {{"output AO", &motion_.ao, false},
+                           {"converged reference", &motion_.reference, false},
+                           {"ray-traced obscurance", &motion_.truth, false},
+                           {"|output - reference| (0 to 0.25)", &motion_.error, true}};
+    }
     page.animation = &animation_;
     page.animationWidth = animationWidth_;
     page.animationHeight = animationHeight_;

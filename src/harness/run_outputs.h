@@ -40,8 +40,15 @@ class RunOutputs {
     Image shaded, raw, ao, reference, truth, truthVisibility, error;
     Image simDepth, simVelocity, simSamples, simCombined, moving_;
   };
+  // The frame under the fastest camera with a reference and the truth (ReportPage::motionStills).
+  struct MotionStills {
+    int frame = -1;
+    double speed = 0.0;
+    Image ao, reference, truth, error;
+  };
   const RunOptions& o_;
   Stills stills_;
+  MotionStills motion_;
   std::vector<std::vector<std::uint8_t>> animation_;  // raw | output | reference strips
   int animationWidth_ = 0;
   int animationHeight_ = 0;

@@ -146,11 +146,15 @@ class ContextImpl final : public Context {
           B::Storage, B::Storage},
          8,
          "tsao.ao_temporal"},
-        {Shader::BlurX, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
-        {Shader::BlurXRaw, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
-        {Shader::BlurYR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
-        {Shader::BlurYR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
-        {Shader::BlurYR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
+        {Shader::Temporal,
+         {B::Constants, B::Storage, B::Storage, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
+         4,
+         "tsao.temporal"},
+        {Shader::BlurX, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
+        {Shader::BlurXRaw, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
+        {Shader::BlurYR8, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
+        {Shader::BlurYR16F, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
+        {Shader::BlurYR32F, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
         {Shader::Blur2dR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
         {Shader::Blur2dR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
         {Shader::Blur2dR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
@@ -315,7 +319,21 @@ class ContextImpl final : public Context {
     const std::uint32_t push[2] = {slot, writeDebug};
     const Resource normals =
         sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen);
-    if (settings.temporal) {
+    const bool accumulate = settings.temporal && settings.temporalFilter == TemporalFilter::Accumulate;
+    if (accumulate) {
+      // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
+      // each pixel (temporal.comp).
+      dispatch(cmd, pipes_[Shader::Ao], width_, height_,
+               {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
+               sizeof push);
+      computeBarrier(cmd);
+      stamp(cmd, slot, 3);
+      dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
+               {storage(rawAo_.view), storage(csz_[cur].view), sampled(images.motion.view, ro),
+                storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
+                storage(images.terms.view ? images.terms.view : dummyColor_.view)},
+               &writeDebug, sizeof writeDebug);
+    } else if (settings.temporal) {
       dispatch(cmd, pipes_[Shader::AoTemporal], width_, height_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
                 sampled(images.motion.view, ro), storage(history_[prev].view), storage(csz_[prev].view),
@@ -327,8 +345,10 @@ class ContextImpl final : public Context {
                sizeof push);
     }
     computeBarrier(cmd);
-    stamp(cmd, slot, 3);
-    stamp(cmd, slot, 4);  // the temporal step has no time of its own: it is part of the AO dispatch
+    if (!accumulate) {
+      stamp(cmd, slot, 3);  // the article's temporal step has no time of its own: it is part of the AO dispatch
+    }
+    stamp(cmd, slot, 4);
     // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
     //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
     const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;
@@ -346,12 +366,15 @@ class ContextImpl final : public Context {
       // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
-      dispatch(cmd, pipes_[sx], width_, height_, {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view)},
+      dispatch(cmd, pipes_[sx], width_, height_,
+               {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view), storage(history_[cur].view)},
                &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
       dispatch(cmd, pipes_[sy], width_, height_,
-               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
+               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view),
+                storage(history_[cur].view)},
+               &radius, sizeof radius);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,

@@ -15,6 +15,9 @@ const std::uint32_t kAo[] = {
 const std::uint32_t kAoTemporal[] = {
 #include "ao_temporal.inc"
 };
+const std::uint32_t kTemporal[] = {
+#include "temporal.inc"
+};
 const std::uint32_t kBlurX[] = {
 #include "blur_x.inc"
 };
@@ -52,6 +55,8 @@ SpirvBlob spirv(Shader s) {
       return {kAo, sizeof kAo};
     case Shader::AoTemporal:
       return {kAoTemporal, sizeof kAoTemporal};
+    case Shader::Temporal:
+      return {kTemporal, sizeof kTemporal};
     case Shader::BlurX:
       return {kBlurX, sizeof kBlurX};
     case Shader::BlurXRaw:

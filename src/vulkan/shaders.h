@@ -13,7 +13,22 @@ struct SpirvBlob {
   std::size_t bytes;
 };
 
-enum class Shader { Csz, Mip, Ao, AoTemporal, BlurX, BlurXRaw, BlurYR8, BlurYR16F, BlurYR32F, Blur2dR8, Blur2dR16F, Blur2dR32F, Count };
+enum class Shader {
+  Csz,
+  Mip,
+  Ao,
+  AoTemporal,
+  Temporal,
+  BlurX,
+  BlurXRaw,
+  BlurYR8,
+  BlurYR16F,
+  BlurYR32F,
+  Blur2dR8,
+  Blur2dR16F,
+  Blur2dR32F,
+  Count
+};
 
 SpirvBlob spirv(Shader s);
 

@@ -18,6 +18,7 @@ ivec2 tsao_mipSize(int mip) { return imageSize(cszMips[mip]); }
 uint tsao_blueNoiseByte(int i) { return (noise[i >> 2] >> (8u * uint(i & 3))) & 255u; }
 vec3 tsao_loadNormal(ivec2 p) { return vec3(0.0f, 0.0f, imageLoad(cszMips[2], p).x); }
 vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(cszMips[1], p).x, abs(imageLoad(cszMips[0], p).x)); }
+float tsao_loadBlurFrames(ivec2 p) { return imageLoad(cszMips[2], p).x; }
 vec2 tsao_loadCurrent(ivec2 p) { return vec2(imageLoad(cszMips[3], p).x, 0.0f); }
 float tsao_loadCurrentZ(ivec2 p) { return imageLoad(cszMips[4], p).x; }
 vec2 tsao_loadMotion(ivec2 p) { return vec2(imageLoad(cszMips[5], p).x, 0.0f); }

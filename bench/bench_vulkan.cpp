@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "harness/configurations.h"
 #include "harness/gbuffer.h"
 #include "harness/scene.h"
 #include "harness/vulkan_device.h"
@@ -124,7 +125,18 @@ int main(int argc, char** argv) {
   plain.settings.blurRadius = 4;
   plain.settings.blurStride = 2;
   bare.settings.temporal = false;
-  std::vector<Config*> configs = {&article, &plain, &fused, &bare};
+  // The accumulating filter (the `accumulate` preset): AO and temporal as two dispatches.
+  Config accumulate{"accumulate (two dispatches)"};
+  Config accumulateFused{"accumulate, fused blur"};
+  harness::NamedConfig preset;
+  if (Status st = harness::findPreset("accumulate", preset); !st) {
+    std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
+    return 1;
+  }
+  accumulate.settings = preset.settings;
+  accumulateFused.settings = preset.settings;
+  accumulateFused.fusedBlur = true;
+  std::vector<Config*> configs = {&article, &plain, &fused, &bare, &accumulate, &accumulateFused};
   for (Config* c : configs) {
     if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur); !st) {
       std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
@@ -147,6 +159,8 @@ int main(int argc, char** argv) {
     for (const Config* c : configs) {
       print(c->name, c->row);
     }
+    std::printf("\naccumulate / article (both fused blur) = %.2f\n",
+                accumulateFused.row.mean.total / fused.row.mean.total);
     const double wholeOverAo = article.row.mean.total / bare.row.mean.ao;
     const double articleOverPlain = article.row.mean.total / plain.row.mean.total;
     std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,

@@ -164,6 +164,14 @@ struct Settings {
   int historyClampRadius = 1;      // the window of that mean: (2r + 1)^2 pixels; [1, 2]
   float antiLag = 1.0f;            // shorten the history by the share of the clamp's half-width
                                    // the clamp moved it, times this; 0: off; [0, 10]
+  float viewChangeScale = 0.0f;    // the frames the history may hold fall as
+                                   // historyFrames / (1 + this * view change), the view change
+                                   // in degrees a frame (the angle between the current and the
+                                   // previous camera's rays to the point, plus the relative
+                                   // change of its distance as 1% = 0.57 degree): screen-space
+                                   // AO depends on the view, so a moving view's history goes
+                                   // stale even where it reprojects right (docs/DECISIONS.md,
+                                   // "The reference moves"); 0: off; [0, 100]
   float blurHistoryScale = 0.0f;   // blur strength 1 / sqrt(1 + frames * this) of the history's
                                    // frame count (its off-centre weights); 0: the full blur at
                                    // every age; [0, 10]

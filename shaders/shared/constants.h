@@ -89,8 +89,10 @@ struct TsaoConstants {
   // z footprint tolerance (share of the distance), w anti-lag.
   vec4 accumParams;
   // x the blur's history scale (0: full strength), y its least strength, z the clamp window's
-  // radius (pixels), w unused.
+  // radius (pixels), w the view-change scale (per degree a frame; 0: off).
   vec4 accumBlur;
+  // The previous camera's position in this frame's view space (xyz), w unused.
+  vec4 prevEye;
   // Current view space to previous view space (camera motion only).
   mat4 viewToPrevView;
   // Current view space to previous clip space: reprojection by camera motion only.

@@ -117,6 +117,16 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
 // shortens the history is what says it is wrong: its depth footprint, how far a clamp to this
 // frame's local statistics moved it, and the dangerous-samples term.
 
+// The history under a bilinear footprint whose texels are the same surface
+// (tsao_historyFootprint in temporal_taps.h).
+struct TsaoFootprint {
+  float ao;       // history AO of the valid texels (bilinear, renormalized)
+  float samples;  // their stored samples term
+  float frames;   // their frame count
+  float quality;  // the valid share of the bilinear weights, in [0, 1]
+  bool full;      // all four texels valid (a Catmull-Rom fetch is then safe)
+};
+
 // Anti-lag: the frames a clamped history still counts as, shortened by the share of the clamp
 // window's half-width the clamp had to move it (a history far outside this frame's statistics
 // is stale, so the running mean restarts; NRD's SIGMA and AMD's shadow denoiser scale their
@@ -132,16 +142,33 @@ TSAO_FN float tsao_samplesFrames(float frames, float samples) {
   return min(frames, cap / max(1.0f - cap, 1e-4f));
 }
 
+// How much the view of a point changed since the previous frame, in degrees: the angle between
+// the rays to it from the previous and the current camera (c: the point in this frame's view
+// space, prevEye: the previous camera there), plus the relative change of its distance
+// (prevZ / z) as 1% = 0.57 degree. Screen-space AO is a function of the view: the converged
+// reference moves by about 0.004 a frame at a followed point on the hall's dolly, 0.01 on the
+// Cornell box's orbit (reference_change in docs/METRICS.md).
+TSAO_FN float tsao_viewChange(vec3 c, vec3 prevEye, float expectedZ, float z) {
+  // The chord between the unit rays for the angle, and the difference over the nearer distance
+  // for |log(prevZ / z)|: both within 1% below 30 degrees and 30% a frame, and free of asin and
+  // log, which a CPU's row loop cannot run in SIMD lanes.
+  vec3 now = normalize(c);
+  vec3 before = normalize(c - prevEye);
+  float angle = length(now - before);
+  float scale = abs(expectedZ - z) / max(min(expectedZ, z), 1e-6f);
+  return (angle + scale) * (180.0f / TSAO_PI);
+}
+
 // The blend of the accumulating filter. `historyAo` is already clamped, `moved` how far the
 // clamp moved it and `halfWidth` the clamp's half-width (0 and 1 without a clamp), `frames` the
 // frames the footprint's valid texels hold, discounted by `quality` (the valid share of the
 // footprint's bilinear weights).
 TSAO_FN TsaoTemporalTerms tsao_accumulateBlend(float currentAo, float movingTaps, float historyAo, float frames,
                                                float moved, float halfWidth, float quality, float prevSamples,
-                                               bool historyValid, TSAO_IN(TsaoConstants) k) {
+                                               float viewChange, bool historyValid, TSAO_IN(TsaoConstants) k) {
   TsaoTemporalTerms t;
   int o = k.options.x;
-  float maxFrames = k.accumParams.x;
+  float maxFrames = k.accumParams.x / (1.0f + k.accumBlur.w * viewChange);
   t.depthSim = historyValid ? quality : 0.0f;
   t.velocitySim = historyValid ? tsao_saturate(moved / max(halfWidth, 1e-3f)) : 0.0f;
   // The dangerous-samples term with LOW = 1: at most 1 - MOVING_SAMPLES_MIN_SIMILARITY.
@@ -153,7 +180,7 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateBlend(float currentAo, float movingTaps
   float n = historyValid ? frames * quality : 0.0f;
   n = tsao_antiLag(n, moved, halfWidth, k.accumParams.w);
   n = tsao_samplesFrames(n, t.samplesSim);
-  n = min(n, maxFrames - 1.0f);
+  n = min(n, max(maxFrames - 1.0f, 0.0f));
   t.similarity = n / (n + 1.0f);
   t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
   t.count = n + 1.0f;

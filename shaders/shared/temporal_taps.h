@@ -61,15 +61,7 @@ TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
 // The history under a bilinear footprint at `pos` whose texels are the same surface: each of
 // the four texels counts when its camera distance is within `tolerance` of `expectedZ`; the
 // valid texels' bilinear weights are renormalized (NRD's footprint; a texel across an edge
-// would otherwise mix another surface's AO in).
-struct TsaoFootprint {
-  float ao;       // history AO of the valid texels (bilinear, renormalized)
-  float samples;  // their stored samples term
-  float frames;   // their frame count
-  float quality;  // the valid share of the bilinear weights, in [0, 1]
-  bool full;      // all four texels valid (a Catmull-Rom fetch is then safe)
-};
-
+// would otherwise mix another surface's AO in). TsaoFootprint: temporal.h.
 TSAO_FN TsaoFootprint tsao_historyFootprint(vec2 pos, float expectedZ, float tolerance, TSAO_IN(TsaoConstants) k) {
   vec2 f = pos - vec2(0.5f);
   vec2 f0 = floor(f);
@@ -135,8 +127,8 @@ TSAO_FN float tsao_depthSlope(ivec2 p, float z, TSAO_IN(TsaoConstants) k) {
 
 // The accumulating filter at one pixel, from what tsao_temporalAtPixel derived: the footprint,
 // the clamp and the blend (temporal.h).
-TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec2 prevPos, float expectedZ, bool valid,
-                                                 TSAO_IN(TsaoConstants) k) {
+TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec3 c, vec2 prevPos, float expectedZ,
+                                                 bool valid, TSAO_IN(TsaoConstants) k) {
   float tolerance = k.accumParams.z * expectedZ + tsao_depthSlope(p, z, k);
   TsaoFootprint fp = tsao_historyFootprint(prevPos, expectedZ, tolerance, k);
   bool cubic = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) && fp.full;
@@ -146,8 +138,9 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec
   float halfWidth = clampOn ? k.accumParams.y * stats.y + 0.01f : 1.0f;
   float clamped = clampOn ? clamp(history, stats.x - halfWidth, stats.x + halfWidth) : history;
   bool historyValid = valid && fp.quality > 0.0f;
+  float viewChange = tsao_viewChange(c, vec3(k.prevEye.x, k.prevEye.y, k.prevEye.z), expectedZ, z);
   return tsao_accumulateBlend(cur.x, cur.y, historyValid ? clamped : cur.x, fp.frames, abs(history - clamped),
-                              halfWidth, fp.quality, fp.samples, historyValid, k);
+                              halfWidth, fp.quality, fp.samples, viewChange, historyValid, k);
 }
 
 // Straight-line on purpose (no early return, every load in bounds): the CPU backend runs it
@@ -171,7 +164,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
                     k.viewToPrevView[3].z;
   TsaoTemporalTerms t;
   if (tsao_hasFlag(k.options.x, TSAO_OPT_ACCUMULATE)) {
-    t = tsao_accumulateAtPixel(p, cur, z, prevPos, -prevViewZ, valid, k);
+    t = tsao_accumulateAtPixel(p, cur, z, c, prevPos, -prevViewZ, valid, k);
   } else {
     ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
     // Loaded unconditionally (the positions are clamped), then selected.

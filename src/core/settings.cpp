@@ -125,6 +125,8 @@ const std::vector<Row>& rows() {
              &Settings::historyClampRadius, 1, 2),
       number("antiLag", "accumulate: shorten the history by how far the clamp moved it; 0 off, [0, 10]",
              &Settings::antiLag, 0, 10),
+      number("viewChangeScale", "accumulate: history frames / (1 + this * view change in degrees a frame); 0 off, [0, 100]",
+             &Settings::viewChangeScale, 0, 100),
       number("blurHistoryScale", "blur strength 1 / sqrt(1 + frames * this) of the history length; 0: full, [0, 10]",
              &Settings::blurHistoryScale, 0, 10),
       number("blurMinStrength", "the least blur strength blurHistoryScale leaves, [0, 1]", &Settings::blurMinStrength,

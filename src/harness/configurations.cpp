@@ -28,16 +28,18 @@ void articleConfiguration(Settings& s) {
   s.intensity = 0.4f;
 }
 
-// The accumulating filter as measured best on the hall (docs/DECISIONS.md, "The accumulating
-// filter"): 10 frames at most (longer lags behind the screen-space reference, which changes by
-// 0.004 a frame at a followed point under the hall's camera), a Catmull-Rom history where its
-// footprint is whole, and a blur that steps back to nothing as the history grows.
+// The accumulating filter as measured on the hall, the lab scenes and the Cornell box
+// (docs/DECISIONS.md, "2026-12-18: the accumulating filter"): 32 frames on a still view, fewer
+// as the view changes (viewChangeScale 8 a degree: the screen-space reference moves with the
+// view, 0.004-0.01 a frame at a followed point), a Catmull-Rom history where its footprint is
+// whole, and a blur that steps back to a quarter of its strength as the history grows.
 static void accumulatingFilter(Settings& s) {
   s.temporalFilter = TemporalFilter::Accumulate;
-  s.historyFrames = 10;
+  s.historyFrames = 32;
+  s.viewChangeScale = 8.0f;
   s.cubicHistory = true;
   s.blurHistoryScale = 1.0f;
-  s.blurMinStrength = 0.0f;
+  s.blurMinStrength = 0.25f;
 }
 
 const std::vector<NamedConfig>& comparePresets() {
@@ -151,7 +153,7 @@ const std::vector<NamedConfig>& comparePresets() {
       });
     };
     acc("accumulate-16", [](Settings& s) { s.historyFrames = 16; });
-    acc("accumulate-32", [](Settings& s) { s.historyFrames = 32; });
+    acc("accumulate-no-view-change", [](Settings& s) { s.viewChangeScale = 0.0f; });
     acc("accumulate-no-clamp", [](Settings& s) { s.historyClampSigma = 0.0f; });
     acc("accumulate-no-anti-lag", [](Settings& s) { s.antiLag = 0.0f; });
     acc("accumulate-no-samples", [](Settings& s) { s.samplesTerm = false; });

@@ -159,6 +159,21 @@ TEST(AccumulateClamp, CatchesAStaleHistoryAndLeavesAGoodOneAlone) {
   EXPECT_FLOAT_EQ(t.similarity, 8.0f / 9.0f);
 }
 
+// The view change: a camera that moved 5 cm sideways sees a point 4 m ahead from 0.716 degrees
+// apart; one that moved 4 cm toward it sees it 1% nearer (0.57 degree by the rule); a still
+// camera, nothing.
+TEST(AccumulateViewChange, IsTheRaysAngleAndTheDistancesChangeInDegrees) {
+  const vec3 point(0.0f, 0.0f, -4.0f);
+  EXPECT_NEAR(tsao_viewChange(point, vec3(0.05f, 0.0f, 0.0f), 4.0003f, 4.0f), 0.716f, 0.01f);
+  EXPECT_NEAR(tsao_viewChange(point, vec3(0.0f, 0.0f, 0.04f), 4.04f, 4.0f), 0.573f, 0.005f);
+  EXPECT_FLOAT_EQ(tsao_viewChange(point, vec3(0.0f), 4.0f, 4.0f), 0.0f);
+  // It divides the frames a history may hold: 32 / (1 + 8 * 0.716) = 4.7.
+  TsaoConstants k = accumulateConstants(32.0f, 0.0f, 0.0f);
+  k.accumBlur.w = 8.0f;
+  const TsaoTemporalTerms t = tsao_accumulateBlend(0.5f, 0.0f, 0.7f, 31.0f, 0.0f, 1.0f, 1.0f, 0.0f, 0.716f, true, k);
+  EXPECT_NEAR(t.count, 32.0f / (1.0f + 8.0f * 0.716f), 1e-4f);
+}
+
 // The blur's strength: 1 / sqrt(1 + n * scale) of the centre's frames, never under the floor,
 // 1 without accumulation (the history is not written then) or with scale 0.
 TEST(BlurStrength, FallsWithTheHistorysLengthToItsFloor) {

@@ -292,6 +292,36 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
 
+// After a cut to a still view every configuration with history converges, so its half-life
+// for that shot is a number; without history it has none. The lag metric comes with it. And a
+// configuration without accumulation listed first scores like one listed after (the reference
+// once came back clamped for it: docs/DECISIONS.md, "The 48-tap reference").
+TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
+  fs::path out = freshDir("cli_still_cut");
+  fs::path reordered = freshDir("cli_still_cut_reordered");
+  const std::string common = "compare --scene still-cut --size 96x54 --frames 48 --truth-every 0 --no-images --no-html -q ";
+  CliRun r = runTsao(common + "--presets seed-no-temporal,default-2026-12,seed,accumulate,gtao --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = readJson(out / "compare.json");
+  ASSERT_EQ(j["configs"].size(), 5u);
+  for (const auto& c : j["configs"]) {
+    const auto& shots = c["summary"]["convergence_frames_per_shot"];
+    ASSERT_EQ(shots.size(), 2u) << c["name"];
+    const bool history = c["settings"]["temporal"].get<bool>();
+    EXPECT_EQ(shots[1].is_number(), history) << c["name"] << ": the shot after the cut";
+    if (history) {
+      EXPECT_GT(shots[1].get<double>(), 0.0) << c["name"];
+      EXPECT_LT(shots[1].get<double>(), 16.0) << c["name"];
+    }
+    EXPECT_TRUE(c["summary"]["lag"].is_number()) << c["name"];
+  }
+  r = runTsao(common + "--presets default-2026-12,seed-no-temporal --out " + reordered.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json k = readJson(reordered / "compare.json");
+  EXPECT_DOUBLE_EQ(k["configs"][1]["summary"]["rmse_converged"].get<double>(),
+                   j["configs"][0]["summary"]["rmse_converged"].get<double>());
+}
+
 // Each estimator is scored against its own converged reference: GTAO's numbers are the same
 // compared alone and after SAO, and the truth (one for all) is the same in both.
 TEST(Cli, CompareScoresEachEstimatorAgainstItsOwnReference) {

@@ -181,20 +181,24 @@ TEST_F(Vulkan, ParityHoldsForTheHistoryChoices) {
   });
 }
 
-// The accumulating filter (its own temporal dispatch on Vulkan) agrees with the CPU over frames
-// where a ball rolls past a wall: the output, the history weight and the footprint and clamp
+// The accumulating filter (its own temporal dispatch on Vulkan) agrees with the CPU over the
+// hall's moving view (the view-change cap) and over frames where a ball rolls past a wall: the output, the history weight and the footprint and clamp
 // terms, with either clamp window, the Catmull-Rom fetch or not, the fused blur or the two-pass
 // one (both read each pixel's history length for the blur's strength). Same tolerances as the
 // article's filter: its history is RGBA16F too.
 TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
-  harness::GBufferSource source(harness::rollingBallScene(), harness::DepthConvention::Standard);
+  harness::GBufferSource ball(harness::rollingBallScene(), harness::DepthConvention::Standard);
+  harness::GBufferSource hall(harness::builtinScene(), harness::DepthConvention::Standard);  // a moving view
   for (auto [radius, cubic, fused] : {std::tuple{1, true, true}, std::tuple{2, false, false}}) {
+    harness::GBufferSource& source = radius == 1 ? hall : ball;
     Settings s;
     s.temporalFilter = TemporalFilter::Accumulate;
     s.historyClampRadius = radius;
     s.cubicHistory = cubic;
     s.blurHistoryScale = 1.0f;
     s.blurMinStrength = 0.1f;
+    s.viewChangeScale = radius == 1 ? 8.0f : 0.0f;
+    s.historyFrames = 11;
     const std::string what = fmt::format("window {} cubic {} fused {}", radius, cubic, fused);
     double historyWeight = 0.0;
     renderBoth(
@@ -215,7 +219,10 @@ TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
                                                                                          cpu.similarity.pixels.end())));
         },
         fused);
-    EXPECT_GT(historyWeight, 0.9) << what << ": the history grew to 11 frames somewhere (weight 10/11)";
+    // The still view's history grows to its 11 frames (weight 10/11) and no further; the hall's
+    // dolly keeps it shorter (the view-change cap), but it is used.
+    EXPECT_GT(historyWeight, radius == 1 ? 0.5 : 0.9) << what;
+    EXPECT_LT(historyWeight, radius == 1 ? 0.9 : 10.0 / 11.0 + 1e-6) << what;
   }
 }
 

@@ -29,6 +29,12 @@ TSAO_FN vec4 tsao_catmullRomWeights(float t) {
               t * (0.5f + t * (2.0f - 1.5f * t)), t * t * (-0.5f + 0.5f * t));
 }
 
+// One row of the Catmull-Rom filter: four texels of row y at columns x0..x3, weighted.
+TSAO_FN float tsao_catmullRomRow(int x0, int x1, int x2, int x3, int y, vec4 w) {
+  return tsao_loadHistory(ivec2(x0, y)).x * w.x + tsao_loadHistory(ivec2(x1, y)).x * w.y +
+         tsao_loadHistory(ivec2(x2, y)).x * w.z + tsao_loadHistory(ivec2(x3, y)).x * w.w;
+}
+
 // Catmull-Rom history AO at a pixel position over the 4x4 texels around it, edge-clamped, then
 // clamped to the range of the 4 nearest (the filter's overshoot at edges would invent AO).
 // Repeated bilinear resampling blurs a moving view's history a little more every frame; this
@@ -41,21 +47,24 @@ TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
   vec4 wx = tsao_catmullRomWeights(t.x);
   vec4 wy = tsao_catmullRomWeights(t.y);
-  float sum = 0.0f;
-  float lo = 1e30f;
-  float hi = -1e30f;
-  for (int j = 0; j < 4; ++j) {
-    float row = 0.0f;
-    for (int i = 0; i < 4; ++i) {
-      float v = tsao_loadHistory(clamp(base + ivec2(i - 1, j - 1), ivec2(0), last)).x;
-      row += v * (i == 0 ? wx.x : i == 1 ? wx.y : i == 2 ? wx.z : wx.w);
-      bool near = (i == 1 || i == 2) && (j == 1 || j == 2);
-      lo = near ? min(lo, v) : lo;
-      hi = near ? max(hi, v) : hi;
-    }
-    sum += row * (j == 0 ? wy.x : j == 1 ? wy.y : j == 2 ? wy.z : wy.w);
-  }
-  return clamp(sum, lo, hi);
+  // The four columns and rows, each clamped once (edge-clamped texels).
+  int x0 = clamp(base.x - 1, 0, last.x);
+  int x1 = clamp(base.x, 0, last.x);
+  int x2 = clamp(base.x + 1, 0, last.x);
+  int x3 = clamp(base.x + 2, 0, last.x);
+  int y0 = clamp(base.y - 1, 0, last.y);
+  int y1 = clamp(base.y, 0, last.y);
+  int y2 = clamp(base.y + 1, 0, last.y);
+  int y3 = clamp(base.y + 2, 0, last.y);
+  float sum = tsao_catmullRomRow(x0, x1, x2, x3, y0, wx) * wy.x;
+  sum += tsao_catmullRomRow(x0, x1, x2, x3, y1, wx) * wy.y;
+  sum += tsao_catmullRomRow(x0, x1, x2, x3, y2, wx) * wy.z;
+  sum += tsao_catmullRomRow(x0, x1, x2, x3, y3, wx) * wy.w;
+  float a = tsao_loadHistory(ivec2(x1, y1)).x;
+  float b = tsao_loadHistory(ivec2(x2, y1)).x;
+  float c = tsao_loadHistory(ivec2(x1, y2)).x;
+  float d = tsao_loadHistory(ivec2(x2, y2)).x;
+  return clamp(sum, min(min(a, b), min(c, d)), max(max(a, b), max(c, d)));
 }
 
 // The history under a bilinear footprint at `pos` whose texels are the same surface: each of

@@ -97,7 +97,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
 
 void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }
 
-// A preset of `tsao compare`: the defaults before the accumulating filter, and that filter.
+// A preset of `tsao compare`: the accumulating filter (BM_Article is the library's defaults).
 void runPreset(benchmark::State& state, const char* name) {
   tsao::harness::NamedConfig preset;
   if (tsao::Status st = tsao::harness::findPreset(name, preset); !st) {
@@ -106,7 +106,6 @@ void runPreset(benchmark::State& state, const char* name) {
   }
   runEffect(state, preset.settings);
 }
-void BM_Default202612(benchmark::State& state) { runPreset(state, "default-2026-12"); }
 void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
 
 // Plain SAO as the article's studio had it: 11 taps, no temporal, blur.
@@ -145,7 +144,6 @@ void BM_Truth(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Article)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
-BENCHMARK(BM_Default202612)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();

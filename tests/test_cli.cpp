@@ -300,7 +300,7 @@ TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
   fs::path out = freshDir("cli_still_cut");
   fs::path reordered = freshDir("cli_still_cut_reordered");
   const std::string common = "compare --scene still-cut --size 96x54 --frames 48 --truth-every 0 --no-images --no-html -q ";
-  CliRun r = runTsao(common + "--presets seed-no-temporal,default-2026-12,seed,accumulate,gtao --out " + out.string());
+  CliRun r = runTsao(common + "--presets seed-no-temporal,default,seed,accumulate,gtao --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = readJson(out / "compare.json");
   ASSERT_EQ(j["configs"].size(), 5u);
@@ -315,7 +315,7 @@ TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
     }
     EXPECT_TRUE(c["summary"]["lag"].is_number()) << c["name"];
   }
-  r = runTsao(common + "--presets default-2026-12,seed-no-temporal --out " + reordered.string());
+  r = runTsao(common + "--presets default,seed-no-temporal --out " + reordered.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json k = readJson(reordered / "compare.json");
   EXPECT_DOUBLE_EQ(k["configs"][1]["summary"]["rmse_converged"].get<double>(),
@@ -452,7 +452,8 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     EXPECT_EQ(plots, 8u);
     for (const char* part :
          {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term", "moving bit",
-          "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error", "history weight far from movers"}) {
+          "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error", "history weight far from movers",
+          "Under motion: frame"}) {
       EXPECT_NE(html.find(part), std::string::npos) << part;
     }
   }
@@ -471,7 +472,8 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     ++consoleLines;
   }
   EXPECT_EQ(consoleLines, 1u) << b.output;
-  EXPECT_NE(b.output.find("tsao-report-ok: 13 images"), std::string::npos) << b.output;
+  // 13 of the stills, debug views and animation, and the 4 of the frame under motion.
+  EXPECT_NE(b.output.find("tsao-report-ok: 17 images"), std::string::npos) << b.output;
   EXPECT_EQ(b.output.find("tsao-report-error"), std::string::npos) << b.output;
   int w = 0;
   int h = 0;

@@ -154,8 +154,9 @@ struct Settings {
   // settings, cubicHistory and the blur settings still apply. Tuned on the hall and the lab
   // scenes, checked on the glTF scenes (docs/DECISIONS.md, "The accumulating filter").
   TemporalFilter temporalFilter = TemporalFilter::Article;
-  int historyFrames = 32;          // most frames the running mean holds: the history weight's
-                                   // ceiling is (n - 1) / n; [2, 255]
+  int historyFrames = 16;          // most frames the running mean holds: the history weight's
+                                   // ceiling is (n - 1) / n; [2, 255]. 32 is as good on still
+                                   // views and lags on the Cornell box's orbit
   float footprintTolerance = 0.01f;  // a history texel is the same surface when its camera
                                    // distance is within this share of the expected one, plus
                                    // the local depth slope (NRD's 1%); [0.001, 1]
@@ -164,7 +165,7 @@ struct Settings {
   int historyClampRadius = 1;      // the window of that mean: (2r + 1)^2 pixels; [1, 2]
   float antiLag = 1.0f;            // shorten the history by the share of the clamp's half-width
                                    // the clamp moved it, times this; 0: off; [0, 10]
-  float viewChangeScale = 0.0f;    // the frames the history may hold fall as
+  float viewChangeScale = 8.0f;    // the frames the history may hold fall as
                                    // historyFrames / (1 + this * view change), the view change
                                    // in degrees a frame (the angle between the current and the
                                    // previous camera's rays to the point, plus the relative
@@ -174,7 +175,8 @@ struct Settings {
                                    // "The reference moves"); 0: off; [0, 100]
   float blurHistoryScale = 0.0f;   // blur strength 1 / sqrt(1 + frames * this) of the history's
                                    // frame count (its off-centre weights); 0: the full blur at
-                                   // every age; [0, 10]
+                                   // every age (the default: the article's filter keeps it);
+                                   // the accumulate preset uses 1; [0, 10]
   float blurMinStrength = 0.25f;   // the least blur strength that scale leaves; [0, 1]
 
   // --- Bilateral blur (SAO) ---

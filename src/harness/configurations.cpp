@@ -28,15 +28,16 @@ void articleConfiguration(Settings& s) {
   s.intensity = 0.4f;
 }
 
-// The accumulating filter as measured on the hall, the lab scenes and the Cornell box
-// (docs/DECISIONS.md, "2026-12-18: the accumulating filter"): 32 frames on a still view, fewer
-// as the view changes (viewChangeScale 8 a degree: the screen-space reference moves with the
-// view, 0.004-0.01 a frame at a followed point), a Catmull-Rom history where its footprint is
-// whole, and a blur that steps back to a quarter of its strength as the history grows.
+// The accumulating filter as measured on the eight scenes (docs/DECISIONS.md, "2026-12-18: the
+// accumulating filter"): 16 frames on a still view, fewer as the view changes (viewChangeScale
+// 8 a degree: the screen-space reference moves with the view, 0.004-0.013 a frame at a
+// followed point), a Catmull-Rom history where its footprint is whole, and a blur that steps
+// back to a quarter of its strength as the history grows. 16 frames rather than 32: the same
+// on the still lab scenes, and the Cornell box's orbit lags with 32 (error 0.032 against 0.024).
 static void accumulatingFilter(Settings& s) {
   s.temporalFilter = TemporalFilter::Accumulate;
-  s.historyFrames = 32;
-  s.viewChangeScale = 8.0f;
+  s.historyFrames = 16;
+  s.viewChangeScale = 8.0f;  // the setting's default too; said here so the preset reads whole
   s.cubicHistory = true;
   s.blurHistoryScale = 1.0f;
   s.blurMinStrength = 0.25f;
@@ -58,18 +59,6 @@ const std::vector<NamedConfig>& comparePresets() {
       });
     };
     add("default", [](Settings&) {});  // the library's defaults (docs/DECISIONS.md says why each)
-    // The defaults as they were on 2026-12-17, before the accumulating filter: every table can
-    // show old against new, whatever the defaults become.
-    add("default-2026-12", [](Settings& s) {
-      s.temporalFilter = TemporalFilter::Article;
-      s.sampleSequence = SampleSequence::Ign;
-      s.historyConfidence = true;
-      s.cubicHistory = false;
-      s.intensity = 0.36f;
-      s.blurHistoryScale = 0.0f;
-      s.blurRadius = 2;
-      s.blurStride = 1;
-    });
     seed("seed", [](Settings&) {});    // the article's configuration
     // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
     // rotation or dither, no history, its 4-tap stride-2 blur.
@@ -152,7 +141,7 @@ const std::vector<NamedConfig>& comparePresets() {
         edit(s);
       });
     };
-    acc("accumulate-16", [](Settings& s) { s.historyFrames = 16; });
+    acc("accumulate-32", [](Settings& s) { s.historyFrames = 32; });
     acc("accumulate-no-view-change", [](Settings& s) { s.viewChangeScale = 0.0f; });
     acc("accumulate-no-clamp", [](Settings& s) { s.historyClampSigma = 0.0f; });
     acc("accumulate-no-anti-lag", [](Settings& s) { s.antiLag = 0.0f; });

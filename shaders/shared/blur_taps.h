@@ -3,8 +3,15 @@
 //   vec2 tsao_loadBlurTap(ivec2 pixel) -- (ao, camera distance) at a pixel, pixel already clamped.
 //   float tsao_loadBlurFrames(ivec2 pixel) -- frames the pixel's history holds (read at the centre
 //                                             only, for tsao_blurStrength).
+// TSAO_BLUR_STRENGTH_ON: whether the strength applies at all (a GLSL entry point may bind it to a
+// specialization constant, so a driver folds it away; always on in C++, where the strength is 1
+// unless blurHistoryScale > 0).
 // Written as begin / one tap / end (like the AO taps) so that a CPU can run one tap over a row
 // of pixels in SIMD lanes; tsao_blurAxis is the plain loop.
+
+#ifndef TSAO_BLUR_STRENGTH_ON
+#define TSAO_BLUR_STRENGTH_ON true
+#endif
 
 // One tap, `r` taps from the centre (r != 0), `stride` pixels apart; gauss = tsao_blurGauss(r, k),
 // the same for every pixel (computed once per tap by the caller).
@@ -13,7 +20,8 @@ TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int
   int stride = int(k.blurParams.z);
   ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
   vec2 tap = tsao_loadBlurTap(p);
-  float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key) * s.strength;
+  float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key);
+  w = TSAO_BLUR_STRENGTH_ON ? w * s.strength : w;
   w = tsao_isBackground(tap.y) ? 0.0f : w;
   TsaoBlurState o;
   o.key = s.key;
@@ -26,7 +34,10 @@ TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int
 // radius: taps on each side (k.blurParams.w; 0 copies the centre).
 TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, int radius, float centreAo, float centreZ,
                             TSAO_IN(TsaoConstants) k) {
-  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, tsao_loadBlurFrames(pixel), k);
+  // The history's length is read only when it sets the strength (blurHistoryScale > 0): the
+  // article's default path then reads nothing more than before.
+  float centreFrames = k.accumBlur.x > 0.0f ? tsao_loadBlurFrames(pixel) : 0.0f;
+  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, centreFrames, k);
   for (int r = -radius; r <= radius; ++r) {
     if (r != 0) {
       s = tsao_blurTap(s, pixel, axis, r, tsao_blurGauss(r, k), k);

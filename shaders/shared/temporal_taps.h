@@ -172,9 +172,14 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   float prevViewZ = k.viewToPrevView[0].z * c.x + k.viewToPrevView[1].z * c.y + k.viewToPrevView[2].z * c.z +
                     k.viewToPrevView[3].z;
   TsaoTemporalTerms t;
+#ifndef TSAO_FUSED_TEMPORAL
+  // Not in the article's fused AO dispatch (ao.comp): the accumulating filter runs as its own
+  // pass (temporal.comp), and the branch alone would cost that dispatch on lavapipe.
   if (tsao_hasFlag(k.options.x, TSAO_OPT_ACCUMULATE)) {
     t = tsao_accumulateAtPixel(p, cur, z, c, prevPos, -prevViewZ, valid, k);
-  } else {
+  } else
+#endif
+  {
     ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
     // Loaded unconditionally (the positions are clamped), then selected.
     float loadedZ = tsao_loadPrevZ(pp);

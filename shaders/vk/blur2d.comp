@@ -28,7 +28,10 @@ vec2 tsao_loadBlurTap(ivec2 p) {
 }
 
 // The history's frame count at a pixel (its blur strength): srcTex is the history here.
-float tsao_loadBlurFrames(ivec2 p) { return imageLoad(srcTex, p).z; }
+// Specialization constant 0, as in blur.comp.
+layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;
+#define TSAO_BLUR_STRENGTH_ON TSAO_BLUR_BY_HISTORY
+float tsao_loadBlurFrames(ivec2 p) { return TSAO_BLUR_BY_HISTORY ? imageLoad(srcTex, p).z : 0.0f; }
 
 #include "shared/blur_taps.h"
 

@@ -365,7 +365,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
       kernel.csz = csz.pixels.data();
-      kernel.frames = frames != nullptr ? frames->pixels.data() : nullptr;
+      kernel.frames = frames != nullptr && k.accumBlur.x > 0.0f ? frames->pixels.data() : nullptr;
       kernel.width = w;
       // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.
       thread_local std::vector<float> rows[4];

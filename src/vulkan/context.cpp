@@ -137,6 +137,10 @@ class ContextImpl final : public Context {
       std::uint32_t push;
       const char* label;
     };
+    // The blur passes come twice: with the specialization constant TSAO_BLUR_BY_HISTORY off
+    // (the blur at full strength: no history read, no per-tap factor; what the article's
+    // default runs) and on (blurHistoryScale > 0). Both are built here: record never compiles.
+    auto isBlur = [](Shader s) { return s >= Shader::BlurX && s <= Shader::Blur2dR32F; };
     const Spec specs[] = {
         {Shader::Csz, {B::Constants, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
         {Shader::Mip, {B::Constants, B::Storage}, 4, "tsao.mip"},
@@ -160,8 +164,13 @@ class ContextImpl final : public Context {
         {Shader::Blur2dR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
     };
     for (const Spec& s : specs) {
-      if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label); !st) {
+      if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label, false); !st) {
         return st;
+      }
+      if (isBlur(s.shader)) {
+        if (Status st = makePipeline(s.shader, s.bindings, s.push, std::string(s.label) + ".by_history", true); !st) {
+          return st;
+        }
       }
     }
 
@@ -357,21 +366,23 @@ class ContextImpl final : public Context {
     const VkImageView blurIn = settings.temporal ? history_[cur].view : rawAo_.view;
     const bool fused =
         info_.fusedBlur && settings.temporal && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
+    // The blur's strength follows the history's length only with accumulation and a scale.
+    Pipelines& blurPipes = settings.temporal && settings.blurHistoryScale > 0.0f ? blurByHistory_ : pipes_;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
-      dispatch(cmd, pipes_[s2d], width_, height_,
+      dispatch(cmd, blurPipes[s2d], width_, height_,
                {storage(blurIn), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
     } else {
       // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
       // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
-      dispatch(cmd, pipes_[sx], width_, height_,
+      dispatch(cmd, blurPipes[sx], width_, height_,
                {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view), storage(history_[cur].view)},
                &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
-      dispatch(cmd, pipes_[sy], width_, height_,
+      dispatch(cmd, blurPipes[sy], width_, height_,
                {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view),
                 storage(history_[cur].view)},
                &radius, sizeof radius);
@@ -511,8 +522,8 @@ class ContextImpl final : public Context {
   }
 
   Status makePipeline(Shader shader, const std::vector<Binding>& bindings, std::uint32_t pushBytes,
-                      const std::string& label) {
-    Pipeline& p = pipes_[shader];
+                      const std::string& label, bool blurByHistory) {
+    Pipeline& p = blurByHistory ? blurByHistory_[shader] : pipes_[shader];
     std::vector<VkDescriptorSetLayoutBinding> b;
     for (std::uint32_t i = 0; i < bindings.size(); ++i) {
       VkDescriptorType t = bindings[i] == Constants ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
@@ -550,6 +561,13 @@ class ContextImpl final : public Context {
     cp.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     cp.stage.module = module;
     cp.stage.pName = "main";
+    // constant_id 0 of the blur shaders: TSAO_BLUR_BY_HISTORY (shaders/vk/blur.comp, blur2d.comp).
+    const VkBool32 byHistory = blurByHistory ? VK_TRUE : VK_FALSE;
+    const VkSpecializationMapEntry entry{0, 0, sizeof byHistory};
+    const VkSpecializationInfo spec{1, &entry, sizeof byHistory, &byHistory};
+    if (shader >= Shader::BlurX && shader <= Shader::Blur2dR32F) {
+      cp.stage.pSpecializationInfo = &spec;
+    }
     cp.layout = p.layout;
     VkResult r = fn_.vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &cp, alloc(), &p.pipeline);
     fn_.vkDestroyShaderModule(dev(), module, alloc());
@@ -780,6 +798,11 @@ class ContextImpl final : public Context {
       if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
       if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());
     }
+    for (Pipeline& p : blurByHistory_.all) {
+      if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
+      if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
+      if (p.setLayout) fn_.vkDestroyDescriptorSetLayout(dev(), p.setLayout, alloc());
+    }
     for (Pipeline& p : pipes_.all) {
       if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
       if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
@@ -802,6 +825,7 @@ class ContextImpl final : public Context {
   bool timestamps_ = false;
   VkSampler sampler_ = VK_NULL_HANDLE;
   Pipelines pipes_;
+  Pipelines blurByHistory_;  // the blur passes with TSAO_BLUR_BY_HISTORY on (others unused)
   Buffer constants_;
   bool noiseUploaded_ = false;
   Buffer taps_;

@@ -66,7 +66,9 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
   v->add_option("--split", a.split, "where the split line is, a fraction of the width")->capture_default_str();
   v->add_option("--view", a.view,
                 "what the picture shows: shaded, ao, raw-ao, depth-similarity, velocity-similarity, "
-                "samples-similarity, similarity, moving-bit, mip-level, normals, motion, moving-mask")
+                "samples-similarity, similarity, moving-bit, mip-level, normals, motion, moving-mask "
+                "(with temporalFilter=accumulate, depth-similarity shows the history footprint's valid share and "
+                "velocity-similarity how far the clamp moved the history)")
       ->capture_default_str();
   v->add_option("--depth-format", a.depthFormat, "the depth attachment: d32, d32s8 or d24s8 (where the device has it)")
       ->capture_default_str();

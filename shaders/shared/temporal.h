@@ -117,6 +117,25 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
 // shortens the history is what says it is wrong: its depth footprint, how far a clamp to this
 // frame's local statistics moved it, and the dangerous-samples term.
 
+// The four texels of a bilinear fetch at a pixel position (centres at +0.5), edge-clamped: the
+// top-left one p0, the bottom-right one p1, and the fraction t of the way from p0 to p1.
+struct TsaoBilinear {
+  vec2 t;
+  ivec2 p0;
+  ivec2 p1;
+};
+
+TSAO_FN TsaoBilinear tsao_bilinearAt(vec2 pos, TSAO_IN(TsaoConstants) k) {
+  vec2 f = pos - vec2(0.5f);
+  vec2 f0 = floor(f);
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  TsaoBilinear b;
+  b.t = f - f0;
+  b.p0 = clamp(ivec2(f0), ivec2(0), last);
+  b.p1 = clamp(ivec2(f0) + ivec2(1), ivec2(0), last);
+  return b;
+}
+
 // The history under a bilinear footprint whose texels are the same surface
 // (tsao_historyFootprint in temporal_taps.h).
 struct TsaoFootprint {

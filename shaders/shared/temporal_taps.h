@@ -11,15 +11,10 @@
 
 // Bilinear history AO at a pixel position (centres at +0.5), edge-clamped, from four texels.
 TSAO_FN float tsao_historyBilinear(vec2 pos, TSAO_IN(TsaoConstants) k) {
-  vec2 f = pos - vec2(0.5f);
-  vec2 f0 = floor(f);
-  vec2 t = f - f0;
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
-  ivec2 p0 = clamp(ivec2(f0), ivec2(0), last);
-  ivec2 p1 = clamp(ivec2(f0) + ivec2(1), ivec2(0), last);
-  float a = tsao_lerp(tsao_loadHistory(p0).x, tsao_loadHistory(ivec2(p1.x, p0.y)).x, t.x);
-  float b = tsao_lerp(tsao_loadHistory(ivec2(p0.x, p1.y)).x, tsao_loadHistory(p1).x, t.x);
-  return tsao_lerp(a, b, t.y);
+  TsaoBilinear b = tsao_bilinearAt(pos, k);
+  float top = tsao_lerp(tsao_loadHistory(b.p0).x, tsao_loadHistory(ivec2(b.p1.x, b.p0.y)).x, b.t.x);
+  float bottom = tsao_lerp(tsao_loadHistory(ivec2(b.p0.x, b.p1.y)).x, tsao_loadHistory(b.p1).x, b.t.x);
+  return tsao_lerp(top, bottom, b.t.y);
 }
 
 // Catmull-Rom weights of the four texels around a sample at fraction t of the way from the
@@ -72,12 +67,10 @@ TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
 // valid texels' bilinear weights are renormalized (NRD's footprint; a texel across an edge
 // would otherwise mix another surface's AO in). TsaoFootprint: temporal.h.
 TSAO_FN TsaoFootprint tsao_historyFootprint(vec2 pos, float expectedZ, float tolerance, TSAO_IN(TsaoConstants) k) {
-  vec2 f = pos - vec2(0.5f);
-  vec2 f0 = floor(f);
-  vec2 t = f - f0;
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
-  ivec2 p0 = clamp(ivec2(f0), ivec2(0), last);
-  ivec2 p1 = clamp(ivec2(f0) + ivec2(1), ivec2(0), last);
+  TsaoBilinear b = tsao_bilinearAt(pos, k);
+  vec2 t = b.t;
+  ivec2 p0 = b.p0;
+  ivec2 p1 = b.p1;
   ivec2 q1 = ivec2(p1.x, p0.y);
   ivec2 q2 = ivec2(p0.x, p1.y);
   vec3 h0 = tsao_loadHistory(p0);

@@ -141,7 +141,8 @@ TEST(AccumulateClamp, CatchesAStaleHistoryAndLeavesAGoodOneAlone) {
   TemporalKernel kern = f.kernel();
   const ivec2 p(4, 4);
   const vec2 cur = kern.tsao_loadCurrent(p);
-  TsaoTemporalTerms t = kern.tsao_accumulateAtPixel(p, cur, 4.0f, vec3(0.0f, 0.0f, -4.0f), vec2(4.5f, 4.5f), 4.0f, true, k);
+  TsaoTemporalTerms t =
+      kern.tsao_accumulateAtPixel(p, cur, 4.0f, vec3(0.0f, 0.0f, -4.0f), vec2(4.5f, 4.5f), 4.0f, true, k);
   EXPECT_FLOAT_EQ(t.similarity, 0.0f) << "moved far beyond its half-width: the mean restarts";
   EXPECT_NEAR(t.ao, cur.x, 1e-6f);
   EXPECT_FLOAT_EQ(t.velocitySim, 1.0f);

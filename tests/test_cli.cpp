@@ -299,7 +299,8 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
 TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
   fs::path out = freshDir("cli_still_cut");
   fs::path reordered = freshDir("cli_still_cut_reordered");
-  const std::string common = "compare --scene still-cut --size 96x54 --frames 48 --truth-every 0 --no-images --no-html -q ";
+  const std::string common =
+      "compare --scene still-cut --size 96x54 --frames 48 --truth-every 0 --no-images --no-html -q ";
   CliRun r = runTsao(common + "--presets seed-no-temporal,default,seed,accumulate,gtao --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = readJson(out / "compare.json");
@@ -450,10 +451,9 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
       ++plots;
     }
     EXPECT_EQ(plots, 8u);
-    for (const char* part :
-         {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term", "moving bit",
-          "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error", "history weight far from movers",
-          "Under motion: frame"}) {
+    for (const char* part : {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term",
+                             "moving bit", "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error",
+                             "history weight far from movers", "Under motion: frame"}) {
       EXPECT_NE(html.find(part), std::string::npos) << part;
     }
   }

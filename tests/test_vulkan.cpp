@@ -182,10 +182,10 @@ TEST_F(Vulkan, ParityHoldsForTheHistoryChoices) {
 }
 
 // The accumulating filter (its own temporal dispatch on Vulkan) agrees with the CPU over the
-// hall's moving view (the view-change cap) and over frames where a ball rolls past a wall: the output, the history weight and the footprint and clamp
-// terms, with either clamp window, the Catmull-Rom fetch or not, the fused blur or the two-pass
-// one (both read each pixel's history length for the blur's strength). Same tolerances as the
-// article's filter: its history is RGBA16F too.
+// hall's moving view (the view-change cap) and over frames where a ball rolls past a wall: the output, the history
+// weight and the footprint and clamp terms, with either clamp window, the Catmull-Rom fetch or not, the fused blur or
+// the two-pass one (both read each pixel's history length for the blur's strength). Same tolerances as the article's
+// filter: its history is RGBA16F too.
 TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
   harness::GBufferSource ball(harness::rollingBallScene(), harness::DepthConvention::Standard);
   harness::GBufferSource hall(harness::builtinScene(), harness::DepthConvention::Standard);  // a moving view
@@ -209,14 +209,14 @@ TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
           // The clamp's term and the weight after it are step-like where the history meets the
           // box's edge, and the GPU's box comes from the RGBA16F raw AO (the CPU's from floats):
           // a few pixels flip. The output above is every pixel within 5e-3 all the same.
-          for (auto [g, c] : {std::pair{&gpu.similarity, &cpu.similarity},
-                              {&gpu.velocitySimilarity, &cpu.velocitySimilarity}}) {
+          for (auto [g, c] :
+               {std::pair{&gpu.similarity, &cpu.similarity}, {&gpu.velocitySimilarity, &cpu.velocitySimilarity}}) {
             const Diff d = diff(*g, *c, 0.99);  // measured: 99% within 1.2e-3, mean under 4.3e-4
             EXPECT_LT(d.quantile, 5e-3) << what << " frame " << f;
             EXPECT_LT(d.mean, 1e-3) << what << " frame " << f;
           }
           historyWeight = std::max(historyWeight, static_cast<double>(*std::max_element(cpu.similarity.pixels.begin(),
-                                                                                         cpu.similarity.pixels.end())));
+                                                                                        cpu.similarity.pixels.end())));
         },
         fused);
     // The still view's history grows to its 11 frames (weight 10/11) and no further; the hall's

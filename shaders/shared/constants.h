@@ -28,7 +28,7 @@ TSAO_CONST int TSAO_OPT_MOVING_IN_RANGE = 32768;  // count only moving taps with
 TSAO_CONST int TSAO_OPT_SAMPLES_DISOCCLUSION = 65536;  // the stored samples term is weighted by the disocclusion term
 TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the frames it holds (running mean first)
 TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, not bilinear
-TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;  // the accumulating filter, not the article's similarity
+TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;     // the accumulating filter, not the article's similarity
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;

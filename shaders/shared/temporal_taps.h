@@ -178,7 +178,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
     float loadedZ = tsao_loadPrevZ(pp);
     vec3 loaded = tsao_loadHistory(pp);
     float loadedAo = tsao_hasFlag(k.options.x, TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
-                                                                      : tsao_historyBilinear(prevPos, k);
+                                                                       : tsao_historyBilinear(prevPos, k);
     float prevZ = valid ? loadedZ : 1.0f;
     float prevSamples = valid ? loaded.y : 0.0f;
     float historyAo = valid ? loadedAo : cur.x;

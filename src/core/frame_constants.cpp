@@ -111,8 +111,8 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
       glm::vec4(s.movingSamplesScalar, s.movingSamplesMinSimilarity, s.samplesSmoothing, s.motionMovingThreshold);
 
   k.accumParams = glm::vec4(static_cast<float>(s.historyFrames), s.historyClampSigma, s.footprintTolerance, s.antiLag);
-  k.accumBlur = glm::vec4(s.blurHistoryScale, s.blurMinStrength, static_cast<float>(s.historyClampRadius),
-                          s.viewChangeScale);
+  k.accumBlur =
+      glm::vec4(s.blurHistoryScale, s.blurMinStrength, static_cast<float>(s.historyClampRadius), s.viewChangeScale);
 
   k.blurParams = glm::vec4(s.blurSharpness, 0.0f, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
   float gauss[3 * 4] = {};  // TsaoConstants.blurGauss: r = 0..TSAO_MAX_BLUR_RADIUS

@@ -196,7 +196,8 @@ Scene builtinScene() {
   return s;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut"};
+std::vector<std::string> builtinSceneNames() {
+  return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut"};
 }
 
 Scene builtinScene(const std::string& name) {

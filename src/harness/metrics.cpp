@@ -312,7 +312,8 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
   return m;
 }
 
-std::optional<double> referenceChange(const Image& ref, const Image& prevRef, const std::vector<std::int32_t>& previous) {
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
+                                      const std::vector<std::int32_t>& previous) {
   double sum = 0.0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < previous.size(); ++i) {

@@ -144,7 +144,8 @@ class MetricHistory {
 // at previous[i]: how much the converged reference itself changes at a followed surface point
 // from one frame to the next. A history can only be as right as the past frames' references
 // are like this one's; no value when no pixel is valid in both frames.
-std::optional<double> referenceChange(const Image& ref, const Image& prevRef, const std::vector<std::int32_t>& previous);
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
+                                      const std::vector<std::int32_t>& previous);
 // The same with the previous frame resampled at the exact point (PreviousFootprint).
 std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
                                       const std::vector<PreviousFootprint>& previous);

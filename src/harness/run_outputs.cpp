@@ -24,8 +24,10 @@ constexpr ImageFolder kFolders[] = {
     {"ao", "output AO (1 = unoccluded)"},
     {"raw", "raw single-frame AO, before temporal accumulation and blur"},
     {"reference", "converged screen-space reference"},
-    {"sim_depth", "disocclusion term of the similarity (temporalFilter=accumulate: the history footprint's valid share)"},
-    {"sim_velocity", "velocity term of the similarity (accumulate: the share of its half-width the clamp moved the history)"},
+    {"sim_depth",
+     "disocclusion term of the similarity (temporalFilter=accumulate: the history footprint's valid share)"},
+    {"sim_velocity",
+     "velocity term of the similarity (accumulate: the share of its half-width the clamp moved the history)"},
     {"sim_samples", "dangerous-samples term (smoothed)"},
     {"sim_combined", "combined similarity: the history weight (accumulate: n / (n + 1) for a history of n frames)"},
     {"moving", "moving bit"},
@@ -231,15 +233,14 @@ Status RunOutputs::finish(const nlohmann::json& report, const nlohmann::json& co
                    {"ray-traced visibility", truth ? &stills_.truthVisibility : nullptr, false},
                    {"|output - reference| (0 to 0.25)", &stills_.error, true}};
     const bool accumulate = runConfigs(o_).front().settings.temporalFilter == TemporalFilter::Accumulate;
-    page.debugViews = {
-        {accumulate ? "history footprint (valid share of its bilinear weights)" : "disocclusion term", &stills_.simDepth,
-         false},
-        {accumulate ? "clamp (share of its half-width the clamp moved the history)" : "velocity term",
-         &stills_.simVelocity, false},
-        {"dangerous-samples term", &stills_.simSamples, false},
-        {accumulate ? "history weight n / (n + 1)" : "combined similarity (history weight)", &stills_.simCombined,
-         false},
-        {"moving bit", &stills_.moving_, false}};
+    page.debugViews = {{accumulate ? "history footprint (valid share of its bilinear weights)" : "disocclusion term",
+                        &stills_.simDepth, false},
+                       {accumulate ? "clamp (share of its half-width the clamp moved the history)" : "velocity term",
+                        &stills_.simVelocity, false},
+                       {"dangerous-samples term", &stills_.simSamples, false},
+                       {accumulate ? "history weight n / (n + 1)" : "combined similarity (history weight)",
+                        &stills_.simCombined, false},
+                       {"moving bit", &stills_.moving_, false}};
     page.stillFrame = stills_.frame;
     if (motion_.frame >= 0 && motion_.speed >= 0.5) {  // a still camera has no such frame
       page.motionFrame = motion_.frame;

@@ -382,10 +382,10 @@ class ContextImpl final : public Context {
                &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
-      dispatch(cmd, blurPipes[sy], width_, height_,
-               {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view),
-                storage(history_[cur].view)},
-               &radius, sizeof radius);
+      dispatch(
+          cmd, blurPipes[sy], width_, height_,
+          {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view), storage(history_[cur].view)},
+          &radius, sizeof radius);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,

@@ -108,14 +108,14 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
   return t;
 }
 
-// ---- The accumulating filter (TSAO_OPT_ACCUMULATE; docs/ALGORITHM.md, "The accumulating
-// filter") ----
+// ---- The accumulating filter (TSAO_OPT_ACCUMULATE; docs/ALGORITHM.md, 4b) ----
 // A running mean whose length is a frame count, not a fixed exponential weight: a new surface
-// averages its frames equally (1/2, 2/3, ...) up to `historyFrames`, and nothing lowers the
-// weight of a history that reprojects onto the same surface because the camera moves (no peer
-// does; NRD's ReBLUR and HDRP's GTAO reject by geometry and by the signal instead). What
-// shortens the history is what says it is wrong: its depth footprint, how far a clamp to this
-// frame's local statistics moved it, and the dangerous-samples term.
+// averages its frames equally (1/2, 2/3, ...) up to `historyFrames`. What shortens the history
+// is what says it is wrong: its depth footprint, how far a clamp to this frame's local
+// statistics moved it (NRD's ReBLUR and HDRP's GTAO reject the same ways), the dangerous-samples
+// term, and how much the view of the point changed. Screen speed alone lowers nothing. The view
+// change does, because screen-space AO depends on the view: its converged value moves under
+// a moving camera, as a specular signal does (NRD caps those by parallax).
 
 // The four texels of a bilinear fetch at a pixel position (centres at +0.5), edge-clamped: the
 // top-left one p0, the bottom-right one p1, and the fraction t of the way from p0 to p1.

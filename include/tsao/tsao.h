@@ -151,20 +151,25 @@ struct Settings {
 
   // --- The accumulating filter (temporalFilter = accumulate) ---
   // It replaces the depth, velocity and combination terms above; the dangerous-samples
-  // settings, cubicHistory and the blur settings still apply. Tuned on the hall and the lab
-  // scenes, checked on the glTF scenes (docs/DECISIONS.md, "2026-12-18: the accumulating filter").
+  // settings, cubicHistory and the blur settings still apply. Each default below says what it was
+  // measured on (docs/DECISIONS.md, "2026-12-18: the accumulating filter"); the eight scenes'
+  // tables there are for these values.
   TemporalFilter temporalFilter = TemporalFilter::Article;
   int historyFrames = 16;            // most frames the running mean holds: the history weight's
-                                     // ceiling is (n - 1) / n; [2, 255]. 32 is as good on still
-                                     // views and lags on the Cornell box's orbit
+                                     // ceiling is (n - 1) / n; [2, 255]. 16: 32 is as good on the
+                                     // still lab scenes and worse on every moving one (the eight
+                                     // scenes; 10 and 24 tried on the hall)
   float footprintTolerance = 0.01f;  // a history texel is the same surface when its camera
                                      // distance is within this share of the expected one, plus
-                                     // the local depth slope (NRD's 1%); [0.001, 1]
+                                     // the local depth slope; [0.001, 1]. NRD's 1%, not tuned
   float historyClampSigma = 1.5f;    // clamp the history to mean +- this many standard deviations
-                                     // of this frame's AO around the pixel; 0: no clamp; [0, 10]
+                                     // of this frame's AO around the pixel; 0: no clamp; [0, 10].
+                                     // 1.5 (NRD: 1.1-2): 0.3-3 tried on the hall and the Cornell
+                                     // box, within 0.001 of it on the hall's error
   int historyClampRadius = 1;        // the window of that mean: (2r + 1)^2 pixels; [1, 2]
   float antiLag = 1.0f;              // shorten the history by the share of the clamp's half-width
-                                     // the clamp moved it, times this; 0: off; [0, 10]
+                                     // the clamp moved it, times this; 0: off; [0, 10]. 1, not
+                                     // tuned: 0 measured the same on the hall (0.0234 / 0.0233)
   float viewChangeScale = 8.0f;      // the frames the history may hold fall as
                                      // historyFrames / (1 + this * view change), the view change
                                      // in degrees a frame (the angle between the current and the
@@ -172,12 +177,16 @@ struct Settings {
                                      // change of its distance as 1% = 0.57 degree): screen-space
                                      // AO depends on the view, so a moving view's history goes
                                      // stale even where it reprojects right (docs/DECISIONS.md,
-                                     // 2026-12-18); 0: off; [0, 100]
+                                     // 2026-12-18); 0: off; [0, 100]. 8: 1-20 tried on the
+                                     // Cornell box and 2-8 on the hall
   float blurHistoryScale = 0.0f;     // blur strength 1 / sqrt(1 + frames * this) of the history's
                                      // frame count (its off-centre weights); 0: the full blur at
                                      // every age (the default: the article's filter keeps it);
-                                     // the accumulate preset uses 1; [0, 10]
-  float blurMinStrength = 0.25f;     // the least blur strength that scale leaves; [0, 1]
+                                     // the accumulate preset uses 1 (0.25-2 tried on the hall
+                                     // and close-pass); [0, 10]
+  float blurMinStrength = 0.25f;     // the least blur strength that scale leaves; [0, 1]. 0.25:
+                                     // 0 to 0.5 tried on the hall and close-pass (0.5: closer to
+                                     // the truth by 2%, further from the reference by 12%)
 
   // --- Bilateral blur (SAO) ---
   bool blur = true;                // separable depth-aware blur of the output

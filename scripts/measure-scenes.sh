@@ -12,7 +12,7 @@
 # "--size 640x360 --frames 64 --truth-every 16" for both: every scene at one size).
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
-  sed -n 2,10p "$0" | sed 's/^# \{0,1\}//'
+  sed -n 2,12p "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -278,8 +278,7 @@ class ContextImpl final : public Context {
     slotFrame_[slot] = camera.frameIndex;
     slotSequence_[slot] = recorded_;
     slotPending_[slot] = true;
-    const int cur = static_cast<int>(recorded_ % 2);
-    const int prev = 1 - cur;
+    const int cur = static_cast<int>(recorded_ % 2);  // this frame's CSZ and history; 1 - cur: the last's
 
     if (needsInit_) {
       initLayouts(cmd);
@@ -321,9 +320,32 @@ class ContextImpl final : public Context {
       computeBarrier(cmd);
     }
     stamp(cmd, slot, 2);
-    // 3. AO taps; with accumulation on, 3+4: the reprojection and similarity blend in the same
-    //    dispatch (ao.comp, TSAO_FUSED_TEMPORAL). The raw AO and the terms are written only for
-    //    callers that ask for the debug images (or, without accumulation, as the blur's input).
+    recordAoAndTemporal(cmd, settings, images, slot, cur);
+    recordBlur(cmd, settings, images, cur);
+    // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                  VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
+    stamp(cmd, slot, 5);
+
+    haveHistory_ = settings.temporal;  // without accumulation no history was written
+    lastFrameIndex_ = camera.frameIndex;
+    pixels_[slot] = static_cast<double>(width_) * height_;
+    ++recorded_;
+    lastCur_ = cur;
+    return {};
+  }
+
+  // 3. AO taps; with accumulation on, 3+4: the reprojection and the blend, fused into the AO
+  //    dispatch for the article's filter (ao.comp, TSAO_FUSED_TEMPORAL) or, for the
+  //    accumulating filter, in a dispatch of its own (temporal.comp). The raw AO and the terms
+  //    are written only for callers that ask for the debug images (or when the blur or the
+  //    temporal pass reads the raw AO).
+  void recordAoAndTemporal(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, std::uint32_t slot,
+                           int cur) {
+    const int prev = 1 - cur;
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
     const std::uint32_t writeDebug = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
     const std::uint32_t push[2] = {slot, writeDebug};
     const Resource normals =
@@ -358,8 +380,11 @@ class ContextImpl final : public Context {
       stamp(cmd, slot, 3);  // the article's temporal step has no time of its own: it is part of the AO dispatch
     }
     stamp(cmd, slot, 4);
-    // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
-    //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
+  }
+
+  // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
+  //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
+  void recordBlur(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, int cur) {
     const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;
     const bool r16 = images.output.format == VK_FORMAT_R16_SFLOAT;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
@@ -387,18 +412,6 @@ class ContextImpl final : public Context {
           {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view), storage(history_[cur].view)},
           &radius, sizeof radius);
     }
-    // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                  VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
-    stamp(cmd, slot, 5);
-
-    haveHistory_ = settings.temporal;  // without accumulation no history was written
-    lastFrameIndex_ = camera.frameIndex;
-    pixels_[slot] = static_cast<double>(width_) * height_;
-    ++recorded_;
-    lastCur_ = cur;
-    return {};
   }
 
   bool latestTimes(GpuFrameTimes& out) override {

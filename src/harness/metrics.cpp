@@ -100,49 +100,50 @@ Reprojector::Reprojector(const MetricFrame& now, const MetricFrame& past) : now_
   }
 }
 
-std::int32_t Reprojector::locate(std::size_t pixel) const {
+bool Reprojector::seenInPast(std::size_t pixel, Seen& out) const {
   if (now_.viewDepth[pixel] <= 0.0f) {
-    return -1;
+    return false;
   }
   const std::uint16_t object = now_.object[pixel];
   if (object >= pastFromNow_.size()) {
-    return -1;
+    return false;
   }
   const glm::vec4 p = pastFromNow_[object] * glm::vec4(now_.position[pixel], 1.0f);
   const glm::vec4 clip = past_.viewProjection * p;
   if (clip.w <= 0.0f) {
-    return -1;
+    return false;
   }
-  const float u = (clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.width);
-  const float v = (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.height);
-  if (!(u >= 0.0f && v >= 0.0f && u < static_cast<float>(past_.width) && v < static_cast<float>(past_.height))) {
-    return -1;
-  }
-  const auto q = static_cast<std::size_t>(static_cast<int>(v)) * static_cast<std::size_t>(past_.width) +
-                 static_cast<std::size_t>(static_cast<int>(u));
-  const float expected = -(past_.view * p).z;
+  out.u = (clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.width);
+  out.v = (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.height);
+  out.expected = -(past_.view * p).z;
+  return true;
+}
+
+bool Reprojector::sameSurface(std::size_t q, std::uint16_t object, float expected) const {
   const float seen = past_.viewDepth[q];
-  if (seen <= 0.0f || past_.object[q] != object || std::abs(seen - expected) > 0.02f * expected) {
+  return seen > 0.0f && past_.object[q] == object && std::abs(seen - expected) <= 0.02f * expected;
+}
+
+std::int32_t Reprojector::locate(std::size_t pixel) const {
+  Seen s;
+  if (!seenInPast(pixel, s)) {
     return -1;
   }
-  return static_cast<std::int32_t>(q);
+  if (!(s.u >= 0.0f && s.v >= 0.0f && s.u < static_cast<float>(past_.width) && s.v < static_cast<float>(past_.height))) {
+    return -1;
+  }
+  const auto q = static_cast<std::size_t>(static_cast<int>(s.v)) * static_cast<std::size_t>(past_.width) +
+                 static_cast<std::size_t>(static_cast<int>(s.u));
+  return sameSurface(q, now_.object[pixel], s.expected) ? static_cast<std::int32_t>(q) : -1;
 }
 
 bool Reprojector::footprint(std::size_t pixel, std::int32_t (&q)[4], float (&w)[4]) const {
-  if (now_.viewDepth[pixel] <= 0.0f) {
+  Seen s;
+  if (!seenInPast(pixel, s)) {
     return false;
   }
-  const std::uint16_t object = now_.object[pixel];
-  if (object >= pastFromNow_.size()) {
-    return false;
-  }
-  const glm::vec4 p = pastFromNow_[object] * glm::vec4(now_.position[pixel], 1.0f);
-  const glm::vec4 clip = past_.viewProjection * p;
-  if (clip.w <= 0.0f) {
-    return false;
-  }
-  const float u = (clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.width) - 0.5f;
-  const float v = (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(past_.height) - 0.5f;
+  const float u = s.u - 0.5f;  // bilinear: from pixel centres
+  const float v = s.v - 0.5f;
   const float x0 = std::floor(u);
   const float y0 = std::floor(v);
   if (!(x0 >= 0.0f && y0 >= 0.0f && x0 + 1.0f < static_cast<float>(past_.width) &&
@@ -151,14 +152,12 @@ bool Reprojector::footprint(std::size_t pixel, std::int32_t (&q)[4], float (&w)[
   }
   const float tx = u - x0;
   const float ty = v - y0;
-  const float expected = -(past_.view * p).z;
   const auto base = static_cast<std::size_t>(y0) * static_cast<std::size_t>(past_.width) + static_cast<std::size_t>(x0);
   const std::size_t at[4] = {base, base + 1, base + static_cast<std::size_t>(past_.width),
                              base + static_cast<std::size_t>(past_.width) + 1};
   const float weight[4] = {(1.0f - tx) * (1.0f - ty), tx * (1.0f - ty), (1.0f - tx) * ty, tx * ty};
   for (int k = 0; k < 4; ++k) {
-    const float seen = past_.viewDepth[at[k]];
-    if (seen <= 0.0f || past_.object[at[k]] != object || std::abs(seen - expected) > 0.02f * expected) {
+    if (!sameSurface(at[k], now_.object[pixel], s.expected)) {
       return false;
     }
     q[k] = static_cast<std::int32_t>(at[k]);
@@ -312,20 +311,21 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
   return m;
 }
 
-std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
-                                      const std::vector<std::int32_t>& previous) {
+namespace {
+
+// The mean of value(i) over the pixels i where valid(i); no value when there are none.
+template <class Valid, class Value>
+std::optional<double> meanWhere(std::size_t n, Valid valid, Value value) {
   double sum = 0.0;
   std::size_t count = 0;
-  for (std::size_t i = 0; i < previous.size(); ++i) {
-    if (previous[i] >= 0) {
-      sum += std::abs(static_cast<double>(ref.pixels[i]) - prevRef.pixels[static_cast<std::size_t>(previous[i])]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (valid(i)) {
+      sum += value(i);
       ++count;
     }
   }
   return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
 }
-
-namespace {
 
 double resampled(const Image& im, const PreviousFootprint& fp) {
   return static_cast<double>(fp.w[0]) * im.pixels[static_cast<std::size_t>(fp.q[0])] +
@@ -337,51 +337,42 @@ double resampled(const Image& im, const PreviousFootprint& fp) {
 }  // namespace
 
 std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
+                                      const std::vector<std::int32_t>& previous) {
+  return meanWhere(
+      previous.size(), [&](std::size_t i) { return previous[i] >= 0; },
+      [&](std::size_t i) {
+        return std::abs(static_cast<double>(ref.pixels[i]) - prevRef.pixels[static_cast<std::size_t>(previous[i])]);
+      });
+}
+
+std::optional<double> referenceChange(const Image& ref, const Image& prevRef,
                                       const std::vector<PreviousFootprint>& previous) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < previous.size(); ++i) {
-    if (previous[i].q[0] >= 0) {
-      sum += std::abs(static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i]));
-      ++count;
-    }
-  }
-  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+  return meanWhere(
+      previous.size(), [&](std::size_t i) { return previous[i].q[0] >= 0; },
+      [&](std::size_t i) { return std::abs(static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i])); });
 }
 
 std::optional<double> flickerResampled(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
                                        const std::vector<PreviousFootprint>& previous) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < previous.size(); ++i) {
-    if (previous[i].q[0] >= 0) {
-      const double change = static_cast<double>(ao.pixels[i]) - resampled(prevAo, previous[i]);
-      const double trueChange = static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i]);
-      sum += std::abs(change - trueChange);
-      ++count;
-    }
-  }
-  return count == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(count));
+  return meanWhere(
+      previous.size(), [&](std::size_t i) { return previous[i].q[0] >= 0; },
+      [&](std::size_t i) {
+        const double change = static_cast<double>(ao.pixels[i]) - resampled(prevAo, previous[i]);
+        const double trueChange = static_cast<double>(ref.pixels[i]) - resampled(prevRef, previous[i]);
+        return std::abs(change - trueChange);
+      });
 }
 
 std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
                               const std::vector<std::int32_t>& previous) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < previous.size(); ++i) {
-    if (previous[i] < 0) {
-      continue;
-    }
-    const auto q = static_cast<std::size_t>(previous[i]);
-    const double change = static_cast<double>(ao.pixels[i]) - prevAo.pixels[q];
-    const double trueChange = static_cast<double>(ref.pixels[i]) - prevRef.pixels[q];
-    sum += std::abs(change - trueChange);
-    ++count;
-  }
-  if (count == 0) {
-    return std::nullopt;
-  }
-  return sum / static_cast<double>(count);
+  return meanWhere(
+      previous.size(), [&](std::size_t i) { return previous[i] >= 0; },
+      [&](std::size_t i) {
+        const auto q = static_cast<std::size_t>(previous[i]);
+        const double change = static_cast<double>(ao.pixels[i]) - prevAo.pixels[q];
+        const double trueChange = static_cast<double>(ref.pixels[i]) - prevRef.pixels[q];
+        return std::abs(change - trueChange);
+      });
 }
 
 void ConvergenceCurve::startShot() {

@@ -82,6 +82,17 @@ class Reprojector {
   bool footprint(std::size_t pixel, std::int32_t (&q)[4], float (&w)[4]) const;
 
  private:
+  // Where `past` saw the surface at `pixel` of `now`: its position in pixels (centres at +0.5)
+  // and its expected camera distance there. False for background, an unknown object, or a
+  // point behind the past camera.
+  struct Seen {
+    float u = 0.0f;
+    float v = 0.0f;
+    float expected = 0.0f;
+  };
+  bool seenInPast(std::size_t pixel, Seen& out) const;
+  // Whether pixel q of `past` shows the same object at the expected distance (2%).
+  bool sameSurface(std::size_t q, std::uint16_t object, float expected) const;
   const MetricFrame& now_;
   const MetricFrame& past_;
   std::vector<glm::mat4> pastFromNow_;  // per object id: world now -> world then

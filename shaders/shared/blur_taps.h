@@ -31,13 +31,16 @@ TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int
   return o;
 }
 
+// The frames of the centre's history, which set its blur strength. Read only when they do
+// (blurHistoryScale > 0): the article's default path then reads nothing more than before.
+TSAO_FN float tsao_blurCentreFrames(ivec2 pixel, TSAO_IN(TsaoConstants) k) {
+  return k.accumBlur.x > 0.0f ? tsao_loadBlurFrames(pixel) : 0.0f;
+}
+
 // radius: taps on each side (k.blurParams.w; 0 copies the centre).
 TSAO_FN float tsao_blurAxis(ivec2 pixel, ivec2 axis, int radius, float centreAo, float centreZ,
                             TSAO_IN(TsaoConstants) k) {
-  // The history's length is read only when it sets the strength (blurHistoryScale > 0): the
-  // article's default path then reads nothing more than before.
-  float centreFrames = k.accumBlur.x > 0.0f ? tsao_loadBlurFrames(pixel) : 0.0f;
-  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, centreFrames, k);
+  TsaoBlurState s = tsao_blurBegin(centreAo, centreZ, tsao_blurCentreFrames(pixel, k), k);
   for (int r = -radius; r <= radius; ++r) {
     if (r != 0) {
       s = tsao_blurTap(s, pixel, axis, r, tsao_blurGauss(r, k), k);

@@ -365,7 +365,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
       kernel.csz = csz.pixels.data();
-      kernel.frames = frames != nullptr && k.accumBlur.x > 0.0f ? frames->pixels.data() : nullptr;
+      kernel.frames = frames != nullptr ? frames->pixels.data() : nullptr;
       kernel.width = w;
       // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.
       thread_local std::vector<float> rows[4];
@@ -379,7 +379,7 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const
       for (int x = 0; x < w; ++x) {
         const vec2 centre = kernel.tsao_loadBlurTap(ivec2(x, y));
         const shader::TsaoBlurState s =
-            shader::tsao_blurBegin(centre.x, centre.y, kernel.tsao_loadBlurFrames(ivec2(x, y)), k);
+            shader::tsao_blurBegin(centre.x, centre.y, kernel.tsao_blurCentreFrames(ivec2(x, y), k), k);
         key[x] = s.key;
         sum[x] = s.sum;
         total[x] = s.total;

@@ -118,12 +118,18 @@ TEST(Gtao, TemporalAccumulationConvergesToTheConvergedEstimate) {
   EXPECT_LT(accumulated, 0.35 * firstRaw);
 }
 
-// The harness computes SAO's reference once at intensity 1 and derives every configuration's
-// from it: that must equal computing each directly, including where the clamp at 0 bites.
-TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
+// Frame 0 of the corner scene at 160x90: where the reference tests compute their references.
+harness::GBuffer cornerFrame() {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
   harness::GBuffer gb;
   source.render(0, 160, 90, gb);
+  return gb;
+}
+
+// The harness computes SAO's reference once at intensity 1 and derives every configuration's
+// from it: that must equal computing each directly, including where the clamp at 0 bites.
+TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
+  const harness::GBuffer gb = cornerFrame();
   Settings one;
   one.intensity = 1.0f;
   Image clampedOne;
@@ -153,9 +159,7 @@ TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
 // obscurance passes 1, and a comparison that listed it first scored every configuration against
 // that (48-tap SAO: 0.0404 instead of 0.0175 on the hall; docs/DECISIONS.md).
 TEST(Reference, UnclampedValueDoesNotDependOnTemporalAccumulation) {
-  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  source.render(0, 160, 90, gb);
+  const harness::GBuffer gb = cornerFrame();
   Settings accumulating;
   accumulating.intensity = 1.0f;
   Settings still = accumulating;

@@ -40,13 +40,15 @@ if(TSAO_VULKAN)
   gtest_discover_tests(tsao_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
 
   # The window under a virtual X display (xvfb-run, from Debian's xvfb; scripts/setup.sh).
+  # -noreset: by default Xvfb resets when its last client disconnects, and a window opened
+  # during that reset (the second test, after the first closed its window) cannot connect.
   find_program(XVFB_RUN xvfb-run)
   if(TSAO_WINDOW AND XVFB_RUN)
     add_executable(tsao_window_tests test_window.cpp)
     target_link_libraries(tsao_window_tests PRIVATE tsao_viewer GTest::gtest_main stb)
     target_compile_options(tsao_window_tests PRIVATE ${TSAO_WARNINGS})
     add_test(NAME Window.UnderXvfb
-             COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:tsao_window_tests>)
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24 -noreset" $<TARGET_FILE:tsao_window_tests>)
     set_tests_properties(Window.UnderXvfb PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
   endif()
 endif()

@@ -570,7 +570,10 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   Impl& m = *win->impl_;
   m.options = options;
   if (!glfwInit()) {
-    return Status::error("GLFW: cannot open the display (is DISPLAY set? use --headless without one)");
+    const char* why = nullptr;
+    glfwGetError(&why);
+    return Status::error(fmt::format("GLFW: cannot open the display ({}; is DISPLAY set? use --headless without one)",
+                                     why != nullptr ? why : "no reason given"));
   }
   m.glfwStarted = true;
   if (!glfwVulkanSupported()) {

@@ -60,7 +60,9 @@ struct Image {
   float at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x]; }
 };
 
-// Everything one frame produced. Debug views are in [0, 1] unless stated.
+// Everything one frame produced. Debug views are in [0, 1] unless stated. The output has the
+// inputs' size; the debug views have the size the pipeline ran at: at resolution = half,
+// ceil(w / 2) x ceil(h / 2).
 struct CpuFrameResult {
   Image ao;                  // the output: visibility, 1 = unoccluded
   Image rawAo;               // this frame's AO before temporal accumulation and blur

@@ -82,6 +82,21 @@ enum class TemporalFilter : int {
                    // anti-lag and the dangerous-samples term; the blur steps back as it grows
 };
 
+// The resolution the AO and its temporal filter run at (shaders/shared/resolution.h). The
+// inputs and the output stay the caller's full-resolution images.
+enum class Resolution : int {
+  Full = 0,
+  Half = 1,  // ceil(w / 2) x ceil(h / 2): one depth of each 2x2 block kept (downsampleDepth),
+             // the AO upsampled to the output by a bilateral filter on depth
+};
+
+// Which depth of each 2x2 block the half-resolution pass keeps (with its motion, normal and mask).
+enum class DownsampleDepth : int {
+  Nearest = 0,       // the block's nearest surface: thin foreground objects survive
+  Farthest = 1,      // the farthest
+  Checkerboard = 2,  // nearest and farthest in a checkerboard of blocks (as some engines do)
+};
+
 // Every setting of the effect. Each field: meaning; unit; range; default. Settings are
 // validated on every frame (validate()); `tsao run --set NAME=VALUE` uses the same names.
 struct Settings {
@@ -94,6 +109,11 @@ struct Settings {
                                    // toward the radius; [0.01, 1]. Near the ray-traced truth's
                                    // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
                                    // corner scene (docs/DECISIONS.md, "GTAO")
+
+  // --- Resolution ---
+  Resolution resolution = Resolution::Full;
+  DownsampleDepth downsampleDepth = DownsampleDepth::Nearest;  // measured: docs/DECISIONS.md,
+                                   // "Half resolution"
 
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
@@ -241,6 +261,7 @@ struct PassTimes {
   double ao = 0;
   double temporal = 0;
   double blur = 0;
+  double resample = 0;  // half resolution: the downsample and the upsample (0 at full)
   double total = 0;
 
   PassTimes& operator+=(const PassTimes& o) {
@@ -250,12 +271,13 @@ struct PassTimes {
     ao += o.ao;
     temporal += o.temporal;
     blur += o.blur;
+    resample += o.resample;
     total += o.total;
     return *this;
   }
   // The mean of `n` accumulated frames.
   PassTimes operator/(double n) const {
-    return {validate / n, csz / n, mips / n, ao / n, temporal / n, blur / n, total / n};
+    return {validate / n, csz / n, mips / n, ao / n, temporal / n, blur / n, resample / n, total / n};
   }
 };
 

@@ -80,7 +80,8 @@ struct FrameImages {
   // STORAGE; layout GENERAL on entry and exit. Written, never read.
   ImageRef output;
   // Optional, for debugging: the similarity terms (depth, velocity, samples, combined):
-  // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL. Not written when temporal is off.
+  // R16G16B16A16_SFLOAT; usage STORAGE; layout GENERAL. Not written when temporal is off. At
+  // half resolution it has the half frame's size, ceil(width / 2) x ceil(height / 2).
   // Giving it also makes the frame write the raw AO (rawAoImage), 16 B a pixel more.
   ImageRef terms;
 };
@@ -88,8 +89,9 @@ struct FrameImages {
 // GPU time of each pass of one recorded frame (timestamps) and the taps it took.
 struct GpuFrameTimes {
   std::uint64_t frameIndex = 0;
-  PassTimes passes;         // milliseconds; validate is 0, and temporal is 0 because the
-                            // temporal step runs inside the AO dispatch (counted in ao)
+  PassTimes passes;         // milliseconds; validate is 0, and for the article's filter temporal
+                            // is 0 because its step runs inside the AO dispatch (counted in ao);
+                            // resample: the downsample and upsample at half resolution
   double tapsPerPixel = 0;  // counted by the AO pass
 };
 
@@ -97,9 +99,14 @@ class Context {
  public:
   virtual ~Context() = default;
 
-  // (Re)creates the internal images for a new frame size; the next frame starts without
-  // history. Must not be called while a recorded frame is pending on the GPU.
-  virtual Status resize(std::uint32_t width, std::uint32_t height) = 0;
+  // (Re)creates the internal images for a new frame size and the resolution the effect runs at
+  // (Settings::resolution; at half, the internal images are ceil(width / 2) x ceil(height / 2)
+  // and five more hold the downsampled inputs and the AO before the upsample); the next frame
+  // starts without history. record() refuses settings whose resolution differs: changing it
+  // means calling resize() again, since record never allocates. Must not be called while a
+  // recorded frame is pending on the GPU.
+  virtual Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution) = 0;
+  Status resize(std::uint32_t width, std::uint32_t height) { return resize(width, height, Resolution::Full); }
 
   // Records one frame into `cmd` (in the recording state, outside a render pass, of the
   // queue family given at creation). On failure nothing is recorded.
@@ -114,7 +121,7 @@ class Context {
   // Internal images, for tests and debugging: this frame's raw AO (RGBA16F: accumulation
   // input, moving taps, mean mip, clamped AO; written only on frames that give `terms` or run
   // with temporal off) and CSZ level 0 (R32F), in layout GENERAL after the recorded frame has
-  // executed.
+  // executed. Both have the pipeline's size (at half resolution, the half frame's).
   virtual VkImage rawAoImage() const = 0;
   virtual VkImage cszImage() const = 0;
   // Device memory the context holds now (every image and buffer it allocated, as the driver

@@ -69,7 +69,8 @@ struct TsaoConstants {
   vec4 blurGauss[3];
   // x: width, y: height, z: mip levels in the chain (level 0 included), w: unused
   ivec4 size;
-  // x: TSAO_OPT_* bits, y..w: unused
+  // x: TSAO_OPT_* bits; y: the half-resolution downsample's choice (TSAO_DOWNSAMPLE_*,
+  // resolution.h); zw: at half resolution the full frame's size, else 0
   ivec4 options;
   // Where each CSZ level sits in the Vulkan backend's one-image atlas: level 2i at
   // mipOrigin[i].xy, level 2i+1 at mipOrigin[i].zw (level 0 at the origin, the others in a

@@ -59,6 +59,24 @@ glm::ivec2 atlasLayout(int width, int height, glm::ivec2* origins) {
   return glm::ivec2(width + mipExtent(width, 1), std::max(height, y));
 }
 
+FrameCamera halfResolutionCamera(const FrameCamera& camera, int fullWidth, int fullHeight) {
+  // The half frame's UV is the full frame's divided by s = 2 ceil(w/2) / w, so its NDC x is
+  // (x + 1) / s - 1: clip x' = x / s + (1 / s - 1) w_clip, for every column of the matrix.
+  const float sx = 2.0f * static_cast<float>(halfExtent(fullWidth)) / static_cast<float>(fullWidth);
+  const float sy = 2.0f * static_cast<float>(halfExtent(fullHeight)) / static_cast<float>(fullHeight);
+  auto scaled = [&](glm::mat4 p) {
+    for (int c = 0; c < 4; ++c) {
+      p[c][0] = p[c][0] / sx + (1.0f / sx - 1.0f) * p[c][3];
+      p[c][1] = p[c][1] / sy + (1.0f / sy - 1.0f) * p[c][3];
+    }
+    return p;
+  };
+  FrameCamera half = camera;
+  half.projection = scaled(camera.projection);
+  half.prevProjection = scaled(camera.prevProjection);
+  return half;
+}
+
 Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
   if (Status st = s.validate(); !st) {
     return st;
@@ -161,7 +179,7 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
   o |= s.cubicHistory ? shader::TSAO_OPT_CUBIC_HISTORY : 0;
   o |= s.temporalFilter == TemporalFilter::Accumulate ? shader::TSAO_OPT_ACCUMULATE : 0;
-  k.options = glm::ivec4(o, 0, 0, 0);
+  k.options = glm::ivec4(o, static_cast<int>(s.downsampleDepth), shape.fullWidth, shape.fullHeight);
 
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.
   const float falloffRange = s.gtaoFalloff * r;

@@ -16,7 +16,18 @@ struct FrameShape {
   bool normalsGiven = false;
   bool maskGiven = false;
   bool historyValid = false;  // history exists, matches the size, and no reset this frame
+  // At half resolution: the caller's frame size (width and height above are the half frame's).
+  int fullWidth = 0;
+  int fullHeight = 0;
 };
+
+// The half-resolution frame of a full-resolution side: ceil(full / 2).
+inline int halfExtent(int full) { return (full + 1) / 2; }
+
+// The camera the half-resolution frame runs with (shaders/shared/resolution.h): both
+// projections scaled so that half texel i's centre is the full frame's point between pixels 2i
+// and 2i + 1, which for an odd side differs from scaling by 2.
+FrameCamera halfResolutionCamera(const FrameCamera& camera, int fullWidth, int fullHeight);
 
 // Checks that a projection matrix is a finite perspective matrix (names it in the message).
 Status checkProjection(const glm::mat4& m, std::string_view what);

@@ -8,6 +8,7 @@
 #include "core/frame_constants.h"
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
+#include "shared/resolution.h"
 #include "tsao/cpu.h"
 
 namespace tsao {
@@ -38,13 +39,32 @@ struct CpuEffect::Impl {
   Image historyZ;
   bool haveHistory = false;
   std::uint64_t lastFrameIndex = 0;
+  // Half resolution: the kept child of each 2x2 block of the caller's inputs, and the AO before
+  // the upsample (at full resolution the pipeline writes result.ao and these stay empty).
+  std::vector<float> halfDepth;
+  std::vector<glm::vec2> halfMotion;
+  std::vector<glm::vec3> halfNormals;
+  std::vector<std::uint8_t> halfMask;
+  Image pipelineAo;
+  bool lastHalf = false;  // the history's resolution, and the frame it was computed for
+  int lastInputWidth = 0;
+  int lastInputHeight = 0;
 
-  // Every image of the frame's size: the result's, the intermediates and the history. The
-  // history exists at every size (zeros until a frame is stored): the temporal step reads it
-  // unconditionally and selects, so it must be addressable even when not valid.
-  std::array<Image*, 17> fullSizeImages() {
-    return {&result.ao,
-            &result.rawAo,
+  void releaseHalfInputs() {
+    if (!halfDepth.empty()) {
+      halfDepth = {};
+      halfMotion = {};
+      halfNormals = {};
+      halfMask = {};
+    }
+  }
+
+  // Every image of the pipeline's size (the frame's, or the half frame's): the result's debug
+  // images, the intermediates and the history. The history exists at every size (zeros until a
+  // frame is stored): the temporal step reads it unconditionally and selects, so it must be
+  // addressable even when not valid.
+  std::array<Image*, 16> pipelineImages() {
+    return {&result.rawAo,
             &result.depthSimilarity,
             &result.velocitySimilarity,
             &result.samplesSimilarity,
@@ -63,7 +83,7 @@ struct CpuEffect::Impl {
   }
 
   void allocate(int w, int h, int mipLevels) {
-    for (Image* im : fullSizeImages()) {
+    for (Image* im : pipelineImages()) {
       if (im->width != w || im->height != h) {
         im->resize(w, h);
       }
@@ -137,8 +157,65 @@ struct CpuEffect::Impl {
     }
   }
 
+  // Half resolution, before the pipeline: the kept child of each block (tsao_downsampleChild)
+  // with its motion (in half-frame UV units), normal and mask; `half` views them.
+  void downsample(const CpuFrameInputs& in, const TsaoConstants& k, CpuFrameInputs& half) {
+    const auto n = static_cast<std::size_t>(k.size.x) * static_cast<std::size_t>(k.size.y);
+    halfDepth.resize(n);
+    halfMotion.resize(n);
+    halfNormals.resize(in.normals.empty() ? 0 : n);
+    halfMask.resize(in.movingMask.empty() ? 0 : n);
+    cpu::parallelRows(k.size.y, [&](int y) {
+      for (int x = 0; x < k.size.x; ++x) {
+        const ivec2 h(x, y);
+        ivec2 t[4];
+        for (int c = 0; c < 4; ++c) {
+          t[c] = shader::tsao_blockTexel(h, c, k);
+        }
+        const shader::vec4 d(in.depth.at(t[0].x, t[0].y), in.depth.at(t[1].x, t[1].y), in.depth.at(t[2].x, t[2].y),
+                             in.depth.at(t[3].x, t[3].y));
+        const ivec2 p = t[shader::tsao_downsampleChild(d, h, k)];
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x) + x;
+        halfDepth[i] = in.depth.at(p.x, p.y);
+        halfMotion[i] = shader::tsao_halfMotion(in.motion.at(p.x, p.y), k);
+        if (!halfNormals.empty()) {
+          halfNormals[i] = in.normals.at(p.x, p.y);
+        }
+        if (!halfMask.empty()) {
+          halfMask[i] = in.movingMask.at(p.x, p.y);
+        }
+      }
+    });
+    half = in;
+    half.depth = {halfDepth.data(), k.size.x, k.size.y, 0};
+    half.motion = {halfMotion.data(), k.size.x, k.size.y, 0};
+    half.normals = halfNormals.empty() ? ImageView<glm::vec3>{} : ImageView<glm::vec3>{halfNormals.data(), k.size.x, k.size.y, 0};
+    half.movingMask =
+        halfMask.empty() ? ImageView<std::uint8_t>{} : ImageView<std::uint8_t>{halfMask.data(), k.size.x, k.size.y, 0};
+  }
+
+  // Half resolution, after the pipeline: pipelineAo to the caller's frame (tsao_upsampleAo), on the
+  // camera distances of the full-resolution depth and of the kept children (CSZ level 0).
+  void upsample(const CpuFrameInputs& in, const TsaoConstants& k, Image& out) {
+    const Image& csz = levels[0];
+    cpu::parallelRows(out.height, [&](int y) {
+      for (int x = 0; x < out.width; ++x) {
+        const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(x, y));
+        shader::vec4 z;
+        shader::vec4 ao;
+        for (int c = 0; c < 4; ++c) {
+          const ivec2 q = shader::tsao_upsampleTexel(tap, c, k);
+          z[c] = shader::tsao_cszDistance(csz.at(q.x, q.y));
+          ao[c] = pipelineAo.at(q.x, q.y);
+        }
+        const float zFull = shader::tsao_cameraDistance(in.depth.at(x, y), k.cszInfo);
+        out.at(x, y) = shader::tsao_upsampleAo(zFull, z, ao, tap.f);
+      }
+    });
+  }
+
   void storeHistory(const Settings& s) {
-    const Image& ao = s.blurHistory ? result.ao : accumulated;
+    const Image& ao = s.blurHistory ? (s.resolution == Resolution::Half ? pipelineAo : result.ao) : accumulated;
     historyAo = ao;
     historySamples = result.samplesSimilarity;
     historyCount = count;
@@ -161,12 +238,15 @@ const CpuFrameResult& CpuEffect::result() const { return impl_->result; }
 std::uint64_t CpuEffect::memoryBytes() const {
   Impl& m = *impl_;
   std::uint64_t total = 0;
-  for (const Image* im : m.fullSizeImages()) {
+  for (const Image* im : m.pipelineImages()) {
     total += im->pixels.capacity() * sizeof(float);
   }
   for (const Image& level : m.levels) {
     total += level.pixels.capacity() * sizeof(float);
   }
+  total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
+  total += m.halfDepth.capacity() * sizeof(float) + m.halfMotion.capacity() * sizeof(glm::vec2) +
+           m.halfNormals.capacity() * sizeof(glm::vec3) + m.halfMask.capacity();
   return total;
 }
 
@@ -178,31 +258,60 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   if (Status st = cpu::validateInputs(in); !st) {
     return st;
   }
-  const int w = in.depth.width;
-  const int h = in.depth.height;
-  const bool sizeMatches = m.historyAo.width == w && m.historyAo.height == h;
   if (m.haveHistory && !in.camera.resetHistory && in.camera.frameIndex != m.lastFrameIndex + 1) {
     return Status::error(
         fmt::format("frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
                     in.camera.frameIndex, m.lastFrameIndex));
   }
+  // The pipeline's frame: the caller's, or at half resolution ceil(w/2) x ceil(h/2) with the
+  // camera scaled to it (shaders/shared/resolution.h).
+  const bool half = settings.resolution == Resolution::Half;
+  const int w = half ? halfExtent(in.depth.width) : in.depth.width;
+  const int h = half ? halfExtent(in.depth.height) : in.depth.height;
+  const bool sizeMatches = m.historyAo.width == w && m.historyAo.height == h;
   FrameShape shape;
   shape.width = w;
   shape.height = h;
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
-  shape.historyValid = m.haveHistory && sizeMatches && !in.camera.resetHistory;
+  shape.historyValid = m.haveHistory && sizeMatches && !in.camera.resetHistory && half == m.lastHalf &&
+                       in.depth.width == m.lastInputWidth && in.depth.height == m.lastInputHeight;
+  if (half) {
+    shape.fullWidth = in.depth.width;
+    shape.fullHeight = in.depth.height;
+  }
   TsaoConstants k{};
-  if (Status st = deriveConstants(settings, in.camera, shape, k); !st) {
+  if (Status st = deriveConstants(settings,
+                                  half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera,
+                                  shape, k);
+      !st) {
     return st;
   }
   m.allocate(w, h, k.size.z);
   CpuFrameResult& r = m.result;
+  Image& pipelineOut = half ? m.pipelineAo : r.ao;
+  for (Image* im : {&r.ao, &m.pipelineAo}) {
+    const int iw = im == &pipelineOut ? w : (half ? in.depth.width : 0);
+    const int ih = im == &pipelineOut ? h : (half ? in.depth.height : 0);
+    if (im->width != iw || im->height != ih) {
+      im->resize(iw, ih);
+    }
+  }
   r.times = {};
   r.times.validate = msSince(t0);
 
   auto t = Clock::now();
-  cpu::buildCsz(in, k, m.levels[0], r.moving);
+  CpuFrameInputs halfInputs;
+  if (half) {
+    m.downsample(in, k, halfInputs);
+  } else {
+    m.releaseHalfInputs();
+  }
+  const CpuFrameInputs& src = half ? halfInputs : in;
+  r.times.resample = msSince(t);
+
+  t = Clock::now();
+  cpu::buildCsz(src, k, m.levels[0], r.moving);
   r.times.csz = msSince(t);
 
   t = Clock::now();
@@ -211,29 +320,38 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   t = Clock::now();
   const cpu::AoImages images{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel};
-  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(in, k, m.levels, nullptr, images)
-                                                            : cpu::computeAo(in, k, m.levels, nullptr, images);
+  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(src, k, m.levels, nullptr, images)
+                                                            : cpu::computeAo(src, k, m.levels, nullptr, images);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
   t = Clock::now();
-  m.temporalPass(in, k);
+  m.temporalPass(src, k);
   r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
   r.times.temporal = msSince(t);
 
   t = Clock::now();
   if (settings.blur) {
-    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.blurTmp, r.ao);
+    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.blurTmp, pipelineOut);
   } else {
-    r.ao.pixels = m.accumulated.pixels;
+    pipelineOut.pixels = m.accumulated.pixels;
   }
-  for (float& v : r.ao.pixels) {
+  for (float& v : pipelineOut.pixels) {
     v = shader::tsao_outputValue(v, k);
   }
   r.times.blur = msSince(t);
 
+  if (half) {
+    t = Clock::now();
+    m.upsample(in, k, r.ao);
+    r.times.resample += msSince(t);
+  }
+
   m.storeHistory(settings);
   m.lastFrameIndex = in.camera.frameIndex;
+  m.lastHalf = half;
+  m.lastInputWidth = in.depth.width;
+  m.lastInputHeight = in.depth.height;
   r.times.total = msSince(t0);
   return {};
 }

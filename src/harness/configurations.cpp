@@ -184,6 +184,31 @@ nlohmann::json settingsJson(const Settings& settings) {
   return j;
 }
 
+namespace {
+
+// At half resolution the debug images have the half frame's size: each pixel of the frame
+// takes its block's texel, so that metrics and debug views line up with the output.
+void debugImagesToFrameSize(CpuFrameResult& r) {
+  const int w = r.ao.width;
+  const int h = r.ao.height;
+  for (Image* im : {&r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity, &r.similarity,
+                    &r.moving, &r.movingTaps, &r.mipLevel}) {
+    if ((im->width == w && im->height == h) || im->pixels.empty()) {
+      continue;
+    }
+    Image full;
+    full.resize(w, h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        full.at(x, y) = im->at(std::min(x / 2, im->width - 1), std::min(y / 2, im->height - 1));
+      }
+    }
+    *im = std::move(full);
+  }
+}
+
+}  // namespace
+
 struct ConfigEffect::Impl {
   BackendOptions options;
   Settings settings;
@@ -220,7 +245,8 @@ ConfigEffect::ConfigEffect() : impl_(std::make_unique<Impl>()) {}
 ConfigEffect::~ConfigEffect() = default;
 
 const CpuFrameResult& ConfigEffect::result() const {
-  return impl_->options.backend == "cpu" ? impl_->cpu.result() : impl_->asCpu;
+  const bool direct = impl_->options.backend == "cpu" && impl_->settings.resolution == Resolution::Full;
+  return direct ? impl_->cpu.result() : impl_->asCpu;
 }
 
 const std::string& ConfigEffect::deviceName() const { return impl_->deviceName; }
@@ -251,7 +277,14 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   const BackendOptions& o = m.options;
   if (o.backend == "cpu") {
     timed = true;
-    return m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask));
+    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask)); !st) {
+      return st;
+    }
+    if (m.settings.resolution == Resolution::Half) {
+      m.asCpu = m.cpu.result();
+      debugImagesToFrameSize(m.asCpu);
+    }
+    return {};
   }
 #ifdef TSAO_HAS_VULKAN
   if (Status st = m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask,
@@ -263,6 +296,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
     return Status::error("Vulkan validation: " + m.device->validationMessages().front());
   }
   m.convert(gb);
+  debugImagesToFrameSize(m.asCpu);
   timed = m.vk.haveTimes && m.vk.times.frameIndex != m.lastTimed;
   if (timed) {
     m.lastTimed = m.vk.times.frameIndex;

@@ -36,8 +36,8 @@ nlohmann::json meanFrom(const Series& v, std::size_t first) {
 }
 
 nlohmann::json passTimes(const PassTimes& t) {
-  return {{"validate", t.validate}, {"csz", t.csz},  {"mips", t.mips}, {"ao", t.ao},
-          {"temporal", t.temporal}, {"blur", t.blur}};
+  return {{"validate", t.validate}, {"csz", t.csz},   {"mips", t.mips},        {"ao", t.ao},
+          {"temporal", t.temporal}, {"blur", t.blur}, {"resample", t.resample}};
 }
 
 }  // namespace
@@ -236,7 +236,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       const auto& p = f["ms_per_pass"];
       sum += PassTimes{p["validate"].get<double>(), p["csz"].get<double>(),      p["mips"].get<double>(),
                        p["ao"].get<double>(),       p["temporal"].get<double>(), p["blur"].get<double>(),
-                       f["ms"].get<double>()};
+                       p["resample"].get<double>(), f["ms"].get<double>()};
       ++timed;
     }
   }

@@ -30,8 +30,8 @@ VulkanEffect::~VulkanEffect() {
 
 vk::Context& VulkanEffect::context() { return *ctx_; }
 
-Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h) {
-  if (w == w_ && h == h_) {
+Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution) {
+  if (w == w_ && h == h_ && resolution == resolution_) {
     return {};
   }
   for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_}) {
@@ -55,16 +55,24 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h) {
       {&output_, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, gen},
       {&terms_, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, gen},
   };
+  // The debug terms have the pipeline's size (tsao/vulkan.h).
+  const bool half = resolution == Resolution::Half;
+  const auto pw = half ? static_cast<std::uint32_t>((w + 1) / 2) : w;
+  const auto ph = half ? static_cast<std::uint32_t>((h + 1) / 2) : h;
   for (const Spec& s : specs) {
-    if (Status st = device_.createImage(w, h, s.format, s.usage, s.layout, *s.image); !st) {
+    const bool pipelineSized = s.image == &terms_;
+    if (Status st =
+            device_.createImage(pipelineSized ? pw : w, pipelineSized ? ph : h, s.format, s.usage, s.layout, *s.image);
+        !st) {
       return st;
     }
   }
-  if (Status st = ctx_->resize(w, h); !st) {
+  if (Status st = ctx_->resize(w, h, resolution); !st) {
     return st;
   }
   w_ = w;
   h_ = h;
+  resolution_ = resolution;
   return {};
 }
 
@@ -87,7 +95,7 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
                             VulkanFrameResult& out, bool debugImages) {
   const auto w = static_cast<std::uint32_t>(gb.width);
   const auto h = static_cast<std::uint32_t>(gb.height);
-  if (Status st = ensureSize(w, h); !st) {
+  if (Status st = ensureSize(w, h, settings.resolution); !st) {
     return st;
   }
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -140,24 +148,29 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     out.haveTimes = ctx_->latestTimes(out.times);
     return {};
   }
-  if (Status st = device_.readback(ctx_->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, w, h, gen, data); !st) {
+  // The debug images have the pipeline's size.
+  const std::uint32_t pw = terms_.width;
+  const std::uint32_t ph = terms_.height;
+  const int piw = static_cast<int>(pw);
+  const int pih = static_cast<int>(ph);
+  if (Status st = device_.readback(ctx_->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, pw, ph, gen, data); !st) {
     return st;
   }
-  out.accumulationInput = channel(data, 4, 0, iw, ih);
-  out.movingTaps = channel(data, 4, 1, iw, ih);
-  out.mipLevel = channel(data, 4, 2, iw, ih);
-  out.rawAo = channel(data, 4, 3, iw, ih);
-  if (Status st = device_.readback(terms_.image, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, gen, data); !st) {
+  out.accumulationInput = channel(data, 4, 0, piw, pih);
+  out.movingTaps = channel(data, 4, 1, piw, pih);
+  out.mipLevel = channel(data, 4, 2, piw, pih);
+  out.rawAo = channel(data, 4, 3, piw, pih);
+  if (Status st = device_.readback(terms_.image, VK_FORMAT_R16G16B16A16_SFLOAT, pw, ph, gen, data); !st) {
     return st;
   }
-  out.depthSimilarity = channel(data, 4, 0, iw, ih);
-  out.velocitySimilarity = channel(data, 4, 1, iw, ih);
-  out.samplesSimilarity = channel(data, 4, 2, iw, ih);
-  out.similarity = channel(data, 4, 3, iw, ih);
-  if (Status st = device_.readback(ctx_->cszImage(), VK_FORMAT_R32_SFLOAT, w, h, gen, data); !st) {
+  out.depthSimilarity = channel(data, 4, 0, piw, pih);
+  out.velocitySimilarity = channel(data, 4, 1, piw, pih);
+  out.samplesSimilarity = channel(data, 4, 2, piw, pih);
+  out.similarity = channel(data, 4, 3, piw, pih);
+  if (Status st = device_.readback(ctx_->cszImage(), VK_FORMAT_R32_SFLOAT, pw, ph, gen, data); !st) {
     return st;
   }
-  out.csz = channel(data, 1, 0, iw, ih);
+  out.csz = channel(data, 1, 0, piw, pih);
   out.haveTimes = ctx_->latestTimes(out.times);
   return {};
 }

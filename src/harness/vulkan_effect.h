@@ -13,6 +13,7 @@
 
 namespace tsao::harness {
 
+// The output has the frame's size; the debug images the pipeline's (half at half resolution).
 struct VulkanFrameResult {
   Image ao;                  // the output
   Image rawAo;               // clamped single-frame AO
@@ -38,11 +39,12 @@ class VulkanEffect {
 
  private:
   VulkanEffect(VulkanDevice& device) : device_(device) {}
-  Status ensureSize(std::uint32_t w, std::uint32_t h);
+  Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
   DeviceImage depth_, motion_, mask_, normals_, output_, terms_;
   std::uint32_t w_ = 0, h_ = 0;
+  Resolution resolution_ = Resolution::Full;
 };
 
 }  // namespace tsao::harness

@@ -8,6 +8,7 @@
 
 #include "core/frame_constants.h"
 #include "shared/noise.h"
+#include "shared/resolution.h"
 #include "tsao/vulkan.h"
 #include "vulkan/device_fns.h"
 #include "vulkan/shaders.h"
@@ -21,7 +22,10 @@ constexpr std::uint32_t kNoiseBytes =
     shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SLICES;
 constexpr VkDeviceSize kConstantsBytes = sizeof(TsaoConstants) + kNoiseBytes;
 static_assert(sizeof(TsaoConstants) % 4 == 0 && kNoiseBytes <= 65536, "vkCmdUpdateBuffer limits");
-constexpr std::uint32_t kTimestampsPerFrame = 6;  // start, after csz, mips, ao, temporal, blur
+// Timestamps of a frame: the start, then the end of each pass (at full resolution the
+// downsample's and the upsample's stamps follow the ones before them at once).
+enum Stamp : std::uint32_t { kStart, kDownsampled, kCsz, kMips, kAo, kTemporal, kBlurred, kUpsampled };
+constexpr std::uint32_t kTimestampsPerFrame = 8;
 constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
 constexpr std::int32_t kMaxFusedApron = 8;        // TSAO_APRON_MAX in shaders/vk/blur2d.comp
 
@@ -63,6 +67,18 @@ bool oneOf(VkFormat f, std::initializer_list<VkFormat> list) {
   }
   return false;
 }
+
+// One descriptor of a dispatch (ContextImpl::dispatch).
+struct Resource {
+  VkDescriptorType type;
+  VkDescriptorImageInfo image{};
+  VkDescriptorBufferInfo buffer{};
+};
+
+// What the CSZ, AO and temporal passes read: the caller's images, or the downsampled ones.
+struct Inputs {
+  Resource depth, motion, mask, normals;
+};
 
 class ContextImpl final : public Context {
  public:
@@ -162,6 +178,13 @@ class ContextImpl final : public Context {
         {Shader::Blur2dR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
         {Shader::Blur2dR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
         {Shader::Blur2dR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
+        {Shader::Downsample,
+         {B::Constants, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
+         0,
+         "tsao.downsample"},
+        {Shader::UpsampleR8, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r8"},
+        {Shader::UpsampleR16F, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r16f"},
+        {Shader::UpsampleR32F, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r32f"},
     };
     for (const Spec& s : specs) {
       if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label, false); !st) {
@@ -207,15 +230,23 @@ class ContextImpl final : public Context {
     return {};
   }
 
-  Status resize(std::uint32_t w, std::uint32_t h) override {
+  Status resize(std::uint32_t w, std::uint32_t h, Resolution resolution) override {
     if (w == 0 || h == 0 || w > 16384 || h > 16384) {
       return Status::error(fmt::format("resize: {}x{} is not a valid frame size (1 to 16384 on each side)", w, h));
+    }
+    if (resolution != Resolution::Full && resolution != Resolution::Half) {
+      return Status::error(
+          fmt::format("resize: resolution {} is not full (0) or half (1)", static_cast<int>(resolution)));
     }
     releaseFrameImages();
     width_ = w;
     height_ = h;
+    resolution_ = resolution;
+    const bool half = resolution == Resolution::Half;
+    pw_ = half ? static_cast<std::uint32_t>(halfExtent(static_cast<int>(w))) : w;
+    ph_ = half ? static_cast<std::uint32_t>(halfExtent(static_cast<int>(h))) : h;
     glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS];
-    const glm::ivec2 atlas = atlasLayout(static_cast<int>(w), static_cast<int>(h), origins);
+    const glm::ivec2 atlas = atlasLayout(static_cast<int>(pw_), static_cast<int>(ph_), origins);
     // TRANSFER_SRC: the raw AO and CSZ can be read back for tests and debugging (rawAoImage()).
     const VkImageUsageFlags su =
         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -226,16 +257,33 @@ class ContextImpl final : public Context {
         return st;
       }
       if (Status st =
-              makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
+              makeImage(pw_, ph_, VK_FORMAT_R16G16B16A16_SFLOAT, su, history_[i], fmt::format("tsao.history[{}]", i));
           !st) {
         return st;
       }
     }
-    if (Status st = makeImage(w, h, VK_FORMAT_R16G16B16A16_SFLOAT, su, rawAo_, "tsao.raw_ao"); !st) {
+    if (Status st = makeImage(pw_, ph_, VK_FORMAT_R16G16B16A16_SFLOAT, su, rawAo_, "tsao.raw_ao"); !st) {
       return st;
     }
-    if (Status st = makeImage(w, h, VK_FORMAT_R16_SFLOAT, su, blurTmp_, "tsao.blur_tmp"); !st) {
+    if (Status st = makeImage(pw_, ph_, VK_FORMAT_R16_SFLOAT, su, blurTmp_, "tsao.blur_tmp"); !st) {
       return st;
+    }
+    if (half) {
+      // The downsampled inputs the passes read instead of the caller's, and the AO before the upsample.
+      const struct {
+        Image* image;
+        VkFormat format;
+        const char* label;
+      } halfImages[] = {{&halfDepth_, VK_FORMAT_R32_SFLOAT, "tsao.half_depth"},
+                        {&halfMotion_, VK_FORMAT_R32G32_SFLOAT, "tsao.half_motion"},
+                        {&halfMask_, VK_FORMAT_R8_UINT, "tsao.half_mask"},
+                        {&halfNormals_, VK_FORMAT_R16G16B16A16_SFLOAT, "tsao.half_normals"},
+                        {&halfAo_, VK_FORMAT_R16_SFLOAT, "tsao.half_ao"}};
+      for (const auto& hi : halfImages) {
+        if (Status st = makeImage(pw_, ph_, hi.format, su, *hi.image, hi.label); !st) {
+          return st;
+        }
+      }
     }
     needsInit_ = true;
     haveHistory_ = false;
@@ -253,6 +301,13 @@ class ContextImpl final : public Context {
     if (Status st = checkImages(images); !st) {
       return st;
     }
+    if (settings.resolution != resolution_) {
+      return Status::error(fmt::format(
+          "record: setting 'resolution' = {} but the context was resized for {}: call resize(width, height, "
+          "Resolution::{}) first (it reallocates the internal images; record never allocates)",
+          getSetting(settings, "resolution"), resolution_ == Resolution::Half ? "half" : "full",
+          settings.resolution == Resolution::Half ? "Half" : "Full"));
+    }
     if (settings.blurHistory) {
       return Status::error(
           "setting 'blurHistory' = true is not supported by the Vulkan backend "
@@ -263,14 +318,22 @@ class ContextImpl final : public Context {
           "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
           camera.frameIndex, lastFrameIndex_));
     }
+    const bool half = resolution_ == Resolution::Half;
     FrameShape shape;
-    shape.width = static_cast<int>(width_);
-    shape.height = static_cast<int>(height_);
+    shape.width = static_cast<int>(pw_);
+    shape.height = static_cast<int>(ph_);
     shape.normalsGiven = images.normals.view != VK_NULL_HANDLE;
     shape.maskGiven = images.movingMask.view != VK_NULL_HANDLE;
     shape.historyValid = haveHistory_ && !camera.resetHistory;
+    if (half) {
+      shape.fullWidth = static_cast<int>(width_);
+      shape.fullHeight = static_cast<int>(height_);
+    }
     TsaoConstants k{};
-    if (Status st = deriveConstants(settings, camera, shape, k); !st) {
+    if (Status st = deriveConstants(
+            settings, half ? halfResolutionCamera(camera, static_cast<int>(width_), static_cast<int>(height_)) : camera,
+            shape, k);
+        !st) {
       return st;
     }
     collectTimes();
@@ -299,38 +362,63 @@ class ContextImpl final : public Context {
     fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    stamp(cmd, slot, 0);
+    stamp(cmd, slot, kStart);
 
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
+    const Resource depth =
+        sampled(images.depth.view, images.depth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.depth.layout : ro);
+    const Resource motion = sampled(images.motion.view, ro);
+    const Resource mask =
+        sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view, images.movingMask.view ? ro : gen);
+    const Resource normals =
+        sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen);
+    // 0. At half resolution, the inputs' kept children (downsample.comp): what the passes read.
+    Inputs in{depth, motion, mask, normals};
+    if (half) {
+      dispatch(cmd, pipes_[Shader::Downsample], pw_, ph_,
+               {depth, motion, mask, normals, storage(halfDepth_.view), storage(halfMotion_.view),
+                storage(halfMask_.view), storage(halfNormals_.view)},
+               nullptr, 0);
+      computeBarrier(cmd);
+      in = {sampled(halfDepth_.view, gen), sampled(halfMotion_.view, gen), sampled(halfMask_.view, gen),
+            sampled(halfNormals_.view, gen)};
+    }
+    stamp(cmd, slot, kDownsampled);
     // 1. CSZ.
-    dispatch(
-        cmd, pipes_[Shader::Csz], width_, height_,
-        {sampled(images.depth.view, images.depth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.depth.layout : ro),
-         sampled(images.motion.view, ro),
-         sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view, images.movingMask.view ? ro : gen),
-         storage(csz_[cur].view)},
-        nullptr, 0);
+    dispatch(cmd, pipes_[Shader::Csz], pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)}, nullptr, 0);
     computeBarrier(cmd);
-    stamp(cmd, slot, 1);
+    stamp(cmd, slot, kCsz);
     // 2. Mips, one level a dispatch, in the atlas.
     for (std::int32_t l = 1; l < k.size.z; ++l) {
-      dispatch(cmd, pipes_[Shader::Mip], std::max(1u, width_ >> l), std::max(1u, height_ >> l),
-               {storage(csz_[cur].view)}, &l, sizeof l);
+      dispatch(cmd, pipes_[Shader::Mip], std::max(1u, pw_ >> l), std::max(1u, ph_ >> l), {storage(csz_[cur].view)},
+               &l, sizeof l);
       computeBarrier(cmd);
     }
-    stamp(cmd, slot, 2);
-    recordAoAndTemporal(cmd, settings, images, slot, cur);
-    recordBlur(cmd, settings, images, cur);
+    stamp(cmd, slot, kMips);
+    recordAoAndTemporal(cmd, settings, images, in, slot, cur);
+    // 5. The blur into the output, or at half resolution into the half AO; then 6. the upsample.
+    recordBlur(cmd, settings, half ? halfAo_.view : images.output.view,
+               half ? VK_FORMAT_R16_SFLOAT : images.output.format, cur);
+    stamp(cmd, slot, kBlurred);
+    if (half) {
+      computeBarrier(cmd);
+      const VkFormat f = images.output.format;
+      const Shader up = f == VK_FORMAT_R8_UNORM    ? Shader::UpsampleR8
+                        : f == VK_FORMAT_R16_SFLOAT ? Shader::UpsampleR16F
+                                                    : Shader::UpsampleR32F;
+      dispatch(cmd, pipes_[up], width_, height_,
+               {depth, storage(halfAo_.view), storage(csz_[cur].view), storage(images.output.view)}, nullptr, 0);
+    }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                   VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                   VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
-    stamp(cmd, slot, 5);
+    stamp(cmd, slot, kUpsampled);
 
     haveHistory_ = settings.temporal;  // without accumulation no history was written
     lastFrameIndex_ = camera.frameIndex;
-    pixels_[slot] = static_cast<double>(width_) * height_;
+    pixels_[slot] = static_cast<double>(pw_) * ph_;
     ++recorded_;
     lastCur_ = cur;
     return {};
@@ -341,52 +429,49 @@ class ContextImpl final : public Context {
   //    accumulating filter, in a dispatch of its own (temporal.comp). The raw AO and the terms
   //    are written only for callers that ask for the debug images (or when the blur or the
   //    temporal pass reads the raw AO).
-  void recordAoAndTemporal(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, std::uint32_t slot,
-                           int cur) {
+  void recordAoAndTemporal(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, const Inputs& in,
+                           std::uint32_t slot, int cur) {
     const int prev = 1 - cur;
-    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
     const std::uint32_t writeDebug = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
     const std::uint32_t push[2] = {slot, writeDebug};
-    const Resource normals =
-        sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen);
+    const Resource& normals = in.normals;
     const bool accumulate = settings.temporal && settings.temporalFilter == TemporalFilter::Accumulate;
     if (accumulate) {
       // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
       // each pixel (temporal.comp).
-      dispatch(cmd, pipes_[Shader::Ao], width_, height_,
+      dispatch(cmd, pipes_[Shader::Ao], pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
       computeBarrier(cmd);
-      stamp(cmd, slot, 3);
-      dispatch(cmd, pipes_[Shader::Temporal], width_, height_,
-               {storage(rawAo_.view), storage(csz_[cur].view), sampled(images.motion.view, ro),
+      stamp(cmd, slot, kAo);
+      dispatch(cmd, pipes_[Shader::Temporal], pw_, ph_,
+               {storage(rawAo_.view), storage(csz_[cur].view), in.motion,
                 storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
                 storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                &writeDebug, sizeof writeDebug);
     } else if (settings.temporal) {
-      dispatch(cmd, pipes_[Shader::AoTemporal], width_, height_,
+      dispatch(cmd, pipes_[Shader::AoTemporal], pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
-                sampled(images.motion.view, ro), storage(history_[prev].view), storage(csz_[prev].view),
+                in.motion, storage(history_[prev].view), storage(csz_[prev].view),
                 storage(history_[cur].view), storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                push, sizeof push);
     } else {
-      dispatch(cmd, pipes_[Shader::Ao], width_, height_,
+      dispatch(cmd, pipes_[Shader::Ao], pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
     }
     computeBarrier(cmd);
     if (!accumulate) {
-      stamp(cmd, slot, 3);  // the article's temporal step has no time of its own: it is part of the AO dispatch
+      stamp(cmd, slot, kAo);  // the article's temporal step has no time of its own: it is part of the AO dispatch
     }
-    stamp(cmd, slot, 4);
+    stamp(cmd, slot, kTemporal);
   }
 
   // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
   //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
-  void recordBlur(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, int cur) {
-    const bool r8 = images.output.format == VK_FORMAT_R8_UNORM;
-    const bool r16 = images.output.format == VK_FORMAT_R16_SFLOAT;
+  void recordBlur(VkCommandBuffer cmd, const Settings& settings, VkImageView output, VkFormat outputFormat, int cur) {
+    const bool r8 = outputFormat == VK_FORMAT_R8_UNORM;
+    const bool r16 = outputFormat == VK_FORMAT_R16_SFLOAT;
     const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
     const VkImageView blurIn = settings.temporal ? history_[cur].view : rawAo_.view;
     const bool fused =
@@ -395,22 +480,21 @@ class ContextImpl final : public Context {
     Pipelines& blurPipes = settings.temporal && settings.blurHistoryScale > 0.0f ? blurByHistory_ : pipes_;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
-      dispatch(cmd, blurPipes[s2d], width_, height_,
-               {storage(blurIn), storage(csz_[cur].view), storage(images.output.view)}, &radius, sizeof radius);
+      dispatch(cmd, blurPipes[s2d], pw_, ph_, {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius,
+               sizeof radius);
     } else {
       // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
       // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
-      dispatch(cmd, blurPipes[sx], width_, height_,
+      dispatch(cmd, blurPipes[sx], pw_, ph_,
                {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view), storage(history_[cur].view)},
                &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
-      dispatch(
-          cmd, blurPipes[sy], width_, height_,
-          {storage(blurTmp_.view), storage(csz_[cur].view), storage(images.output.view), storage(history_[cur].view)},
-          &radius, sizeof radius);
+      dispatch(cmd, blurPipes[sy], pw_, ph_,
+               {storage(blurTmp_.view), storage(csz_[cur].view), storage(output), storage(history_[cur].view)}, &radius,
+               sizeof radius);
     }
   }
 
@@ -606,9 +690,16 @@ class ContextImpl final : public Context {
                         "(see tsao/vulkan.h)",
                         what, static_cast<int>(r.format)));
       }
-      if (r.width != width_ || r.height != height_) {
-        return Status::error(fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}", what,
-                                         r.width, r.height, width_, height_));
+      // The debug terms are written at the pipeline's size: half the frame's at half resolution.
+      const bool pipelineSized = &r == &im.terms;
+      const std::uint32_t w = pipelineSized ? pw_ : width_;
+      const std::uint32_t h = pipelineSized ? ph_ : height_;
+      if (r.width != w || r.height != h) {
+        return Status::error(fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}{}", what,
+                                         r.width, r.height, width_, height_,
+                                         pipelineSized && w != width_
+                                             ? fmt::format(" at half resolution, for which it must be {}x{}", w, h)
+                                             : ""));
       }
       return {};
     };
@@ -659,11 +750,6 @@ class ContextImpl final : public Context {
     return check(im.terms, "terms", false, {VK_FORMAT_R16G16B16A16_SFLOAT});
   }
 
-  struct Resource {
-    VkDescriptorType type;
-    VkDescriptorImageInfo image{};
-    VkDescriptorBufferInfo buffer{};
-  };
   Resource sampled(VkImageView v, VkImageLayout l) const {
     Resource r{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
     r.image = {sampler_, v, l};
@@ -772,7 +858,14 @@ class ContextImpl final : public Context {
       };
       GpuFrameTimes t;
       t.frameIndex = slotFrame_[s];
-      t.passes = {0.0, ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4), ms(4, 5), ms(0, 5)};
+      t.passes = {0.0,
+                  ms(kDownsampled, kCsz),
+                  ms(kCsz, kMips),
+                  ms(kMips, kAo),
+                  ms(kAo, kTemporal),
+                  ms(kTemporal, kBlurred),
+                  ms(kStart, kDownsampled) + ms(kBlurred, kUpsampled),
+                  ms(kStart, kUpsampled)};
       t.tapsPerPixel = static_cast<const std::uint32_t*>(taps_.mapped)[s] / pixels_[s];
       slotPending_[s] = false;
       if (!haveTimes_ || slotSequence_[s] >= latestSequence_) {
@@ -791,13 +884,14 @@ class ContextImpl final : public Context {
   }
 
   void releaseFrameImages() {
-    for (Image* im : {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_}) {
+    for (Image* im : {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_, &halfDepth_, &halfMotion_,
+                      &halfMask_, &halfNormals_, &halfAo_}) {
       if (im->image != VK_NULL_HANDLE) {
         std::erase(allImages_, im);
         destroyImage(*im);
       }
     }
-    width_ = height_ = 0;
+    width_ = height_ = pw_ = ph_ = 0;
   }
 
   void release() {
@@ -845,8 +939,11 @@ class ContextImpl final : public Context {
   VkQueryPool queries_ = VK_NULL_HANDLE;
   Image dummyMask_, dummyColor_;
   Image csz_[2], history_[2], rawAo_, blurTmp_;
+  Image halfDepth_, halfMotion_, halfMask_, halfNormals_, halfAo_;  // half resolution only
   std::vector<Image*> allImages_;
-  std::uint32_t width_ = 0, height_ = 0;
+  std::uint32_t width_ = 0, height_ = 0;  // the caller's frame
+  std::uint32_t pw_ = 0, ph_ = 0;          // the pipeline's: the frame, or at half resolution its half
+  Resolution resolution_ = Resolution::Full;
   bool needsInit_ = true;
   bool haveHistory_ = false;
   std::uint64_t lastFrameIndex_ = 0;

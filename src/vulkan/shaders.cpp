@@ -42,6 +42,18 @@ const std::uint32_t kBlur2dR16F[] = {
 const std::uint32_t kBlur2dR32F[] = {
 #include "blur2d_r32f.inc"
 };
+const std::uint32_t kDownsample[] = {
+#include "downsample.inc"
+};
+const std::uint32_t kUpsampleR8[] = {
+#include "upsample_r8.inc"
+};
+const std::uint32_t kUpsampleR16F[] = {
+#include "upsample_r16f.inc"
+};
+const std::uint32_t kUpsampleR32F[] = {
+#include "upsample_r32f.inc"
+};
 
 }  // namespace
 
@@ -73,6 +85,14 @@ SpirvBlob spirv(Shader s) {
       return {kBlur2dR16F, sizeof kBlur2dR16F};
     case Shader::Blur2dR32F:
       return {kBlur2dR32F, sizeof kBlur2dR32F};
+    case Shader::Downsample:
+      return {kDownsample, sizeof kDownsample};
+    case Shader::UpsampleR8:
+      return {kUpsampleR8, sizeof kUpsampleR8};
+    case Shader::UpsampleR16F:
+      return {kUpsampleR16F, sizeof kUpsampleR16F};
+    case Shader::UpsampleR32F:
+      return {kUpsampleR32F, sizeof kUpsampleR32F};
     case Shader::Count:
       break;
   }

@@ -27,6 +27,10 @@ enum class Shader {
   Blur2dR8,
   Blur2dR16F,
   Blur2dR32F,
+  Downsample,
+  UpsampleR8,
+  UpsampleR16F,
+  UpsampleR32F,
   Count
 };
 

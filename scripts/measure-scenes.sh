@@ -10,6 +10,8 @@
 # every 16); each scene's compare.json lands in OUT/SCENE/. Prints each scene's table.
 # TSAO_MEASURE_HALL and TSAO_MEASURE_SCENES replace those options (for example
 # "--size 640x360 --frames 64 --truth-every 16" for both: every scene at one size).
+# TSAO_MEASURE_BIN runs another tsao binary (a copy, so that rebuilding does not change a
+# measurement under way).
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
   sed -n 2,12p "$0" | sed 's/^# \{0,1\}//'
@@ -19,7 +21,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 out=$1
 presets=$2
 shift 2
-tsao="$root/build/release/tsao"
+tsao="${TSAO_MEASURE_BIN:-$root/build/release/tsao}"
 [[ -x "$tsao" ]] || "$root/scripts/build.sh" --target tsao_cli
 scenes="$root/../shared/data/scenes"
 mkdir -p "$out"

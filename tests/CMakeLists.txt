@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(tsao_tests
   test_sequences.cpp
   test_depth.cpp
+  test_resolution.cpp
   test_temporal.cpp
   test_accumulate.cpp
   test_pipeline.cpp

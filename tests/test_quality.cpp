@@ -498,11 +498,16 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
   const nlohmann::json defaults = settingsJson(Settings{});
   for (std::size_t i = 0; i < presets.size(); ++i) {
     EXPECT_TRUE(presets[i].settings.validate().ok()) << presets[i].name;
+    // The quality level `high` is the defaults by a second name; every other preset differs.
+    const bool high = presets[i].name == "high";
     for (std::size_t j = 0; j < i; ++j) {
       EXPECT_NE(presets[i].name, presets[j].name);
-      EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
+      if (!(high && presets[j].name == "default")) {
+        EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
+      }
     }
-    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default") << presets[i].name;
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default" || high)
+        << presets[i].name;
   }
   NamedConfig sao;
   ASSERT_TRUE(findPreset("sao", sao).ok());

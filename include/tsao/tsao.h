@@ -220,6 +220,19 @@ struct Settings {
   Status validate() const;
 };
 
+// Quality levels: sets of resolution, tap count and filter for a budget, the way engines offer
+// them. Each differs from the defaults only in what it names; docs/DECISIONS.md, "Half
+// resolution", has each level's cost on both backends and its error on the eight scenes.
+enum class Quality : int {
+  Low = 0,     // half resolution, 4 taps on 3 spiral turns
+  Medium = 1,  // half resolution, the default 6 taps
+  High = 2,    // the defaults: full resolution, 6 taps
+  Ultra = 3,   // full resolution, 12 taps on 7 spiral turns
+};
+Settings qualitySettings(Quality level);
+// The level's name ("low", "medium", "high", "ultra").
+std::string_view qualityName(Quality level);
+
 // One entry of the settings table: what `--set`, reports and --help use.
 struct SettingInfo {
   std::string_view name;

@@ -20,6 +20,7 @@ layout(push_constant) uniform Push {
   int split;    // first column of B; >= width: no split
   float farDepth;  // hardware depth of the background
   float mipLevels;
+  int debugShift;  // A's terms, raw AO and CSZ are at 1 / 2^debugShift of the picture's size
 } pc;
 
 vec3 sky(ivec2 p, ivec2 size) {
@@ -35,6 +36,7 @@ void main() {
   }
   bool background = texelFetch(depth, p, 0).x == pc.farDepth;
   bool right = p.x >= pc.split;
+  ivec2 d = p >> pc.debugShift;  // where this pixel is in A's debug images
   float ao = right ? imageLoad(aoB, p).x : imageLoad(aoA, p).x;
   vec3 n = texelFetch(normals, p, 0).xyz;
   vec3 c;
@@ -45,15 +47,15 @@ void main() {
   } else if (pc.view == 1) {
     c = vec3(ao);
   } else if (pc.view == 2) {
-    c = vec3(imageLoad(rawAo, p).w);
+    c = vec3(imageLoad(rawAo, d).w);
   } else if (pc.view >= 3 && pc.view <= 6) {
-    vec4 t = imageLoad(terms, p);
+    vec4 t = imageLoad(terms, d);
     float v = pc.view == 3 ? t.x : (pc.view == 4 ? t.y : (pc.view == 5 ? t.z : t.w));
     c = vec3(v);
   } else if (pc.view == 7) {  // the moving bit: red where CSZ is negative
-    c = imageLoad(csz, p).x < 0.0 ? vec3(0.9, 0.15, 0.1) : vec3(0.15);
+    c = imageLoad(csz, d).x < 0.0 ? vec3(0.9, 0.15, 0.1) : vec3(0.15);
   } else if (pc.view == 8) {
-    c = vec3(imageLoad(rawAo, p).z / max(pc.mipLevels - 1.0, 1.0));
+    c = vec3(imageLoad(rawAo, d).z / max(pc.mipLevels - 1.0, 1.0));
   } else if (pc.view == 9) {
     c = n * 0.5 + 0.5;
   } else if (pc.view == 10) {

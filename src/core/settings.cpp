@@ -247,6 +247,41 @@ std::string getSetting(const Settings& settings, std::string_view name) {
   return formatNumber(v, row->info.isInt);
 }
 
+Settings qualitySettings(Quality level) {
+  Settings s;
+  switch (level) {
+    case Quality::Low:
+      s.resolution = Resolution::Half;
+      s.tapCount = 4;
+      s.spiralTurns = 3;
+      break;
+    case Quality::Medium:
+      s.resolution = Resolution::Half;
+      break;
+    case Quality::High:
+      break;
+    case Quality::Ultra:
+      s.tapCount = 12;
+      s.spiralTurns = 7;
+      break;
+  }
+  return s;
+}
+
+std::string_view qualityName(Quality level) {
+  switch (level) {
+    case Quality::Low:
+      return "low";
+    case Quality::Medium:
+      return "medium";
+    case Quality::High:
+      return "high";
+    case Quality::Ultra:
+      return "ultra";
+  }
+  return "unknown";
+}
+
 Status Settings::validate() const {
   for (const Row& r : rows()) {
     double v = r.get(*this);

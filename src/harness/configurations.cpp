@@ -150,6 +150,19 @@ const std::vector<NamedConfig>& comparePresets() {
     acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
     acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
+    // The quality levels (tsao::qualitySettings; `high` is the defaults under a second name),
+    // and half resolution's other downsample choices (docs/DECISIONS.md, "Half resolution").
+    for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
+      p.push_back({std::string(qualityName(q)), qualitySettings(q)});
+    }
+    add("half-farthest", [](Settings& s) {
+      s.resolution = Resolution::Half;
+      s.downsampleDepth = DownsampleDepth::Farthest;
+    });
+    add("half-checkerboard", [](Settings& s) {
+      s.resolution = Resolution::Half;
+      s.downsampleDepth = DownsampleDepth::Checkerboard;
+    });
     return p;
   }();
   return presets;

@@ -49,6 +49,7 @@ struct CompositePush {
   std::int32_t split;
   float farDepth;
   float mipLevels;
+  std::int32_t debugShift;  // A's debug images are at 1 / 2^this of the frame's size (half resolution: 1)
 };
 
 // One mesh flattened for drawing: three vertices a triangle, each with the triangle's normal.
@@ -139,6 +140,10 @@ struct Renderer::Impl {
   std::vector<bool> slotRecorded;
   std::vector<bool> slotHadB;
   bool historyReset = true;
+  // The resolution each tsao context was resized for (its settings' resolution; record resizes
+  // when a frame's settings change it).
+  Resolution resolutionA = Resolution::Full;
+  Resolution resolutionB = Resolution::Full;
 
   explicit Impl(harness::VulkanDevice& d) : dev(d), device(d.device()) {}
 
@@ -508,8 +513,12 @@ struct Renderer::Impl {
         {&terms, kTermsFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
         {&picture, kPictureFormat, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
     };
+    // A's debug terms have its pipeline's size (tsao/vulkan.h).
+    const std::uint32_t shift = resolutionA == Resolution::Half ? 1 : 0;
     for (const Spec& s : specs) {
-      if (Status st = dev.createImage(w, h, s.format, s.usage, s.layout, *s.image); !st) {
+      const std::uint32_t iw = s.image == &terms ? (w + shift) >> shift : w;
+      const std::uint32_t ih = s.image == &terms ? (h + shift) >> shift : h;
+      if (Status st = dev.createImage(iw, ih, s.format, s.usage, s.layout, *s.image); !st) {
         return st;
       }
     }
@@ -524,10 +533,11 @@ struct Renderer::Impl {
     if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
       return Status::error(harness::vkFail(r, "vkCreateFramebuffer"));
     }
-    for (vk::Context* ctx : {ctxA, ctxB}) {
-      if (Status st = ctx->resize(w, h); !st) {
-        return st;
-      }
+    if (Status st = ctxA->resize(w, h, resolutionA); !st) {
+      return st;
+    }
+    if (Status st = ctxB->resize(w, h, resolutionB); !st) {
+      return st;
     }
     if (Status st = view(ctxA->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, rawAoView); !st) {
       return st;
@@ -652,7 +662,7 @@ struct Renderer::Impl {
                     writes.data());
     const CompositePush push{static_cast<std::int32_t>(rq.view),
                              rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
-                             static_cast<float>(rq.a.mipLevels)};
+                             static_cast<float>(rq.a.mipLevels), resolutionA == Resolution::Half ? 1 : 0};
     vkCmdPushConstants(cmd, compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
     // The picture goes to a transfer next (the swapchain blit, or a copy to the host).
@@ -670,6 +680,16 @@ struct Renderer::Impl {
     }
     if (rq.slot < 0 || rq.slot >= options.framesInFlight) {
       return Status::error(fmt::format("viewer: slot {} is out of range [0, {})", rq.slot, options.framesInFlight));
+    }
+    // A change of resolution reallocates tsao's images (and A's debug images), as a quality
+    // change does in an engine: before anything is recorded, waiting for the frames in flight.
+    const Resolution wantB = rq.b != nullptr ? rq.b->resolution : resolutionB;
+    if (rq.a.resolution != resolutionA || wantB != resolutionB) {
+      resolutionA = rq.a.resolution;
+      resolutionB = wantB;
+      if (Status st = resize(width, height); !st) {
+        return st;
+      }
     }
     writeObjects(rq.slot, rq.state);
     const std::uint32_t q0 = static_cast<std::uint32_t>(rq.slot) * kStamps;

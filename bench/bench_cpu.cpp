@@ -86,6 +86,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
   state.counters["ms_ao"] = mean.ao;
   state.counters["ms_temporal"] = mean.temporal;
   state.counters["ms_blur"] = mean.blur;
+  state.counters["ms_resample"] = mean.resample;
   state.counters["ms_total"] = mean.total;
   state.counters["taps_per_pixel"] = taps;
   state.counters["mb_held"] = static_cast<double>(effect.memoryBytes()) / 1e6;
@@ -107,6 +108,11 @@ void runPreset(benchmark::State& state, const char* name) {
   runEffect(state, preset.settings);
 }
 void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
+// The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
+// half resolution, whose ratio to BM_Article is issue 17's goal (<= 0.35).
+void BM_Low(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Low)); }
+void BM_Medium(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Medium)); }
+void BM_Ultra(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Ultra)); }
 
 // Plain SAO as the article's studio had it: 11 taps, no temporal, blur.
 void BM_PlainSao11(benchmark::State& state) {
@@ -143,7 +149,10 @@ void BM_Truth(benchmark::State& state) {
   state.counters["embree_stream_mrays_s"] = embree.stream / 1e6;
 }
 
-BENCHMARK(BM_Article)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Article)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();

@@ -1,7 +1,8 @@
 // Times the Vulkan backend's passes with GPU timestamps (not a test). For each size it runs
 // the article's configuration (6 taps, temporal, blur) and the plain SAO it replaced (11 taps,
-// no temporal, SAO's radius-4 stride-2 blur), prints per-pass GPU milliseconds, taps per pixel
-// and bytes per pixel per pass, and checks the ratios issue 3 asks for:
+// no temporal, SAO's radius-4 stride-2 blur), the accumulating filter and the quality levels,
+// prints per-pass GPU milliseconds, taps per pixel and bytes per pixel per pass, half
+// resolution's ratio to full (goal <= 0.5), and checks the ratios issue 3 asks for:
 //   whole effect (6 taps) <= 1.8 x its bare 6-tap AO pass;
 //   article configuration <= 0.7 x plain SAO.
 // Run: build/release/tsao_bench_vulkan [--frames N] [--device I] [--size WxH ...]
@@ -77,8 +78,8 @@ Status measureInterleaved(std::vector<Config*>& configs, const harness::GBuffer&
 }
 
 void print(const char* name, const Row& r) {
-  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f |\n", name, r.tapsPerPixel, r.mean.csz,
-              r.mean.mips, r.mean.ao, r.mean.temporal, r.mean.blur, r.mean.total);
+  std::printf("| %-34s | %5.2f | %7.3f | %7.3f | %8.3f | %8.3f | %7.3f | %8.3f | %8.3f |\n", name, r.tapsPerPixel,
+              r.mean.csz, r.mean.mips, r.mean.ao, r.mean.temporal, r.mean.blur, r.mean.resample, r.mean.total);
 }
 
 }  // namespace
@@ -136,7 +137,15 @@ int main(int argc, char** argv) {
   accumulate.settings = preset.settings;
   accumulateFused.settings = preset.settings;
   accumulateFused.fusedBlur = true;
-  std::vector<Config*> configs = {&article, &plain, &fused, &bare, &accumulate, &accumulateFused};
+  // The quality levels (tsao::qualitySettings; high is `article`, the defaults): medium is the
+  // defaults at half resolution, the issue-17 goal's pair.
+  Config low{"low (half, 4 taps)"};
+  Config medium{"medium (half, 6 taps)"};
+  Config ultra{"ultra (12 taps)"};
+  low.settings = qualitySettings(Quality::Low);
+  medium.settings = qualitySettings(Quality::Medium);
+  ultra.settings = qualitySettings(Quality::Ultra);
+  std::vector<Config*> configs = {&article, &plain, &fused, &bare, &accumulate, &accumulateFused, &low, &medium, &ultra};
   for (Config* c : configs) {
     if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur); !st) {
       std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
@@ -154,13 +163,21 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;
     }
-    std::printf("%dx%d\n\n| configuration | taps/px | csz | mips | ao | temporal | blur | total |\n", w, h);
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("%dx%d\n\n| configuration | taps/px | csz | mips | ao | temporal | blur | resample | total |\n", w,
+                h);
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (const Config* c : configs) {
       print(c->name, c->row);
     }
     std::printf("\naccumulate / article (both fused blur) = %.2f\n",
                 accumulateFused.row.mean.total / fused.row.mean.total);
+    const double halfOverFull = medium.row.mean.total / article.row.mean.total;
+    std::printf("half / full resolution (medium / article) = %.2f (target <= 0.5: %s); low %.2f, ultra %.2f\n",
+                halfOverFull, halfOverFull <= 0.5 ? "met" : "NOT met", low.row.mean.total / article.row.mean.total,
+                ultra.row.mean.total / article.row.mean.total);
+    std::printf("device memory at half resolution: %.1f MB (%.1f bytes a pixel of the frame)\n",
+                static_cast<double>(medium.effect->context().deviceMemoryBytes()) / 1e6,
+                static_cast<double>(medium.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
     const double wholeOverAo = article.row.mean.total / bare.row.mean.ao;
     const double articleOverPlain = article.row.mean.total / plain.row.mean.total;
     std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,
@@ -179,6 +196,9 @@ int main(int argc, char** argv) {
       "the pixels in all); ao without accumulation reads 4 + taps, writes 8 (RGBA16F); ao with\n"
       "the temporal step fused reads 4 + taps + 8 motion + 4 history + 4 previous CSZ, writes\n"
       "4 (+16 with debug images); blur x reads 4 + 4, writes 2; blur y reads\n"
-      "2 + 4, writes the output (1, 2 or 4).\n");
+      "2 + 4, writes the output (1, 2 or 4). At half resolution every pass above runs on a\n"
+      "quarter of the pixels; the downsample reads 4 depths (16) and the kept child's motion,\n"
+      "mask and normal, and writes 21 per half pixel; the upsample reads the depth (4) and\n"
+      "four half texels (cached: 6 per half pixel), and writes the output, per pixel.\n");
   return ok ? 0 : 3;
 }

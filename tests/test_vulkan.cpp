@@ -426,6 +426,9 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   im = good;
   im.motion.layout = VK_IMAGE_LAYOUT_GENERAL;
   expectError(Settings{}, cam, im, "motion image's layout is fixed");
+  Settings half;
+  half.resolution = Resolution::Half;
+  expectError(half, cam, good, "'resolution' = half but the context was resized for full");
   Settings bad;
   bad.tapCount = 0;
   expectError(bad, cam, good, "tapCount");
@@ -456,6 +459,74 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   Status created = vk::createContext(empty, &none);
   EXPECT_FALSE(created.ok());
   EXPECT_EQ(none, nullptr);
+}
+
+// Half resolution (resolution = half): the downsample, the pipeline at ceil(w/2) x ceil(h/2)
+// and the upsample agree with the CPU at even and odd sizes (160x90, 161x91, 3x2), for each
+// downsample choice, with standard and reversed-infinite depth, with the input normals and
+// without the mask. Tolerances as at full resolution: the upsample is the same code on both
+// sides and reads the same R16F-stored AO the blur wrote; the debug images are the half frame's.
+TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
+  struct Case {
+    int w, h;
+    DownsampleDepth mode;
+    harness::DepthConvention convention;
+    bool normals, mask;
+  };
+  const Case cases[] = {
+      {160, 90, DownsampleDepth::Nearest, harness::DepthConvention::Standard, false, true},
+      {161, 91, DownsampleDepth::Farthest, harness::DepthConvention::ReversedInfinite, true, false},
+      {161, 91, DownsampleDepth::Checkerboard, harness::DepthConvention::Standard, false, true},
+      {3, 2, DownsampleDepth::Nearest, harness::DepthConvention::Standard, false, true},
+  };
+  harness::Scene scene = harness::builtinScene();  // the hall: moving view and movers
+  for (const Case& c : cases) {
+    harness::GBufferSource source(scene, c.convention);
+    Settings s;
+    s.resolution = Resolution::Half;
+    s.downsampleDepth = c.mode;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+    harness::GBuffer gb;
+    VulkanFrameResult gpu;
+    const std::string what = fmt::format("{}x{} mode {}", c.w, c.h, static_cast<int>(c.mode));
+    for (int f = 0; f < 6; ++f) {
+      source.render(f, c.w, c.h, gb);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(c.normals, c.mask)).ok());
+      Status st = fresh->render(s, gb, c.normals, c.mask, gpu);
+      ASSERT_TRUE(st.ok()) << what << ": " << st.message();
+      ASSERT_EQ(gpu.ao.width, c.w);
+      ASSERT_EQ(gpu.rawAo.width, (c.w + 1) / 2);
+      EXPECT_LT(diff(gpu.rawAo, cpu.result().rawAo).max, 1e-3) << what << " frame " << f;
+      EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << what << " frame " << f;
+    }
+  }
+}
+
+// Changing the resolution through the harness's effect resizes the context (record itself
+// refuses it, MisuseGivesAResultAndRecordsNothing): the first half-resolution frame starts
+// without history, and its output is the frame's size.
+TEST_F(Vulkan, HalfResolutionHoldsLessMemoryAndStartsWithoutHistory) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  VulkanFrameResult gpu;
+  source.render(0, kW, kH, gb);
+  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
+  const std::uint64_t fullBytes = effect->context().deviceMemoryBytes();
+  Settings half;
+  half.resolution = Resolution::Half;
+  source.render(1, kW, kH, gb);
+  ASSERT_TRUE(effect->render(half, gb, false, true, gpu).ok());
+  EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);
+  EXPECT_EQ(gpu.ao.width, kW);
+  const std::uint64_t halfBytes = effect->context().deviceMemoryBytes();
+  // A quarter of the pixels, plus the five half-size images of the downsample and upsample
+  // (23 B a half pixel, against the full pipeline's 38 B a pixel; docs/VULKAN.md): under half.
+  EXPECT_LT(halfBytes, fullBytes / 2) << halfBytes << " against " << fullBytes;
+  source.render(2, kW, kH, gb);
+  ASSERT_TRUE(effect->render(half, gb, false, true, gpu).ok());
+  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.4f);
 }
 
 // Soak on Vulkan: 500 frames of the still corner, then 500 of the hall, with validation on

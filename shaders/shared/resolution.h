@@ -41,12 +41,11 @@ TSAO_FN ivec2 tsao_blockTexel(ivec2 h, int c, TSAO_IN(TsaoConstants) k) {
 TSAO_FN int tsao_downsampleChild(vec4 d, ivec2 h, TSAO_IN(TsaoConstants) k) {
   // Nearer is smaller with the far plane at 1 (standard Z), larger with it at 0 (reversed Z).
   float s = k.cszInfo.w > 0.5f ? 1.0f : -1.0f;
-  vec4 key = d * s;
-  bool farthest = k.options.y == TSAO_DOWNSAMPLE_FARTHEST ||
-                  (k.options.y == TSAO_DOWNSAMPLE_CHECKERBOARD && ((h.x + h.y) & 1) != 0);
-  if (farthest) {
-    key = -key;
-  }
+  // Farthest: mode 1, or mode 2 on odd blocks. Bits, not comparisons: a compiler turns the
+  // comparisons into a switch, which the CPU backend's row loop cannot vectorize.
+  int mode = k.options.y;
+  int farthest = (mode & 1) | ((mode >> 1) & (h.x + h.y) & 1);
+  vec4 key = d * (farthest != 0 ? -s : s);
   int best = 0;
   float bestKey = key.x;
   if (key.y < bestKey) {
@@ -61,6 +60,14 @@ TSAO_FN int tsao_downsampleChild(vec4 d, ivec2 h, TSAO_IN(TsaoConstants) k) {
     best = 3;
   }
   return best;
+}
+
+// Child c's value of d (as tsao_downsampleChild's d), by its bits: a chain of comparisons
+// becomes a switch, which the CPU backend's row loop cannot vectorize.
+TSAO_FN float tsao_childValue(vec4 d, int c) {
+  float top = (c & 1) != 0 ? d.y : d.x;
+  float bottom = (c & 1) != 0 ? d.w : d.z;
+  return (c & 2) != 0 ? bottom : top;
 }
 
 // The motion of a kept child in half-resolution UV units: the half frame's UV is the full

@@ -28,7 +28,7 @@ void main() {
                 texelFetch(depthTex, t3, 0).x);
   int c = tsao_downsampleChild(d, h, k);
   ivec2 p = c == 0 ? t0 : (c == 1 ? t1 : (c == 2 ? t2 : t3));
-  imageStore(depthOut, h, vec4(c == 0 ? d.x : (c == 1 ? d.y : (c == 2 ? d.z : d.w))));
+  imageStore(depthOut, h, vec4(tsao_childValue(d, c)));
   imageStore(motionOut, h, vec4(tsao_halfMotion(texelFetch(motionTex, p, 0).xy, k), 0.0f, 0.0f));
   if (tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT)) {
     imageStore(maskOut, h, uvec4(texelFetch(maskTex, p, 0).x));

@@ -41,21 +41,15 @@ struct CpuEffect::Impl {
   std::uint64_t lastFrameIndex = 0;
   // Half resolution: the kept child of each 2x2 block of the caller's inputs, and the AO before
   // the upsample (at full resolution the pipeline writes result.ao and these stay empty).
-  std::vector<float> halfDepth;
-  std::vector<glm::vec2> halfMotion;
-  std::vector<glm::vec3> halfNormals;
-  std::vector<std::uint8_t> halfMask;
+  cpu::HalfInputs halfInputs;
   Image pipelineAo;
   bool lastHalf = false;  // the history's resolution, and the frame it was computed for
   int lastInputWidth = 0;
   int lastInputHeight = 0;
 
   void releaseHalfInputs() {
-    if (!halfDepth.empty()) {
-      halfDepth = {};
-      halfMotion = {};
-      halfNormals = {};
-      halfMask = {};
+    if (!halfInputs.depth.empty()) {
+      halfInputs = {};
     }
   }
 
@@ -157,63 +151,6 @@ struct CpuEffect::Impl {
     }
   }
 
-  // Half resolution, before the pipeline: the kept child of each block (tsao_downsampleChild)
-  // with its motion (in half-frame UV units), normal and mask; `half` views them.
-  void downsample(const CpuFrameInputs& in, const TsaoConstants& k, CpuFrameInputs& half) {
-    const auto n = static_cast<std::size_t>(k.size.x) * static_cast<std::size_t>(k.size.y);
-    halfDepth.resize(n);
-    halfMotion.resize(n);
-    halfNormals.resize(in.normals.empty() ? 0 : n);
-    halfMask.resize(in.movingMask.empty() ? 0 : n);
-    cpu::parallelRows(k.size.y, [&](int y) {
-      for (int x = 0; x < k.size.x; ++x) {
-        const ivec2 h(x, y);
-        ivec2 t[4];
-        for (int c = 0; c < 4; ++c) {
-          t[c] = shader::tsao_blockTexel(h, c, k);
-        }
-        const shader::vec4 d(in.depth.at(t[0].x, t[0].y), in.depth.at(t[1].x, t[1].y), in.depth.at(t[2].x, t[2].y),
-                             in.depth.at(t[3].x, t[3].y));
-        const ivec2 p = t[shader::tsao_downsampleChild(d, h, k)];
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x) + x;
-        halfDepth[i] = in.depth.at(p.x, p.y);
-        halfMotion[i] = shader::tsao_halfMotion(in.motion.at(p.x, p.y), k);
-        if (!halfNormals.empty()) {
-          halfNormals[i] = in.normals.at(p.x, p.y);
-        }
-        if (!halfMask.empty()) {
-          halfMask[i] = in.movingMask.at(p.x, p.y);
-        }
-      }
-    });
-    half = in;
-    half.depth = {halfDepth.data(), k.size.x, k.size.y, 0};
-    half.motion = {halfMotion.data(), k.size.x, k.size.y, 0};
-    half.normals = halfNormals.empty() ? ImageView<glm::vec3>{} : ImageView<glm::vec3>{halfNormals.data(), k.size.x, k.size.y, 0};
-    half.movingMask =
-        halfMask.empty() ? ImageView<std::uint8_t>{} : ImageView<std::uint8_t>{halfMask.data(), k.size.x, k.size.y, 0};
-  }
-
-  // Half resolution, after the pipeline: pipelineAo to the caller's frame (tsao_upsampleAo), on the
-  // camera distances of the full-resolution depth and of the kept children (CSZ level 0).
-  void upsample(const CpuFrameInputs& in, const TsaoConstants& k, Image& out) {
-    const Image& csz = levels[0];
-    cpu::parallelRows(out.height, [&](int y) {
-      for (int x = 0; x < out.width; ++x) {
-        const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(x, y));
-        shader::vec4 z;
-        shader::vec4 ao;
-        for (int c = 0; c < 4; ++c) {
-          const ivec2 q = shader::tsao_upsampleTexel(tap, c, k);
-          z[c] = shader::tsao_cszDistance(csz.at(q.x, q.y));
-          ao[c] = pipelineAo.at(q.x, q.y);
-        }
-        const float zFull = shader::tsao_cameraDistance(in.depth.at(x, y), k.cszInfo);
-        out.at(x, y) = shader::tsao_upsampleAo(zFull, z, ao, tap.f);
-      }
-    });
-  }
-
   void storeHistory(const Settings& s) {
     const Image& ao = s.blurHistory ? (s.resolution == Resolution::Half ? pipelineAo : result.ao) : accumulated;
     historyAo = ao;
@@ -245,8 +182,9 @@ std::uint64_t CpuEffect::memoryBytes() const {
     total += level.pixels.capacity() * sizeof(float);
   }
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
-  total += m.halfDepth.capacity() * sizeof(float) + m.halfMotion.capacity() * sizeof(glm::vec2) +
-           m.halfNormals.capacity() * sizeof(glm::vec3) + m.halfMask.capacity();
+  const cpu::HalfInputs& hi = m.halfInputs;
+  total += hi.depth.capacity() * sizeof(float) + hi.motion.capacity() * sizeof(glm::vec2) +
+           hi.normals.capacity() * sizeof(glm::vec3) + hi.mask.capacity() + hi.kept.capacity() * sizeof(int);
   return total;
 }
 
@@ -303,7 +241,8 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   auto t = Clock::now();
   CpuFrameInputs halfInputs;
   if (half) {
-    m.downsample(in, k, halfInputs);
+    cpu::downsampleInputs(in, k, m.halfInputs);
+    halfInputs = m.halfInputs.view(in, w, h);
   } else {
     m.releaseHalfInputs();
   }
@@ -343,7 +282,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   if (half) {
     t = Clock::now();
-    m.upsample(in, k, r.ao);
+    cpu::upsampleAo(in, k, m.pipelineAo, m.levels[0], r.ao);
     r.times.resample += msSince(t);
   }
 

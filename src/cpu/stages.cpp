@@ -1,5 +1,6 @@
 #include "cpu/stages.h"
 
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -38,14 +39,57 @@ Status checkSize(const ImageView<T>& v, std::string_view name, int w, int h) {
   return {};
 }
 
-// First pixel where `bad` holds, or (-1, -1).
-template <class T, class F>
-ivec2 findBad(const ImageView<T>& v, F bad) {
-  for (int y = 0; y < v.height; ++y) {
-    for (int x = 0; x < v.width; ++x) {
-      if (bad(v.at(x, y))) {
-        return ivec2(x, y);
+// Row scans for validateInputs: branch-free over the row's floats (& on bools; v - v == 0 is
+// false exactly for an infinite or NaN v), so that they run in SIMD lanes.
+__attribute__((noinline)) static bool depthRowBad(const float* __restrict row, int w) {
+  int any = 0;
+#pragma omp simd reduction(| : any)
+  for (int x = 0; x < w; ++x) {
+    any |= ((row[x] >= 0.0f) & (row[x] <= 1.0f)) ? 0 : 1;
+  }
+  return any != 0;
+}
+
+__attribute__((noinline)) static bool notFiniteRow(const float* __restrict row, int n) {
+  int any = 0;
+#pragma omp simd reduction(| : any)
+  for (int i = 0; i < n; ++i) {
+    any |= (row[i] - row[i]) == 0.0f ? 0 : 1;
+  }
+  return any != 0;
+}
+
+__attribute__((noinline)) static bool zeroLengthRow(const float* __restrict row, int w) {
+  int any = 0;
+#pragma omp simd reduction(| : any)
+  for (int x = 0; x < w; ++x) {
+    const float l = row[3 * x] * row[3 * x] + row[3 * x + 1] * row[3 * x + 1] + row[3 * x + 2] * row[3 * x + 2];
+    any |= l > 0.0f ? 0 : 1;
+  }
+  return any != 0;
+}
+
+// First pixel where `bad` holds, or (-1, -1). Rows are scanned in parallel by `rowBad` (every
+// frame checks every input pixel: docs/PERFORMANCE.md has the cost); only the first row it
+// flags is searched pixel by pixel.
+template <class T, class RowBad, class F>
+ivec2 findBad(const ImageView<T>& v, RowBad rowBad, F bad) {
+  const int stride = v.stride ? v.stride : v.width;
+  std::atomic<int> firstRow{v.height};
+  tbb::parallel_for(tbb::blocked_range<int>(0, v.height, 8), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y != r.end() && y < firstRow.load(std::memory_order_relaxed); ++y) {
+      if (rowBad(reinterpret_cast<const float*>(v.data + static_cast<std::size_t>(y) * stride), v.width)) {
+        int seen = firstRow.load();
+        while (y < seen && !firstRow.compare_exchange_weak(seen, y)) {
+        }
+        return;
       }
+    }
+  });
+  const int y = firstRow.load();
+  for (int x = 0; y < v.height && x < v.width; ++x) {
+    if (bad(v.at(x, y))) {
+      return ivec2(x, y);
     }
   }
   return ivec2(-1, -1);
@@ -81,20 +125,24 @@ Status validateInputs(const CpuFrameInputs& in) {
       return st;
     }
   }
-  ivec2 p = findBad(in.depth, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
+  ivec2 p = findBad(in.depth, depthRowBad, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
   if (p.x >= 0) {
     return Status::error(
         fmt::format("depth image: pixel ({}, {}) holds {}; hardware depth must be finite and in [0, 1]", p.x, p.y,
                     in.depth.at(p.x, p.y)));
   }
-  p = findBad(in.motion, [](glm::vec2 m) { return !std::isfinite(m.x) || !std::isfinite(m.y); });
+  p = findBad(
+      in.motion, [](const float* row, int w) { return notFiniteRow(row, 2 * w); },
+      [](glm::vec2 m) { return !std::isfinite(m.x) || !std::isfinite(m.y); });
   if (p.x >= 0) {
     return Status::error(fmt::format("motion image: pixel ({}, {}) is not finite", p.x, p.y));
   }
   if (!in.normals.empty()) {
-    p = findBad(in.normals, [](glm::vec3 n) {
-      return !std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z) || !(glm::dot(n, n) > 0.0f);
-    });
+    p = findBad(
+        in.normals, [](const float* row, int w) { return notFiniteRow(row, 3 * w) || zeroLengthRow(row, w); },
+        [](glm::vec3 n) {
+          return !std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z) || !(glm::dot(n, n) > 0.0f);
+        });
     if (p.x >= 0) {
       return Status::error(fmt::format("normals image: pixel ({}, {}) is not a finite non-zero vector", p.x, p.y));
     }
@@ -403,6 +451,152 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const
   };
   pass(src, tmp, ivec2(1, 0));
   pass(tmp, dst, ivec2(0, 1));
+}
+
+// --- Half resolution ------------------------------------------------------------------
+// Row loops shaped like tapsOverRow: out of line, restrict-qualified rows, the shared step in
+// SIMD lanes (with clang, -Wpass-failed makes a loop that does not vectorize an error).
+
+// One half row's kept children: the four depths of each block (rows r0 and r1 of the input,
+// columns 2x and 2x + 1 clamped to the last) and the index of the kept one.
+__attribute__((noinline)) static void keptChildrenRow(const TsaoConstants& k0, int y, int w, int fullW,
+                                                      const float* __restrict row0, const float* __restrict row1,
+                                                      int rowStart0, int rowStart1, float* __restrict depth,
+                                                      int* __restrict kept) {
+  const TsaoConstants k = k0;  // a local copy: its fields stay in registers
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    const int c0 = 2 * x;
+    const int c1 = std::min(2 * x + 1, fullW - 1);
+    const shader::vec4 d(row0[c0], row0[c1], row1[c0], row1[c1]);
+    const int c = shader::tsao_downsampleChild(d, ivec2(x, y), k);
+    depth[x] = shader::tsao_childValue(d, c);
+    kept[x] = ((c >> 1) != 0 ? rowStart1 : rowStart0) + ((c & 1) != 0 ? c1 : c0);
+  }
+}
+
+__attribute__((noinline)) static void keptMotionRow(const TsaoConstants& k0, int w, const float* __restrict motion,
+                                                    const int* __restrict kept, float* __restrict out) {
+  const TsaoConstants k = k0;
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    const vec2 mv = shader::tsao_halfMotion(vec2(motion[2 * kept[x]], motion[2 * kept[x] + 1]), k);
+    out[2 * x] = mv.x;
+    out[2 * x + 1] = mv.y;
+  }
+}
+
+__attribute__((noinline)) static void keptMaskRow(int w, const std::uint8_t* __restrict mask,
+                                                  const int* __restrict kept, std::uint8_t* __restrict out) {
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    out[x] = mask[kept[x]];
+  }
+}
+
+__attribute__((noinline)) static void keptNormalsRow(int w, const float* __restrict normals,
+                                                     const int* __restrict kept, float* __restrict out) {
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    out[3 * x] = normals[3 * kept[x]];
+    out[3 * x + 1] = normals[3 * kept[x] + 1];
+    out[3 * x + 2] = normals[3 * kept[x] + 2];
+  }
+}
+
+CpuFrameInputs HalfInputs::view(const CpuFrameInputs& full, int w, int h) const {
+  CpuFrameInputs v = full;
+  v.depth = {depth.data(), w, h, 0};
+  v.motion = {motion.data(), w, h, 0};
+  v.normals = normals.empty() ? ImageView<glm::vec3>{} : ImageView<glm::vec3>{normals.data(), w, h, 0};
+  v.movingMask = mask.empty() ? ImageView<std::uint8_t>{} : ImageView<std::uint8_t>{mask.data(), w, h, 0};
+  return v;
+}
+
+void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInputs& out) {
+  const int w = k.size.x;
+  const int h = k.size.y;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  out.depth.resize(n);
+  out.motion.resize(n);
+  out.kept.resize(n);
+  out.normals.resize(in.normals.empty() ? 0 : n);
+  out.mask.resize(in.movingMask.empty() ? 0 : n);
+  const int fullW = in.depth.width;
+  const int fullH = in.depth.height;
+  const int depthStride = in.depth.stride ? in.depth.stride : fullW;
+  // The motion is indexed as the depth is: a copy when the strides differ (never in the harness).
+  const int motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
+  const float* motion = reinterpret_cast<const float*>(in.motion.data);
+  const int maskStride = in.movingMask.stride ? in.movingMask.stride : in.movingMask.width;
+  const int normalsStride = in.normals.stride ? in.normals.stride : in.normals.width;
+  parallelRows(h, [&](int y) {
+    const int r0 = 2 * y;
+    const int r1 = std::min(2 * y + 1, fullH - 1);
+    const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    int* kept = out.kept.data() + first;
+    keptChildrenRow(k, y, w, fullW, in.depth.data + static_cast<std::size_t>(r0) * depthStride,
+                    in.depth.data + static_cast<std::size_t>(r1) * depthStride, r0 * motionStride, r1 * motionStride,
+                    out.depth.data() + first, kept);
+    keptMotionRow(k, w, motion, kept, reinterpret_cast<float*>(out.motion.data() + first));
+    // The optional inputs, by the same child: in SIMD lanes when laid out as the motion is,
+    // else pixel by pixel.
+    if (!out.mask.empty()) {
+      if (maskStride == motionStride) {
+        keptMaskRow(w, in.movingMask.data, kept, out.mask.data() + first);
+      } else {
+        for (int x = 0; x < w; ++x) {
+          const int py = kept[x] >= r1 * motionStride ? r1 : r0;
+          out.mask[first + x] = in.movingMask.at(kept[x] - py * motionStride, py);
+        }
+      }
+    }
+    if (!out.normals.empty()) {
+      if (normalsStride == motionStride) {
+        keptNormalsRow(w, reinterpret_cast<const float*>(in.normals.data), kept,
+                       reinterpret_cast<float*>(out.normals.data() + first));
+      } else {
+        for (int x = 0; x < w; ++x) {
+          const int py = kept[x] >= r1 * motionStride ? r1 : r0;
+          out.normals[first + x] = in.normals.at(kept[x] - py * motionStride, py);
+        }
+      }
+    }
+  });
+}
+
+// One output row: its two half rows (q0, q1: clamped) and their weight fy, then per pixel the
+// footprint's columns from tsao_upsampleTap.
+__attribute__((noinline)) static void upsampleRow(const TsaoConstants& k0, int y, int w,
+                                                  const float* __restrict depth, const float* __restrict ao0,
+                                                  const float* __restrict ao1, const float* __restrict csz0,
+                                                  const float* __restrict csz1, float* __restrict out) {
+  const TsaoConstants k = k0;
+#pragma omp simd
+  for (int x = 0; x < w; ++x) {
+    const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(x, y));
+    const int i0 = shader::tsao_upsampleTexel(tap, 0, k).x;
+    const int i1 = shader::tsao_upsampleTexel(tap, 1, k).x;
+    const shader::vec4 z(shader::tsao_cszDistance(csz0[i0]), shader::tsao_cszDistance(csz0[i1]),
+                         shader::tsao_cszDistance(csz1[i0]), shader::tsao_cszDistance(csz1[i1]));
+    const shader::vec4 a(ao0[i0], ao0[i1], ao1[i0], ao1[i1]);
+    const float zFull = shader::tsao_cameraDistance(depth[x], k.cszInfo);
+    out[x] = shader::tsao_upsampleAo(zFull, z, a, tap.f);
+  }
+}
+
+void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz,
+                Image& out) {
+  const int depthStride = in.depth.stride ? in.depth.stride : in.depth.width;
+  parallelRows(out.height, [&](int y) {
+    const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(0, y));
+    const int q0 = shader::tsao_upsampleTexel(tap, 0, k).y;
+    const int q1 = shader::tsao_upsampleTexel(tap, 2, k).y;
+    const auto hw = static_cast<std::size_t>(halfAo.width);
+    upsampleRow(k, y, out.width, in.depth.data + static_cast<std::size_t>(y) * depthStride,
+                halfAo.pixels.data() + q0 * hw, halfAo.pixels.data() + q1 * hw, halfCsz.pixels.data() + q0 * hw,
+                halfCsz.pixels.data() + q1 * hw, out.pixels.data() + static_cast<std::size_t>(y) * out.width);
+  });
 }
 
 }  // namespace tsao::cpu

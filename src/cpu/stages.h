@@ -8,6 +8,7 @@
 
 #include "core/frame_constants.h"
 #include "shared/ao.h"
+#include "shared/resolution.h"
 #include "tsao/cpu.h"
 
 namespace tsao::cpu {
@@ -47,6 +48,26 @@ struct GtaoPattern {
 // when `fixedPattern` is given, that pattern. Returns the depth taps taken.
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                    const GtaoPattern* fixedPattern, const AoImages& out);
+
+// Half resolution's downsampled inputs (shaders/shared/resolution.h): the kept child of each
+// 2x2 block with its motion in half-frame UV units, normal and mask.
+struct HalfInputs {
+  std::vector<float> depth;
+  std::vector<glm::vec2> motion;
+  std::vector<glm::vec3> normals;  // empty without input normals
+  std::vector<std::uint8_t> mask;  // empty without a mask
+  std::vector<int> kept;           // scratch: each half pixel's kept child, as an index into the inputs
+
+  // The images above as the pipeline's inputs (the camera and the rest as in `full`).
+  CpuFrameInputs view(const CpuFrameInputs& full, int w, int h) const;
+};
+
+// Fills `out` for the half frame of `k` (k.size: the half frame; options.zw: the full one).
+void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInputs& out);
+
+// The half frame's AO `halfAo` to the caller's frame: tsao_upsampleAo on the full-resolution
+// depth's camera distances and the kept children's (level 0 of the half CSZ chain).
+void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz, Image& out);
 
 // Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch); `frames`, when given,
 // holds each pixel's history length, which sets its blur strength (tsao_blurStrength).

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/frame_constants.h"
+#include "cpu/stages.h"
 #include "harness/gbuffer.h"
 #include "harness/lab_scenes.h"
 #include "shared/resolution.h"
@@ -125,6 +126,51 @@ TEST(HalfResolution, UpsampleWeightsFollowDepth) {
   const float v = shader::tsao_upsampleAo(5.0f, vec4(50.0f, 9.0f, 80.0f, 90.0f), ao, f);
   EXPECT_TRUE(std::isfinite(v));
   EXPECT_NEAR(v, 0.4f, 0.02f);
+}
+
+// The CPU upsample's fast path (pixel pairs over consecutive texels) gives what the shared
+// per-pixel code gives, at even and odd sizes, on random AO and depths with edges.
+TEST(HalfResolution, TheCpuUpsampleIsThePerPixelRuleAtEveryPixel) {
+  for (const Size& s : kSizes) {
+    const Constants c = constantsFor(s);
+    const int hw = halfExtent(s.w);
+    const int hh = halfExtent(s.h);
+    std::uint32_t state = 12345u;
+    auto next = [&state] {
+      state = state * 1664525u + 1013904223u;
+      return static_cast<float>(state >> 8) / 16777216.0f;
+    };
+    Image ao, csz;
+    ao.resize(hw, hh);
+    csz.resize(hw, hh);
+    for (std::size_t i = 0; i < ao.pixels.size(); ++i) {
+      ao.pixels[i] = next();
+      csz.pixels[i] = (next() < 0.5f ? 2.0f : 5.0f) * (1.0f + 0.01f * next()) * (next() < 0.2f ? -1.0f : 1.0f);
+    }
+    std::vector<float> depth(static_cast<std::size_t>(s.w) * s.h);
+    for (float& d : depth) {
+      d = next() < 0.05f ? 1.0f : 0.9f + 0.09f * next();  // some background
+    }
+    CpuFrameInputs in;
+    in.depth = {depth.data(), s.w, s.h, 0};
+    Image out;
+    out.resize(s.w, s.h);
+    cpu::upsampleAo(in, c.half, ao, csz, out);
+    for (int y = 0; y < s.h; ++y) {
+      for (int x = 0; x < s.w; ++x) {
+        const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(x, y));
+        vec4 z, a;
+        for (int k = 0; k < 4; ++k) {
+          const ivec2 q = shader::tsao_upsampleTexel(tap, k, c.half);
+          z[k] = std::abs(csz.at(q.x, q.y));
+          a[k] = ao.at(q.x, q.y);
+        }
+        const float want = shader::tsao_upsampleAo(
+            shader::tsao_cameraDistance(depth[static_cast<std::size_t>(y) * s.w + x], c.half.cszInfo), z, a, tap.f);
+        ASSERT_NEAR(out.at(x, y), want, 1e-6f) << s.w << "x" << s.h << " pixel " << x << "," << y;
+      }
+    }
+  }
 }
 
 // The inputs of a flat wall seen at 20 degrees: hardware depth from the ray-plane

@@ -94,7 +94,9 @@ enum class Resolution : int {
 enum class DownsampleDepth : int {
   Nearest = 0,       // the block's nearest surface: thin foreground objects survive
   Farthest = 1,      // the farthest
-  Checkerboard = 2,  // nearest and farthest in a checkerboard of blocks (as some engines do)
+  Checkerboard = 2,  // nearest and farthest in a checkerboard of blocks (as some engines do,
+                     // with each texel's own position; tsao's passes reconstruct positions at
+                     // texel centres, so on slopes it fails: kept for the measurement)
 };
 
 // Every setting of the effect. Each field: meaning; unit; range; default. Settings are
@@ -112,8 +114,9 @@ struct Settings {
 
   // --- Resolution ---
   Resolution resolution = Resolution::Full;
-  DownsampleDepth downsampleDepth = DownsampleDepth::Nearest;  // measured: docs/DECISIONS.md,
-                                   // "Half resolution"
+  DownsampleDepth downsampleDepth = DownsampleDepth::Nearest;  // nearest: closest to the
+                                   // ray-traced truth on 7 of 8 scenes; checkerboard fails (3-12x
+                                   // the error): docs/DECISIONS.md, "2026-12-18 (later)"
 
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
@@ -220,9 +223,10 @@ struct Settings {
   Status validate() const;
 };
 
-// Quality levels: sets of resolution, tap count and filter for a budget, the way engines offer
-// them. Each differs from the defaults only in what it names; docs/DECISIONS.md, "Half
-// resolution", has each level's cost on both backends and its error on the eight scenes.
+// Quality levels: sets of resolution and tap count for a budget, the way engines offer them;
+// all four keep the default filter. Each differs from the defaults only in what it names.
+// docs/DECISIONS.md ("2026-12-18 (later): half resolution") has each level's error on the eight
+// scenes, docs/PERFORMANCE.md its cost on both backends.
 enum class Quality : int {
   Low = 0,     // half resolution, 4 taps on 3 spiral turns
   Medium = 1,  // half resolution, the default 6 taps

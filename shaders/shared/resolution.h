@@ -1,6 +1,6 @@
 // Half resolution (Settings::resolution = half): the depth-aware downsample that feeds the
 // pipeline a ceil(w/2) x ceil(h/2) frame, and the joint bilateral upsample of its AO to the
-// caller's output. docs/ALGORITHM.md, "Half resolution", says why each rule is what it is.
+// caller's output. docs/ALGORITHM.md, "6. Half resolution", says why each rule is what it is.
 //
 // The half-resolution frame covers 2 * ceil(w/2) full-resolution pixels across (one more than the
 // frame when w is odd), so that half texel i is the 2x2 block of full pixels 2i and 2i + 1 and
@@ -16,8 +16,10 @@
 TSAO_BEGIN
 
 // Relative camera-distance difference at which a half texel's upsample weight halves: 2%, the
-// order of the depth step between neighbours on a surface seen at a grazing angle
-// (docs/DECISIONS.md, "Half resolution").
+// order of the depth step between neighbours on a surface seen at a grazing angle. 0.005, 0.05
+// and plain bilinear were measured on the hall, Sponza and the rolling ball: depth weighting
+// lowers the disocclusion error 4-6%, and the tolerance between 0.005 and 0.05 changes errors
+// by under 3% (docs/DECISIONS.md, "2026-12-18 (later): half resolution").
 TSAO_CONST float TSAO_UPSAMPLE_TOLERANCE = 0.02f;
 
 // TsaoConstants.options.y: the downsample's choice (DownsampleDepth); options.zw: the

@@ -464,8 +464,9 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
 // Half resolution (resolution = half): the downsample, the pipeline at ceil(w/2) x ceil(h/2)
 // and the upsample agree with the CPU at even and odd sizes (160x90, 161x91, 3x2), for each
 // downsample choice, with standard and reversed-infinite depth, with the input normals and
-// without the mask. Tolerances as at full resolution: the upsample is the same code on both
-// sides and reads the same R16F-stored AO the blur wrote; the debug images are the half frame's.
+// without the mask; and at 1x1 and 2x1, whose half frame is one texel. Tolerances as at full
+// resolution: the upsample is the same code on both sides and reads the same R16F-stored AO the
+// blur wrote. The debug images are the half frame's.
 TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
   struct Case {
     int w, h;
@@ -478,6 +479,8 @@ TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
       {161, 91, DownsampleDepth::Farthest, harness::DepthConvention::ReversedInfinite, true, false},
       {161, 91, DownsampleDepth::Checkerboard, harness::DepthConvention::Standard, false, true},
       {3, 2, DownsampleDepth::Nearest, harness::DepthConvention::Standard, false, true},
+      {1, 1, DownsampleDepth::Nearest, harness::DepthConvention::Standard, false, true},
+      {2, 1, DownsampleDepth::Farthest, harness::DepthConvention::Standard, true, true},
   };
   harness::Scene scene = harness::builtinScene();  // the hall: moving view and movers
   for (const Case& c : cases) {

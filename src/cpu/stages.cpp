@@ -132,14 +132,14 @@ Status validateInputs(const CpuFrameInputs& in) {
                     in.depth.at(p.x, p.y)));
   }
   p = findBad(
-      in.motion, [](const float* row, int w) { return notFiniteRow(row, 2 * w); },
+      in.motion, [](const float* row, int n) { return notFiniteRow(row, 2 * n); },
       [](glm::vec2 m) { return !std::isfinite(m.x) || !std::isfinite(m.y); });
   if (p.x >= 0) {
     return Status::error(fmt::format("motion image: pixel ({}, {}) is not finite", p.x, p.y));
   }
   if (!in.normals.empty()) {
     p = findBad(
-        in.normals, [](const float* row, int w) { return notFiniteRow(row, 3 * w) || zeroLengthRow(row, w); },
+        in.normals, [](const float* row, int n) { return notFiniteRow(row, 3 * n) || zeroLengthRow(row, n); },
         [](glm::vec3 n) {
           return !std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z) || !(glm::dot(n, n) > 0.0f);
         });

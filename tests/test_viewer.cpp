@@ -240,6 +240,34 @@ TEST_F(Viewer, ResizeAndSceneSwitchLeaveNothingBehind) {
   run(1, state, &picture);
 }
 
+// Choosing a half-resolution quality level in the panel (state.a = medium, B = high beside it)
+// resizes tsao's context before the frame is recorded: every view renders, with A's debug
+// images read at half size, and going back to full resolution leaves as many objects and
+// allocations as before. Validation is on throughout (TearDown).
+TEST_F(Viewer, AQualityLevelChangeResizesTsaoAndEveryViewRenders) {
+  open(options());
+  viewer::ViewState state;
+  run(3, state);
+  const std::size_t objects = loop->renderer().liveObjects();
+  const std::int64_t allocations = loop->device().liveAllocations();
+  state.a = qualitySettings(Quality::Medium);
+  state.b = qualitySettings(Quality::High);
+  for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
+    state.view = static_cast<viewer::ViewMode>(v);
+    std::vector<std::uint8_t> picture;
+    run(3, state, &picture);
+    ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
+    const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
+    EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture at half resolution";
+  }
+  state.a = qualitySettings(Quality::High);
+  state.b.reset();
+  state.view = viewer::ViewMode::Shaded;
+  run(3, state);
+  EXPECT_EQ(loop->renderer().liveObjects(), objects);
+  EXPECT_EQ(loop->device().liveAllocations(), allocations);
+}
+
 // Every view the panel offers renders, and the settings change goes through ViewState::set,
 // the panel's path: an out-of-range value is refused and changes nothing.
 TEST_F(Viewer, EveryViewRendersAndBadSettingsAreRefused) {

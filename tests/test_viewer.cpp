@@ -61,6 +61,18 @@ class Viewer : public ::testing::Test {
     }
     ASSERT_TRUE(loop->finish(done).ok());
   }
+  // Renders 3 frames of every view the panel offers with `state`: each is a picture of the
+  // renderer's size with some contrast.
+  void expectEveryViewRenders(viewer::ViewState& state, const char* what) {
+    for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
+      state.view = static_cast<viewer::ViewMode>(v);
+      std::vector<std::uint8_t> picture;
+      run(3, state, &picture);
+      ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
+      const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
+      EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture" << what;
+    }
+  }
   std::vector<float> read(const harness::DeviceImage& im, VkImageLayout layout) {
     std::vector<float> out;
     Status st = loop->device().readback(im.image, im.format, im.width, im.height, layout, out);
@@ -252,14 +264,7 @@ TEST_F(Viewer, AQualityLevelChangeResizesTsaoAndEveryViewRenders) {
   const std::int64_t allocations = loop->device().liveAllocations();
   state.a = qualitySettings(Quality::Medium);
   state.b = qualitySettings(Quality::High);
-  for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
-    state.view = static_cast<viewer::ViewMode>(v);
-    std::vector<std::uint8_t> picture;
-    run(3, state, &picture);
-    ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
-    const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
-    EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture at half resolution";
-  }
+  expectEveryViewRenders(state, " at half resolution");
   state.a = qualitySettings(Quality::High);
   state.b.reset();
   state.view = viewer::ViewMode::Shaded;
@@ -273,14 +278,7 @@ TEST_F(Viewer, AQualityLevelChangeResizesTsaoAndEveryViewRenders) {
 TEST_F(Viewer, EveryViewRendersAndBadSettingsAreRefused) {
   open(options());
   viewer::ViewState state;
-  for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
-    state.view = static_cast<viewer::ViewMode>(v);
-    std::vector<std::uint8_t> picture;
-    run(3, state, &picture);
-    ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
-    const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
-    EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture";
-  }
+  expectEveryViewRenders(state, "");
   const float before = state.a.intensity;
   EXPECT_FALSE(state.set("intensity", "-1").ok());
   EXPECT_FALSE(state.set("noSuchSetting", "1").ok());

@@ -8,7 +8,6 @@
 #include "core/frame_constants.h"
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
-#include "shared/resolution.h"
 #include "tsao/cpu.h"
 
 namespace tsao {
@@ -227,26 +226,28 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   }
   m.allocate(w, h, k.size.z);
   CpuFrameResult& r = m.result;
-  Image& pipelineOut = half ? m.pipelineAo : r.ao;
-  for (Image* im : {&r.ao, &m.pipelineAo}) {
-    const int iw = im == &pipelineOut ? w : (half ? in.depth.width : 0);
-    const int ih = im == &pipelineOut ? h : (half ? in.depth.height : 0);
-    if (im->width != iw || im->height != ih) {
-      im->resize(iw, ih);
+  // The blur writes the pipeline's output: the result at full resolution, else the half AO
+  // that the upsample reads.
+  auto sized = [](Image& im, int iw, int ih) {
+    if (im.width != iw || im.height != ih) {
+      im.resize(iw, ih);
     }
-  }
+  };
+  sized(r.ao, in.depth.width, in.depth.height);
+  sized(m.pipelineAo, half ? w : 0, half ? h : 0);
+  Image& pipelineOut = half ? m.pipelineAo : r.ao;
   r.times = {};
   r.times.validate = msSince(t0);
 
   auto t = Clock::now();
-  CpuFrameInputs halfInputs;
+  CpuFrameInputs halfView;
   if (half) {
     cpu::downsampleInputs(in, k, m.halfInputs);
-    halfInputs = m.halfInputs.view(in, w, h);
+    halfView = m.halfInputs.view(in, w, h);
   } else {
     m.releaseHalfInputs();
   }
-  const CpuFrameInputs& src = half ? halfInputs : in;
+  const CpuFrameInputs& src = half ? halfView : in;
   r.times.resample = msSince(t);
 
   t = Clock::now();

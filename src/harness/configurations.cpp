@@ -151,7 +151,8 @@ const std::vector<NamedConfig>& comparePresets() {
     acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
     // The quality levels (tsao::qualitySettings; `high` is the defaults under a second name),
-    // and half resolution's other downsample choices (docs/DECISIONS.md, "2026-12-18 (later): half resolution").
+    // and half resolution's other downsample choices (docs/DECISIONS.md, "2026-12-18 (later):
+    // half resolution").
     for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
       p.push_back({std::string(qualityName(q)), qualitySettings(q)});
     }

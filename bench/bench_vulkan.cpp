@@ -33,6 +33,7 @@ struct Config {
   const char* name;
   Settings settings;
   bool fusedBlur = false;
+  bool fold = true;  // prepared (vk::Context::prepare), else the generic pipelines
   std::unique_ptr<harness::VulkanEffect> effect;
   harness::GBuffer gb;
   PassTimes sum;
@@ -145,9 +146,17 @@ int main(int argc, char** argv) {
   low.settings = qualitySettings(Quality::Low);
   medium.settings = qualitySettings(Quality::Medium);
   ultra.settings = qualitySettings(Quality::Ultra);
-  std::vector<Config*> configs = {&article, &plain, &fused, &bare, &accumulate, &accumulateFused, &low, &medium, &ultra};
+  // The same two without prepare(): the generic pipelines, which read the code-choosing
+  // values from the constants buffer (what every frame ran before they were folded).
+  Config articleGeneric{"article, generic pipelines"};
+  Config bareGeneric{"article, no temporal, generic pipelines"};
+  articleGeneric.fold = false;
+  bareGeneric.settings = bare.settings;
+  bareGeneric.fold = false;
+  std::vector<Config*> configs = {&article, &plain,  &fused, &bare,  &accumulate,     &accumulateFused,
+                                  &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
   for (Config* c : configs) {
-    if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur); !st) {
+    if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur, c->fold); !st) {
       std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
       return 1;
     }
@@ -169,7 +178,9 @@ int main(int argc, char** argv) {
     for (const Config* c : configs) {
       print(c->name, c->row);
     }
-    std::printf("\naccumulate / article (both fused blur) = %.2f\n",
+    std::printf("\nfolded / generic pipelines: bare AO pass %.2f, whole article frame %.2f\n",
+                bare.row.mean.ao / bareGeneric.row.mean.ao, article.row.mean.total / articleGeneric.row.mean.total);
+    std::printf("accumulate / article (both fused blur) = %.2f\n",
                 accumulateFused.row.mean.total / fused.row.mean.total);
     const double halfOverFull = medium.row.mean.total / article.row.mean.total;
     std::printf("half / full resolution (medium / article) = %.2f (target <= 0.5: %s); low %.2f, ultra %.2f\n",

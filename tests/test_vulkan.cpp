@@ -7,10 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "harness/configurations.h"
 #include "harness/gbuffer.h"
 #include "harness/lab_scenes.h"
 #include "harness/scene.h"
@@ -300,6 +304,90 @@ TEST_F(Vulkan, OutputIsTheSameWithoutTheDebugImages) {
     spread = std::max(spread, 1.0 - static_cast<double>(v));
   }
   EXPECT_GT(spread, 0.2);
+}
+
+// Folded pipelines (vk::Context::prepare) against the generic ones, which read the
+// code-choosing values from the buffer: the same output for settings that reach each folded
+// value (estimator, sequence, tap count, the filters and their option bits), frame by frame.
+// On lavapipe the two are bit for bit the same; the tolerance (the RGBA16F step near 1, as in
+// the parity tests) leaves a driver room to round a folded expression differently.
+TEST_F(Vulkan, FoldedPipelinesGiveTheGenericOutput) {
+  std::vector<std::pair<std::string, Settings>> cases = {{"default", Settings{}}};
+  for (const char* name : {"seed", "gtao", "accumulate", "low", "ultra"}) {
+    harness::NamedConfig c;
+    ASSERT_TRUE(harness::findPreset(name, c).ok()) << name;
+    cases.emplace_back(name, c.settings);
+  }
+  Settings r2 = Settings{};
+  r2.sampleSequence = SampleSequence::R2Blue;
+  r2.tapCount = 9;
+  cases.emplace_back("r2-blue, 9 taps", r2);
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  for (const auto& [name, s] : cases) {
+    std::unique_ptr<harness::VulkanEffect> folded;
+    std::unique_ptr<harness::VulkanEffect> generic;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, folded).ok());
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, generic, false, false).ok());
+    VulkanFrameResult a;
+    VulkanFrameResult b;
+    for (int f = 0; f < 5; ++f) {
+      source.render(f, kW, kH, gb);
+      ASSERT_TRUE(folded->render(s, gb, false, true, a).ok()) << name;
+      ASSERT_TRUE(generic->render(s, gb, false, true, b).ok()) << name;
+      ASSERT_TRUE(folded->context().lastFrameFolded()) << name;
+      ASSERT_FALSE(generic->context().lastFrameFolded()) << name;
+      EXPECT_LE(diff(a.ao, b.ao).max, 1e-3) << name << ", frame " << f;
+      EXPECT_LE(diff(a.rawAo, b.rawAo).max, 1e-3) << name << ", frame " << f;
+    }
+    double spread = 0.0;  // each case occludes something
+    for (float v : a.ao.pixels) {
+      spread = std::max(spread, 1.0 - static_cast<double>(v));
+    }
+    EXPECT_GT(spread, 0.1) << name;
+  }
+}
+
+// What prepare() builds and when record() runs it: the quality levels at creation (medium and
+// high fold alike), one set per code-choosing change, none for a value-only change, the
+// generic pipelines for settings never prepared, and a clear error for invalid settings.
+TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
+  EXPECT_EQ(effect->context().preparedVariants(), 3u);
+  std::unique_ptr<harness::VulkanEffect> bare;
+  ASSERT_TRUE(harness::VulkanEffect::create(*device, bare, false, false).ok());
+  vk::Context& ctx = bare->context();
+  EXPECT_EQ(ctx.preparedVariants(), 0u);
+  Settings nine;
+  nine.tapCount = 9;
+  ASSERT_TRUE(ctx.prepare(nine).ok());
+  EXPECT_EQ(ctx.preparedVariants(), 1u);
+  Settings wider = nine;
+  wider.radius = 2.0f;
+  wider.intensity = 0.5f;
+  wider.blurRadius = 3;
+  wider.resolution = Resolution::Half;
+  ASSERT_TRUE(ctx.prepare(wider).ok());
+  EXPECT_EQ(ctx.preparedVariants(), 1u) << "values alone share the folded code";
+  ASSERT_TRUE(ctx.prepare(nine).ok());
+  EXPECT_EQ(ctx.preparedVariants(), 1u);
+
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  VulkanFrameResult out;
+  source.render(0, kW, kH, gb);
+  ASSERT_TRUE(bare->render(nine, gb, false, true, out).ok());
+  EXPECT_TRUE(ctx.lastFrameFolded());
+  source.render(1, kW, kH, gb);
+  ASSERT_TRUE(bare->render(Settings{}, gb, false, true, out).ok());
+  EXPECT_FALSE(ctx.lastFrameFolded()) << "6 taps were never prepared on this context";
+  EXPECT_EQ(ctx.preparedVariants(), 1u) << "record never builds pipelines";
+
+  Settings bad;
+  bad.tapCount = 0;
+  Status st = ctx.prepare(bad);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("tapCount"), std::string::npos) << st.message();
+  EXPECT_EQ(ctx.preparedVariants(), 1u);
 }
 
 TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {

@@ -5,6 +5,7 @@
 //   tsao::vk::Context* ctx = nullptr;
 //   tsao::vk::createContext(info, &ctx);         // pipelines built once
 //   ctx->resize(width, height);                  // internal images (history, mips, ...)
+//   ctx->prepare(settings);                      // optional: pipelines folded for them
 //   per frame: ctx->record(cmd, settings, camera, images);   // only records
 //   tsao::vk::destroyContext(ctx);               // after the GPU is done with it
 //
@@ -24,6 +25,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -44,6 +46,9 @@ struct ContextCreateInfo {
   // of two passes. Same result. Off by default: on lavapipe it is slower (docs/PERFORMANCE.md);
   // not yet measured on a GPU, where it saves the intermediate image's traffic.
   bool fusedBlur = false;
+  // Prepare the quality levels at creation (Context::prepare for qualitySettings of low,
+  // medium, high and ultra: three sets of folded pipelines, since medium and high fold alike).
+  bool prepareQualityLevels = true;
   const VkAllocationCallbacks* allocator = nullptr;
 };
 
@@ -112,6 +117,24 @@ class Context {
   // queue family given at creation). On failure nothing is recorded.
   virtual Status record(VkCommandBuffer cmd, const Settings& settings, const FrameCamera& camera,
                         const FrameImages& images) = 0;
+
+  // Builds the passes' pipelines for `settings` with the values that choose code compiled in
+  // as specialization constants (the estimator, the sample sequence, the tap count and GTAO's
+  // slices and steps, the option switches, the temporal filter and its clamp window), so that
+  // every driver folds the branches and loop bounds they choose. record() with settings that
+  // choose the same code then runs them. Settings that differ only in values (radius,
+  // intensity, the similarity constants, the blur, resolution) share one preparation, and
+  // preparing the same code again does nothing. This compiles: call it outside the frame
+  // loop, like createContext, for the settings you ship and again when a user changes one
+  // that chooses code. Each prepared set holds three pipelines until the context is destroyed.
+  //
+  // record() never compiles. When it meets settings that were not prepared it runs the
+  // generic pipelines, which read those values from the constants buffer: the same output
+  // (to rounding), slower where the driver cannot fold a buffer (docs/PERFORMANCE.md).
+  // lastFrameFolded() says which the last recorded frame ran.
+  virtual Status prepare(const Settings& settings) = 0;
+  virtual bool lastFrameFolded() const = 0;
+  virtual std::size_t preparedVariants() const = 0;
 
   // Times of the newest frame whose results are available, never waiting: a frame's times
   // arrive once the GPU has executed it and a later frame has been recorded. False when none

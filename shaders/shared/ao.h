@@ -60,18 +60,18 @@ TSAO_FN TsaoTapPattern tsao_makePattern(int count, float radiusOffset, float sta
 // spiral by a full turn times its first number and offsets the radii by its second.
 TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
   float turns = c.aoPattern.z;
-  float n = c.aoPattern.y;
+  float n = tsao_tapCount(c);
   float angleStep = turns * 2.0f * TSAO_PI / n;
-  if (c.sequence.x != TSAO_SEQ_HALTON_BAYER) {
+  if (tsao_sequenceKind(c) != TSAO_SEQ_HALTON_BAYER) {
     vec2 u = tsao_sequenceSample(pixel, c);
     return tsao_makePattern(int(n), u.y, 2.0f * TSAO_PI * u.x + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
   }
   float spin = c.aoPattern.w;
-  if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
+  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_PIXEL_SPIN)) {
     spin += tsao_pixelSpin(pixel);
   }
   float radiusOffset = 0.5f;
-  if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
+  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_RADIUS_DITHER)) {
     radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
@@ -82,16 +82,16 @@ TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c)
 // sequence gives its Halton rotation plus the pixel spin (as a fraction of a turn) and its
 // Bayer offset; the others their two numbers (noise.h).
 TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
-  if (c.sequence.x != TSAO_SEQ_HALTON_BAYER) {
+  if (tsao_sequenceKind(c) != TSAO_SEQ_HALTON_BAYER) {
     return tsao_sequenceSample(pixel, c);
   }
   float turn = c.aoPattern.w;
-  if (tsao_hasFlag(c.options.x, TSAO_OPT_PIXEL_SPIN)) {
+  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_PIXEL_SPIN)) {
     turn += tsao_pixelSpin(pixel);
   }
   turn = turn * (1.0f / (2.0f * TSAO_PI));
   float offset = 0.5f;
-  if (tsao_hasFlag(c.options.x, TSAO_OPT_RADIUS_DITHER)) {
+  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_RADIUS_DITHER)) {
     offset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   return vec2(turn - floor(turn), offset);
@@ -105,7 +105,7 @@ TSAO_FN bool tsao_tapCountsAsMoving(float csz, vec3 c, vec3 q, TSAO_IN(TsaoConst
     return false;
   }
   vec3 v = q - c;
-  return !tsao_hasFlag(k.options.x, TSAO_OPT_MOVING_IN_RANGE) || dot(v, v) < k.aoParams.y;
+  return !tsao_hasFlag(tsao_options(k), TSAO_OPT_MOVING_IN_RANGE) || dot(v, v) < k.aoParams.y;
 }
 
 // SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.
@@ -139,7 +139,7 @@ struct TsaoAoResult {
 // frame's noisy estimate would not average to the power of the mean.
 TSAO_FN float tsao_outputValue(float v, TSAO_IN(TsaoConstants) k) {
   float o = tsao_saturate(v);
-  if (tsao_hasFlag(k.options.x, TSAO_OPT_GTAO) && tsao_hasFlag(k.options.x, TSAO_OPT_LINEAR)) {
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_GTAO) && tsao_hasFlag(tsao_options(k), TSAO_OPT_LINEAR)) {
     o = pow(max(o, 1e-6f), k.gtaoParams.z);
   }
   return o;
@@ -148,7 +148,7 @@ TSAO_FN float tsao_outputValue(float v, TSAO_IN(TsaoConstants) k) {
 // What the temporal pass accumulates from this frame's AO: the unclamped value with
 // TSAO_OPT_LINEAR (docs/ALGORITHM.md, decision 4), SAO's clamped one otherwise.
 TSAO_FN float tsao_accumulationInput(TsaoAoResult r, TSAO_IN(TsaoConstants) k) {
-  return tsao_hasFlag(k.options.x, TSAO_OPT_LINEAR) ? r.linear : r.ao;
+  return tsao_hasFlag(tsao_options(k), TSAO_OPT_LINEAR) ? r.linear : r.ao;
 }
 
 // Running sums of the tap loop (ao_taps.h).

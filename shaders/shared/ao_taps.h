@@ -30,7 +30,7 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
 // The camera-facing view-space normal at a pixel: the input normal (accessor
 // tsao_loadNormal, used when TSAO_OPT_NORMALS_INPUT is set) or reconstructed from level 0.
 TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
-  if (tsao_hasFlag(k.options.x, TSAO_OPT_NORMALS_INPUT)) {
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_NORMALS_INPUT)) {
     return normalize(tsao_loadNormal(p));  // uniform: a vectorizer unswitches it
   }
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
@@ -136,9 +136,9 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
 
 // The effect's AO at a pixel with the estimator the settings choose.
 TSAO_FN TsaoAoResult tsao_effectAoAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
-  if (tsao_hasFlag(k.options.x, TSAO_OPT_GTAO)) {
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_GTAO)) {
     vec2 u = tsao_patternNumbers(p, k);
-    return tsao_gtaoAtPixel(p, u.x, u.y, k.gtaoCounts.x, k.gtaoCounts.y, k);
+    return tsao_gtaoAtPixel(p, u.x, u.y, tsao_gtaoSlices(k), tsao_gtaoSteps(k), k);
   }
   return tsao_aoAtPixel(p, tsao_effectPattern(p, k), k);
 }

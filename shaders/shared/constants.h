@@ -100,6 +100,42 @@ struct TsaoConstants {
   mat4 viewToPrevClip;
 };
 
+// The values that choose code, read through these accessors and never as fields. The Vulkan
+// backend compiles a pipeline for a given set of them as specialization constants
+// (shaders/vk/frame.glsl defines TSAO_SPECIALIZED and declares them), so that every driver
+// folds the branches and loop bounds they choose; a pipeline built without them
+// (TSAO_FOLDED false) reads the buffer, as the CPU always does. The bits of options.x that
+// can change from frame to frame under the same settings (a reset, the optional inputs) are
+// always read from the buffer.
+TSAO_CONST int TSAO_OPT_PER_FRAME = TSAO_OPT_USE_HISTORY | TSAO_OPT_NORMALS_INPUT | TSAO_OPT_MASK_INPUT;
+#ifndef TSAO_SPECIALIZED
+TSAO_CONST bool TSAO_FOLDED = false;
+TSAO_CONST int TSAO_FOLDED_OPTIONS = 0;
+TSAO_CONST int TSAO_FOLDED_TAPS = 0;
+TSAO_CONST int TSAO_FOLDED_SEQUENCE = 0;
+TSAO_CONST int TSAO_FOLDED_GTAO_SLICES = 0;
+TSAO_CONST int TSAO_FOLDED_GTAO_STEPS = 0;
+TSAO_CONST int TSAO_FOLDED_CLAMP_RADIUS = 0;
+#endif
+
+// TSAO_OPT_* bits.
+TSAO_FN int tsao_options(TSAO_IN(TsaoConstants) k) {
+  return TSAO_FOLDED ? (TSAO_FOLDED_OPTIONS | (k.options.x & TSAO_OPT_PER_FRAME)) : k.options.x;
+}
+// SAO's taps per pixel (aoPattern.y).
+TSAO_FN float tsao_tapCount(TSAO_IN(TsaoConstants) k) {
+  return TSAO_FOLDED ? float(TSAO_FOLDED_TAPS) : k.aoPattern.y;
+}
+// The sample sequence's kind (sequence.x, TSAO_SEQ_*).
+TSAO_FN int tsao_sequenceKind(TSAO_IN(TsaoConstants) k) { return TSAO_FOLDED ? TSAO_FOLDED_SEQUENCE : k.sequence.x; }
+// GTAO's slices per pixel and steps on each side of a slice (gtaoCounts.xy).
+TSAO_FN int tsao_gtaoSlices(TSAO_IN(TsaoConstants) k) { return TSAO_FOLDED ? TSAO_FOLDED_GTAO_SLICES : k.gtaoCounts.x; }
+TSAO_FN int tsao_gtaoSteps(TSAO_IN(TsaoConstants) k) { return TSAO_FOLDED ? TSAO_FOLDED_GTAO_STEPS : k.gtaoCounts.y; }
+// The accumulating filter's clamp window radius in pixels (accumBlur.z).
+TSAO_FN int tsao_clampRadius(TSAO_IN(TsaoConstants) k) {
+  return TSAO_FOLDED ? TSAO_FOLDED_CLAMP_RADIUS : int(k.accumBlur.z);
+}
+
 TSAO_END
 
 #endif

@@ -109,7 +109,7 @@ TSAO_FN uint tsao_blueNoiseBits(ivec2 p, int t) {
 // its radii. k.sequence: x the kind, y the blue-noise slice, z the Hilbert curve offset;
 // k.sequenceOffsets: x the IGN phase, y and z the R2 offsets of this frame (2^32 fractions).
 TSAO_FN vec2 tsao_sequenceSample(ivec2 p, TSAO_IN(TsaoConstants) k) {
-  int kind = k.sequence.x;
+  int kind = tsao_sequenceKind(k);
   uint a = 0u;
   uint b = 0u;
   if (kind == TSAO_SEQ_IGN) {

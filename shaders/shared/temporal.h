@@ -65,7 +65,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalBlend(float currentAo, float movingTaps, 
                                              float historyAo, float prevSamples, float pixelsPerFrame,
                                              bool historyValid, TSAO_IN(TsaoConstants) k) {
   TsaoTemporalTerms t;
-  int o = k.options.x;
+  int o = tsao_options(k);
   float low = k.temporalParams.z;
   float high = k.temporalParams.w;
   t.depthSim = tsao_hasFlag(o, TSAO_OPT_DEPTH_TERM)
@@ -101,7 +101,7 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
   float low = k.temporalParams.z;
   float m = low > 0.0f ? historyCount * min(t.similarity / low, 1.0f) : 0.0f;
   t.count = min(m + 1.0f, 255.0f);
-  if (tsao_hasFlag(k.options.x, TSAO_OPT_CONFIDENCE)) {
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_CONFIDENCE)) {
     t.similarity = min(t.similarity, m / (m + 1.0f));
     t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
   }
@@ -186,7 +186,7 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateBlend(float currentAo, float movingTaps
                                                float moved, float halfWidth, float quality, float prevSamples,
                                                float viewChange, bool historyValid, TSAO_IN(TsaoConstants) k) {
   TsaoTemporalTerms t;
-  int o = k.options.x;
+  int o = tsao_options(k);
   float maxFrames = k.accumParams.x / (1.0f + k.accumBlur.w * viewChange);
   t.depthSim = historyValid ? quality : 0.0f;
   t.velocitySim = historyValid ? tsao_saturate(moved / max(halfWidth, 1e-3f)) : 0.0f;

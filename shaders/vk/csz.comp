@@ -14,7 +14,7 @@ void main() {
     return;
   }
   // With a mask the motion is not needed here: fetch one or the other.
-  bool haveMask = tsao_hasFlag(k.options.x, TSAO_OPT_MASK_INPUT);
+  bool haveMask = tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT);
   bool masked = haveMask && texelFetch(maskTex, p, 0).x != 0u;
   vec2 mv = haveMask ? vec2(0.0f) : texelFetch(motionTex, p, 0).xy;
   float csz = tsao_cszFromInputs(p, texelFetch(depthTex, p, 0).x, masked, mv, k);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
 #include "shared/noise.h"
@@ -207,6 +208,31 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   k.viewToPrevView = toPrev;
   k.prevEye = glm::inverse(toPrev) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
   k.viewToPrevClip = cam.prevProjection * toPrev;
+  return {};
+}
+
+FoldedCode foldedCode(const TsaoConstants& k) {
+  FoldedCode c;
+  c.options = k.options.x & ~shader::TSAO_OPT_PER_FRAME;
+  c.taps = static_cast<std::int32_t>(k.aoPattern.y);
+  c.sequence = k.sequence.x;
+  c.gtaoSlices = k.gtaoCounts.x;
+  c.gtaoSteps = k.gtaoCounts.y;
+  c.clampRadius = static_cast<std::int32_t>(k.accumBlur.z);
+  return c;
+}
+
+Status foldedCodeFor(const Settings& settings, FoldedCode& out) {
+  // Any valid camera and size: the folded values depend on the settings alone.
+  FrameCamera camera;
+  camera.projection = camera.prevProjection = glm::perspective(1.0f, 1.0f, 0.1f, 100.0f);
+  FrameShape shape;
+  shape.width = shape.height = 16;
+  TsaoConstants k{};
+  if (Status st = deriveConstants(settings, camera, shape, k); !st) {
+    return st;
+  }
+  out = foldedCode(k);
   return {};
 }
 

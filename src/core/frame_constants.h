@@ -3,6 +3,8 @@
 #ifndef TSAO_CORE_FRAME_CONSTANTS_H
 #define TSAO_CORE_FRAME_CONSTANTS_H
 
+#include <cstdint>
+
 #include "shared/constants.h"
 #include "tsao/tsao.h"
 
@@ -37,6 +39,23 @@ Status checkView(const glm::mat4& m, std::string_view what);
 // Fills `out`; fails on invalid settings or matrices.
 Status deriveConstants(const Settings& settings, const FrameCamera& camera, const FrameShape& shape,
                        TsaoConstants& out);
+
+// The values of TsaoConstants that choose code (shaders/shared/constants.h, tsao_options and
+// the others): what the Vulkan backend compiles into a pipeline as specialization constants.
+// The same for every frame of the same settings, whatever the camera, the size, a reset or
+// the optional inputs.
+struct FoldedCode {
+  std::int32_t options = 0;  // options.x without TSAO_OPT_PER_FRAME
+  std::int32_t taps = 0;
+  std::int32_t sequence = 0;
+  std::int32_t gtaoSlices = 0;
+  std::int32_t gtaoSteps = 0;
+  std::int32_t clampRadius = 0;
+  bool operator==(const FoldedCode&) const = default;
+};
+FoldedCode foldedCode(const TsaoConstants& k);
+// The folded code of the frames `settings` give; fails on invalid settings.
+Status foldedCodeFor(const Settings& settings, FoldedCode& out);
 
 // Size of depth mip level `level` for a full-resolution size.
 inline int mipExtent(int full, int level) { return std::max(1, full >> level); }

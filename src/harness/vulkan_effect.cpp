@@ -4,14 +4,16 @@
 
 namespace tsao::harness {
 
-Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur) {
+Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur, bool fold) {
   std::unique_ptr<VulkanEffect> e(new VulkanEffect(device));
+  e->fold_ = fold;
   vk::ContextCreateInfo info;
   info.instance = device.instance();
   info.physicalDevice = device.physicalDevice();
   info.device = device.device();
   info.queueFamilyIndex = device.queueFamily();
   info.fusedBlur = fusedBlur;
+  info.prepareQualityLevels = fold;
   if (Status st = vk::createContext(info, &e->ctx_); !st) {
     return st;
   }
@@ -97,6 +99,13 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   const auto h = static_cast<std::uint32_t>(gb.height);
   if (Status st = ensureSize(w, h, settings.resolution); !st) {
     return st;
+  }
+  // As an application would: pipelines folded for the settings, built before recording (once
+  // per set of code-choosing values; a no-op after).
+  if (fold_) {
+    if (Status st = ctx_->prepare(settings); !st) {
+      return st;
+    }
   }
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;

@@ -28,7 +28,10 @@ struct VulkanFrameResult {
 
 class VulkanEffect {
  public:
-  static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false);
+  // fold: prepare the context for each frame's settings (vk::Context::prepare) and its quality
+  // levels at creation; false runs the generic pipelines (for tests and the bench's comparison).
+  static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false,
+                       bool fold = true);
   ~VulkanEffect();
 
   // debugImages: also ask for (and read back) the raw AO, the similarity terms and CSZ; without
@@ -45,6 +48,7 @@ class VulkanEffect {
   DeviceImage depth_, motion_, mask_, normals_, output_, terms_;
   std::uint32_t w_ = 0, h_ = 0;
   Resolution resolution_ = Resolution::Full;
+  bool fold_ = true;
 };
 
 }  // namespace tsao::harness

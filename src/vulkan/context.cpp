@@ -47,6 +47,11 @@ struct Buffer {
   void* mapped = nullptr;
 };
 
+// The passes built again for each prepared set of settings, their code folded (prepare()):
+// the ones whose branches and loops the settings choose per tap.
+constexpr std::array<Shader, 3> kFoldedShaders = {Shader::Ao, Shader::AoTemporal, Shader::Temporal};
+constexpr std::array<const char*, 3> kFoldedLabels = {"tsao.ao", "tsao.ao_temporal", "tsao.temporal"};
+
 struct Pipeline {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
@@ -197,6 +202,14 @@ class ContextImpl final : public Context {
       }
     }
 
+    if (info.prepareQualityLevels) {
+      for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
+        if (Status st = prepare(qualitySettings(q)); !st) {
+          return st;
+        }
+      }
+    }
+
     if (Status st = makeBuffer(kConstantsBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                false, constants_, "tsao.constants");
         !st) {
@@ -336,6 +349,7 @@ class ContextImpl final : public Context {
         !st) {
       return st;
     }
+    const int variant = findVariant(foldedCode(k));
     collectTimes();
     const std::uint32_t slot = static_cast<std::uint32_t>(recorded_ % kFramesInFlight);
     slotFrame_[slot] = camera.frameIndex;
@@ -396,7 +410,7 @@ class ContextImpl final : public Context {
       computeBarrier(cmd);
     }
     stamp(cmd, slot, kMips);
-    recordAoAndTemporal(cmd, settings, images, in, slot, cur);
+    recordAoAndTemporal(cmd, settings, images, in, slot, cur, variant);
     // 5. The blur into the output, or at half resolution into the half AO; then 6. the upsample.
     recordBlur(cmd, settings, half ? halfAo_.view : images.output.view,
                half ? VK_FORMAT_R16_SFLOAT : images.output.format, cur);
@@ -421,6 +435,7 @@ class ContextImpl final : public Context {
     pixels_[slot] = static_cast<double>(pw_) * ph_;
     ++recorded_;
     lastCur_ = cur;
+    lastFolded_ = variant >= 0;
     return {};
   }
 
@@ -430,7 +445,7 @@ class ContextImpl final : public Context {
   //    are written only for callers that ask for the debug images (or when the blur or the
   //    temporal pass reads the raw AO).
   void recordAoAndTemporal(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, const Inputs& in,
-                           std::uint32_t slot, int cur) {
+                           std::uint32_t slot, int cur, int variant) {
     const int prev = 1 - cur;
     const std::uint32_t writeDebug = images.terms.view != VK_NULL_HANDLE ? 1u : 0u;
     const std::uint32_t push[2] = {slot, writeDebug};
@@ -439,24 +454,24 @@ class ContextImpl final : public Context {
     if (accumulate) {
       // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
       // each pixel (temporal.comp).
-      dispatch(cmd, pipes_[Shader::Ao], pw_, ph_,
+      dispatch(cmd, pipelineFor(Shader::Ao, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
       computeBarrier(cmd);
       stamp(cmd, slot, kAo);
-      dispatch(cmd, pipes_[Shader::Temporal], pw_, ph_,
+      dispatch(cmd, pipelineFor(Shader::Temporal, variant), pw_, ph_,
                {storage(rawAo_.view), storage(csz_[cur].view), in.motion,
                 storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
                 storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                &writeDebug, sizeof writeDebug);
     } else if (settings.temporal) {
-      dispatch(cmd, pipes_[Shader::AoTemporal], pw_, ph_,
+      dispatch(cmd, pipelineFor(Shader::AoTemporal, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
                 in.motion, storage(history_[prev].view), storage(csz_[prev].view),
                 storage(history_[cur].view), storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                push, sizeof push);
     } else {
-      dispatch(cmd, pipes_[Shader::Ao], pw_, ph_,
+      dispatch(cmd, pipelineFor(Shader::Ao, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
     }
@@ -496,6 +511,68 @@ class ContextImpl final : public Context {
                {storage(blurTmp_.view), storage(csz_[cur].view), storage(output), storage(history_[cur].view)}, &radius,
                sizeof radius);
     }
+  }
+
+  Status prepare(const Settings& settings) override {
+    FoldedCode code;
+    if (Status st = foldedCodeFor(settings, code); !st) {
+      return st;  // the settings' own message, as record() gives it
+    }
+    if (findVariant(code) >= 0) {
+      return {};
+    }
+    // constant_id 1-7 of frame.glsl: TSAO_FOLDED, then the folded values in FoldedCode's order.
+    struct {
+      VkBool32 folded;
+      FoldedCode code;
+    } data{VK_TRUE, code};
+    std::array<VkSpecializationMapEntry, 7> entries{};
+    for (std::uint32_t i = 0; i < entries.size(); ++i) {
+      entries[i] = {i + 1, static_cast<std::uint32_t>(i == 0 ? 0 : sizeof(VkBool32) + (i - 1) * sizeof(std::int32_t)),
+                    4};
+    }
+    static_assert(sizeof(FoldedCode) == 6 * sizeof(std::int32_t), "FoldedCode: six int32 in constant_id order");
+    const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof data, &data};
+    Variant v;
+    v.code = code;
+    const std::string suffix = fmt::format(".folded[{}]", variants_.size());
+    for (std::size_t i = 0; i < kFoldedShaders.size(); ++i) {
+      const Shader sh = kFoldedShaders[i];
+      if (Status st = buildPipeline(sh, pipes_[sh].layout, &spec, kFoldedLabels[i] + suffix, v.pipelines[i]); !st) {
+        for (VkPipeline p : v.pipelines) {
+          if (p) fn_.vkDestroyPipeline(dev(), p, alloc());
+        }
+        return Status::error("prepare: " + st.message());
+      }
+    }
+    variants_.push_back(v);
+    return {};
+  }
+
+  bool lastFrameFolded() const override { return lastFolded_; }
+  std::size_t preparedVariants() const override { return variants_.size(); }
+
+  int findVariant(const FoldedCode& code) const {
+    for (std::size_t i = 0; i < variants_.size(); ++i) {
+      if (variants_[i].code == code) {
+        return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+
+  // The pipeline this frame runs for `shader`: the prepared variant's where one matches (the
+  // layout stays the generic pipeline's), else the generic one.
+  Pipeline pipelineFor(Shader shader, int variant) {
+    Pipeline p = pipes_[shader];
+    if (variant >= 0) {
+      for (std::size_t i = 0; i < kFoldedShaders.size(); ++i) {
+        if (kFoldedShaders[i] == shader) {
+          p.pipeline = variants_[static_cast<std::size_t>(variant)].pipelines[i];
+        }
+      }
+    }
+    return p;
   }
 
   bool latestTimes(GpuFrameTimes& out) override {
@@ -645,6 +722,22 @@ class ContextImpl final : public Context {
     if (VkResult r = fn_.vkCreatePipelineLayout(dev(), &pl, alloc(), &p.layout); r != VK_SUCCESS) {
       return Status::error(vkError(r, "vkCreatePipelineLayout " + label));
     }
+    // constant_id 0 of the blur shaders: TSAO_BLUR_BY_HISTORY (shaders/vk/blur.comp, blur2d.comp).
+    const VkBool32 byHistory = blurByHistory ? VK_TRUE : VK_FALSE;
+    const VkSpecializationMapEntry entry{0, 0, sizeof byHistory};
+    const VkSpecializationInfo spec{1, &entry, sizeof byHistory, &byHistory};
+    const bool blur = shader >= Shader::BlurX && shader <= Shader::Blur2dR32F;
+    if (Status st = buildPipeline(shader, p.layout, blur ? &spec : nullptr, label, p.pipeline); !st) {
+      return st;
+    }
+    name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, p.layout, label);
+    name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, p.setLayout, label);
+    return {};
+  }
+
+  // The compute pipeline of `shader` with `layout`, specialized by `spec` (may be null).
+  Status buildPipeline(Shader shader, VkPipelineLayout layout, const VkSpecializationInfo* spec,
+                       const std::string& label, VkPipeline& out) {
     SpirvBlob blob = spirv(shader);
     VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     sm.codeSize = blob.bytes;
@@ -658,22 +751,15 @@ class ContextImpl final : public Context {
     cp.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     cp.stage.module = module;
     cp.stage.pName = "main";
-    // constant_id 0 of the blur shaders: TSAO_BLUR_BY_HISTORY (shaders/vk/blur.comp, blur2d.comp).
-    const VkBool32 byHistory = blurByHistory ? VK_TRUE : VK_FALSE;
-    const VkSpecializationMapEntry entry{0, 0, sizeof byHistory};
-    const VkSpecializationInfo spec{1, &entry, sizeof byHistory, &byHistory};
-    if (shader >= Shader::BlurX && shader <= Shader::Blur2dR32F) {
-      cp.stage.pSpecializationInfo = &spec;
-    }
-    cp.layout = p.layout;
-    VkResult r = fn_.vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &cp, alloc(), &p.pipeline);
+    cp.stage.pSpecializationInfo = spec;
+    cp.layout = layout;
+    VkResult r = fn_.vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &cp, alloc(), &out);
     fn_.vkDestroyShaderModule(dev(), module, alloc());
     if (r != VK_SUCCESS) {
+      out = VK_NULL_HANDLE;
       return Status::error(vkError(r, "vkCreateComputePipelines " + label));
     }
-    name(VK_OBJECT_TYPE_PIPELINE, p.pipeline, label);
-    name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, p.layout, label);
-    name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, p.setLayout, label);
+    name(VK_OBJECT_TYPE_PIPELINE, out, label);
     return {};
   }
 
@@ -905,6 +991,11 @@ class ContextImpl final : public Context {
       if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
       if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());
     }
+    for (const Variant& v : variants_) {
+      for (VkPipeline p : v.pipelines) {
+        if (p) fn_.vkDestroyPipeline(dev(), p, alloc());
+      }
+    }
     for (Pipeline& p : blurByHistory_.all) {
       if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
       if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
@@ -933,6 +1024,14 @@ class ContextImpl final : public Context {
   VkSampler sampler_ = VK_NULL_HANDLE;
   Pipelines pipes_;
   Pipelines blurByHistory_;  // the blur passes with TSAO_BLUR_BY_HISTORY on (others unused)
+  // The passes whose code the settings choose, specialized for one FoldedCode each (prepare());
+  // they share the generic pipelines' layouts. Kept until the context is destroyed.
+  struct Variant {
+    FoldedCode code;
+    std::array<VkPipeline, 3> pipelines{};  // kFoldedShaders' order
+  };
+  std::vector<Variant> variants_;
+  bool lastFolded_ = false;
   Buffer constants_;
   bool noiseUploaded_ = false;
   Buffer taps_;

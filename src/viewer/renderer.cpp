@@ -691,6 +691,16 @@ struct Renderer::Impl {
         return st;
       }
     }
+    // Pipelines folded for the settings (a no-op unless a setting that chooses code changed;
+    // then it compiles here, in the frame of the change, as an engine's settings menu would).
+    if (Status st = ctxA->prepare(rq.a); !st) {
+      return Status::error("configuration A: " + st.message());
+    }
+    if (rq.b != nullptr) {
+      if (Status st = ctxB->prepare(*rq.b); !st) {
+        return Status::error("configuration B: " + st.message());
+      }
+    }
     writeObjects(rq.slot, rq.state);
     const std::uint32_t q0 = static_cast<std::uint32_t>(rq.slot) * kStamps;
     vkCmdResetQueryPool(cmd, queries, q0, kStamps);

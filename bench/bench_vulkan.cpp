@@ -6,6 +6,7 @@
 //   whole effect (6 taps) <= 1.8 x its bare 6-tap AO pass;
 //   article configuration <= 0.7 x plain SAO.
 // Run: build/release/tsao_bench_vulkan [--frames N] [--device I] [--size WxH ...]
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -155,12 +156,21 @@ int main(int argc, char** argv) {
   bareGeneric.fold = false;
   std::vector<Config*> configs = {&article, &plain,  &fused, &bare,  &accumulate,     &accumulateFused,
                                   &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
+  // What creation costs with the quality levels' folded pipelines built and without.
+  double createMs[2] = {0, 0};
+  int created[2] = {0, 0};
   for (Config* c : configs) {
+    const auto t0 = std::chrono::steady_clock::now();
     if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur, c->fold); !st) {
       std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
       return 1;
     }
+    createMs[c->fold ? 1 : 0] +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ++created[c->fold ? 1 : 0];
   }
+  std::printf("createContext (wall, mean): %.0f ms with the quality levels prepared, %.0f ms without\n",
+              createMs[1] / created[1], createMs[0] / created[0]);
   std::printf("GPU: %s, %d timed frames per row, rows interleaved frame by frame (GPU timestamps, ms)\n\n",
               dev->deviceName().c_str(), frames);
   bool ok = true;

@@ -220,6 +220,13 @@ int main() {
   }
 
   tsao::Settings settings;  // documented defaults: 6 taps, temporal reprojection, blur
+  // 3. Pipelines with the settings' code folded in (createContext already prepared the quality
+  //    levels, the defaults among them; shown for settings of your own). Compiles: outside
+  //    the frame loop, again when a setting changes. record() never compiles.
+  if (tsao::Status st = ctx->prepare(settings); !st) {
+    std::fprintf(stderr, "tsao: %s\n", st.message().c_str());
+    return 1;
+  }
   tsao::FrameCamera camera;
   camera.view = glm::lookAt(glm::vec3(0.0f, 2.0f, 3.0f), glm::vec3(0.0f, 0.3f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
   camera.projection = glm::perspectiveRH_ZO(glm::radians(60.0f), float(w) / h, 0.1f, 50.0f);
@@ -254,7 +261,7 @@ int main() {
     barrier(cmd, motion.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     barrier(cmd, ao.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
 
-    // 3. Record tsao into the application's command buffer. It only records; barriers between
+    // 4. Record tsao into the application's command buffer. It only records; barriers between
     //    its passes and around its inputs and output are its own.
     camera.frameIndex = frame;
     camera.resetHistory = frame == 0;
@@ -297,7 +304,7 @@ int main() {
     std::printf("\n");
   }
 
-  // 4. Destroy once the GPU is done with it.
+  // 5. Destroy once the GPU is done with it.
   CHECK(vkDeviceWaitIdle(app.device));
   tsao::vk::destroyContext(ctx);
   destroyTexture(app, depth);

@@ -2,6 +2,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -9,6 +11,10 @@
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
 #include "tsao/cpu.h"
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 namespace tsao {
 
@@ -75,21 +81,56 @@ struct CpuEffect::Impl {
             &historyZ};
   }
 
+  // Sizes the images, side by side on the worker threads: on a new size the zero-fill is the
+  // first touch of every page (about 150 MB at 1080p), whose page faults cost more than a
+  // frame's work (docs/PERFORMANCE.md, the first frame).
   void allocate(int w, int h, int mipLevels) {
+    struct Resize {
+      Image* image;
+      int width;
+      int height;
+    };
+    std::vector<Resize> todo;
     for (Image* im : pipelineImages()) {
       if (im->width != w || im->height != h) {
-        im->resize(w, h);
+        todo.push_back({im, w, h});
       }
     }
     levels.resize(static_cast<std::size_t>(mipLevels));
     for (int l = 0; l < mipLevels; ++l) {
       Image& im = levels[static_cast<std::size_t>(l)];
-      int lw = mipExtent(w, l);
-      int lh = mipExtent(h, l);
+      const int lw = mipExtent(w, l);
+      const int lh = mipExtent(h, l);
       if (im.width != lw || im.height != lh) {
-        im.resize(lw, lh);
+        todo.push_back({&im, lw, lh});
       }
     }
+    cpu::parallelRows(static_cast<int>(todo.size()), [&](int i) {
+      const Resize& r = todo[static_cast<std::size_t>(i)];
+      resizeFresh(*r.image, r.width, r.height);
+    });
+  }
+
+  // Image::resize into a new buffer which, on Linux, asks for transparent huge pages before
+  // its first touch: one fault per 2 MiB instead of per 4 KiB where the kernel allows it
+  // (transparent_hugepage "madvise" or "always"; elsewhere the advice is ignored).
+  static void resizeFresh(Image& im, int w, int h) {
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    std::vector<float> fresh;
+    fresh.reserve(n);
+#ifdef __linux__
+    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+    const auto begin = reinterpret_cast<std::uintptr_t>(fresh.data());
+    const std::uintptr_t from = (begin + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t to = (begin + n * sizeof(float)) & ~(kHuge - 1);
+    if (to > from) {
+      madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+    }
+#endif
+    fresh.assign(n, 0.0f);
+    im.pixels.swap(fresh);
+    im.width = w;
+    im.height = h;
   }
 
   void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {

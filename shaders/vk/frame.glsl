@@ -1,11 +1,11 @@
 // Binding 0 of every pass: the per-frame constants (shaders/shared/constants.h), a read-only
-// storage buffer (why not a uniform buffer: src/vulkan/context.cpp, Binding). Every member is a
+// storage buffer (why not a uniform buffer: src/vulkan/pipelines.cpp, Binding). Every member is a
 // vec4, ivec4 or mat4, so std430 lays it out as std140 does.
 #extension GL_GOOGLE_include_directive : require
 // The values that choose code (shared/constants.h, tsao_options and the others), as
 // specialization constants 1-7: a pipeline built with TSAO_FOLDED true has them compiled in
 // and every driver folds what they choose; with false (the default) it reads the buffer and
-// runs any settings (src/vulkan/context.cpp, Context::prepare). Constant 0 is the blur's.
+// runs any settings (src/vulkan/pipelines.cpp, PipelineSet::prepare). Constant 0 is the blur's.
 #define TSAO_SPECIALIZED
 layout(constant_id = 1) const bool TSAO_FOLDED = false;
 layout(constant_id = 2) const int TSAO_FOLDED_OPTIONS = 0;

@@ -1,5 +1,6 @@
-// tsao::vk::Context: pipelines, internal images and the per-frame recording. No algorithm code
-// lives here: every pass is a shaders/vk/*.comp entry point over shaders/shared/.
+// tsao::vk::Context: internal images and the per-frame recording (its pipelines are
+// vulkan/pipelines.h). No algorithm code lives here: every pass is a shaders/vk/*.comp entry
+// point over shaders/shared/.
 #include <array>
 #include <cstring>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "shared/resolution.h"
 #include "tsao/vulkan.h"
 #include "vulkan/device_fns.h"
+#include "vulkan/pipelines.h"
 #include "vulkan/shaders.h"
 
 namespace tsao::vk {
@@ -29,10 +31,6 @@ constexpr std::uint32_t kTimestampsPerFrame = 8;
 constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
 constexpr std::int32_t kMaxFusedApron = 8;        // TSAO_APRON_MAX in shaders/vk/blur2d.comp
 
-std::string vkError(VkResult r, std::string_view what) {
-  return fmt::format("Vulkan: {} failed (VkResult {})", what, static_cast<int>(r));
-}
-
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -46,23 +44,6 @@ struct Buffer {
   VkDeviceSize bytes = 0;  // the allocation's size
   void* mapped = nullptr;
 };
-
-// The passes built again for each prepared set of settings, their code folded (prepare()):
-// the ones whose branches and loops the settings choose per tap.
-constexpr std::array<Shader, 3> kFoldedShaders = {Shader::Ao, Shader::AoTemporal, Shader::Temporal};
-constexpr std::array<const char*, 3> kFoldedLabels = {"tsao.ao", "tsao.ao_temporal", "tsao.temporal"};
-
-struct Pipeline {
-  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-};
-
-// Binding 0 of every pass holds the per-frame constants, as a read-only storage buffer rather
-// than a uniform buffer: lavapipe (Mesa 22.3) inlines uniform-buffer values into the shader and
-// compiles a new variant at every dispatch, keeping each until the pipeline is destroyed (0.45
-// MiB a frame, without bound; measured in docs/VULKAN.md).
-enum Binding : int { Constants, Sampled, Storage, StorageBuffer };
 
 bool oneOf(VkFormat f, std::initializer_list<VkFormat> list) {
   for (VkFormat g : list) {
@@ -151,55 +132,12 @@ class ContextImpl final : public Context {
     }
     name(VK_OBJECT_TYPE_SAMPLER, sampler_, "tsao.sampler");
 
-    using B = Binding;
-    struct Spec {
-      Shader shader;
-      std::vector<Binding> bindings;
-      std::uint32_t push;
-      const char* label;
-    };
-    // The blur passes come twice: with the specialization constant TSAO_BLUR_BY_HISTORY off
-    // (the blur at full strength: no history read, no per-tap factor; what the article's
-    // default runs) and on (blurHistoryScale > 0). Both are built here: record never compiles.
-    auto isBlur = [](Shader s) { return s >= Shader::BlurX && s <= Shader::Blur2dR32F; };
-    const Spec specs[] = {
-        {Shader::Csz, {B::Constants, B::Sampled, B::Sampled, B::Sampled, B::Storage}, 0, "tsao.csz"},
-        {Shader::Mip, {B::Constants, B::Storage}, 4, "tsao.mip"},
-        {Shader::Ao, {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer}, 8, "tsao.ao"},
-        {Shader::AoTemporal,
-         {B::Constants, B::Storage, B::Sampled, B::Storage, B::StorageBuffer, B::Sampled, B::Storage, B::Storage,
-          B::Storage, B::Storage},
-         8,
-         "tsao.ao_temporal"},
-        {Shader::Temporal,
-         {B::Constants, B::Storage, B::Storage, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
-         4,
-         "tsao.temporal"},
-        {Shader::BlurX, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x"},
-        {Shader::BlurXRaw, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_x.raw"},
-        {Shader::BlurYR8, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r8"},
-        {Shader::BlurYR16F, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r16f"},
-        {Shader::BlurYR32F, {B::Constants, B::Storage, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur_y.r32f"},
-        {Shader::Blur2dR8, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r8"},
-        {Shader::Blur2dR16F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r16f"},
-        {Shader::Blur2dR32F, {B::Constants, B::Storage, B::Storage, B::Storage}, 4, "tsao.blur2d.r32f"},
-        {Shader::Downsample,
-         {B::Constants, B::Sampled, B::Sampled, B::Sampled, B::Sampled, B::Storage, B::Storage, B::Storage, B::Storage},
-         0,
-         "tsao.downsample"},
-        {Shader::UpsampleR8, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r8"},
-        {Shader::UpsampleR16F, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r16f"},
-        {Shader::UpsampleR32F, {B::Constants, B::Sampled, B::Storage, B::Storage, B::Storage}, 0, "tsao.upsample.r32f"},
-    };
-    for (const Spec& s : specs) {
-      if (Status st = makePipeline(s.shader, s.bindings, s.push, s.label, false); !st) {
-        return st;
-      }
-      if (isBlur(s.shader)) {
-        if (Status st = makePipeline(s.shader, s.bindings, s.push, std::string(s.label) + ".by_history", true); !st) {
-          return st;
-        }
-      }
+    if (Status st = pipelines_.create(fn_, dev(), alloc(),
+                                      [this](VkObjectType type, std::uint64_t handle, const std::string& label) {
+                                        name(type, handle, label);
+                                      });
+        !st) {
+      return st;
     }
 
     if (info.prepareQualityLevels) {
@@ -349,7 +287,7 @@ class ContextImpl final : public Context {
         !st) {
       return st;
     }
-    const int variant = findVariant(foldedCode(k));
+    const int variant = pipelines_.find(foldedCode(k));
     collectTimes();
     const std::uint32_t slot = static_cast<std::uint32_t>(recorded_ % kFramesInFlight);
     slotFrame_[slot] = camera.frameIndex;
@@ -390,7 +328,7 @@ class ContextImpl final : public Context {
     // 0. At half resolution, the inputs' kept children (downsample.comp): what the passes read.
     Inputs in{depth, motion, mask, normals};
     if (half) {
-      dispatch(cmd, pipes_[Shader::Downsample], pw_, ph_,
+      dispatch(cmd, pipelines_.generic(Shader::Downsample), pw_, ph_,
                {depth, motion, mask, normals, storage(halfDepth_.view), storage(halfMotion_.view),
                 storage(halfMask_.view), storage(halfNormals_.view)},
                nullptr, 0);
@@ -400,12 +338,12 @@ class ContextImpl final : public Context {
     }
     stamp(cmd, slot, kDownsampled);
     // 1. CSZ.
-    dispatch(cmd, pipes_[Shader::Csz], pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)}, nullptr, 0);
+    dispatch(cmd, pipelines_.generic(Shader::Csz), pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)}, nullptr, 0);
     computeBarrier(cmd);
     stamp(cmd, slot, kCsz);
     // 2. Mips, one level a dispatch, in the atlas.
     for (std::int32_t l = 1; l < k.size.z; ++l) {
-      dispatch(cmd, pipes_[Shader::Mip], std::max(1u, pw_ >> l), std::max(1u, ph_ >> l), {storage(csz_[cur].view)},
+      dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, pw_ >> l), std::max(1u, ph_ >> l), {storage(csz_[cur].view)},
                &l, sizeof l);
       computeBarrier(cmd);
     }
@@ -421,7 +359,7 @@ class ContextImpl final : public Context {
       const Shader up = f == VK_FORMAT_R8_UNORM    ? Shader::UpsampleR8
                         : f == VK_FORMAT_R16_SFLOAT ? Shader::UpsampleR16F
                                                     : Shader::UpsampleR32F;
-      dispatch(cmd, pipes_[up], width_, height_,
+      dispatch(cmd, pipelines_.generic(up), width_, height_,
                {depth, storage(halfAo_.view), storage(csz_[cur].view), storage(images.output.view)}, nullptr, 0);
     }
     // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
@@ -454,24 +392,24 @@ class ContextImpl final : public Context {
     if (accumulate) {
       // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
       // each pixel (temporal.comp).
-      dispatch(cmd, pipelineFor(Shader::Ao, variant), pw_, ph_,
+      dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
       computeBarrier(cmd);
       stamp(cmd, slot, kAo);
-      dispatch(cmd, pipelineFor(Shader::Temporal, variant), pw_, ph_,
+      dispatch(cmd, pipelines_.forFrame(Shader::Temporal, variant), pw_, ph_,
                {storage(rawAo_.view), storage(csz_[cur].view), in.motion,
                 storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
                 storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                &writeDebug, sizeof writeDebug);
     } else if (settings.temporal) {
-      dispatch(cmd, pipelineFor(Shader::AoTemporal, variant), pw_, ph_,
+      dispatch(cmd, pipelines_.forFrame(Shader::AoTemporal, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
                 in.motion, storage(history_[prev].view), storage(csz_[prev].view),
                 storage(history_[cur].view), storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                push, sizeof push);
     } else {
-      dispatch(cmd, pipelineFor(Shader::Ao, variant), pw_, ph_,
+      dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
                {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push,
                sizeof push);
     }
@@ -492,22 +430,22 @@ class ContextImpl final : public Context {
     const bool fused =
         info_.fusedBlur && settings.temporal && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
     // The blur's strength follows the history's length only with accumulation and a scale.
-    Pipelines& blurPipes = settings.temporal && settings.blurHistoryScale > 0.0f ? blurByHistory_ : pipes_;
+    const bool byHistory = settings.temporal && settings.blurHistoryScale > 0.0f;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
-      dispatch(cmd, blurPipes[s2d], pw_, ph_, {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius,
+      dispatch(cmd, pipelines_.generic(s2d, byHistory), pw_, ph_, {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius,
                sizeof radius);
     } else {
       // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
       // the raw AO; both RGBA16F, the AO in .x.
       const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
       const std::int32_t xRadius = std::max(radius, 0);
-      dispatch(cmd, blurPipes[sx], pw_, ph_,
+      dispatch(cmd, pipelines_.generic(sx, byHistory), pw_, ph_,
                {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view), storage(history_[cur].view)},
                &xRadius, sizeof xRadius);
       computeBarrier(cmd);
       const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
-      dispatch(cmd, blurPipes[sy], pw_, ph_,
+      dispatch(cmd, pipelines_.generic(sy, byHistory), pw_, ph_,
                {storage(blurTmp_.view), storage(csz_[cur].view), storage(output), storage(history_[cur].view)}, &radius,
                sizeof radius);
     }
@@ -518,62 +456,11 @@ class ContextImpl final : public Context {
     if (Status st = foldedCodeFor(settings, code); !st) {
       return st;  // the settings' own message, as record() gives it
     }
-    if (findVariant(code) >= 0) {
-      return {};
-    }
-    // constant_id 1-7 of frame.glsl: TSAO_FOLDED, then the folded values in FoldedCode's order.
-    struct {
-      VkBool32 folded;
-      FoldedCode code;
-    } data{VK_TRUE, code};
-    std::array<VkSpecializationMapEntry, 7> entries{};
-    for (std::uint32_t i = 0; i < entries.size(); ++i) {
-      entries[i] = {i + 1, static_cast<std::uint32_t>(i == 0 ? 0 : sizeof(VkBool32) + (i - 1) * sizeof(std::int32_t)),
-                    4};
-    }
-    static_assert(sizeof(FoldedCode) == 6 * sizeof(std::int32_t), "FoldedCode: six int32 in constant_id order");
-    const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof data, &data};
-    Variant v;
-    v.code = code;
-    const std::string suffix = fmt::format(".folded[{}]", variants_.size());
-    for (std::size_t i = 0; i < kFoldedShaders.size(); ++i) {
-      const Shader sh = kFoldedShaders[i];
-      if (Status st = buildPipeline(sh, pipes_[sh].layout, &spec, kFoldedLabels[i] + suffix, v.pipelines[i]); !st) {
-        for (VkPipeline p : v.pipelines) {
-          if (p) fn_.vkDestroyPipeline(dev(), p, alloc());
-        }
-        return Status::error("prepare: " + st.message());
-      }
-    }
-    variants_.push_back(v);
-    return {};
+    return pipelines_.prepare(code);
   }
 
   bool lastFrameFolded() const override { return lastFolded_; }
-  std::size_t preparedVariants() const override { return variants_.size(); }
-
-  int findVariant(const FoldedCode& code) const {
-    for (std::size_t i = 0; i < variants_.size(); ++i) {
-      if (variants_[i].code == code) {
-        return static_cast<int>(i);
-      }
-    }
-    return -1;
-  }
-
-  // The pipeline this frame runs for `shader`: the prepared variant's where one matches (the
-  // layout stays the generic pipeline's), else the generic one.
-  Pipeline pipelineFor(Shader shader, int variant) {
-    Pipeline p = pipes_[shader];
-    if (variant >= 0) {
-      for (std::size_t i = 0; i < kFoldedShaders.size(); ++i) {
-        if (kFoldedShaders[i] == shader) {
-          p.pipeline = variants_[static_cast<std::size_t>(variant)].pipelines[i];
-        }
-      }
-    }
-    return p;
-  }
+  std::size_t preparedVariants() const override { return pipelines_.foldedSets(); }
 
   bool latestTimes(GpuFrameTimes& out) override {
     collectTimes();
@@ -692,74 +579,6 @@ class ContextImpl final : public Context {
       std::memset(out.mapped, 0, static_cast<std::size_t>(size));
     }
     name(VK_OBJECT_TYPE_BUFFER, out.buffer, label);
-    return {};
-  }
-
-  Status makePipeline(Shader shader, const std::vector<Binding>& bindings, std::uint32_t pushBytes,
-                      const std::string& label, bool blurByHistory) {
-    Pipeline& p = blurByHistory ? blurByHistory_[shader] : pipes_[shader];
-    std::vector<VkDescriptorSetLayoutBinding> b;
-    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-      VkDescriptorType t = bindings[i] == Constants ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
-                           : bindings[i] == Sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
-                           : bindings[i] == Storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
-                                                    : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      b.push_back({i, t, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    }
-    VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    dl.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-    dl.bindingCount = static_cast<std::uint32_t>(b.size());
-    dl.pBindings = b.data();
-    if (VkResult r = fn_.vkCreateDescriptorSetLayout(dev(), &dl, alloc(), &p.setLayout); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateDescriptorSetLayout " + label));
-    }
-    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
-    VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    pl.setLayoutCount = 1;
-    pl.pSetLayouts = &p.setLayout;
-    pl.pushConstantRangeCount = pushBytes > 0 ? 1 : 0;
-    pl.pPushConstantRanges = &range;
-    if (VkResult r = fn_.vkCreatePipelineLayout(dev(), &pl, alloc(), &p.layout); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreatePipelineLayout " + label));
-    }
-    // constant_id 0 of the blur shaders: TSAO_BLUR_BY_HISTORY (shaders/vk/blur.comp, blur2d.comp).
-    const VkBool32 byHistory = blurByHistory ? VK_TRUE : VK_FALSE;
-    const VkSpecializationMapEntry entry{0, 0, sizeof byHistory};
-    const VkSpecializationInfo spec{1, &entry, sizeof byHistory, &byHistory};
-    const bool blur = shader >= Shader::BlurX && shader <= Shader::Blur2dR32F;
-    if (Status st = buildPipeline(shader, p.layout, blur ? &spec : nullptr, label, p.pipeline); !st) {
-      return st;
-    }
-    name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, p.layout, label);
-    name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, p.setLayout, label);
-    return {};
-  }
-
-  // The compute pipeline of `shader` with `layout`, specialized by `spec` (may be null).
-  Status buildPipeline(Shader shader, VkPipelineLayout layout, const VkSpecializationInfo* spec,
-                       const std::string& label, VkPipeline& out) {
-    SpirvBlob blob = spirv(shader);
-    VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    sm.codeSize = blob.bytes;
-    sm.pCode = blob.code;
-    VkShaderModule module = VK_NULL_HANDLE;
-    if (VkResult r = fn_.vkCreateShaderModule(dev(), &sm, alloc(), &module); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateShaderModule " + label));
-    }
-    VkComputePipelineCreateInfo cp{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    cp.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    cp.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    cp.stage.module = module;
-    cp.stage.pName = "main";
-    cp.stage.pSpecializationInfo = spec;
-    cp.layout = layout;
-    VkResult r = fn_.vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &cp, alloc(), &out);
-    fn_.vkDestroyShaderModule(dev(), module, alloc());
-    if (r != VK_SUCCESS) {
-      out = VK_NULL_HANDLE;
-      return Status::error(vkError(r, "vkCreateComputePipelines " + label));
-    }
-    name(VK_OBJECT_TYPE_PIPELINE, out, label);
     return {};
   }
 
@@ -991,29 +810,10 @@ class ContextImpl final : public Context {
       if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
       if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());
     }
-    for (const Variant& v : variants_) {
-      for (VkPipeline p : v.pipelines) {
-        if (p) fn_.vkDestroyPipeline(dev(), p, alloc());
-      }
-    }
-    for (Pipeline& p : blurByHistory_.all) {
-      if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
-      if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
-      if (p.setLayout) fn_.vkDestroyDescriptorSetLayout(dev(), p.setLayout, alloc());
-    }
-    for (Pipeline& p : pipes_.all) {
-      if (p.pipeline) fn_.vkDestroyPipeline(dev(), p.pipeline, alloc());
-      if (p.layout) fn_.vkDestroyPipelineLayout(dev(), p.layout, alloc());
-      if (p.setLayout) fn_.vkDestroyDescriptorSetLayout(dev(), p.setLayout, alloc());
-    }
+    pipelines_.destroy();
     if (queries_) fn_.vkDestroyQueryPool(dev(), queries_, alloc());
     if (sampler_) fn_.vkDestroySampler(dev(), sampler_, alloc());
   }
-
-  struct Pipelines {
-    std::array<Pipeline, static_cast<std::size_t>(Shader::Count)> all{};
-    Pipeline& operator[](Shader s) { return all[static_cast<std::size_t>(s)]; }
-  };
 
   ContextCreateInfo info_{};
   DeviceFns fn_{};
@@ -1022,15 +822,7 @@ class ContextImpl final : public Context {
   float timestampPeriodNs_ = 0.0f;
   bool timestamps_ = false;
   VkSampler sampler_ = VK_NULL_HANDLE;
-  Pipelines pipes_;
-  Pipelines blurByHistory_;  // the blur passes with TSAO_BLUR_BY_HISTORY on (others unused)
-  // The passes whose code the settings choose, specialized for one FoldedCode each (prepare());
-  // they share the generic pipelines' layouts. Kept until the context is destroyed.
-  struct Variant {
-    FoldedCode code;
-    std::array<VkPipeline, 3> pipelines{};  // kFoldedShaders' order
-  };
-  std::vector<Variant> variants_;
+  PipelineSet pipelines_;
   bool lastFolded_ = false;
   Buffer constants_;
   bool noiseUploaded_ = false;

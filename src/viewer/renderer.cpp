@@ -1,5 +1,7 @@
 #include "viewer/renderer.h"
 
+#include "viewer/raster_pipelines.h"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -10,20 +12,6 @@
 namespace tsao::viewer {
 namespace {
 
-const std::uint32_t kGbufferVert[] = {
-#include "viewer_gbuffer_vert.inc"
-};
-const std::uint32_t kGbufferFrag[] = {
-#include "viewer_gbuffer_frag.inc"
-};
-const std::uint32_t kComposite[] = {
-#include "viewer_composite.inc"
-};
-
-// The G-buffer's colour attachments: motion (uv_prev - uv), view-space normals, moving mask.
-constexpr VkFormat kMotionFormat = VK_FORMAT_R16G16_SFLOAT;
-constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-constexpr VkFormat kMaskFormat = VK_FORMAT_R8_UINT;
 constexpr VkFormat kAoFormat = VK_FORMAT_R16_SFLOAT;
 constexpr VkFormat kTermsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kPictureFormat = VK_FORMAT_R8G8B8A8_UNORM;
@@ -36,20 +24,6 @@ struct ObjectData {
   glm::mat4 view;
   glm::mat4 normalToView;
   glm::vec4 flags;
-};
-
-struct DrawPush {
-  std::uint32_t object;
-  float width;
-  float height;
-};
-
-struct CompositePush {
-  std::int32_t view;
-  std::int32_t split;
-  float farDepth;
-  float mipLevels;
-  std::int32_t debugShift;  // A's debug images are at 1 / 2^this of the frame's size (half resolution: 1)
 };
 
 // One mesh flattened for drawing: three vertices a triangle, each with the triangle's normal.
@@ -111,13 +85,7 @@ struct Renderer::Impl {
   std::uint32_t height = 0;
 
   // Size-independent objects.
-  VkRenderPass renderPass = VK_NULL_HANDLE;
-  VkDescriptorSetLayout drawSetLayout = VK_NULL_HANDLE;
-  VkPipelineLayout drawLayout = VK_NULL_HANDLE;
-  VkPipeline drawPipeline = VK_NULL_HANDLE;
-  VkDescriptorSetLayout compositeSetLayout = VK_NULL_HANDLE;
-  VkPipelineLayout compositeLayout = VK_NULL_HANDLE;
-  VkPipeline compositePipeline = VK_NULL_HANDLE;
+  RasterPipelines raster;  // the G-buffer's render pass and pipeline, the composite's
   VkQueryPool queries = VK_NULL_HANDLE;
   PFN_vkCmdPushDescriptorSetKHR pushDescriptors = nullptr;
   double timestampMs = 0;  // milliseconds per timestamp tick
@@ -157,222 +125,13 @@ struct Renderer::Impl {
     vk::destroyContext(ctxA);
     vk::destroyContext(ctxB);
     if (queries) vkDestroyQueryPool(device, queries, nullptr);
-    if (compositePipeline) vkDestroyPipeline(device, compositePipeline, nullptr);
-    if (compositeLayout) vkDestroyPipelineLayout(device, compositeLayout, nullptr);
-    if (compositeSetLayout) vkDestroyDescriptorSetLayout(device, compositeSetLayout, nullptr);
-    if (drawPipeline) vkDestroyPipeline(device, drawPipeline, nullptr);
-    if (drawLayout) vkDestroyPipelineLayout(device, drawLayout, nullptr);
-    if (drawSetLayout) vkDestroyDescriptorSetLayout(device, drawSetLayout, nullptr);
-    if (renderPass) vkDestroyRenderPass(device, renderPass, nullptr);
+    raster.destroy(device);
   }
 
   bool reversed() const { return options.convention != harness::DepthConvention::Standard; }
   float farDepth() const { return reversed() ? 0.0f : 1.0f; }
 
   // --- creation ---------------------------------------------------------------------------
-
-  Status createRenderPass() {
-    // Attachments: 0 motion, 1 normals, 2 mask, 3 depth. Each starts UNDEFINED (cleared: what
-    // the previous frame left is not needed) and ends in the read-only layout tsao samples it
-    // in, so the render pass itself does the transitions; the dependencies order the previous
-    // frame's compute reads before this frame's writes, and these writes before any compute.
-    std::array<VkAttachmentDescription, 4> a{};
-    const VkFormat formats[4] = {kMotionFormat, kNormalFormat, kMaskFormat, options.depthFormat};
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      a[i].format = formats[i];
-      a[i].samples = VK_SAMPLE_COUNT_1_BIT;
-      a[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      a[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-      a[i].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-      a[i].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-      a[i].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-      a[i].finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    }
-    a[3].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
-    const VkAttachmentReference colour[3] = {{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
-                                             {1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
-                                             {2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}};
-    const VkAttachmentReference depthRef{3, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-    VkSubpassDescription sub{};
-    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    sub.colorAttachmentCount = 3;
-    sub.pColorAttachments = colour;
-    sub.pDepthStencilAttachment = &depthRef;
-    std::array<VkSubpassDependency, 2> deps{};
-    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
-    deps[0].dstSubpass = 0;
-    deps[0].srcStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;  // last frame's tsao and composite reads
-    deps[0].srcAccessMask = 0;                                    // write after read: execution order only
-    deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
-                           VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-    deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
-    deps[1].srcSubpass = 0;
-    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
-    deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-    deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-    deps[1].dstStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;  // tsao and the composite sample them
-    deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-    VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-    ci.attachmentCount = static_cast<std::uint32_t>(a.size());
-    ci.pAttachments = a.data();
-    ci.subpassCount = 1;
-    ci.pSubpasses = &sub;
-    ci.dependencyCount = static_cast<std::uint32_t>(deps.size());
-    ci.pDependencies = deps.data();
-    if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &renderPass); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateRenderPass"));
-    }
-    return {};
-  }
-
-  Status shaderModule(const std::uint32_t* code, std::size_t bytes, VkShaderModule& out) {
-    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    ci.codeSize = bytes;
-    ci.pCode = code;
-    if (VkResult r = vkCreateShaderModule(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateShaderModule"));
-    }
-    return {};
-  }
-
-  Status setLayout(std::initializer_list<VkDescriptorType> types, VkShaderStageFlags stages,
-                   VkDescriptorSetLayout& out) {
-    std::vector<VkDescriptorSetLayoutBinding> b;
-    for (VkDescriptorType t : types) {
-      b.push_back({static_cast<std::uint32_t>(b.size()), t, 1, stages, nullptr});
-    }
-    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-    ci.bindingCount = static_cast<std::uint32_t>(b.size());
-    ci.pBindings = b.data();
-    if (VkResult r = vkCreateDescriptorSetLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateDescriptorSetLayout"));
-    }
-    return {};
-  }
-
-  Status pipelineLayout(VkDescriptorSetLayout set, VkShaderStageFlags stages, std::uint32_t pushBytes,
-                        VkPipelineLayout& out) {
-    VkPushConstantRange range{stages, 0, pushBytes};
-    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    ci.setLayoutCount = 1;
-    ci.pSetLayouts = &set;
-    ci.pushConstantRangeCount = 1;
-    ci.pPushConstantRanges = &range;
-    if (VkResult r = vkCreatePipelineLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreatePipelineLayout"));
-    }
-    return {};
-  }
-
-  Status createDrawPipeline() {
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    if (Status st = setLayout({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, VK_SHADER_STAGE_VERTEX_BIT, drawSetLayout); !st) {
-      return st;
-    }
-    if (Status st = pipelineLayout(drawSetLayout, stages, sizeof(DrawPush), drawLayout); !st) {
-      return st;
-    }
-    VkShaderModule vert = VK_NULL_HANDLE;
-    VkShaderModule frag = VK_NULL_HANDLE;
-    if (Status st = shaderModule(kGbufferVert, sizeof kGbufferVert, vert); !st) {
-      return st;
-    }
-    if (Status st = shaderModule(kGbufferFrag, sizeof kGbufferFrag, frag); !st) {
-      vkDestroyShaderModule(device, vert, nullptr);
-      return st;
-    }
-    VkPipelineShaderStageCreateInfo ss[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
-                                             {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
-    ss[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    ss[0].module = vert;
-    ss[0].pName = "main";
-    ss[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    ss[1].module = frag;
-    ss[1].pName = "main";
-    const VkVertexInputBindingDescription binding{0, 6 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX};
-    const VkVertexInputAttributeDescription attrs[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 3 * sizeof(float)}};
-    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vi.vertexBindingDescriptionCount = 1;
-    vi.pVertexBindingDescriptions = &binding;
-    vi.vertexAttributeDescriptionCount = 2;
-    vi.pVertexAttributeDescriptions = attrs;
-    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = VK_CULL_MODE_NONE;  // Embree's G-buffer sees both faces, so do we
-    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = VK_TRUE;
-    ds.depthWriteEnable = VK_TRUE;
-    ds.depthCompareOp = reversed() ? VK_COMPARE_OP_GREATER : VK_COMPARE_OP_LESS;
-    VkPipelineColorBlendAttachmentState blend[3]{};
-    for (auto& b : blend) {
-      b.colorWriteMask =
-          VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    }
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = 3;
-    cb.pAttachments = blend;
-    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dy.dynamicStateCount = 2;
-    dy.pDynamicStates = dyn;
-    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    ci.stageCount = 2;
-    ci.pStages = ss;
-    ci.pVertexInputState = &vi;
-    ci.pInputAssemblyState = &ia;
-    ci.pViewportState = &vp;
-    ci.pRasterizationState = &rs;
-    ci.pMultisampleState = &ms;
-    ci.pDepthStencilState = &ds;
-    ci.pColorBlendState = &cb;
-    ci.pDynamicState = &dy;
-    ci.layout = drawLayout;
-    ci.renderPass = renderPass;
-    VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &drawPipeline);
-    vkDestroyShaderModule(device, vert, nullptr);
-    vkDestroyShaderModule(device, frag, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateGraphicsPipelines"));
-  }
-
-  Status createCompositePipeline() {
-    const VkDescriptorType si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-    const VkDescriptorType sa = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
-    if (Status st =
-            setLayout({si, si, si, sa, sa, si, si, si, sa, sa}, VK_SHADER_STAGE_COMPUTE_BIT, compositeSetLayout);
-        !st) {
-      return st;
-    }
-    if (Status st =
-            pipelineLayout(compositeSetLayout, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(CompositePush), compositeLayout);
-        !st) {
-      return st;
-    }
-    VkShaderModule module = VK_NULL_HANDLE;
-    if (Status st = shaderModule(kComposite, sizeof kComposite, module); !st) {
-      return st;
-    }
-    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    ci.stage.module = module;
-    ci.stage.pName = "main";
-    ci.layout = compositeLayout;
-    VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &compositePipeline);
-    vkDestroyShaderModule(device, module, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateComputePipelines"));
-  }
 
   Status create() {
     const VkFormatFeatureFlags depthFeatures =
@@ -389,10 +148,8 @@ struct Renderer::Impl {
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(dev.physicalDevice(), &props);
     timestampMs = static_cast<double>(props.limits.timestampPeriod) * 1e-6;
-    for (auto step : {&Impl::createRenderPass, &Impl::createDrawPipeline, &Impl::createCompositePipeline}) {
-      if (Status st = (this->*step)(); !st) {
-        return st;
-      }
+    if (Status st = raster.create(device, options.depthFormat, reversed()); !st) {
+      return st;
     }
     VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -524,7 +281,7 @@ struct Renderer::Impl {
     }
     const VkImageView views[4] = {motion.view, normals.view, mask.view, depth.view};
     VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-    fi.renderPass = renderPass;
+    fi.renderPass = raster.renderPass;
     fi.attachmentCount = 4;
     fi.pAttachments = views;
     fi.width = w;
@@ -582,13 +339,13 @@ struct Renderer::Impl {
     clear[1].color = {{0.0f, 0.0f, 1.0f, 0.0f}};
     clear[3].depthStencil = {farDepth(), 0};
     VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    bi.renderPass = renderPass;
+    bi.renderPass = raster.renderPass;
     bi.framebuffer = framebuffer;
     bi.renderArea = {{0, 0}, {width, height}};
     bi.clearValueCount = static_cast<std::uint32_t>(clear.size());
     bi.pClearValues = clear.data();
     vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, drawPipeline);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.drawPipeline);
     const VkViewport viewport{0.0f, 0.0f, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
     const VkRect2D scissor{{0, 0}, {width, height}};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
@@ -599,14 +356,14 @@ struct Renderer::Impl {
     w.descriptorCount = 1;
     w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w.pBufferInfo = &buffer;
-    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, drawLayout, 0, 1, &w);
+    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.drawLayout, 0, 1, &w);
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (objects[i].vertexCount == 0) {
         continue;
       }
       const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(width), static_cast<float>(height)};
-      vkCmdPushConstants(cmd, drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
-                         &push);
+      vkCmdPushConstants(cmd, raster.drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof push, &push);
       const VkDeviceSize offset = 0;
       vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
       vkCmdDraw(cmd, objects[i].vertexCount, 1, 0, 0);
@@ -657,13 +414,13 @@ struct Renderer::Impl {
                                                                                  : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
       writes[i].pImageInfo = &infos[i];
     }
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compositePipeline);
-    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compositeLayout, 0, static_cast<std::uint32_t>(writes.size()),
-                    writes.data());
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster.compositePipeline);
+    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster.compositeLayout, 0,
+                    static_cast<std::uint32_t>(writes.size()), writes.data());
     const CompositePush push{static_cast<std::int32_t>(rq.view),
                              rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
                              static_cast<float>(rq.a.mipLevels), resolutionA == Resolution::Half ? 1 : 0};
-    vkCmdPushConstants(cmd, compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdPushConstants(cmd, raster.compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
     // The picture goes to a transfer next (the swapchain blit, or a copy to the host).
     ib.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
@@ -764,12 +521,13 @@ struct Renderer::Impl {
 
   std::size_t liveObjects() const {
     std::size_t n = 0;
-    for (const void* h : {static_cast<const void*>(renderPass), static_cast<const void*>(drawSetLayout),
-                          static_cast<const void*>(drawLayout), static_cast<const void*>(drawPipeline),
-                          static_cast<const void*>(compositeSetLayout), static_cast<const void*>(compositeLayout),
-                          static_cast<const void*>(compositePipeline), static_cast<const void*>(queries),
-                          static_cast<const void*>(framebuffer), static_cast<const void*>(rawAoView),
-                          static_cast<const void*>(cszView)}) {
+    for (const void* h :
+         {static_cast<const void*>(raster.renderPass), static_cast<const void*>(raster.drawSetLayout),
+          static_cast<const void*>(raster.drawLayout), static_cast<const void*>(raster.drawPipeline),
+          static_cast<const void*>(raster.compositeSetLayout), static_cast<const void*>(raster.compositeLayout),
+          static_cast<const void*>(raster.compositePipeline), static_cast<const void*>(queries),
+          static_cast<const void*>(framebuffer), static_cast<const void*>(rawAoView),
+          static_cast<const void*>(cszView)}) {
       n += h != nullptr ? 1 : 0;
     }
     for (const harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &picture}) {

@@ -48,7 +48,10 @@ Status PipelineSet::create(const DeviceFns& fn, VkDevice device, const VkAllocat
        {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage},
        8,
        "tsao.ao_temporal"},
-      {Shader::Temporal, {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage}, 4, "tsao.temporal"},
+      {Shader::Temporal,
+       {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage},
+       4,
+       "tsao.temporal"},
       {Shader::BlurX, {Constants, Storage, Storage, Storage, Storage}, 4, "tsao.blur_x"},
       {Shader::BlurXRaw, {Constants, Storage, Storage, Storage, Storage}, 4, "tsao.blur_x.raw"},
       {Shader::BlurYR8, {Constants, Storage, Storage, Storage, Storage}, 4, "tsao.blur_y.r8"},
@@ -114,8 +117,7 @@ Status PipelineSet::prepare(const FoldedCode& code) {
   static_assert(sizeof(FoldedCode) == 6 * sizeof(std::int32_t), "FoldedCode: six int32 in constant_id order");
   std::array<VkSpecializationMapEntry, 7> entries{};
   for (std::uint32_t i = 0; i < entries.size(); ++i) {
-    entries[i] = {i + 1, static_cast<std::uint32_t>(i == 0 ? 0 : sizeof(VkBool32) + (i - 1) * sizeof(std::int32_t)),
-                  4};
+    entries[i] = {i + 1, static_cast<std::uint32_t>(i == 0 ? 0 : sizeof(VkBool32) + (i - 1) * sizeof(std::int32_t)), 4};
   }
   const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(), sizeof data, &data};
   Folded f;

@@ -84,8 +84,20 @@ target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # unit must see the same glm types.
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 # -fopenmp-simd: honour `#pragma omp simd` (no OpenMP runtime). -fno-math-errno: sqrt becomes an
-# instruction the row loops can vectorize (tsao never reads errno).
-target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd -fno-math-errno)
+# instruction the row loops can vectorize (tsao never reads errno). -fno-trapping-math (clang's
+# default, not g++'s): g++ may then compute a branch's float operations in every lane and select,
+# which is what vectorizes the row loops' conditions; tsao never reads the floating-point
+# exception flags, and the values are the same.
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd -fno-math-errno -fno-trapping-math)
+# g++ only: if-convert branches that join more than 4 ways (its default), as its `omp simd` would
+# (see TSAO_ROW_LOOP in src/cpu/kernels.h): the AO set-up's normal reconstruction has such joins.
+target_compile_options(tsao PRIVATE $<$<CXX_COMPILER_ID:GNU>:--param=max-tree-if-conversion-phi-args=64>)
+# And in the temporal pass (cpu_effect.cpp): unswitch its row loops, however long, on the
+# conditions that stay loop-invariant once the option bits are folded (a parameter of zero, say),
+# since g++ 12 cannot vectorize a select on a loop-invariant condition (docs/PERFORMANCE.md,
+# 2026-12-18, g++).
+set_source_files_properties(src/cpu/cpu_effect.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU>:--param=max-unswitch-insns=5000>")
 
 if(TSAO_VULKAN)
   find_package(Vulkan REQUIRED)

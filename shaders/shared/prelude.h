@@ -16,18 +16,34 @@
 #include <bit>
 
 #include <glm/glm.hpp>
+#include <cmath>
 namespace tsao::shader {
 using namespace glm;  // GLSL's built-in types and functions, by their GLSL names
+// GLSL's abs of a float clears the sign bit; glm's is x >= 0 ? x : -x, a branch that keeps g++
+// from vectorizing the row loops that call it (and -0 stays -0). These hide glm's for scalars.
+__attribute__((always_inline)) inline float abs(float x) { return std::fabs(x); }
+__attribute__((always_inline)) inline int abs(int x) { return x < 0 ? -x : x; }
+using glm::abs;  // the vector overloads
 }
 // Always inlined: the CPU backend's row loops vectorize only when the whole per-pixel step is
 // visible to the vectorizer (docs/PERFORMANCE.md).
 #define TSAO_FN __attribute__((always_inline)) inline
+// Before a loop whose trip count is a small constant where the CPU backend inlines it (the
+// accumulating filter's clamp window): g++ unrolls it whole, so that the row loop around it
+// stays one straight-line body. clang unrolls it unasked (and an unroll pragma inside an `omp
+// simd` loop stops its vectorizer); GLSL: nothing.
+#if defined(__clang__)
+#define TSAO_UNROLL
+#else
+#define TSAO_UNROLL _Pragma("GCC unroll 16")
+#endif
 #define TSAO_CONST inline constexpr
 #define TSAO_IN(T) const T&
 #define TSAO_BEGIN namespace tsao::shader {
 #define TSAO_END }
 #else
 #define TSAO_FN
+#define TSAO_UNROLL
 #define TSAO_CONST const
 #define TSAO_IN(T) T
 #define TSAO_BEGIN

@@ -6,6 +6,9 @@
 //   vec2 tsao_loadMotion(ivec2 p)    -- motion vector, uv_prev = uv + mv
 //   vec3 tsao_loadHistory(ivec2 p)   -- previous (AO, samples term, frame count)
 //   float tsao_loadPrevZ(ivec2 p)    -- previous camera distance
+//   int tsao_clampWindow()           -- the accumulating filter's clamp window radius,
+//                                       tsao_clampRadius(k) (an accessor so that the CPU can
+//                                       make it a constant of a row loop)
 // The accumulating filter (TSAO_OPT_ACCUMULATE) also reads this frame's AO and camera distance
 // around p, so its accessors must serve any p, not only the pixel being filtered.
 
@@ -103,7 +106,9 @@ TSAO_FN vec2 tsao_currentStatistics(ivec2 p, int r, TSAO_IN(TsaoConstants) k) {
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
   float sum = 0.0f;
   float sum2 = 0.0f;
+  TSAO_UNROLL
   for (int j = -r; j <= r; ++j) {
+    TSAO_UNROLL
     for (int i = -r; i <= r; ++i) {
       float v = tsao_loadCurrent(clamp(p + ivec2(i, j), ivec2(0), last)).x;
       sum += v;
@@ -136,7 +141,7 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec
   bool cubic = tsao_hasFlag(tsao_options(k), TSAO_OPT_CUBIC_HISTORY) && fp.full;
   float history = cubic ? tsao_historyCatmullRom(prevPos, k) : fp.ao;
   bool clampOn = k.accumParams.y > 0.0f;
-  vec2 stats = tsao_currentStatistics(p, tsao_clampRadius(k), k);
+  vec2 stats = tsao_currentStatistics(p, tsao_clampWindow(), k);
   float halfWidth = clampOn ? k.accumParams.y * stats.y + 0.01f : 1.0f;
   float clamped = clampOn ? clamp(history, stats.x - halfWidth, stats.x + halfWidth) : history;
   bool historyValid = valid && fp.quality > 0.0f;

@@ -40,6 +40,7 @@ float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }  // l
 vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
 vec3 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xyz; }
 float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
+int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/temporal_taps.h"
 #endif

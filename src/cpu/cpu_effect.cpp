@@ -134,29 +134,35 @@ struct CpuEffect::Impl {
   }
 
   void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
-    shader::TemporalKernel kernel;
-    kernel.currentData = linearAo.pixels.data();
-    kernel.movingTapsData = result.movingTaps.pixels.data();
-    kernel.cszData = levels[0].pixels.data();
-    kernel.motionData = in.motion.data;
-    kernel.motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
-    kernel.historyAoData = historyAo.pixels.data();
-    kernel.historySamplesData = historySamples.pixels.data();
-    kernel.historyCountData = historyCount.pixels.data();
-    kernel.historyZData = historyZ.pixels.data();
-    kernel.width = k.size.x;
-    // The row loop for this frame's filter, history fetch and clamp window (see temporalRow).
-    using Row = decltype(&temporalRow<false, false, 1>);
-    constexpr Row kArticle[2] = {&temporalRow<false, false, 1>, &temporalRow<true, false, 1>};
-    constexpr Row kAccumulate[2][2] = {{&temporalRow<false, true, 1>, &temporalRow<true, true, 1>},
-                                       {&temporalRow<false, true, 2>, &temporalRow<true, true, 2>}};
+    shader::TemporalImages images;
+    images.currentData = linearAo.pixels.data();
+    images.movingTapsData = result.movingTaps.pixels.data();
+    images.cszData = levels[0].pixels.data();
+    images.motionData = in.motion.data;
+    images.motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
+    images.historyAoData = historyAo.pixels.data();
+    images.historySamplesData = historySamples.pixels.data();
+    images.historyCountData = historyCount.pixels.data();
+    images.historyZData = historyZ.pixels.data();
+    images.width = k.size.x;
+    images.clampWindow = shader::tsao_clampRadius(k);  // the generic kernel's; each row's is a constant
+    // The row loop for this frame's filter, history fetch and clamp window, with the other
+    // option bits folded where they are the defaults' (see temporalRow).
+    using Row = decltype(&temporalRow<false, false, 1, false>);
+    constexpr Row kArticle[2][2] = {{&temporalRow<false, false, 1, false>, &temporalRow<true, false, 1, false>},
+                                    {&temporalRow<false, false, 1, true>, &temporalRow<true, false, 1, true>}};
+    constexpr Row kAccumulate[2][2][2] = {{{&temporalRow<false, true, 1, false>, &temporalRow<true, true, 1, false>},
+                                           {&temporalRow<false, true, 2, false>, &temporalRow<true, true, 2, false>}},
+                                          {{&temporalRow<false, true, 1, true>, &temporalRow<true, true, 1, true>},
+                                           {&temporalRow<false, true, 2, true>, &temporalRow<true, true, 2, true>}}};
     const int cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY) ? 1 : 0;
+    const int folded = cpu::temporalOptionsFold(k.options.x) ? 1 : 0;
     const Row row = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_ACCUMULATE)
-                        ? kAccumulate[k.accumBlur.z > 1.5f ? 1 : 0][cubic]
-                        : kArticle[cubic];
+                        ? kAccumulate[folded][k.accumBlur.z > 1.5f ? 1 : 0][cubic]
+                        : kArticle[folded][cubic];
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
-      row(kernel, k, y, k.size.x, accumulated.pixels.data() + first, result.samplesSimilarity.pixels.data() + first,
+      row(images, k, y, k.size.x, accumulated.pixels.data() + first, result.samplesSimilarity.pixels.data() + first,
           result.depthSimilarity.pixels.data() + first, result.velocitySimilarity.pixels.data() + first,
           result.similarity.pixels.data() + first, count.pixels.data() + first);
     });
@@ -166,20 +172,27 @@ struct CpuEffect::Impl {
   // a straight-line tsao_temporalAtPixel (see tapsOverRow in stages.cpp). The history filter
   // (kCubic) and the temporal filter (kAccumulate) are constants of each instance: a vectorizer
   // would otherwise evaluate both at every pixel and select. So is the clamp window's radius
-  // (kRadius): a loop bound the vectorizer cannot see stops it.
-  template <bool kCubic, bool kAccumulate, int kRadius>
-  __attribute__((noinline)) static void temporalRow(const shader::TemporalKernel& kern0, const TsaoConstants& k0, int y,
-                                                    int w, float* __restrict ao, float* __restrict samples,
+  // (kRadius): a loop bound the vectorizer cannot see stops it. kFolded: the other option bits
+  // are the defaults' (cpu::kDefaultTemporalOptions), constants here; g++ cannot vectorize a
+  // select on a loop-invariant condition, so only the folded instances run in its SIMD lanes.
+  template <bool kCubic, bool kAccumulate, int kRadius, bool kFolded>
+  __attribute__((noinline)) static void temporalRow(const shader::TemporalImages& images, const TsaoConstants& k0,
+                                                    int y, int w, float* __restrict ao, float* __restrict samples,
                                                     float* __restrict depthSim, float* __restrict velocitySim,
                                                     float* __restrict similarity, float* __restrict count) {
-    shader::TemporalKernel kern = kern0;
+    shader::TemporalKernelT<kRadius> kern;
+    static_cast<shader::TemporalImages&>(kern) = images;  // a local copy: its fields stay in registers
     TsaoConstants k = k0;
     k.options.x =
         kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
     k.options.x =
         kAccumulate ? (k.options.x | shader::TSAO_OPT_ACCUMULATE) : (k.options.x & ~shader::TSAO_OPT_ACCUMULATE);
     k.accumBlur.z = static_cast<float>(kRadius);
-#pragma omp simd
+    if constexpr (kFolded) {
+      k.options.x = (k.options.x & ~cpu::kTemporalOptionBits) | cpu::kDefaultTemporalOptions |
+                    (k.options.x & (shader::TSAO_OPT_CUBIC_HISTORY | shader::TSAO_OPT_ACCUMULATE));
+    }
+    TSAO_ROW_LOOP
     for (int x = 0; x < w; ++x) {
       const shader::TsaoTemporalTerms t = kern.tsao_temporalAtPixel(ivec2(x, y), k);
       ao[x] = t.ao;
@@ -259,9 +272,8 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
     shape.fullHeight = in.depth.height;
   }
   TsaoConstants k{};
-  if (Status st = deriveConstants(settings,
-                                  half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera,
-                                  shape, k);
+  if (Status st = deriveConstants(
+          settings, half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera, shape, k);
       !st) {
     return st;
   }

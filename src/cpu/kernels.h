@@ -11,6 +11,18 @@
 #include "shared/temporal.h"
 #include "tsao/cpu.h"
 
+// Marks a row loop whose pixels are independent, so that it runs in SIMD lanes. clang: `omp
+// simd` (and -Wpass-failed, an error under -Werror, when a loop does not vectorize). g++:
+// `GCC ivdep` instead, since its `omp simd` turns each private struct of the shared code (a
+// TsaoAoState, a vec2) into an array per lane that its vectorizer cannot widen, while under
+// ivdep the structs are split into scalars and the loop vectorizes: the g++ steady frame at
+// 1080p went from 2.9x the clang build's to the figure in docs/PERFORMANCE.md (2026-12-18, g++).
+#if defined(__clang__)
+#define TSAO_ROW_LOOP _Pragma("omp simd")
+#else
+#define TSAO_ROW_LOOP _Pragma("GCC ivdep")
+#endif
+
 namespace tsao::shader {
 
 // Reads the CSZ mip chain (level 0 is full resolution) from one flat buffer, level l at
@@ -50,9 +62,9 @@ struct BlurKernel {
 #include "shared/blur_taps.h"
 };
 
-// Reads this frame's AO and depth, the motion and the history for the temporal pass (plain
+// What the temporal pass reads: this frame's AO and depth, the motion and the history (plain
 // pointers to full-size images; motion with its row stride).
-struct TemporalKernel {
+struct TemporalImages {
   const float* currentData = nullptr;  // accumulation input (tsao_accumulationInput)
   const float* movingTapsData = nullptr;
   const float* cszData = nullptr;
@@ -63,7 +75,14 @@ struct TemporalKernel {
   const float* historyCountData = nullptr;
   const float* historyZData = nullptr;
   int width = 0;
+  int clampWindow = 1;  // the frame's tsao_clampRadius
+};
 
+// The temporal pass over TemporalImages. kWindow > 0: the clamp window's radius as a constant of
+// the code (a row loop's; g++ unrolls the window only then, and vectorizes the row only
+// unrolled: a radius read from a field, even one set just before the loop, it does not fold).
+template <int kWindow>
+struct TemporalKernelT : TemporalImages {
   vec2 tsao_loadCurrent(ivec2 p) const {
     const int i = p.y * width + p.x;
     return vec2(currentData[i], movingTapsData[i]);
@@ -79,9 +98,11 @@ struct TemporalKernel {
     return vec3(historyAoData[i], historySamplesData[i], historyCountData[i]);
   }
   float tsao_loadPrevZ(ivec2 p) const { return historyZData[p.y * width + p.x]; }
+  int tsao_clampWindow() const { return kWindow > 0 ? kWindow : clampWindow; }
 
 #include "shared/temporal_taps.h"
 };
+using TemporalKernel = TemporalKernelT<0>;
 
 }  // namespace tsao::shader
 

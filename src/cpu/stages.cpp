@@ -187,7 +187,7 @@ void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
 // line with restrict-qualified row parameters: that is what lets the vectorizer (clang 14) run
 // the shared tap step in SIMD lanes; inlined into the row lambda, or with local restrict
 // pointers, it does not.
-__attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k, int y, int w,
+__attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w,
                                                   int count, vec2 step, float invCount, const float* __restrict cx,
                                                   const float* __restrict cy, const float* __restrict cz,
                                                   const float* __restrict nx, const float* __restrict ny,
@@ -196,8 +196,11 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
                                                   float* __restrict dy, float* __restrict sum, float* __restrict moving,
                                                   float* __restrict mipSum) {
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
+  // So do the constants': g++ would otherwise load an option bit that a tap reads under a
+  // condition as a masked load per lane, which it cannot vectorize.
+  const TsaoConstants k = k0;
   for (int t = 0; t < count; ++t) {
-#pragma omp simd
+    TSAO_ROW_LOOP
     // Two vectors of pixels at a time: their emulated gathers overlap (AO pass 9% faster,
     // docs/PERFORMANCE.md, 2026-12-17).
 #ifdef __clang__
@@ -220,13 +223,19 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
   }
 }
 
-// The per-pixel set-up of one row (tsao_aoSetup), shaped like tapsOverRow.
-__attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k, int y, int w,
+// The per-pixel set-up of one row (tsao_aoSetup), shaped like tapsOverRow. Whether the normals
+// are an input (kNormals) is a constant of each instance: g++ would otherwise load the input
+// normals as masked gathers, which it cannot vectorize.
+template <bool kNormals>
+__attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w,
                                                float* __restrict cx, float* __restrict cy, float* __restrict cz,
                                                float* __restrict nx, float* __restrict ny, float* __restrict nz,
                                                float* __restrict radius, float* __restrict background) {
   shader::AoKernel kern = kern0;
-#pragma omp simd
+  TsaoConstants k = k0;
+  k.options.x =
+      kNormals ? (k.options.x | shader::TSAO_OPT_NORMALS_INPUT) : (k.options.x & ~shader::TSAO_OPT_NORMALS_INPUT);
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     const shader::TsaoAoPixel px = kern.tsao_aoSetup(ivec2(x, y), k);
     cx[x] = px.c.x;
@@ -248,11 +257,7 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
                                                const shader::TsaoTapPattern* fixed, float* __restrict radiusOffset,
                                                float* __restrict dx, float* __restrict dy, float* __restrict sum,
                                                float* __restrict moving, float* __restrict mipSum) {
-  TsaoConstants k = k0;
-  k.sequence.x = kSequence;
-#pragma omp simd
-  for (int x = 0; x < w; ++x) {
-    const shader::TsaoTapPattern pat = fixed != nullptr ? *fixed : shader::tsao_effectPattern(ivec2(x, y), k);
+  auto put = [&](int x, const shader::TsaoTapPattern& pat) {
     const shader::TsaoAoState s = shader::tsao_aoBegin(pat.startRotation);
     radiusOffset[x] = pat.radiusOffset;
     dx[x] = s.dir.x;
@@ -260,6 +265,19 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
     sum[x] = s.sum;
     moving[x] = s.moving;
     mipSum[x] = s.mipSum;
+  };
+  if (fixed != nullptr) {  // one pattern for the whole frame (a harness study's)
+    const shader::TsaoTapPattern pat = *fixed;
+    for (int x = 0; x < w; ++x) {
+      put(x, pat);
+    }
+    return;
+  }
+  TsaoConstants k = k0;
+  k.sequence.x = kSequence;
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    put(x, shader::tsao_effectPattern(ivec2(x, y), k));
   }
 }
 
@@ -337,7 +355,9 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     float* __restrict moving = rows[11].data();
     float* __restrict mipSum = rows[12].data();
     float* __restrict background = rows[13].data();
-    setupRow(kern, k, y, w, cx, cy, cz, nx, ny, nz, radius, background);
+    const auto setup =
+        shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_NORMALS_INPUT) ? setupRow<true> : setupRow<false>;
+    setup(kern, k, y, w, cx, cy, cz, nx, ny, nz, radius, background);
     begin(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
     tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
                 mipSum);
@@ -384,13 +404,14 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
 // is a constant of each instance: along columns the taps of a row are then one contiguous
 // load, not a gather.
 template <bool kVertical>
-__attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k, int y,
+__attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k0, int y,
                                                      int w, int r, float gauss, const float* __restrict key,
                                                      const float* __restrict strength, float* __restrict sum,
                                                      float* __restrict total) {
   shader::BlurKernel kern = kern0;
+  const TsaoConstants k = k0;
   const ivec2 axis = kVertical ? ivec2(0, 1) : ivec2(1, 0);
-#pragma omp simd
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     shader::TsaoBlurState s;
     s.key = key[x];
@@ -464,7 +485,7 @@ __attribute__((noinline)) static void keptChildrenRow(const TsaoConstants& k0, i
                                                       int rowStart0, int rowStart1, float* __restrict depth,
                                                       int* __restrict kept) {
   const TsaoConstants k = k0;  // a local copy: its fields stay in registers
-#pragma omp simd
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     const int c0 = 2 * x;
     const int c1 = std::min(2 * x + 1, fullW - 1);
@@ -478,7 +499,7 @@ __attribute__((noinline)) static void keptChildrenRow(const TsaoConstants& k0, i
 __attribute__((noinline)) static void keptMotionRow(const TsaoConstants& k0, int w, const float* __restrict motion,
                                                     const int* __restrict kept, float* __restrict out) {
   const TsaoConstants k = k0;
-#pragma omp simd
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     const vec2 mv = shader::tsao_halfMotion(vec2(motion[2 * kept[x]], motion[2 * kept[x] + 1]), k);
     out[2 * x] = mv.x;
@@ -488,15 +509,15 @@ __attribute__((noinline)) static void keptMotionRow(const TsaoConstants& k0, int
 
 __attribute__((noinline)) static void keptMaskRow(int w, const std::uint8_t* __restrict mask,
                                                   const int* __restrict kept, std::uint8_t* __restrict out) {
-#pragma omp simd
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     out[x] = mask[kept[x]];
   }
 }
 
-__attribute__((noinline)) static void keptNormalsRow(int w, const float* __restrict normals,
-                                                     const int* __restrict kept, float* __restrict out) {
-#pragma omp simd
+__attribute__((noinline)) static void keptNormalsRow(int w, const float* __restrict normals, const int* __restrict kept,
+                                                     float* __restrict out) {
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     out[3 * x] = normals[3 * kept[x]];
     out[3 * x + 1] = normals[3 * kept[x] + 1];
@@ -605,7 +626,7 @@ __attribute__((noinline)) static void upsamplePairsRow(const TsaoConstants& k0, 
                                                        const float* __restrict z1l, const float* __restrict z1m,
                                                        const float* __restrict z1r, float* __restrict out) {
   const TsaoConstants k = k0;
-#pragma omp simd
+  TSAO_ROW_LOOP
   for (int j = 0; j < pairs; ++j) {
     const float a = shader::tsao_cszDistance(z0l[j]);
     const float b = shader::tsao_cszDistance(z0m[j]);

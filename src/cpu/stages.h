@@ -13,6 +13,27 @@
 
 namespace tsao::cpu {
 
+// The option bits the temporal pass reads (shaders/shared/temporal*.h).
+inline constexpr int kTemporalOptionBits =
+    shader::TSAO_OPT_DEPTH_TERM | shader::TSAO_OPT_VELOCITY_TERM | shader::TSAO_OPT_SAMPLES_TERM |
+    shader::TSAO_OPT_SAMPLES_MAX | shader::TSAO_OPT_COMBINE_PRINTED | shader::TSAO_OPT_DEPTH_RATIO_PRINTED |
+    shader::TSAO_OPT_USE_HISTORY | shader::TSAO_OPT_TEMPORAL | shader::TSAO_OPT_SAMPLES_DISOCCLUSION |
+    shader::TSAO_OPT_CONFIDENCE | shader::TSAO_OPT_CUBIC_HISTORY | shader::TSAO_OPT_ACCUMULATE;
+// Those bits in a frame with history under the library's defaults, whichever temporal filter
+// and history fetch (TSAO_OPT_ACCUMULATE, TSAO_OPT_CUBIC_HISTORY) are chosen. The CPU's
+// temporal pass compiles its row loop with them as constants as well as generically (a test
+// checks them against deriveConstants): g++ vectorizes only the folded loop (docs/PERFORMANCE.md,
+// 2026-12-18, g++).
+inline constexpr int kDefaultTemporalOptions = shader::TSAO_OPT_DEPTH_TERM | shader::TSAO_OPT_VELOCITY_TERM |
+                                               shader::TSAO_OPT_SAMPLES_TERM | shader::TSAO_OPT_SAMPLES_MAX |
+                                               shader::TSAO_OPT_USE_HISTORY | shader::TSAO_OPT_TEMPORAL |
+                                               shader::TSAO_OPT_CONFIDENCE;
+// Whether a frame's constants may run the folded temporal row.
+inline bool temporalOptionsFold(int options) {
+  const int chosen = shader::TSAO_OPT_CUBIC_HISTORY | shader::TSAO_OPT_ACCUMULATE;
+  return (options & kTemporalOptionBits & ~chosen) == kDefaultTemporalOptions;
+}
+
 // Runs body(y) for every row y in [0, height), in parallel.
 void parallelRows(int height, const std::function<void(int)>& body);
 
@@ -67,7 +88,8 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
 
 // The half frame's AO `halfAo` to the caller's frame: tsao_upsampleAo on the full-resolution
 // depth's camera distances and the kept children's (level 0 of the half CSZ chain).
-void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz, Image& out);
+void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz,
+                Image& out);
 
 // Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch); `frames`, when given,
 // holds each pixel's history length, which sets its blur strength (tsao_blurStrength).

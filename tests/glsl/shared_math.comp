@@ -24,6 +24,7 @@ float tsao_loadCurrentZ(ivec2 p) { return imageLoad(cszMips[4], p).x; }
 vec2 tsao_loadMotion(ivec2 p) { return vec2(imageLoad(cszMips[5], p).x, 0.0f); }
 vec3 tsao_loadHistory(ivec2 p) { return vec3(imageLoad(cszMips[6], p).x, 0.0f, 1.0f); }
 float tsao_loadPrevZ(ivec2 p) { return imageLoad(cszMips[7], p).x; }
+int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/ao_taps.h"
 #include "shared/blur_taps.h"

@@ -33,15 +33,16 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 struct CpuEffect::Impl {
   CpuFrameResult result;
   std::vector<Image> levels;  // CSZ mip chain
-  Image linearAo;             // this frame's accumulation input (tsao_accumulationInput)
+  Image linearAo;             // this frame's accumulation input (tsao_accumulationInput); after
+                              // the temporal pass, the blur's intermediate
   Image accumulated;          // temporal output before the blur
-  Image blurTmp;
   // History: the previous frame's AO, samples term and camera distance.
   Image historyAo;
   Image historySamples;
   Image historyCount;  // frames each pixel's history holds
   Image count;         // this frame's, stored as historyCount
   Image historyZ;
+  std::vector<float> flatCsz;  // the chain's levels end to end, for the tap loop (cpu::computeAo)
   bool haveHistory = false;
   std::uint64_t lastFrameIndex = 0;
   // Half resolution: the kept child of each 2x2 block of the caller's inputs, and the AO before
@@ -62,7 +63,7 @@ struct CpuEffect::Impl {
   // images, the intermediates and the history. The history exists at every size (zeros until a
   // frame is stored): the temporal step reads it unconditionally and selects, so it must be
   // addressable even when not valid.
-  std::array<Image*, 16> pipelineImages() {
+  std::array<Image*, 15> pipelineImages() {
     return {&result.rawAo,
             &result.depthSimilarity,
             &result.velocitySimilarity,
@@ -73,7 +74,6 @@ struct CpuEffect::Impl {
             &result.mipLevel,
             &linearAo,
             &accumulated,
-            &blurTmp,
             &count,
             &historyAo,
             &historySamples,
@@ -105,17 +105,27 @@ struct CpuEffect::Impl {
         todo.push_back({&im, lw, lh});
       }
     }
-    cpu::parallelRows(static_cast<int>(todo.size()), [&](int i) {
+    std::size_t chain = 0;
+    for (int l = 0; l < mipLevels; ++l) {
+      chain += static_cast<std::size_t>(mipExtent(w, l)) * static_cast<std::size_t>(mipExtent(h, l));
+    }
+    const bool flatToo = flatCsz.size() != chain;
+    cpu::parallelRows(static_cast<int>(todo.size()) + (flatToo ? 1 : 0), [&](int i) {
+      if (i == static_cast<int>(todo.size())) {
+        flatCsz = freshBuffer(chain);
+        return;
+      }
       const Resize& r = todo[static_cast<std::size_t>(i)];
-      resizeFresh(*r.image, r.width, r.height);
+      r.image->pixels = freshBuffer(static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height));
+      r.image->width = r.width;
+      r.image->height = r.height;
     });
   }
 
-  // Image::resize into a new buffer which, on Linux, asks for transparent huge pages before
+  // A zero-filled buffer of n floats which, on Linux, asks for transparent huge pages before
   // its first touch: one fault per 2 MiB instead of per 4 KiB where the kernel allows it
   // (transparent_hugepage "madvise" or "always"; elsewhere the advice is ignored).
-  static void resizeFresh(Image& im, int w, int h) {
-    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  static std::vector<float> freshBuffer(std::size_t n) {
     std::vector<float> fresh;
     fresh.reserve(n);
 #ifdef __linux__
@@ -128,9 +138,7 @@ struct CpuEffect::Impl {
     }
 #endif
     fresh.assign(n, 0.0f);
-    im.pixels.swap(fresh);
-    im.width = w;
-    im.height = h;
+    return fresh;
   }
 
   void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
@@ -234,6 +242,7 @@ std::uint64_t CpuEffect::memoryBytes() const {
   for (const Image& level : m.levels) {
     total += level.pixels.capacity() * sizeof(float);
   }
+  total += m.flatCsz.capacity() * sizeof(float);
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
   const cpu::HalfInputs& hi = m.halfInputs;
   total += hi.depth.capacity() * sizeof(float) + hi.motion.capacity() * sizeof(glm::vec2) +
@@ -313,8 +322,9 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   t = Clock::now();
   const cpu::AoImages images{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel};
-  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(src, k, m.levels, nullptr, images)
-                                                            : cpu::computeAo(src, k, m.levels, nullptr, images);
+  const double taps = settings.estimator == Estimator::Gtao
+                          ? cpu::computeGtao(src, k, m.levels, nullptr, images, m.flatCsz)
+                          : cpu::computeAo(src, k, m.levels, nullptr, images, m.flatCsz);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
@@ -325,7 +335,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   t = Clock::now();
   if (settings.blur) {
-    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.blurTmp, pipelineOut);
+    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.linearAo, pipelineOut);
   } else {
     pipelineOut.pixels = m.accumulated.pixels;
   }
@@ -376,6 +386,7 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
     levels[static_cast<std::size_t>(l)].resize(mipExtent(shape.width, l), mipExtent(shape.height, l));
   }
   Image moving(levels[0]);
+  std::vector<float> flat;
   cpu::buildCsz(in, k, levels[0], moving);
   cpu::buildMips(k, levels);
   out.resize(shape.width, shape.height);
@@ -387,14 +398,14 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));
     pattern.steps = std::max(1, taps / (2 * pattern.slices));
-    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr});
+    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
     return {};
   }
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
   const shader::TsaoTapPattern pattern =
       shader::tsao_makePattern(taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden)));
-  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr});
+  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
   return {};
 }
 

@@ -295,7 +295,11 @@ static shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<I
   }
   flat.resize(static_cast<std::size_t>(offset));
   for (std::size_t l = 0; l < levels.size(); ++l) {
-    std::copy(levels[l].pixels.begin(), levels[l].pixels.end(), flat.begin() + kernel.offset[l]);
+    const float* from = levels[l].pixels.data();
+    float* to = flat.data() + kernel.offset[l];
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, levels[l].pixels.size(), std::size_t{1} << 16),
+        [&](const tbb::blocked_range<std::size_t>& r) { std::copy(from + r.begin(), from + r.end(), to + r.begin()); });
   }
   kernel.data = flat.data();
   kernel.normals = &in.normals;
@@ -317,8 +321,7 @@ static void store(const shader::TsaoAoResult& r, const TsaoConstants& k, const A
 }
 
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
-  std::vector<float> flat;
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
   const shader::AoKernel kernel = flatKernel(in, levels, flat);
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   const int w = k.size.x;
@@ -378,8 +381,7 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
 }
 
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                   const GtaoPattern* fixedPattern, const AoImages& out) {
-  std::vector<float> flat;
+                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
   const shader::AoKernel kernel = flatKernel(in, levels, flat);
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   parallelRows(k.size.y, [&](int y) {

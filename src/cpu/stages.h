@@ -54,9 +54,11 @@ struct AoImages {
 };
 
 // AO at every pixel, with the effect's tap pattern (tsao_effectPattern) or, when `fixedPattern`
-// is given, that pattern at every pixel. Returns the depth taps taken.
+// is given, that pattern at every pixel. Returns the depth taps taken. The tap loop reads the
+// chain from one copy of its levels end to end: `flat`, resized as needed (a caller that keeps
+// it from frame to frame allocates it once; see CpuEffect's first frame).
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out);
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat);
 
 // The converged GTAO reference's pattern: slices over the half turn at fixed angles, steps at
 // fixed offsets.
@@ -68,7 +70,7 @@ struct GtaoPattern {
 // GTAO at every pixel (shaders/shared/gtao.h), with the effect's slices and steps this frame or,
 // when `fixedPattern` is given, that pattern. Returns the depth taps taken.
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                   const GtaoPattern* fixedPattern, const AoImages& out);
+                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat);
 
 // Half resolution's downsampled inputs (shaders/shared/resolution.h): the kept child of each
 // 2x2 block with its motion in half-frame UV units, normal and mask.

@@ -88,16 +88,19 @@ target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 # default, not g++'s): g++ may then compute a branch's float operations in every lane and select,
 # which is what vectorizes the row loops' conditions; tsao never reads the floating-point
 # exception flags, and the values are the same.
-target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} -fopenmp-simd -fno-math-errno -fno-trapping-math)
+set(TSAO_CPU_FLAGS -fopenmp-simd -fno-math-errno -fno-trapping-math)
 # g++ only: if-convert branches that join more than 4 ways (its default), as its `omp simd` would
 # (see TSAO_ROW_LOOP in src/cpu/kernels.h): the AO set-up's normal reconstruction has such joins.
-target_compile_options(tsao PRIVATE $<$<CXX_COMPILER_ID:GNU>:--param=max-tree-if-conversion-phi-args=64>)
+set(TSAO_CPU_GNU_FLAGS --param=max-tree-if-conversion-phi-args=64)
 # And in the temporal pass (cpu_effect.cpp): unswitch its row loops, however long, on the
 # conditions that stay loop-invariant once the option bits are folded (a parameter of zero, say),
 # since g++ 12 cannot vectorize a select on a loop-invariant condition (docs/PERFORMANCE.md,
-# 2026-12-18, g++).
+# 2026-12-18, g++). The test CpuRows.VectorizeUnderGxx checks every row loop with these flags.
+set(TSAO_CPU_GNU_TEMPORAL_FLAGS --param=max-unswitch-insns=5000)
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} ${TSAO_CPU_FLAGS}
+                                    $<$<CXX_COMPILER_ID:GNU>:${TSAO_CPU_GNU_FLAGS}>)
 set_source_files_properties(src/cpu/cpu_effect.cpp PROPERTIES COMPILE_OPTIONS
-  "$<$<CXX_COMPILER_ID:GNU>:--param=max-unswitch-insns=5000>")
+  "$<$<CXX_COMPILER_ID:GNU>:${TSAO_CPU_GNU_TEMPORAL_FLAGS}>")
 
 if(TSAO_VULKAN)
   find_package(Vulkan REQUIRED)

@@ -1,5 +1,6 @@
 // Google Benchmark of the CPU backend at 1920x1080 on the built-in scene (not a test).
-// Run: build/release/tsao_bench_cpu --benchmark_counters_tabular=true
+// Run: build/release/tsao_bench_cpu --benchmark_counters_tabular=true (and build/gcc/tsao_bench_cpu
+// for the g++ build; the context line "compiler" says which built it)
 // Each iteration renders one frame of the effect on a G-buffer rendered once beforehand;
 // counters are mean milliseconds per pass, the counted taps per pixel, and the memory floor
 // (memoryFloorMs) with the effect's multiple of it.
@@ -9,6 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <vector>
 
 #include "harness/configurations.h"
@@ -98,6 +102,53 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
 
 void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }
 
+// What an embedding that renders one frame, a short run or a test meets: a new effect's first
+// frame (sizing its images is most of it: docs/PERFORMANCE.md), against the steady frames that
+// follow it, in the same iteration. Between iterations the freed memory goes back to the system
+// (malloc_trim), so that each first frame touches fresh pages as a new process's does.
+void BM_FirstFrame(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  tsao::harness::Scene scene = tsao::harness::builtinScene();
+  tsao::harness::GBufferSource source(scene, tsao::harness::DepthConvention::Standard);
+  tsao::harness::GBuffer gb;
+  source.render(10, w, h, gb);
+  constexpr int kSteady = 4;
+  double first = 0;
+  double firstValidate = 0;
+  double steady = 0;
+  for (auto _ : state) {
+    tsao::CpuEffect effect;
+    tsao::CpuFrameInputs in = gb.inputs(false);
+    in.camera.resetHistory = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    tsao::Status st = effect.render(tsao::Settings{}, in);
+    first += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    firstValidate += effect.result().times.validate;
+    in.camera.resetHistory = false;
+    for (int f = 0; f < kSteady && st; ++f) {
+      in.camera.frameIndex += 1;
+      const auto t1 = std::chrono::steady_clock::now();
+      st = effect.render(tsao::Settings{}, in);
+      steady += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    }
+    if (!st) {
+      state.SkipWithError(st.message().c_str());
+      return;
+    }
+    state.PauseTiming();
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+    state.ResumeTiming();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["ms_first"] = first / n;
+  state.counters["ms_first_validate"] = firstValidate / n;
+  state.counters["ms_steady"] = steady / (n * kSteady);
+  state.counters["x_steady"] = (first / n) / (steady / (n * kSteady));
+}
+
 // A preset of `tsao compare`: the accumulating filter (BM_Article is the library's defaults).
 void runPreset(benchmark::State& state, const char* name) {
   tsao::harness::NamedConfig preset;
@@ -150,10 +201,25 @@ void BM_Truth(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Article)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_FirstFrame)->Args({1920, 1080})->Args({640, 360})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Which compiler built this (the row loops' speed depends on it: docs/PERFORMANCE.md).
+#if defined(__clang__)
+  benchmark::AddCustomContext("compiler", "clang " __clang_version__);
+#elif defined(__GNUC__)
+  benchmark::AddCustomContext("compiler", "g++ " __VERSION__);
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -23,6 +23,20 @@ target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})
 target_compile_definitions(tsao_tests PRIVATE TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(tsao_tests DISCOVERY_TIMEOUT 60)
 
+# g++ has no -Wpass-failed: this compiles the CPU backend's two row-loop files with g++ and the
+# library's flags (whichever compiler builds the project) and fails where a TSAO_ROW_LOOP loop
+# has no vectorized instance (scripts/check-row-loops-vectorize.sh).
+find_program(TSAO_GXX g++)
+if(TSAO_GXX AND TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  string(JOIN " " gxx_flags -std=c++20 -O3 -DNDEBUG -march=${TSAO_CPU_ARCH} -ffp-contract=off ${TSAO_CPU_FLAGS}
+         ${TSAO_CPU_GNU_FLAGS} -DGLM_FORCE_XYZW_ONLY -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/src
+         -I${PROJECT_SOURCE_DIR}/shaders -I${TSAO_GENERATED_DIR})
+  string(JOIN " " temporal_flags ${TSAO_CPU_GNU_TEMPORAL_FLAGS})
+  add_test(NAME CpuRows.VectorizeUnderGxx
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-row-loops-vectorize.sh ${TSAO_GXX} ${PROJECT_SOURCE_DIR}
+                   "${gxx_flags}" "src/cpu/stages.cpp" "src/cpu/cpu_effect.cpp:${temporal_flags}")
+endif()
+
 if(TSAO_VULKAN)
   add_executable(tsao_vulkan_tests test_vulkan.cpp)
   target_include_directories(tsao_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)

@@ -511,7 +511,7 @@ __attribute__((noinline)) static void keptMotionRow(const TsaoConstants& k0, int
 
 __attribute__((noinline)) static void keptMaskRow(int w, const std::uint8_t* __restrict mask,
                                                   const int* __restrict kept, std::uint8_t* __restrict out) {
-  TSAO_ROW_LOOP
+  TSAO_ROW_LOOP  // g++: scalar (it gathers no bytes); one byte a half pixel
   for (int x = 0; x < w; ++x) {
     out[x] = mask[kept[x]];
   }

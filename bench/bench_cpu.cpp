@@ -104,9 +104,15 @@ void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }
 
 // What an embedding that renders one frame, a short run or a test meets: a new effect's first
 // frame (sizing its images is most of it: docs/PERFORMANCE.md), against the steady frames that
-// follow it, in the same iteration. Between iterations the freed memory goes back to the system
-// (malloc_trim), so that each first frame touches fresh pages as a new process's does.
+// follow it, in the same iteration. Each first frame must touch fresh pages, as a new process's
+// does: glibc's mmap threshold is pinned at its initial 128 KiB (it would otherwise grow past
+// the images' size after the first free and hand the next effect reused, faulted-in memory) and
+// the freed memory goes back to the system between iterations. Registered last, since the pin
+// lasts for the process.
 void BM_FirstFrame(benchmark::State& state) {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   const int w = static_cast<int>(state.range(0));
   const int h = static_cast<int>(state.range(1));
   tsao::harness::Scene scene = tsao::harness::builtinScene();
@@ -201,13 +207,13 @@ void BM_Truth(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Article)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
-BENCHMARK(BM_FirstFrame)->Args({1920, 1080})->Args({640, 360})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_FirstFrame)->Args({1920, 1080})->Args({640, 360})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 int main(int argc, char** argv) {
   // Which compiler built this (the row loops' speed depends on it: docs/PERFORMANCE.md).
 #if defined(__clang__)

@@ -182,6 +182,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/gltf_scene.cpp
     src/harness/shot.cpp
     src/harness/shot_scene.cpp
+    src/harness/frame_source.cpp
     src/harness/scene_source.cpp
     src/harness/capture_format.cpp
     src/harness/capture_source.cpp

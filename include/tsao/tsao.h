@@ -269,6 +269,12 @@ struct FrameCamera {
   DepthRange depthRange = DepthRange::ZeroToOne;
 };
 
+// The checks both backends make of each FrameCamera matrix, for code that reads matrices from
+// elsewhere (a capture loader) and wants the same error first: a projection must be a finite
+// perspective matrix, a view matrix finite and invertible. `what` names the matrix in the message.
+Status checkProjection(const glm::mat4& m, std::string_view what);
+Status checkView(const glm::mat4& m, std::string_view what);
+
 // Time of each pass of one frame, milliseconds: wall clock on the CPU backend, GPU
 // timestamps on the Vulkan backend.
 struct PassTimes {

@@ -31,11 +31,6 @@ inline int halfExtent(int full) { return (full + 1) / 2; }
 // and 2i + 1, which for an odd side differs from scaling by 2.
 FrameCamera halfResolutionCamera(const FrameCamera& camera, int fullWidth, int fullHeight);
 
-// Checks that a projection matrix is a finite perspective matrix (names it in the message).
-Status checkProjection(const glm::mat4& m, std::string_view what);
-// Checks that a view matrix is finite and invertible.
-Status checkView(const glm::mat4& m, std::string_view what);
-
 // Fills `out`; fails on invalid settings or matrices.
 Status deriveConstants(const Settings& settings, const FrameCamera& camera, const FrameShape& shape,
                        TsaoConstants& out);

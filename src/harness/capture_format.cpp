@@ -7,7 +7,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/frame_constants.h"
 #include "harness/json_reader.h"
 
 namespace tsao::harness {

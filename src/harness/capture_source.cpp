@@ -7,7 +7,6 @@
 
 #include "harness/file_bytes.h"
 #include "harness/progress.h"
-#include "harness/run.h"
 
 namespace tsao::harness {
 namespace {

@@ -73,6 +73,10 @@ struct SourceSpec {
 // Opens the source; the error names the input (file, folder or scene name) and the problem.
 Status openFrameSource(const SourceSpec& spec, std::unique_ptr<FrameSource>& out);
 
+// The frame size and count every run and capture accepts: [16, 8192] pixels a side, [1, 100000]
+// frames.
+Status checkFrameRange(int width, int height, int frames);
+
 }  // namespace tsao::harness
 
 #endif

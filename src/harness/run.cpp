@@ -72,16 +72,6 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
 
 }  // namespace
 
-Status checkFrameRange(int width, int height, int frames) {
-  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
-    return Status::error(fmt::format("size {}x{}: width and height must be in [16, 8192]", width, height));
-  }
-  if (frames < 1 || frames > 100000) {
-    return Status::error(fmt::format("frames {}: must be in [1, 100000]", frames));
-  }
-  return {};
-}
-
 Status checkRunOptions(const RunOptions& o) {
   if (Status st = checkFrameRange(o.width, o.height, o.frames); !st) {
     return st;

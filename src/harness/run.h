@@ -38,10 +38,6 @@ struct RunOptions {
   bool progress = true;       // progress bar on stderr
 };
 
-// The frame size and count every run and capture accepts: [16, 8192] pixels a side, [1, 100000]
-// frames.
-Status checkFrameRange(int width, int height, int frames);
-
 // Checks the options; names the bad one.
 Status checkRunOptions(const RunOptions& options);
 

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "harness/capture_source.h"
 #include "harness/gltf_scene.h"
 #include "harness/shot.h"
 #include "harness/shot_scene.h"
@@ -119,16 +118,6 @@ Status openSceneSource(const SourceSpec& spec, std::unique_ptr<FrameSource>& out
   }
   return spec.sceneFile.empty() ? builtinSource(spec, haveShot ? &shot : nullptr, out)
                                 : gltfSource(spec, haveShot ? &shot : nullptr, out);
-}
-
-Status openFrameSource(const SourceSpec& spec, std::unique_ptr<FrameSource>& out) {
-  if (!spec.captureDir.empty()) {
-    if (!spec.sceneFile.empty() || !spec.shotFile.empty()) {
-      return Status::error("a capture cannot be combined with a scene file or a shot");
-    }
-    return openCaptureSource(spec.captureDir, out);
-  }
-  return openSceneSource(spec, out);
 }
 
 }  // namespace tsao::harness

@@ -174,39 +174,39 @@ if(TSAO_BUILD_HARNESS)
   find_package(GIF 5 REQUIRED)
   add_library(tsao_harness STATIC
     # frame sources: built-in scenes, glTF files with shots, engine captures
-    src/harness/builtin_scene.cpp
-    src/harness/lab_scenes.cpp
-    src/harness/gbuffer.cpp
-    src/harness/gltf_accessor.cpp
-    src/harness/gltf_document.cpp
-    src/harness/gltf_scene.cpp
-    src/harness/shot.cpp
-    src/harness/shot_scene.cpp
-    src/harness/frame_source.cpp
-    src/harness/scene_source.cpp
-    src/harness/capture_format.cpp
-    src/harness/capture_source.cpp
+    src/harness/scene/builtin_scene.cpp
+    src/harness/scene/lab_scenes.cpp
+    src/harness/scene/gbuffer.cpp
+    src/harness/formats/gltf_accessor.cpp
+    src/harness/formats/gltf_document.cpp
+    src/harness/sources/gltf_scene.cpp
+    src/harness/formats/shot.cpp
+    src/harness/sources/shot_scene.cpp
+    src/harness/sources/frame_source.cpp
+    src/harness/sources/scene_source.cpp
+    src/harness/formats/capture_format.cpp
+    src/harness/sources/capture_source.cpp
     # a run: configurations, metrics, outputs
-    src/harness/configurations.cpp
-    src/harness/metrics.cpp
-    src/harness/run_metrics.cpp
-    src/harness/run_outputs.cpp
-    src/harness/run.cpp
-    src/harness/tune.cpp
+    src/harness/run/configurations.cpp
+    src/harness/metrics/metrics.cpp
+    src/harness/run/run_metrics.cpp
+    src/harness/run/run_outputs.cpp
+    src/harness/run/run.cpp
+    src/harness/run/tune.cpp
     # files and reports
-    src/harness/exr_io.cpp
-    src/harness/file_bytes.cpp
-    src/harness/json_reader.cpp
-    src/harness/image_io.cpp
-    src/harness/report_html.cpp
-    src/harness/progress.cpp)
+    src/harness/io/exr_io.cpp
+    src/harness/io/file_bytes.cpp
+    src/harness/io/json_reader.cpp
+    src/harness/io/image_io.cpp
+    src/harness/run/report_html.cpp
+    src/harness/io/progress.cpp)
   target_include_directories(tsao_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_harness PUBLIC tsao glm::glm nlohmann_json::nlohmann_json fmt::fmt
                                      PRIVATE embree TBB::tbb stb TinyGLTF::TinyGLTF OpenEXR::OpenEXR
                                              OpenEXR::OpenEXRUtil GIF::GIF)
   target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
   if(TSAO_VULKAN)
-    target_sources(tsao_harness PRIVATE src/harness/vulkan_device.cpp src/harness/vulkan_effect.cpp)
+    target_sources(tsao_harness PRIVATE src/harness/vulkan/vulkan_device.cpp src/harness/vulkan/vulkan_effect.cpp)
   endif()
 
   if(TSAO_VULKAN)

@@ -15,9 +15,9 @@
 #endif
 #include <vector>
 
-#include "harness/configurations.h"
-#include "harness/gbuffer.h"
-#include "harness/scene.h"
+#include "harness/run/configurations.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/scene.h"
 #include "tsao/cpu.h"
 
 namespace {

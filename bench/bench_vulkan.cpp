@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "harness/configurations.h"
-#include "harness/gbuffer.h"
-#include "harness/scene.h"
-#include "harness/vulkan_device.h"
-#include "harness/vulkan_effect.h"
+#include "harness/run/configurations.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/scene.h"
+#include "harness/vulkan/vulkan_device.h"
+#include "harness/vulkan/vulkan_effect.h"
 
 namespace {
 

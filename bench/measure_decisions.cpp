@@ -9,10 +9,10 @@
 #include <functional>
 #include <string>
 
-#include "harness/gbuffer.h"
-#include "harness/lab_scenes.h"
-#include "harness/scene.h"
-#include "harness/metrics.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/lab_scenes.h"
+#include "harness/scene/scene.h"
+#include "harness/metrics/metrics.h"
 #include "tsao/cpu.h"
 
 namespace {

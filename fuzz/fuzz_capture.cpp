@@ -1,4 +1,4 @@
-// libFuzzer target: the engine-capture loader (harness/capture_format.h, harness/exr_io.h) on
+// libFuzzer target: the engine-capture loader (harness/formats/capture_format.h, harness/io/exr_io.h) on
 // arbitrary bytes. The first byte picks what the rest is: 0, a capture.json; otherwise a frame,
 // as a 2-byte length, that many bytes of camera JSON, then the frame's EXR bytes, decoded
 // against a manifest of the EXR's own size with the conventions the first byte's bits choose.
@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "harness/capture_format.h"
+#include "harness/formats/capture_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tsao::harness;

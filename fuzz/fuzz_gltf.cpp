@@ -6,8 +6,8 @@
 #include <cstring>
 #include <memory>
 
-#include "harness/gltf_document.h"
-#include "harness/gltf_scene.h"
+#include "harness/formats/gltf_document.h"
+#include "harness/sources/gltf_scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;

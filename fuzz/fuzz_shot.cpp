@@ -1,4 +1,4 @@
-// libFuzzer target: the shot-file parser (harness/shot.h) on arbitrary bytes. Every input must
+// libFuzzer target: the shot-file parser (harness/formats/shot.h) on arbitrary bytes. Every input must
 // end in a parsed shot or one error message; a parsed shot's paths must evaluate to finite
 // transforms.
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "harness/shot.h"
+#include "harness/formats/shot.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   tsao::harness::Shot shot;

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "harness/image_io.h"
+#include "harness/io/image_io.h"
 
 namespace tsao::test {
 

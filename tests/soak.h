@@ -11,8 +11,8 @@
 #include <functional>
 #include <unistd.h>
 
-#include "harness/frame_source.h"
-#include "harness/gbuffer.h"
+#include "harness/sources/frame_source.h"
+#include "harness/scene/gbuffer.h"
 #include "sanitizer.h"
 #include "tsao/cpu.h"
 

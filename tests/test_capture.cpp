@@ -10,10 +10,10 @@
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "harness/capture_source.h"
-#include "harness/exr_io.h"
-#include "harness/metrics.h"
-#include "harness/scene_source.h"
+#include "harness/sources/capture_source.h"
+#include "harness/io/exr_io.h"
+#include "harness/metrics/metrics.h"
+#include "harness/sources/scene_source.h"
 #include "tsao/cpu.h"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include "core/frame_constants.h"
 #include "cpu/stages.h"
-#include "harness/gbuffer.h"
+#include "harness/scene/gbuffer.h"
 #include "shared/depth.h"
 
 namespace {

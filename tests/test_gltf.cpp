@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "gltf_builder.h"
-#include "harness/frame_source.h"
-#include "harness/gltf_document.h"
-#include "harness/gltf_scene.h"
+#include "harness/sources/frame_source.h"
+#include "harness/formats/gltf_document.h"
+#include "harness/sources/gltf_scene.h"
 
 namespace {
 

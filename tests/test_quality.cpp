@@ -9,12 +9,12 @@
 #include <stb/stb_image.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "harness/gbuffer.h"
-#include "harness/image_io.h"
-#include "harness/metrics.h"
-#include "harness/progress.h"
-#include "harness/run.h"
-#include "harness/tune.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/io/image_io.h"
+#include "harness/metrics/metrics.h"
+#include "harness/io/progress.h"
+#include "harness/run/run.h"
+#include "harness/run/tune.h"
 
 namespace tsao::harness {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <map>
 
-#include "harness/frame_source.h"
+#include "harness/sources/frame_source.h"
 #include "tsao/cpu.h"
 
 namespace {

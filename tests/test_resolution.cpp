@@ -10,8 +10,8 @@
 
 #include "core/frame_constants.h"
 #include "cpu/stages.h"
-#include "harness/gbuffer.h"
-#include "harness/lab_scenes.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/lab_scenes.h"
 #include "shared/resolution.h"
 #include "tsao/cpu.h"
 

@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "gltf_builder.h"
-#include "harness/frame_source.h"
-#include "harness/shot.h"
+#include "harness/sources/frame_source.h"
+#include "harness/formats/shot.h"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/gbuffer.h"
-#include "harness/vulkan_effect.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/vulkan/vulkan_effect.h"
 #include "viewer/viewer.h"
 
 namespace {

@@ -14,12 +14,12 @@
 
 #include <fmt/format.h>
 
-#include "harness/configurations.h"
-#include "harness/gbuffer.h"
-#include "harness/lab_scenes.h"
-#include "harness/scene.h"
-#include "harness/vulkan_device.h"
-#include "harness/vulkan_effect.h"
+#include "harness/run/configurations.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/lab_scenes.h"
+#include "harness/scene/scene.h"
+#include "harness/vulkan/vulkan_device.h"
+#include "harness/vulkan/vulkan_effect.h"
 #include "soak.h"
 #include "tsao/cpu.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/frame_source.h"
+#include "harness/sources/frame_source.h"
 #include "tsao/tsao.h"
 
 namespace tsao::cli {

@@ -11,14 +11,14 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_util.h"
-#include "harness/capture_source.h"
+#include "harness/sources/capture_source.h"
 #include "tune_command.h"
 #if TSAO_HAS_VIEWER
 #include "view_command.h"
 #endif
-#include "harness/run.h"
+#include "harness/run/run.h"
 #ifdef TSAO_HAS_VULKAN
-#include "harness/vulkan_device.h"
+#include "harness/vulkan/vulkan_device.h"
 #endif
 
 namespace {

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli_util.h"
-#include "harness/tune.h"
+#include "harness/run/tune.h"
 
 namespace tsao::cli {
 namespace {

@@ -1,4 +1,4 @@
-// `tsao tune`: the search of src/harness/tune.h from the command line.
+// `tsao tune`: the search of src/harness/run/tune.h from the command line.
 #ifndef TSAO_APPS_TUNE_COMMAND_H
 #define TSAO_APPS_TUNE_COMMAND_H
 

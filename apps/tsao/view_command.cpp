@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli_util.h"
-#include "harness/configurations.h"
+#include "harness/run/configurations.h"
 #include "viewer/viewer.h"
 #if TSAO_HAS_WINDOW
 #include "viewer/window.h"

@@ -4,7 +4,7 @@
 #include <initializer_list>
 #include <vector>
 
-#include "harness/vulkan_device.h"
+#include "harness/vulkan/vulkan_device.h"
 
 namespace tsao::viewer {
 namespace {

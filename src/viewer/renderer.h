@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "harness/gbuffer.h"
-#include "harness/scene.h"
-#include "harness/vulkan_device.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/scene.h"
+#include "harness/vulkan/vulkan_device.h"
 #include "tsao/vulkan.h"
 
 namespace tsao::viewer {

@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/configurations.h"
-#include "harness/image_io.h"
+#include "harness/run/configurations.h"
+#include "harness/io/image_io.h"
 
 namespace tsao::viewer {
 namespace {}  // namespace

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/frame_source.h"
+#include "harness/sources/frame_source.h"
 #include "viewer/renderer.h"
 
 namespace tsao::viewer {

@@ -13,8 +13,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
-#include "harness/configurations.h"
-#include "harness/gltf_scene.h"
+#include "harness/run/configurations.h"
+#include "harness/sources/gltf_scene.h"
 
 namespace tsao::viewer {
 namespace {

@@ -1,0 +1,327 @@
+#include "harness/run/configurations.h"
+
+#include <fmt/format.h>
+
+#ifdef TSAO_HAS_VULKAN
+#include "harness/vulkan/vulkan_device.h"
+#include "harness/vulkan/vulkan_effect.h"
+#endif
+
+namespace tsao::harness {
+
+// The GTAO presets' power: between the corner scene's best converged value (1.25) and the
+// hall's temporal one (1.5); tuned on those two only (docs/DECISIONS.md, "GTAO").
+constexpr float kGtaoPresetPower = 1.25f;
+
+// The article's configuration, whatever the library's defaults become: its sample sequence,
+// no frame count in the history, and the constants as first set by hand on the hall.
+void articleConfiguration(Settings& s) {
+  s.sampleSequence = SampleSequence::HaltonBayer;
+  s.historyConfidence = false;
+  s.lowVelocitySimilarity = 0.9f;
+  s.highVelocitySimilarity = 0.3f;
+  s.velocityScalar = 0.05f;
+  s.movingSamplesScalar = 0.5f;
+  s.movingSamplesMinSimilarity = 0.1f;
+  s.samplesSmoothing = 0.9f;
+  s.depthMinSimilarity = 0.0f;
+  s.intensity = 0.4f;
+}
+
+// The accumulating filter as measured on the eight scenes (docs/DECISIONS.md, "2026-12-18: the
+// accumulating filter"): 16 frames on a still view, fewer as the view changes (viewChangeScale
+// 8 a degree: the screen-space reference moves with the view, 0.004-0.013 a frame at a
+// followed point), a Catmull-Rom history where its footprint is whole, and a blur that steps
+// back to a quarter of its strength as the history grows. 16 frames rather than 32: the same
+// on the still lab scenes, and the Cornell box's orbit lags with 32 (error 0.032 against 0.024).
+static void accumulatingFilter(Settings& s) {
+  s.temporalFilter = TemporalFilter::Accumulate;
+  s.historyFrames = 16;
+  s.viewChangeScale = 8.0f;  // the setting's default too; said here so the preset reads whole
+  s.cubicHistory = true;
+  s.blurHistoryScale = 1.0f;
+  s.blurMinStrength = 0.25f;
+}
+
+const std::vector<NamedConfig>& comparePresets() {
+  static const std::vector<NamedConfig> presets = [] {
+    std::vector<NamedConfig> p;
+    auto add = [&p](const char* name, auto edit) {
+      Settings s;
+      edit(s);
+      p.push_back({name, s});
+    };
+    // The article's configuration with one change.
+    auto seed = [&add](const char* name, auto edit) {
+      add(name, [&edit](Settings& s) {
+        articleConfiguration(s);
+        edit(s);
+      });
+    };
+    add("default", [](Settings&) {});  // the library's defaults (docs/DECISIONS.md says why each)
+    seed("seed", [](Settings&) {});    // the article's configuration
+    // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
+    // rotation or dither, no history, its 4-tap stride-2 blur.
+    seed("sao", [](Settings& s) {
+      s.tapCount = 11;
+      s.spiralTurns = 7;
+      s.haltonRotation = false;
+      s.radiusDither = false;
+      s.temporal = false;
+      s.blurRadius = 4;
+      s.blurStride = 2;
+    });
+    seed("seed-no-temporal", [](Settings& s) { s.temporal = false; });
+    seed("seed-no-depth", [](Settings& s) { s.depthTerm = false; });
+    seed("seed-no-velocity", [](Settings& s) { s.velocityTerm = false; });
+    seed("seed-no-samples", [](Settings& s) { s.samplesTerm = false; });
+    // Each choice the article leaves open, the other way (docs/ALGORITHM.md, DECISIONS.md).
+    seed("seed-or-mips", [](Settings& s) { s.movingBitMips = MovingBitMips::Or; });
+    seed("seed-min-smoothing", [](Settings& s) { s.samplesSmoothingMode = SamplesSmoothing::Min; });
+    seed("seed-printed-combine", [](Settings& s) { s.combine = SimilarityCombine::Printed; });
+    seed("seed-printed-ratio", [](Settings& s) { s.depthRatio = DepthRatio::Printed; });
+    seed("seed-clamped-accumulation", [](Settings& s) { s.linearAccumulation = false; });
+    seed("seed-sao-blur", [](Settings& s) {
+      s.blurRadius = 4;
+      s.blurStride = 2;
+    });
+    seed("seed-blur-history", [](Settings& s) { s.blurHistory = true; });
+    // The other sample sequences (shaders/shared/noise.h).
+    seed("seed-ign", [](Settings& s) { s.sampleSequence = SampleSequence::Ign; });
+    seed("seed-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
+    seed("seed-stbn", [](Settings& s) { s.sampleSequence = SampleSequence::Stbn; });
+    seed("seed-hilbert-r2", [](Settings& s) { s.sampleSequence = SampleSequence::HilbertR2; });
+    // Rejection kept local to where the history is wrong, the history's frame count, its
+    // filter (docs/ALGORITHM.md, decisions 9-12).
+    seed("seed-moving-in-range", [](Settings& s) { s.movingSamplesInRange = true; });
+    seed("seed-samples-disocclusion", [](Settings& s) { s.samplesHistoryDisocclusion = true; });
+    seed("seed-confidence", [](Settings& s) { s.historyConfidence = true; });
+    seed("seed-cubic-history", [](Settings& s) { s.cubicHistory = true; });
+    seed("seed-local", [](Settings& s) {
+      s.movingSamplesInRange = true;
+      s.samplesHistoryDisocclusion = true;
+      s.historyConfidence = true;
+    });
+    // The defaults with each history choice that is not one of them.
+    add("default-local", [](Settings& s) {
+      s.movingSamplesInRange = true;
+      s.samplesHistoryDisocclusion = true;
+    });
+    add("default-cubic-history", [](Settings& s) { s.cubicHistory = true; });
+    // The defaults with the article's hand-set constants and intensity: where `tsao tune`
+    // started from (docs/TUNING.md).
+    add("default-untuned", [](Settings& s) {
+      const Settings defaults;
+      articleConfiguration(s);
+      s.sampleSequence = defaults.sampleSequence;
+      s.historyConfidence = defaults.historyConfidence;
+    });
+    // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
+    // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
+    auto gtao = [](Settings& s) {
+      s.estimator = Estimator::Gtao;
+      s.sampleSequence = SampleSequence::Ign;
+      s.gtaoPower = kGtaoPresetPower;
+    };
+    add("gtao", gtao);
+    add("gtao-no-temporal", [&](Settings& s) {
+      gtao(s);
+      s.temporal = false;
+    });
+    add("gtao-halton-bayer", [&](Settings& s) {
+      gtao(s);
+      s.sampleSequence = SampleSequence::HaltonBayer;
+    });
+    // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
+    // accumulating filter"), then each of its rules taken out alone.
+    add("accumulate", accumulatingFilter);
+    auto acc = [&add](const char* name, auto edit) {
+      add(name, [&edit](Settings& s) {
+        accumulatingFilter(s);
+        edit(s);
+      });
+    };
+    acc("accumulate-32", [](Settings& s) { s.historyFrames = 32; });
+    acc("accumulate-no-view-change", [](Settings& s) { s.viewChangeScale = 0.0f; });
+    acc("accumulate-no-clamp", [](Settings& s) { s.historyClampSigma = 0.0f; });
+    acc("accumulate-no-anti-lag", [](Settings& s) { s.antiLag = 0.0f; });
+    acc("accumulate-no-samples", [](Settings& s) { s.samplesTerm = false; });
+    acc("accumulate-full-blur", [](Settings& s) { s.blurHistoryScale = 0.0f; });
+    acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
+    acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
+    acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
+    // The quality levels (tsao::qualitySettings; `high` is the defaults under a second name),
+    // and half resolution's other downsample choices (docs/DECISIONS.md, "2026-12-18 (later):
+    // half resolution").
+    for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
+      p.push_back({std::string(qualityName(q)), qualitySettings(q)});
+    }
+    add("half-farthest", [](Settings& s) {
+      s.resolution = Resolution::Half;
+      s.downsampleDepth = DownsampleDepth::Farthest;
+    });
+    add("half-checkerboard", [](Settings& s) {
+      s.resolution = Resolution::Half;
+      s.downsampleDepth = DownsampleDepth::Checkerboard;
+    });
+    return p;
+  }();
+  return presets;
+}
+
+Status findPreset(const std::string& name, NamedConfig& out) {
+  std::vector<std::string> names;
+  for (const NamedConfig& c : comparePresets()) {
+    if (c.name == name) {
+      out = c;
+      return {};
+    }
+    names.push_back(c.name);
+  }
+  return Status::error(fmt::format("preset '{}' is not known (known: {})", name, fmt::join(names, ", ")));
+}
+
+nlohmann::json settingsJson(const Settings& settings) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const SettingInfo& info : settingsTable()) {
+    std::string v = getSetting(settings, info.name);
+    if (info.isBool) {
+      j[std::string(info.name)] = v == "true";
+    } else if (!info.choices.empty()) {
+      j[std::string(info.name)] = v;
+    } else if (info.isInt) {
+      j[std::string(info.name)] = std::stoi(v);
+    } else {
+      j[std::string(info.name)] = std::stod(v);
+    }
+  }
+  return j;
+}
+
+namespace {
+
+// At half resolution the debug images have the half frame's size: each pixel of the frame
+// takes its block's texel, so that metrics and debug views line up with the output.
+void debugImagesToFrameSize(CpuFrameResult& r) {
+  const int w = r.ao.width;
+  const int h = r.ao.height;
+  for (Image* im : {&r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity, &r.similarity,
+                    &r.moving, &r.movingTaps, &r.mipLevel}) {
+    if ((im->width == w && im->height == h) || im->pixels.empty()) {
+      continue;
+    }
+    Image full;
+    full.resize(w, h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        full.at(x, y) = im->at(std::min(x / 2, im->width - 1), std::min(y / 2, im->height - 1));
+      }
+    }
+    *im = std::move(full);
+  }
+}
+
+}  // namespace
+
+struct ConfigEffect::Impl {
+  BackendOptions options;
+  Settings settings;
+  CpuEffect cpu;
+  CpuFrameResult asCpu;
+  std::string deviceName = "cpu";
+  std::uint64_t lastTimed = ~0ull;
+#ifdef TSAO_HAS_VULKAN
+  std::unique_ptr<VulkanDevice> device;
+  std::unique_ptr<VulkanEffect> vulkan;
+  VulkanFrameResult vk;
+
+  // The Vulkan result in the CPU result's shape.
+  void convert(const GBuffer& gb) {
+    CpuFrameResult& r = asCpu;
+    r.ao = vk.ao;
+    r.rawAo = vk.rawAo;
+    r.depthSimilarity = vk.depthSimilarity;
+    r.velocitySimilarity = vk.velocitySimilarity;
+    r.samplesSimilarity = vk.samplesSimilarity;
+    r.similarity = vk.similarity;
+    r.movingTaps = vk.movingTaps;
+    r.mipLevel = vk.mipLevel;
+    r.moving = vk.csz;
+    for (float& v : r.moving.pixels) {
+      v = v < 0.0f ? 1.0f : 0.0f;
+    }
+    r.historyUsed = !gb.camera.resetHistory;
+  }
+#endif
+};
+
+ConfigEffect::ConfigEffect() : impl_(std::make_unique<Impl>()) {}
+ConfigEffect::~ConfigEffect() = default;
+
+const CpuFrameResult& ConfigEffect::result() const {
+  const bool direct = impl_->options.backend == "cpu" && impl_->settings.resolution == Resolution::Full;
+  return direct ? impl_->cpu.result() : impl_->asCpu;
+}
+
+const std::string& ConfigEffect::deviceName() const { return impl_->deviceName; }
+
+Status ConfigEffect::init(const BackendOptions& o, const Settings& settings) {
+  Impl& m = *impl_;
+  m.options = o;
+  m.settings = settings;
+  if (o.backend == "cpu") {
+    return {};
+  }
+#ifdef TSAO_HAS_VULKAN
+  VulkanDeviceOptions vo;
+  vo.validation = o.validation;
+  vo.deviceIndex = o.device;
+  if (Status st = VulkanDevice::create(vo, m.device); !st) {
+    return st;
+  }
+  m.deviceName = m.device->deviceName();
+  return VulkanEffect::create(*m.device, m.vulkan);
+#else
+  return Status::error("this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
+#endif
+}
+
+Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
+  Impl& m = *impl_;
+  const BackendOptions& o = m.options;
+  if (o.backend == "cpu") {
+    timed = true;
+    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask)); !st) {
+      return st;
+    }
+    if (m.settings.resolution == Resolution::Half) {
+      m.asCpu = m.cpu.result();
+      debugImagesToFrameSize(m.asCpu);
+    }
+    return {};
+  }
+#ifdef TSAO_HAS_VULKAN
+  if (Status st = m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask,
+                                   m.vk);
+      !st) {
+    return st;
+  }
+  if (o.validation && !m.device->validationMessages().empty()) {
+    return Status::error("Vulkan validation: " + m.device->validationMessages().front());
+  }
+  m.convert(gb);
+  debugImagesToFrameSize(m.asCpu);
+  timed = m.vk.haveTimes && m.vk.times.frameIndex != m.lastTimed;
+  if (timed) {
+    m.lastTimed = m.vk.times.frameIndex;
+    m.asCpu.times = m.vk.times.passes;
+    m.asCpu.tapsPerPixel = m.vk.times.tapsPerPixel;
+  }
+  return {};
+#else
+  timed = false;
+  return Status::error("no Vulkan backend in this build");
+#endif
+}
+
+}  // namespace tsao::harness

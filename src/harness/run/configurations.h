@@ -1,0 +1,68 @@
+// The configurations of a run: named settings (the presets of `tsao compare`), and the effect
+// that renders one configuration on the chosen backend (CPU, or Vulkan through the library's
+// public API), giving the CPU result's shape either way.
+#ifndef TSAO_HARNESS_CONFIGURATIONS_H
+#define TSAO_HARNESS_CONFIGURATIONS_H
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/scene/gbuffer.h"
+#include "tsao/cpu.h"
+#include "tsao/tsao.h"
+
+namespace tsao::harness {
+
+// A named configuration of the effect.
+struct NamedConfig {
+  std::string name;
+  Settings settings;
+};
+
+// The presets of `tsao compare`, in report order: the article's configuration ("seed": the
+// library's defaults), plain SAO, the ablations, and each choice the article leaves open.
+const std::vector<NamedConfig>& comparePresets();
+
+// Looks a preset up by name; the error lists the known ones.
+Status findPreset(const std::string& name, NamedConfig& out);
+
+// Settings as a JSON object, every field by its table name.
+nlohmann::json settingsJson(const Settings& settings);
+
+// Where and how a configuration runs.
+struct BackendOptions {
+  std::string backend = "cpu";  // "cpu" or "vulkan"
+  int device = -1;              // Vulkan device index (`tsao info`), -1: the first suitable
+  bool validation = false;      // Vulkan validation layers; any message fails the frame
+  bool inputNormals = false;    // hand the effect the G-buffer's normals (else from depth)
+  bool movingMask = true;       // hand the effect the moving mask (else from motion)
+};
+
+// One configuration's effect on one backend. Not copyable: it owns the effect's history (and,
+// on Vulkan, a device and a context).
+class ConfigEffect {
+ public:
+  ConfigEffect();
+  ~ConfigEffect();
+  ConfigEffect(const ConfigEffect&) = delete;
+  ConfigEffect& operator=(const ConfigEffect&) = delete;
+
+  Status init(const BackendOptions& options, const Settings& settings);
+  // Renders one frame; `timed` tells whether result().times holds measured times (Vulkan's GPU
+  // times arrive a frame late, so the newest ready frame's are reported).
+  Status render(const GBuffer& gb, bool& timed);
+  const CpuFrameResult& result() const;
+  const std::string& deviceName() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tsao::harness
+
+#endif

@@ -1,0 +1,266 @@
+#include "harness/run/run.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "harness/io/progress.h"
+#include "harness/run/run_metrics.h"
+#include "harness/run/run_outputs.h"
+
+namespace tsao::harness {
+namespace {
+
+// One configuration's effect and everything measured of it.
+struct ConfigRun {
+  NamedConfig config;
+  ConfigEffect effect;
+  Image previousAo;
+  ConvergenceCurve convergence;
+  nlohmann::json perFrame = nlohmann::json::array();
+};
+
+// The configurations, each with its effect on the chosen backend.
+Status startConfigurations(const RunOptions& o, std::vector<std::unique_ptr<ConfigRun>>& runs) {
+  for (const NamedConfig& c : runConfigs(o)) {
+    auto run = std::make_unique<ConfigRun>();
+    run->config = c;
+    if (Status st = c.settings.validate(); !st) {
+      return Status::error(fmt::format("configuration '{}': {}", c.name, st.message()));
+    }
+    if (Status st = run->effect.init(o.backend, c.settings); !st) {
+      return st;
+    }
+    runs.push_back(std::move(run));
+  }
+  return {};
+}
+
+// What report.json and compare.json say about the run as a whole.
+nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const std::string& device) {
+  nlohmann::json unavailable = nlohmann::json::object();
+  for (const auto& [metric, why] : source.unavailableMetrics()) {
+    unavailable[metric] = why;
+  }
+  if (o.truthEvery == 0 && source.hasScene()) {
+    unavailable["rmse_raytraced"] = "not traced in this run (--truth-every 0)";
+    unavailable["rmse_raytraced_visibility"] = "not traced in this run (--truth-every 0)";
+  }
+  if (o.referenceEvery != 1) {
+    const std::string why = "needs the reference on every frame (--reference-every 1)";
+    for (const char* m : {"flicker", "ghosting", "disocclusion_error", "far_error", "far_history_weight"}) {
+      unavailable[m] = unavailable.contains(m) ? unavailable[m].get<std::string>() + "; and it " + why : why;
+    }
+  }
+  const nlohmann::json description = source.description();
+  return {{"scene", source.name()},
+          {"source", description},
+          {"depth_convention", description.value("depth_convention", "as the capture's projection matrices say")},
+          {"width", o.width},
+          {"height", o.height},
+          {"frames", o.frames},
+          {"backend", o.backend.backend},
+          {"device", device},
+          {"timing", o.backend.backend == "cpu" ? "cpu wall clock" : "gpu timestamps"},
+          {"reference_taps", o.referenceTaps},
+          {"reference_every", o.referenceEvery},
+          {"truth_rays", o.truthRays},
+          {"truth_every", source.hasScene() ? o.truthEvery : 0},
+          {"unavailable_metrics", unavailable}};
+}
+
+}  // namespace
+
+Status checkRunOptions(const RunOptions& o) {
+  if (Status st = checkFrameRange(o.width, o.height, o.frames); !st) {
+    return st;
+  }
+#ifdef TSAO_HAS_VULKAN
+  const char* available = "cpu, vulkan";
+  const bool known = o.backend.backend == "cpu" || o.backend.backend == "vulkan";
+#else
+  const char* available = "cpu";
+  const bool known = o.backend.backend == "cpu";
+#endif
+  if (!known) {
+    return Status::error(
+        fmt::format("backend '{}' is not available (available: {})", o.backend.backend, available));
+  }
+  if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
+    return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
+  }
+  if (o.referenceEvery < 1 || o.referenceEvery > 1000) {
+    return Status::error(fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
+  }
+  if (o.truthRays < 256 || o.truthRays > 65536 || o.truthRays % 8 != 0) {
+    return Status::error(fmt::format("truth rays {}: must be a multiple of 8 in [256, 65536]", o.truthRays));
+  }
+  if (o.truthEvery < 0 || o.truthEvery > 100000) {
+    return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
+  }
+  for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    const Settings& a = o.configs[i].settings;
+    const Settings& first = o.configs.front().settings;
+    if (a.radius != first.radius) {
+      // The truth is traced once, with the radius; each distinct converged reference once
+      // (RunMetrics, sameReference).
+      return Status::error(
+          fmt::format("configuration '{}': the radius must be the same in every configuration of a "
+                      "comparison (it defines the ray-traced truth)",
+                      o.configs[i].name));
+    }
+    if (o.backend.backend == "vulkan" && o.configs[i].settings.blurHistory) {
+      return Status::error(fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
+                                       o.configs[i].name));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.configs[i].name == o.configs[j].name) {
+        return Status::error(fmt::format("configuration '{}' is given twice", o.configs[i].name));
+      }
+    }
+  }
+  if (o.out.empty()) {
+    return Status::error("no output folder given");
+  }
+  return o.settings.validate();
+}
+
+std::vector<NamedConfig> runConfigs(const RunOptions& o) {
+  if (!o.configs.empty()) {
+    return o.configs;
+  }
+  return {{"run", o.settings}};
+}
+
+Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& report, nlohmann::json& comparison) {
+  if (Status st = checkRunOptions(o); !st) {
+    return st;
+  }
+  if (const auto size = source.fixedSize(); size && (size->x != o.width || size->y != o.height)) {
+    return Status::error(fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(), size->x, size->y, o.width,
+                                     o.height));
+  }
+  if (source.maxFrameCount() > 0 && o.frames > source.maxFrameCount()) {
+    return Status::error(
+        fmt::format("{} has {} frames; the run asks for {}", source.name(), source.maxFrameCount(), o.frames));
+  }
+  RunOutputs outputs(o);
+  if (Status st = outputs.begin(); !st) {
+    return st;
+  }
+  std::vector<std::unique_ptr<ConfigRun>> runs;
+  int done = 0;
+  auto fail = [&](const Status& st) {
+    outputs.failed(st, done, runFields(o, source, runs.empty() ? std::string() : runs.front()->effect.deviceName()));
+    return st;
+  };
+  if (Status st = startConfigurations(o, runs); !st) {
+    return fail(st);
+  }
+  std::vector<Settings> settings;
+  for (const auto& run : runs) {
+    settings.push_back(run->config.settings);
+  }
+  RunMetrics metrics(o, source, settings);
+  // Frames that trace the truth or compute the reference cost many times the others: the
+  // estimate of the time left measures each kind on its own.
+  std::vector<int> frameKinds;
+  for (int f = 0; f < o.frames; ++f) {
+    frameKinds.push_back((tracedFrame(o, source, f) ? 2 : 0) + (scoredFrame(o, f) ? 1 : 0));
+  }
+  Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", source.name(), o.width, o.height, runs.size(),
+                                runs.size() == 1 ? "" : "s"),
+                    frameKinds, o.progress);
+  // Where the time goes, by step (the references' share is RunMetrics::costs()).
+  using Clock = std::chrono::steady_clock;
+  double gbufferSeconds = 0.0, prepareSeconds = 0.0, effectSeconds = 0.0, scoreSeconds = 0.0, imageSeconds = 0.0;
+  auto timed = [](double& seconds, auto&& step) {
+    const Clock::time_point start = Clock::now();
+    Status st = step();
+    seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    return st;
+  };
+  const Clock::time_point runStart = Clock::now();
+  GBuffer gb;
+  for (int f = 0; f < o.frames; ++f) {
+    // The frame from its source, then its references and masks.
+    if (Status st = timed(gbufferSeconds, [&] { return source.frame(f, o.width, o.height, gb); }); !st) {
+      return fail(st);
+    }
+    if (o.backend.inputNormals && !gb.hasNormals) {
+      return fail(Status::error(fmt::format("--normals: {} has no normals to hand the effect", source.name())));
+    }
+    if (Status st = timed(prepareSeconds, [&] { return metrics.prepare(f, gb); }); !st) {
+      return fail(st);
+    }
+    // Every configuration on the same frame, each scored.
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      ConfigRun& run = *runs[i];
+      bool effectTimed = false;
+      if (Status st = timed(effectSeconds, [&] { return run.effect.render(gb, effectTimed); }); !st) {
+        return fail(Status::error(fmt::format("frame {} ({}): {}", f, run.config.name, st.message())));
+      }
+      timed(scoreSeconds, [&] {
+        run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
+        return Status();
+      });
+    }
+    // The first configuration's images.
+    if (Status st = timed(imageSeconds, [&] { return outputs.frame(gb, runs.front()->effect.result(), metrics); });
+        !st) {
+      return fail(st);
+    }
+    done = f + 1;
+    progress.update(done);
+  }
+  progress.finish();
+
+  nlohmann::json configs = nlohmann::json::array();
+  for (auto& run : runs) {
+    configs.push_back({{"name", run->config.name},
+                       {"settings", settingsJson(run->config.settings)},
+                       {"summary", metrics.summary(run->perFrame, run->convergence)},
+                       {"per_frame", run->perFrame}});
+  }
+  const std::optional<double> noise = metrics.truthStandardError();
+  const nlohmann::json fields = runFields(o, source, runs.front()->effect.deviceName());
+  report = fields;
+  report["status"] = "complete";
+  report["truth_standard_error"] = noise ? nlohmann::json(*noise) : nlohmann::json(nullptr);
+  report["configuration"] = runs.front()->config.name;
+  report["settings"] = configs[0]["settings"];
+  report["summary"] = configs[0]["summary"];
+  report["images"] = outputs.folders();
+  report["per_frame"] = configs[0]["per_frame"];
+  const RunMetrics::Costs& costs = metrics.costs();
+  auto perSecond = [](double work, double seconds) {
+    return seconds > 0.0 ? nlohmann::json(work / seconds) : nlohmann::json(nullptr);
+  };
+  report["harness_seconds"] = {
+      {"frames", std::chrono::duration<double>(Clock::now() - runStart).count()},
+      {"gbuffer", gbufferSeconds},
+      {"reference", costs.referenceSeconds},
+      {"truth", costs.truthSeconds},
+      {"masks", costs.masksSeconds},
+      {"metrics_other", std::max(0.0, prepareSeconds - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) +
+                            scoreSeconds},
+      {"effect", effectSeconds},
+      {"images", imageSeconds},
+  };
+  report["reference_taps_per_second"] = perSecond(costs.referenceTaps, costs.referenceSeconds);
+  report["truth_rays_per_second"] = perSecond(costs.truthRays, costs.truthSeconds);
+  comparison = fields;
+  comparison["status"] = "complete";
+  for (const char* key : {"harness_seconds", "reference_taps_per_second", "truth_rays_per_second"}) {
+    comparison[key] = report[key];
+  }
+  comparison["truth_standard_error"] = report["truth_standard_error"];
+  comparison["configs"] = configs;
+  if (Status st = outputs.finish(report, comparison); !st) {
+    return fail(st);
+  }
+  return {};
+}
+
+}  // namespace tsao::harness

@@ -23,6 +23,10 @@ target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})
 target_compile_definitions(tsao_tests PRIVATE TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(tsao_tests DISCOVERY_TIMEOUT 60)
 
+# Which way includes point: the library never includes the harness or the viewer, the harness
+# layers only those below them, no include loops (scripts/check-layers.sh, docs/ARCHITECTURE.md).
+add_test(NAME Layers.IncludesPointDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh ${PROJECT_SOURCE_DIR})
+
 # g++ has no -Wpass-failed: this compiles the CPU backend's two row-loop files with g++ and the
 # library's flags (whichever compiler builds the project) and fails where a TSAO_ROW_LOOP loop
 # has no vectorized instance (scripts/check-row-loops-vectorize.sh).

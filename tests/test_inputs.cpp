@@ -1,8 +1,10 @@
 // Bad input gets one clear error naming the input and the problem, and changes nothing.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
 
+#include "harness/io/file_bytes.h"
 #include "test_util.h"
 
 namespace {
@@ -156,3 +158,21 @@ TEST(SettingsTable, SetByNameChecksNamesValuesAndRanges) {
 }
 
 }  // namespace
+
+// Every output file goes through writeFileText, which must not report success when the bytes
+// did not reach the file: a folder that does not exist fails at the open, and /dev/full (Linux:
+// every write fails with ENOSPC) fails at the write or at the final flush in close.
+TEST(OutputFiles, AFailedOpenWriteOrFinalFlushIsAnError) {
+  const std::filesystem::path missing = std::filesystem::path(TSAO_TEST_TMP) / "no_such_folder" / "out.json";
+  tsao::Status st = tsao::harness::writeFileText(missing, "{}");
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.message().find(missing.string()), std::string::npos) << st.message();
+  if (std::filesystem::exists("/dev/full")) {
+    st = tsao::harness::writeFileText("/dev/full", "a few bytes, held in the buffer until close");
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.message().find("/dev/full"), std::string::npos) << st.message();
+  }
+  const std::filesystem::path ok = std::filesystem::path(TSAO_TEST_TMP) / "write_file_text.txt";
+  ASSERT_TRUE(tsao::harness::writeFileText(ok, "abc")) << ok;
+  EXPECT_EQ(std::filesystem::file_size(ok), 3u);
+}

@@ -3,13 +3,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/run/configurations.h"
+#include "harness/io/file_bytes.h"
 #include "harness/io/image_io.h"
+#include "harness/run/configurations.h"
 
 namespace tsao::viewer {
 namespace {}  // namespace
@@ -258,12 +258,7 @@ Status writePicture(const std::filesystem::path& path, const std::vector<std::ui
     std::memcpy(&rgb[3 * i], &rgba[4 * i], 3);
   }
   const std::string png = harness::encodePng(rgb, width, height, 3);
-  std::ofstream f(path, std::ios::binary);
-  f.write(png.data(), static_cast<std::streamsize>(png.size()));
-  if (!f) {
-    return Status::error(fmt::format("{}: cannot write the picture", path.string()));
-  }
-  return {};
+  return harness::writeFileText(path, png);
 }
 
 Status writeViewSettings(const std::filesystem::path& path, const ViewState& state) {
@@ -274,12 +269,7 @@ Status writeViewSettings(const std::filesystem::path& path, const ViewState& sta
     j["split"] = state.split;
   }
   j["view"] = std::string(viewModeNames()[static_cast<std::size_t>(state.view)]);
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
-  if (!f) {
-    return Status::error(fmt::format("{}: cannot write the settings", path.string()));
-  }
-  return {};
+  return harness::writeFileText(path, j.dump(2) + "\n");
 }
 
 Status runHeadless(const ViewOptions& o, ViewTimes& times) {
@@ -383,12 +373,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
                         {"mips", times.passesA.mips},
                         {"ao", times.passesA.ao},
                         {"blur", times.passesA.blur}}}};
-  std::ofstream f(o.out / "times.json");
-  f << j.dump(2) << "\n";
-  if (!f) {
-    return Status::error(fmt::format("{}: cannot write times.json", o.out.string()));
-  }
-  return {};
+  return harness::writeFileText(o.out / "times.json", j.dump(2) + "\n");
 }
 
 }  // namespace tsao::viewer

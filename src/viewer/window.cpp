@@ -258,7 +258,9 @@ struct Window::Impl {
       framebuffers.push_back(fb);
       VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
       VkSemaphore s = VK_NULL_HANDLE;
-      vkCreateSemaphore(device, &si, nullptr, &s);
+      if (VkResult r = vkCreateSemaphore(device, &si, nullptr, &s); r != VK_SUCCESS) {
+        return Status::error(harness::vkFail(r, "vkCreateSemaphore"));
+      }
       rendered.push_back(s);
     }
     return {};
@@ -605,7 +607,9 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   for (int i = 0; i < m.loop->framesInFlight(); ++i) {
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     VkSemaphore s = VK_NULL_HANDLE;
-    vkCreateSemaphore(m.device, &si, nullptr, &s);
+    if (VkResult r = vkCreateSemaphore(m.device, &si, nullptr, &s); r != VK_SUCCESS) {
+      return Status::error(harness::vkFail(r, "vkCreateSemaphore"));
+    }
     m.acquired.push_back(s);
   }
   for (auto step : {&Impl::chooseFormat, &Impl::createUiPass, &Impl::createSwapchain, &Impl::startImGui}) {

@@ -28,8 +28,8 @@ static_assert(sizeof(TsaoConstants) % 4 == 0 && kNoiseBytes <= 65536, "vkCmdUpda
 // downsample's and the upsample's stamps follow the ones before them at once).
 enum Stamp : std::uint32_t { kStart, kDownsampled, kCsz, kMips, kAo, kTemporal, kBlurred, kUpsampled };
 constexpr std::uint32_t kTimestampsPerFrame = 8;
-constexpr std::uint32_t kGroup = 8;               // local_size of every pass (shaders/vk/frame.glsl)
-constexpr std::int32_t kMaxFusedApron = 8;        // TSAO_APRON_MAX in shaders/vk/blur2d.comp
+constexpr std::uint32_t kGroup = 8;         // local_size of every pass (shaders/vk/frame.glsl)
+constexpr std::int32_t kMaxFusedApron = 8;  // TSAO_APRON_MAX in shaders/vk/blur2d.comp
 
 struct Image {
   VkImage image = VK_NULL_HANDLE;
@@ -132,10 +132,9 @@ class ContextImpl final : public Context {
     }
     name(VK_OBJECT_TYPE_SAMPLER, sampler_, "tsao.sampler");
 
-    if (Status st = pipelines_.create(fn_, dev(), alloc(),
-                                      [this](VkObjectType type, std::uint64_t handle, const std::string& label) {
-                                        name(type, handle, label);
-                                      });
+    if (Status st = pipelines_.create(
+            fn_, dev(), alloc(),
+            [this](VkObjectType type, std::uint64_t handle, const std::string& label) { name(type, handle, label); });
         !st) {
       return st;
     }
@@ -338,13 +337,14 @@ class ContextImpl final : public Context {
     }
     stamp(cmd, slot, kDownsampled);
     // 1. CSZ.
-    dispatch(cmd, pipelines_.generic(Shader::Csz), pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)}, nullptr, 0);
+    dispatch(cmd, pipelines_.generic(Shader::Csz), pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)},
+             nullptr, 0);
     computeBarrier(cmd);
     stamp(cmd, slot, kCsz);
     // 2. Mips, one level a dispatch, in the atlas.
     for (std::int32_t l = 1; l < k.size.z; ++l) {
-      dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, pw_ >> l), std::max(1u, ph_ >> l), {storage(csz_[cur].view)},
-               &l, sizeof l);
+      dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, pw_ >> l), std::max(1u, ph_ >> l),
+               {storage(csz_[cur].view)}, &l, sizeof l);
       computeBarrier(cmd);
     }
     stamp(cmd, slot, kMips);
@@ -356,7 +356,7 @@ class ContextImpl final : public Context {
     if (half) {
       computeBarrier(cmd);
       const VkFormat f = images.output.format;
-      const Shader up = f == VK_FORMAT_R8_UNORM    ? Shader::UpsampleR8
+      const Shader up = f == VK_FORMAT_R8_UNORM     ? Shader::UpsampleR8
                         : f == VK_FORMAT_R16_SFLOAT ? Shader::UpsampleR16F
                                                     : Shader::UpsampleR32F;
       dispatch(cmd, pipelines_.generic(up), width_, height_,
@@ -398,15 +398,15 @@ class ContextImpl final : public Context {
       computeBarrier(cmd);
       stamp(cmd, slot, kAo);
       dispatch(cmd, pipelines_.forFrame(Shader::Temporal, variant), pw_, ph_,
-               {storage(rawAo_.view), storage(csz_[cur].view), in.motion,
-                storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
+               {storage(rawAo_.view), storage(csz_[cur].view), in.motion, storage(history_[prev].view),
+                storage(csz_[prev].view), storage(history_[cur].view),
                 storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                &writeDebug, sizeof writeDebug);
     } else if (settings.temporal) {
       dispatch(cmd, pipelines_.forFrame(Shader::AoTemporal, variant), pw_, ph_,
-               {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer),
-                in.motion, storage(history_[prev].view), storage(csz_[prev].view),
-                storage(history_[cur].view), storage(images.terms.view ? images.terms.view : dummyColor_.view)},
+               {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), in.motion,
+                storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
+                storage(images.terms.view ? images.terms.view : dummyColor_.view)},
                push, sizeof push);
     } else {
       dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
@@ -433,8 +433,8 @@ class ContextImpl final : public Context {
     const bool byHistory = settings.temporal && settings.blurHistoryScale > 0.0f;
     if (fused) {
       const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
-      dispatch(cmd, pipelines_.generic(s2d, byHistory), pw_, ph_, {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius,
-               sizeof radius);
+      dispatch(cmd, pipelines_.generic(s2d, byHistory), pw_, ph_,
+               {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius, sizeof radius);
     } else {
       // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
       // the raw AO; both RGBA16F, the AO in .x.
@@ -534,7 +534,9 @@ class ContextImpl final : public Context {
       return Status::error(vkError(r, "vkAllocateMemory " + label));
     }
     out.bytes = req.size;
-    fn_.vkBindImageMemory(dev(), out.image, out.memory, 0);
+    if (VkResult r = fn_.vkBindImageMemory(dev(), out.image, out.memory, 0); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkBindImageMemory " + label));
+    }
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image;
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
@@ -573,9 +575,14 @@ class ContextImpl final : public Context {
       return Status::error(vkError(r, "vkAllocateMemory " + label));
     }
     out.bytes = req.size;
-    fn_.vkBindBufferMemory(dev(), out.buffer, out.memory, 0);
+    if (VkResult r = fn_.vkBindBufferMemory(dev(), out.buffer, out.memory, 0); r != VK_SUCCESS) {
+      return Status::error(vkError(r, "vkBindBufferMemory " + label));
+    }
     if (hostVisible) {
-      fn_.vkMapMemory(dev(), out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);
+      if (VkResult r = fn_.vkMapMemory(dev(), out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped); r != VK_SUCCESS) {
+        out.mapped = nullptr;
+        return Status::error(vkError(r, "vkMapMemory " + label));
+      }
       std::memset(out.mapped, 0, static_cast<std::size_t>(size));
     }
     name(VK_OBJECT_TYPE_BUFFER, out.buffer, label);
@@ -600,11 +607,10 @@ class ContextImpl final : public Context {
       const std::uint32_t w = pipelineSized ? pw_ : width_;
       const std::uint32_t h = pipelineSized ? ph_ : height_;
       if (r.width != w || r.height != h) {
-        return Status::error(fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}{}", what,
-                                         r.width, r.height, width_, height_,
-                                         pipelineSized && w != width_
-                                             ? fmt::format(" at half resolution, for which it must be {}x{}", w, h)
-                                             : ""));
+        return Status::error(fmt::format(
+            "record: the {} image is {}x{} but the context was resized to {}x{}{}", what, r.width, r.height, width_,
+            height_,
+            pipelineSized && w != width_ ? fmt::format(" at half resolution, for which it must be {}x{}", w, h) : ""));
       }
       return {};
     };
@@ -833,7 +839,7 @@ class ContextImpl final : public Context {
   Image halfDepth_, halfMotion_, halfMask_, halfNormals_, halfAo_;  // half resolution only
   std::vector<Image*> allImages_;
   std::uint32_t width_ = 0, height_ = 0;  // the caller's frame
-  std::uint32_t pw_ = 0, ph_ = 0;          // the pipeline's: the frame, or at half resolution its half
+  std::uint32_t pw_ = 0, ph_ = 0;         // the pipeline's: the frame, or at half resolution its half
   Resolution resolution_ = Resolution::Full;
   bool needsInit_ = true;
   bool haveHistory_ = false;

@@ -45,4 +45,17 @@ Status readFileText(const std::filesystem::path& path, std::uintmax_t limit, std
   return {};
 }
 
+Status writeFileText(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    return Status::error(fmt::format("{}: cannot open it for writing", path.string()));
+  }
+  file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  file.close();  // the final flush: a full disk shows here
+  if (!file) {
+    return Status::error(fmt::format("{}: cannot write it (disk full, or the file went away?)", path.string()));
+  }
+  return {};
+}
+
 }  // namespace tsao::harness

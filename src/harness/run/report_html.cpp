@@ -1,8 +1,8 @@
 #include "harness/run/report_html.h"
+#include "harness/io/file_bytes.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include <fmt/format.h>
 
@@ -231,8 +231,8 @@ std::string convergencePlot(const nlohmann::json& configs) {
                        yOf(top * i / 4.0) + 4.0, top * i / 4.0);
   }
   for (int k = 0; k < 6; ++k) {
-    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"tick\" text-anchor=\"middle\">{}</text>\n", xOf(k),
-                       h - 6.0, ages[k]);
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"tick\" text-anchor=\"middle\">{}</text>\n", xOf(k), h - 6.0,
+                       ages[k]);
   }
   for (std::size_t c = 0; c < configs.size(); ++c) {
     const auto& s = configs[c]["summary"];
@@ -443,13 +443,7 @@ std::string reportHtml(const ReportPage& page) {
 }
 
 Status writeReportHtml(const std::filesystem::path& path, const ReportPage& page) {
-  std::ofstream file(path, std::ios::binary);
-  file << reportHtml(page);
-  file.close();
-  if (!file) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
-  }
-  return {};
+  return writeFileText(path, reportHtml(page));
 }
 
 }  // namespace tsao::harness

@@ -1,6 +1,6 @@
 #include "harness/run/run_outputs.h"
+#include "harness/io/file_bytes.h"
 
-#include <fstream>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -39,15 +39,7 @@ constexpr ImageFolder kExrFolder = {"ao_exr", "output AO as 32-bit float EXR, ch
 // The reports a finished run writes; an earlier run's copies go at the start.
 constexpr const char* kReports[] = {"report.json", "compare.json", "report.html"};
 
-Status writeJson(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream file(path);
-  file << j.dump(2) << "\n";
-  file.close();
-  if (!file) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
-  }
-  return {};
-}
+Status writeJson(const fs::path& path, const nlohmann::json& j) { return writeFileText(path, j.dump(2) + "\n"); }
 
 // Lambert shading of the G-buffer's normals under one light, times the AO: what the effect
 // looks like in a scene.
@@ -174,8 +166,8 @@ Status RunOutputs::frame(const GBuffer& gb, const CpuFrameResult& r, const RunMe
   }
   const std::string stem = fmt::format("frame_{:04d}", f);
   if (o_.writeExr) {
-    if (Status st = writeExr(o_.out / kExrFolder.name / (stem + ".exr"), r.ao.width, r.ao.height,
-                             {{"Y", r.ao.pixels.data()}});
+    if (Status st =
+            writeExr(o_.out / kExrFolder.name / (stem + ".exr"), r.ao.width, r.ao.height, {{"Y", r.ao.pixels.data()}});
         !st) {
       return st;
     }

@@ -1,7 +1,7 @@
 #include "harness/run/tune.h"
+#include "harness/io/file_bytes.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
 
@@ -21,10 +21,14 @@ struct ParamRule {
 };
 
 constexpr ParamRule kRules[] = {
-    {"lowVelocitySimilarity", false, 0.04},   {"highVelocitySimilarity", false, 0.1},
-    {"velocityScalar", true, 2.0},            {"movingSamplesScalar", true, 2.0},
-    {"movingSamplesMinSimilarity", false, 0.05}, {"samplesSmoothing", false, 0.05},
-    {"depthMinSimilarity", false, 0.05},      {"intensity", true, 1.25},
+    {"lowVelocitySimilarity", false, 0.04},
+    {"highVelocitySimilarity", false, 0.1},
+    {"velocityScalar", true, 2.0},
+    {"movingSamplesScalar", true, 2.0},
+    {"movingSamplesMinSimilarity", false, 0.05},
+    {"samplesSmoothing", false, 0.05},
+    {"depthMinSimilarity", false, 0.05},
+    {"intensity", true, 1.25},
     {"gtaoPower", false, 0.2},
 };
 
@@ -90,10 +94,7 @@ TuneScores scoresOf(const nlohmann::json& summary, bool gtao) {
 
 nlohmann::json scoresJson(const TuneScores& s) {
   auto j = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"error", j(s.error)},
-          {"flicker", j(s.flicker)},
-          {"ghosting", j(s.ghosting)},
-          {"darkening", j(s.darkening)}};
+  return {{"error", j(s.error)}, {"flicker", j(s.flicker)}, {"ghosting", j(s.ghosting)}, {"darkening", j(s.darkening)}};
 }
 
 class Evaluator {
@@ -155,13 +156,14 @@ std::string fmtOr(const std::optional<double>& v) { return v ? fmt::format("{:.4
 // The Markdown summary: one table per scene set, base against tuned.
 std::string markdownOf(const nlohmann::json& result) {
   std::string md = fmt::format("# tsao tune: {}\n\n", result["base"].get<std::string>());
-  md += fmt::format("Objective: per scene, the weighted mean of each metric's ratio to the base ({} x {}, {} x "
-                    "flicker, {} x ghosting), over the metrics the scene has; then the mean over scenes. "
-                    "Flicker and ghosting are compared per unit of each configuration's mean darkening "
-                    "(1 - AO of its converged reference), so a lighter intensity does not count as less "
-                    "flicker. Lower is better; the base is 1.\n\n",
-                    result["weights"]["error"].get<double>(), result["error_metric"].get<std::string>(),
-                    result["weights"]["flicker"].get<double>(), result["weights"]["ghosting"].get<double>());
+  md += fmt::format(
+      "Objective: per scene, the weighted mean of each metric's ratio to the base ({} x {}, {} x "
+      "flicker, {} x ghosting), over the metrics the scene has; then the mean over scenes. "
+      "Flicker and ghosting are compared per unit of each configuration's mean darkening "
+      "(1 - AO of its converged reference), so a lighter intensity does not count as less "
+      "flicker. Lower is better; the base is 1.\n\n",
+      result["weights"]["error"].get<double>(), result["error_metric"].get<std::string>(),
+      result["weights"]["flicker"].get<double>(), result["weights"]["ghosting"].get<double>());
   md += "Changed settings:";
   if (result["changed"].empty()) {
     md += " none\n\n";
@@ -177,10 +179,11 @@ std::string markdownOf(const nlohmann::json& result) {
     if (rows.empty()) {
       continue;
     }
-    md += fmt::format("## {}\n\n| scene | error base | error tuned | flicker base | flicker tuned | ghosting base | "
-                      "ghosting tuned | darkening base | darkening tuned | objective |\n"
-                      "|---|---|---|---|---|---|---|---|---|---|\n",
-                      std::string(set) == "train" ? "Training scenes" : "Held-out scenes");
+    md += fmt::format(
+        "## {}\n\n| scene | error base | error tuned | flicker base | flicker tuned | ghosting base | "
+        "ghosting tuned | darkening base | darkening tuned | objective |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n",
+        std::string(set) == "train" ? "Training scenes" : "Held-out scenes");
     for (const auto& r : rows) {
       auto v = [](const nlohmann::json& x) { return numberOf(x); };
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", r["scene"].get<std::string>(),
@@ -204,8 +207,9 @@ std::string markdownOf(const nlohmann::json& result) {
 double tuneObjective(const TuneScores& s, const TuneScores& base, const TuneWeights& w) {
   double sum = 0.0;
   double weight = 0.0;
-  const double scale =
-      s.darkening && base.darkening && *s.darkening > 0.0 && *base.darkening > 0.0 ? *base.darkening / *s.darkening : 1.0;
+  const double scale = s.darkening && base.darkening && *s.darkening > 0.0 && *base.darkening > 0.0
+                           ? *base.darkening / *s.darkening
+                           : 1.0;
   auto add = [&](const std::optional<double>& v, const std::optional<double>& b, double wt, double k) {
     if (v && b && *b > 0.0 && wt > 0.0) {
       sum += wt * k * *v / *b;
@@ -219,9 +223,9 @@ double tuneObjective(const TuneScores& s, const TuneScores& base, const TuneWeig
 }
 
 std::vector<std::string> tuneParameters(const Settings& base) {
-  std::vector<std::string> p = {"lowVelocitySimilarity",      "highVelocitySimilarity", "velocityScalar",
-                                "movingSamplesScalar",        "movingSamplesMinSimilarity",
-                                "samplesSmoothing",           "depthMinSimilarity"};
+  std::vector<std::string> p = {"lowVelocitySimilarity", "highVelocitySimilarity",     "velocityScalar",
+                                "movingSamplesScalar",   "movingSamplesMinSimilarity", "samplesSmoothing",
+                                "depthMinSimilarity"};
   p.push_back(base.estimator == Estimator::Gtao ? "gtaoPower" : "intensity");
   return p;
 }
@@ -237,8 +241,8 @@ Status checkTuneOptions(const TuneOptions& o) {
     return Status::error(fmt::format("--frames {}: must be in [2, 10000] (flicker needs two frames)", o.frames));
   }
   if (o.truthEvery < 1 || o.truthEvery > 10000) {
-    return Status::error(fmt::format("--truth-every {}: must be in [1, 10000] (the error is against the truth)",
-                                     o.truthEvery));
+    return Status::error(
+        fmt::format("--truth-every {}: must be in [1, 10000] (the error is against the truth)", o.truthEvery));
   }
   for (const auto& [name, w] : {std::pair{"error", o.weights.error}, std::pair{"flicker", o.weights.flicker},
                                 std::pair{"ghosting", o.weights.ghosting}}) {
@@ -386,34 +390,34 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
   }
   nlohmann::json tables = {{"train", nlohmann::json::array()}, {"held_out", nlohmann::json::array()}};
   for (std::size_t i = 0; i < sources.size(); ++i) {
-    tables[i < trainCount ? "train" : "held_out"].push_back({{"scene", labels[i]},
-                                                              {"base", scoresJson(base[i])},
-                                                              {"tuned", scoresJson(tuned[i])},
-                                                              {"objective", tuneObjective(tuned[i], base[i], o.weights)}});
+    tables[i < trainCount ? "train" : "held_out"].push_back(
+        {{"scene", labels[i]},
+         {"base", scoresJson(base[i])},
+         {"tuned", scoresJson(tuned[i])},
+         {"objective", tuneObjective(tuned[i], base[i], o.weights)}});
   }
   const double heldOut = meanObjective(tuned, trainCount, sources.size());
-  result = {{"base", o.base.name},
-            {"base_settings", settingsJson(o.base.settings)},
-            {"tuned_settings", settingsJson(current)},
-            {"changed", changedSettings(o.base.settings, current)},
-            {"error_metric", gtao ? "rmse_raytraced_visibility" : "rmse_raytraced"},
-            {"weights", {{"error", o.weights.error}, {"flicker", o.weights.flicker}, {"ghosting", o.weights.ghosting}}},
-            {"size", fmt::format("{}x{}", o.width, o.height)},
-            {"frames", o.frames},
-            {"truth_every", o.truthEvery},
-            {"rounds", o.rounds},
-            {"steps", steps},
-            {"tables", tables},
-            {"objective", {{"train", currentObjective}, {"held_out", sources.size() > trainCount ? nlohmann::json(heldOut) : nlohmann::json(nullptr)}}},
-            {"held_out_improved", sources.size() > trainCount ? nlohmann::json(heldOut < 1.0) : nlohmann::json(nullptr)}};
-  std::ofstream json(o.out / "tune.json");
-  json << result.dump(2) << "\n";
-  std::ofstream md(o.out / "tune.md");
-  md << markdownOf(result);
-  if (!json || !md) {
-    return Status::error(fmt::format("output folder {}: could not write tune.json and tune.md", o.out.string()));
+  result = {
+      {"base", o.base.name},
+      {"base_settings", settingsJson(o.base.settings)},
+      {"tuned_settings", settingsJson(current)},
+      {"changed", changedSettings(o.base.settings, current)},
+      {"error_metric", gtao ? "rmse_raytraced_visibility" : "rmse_raytraced"},
+      {"weights", {{"error", o.weights.error}, {"flicker", o.weights.flicker}, {"ghosting", o.weights.ghosting}}},
+      {"size", fmt::format("{}x{}", o.width, o.height)},
+      {"frames", o.frames},
+      {"truth_every", o.truthEvery},
+      {"rounds", o.rounds},
+      {"steps", steps},
+      {"tables", tables},
+      {"objective",
+       {{"train", currentObjective},
+        {"held_out", sources.size() > trainCount ? nlohmann::json(heldOut) : nlohmann::json(nullptr)}}},
+      {"held_out_improved", sources.size() > trainCount ? nlohmann::json(heldOut < 1.0) : nlohmann::json(nullptr)}};
+  if (Status st = writeFileText(o.out / "tune.json", result.dump(2) + "\n"); !st) {
+    return st;
   }
-  return {};
+  return writeFileText(o.out / "tune.md", markdownOf(result));
 }
 
 }  // namespace tsao::harness

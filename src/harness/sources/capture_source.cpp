@@ -1,6 +1,5 @@
 #include "harness/sources/capture_source.h"
 
-#include <fstream>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -63,8 +62,8 @@ class CaptureSource : public FrameSource {
                                        manifest_.width, manifest_.height, width, height));
     }
     if (index < 0 || index >= manifest_.frames) {
-      return Status::error(fmt::format("{}: frame {} is beyond the capture's {} frames", dir_.string(), index,
-                                       manifest_.frames));
+      return Status::error(
+          fmt::format("{}: frame {} is beyond the capture's {} frames", dir_.string(), index, manifest_.frames));
     }
     const std::string stem = captureFrameStem(index);
     const fs::path jsonPath = dir_ / (stem + ".json");
@@ -89,17 +88,18 @@ class CaptureSource : public FrameSource {
       return st;
     }
     const CaptureCamera* previous = follows && !camera.cut ? &*previous_ : nullptr;
-    if (Status st = decodeCaptureFrame(manifest_, exr, exrPath.string(), camera, jsonPath.string(), previous, out); !st) {
+    if (Status st = decodeCaptureFrame(manifest_, exr, exrPath.string(), camera, jsonPath.string(), previous, out);
+        !st) {
       return st;
     }
     if (index == 0) {
       hasNormals_ = out.hasNormals;
       hasMask_ = out.hasMovingMask;
     } else if (out.hasNormals != hasNormals_ || out.hasMovingMask != hasMask_) {
-      return Status::error(fmt::format("{}: its channels differ from frame 0's (normals {} vs {}, moving mask {} vs {})",
-                                       exrPath.string(), out.hasNormals ? "present" : "absent",
-                                       hasNormals_ ? "present" : "absent", out.hasMovingMask ? "present" : "absent",
-                                       hasMask_ ? "present" : "absent"));
+      return Status::error(
+          fmt::format("{}: its channels differ from frame 0's (normals {} vs {}, moving mask {} vs {})",
+                      exrPath.string(), out.hasNormals ? "present" : "absent", hasNormals_ ? "present" : "absent",
+                      out.hasMovingMask ? "present" : "absent", hasMask_ ? "present" : "absent"));
     }
     previous_ = camera;
     lastIndex_ = index;
@@ -114,16 +114,6 @@ class CaptureSource : public FrameSource {
   bool hasNormals_ = false;
   bool hasMask_ = false;
 };
-
-Status writeText(const fs::path& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary);
-  file << text;
-  file.close();
-  if (!file) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
-  }
-  return {};
-}
 
 }  // namespace
 
@@ -174,10 +164,10 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
   Progress progress(fmt::format("tsao capture: {} {}x{}", source.name(), o.width, o.height), o.frames, o.progress);
   GBuffer gb;
   auto fail = [&](const Status& st, int framesWritten) {
-    const nlohmann::json failed = {{"format", "tsao-capture"}, {"version", 1},       {"status", "failed"},
-                                   {"error", st.message()},     {"width", o.width}, {"height", o.height},
-                                   {"frames", o.frames},        {"frames_written", framesWritten}};
-    (void)writeText(manifestPath, failed.dump(2) + "\n");
+    const nlohmann::json failed = {
+        {"format", "tsao-capture"}, {"version", 1},       {"status", "failed"}, {"error", st.message()},
+        {"width", o.width},         {"height", o.height}, {"frames", o.frames}, {"frames_written", framesWritten}};
+    (void)writeFileText(manifestPath, failed.dump(2) + "\n");
     return st;
   };
   for (int f = 0; f < o.frames; ++f) {
@@ -198,8 +188,8 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
       channels[5][i] = gb.moving[i] != 0 ? 1.0f : 0.0f;
     }
     const CaptureConventions& c = manifest.conventions;
-    std::vector<ExrChannel> exr = {{c.depth, gb.depth.data()},      {c.motionX, channels[0].data()},
-                                   {c.motionY, channels[1].data()}};
+    std::vector<ExrChannel> exr = {
+        {c.depth, gb.depth.data()}, {c.motionX, channels[0].data()}, {c.motionY, channels[1].data()}};
     if (gb.hasNormals) {
       exr.push_back({c.normalX, channels[2].data()});
       exr.push_back({c.normalY, channels[3].data()});
@@ -218,13 +208,13 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
     camera.depthRange = gb.camera.depthRange;
     camera.frameIndex = gb.camera.frameIndex;
     camera.cut = gb.camera.resetHistory;
-    if (Status st = writeText(o.out / (stem + ".json"), captureCameraJson(camera)); !st) {
+    if (Status st = writeFileText(o.out / (stem + ".json"), captureCameraJson(camera)); !st) {
       return fail(st, f);
     }
     progress.update(f + 1);
   }
   progress.finish();
-  return writeText(manifestPath, captureManifestJson(manifest));
+  return writeFileText(manifestPath, captureManifestJson(manifest));
 }
 
 }  // namespace tsao::harness

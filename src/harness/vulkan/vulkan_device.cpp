@@ -197,8 +197,13 @@ struct VulkanDevice::Impl {
     if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &m); r != VK_SUCCESS) {
       return Status::error(vkFail(r, "vkAllocateMemory"));
     }
-    vkBindBufferMemory(device, b, m, 0);
-    vkMapMemory(device, m, 0, VK_WHOLE_SIZE, 0, mapped);
+    if (VkResult r = vkBindBufferMemory(device, b, m, 0); r != VK_SUCCESS) {
+      return Status::error(vkFail(r, "vkBindBufferMemory"));
+    }
+    if (VkResult r = vkMapMemory(device, m, 0, VK_WHOLE_SIZE, 0, mapped); r != VK_SUCCESS) {
+      *mapped = nullptr;
+      return Status::error(vkFail(r, "vkMapMemory"));
+    }
     return {};
   }
 };
@@ -426,10 +431,15 @@ Status VulkanDevice::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, b
   if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }
-  vkBindBufferMemory(m.device, out.buffer, out.memory, 0);
   ++m.live;
+  if (VkResult r = vkBindBufferMemory(m.device, out.buffer, out.memory, 0); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkBindBufferMemory"));
+  }
   if (hostVisible) {
-    vkMapMemory(m.device, out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped);
+    if (VkResult r = vkMapMemory(m.device, out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped); r != VK_SUCCESS) {
+      out.mapped = nullptr;
+      return Status::error(vkFail(r, "vkMapMemory"));
+    }
     if (bytes != nullptr) {
       std::memcpy(out.mapped, bytes, size);
     }
@@ -480,12 +490,18 @@ Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
     }
   }
   VkCommandBuffer cmd = m.cmd;
-  vkResetCommandBuffer(cmd, VK_COMMAND_BUFFER_RESET_RELEASE_RESOURCES_BIT);
+  if (VkResult r = vkResetCommandBuffer(cmd, VK_COMMAND_BUFFER_RESET_RELEASE_RESOURCES_BIT); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkResetCommandBuffer"));
+  }
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  vkBeginCommandBuffer(cmd, &bi);
+  if (VkResult r = vkBeginCommandBuffer(cmd, &bi); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkBeginCommandBuffer"));
+  }
   body(cmd);
-  vkEndCommandBuffer(cmd);
+  if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkEndCommandBuffer"));
+  }
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd;
@@ -523,8 +539,10 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
   if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
     return Status::error(vkFail(r, "vkAllocateMemory"));
   }
-  vkBindImageMemory(m.device, out.image, out.memory, 0);
   ++m.live;
+  if (VkResult r = vkBindImageMemory(m.device, out.image, out.memory, 0); r != VK_SUCCESS) {
+    return Status::error(vkFail(r, "vkBindImageMemory"));
+  }
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = out.image;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;

@@ -81,6 +81,13 @@ target_compile_options(tsao_cli_tests PRIVATE ${TSAO_WARNINGS})
 add_dependencies(tsao_cli_tests tsao_cli)
 gtest_discover_tests(tsao_cli_tests DISCOVERY_TIMEOUT 60)
 
+# The `tsao` command lines in the README and the docs: every verb exists and every option they
+# name is in that verb's --help (scripts/check-doc-commands.sh).
+file(GLOB tsao_docs ${PROJECT_SOURCE_DIR}/docs/*.md)
+add_test(NAME Docs.CommandsMatchTheirHelp
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-commands.sh $<TARGET_FILE:tsao_cli>
+                 ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CONTRIBUTING.md ${tsao_docs})
+
 # The shared per-pixel math must compile as GLSL too (the Vulkan backend's source).
 find_program(GLSLC glslc)
 find_program(SPIRV_VAL spirv-val)

@@ -61,6 +61,10 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
   const int h = static_cast<int>(state.range(1));
   tsao::harness::Scene scene = tsao::harness::builtinScene();
   tsao::harness::GBufferSource source(scene, tsao::harness::DepthConvention::Standard);
+  if (!source.status()) {
+    state.SkipWithError(source.status().message().c_str());
+    return;
+  }
   tsao::harness::GBuffer gb;
   source.render(10, w, h, gb);
   tsao::CpuEffect effect;
@@ -117,6 +121,10 @@ void BM_FirstFrame(benchmark::State& state) {
   const int h = static_cast<int>(state.range(1));
   tsao::harness::Scene scene = tsao::harness::builtinScene();
   tsao::harness::GBufferSource source(scene, tsao::harness::DepthConvention::Standard);
+  if (!source.status()) {
+    state.SkipWithError(source.status().message().c_str());
+    return;
+  }
   tsao::harness::GBuffer gb;
   source.render(10, w, h, gb);
   constexpr int kSteady = 4;
@@ -190,6 +198,10 @@ void BM_PlainSao11(benchmark::State& state) {
 // size, frame 30 of the hall.
 void BM_Truth(benchmark::State& state) {
   tsao::harness::GBufferSource source(tsao::harness::builtinScene(), tsao::harness::DepthConvention::Standard);
+  if (!source.status()) {
+    state.SkipWithError(source.status().message().c_str());
+    return;
+  }
   tsao::harness::GBuffer gb;
   source.render(30, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb);
   const tsao::harness::TruthOptions options{1.0f, 256};

@@ -176,6 +176,10 @@ int main(int argc, char** argv) {
   bool ok = true;
   for (auto [w, h] : sizes) {
     harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+    if (!source.status()) {
+      std::fprintf(stderr, "%s\n", source.status().message().c_str());
+      return 1;
+    }
     harness::GBuffer gb;
     source.render(10, w, h, gb);
     if (Status st = measureInterleaved(configs, gb, frames); !st) {

@@ -176,3 +176,26 @@ TEST(OutputFiles, AFailedOpenWriteOrFinalFlushIsAnError) {
   ASSERT_TRUE(tsao::harness::writeFileText(ok, "abc")) << ok;
   EXPECT_EQ(std::filesystem::file_size(ok), 3u);
 }
+
+// When Embree cannot start (here: a device configuration it rejects), the G-buffer source does
+// not throw: it says why, and every query answers nothing, which the effect then refuses by
+// name, rather than a picture of nothing. With Embree's defaults it renders the scene.
+TEST(RayTracing, AnEmbreeThatCannotStartIsAnErrorNotAThrowNorAnEmptyPicture) {
+  harness::GBufferSource bad(test::cornerScene(), harness::DepthConvention::Standard, "threads=abc");
+  ASSERT_FALSE(bad.status());
+  EXPECT_NE(bad.status().message().find("Embree"), std::string::npos) << bad.status().message();
+  harness::GBuffer gb;
+  bad.render(0, 64, 36, gb);
+  EXPECT_EQ(gb.width * gb.height, 0);
+  EXPECT_FALSE(bad.castRay(glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, -1.0f), 100.0f).has_value());
+  CpuEffect effect;
+  const Status st = effect.render(Settings{}, gb.inputs(false));
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.message().find("depth image is missing"), std::string::npos) << st.message();
+
+  harness::GBufferSource good(test::cornerScene(), harness::DepthConvention::Standard);
+  ASSERT_TRUE(good.status()) << good.status().message();
+  good.render(0, 64, 36, gb);
+  EXPECT_EQ(gb.width * gb.height, 64 * 36);
+  EXPECT_TRUE(effect.render(Settings{}, gb.inputs(false))) << "the same effect renders a real frame";
+}

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
-#include <stdexcept>
 #include <vector>
 
 #include <embree3/rtcore.h>
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/combinable.h>
@@ -258,10 +258,14 @@ struct GBufferSource::Impl {
   std::vector<glm::vec4> moverBounds;  // object-space bounding sphere of each mover
   std::vector<glm::mat4> moverNow;     // each mover's transform as of the latest render()
 
-  Impl(const Scene& s, DepthConvention c) : scene(s), convention(c) {
-    device = rtcNewDevice(nullptr);
+  Status status;  // why Embree did not start; then every query answers nothing
+
+  Impl(const Scene& s, DepthConvention c, const std::string& config) : scene(s), convention(c) {
+    device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (device == nullptr) {
-      throw std::runtime_error("Embree: rtcNewDevice failed");
+      status = Status::error(fmt::format("Embree: rtcNewDevice failed (error {}): no ray tracing for scene {}",
+                                         static_cast<int>(rtcGetDeviceError(nullptr)), s.name));
+      return;
     }
     top = rtcNewScene(device);
     attach(top, makeTriangles(s.staticMesh));
@@ -290,8 +294,12 @@ struct GBufferSource::Impl {
     for (RTCScene sc : moverScenes) {
       rtcReleaseScene(sc);
     }
-    rtcReleaseScene(top);
-    rtcReleaseDevice(device);
+    if (top != nullptr) {
+      rtcReleaseScene(top);
+    }
+    if (device != nullptr) {
+      rtcReleaseDevice(device);
+    }
   }
 
   static glm::vec4 boundingSphere(const Mesh& mesh) {
@@ -336,9 +344,11 @@ struct GBufferSource::Impl {
   }
 };
 
-GBufferSource::GBufferSource(const Scene& scene, DepthConvention convention)
-    : impl_(std::make_unique<Impl>(scene, convention)) {}
+GBufferSource::GBufferSource(const Scene& scene, DepthConvention convention, const std::string& embreeConfig)
+    : impl_(std::make_unique<Impl>(scene, convention, embreeConfig)) {}
 GBufferSource::~GBufferSource() = default;
+
+const Status& GBufferSource::status() const { return impl_->status; }
 
 FrameState poseState(const Scene& sc, const CameraPose& now, const CameraPose& before, double t, double tPrev,
                      int width, int height, DepthConvention convention) {
@@ -368,6 +378,10 @@ FrameState frameState(const Scene& sc, int frame, int width, int height, DepthCo
 
 void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
   Impl& m = *impl_;
+  if (!m.status) {
+    out = GBuffer{};  // empty: the effect refuses it by name ("depth image is missing")
+    return;
+  }
   const Scene& sc = m.scene;
   const FrameState state = frameState(sc, frame, width, height, m.convention);
   const glm::mat4 view = state.camera.view;
@@ -465,6 +479,9 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
 }
 
 std::optional<RayHit> GBufferSource::castRay(glm::vec3 origin, glm::vec3 direction, float maxDistance) const {
+  if (!impl_->status) {
+    return std::nullopt;
+  }
   const Impl& m = *impl_;
   const float length = glm::length(direction);
   if (!(length > 0.0f) || !(maxDistance > 0.0f)) {
@@ -492,6 +509,10 @@ std::optional<RayHit> GBufferSource::castRay(glm::vec3 origin, glm::vec3 directi
 
 void GBufferSource::traceAtPoints(const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
                                   const TruthOptions& options, std::vector<glm::vec4>& out) {
+  if (!impl_->status) {
+    out.clear();
+    return;
+  }
   out.assign(points.size(), glm::vec4(1.0f, 1.0f, 0.0f, 0.0f));
   tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
     out[i] = traceOnePoint(impl_->top, points[i], glm::normalize(normals[i]), static_cast<std::uint32_t>(i), options);
@@ -499,6 +520,10 @@ void GBufferSource::traceAtPoints(const std::vector<glm::vec3>& points, const st
 }
 
 void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) {
+  if (!impl_->status) {
+    out = TruthImages{};  // empty: a run's size check names it
+    return;
+  }
   Image* images[] = {&out.visibility, &out.obscurance, &out.visibilityError, &out.obscuranceError};
   for (Image* im : images) {
     im->resize(gb.width, gb.height);
@@ -534,6 +559,9 @@ namespace tsao::harness {
 TraceRates GBufferSource::measureTracePaths(const GBuffer& gb, const TruthOptions& options) {
   using Clock = std::chrono::steady_clock;
   TraceRates rates;
+  if (!impl_->status) {
+    return rates;
+  }
   const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));
   const int packetsPerPoint = options.rays / 8;
   for (TracePath path : {TracePath::Packet8, TracePath::Stream}) {

@@ -102,8 +102,13 @@ struct RayHit {
 
 class GBufferSource {
  public:
-  GBufferSource(const Scene& scene, DepthConvention convention);
+  // Never throws. Where Embree cannot start, status() says so, and every query below answers
+  // nothing: render() and traceGroundTruth() leave empty images (which the effect and the run
+  // refuse by name), castRay() no hit, traceAtPoints() no values. `embreeConfig`: Embree's device
+  // configuration (rtcNewDevice's string, e.g. "threads=2"); empty: its defaults.
+  GBufferSource(const Scene& scene, DepthConvention convention, const std::string& embreeConfig = {});
   ~GBufferSource();
+  const Status& status() const;
   GBufferSource(const GBufferSource&) = delete;
   GBufferSource& operator=(const GBufferSource&) = delete;
 

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "harness/sources/gltf_scene.h"
 #include "harness/formats/shot.h"
+#include "harness/sources/gltf_scene.h"
 #include "harness/sources/shot_scene.h"
 
 namespace tsao::harness {
@@ -49,9 +49,8 @@ namespace {
 Status builtinSource(const SourceSpec& spec, const Shot* shot, std::unique_ptr<FrameSource>& out) {
   const auto names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), spec.builtin) == names.end()) {
-    return Status::error(
-        fmt::format("scene '{}' is not a built-in scene (known: {}; or give a .gltf or .glb file)", spec.builtin,
-                    fmt::join(names, ", ")));
+    return Status::error(fmt::format("scene '{}' is not a built-in scene (known: {}; or give a .gltf or .glb file)",
+                                     spec.builtin, fmt::join(names, ", ")));
   }
   Scene scene = builtinScene(spec.builtin);
   nlohmann::json description = {{"kind", "built-in"}, {"name", spec.builtin}};
@@ -70,7 +69,11 @@ Status builtinSource(const SourceSpec& spec, const Shot* shot, std::unique_ptr<F
   }
   const int frames = shot != nullptr && shot->frames ? *shot->frames : 0;
   const std::optional<float> radius = shot != nullptr ? shot->radius : std::nullopt;
-  out = std::make_unique<SceneSource>(scene, spec.depth, description, frames, radius);
+  auto source = std::make_unique<SceneSource>(scene, spec.depth, description, frames, radius);
+  if (const Status& st = source->rayTracing(); !st) {
+    return st;
+  }
+  out = std::move(source);
   return {};
 }
 
@@ -102,7 +105,11 @@ Status gltfSource(const SourceSpec& spec, const Shot* shot, std::unique_ptr<Fram
       {"kind", "gltf"}, {"name", doc->name()}, {"file", spec.sceneFile.string()}, {"scene", built}, {"shot", chosen}};
   const int frames = shot != nullptr && shot->frames ? *shot->frames : 0;
   const std::optional<float> radius = shot != nullptr ? shot->radius : std::nullopt;
-  out = std::make_unique<SceneSource>(scene, spec.depth, description, frames, radius, doc);
+  auto source = std::make_unique<SceneSource>(scene, spec.depth, description, frames, radius, doc);
+  if (const Status& st = source->rayTracing(); !st) {
+    return st;
+  }
+  out = std::move(source);
   return {};
 }
 

@@ -5,9 +5,9 @@
 
 #include <memory>
 
-#include "harness/sources/frame_source.h"
 #include "harness/formats/gltf_document.h"
 #include "harness/scene/scene.h"
+#include "harness/sources/frame_source.h"
 
 namespace tsao::harness {
 
@@ -26,6 +26,8 @@ class SceneSource : public FrameSource {
   bool hasScene() const override { return true; }
   const Scene* scene() const override { return &scene_; }
   Status traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) override;
+  // Whether Embree started for this scene (GBufferSource::status): openSceneSource checks it.
+  const Status& rayTracing() const { return source_.status(); }
 
  private:
   std::shared_ptr<const GltfDocument> document_;

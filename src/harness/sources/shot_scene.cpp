@@ -98,12 +98,12 @@ void defaultCamera(const GBufferSource& probe, const Bounds& b, double fps, Scen
         p.fovYDegrees = 60.0f;
         return p;
       };
-      chosen["camera"] = {{"kind", "interior pan"},
-                          {"why", fmt::format("{:.0f}% of rays from the eye hit a wall within the scene",
-                                              100.0f * s.hitShare)},
-                          {"eye", vec(eye)},
-                          {"degrees_per_second", 20},
-                          {"fov", 60}};
+      chosen["camera"] = {
+          {"kind", "interior pan"},
+          {"why", fmt::format("{:.0f}% of rays from the eye hit a wall within the scene", 100.0f * s.hitShare)},
+          {"eye", vec(eye)},
+          {"degrees_per_second", 20},
+          {"fov", 60}};
       return;
     }
   }
@@ -250,7 +250,8 @@ std::function<CameraPose(int)> keyedCamera(const std::vector<ShotCameraKey>& key
 Status fileCameraOf(const GltfDocument& doc, const std::string& key, FileCamera& out) {
   const std::vector<FileCamera> cams = fileCameras(doc);
   for (const FileCamera& c : cams) {
-    if (std::to_string(c.camera) == key || c.name == key || doc.cameras()[static_cast<std::size_t>(c.camera)].name == key) {
+    if (std::to_string(c.camera) == key || c.name == key ||
+        doc.cameras()[static_cast<std::size_t>(c.camera)].name == key) {
       out = c;
       return {};
     }
@@ -349,6 +350,9 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
   std::optional<GBufferSource> probe;
   if (!cameraSet && doc != nullptr) {
     probe.emplace(staticOnly(scene), DepthConvention::Standard);
+    if (const Status& st = probe->status(); !st) {
+      return st;
+    }
     defaultCamera(*probe, b, fps, scene, chosen);
   } else if (!cameraSet) {
     chosen["camera"] = {{"kind", "the built-in scene's own"}};

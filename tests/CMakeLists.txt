@@ -67,6 +67,7 @@ if(TSAO_VULKAN)
     add_executable(tsao_window_tests test_window.cpp)
     target_link_libraries(tsao_window_tests PRIVATE tsao_viewer GTest::gtest_main stb)
     target_compile_options(tsao_window_tests PRIVATE ${TSAO_WARNINGS})
+    target_compile_definitions(tsao_window_tests PRIVATE TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
     add_test(NAME Window.UnderXvfb
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24 -noreset" $<TARGET_FILE:tsao_window_tests>)
     set_tests_properties(Window.UnderXvfb PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})

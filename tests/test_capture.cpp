@@ -10,10 +10,11 @@
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "harness/sources/capture_source.h"
 #include "harness/io/exr_io.h"
 #include "harness/metrics/metrics.h"
+#include "harness/sources/capture_source.h"
 #include "harness/sources/scene_source.h"
+#include "test_dirs.h"
 #include "tsao/cpu.h"
 
 namespace {
@@ -25,11 +26,7 @@ using namespace tsao::harness;
 constexpr int kW = 48;
 constexpr int kH = 27;
 
-fs::path freshDir(const std::string& name) {
-  fs::path p = fs::path(TSAO_TEST_TMP) / name;
-  fs::remove_all(p);
-  return p;
-}
+using tsao::test::freshDir;
 
 std::unique_ptr<FrameSource> hall() {
   std::unique_ptr<FrameSource> s;
@@ -239,7 +236,12 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
       {"manifest key", [](const fs::path& d) { editJson(d / "capture.json", [](auto& j) { j["widht"] = 3; }); },
        "capture.json: widht: unknown key"},
       {"failed capture",
-       [](const fs::path& d) { editJson(d / "capture.json", [](auto& j) { j["status"] = "failed"; j["error"] = "disk full"; }); },
+       [](const fs::path& d) {
+         editJson(d / "capture.json", [](auto& j) {
+           j["status"] = "failed";
+           j["error"] = "disk full";
+         });
+       },
        "the capture is not complete (status 'failed': disk full)"},
       {"missing channel",
        [](const fs::path& d) { editExr(d / "frame_0001.exr", [](ExrImage& im) { im.channels.erase("motion.y"); }); },
@@ -253,7 +255,9 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
        },
        "frame_0000.exr: no channel 'Z' (hardware depth)"},
       {"nan depth",
-       [](const fs::path& d) { editExr(d / "frame_0001.exr", [](ExrImage& im) { im.channels["Z"][kW + 3] = std::nanf(""); }); },
+       [](const fs::path& d) {
+         editExr(d / "frame_0001.exr", [](ExrImage& im) { im.channels["Z"][kW + 3] = std::nanf(""); });
+       },
        "frame_0001.exr: channel Z, pixel (3, 1) holds nan; hardware depth must be finite and in [0, 1]"},
       {"depth out of range",
        [](const fs::path& d) { editExr(d / "frame_0003.exr", [](ExrImage& im) { im.channels["Z"][5] = 1.5f; }); },
@@ -264,26 +268,38 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
        },
        "frame_0002.exr: channels motion.x/motion.y, pixel (0, 0) hold (inf, "},
       {"absurd motion",
-       [](const fs::path& d) { editExr(d / "frame_0002.exr", [](ExrImage& im) { im.channels["motion.y"][0] = 400.0f; }); },
+       [](const fs::path& d) {
+         editExr(d / "frame_0002.exr", [](ExrImage& im) { im.channels["motion.y"][0] = 400.0f; });
+       },
        "must be finite and within 8 screens"},
       {"frame of another size",
        [](const fs::path& d) {
          std::vector<float> z(10 * 10, 1.0f);
-         ASSERT_TRUE(writeExr(d / "frame_0002.exr", 10, 10, {{"Z", z.data()}, {"motion.x", z.data()}, {"motion.y", z.data()}}));
+         ASSERT_TRUE(
+             writeExr(d / "frame_0002.exr", 10, 10, {{"Z", z.data()}, {"motion.x", z.data()}, {"motion.y", z.data()}}));
        },
        "frame_0002.exr: the image is 10x10, but the capture is 48x27"},
       {"orthographic projection",
        [](const fs::path& d) {
-         editJson(d / "frame_0001.json", [](auto& j) { j["projection"][11] = 0.0; j["projection"][15] = 1.0; });
+         editJson(d / "frame_0001.json", [](auto& j) {
+           j["projection"][11] = 0.0;
+           j["projection"][15] = 1.0;
+         });
        },
        "frame_0001.json: projection: not a right-handed perspective projection"},
-      {"singular view", [](const fs::path& d) { editJson(d / "frame_0002.json", [](auto& j) { j["view"] = std::vector<double>(16, 0.0); }); },
+      {"singular view",
+       [](const fs::path& d) {
+         editJson(d / "frame_0002.json", [](auto& j) { j["view"] = std::vector<double>(16, 0.0); });
+       },
        "frame_0002.json: view: the matrix is not invertible"},
-      {"short matrix", [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) { j["view"] = {1, 2}; }); },
+      {"short matrix", [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) {
+                                                 j["view"] = {1, 2};
+                                               }); },
        "frame_0000.json: view: expected 16 numbers, got 2 values"},
       {"frame index gap", [](const fs::path& d) { editJson(d / "frame_0002.json", [](auto& j) { j["frame"] = 7; }); },
        "frame_0002.json: frame index 7 follows 1: it must grow by exactly one (a missing frame?)"},
-      {"reversed flag wrong", [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) { j["reversed_z"] = true; }); },
+      {"reversed flag wrong",
+       [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) { j["reversed_z"] = true; }); },
        "reversed_z is true, but the projection maps the far plane to depth 1"},
       {"camera key", [](const fs::path& d) { editJson(d / "frame_0001.json", [](auto& j) { j["fov"] = 60; }); },
        "frame_0001.json: fov: unknown key"},

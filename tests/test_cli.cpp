@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sanitizer.h"
+#include "test_dirs.h"
 
 namespace {
 
@@ -50,11 +51,7 @@ nlohmann::json readJson(const fs::path& path) {
   return nlohmann::json::parse(in);
 }
 
-fs::path freshDir(const std::string& name) {
-  fs::path p = fs::path(TSAO_TEST_TMP) / name;
-  fs::remove_all(p);
-  return p;
-}
+using tsao::test::freshDir;
 
 // The demo's size is 480x270 unless --full (1280x720) or --size says otherwise; compare runs
 // four presets unless told which, or 'all'.
@@ -172,10 +169,22 @@ struct ErrorCase {
   const char* expect;
 };
 
+// `args` with its output folder, written OUT in the case lists, made this case's own empty
+// folder: a case that wrongly succeeds cannot leave files another case then reads.
+std::string withOwnOut(const std::string& args, const std::string& name) {
+  std::string a = args;
+  const std::size_t at = a.find("OUT");
+  if (at != std::string::npos) {
+    a.replace(at, 3, freshDir(name).string());
+  }
+  return a;
+}
+
 template <std::size_t N>
-void expectOneClearError(const ErrorCase (&cases)[N]) {
-  for (const ErrorCase& c : cases) {
-    CliRun r = runTsao(c.args);
+void expectOneClearError(const ErrorCase (&cases)[N], const std::string& name) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const ErrorCase& c = cases[i];
+    CliRun r = runTsao(withOwnOut(c.args, name + "_" + std::to_string(i)));
     EXPECT_NE(r.code, 0) << c.args;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_EQ(r.output.find("terminate"), std::string::npos) << c.args;
@@ -184,27 +193,27 @@ void expectOneClearError(const ErrorCase (&cases)[N]) {
 
 TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
   const ErrorCase cases[] = {
-      {"run hall --size 0x0 --out /tmp/x", "size 0x0"},
-      {"run hall --size 12by3 --out /tmp/x", "expected WIDTHxHEIGHT"},
-      {"run hall --set radius=-1 --out /tmp/x", "'radius' = -1 is out of range"},
-      {"run hall --set nosuch=1 --out /tmp/x", "unknown setting 'nosuch'"},
-      {"run hall --set radius --out /tmp/x", "expected NAME=VALUE"},
-      {"run nowhere --out /tmp/x", "scene 'nowhere' is not a built-in scene"},
-      {"run hall --backend metal --out /tmp/x", "backend 'metal' is not available"},
-      {"run hall --frames 0 --out /tmp/x", "frames 0"},
-      {"run hall --depth sideways --out /tmp/x", "--depth 'sideways'"},
-      {"run hall --reference-every 0 --out /tmp/x", "reference every 0 frames"},
-      {"run hall --truth-rays 12 --out /tmp/x", "truth rays 12: must be a multiple of 8 in [256, 65536]"},
-      {"run hall --truth-rays 260 --out /tmp/x", "truth rays 260: must be a multiple of 8"},
-      {"run hall --truth-every -1 --out /tmp/x", "truth every -1 frames"},
-      {"compare --presets seed,nosuch --out /tmp/x", "preset 'nosuch' is not known"},
-      {"compare --presets seed,seed --frames 1 --out /tmp/x", "configuration 'seed' is given twice"},
-      {"compare --presets sao --set tapCount=99 --out /tmp/x", "'tapCount' = 99 is out of range"},
-      {"compare --backend vulkan --presets seed-blur-history --out /tmp/x",
+      {"run hall --size 0x0 --out OUT", "size 0x0"},
+      {"run hall --size 12by3 --out OUT", "expected WIDTHxHEIGHT"},
+      {"run hall --set radius=-1 --out OUT", "'radius' = -1 is out of range"},
+      {"run hall --set nosuch=1 --out OUT", "unknown setting 'nosuch'"},
+      {"run hall --set radius --out OUT", "expected NAME=VALUE"},
+      {"run nowhere --out OUT", "scene 'nowhere' is not a built-in scene"},
+      {"run hall --backend metal --out OUT", "backend 'metal' is not available"},
+      {"run hall --frames 0 --out OUT", "frames 0"},
+      {"run hall --depth sideways --out OUT", "--depth 'sideways'"},
+      {"run hall --reference-every 0 --out OUT", "reference every 0 frames"},
+      {"run hall --truth-rays 12 --out OUT", "truth rays 12: must be a multiple of 8 in [256, 65536]"},
+      {"run hall --truth-rays 260 --out OUT", "truth rays 260: must be a multiple of 8"},
+      {"run hall --truth-every -1 --out OUT", "truth every -1 frames"},
+      {"compare --presets seed,nosuch --out OUT", "preset 'nosuch' is not known"},
+      {"compare --presets seed,seed --frames 1 --out OUT", "configuration 'seed' is given twice"},
+      {"compare --presets sao --set tapCount=99 --out OUT", "'tapCount' = 99 is out of range"},
+      {"compare --backend vulkan --presets seed-blur-history --out OUT",
        "configuration 'seed-blur-history': blurHistory=true is not supported by the Vulkan backend"},
-      {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out /tmp/x", "device 99 does not exist"},
+      {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out OUT", "device 99 does not exist"},
   };
-  expectOneClearError(cases);
+  expectOneClearError(cases, "cli_bad_args");
 }
 
 // tsao view --headless: the shot's frames through the raster G-buffer and tsao, with an A/B
@@ -244,17 +253,17 @@ TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
 
 TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
   const ErrorCase cases[] = {
-      {"view --headless --size 0x0 --out /tmp/x", "size 0x0"},
-      {"view --headless --view sideways --out /tmp/x", "--view 'sideways'"},
-      {"view --headless --depth-format d99 --out /tmp/x", "--depth-format 'd99'"},
-      {"view --headless --split 1.5 --out /tmp/x", "--split 1.5"},
-      {"view --headless --set-b radius=2 --out /tmp/x", "--set-b needs --compare"},
-      {"view --headless --compare nosuch --out /tmp/x", "preset 'nosuch' is not known"},
-      {"view --headless --set radius=-1 --out /tmp/x", "'radius' = -1 is out of range"},
-      {"view --headless nowhere --out /tmp/x", "scene 'nowhere' is not a built-in scene"},
-      {"view --headless --frames -2 --out /tmp/x", "--frames -2"},
+      {"view --headless --size 0x0 --out OUT", "size 0x0"},
+      {"view --headless --view sideways --out OUT", "--view 'sideways'"},
+      {"view --headless --depth-format d99 --out OUT", "--depth-format 'd99'"},
+      {"view --headless --split 1.5 --out OUT", "--split 1.5"},
+      {"view --headless --set-b radius=2 --out OUT", "--set-b needs --compare"},
+      {"view --headless --compare nosuch --out OUT", "preset 'nosuch' is not known"},
+      {"view --headless --set radius=-1 --out OUT", "'radius' = -1 is out of range"},
+      {"view --headless nowhere --out OUT", "scene 'nowhere' is not a built-in scene"},
+      {"view --headless --frames -2 --out OUT", "--frames -2"},
   };
-  expectOneClearError(cases);
+  expectOneClearError(cases, "cli_view_bad");
 }
 
 TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
@@ -600,20 +609,21 @@ TEST(Cli, BadInputsGiveOneClearErrorAndNonZeroExit) {
   std::ofstream(dir / "bad_shot.json") << R"({"frames": 4, "fov": 60})";
   const std::string cap = (dir / "cap").string();
   const std::pair<std::string, const char*> cases[] = {
-      {"run --scene /nonexistent/scene.glb --out /tmp/x", "/nonexistent/scene.glb: no such file"},
-      {"run --capture /nonexistent/cap --out /tmp/x", "/nonexistent/cap: no such folder"},
-      {"run --capture " + cap + " --shot x.json --out /tmp/x", "cannot be combined with a scene or --shot"},
-      {"run --capture " + cap + " --depth reversed --out /tmp/x", "--depth applies to scenes"},
-      {"run --capture " + cap + " --size 64x36 --out /tmp/x", "is 32x18; the run asks for 64x36"},
-      {"run --capture " + cap + " --frames 9 --out /tmp/x", "has 2 frames; the run asks for 9"},
+      {"run --scene /nonexistent/scene.glb --out OUT", "/nonexistent/scene.glb: no such file"},
+      {"run --capture /nonexistent/cap --out OUT", "/nonexistent/cap: no such folder"},
+      {"run --capture " + cap + " --shot x.json --out OUT", "cannot be combined with a scene or --shot"},
+      {"run --capture " + cap + " --depth reversed --out OUT", "--depth applies to scenes"},
+      {"run --capture " + cap + " --size 64x36 --out OUT", "is 32x18; the run asks for 64x36"},
+      {"run --capture " + cap + " --frames 9 --out OUT", "has 2 frames; the run asks for 9"},
       {"run --capture " + cap + " --normals --frames 1 --out " + (dir / "n").string(), "(opened)"},
-      {"run hall --shot " + (dir / "bad_shot.json").string() + " --out /tmp/x", "bad_shot.json: fov: unknown key"},
-      {"run hall --shot /nonexistent/shot.json --out /tmp/x", "/nonexistent/shot.json: no such file"},
-      {"capture --capture " + cap + " --out /tmp/x", "The following argument was not expected: --capture"},
-      {"capture hall --size 8x8 --out /tmp/x", "size 8x8"},
+      {"run hall --shot " + (dir / "bad_shot.json").string() + " --out OUT", "bad_shot.json: fov: unknown key"},
+      {"run hall --shot /nonexistent/shot.json --out OUT", "/nonexistent/shot.json: no such file"},
+      {"capture --capture " + cap + " --out OUT", "The following argument was not expected: --capture"},
+      {"capture hall --size 8x8 --out OUT", "size 8x8"},
   };
+  int index = 0;
   for (const auto& [args, expect] : cases) {
-    const CliRun r = runTsao(args);
+    const CliRun r = runTsao(withOwnOut(args, "cli_bad_inputs_" + std::to_string(index++)));
     if (std::string(expect) == "(opened)") {
       EXPECT_EQ(r.code, 0) << args << "\n" << r.output;  // a capture with normals takes --normals
       continue;

@@ -1,7 +1,6 @@
 // Properties of the whole CPU pipeline on small frames (160x90).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <functional>
 
 #include "test_util.h"
@@ -51,8 +50,11 @@ TEST(Pipeline, StaticErrorFallsAndHalvesTheRawErrorBy16Frames) {
   for (double r : raw) {
     meanRaw += r / static_cast<double>(raw.size());
   }
-  EXPECT_LT(out[4], out[0]);
-  EXPECT_LT(out[16], out[4]);
+  // Effect sizes, measured on the corner at commit time: 0.0281 at frame 0, 0.0236 at frame 4
+  // (16% lower), 0.0236 at frame 16. The claim is a fall of at least 10% by frame 4 that holds
+  // (within 2%) through frame 16, and half the raw error.
+  EXPECT_LT(out[4], 0.9 * out[0]) << "frame 0 " << out[0] << " frame 4 " << out[4];
+  EXPECT_LT(out[16], 1.02 * out[4]) << "frame 4 " << out[4] << " frame 16 " << out[16];
   EXPECT_LE(out[16], 0.5 * meanRaw) << "output " << out[16] << " raw " << meanRaw;
 }
 
@@ -98,16 +100,19 @@ TEST(Pipeline, DisocclusionIsNotFilledWithStaleHistory) {
   Image before;
   Image after;
   Image afterSimilarity;
-  runScene(harness::disocclusionScene(), settings, 11, [&](const FrameView& v) {
-    if (v.frame == 9) {
-      covered = v.gb.moving;
-      before = v.result.ao;
-    }
-    if (v.frame == 10) {
-      after = v.result.ao;
-      afterSimilarity = v.result.similarity;
-    }
-  }, false);
+  runScene(
+      harness::disocclusionScene(), settings, 11,
+      [&](const FrameView& v) {
+        if (v.frame == 9) {
+          covered = v.gb.moving;
+          before = v.result.ao;
+        }
+        if (v.frame == 10) {
+          after = v.result.ao;
+          afterSimilarity = v.result.similarity;
+        }
+      },
+      false);
   // What the frame looks like with no history at all.
   harness::GBufferSource source(harness::disocclusionScene(), harness::DepthConvention::Standard);
   harness::GBuffer gb;
@@ -145,7 +150,6 @@ TEST(Pipeline, DisocclusionIsNotFilledWithStaleHistory) {
   ASSERT_GT(count, 50) << "the crate must cover a region of the frame";
   // Tolerance: the disoccluded output may move at most 10% of the way toward the stale value,
   // and the history weight there stays under 0.05 (0.9 for a still pixel).
-  std::printf("disocc sim %.4f out %.4f stale %.4f\n", similarity / count, outDistance / count, staleDistance / count);
   EXPECT_LT(similarity / count, 0.05);
   EXPECT_LT(outDistance, 0.1 * staleDistance) << "stale " << staleDistance / count << " out " << outDistance / count;
 }
@@ -174,22 +178,26 @@ TEST(Pipeline, DangerousSamplesTermLowersErrorWhereTheObjectPassed) {
   off.samplesTerm = false;
   const double withTerm = trailError(on);
   const double without = trailError(off);
-  std::printf("trail with %.4f without %.4f\n", withTerm, without);
-  EXPECT_LT(withTerm, without) << "with " << withTerm << " without " << without;
+  // Measured at commit time: 0.057 with the term against 0.092 without (38% lower); the claim
+  // is at least 25% lower, which noise between the two runs of the same frames cannot give.
+  EXPECT_LT(withTerm, 0.75 * without) << "with " << withTerm << " without " << without;
 }
 
 TEST(Pipeline, TapsPerPixelIsCountedNotCopied) {
   Settings s;
   s.tapCount = 9;
   s.spiralTurns = 7;
-  runScene(test::cornerScene(), s, 1, [&](const FrameView& v) {
-    std::size_t geometry = 0;
-    for (float d : v.gb.depth) {
-      geometry += d != 1.0f ? 1 : 0;
-    }
-    // Background pixels take no taps.
-    EXPECT_NEAR(v.result.tapsPerPixel, 9.0 * static_cast<double>(geometry) / (kW * kH), 1e-9);
-  }, false);
+  runScene(
+      test::cornerScene(), s, 1,
+      [&](const FrameView& v) {
+        std::size_t geometry = 0;
+        for (float d : v.gb.depth) {
+          geometry += d != 1.0f ? 1 : 0;
+        }
+        // Background pixels take no taps.
+        EXPECT_NEAR(v.result.tapsPerPixel, 9.0 * static_cast<double>(geometry) / (kW * kH), 1e-9);
+      },
+      false);
 }
 
 }  // namespace

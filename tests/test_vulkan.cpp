@@ -66,6 +66,15 @@ class Vulkan : public ::testing::Test {
       check(f, gpu, cpu.result());
     }
   }
+  // A context's create info on the test device (what an engine fills from its own objects).
+  vk::ContextCreateInfo contextInfo() const {
+    vk::ContextCreateInfo info;
+    info.instance = device->instance();
+    info.physicalDevice = device->physicalDevice();
+    info.device = device->device();
+    info.queueFamilyIndex = device->queueFamily();
+    return info;
+  }
   std::unique_ptr<harness::VulkanDevice> device;
   std::unique_ptr<harness::VulkanEffect> effect;
 };
@@ -135,8 +144,10 @@ TEST_F(Vulkan, MatchesTheCpuBackendPassByPassOverFramesWithMovingObjects) {
     EXPECT_LT(diff(gpu.mipLevel, c.mipLevel).max, 1e-3) << "the taps read the same mip levels";
     Diff out = diff(gpu.ao, c.ao);
     EXPECT_LT(out.max, 5e-3);
-    for (auto [g, cc] : {std::pair{&gpu.depthSimilarity, &c.depthSimilarity}, {&gpu.velocitySimilarity, &c.velocitySimilarity},
-                         {&gpu.samplesSimilarity, &c.samplesSimilarity}, {&gpu.similarity, &c.similarity}}) {
+    for (auto [g, cc] : {std::pair{&gpu.depthSimilarity, &c.depthSimilarity},
+                         {&gpu.velocitySimilarity, &c.velocitySimilarity},
+                         {&gpu.samplesSimilarity, &c.samplesSimilarity},
+                         {&gpu.similarity, &c.similarity}}) {
       Diff t = diff(*g, *cc);
       EXPECT_LT(t.max, 5e-3);
     }
@@ -234,8 +245,8 @@ TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
 // raw AO and output agree as with the default over 17 frames (past the blue noise's 16).
 TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  for (SampleSequence seq : {SampleSequence::Ign, SampleSequence::R2Blue, SampleSequence::Stbn,
-                             SampleSequence::HilbertR2}) {
+  for (SampleSequence seq :
+       {SampleSequence::Ign, SampleSequence::R2Blue, SampleSequence::Stbn, SampleSequence::HilbertR2}) {
     Settings s;
     s.sampleSequence = seq;
     renderBoth(source, s, 17, [seq](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
@@ -252,7 +263,8 @@ TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
 // angles differ.
 TEST_F(Vulkan, ParityHoldsForGtao) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  for (auto [slices, linear, power] : {std::tuple{1, true, 1.5f}, std::tuple{3, false, 1.0f}, std::tuple{1, false, 2.0f}}) {
+  for (auto [slices, linear, power] :
+       {std::tuple{1, true, 1.5f}, std::tuple{3, false, 1.0f}, std::tuple{1, false, 2.0f}}) {
     Settings s;
     s.estimator = Estimator::Gtao;
     s.gtaoSlices = slices;
@@ -271,15 +283,18 @@ TEST_F(Vulkan, ParityHoldsForGtao) {
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  for (auto [radius, stride, fused] : {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true},
-                                       std::tuple{4, 2, false}}) {
+  for (auto [radius, stride, fused] :
+       {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true}, std::tuple{4, 2, false}}) {
     Settings s;
     s.blurRadius = radius;
     s.blurStride = stride;
     const std::string what = fmt::format("radius {} stride {} fused {}", radius, stride, fused);
-    renderBoth(source, s, 3, [&what](int, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
-      EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << what;
-    }, fused);
+    renderBoth(
+        source, s, 3,
+        [&what](int, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+          EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << what;
+        },
+        fused);
   }
 }
 
@@ -425,11 +440,7 @@ TEST_F(Vulkan, ResizeStartsWithoutHistory) {
 
 TEST_F(Vulkan, NamesItsObjectsWhenDebugUtilsIsEnabled) {
   // The validation instance enables VK_EXT_debug_utils; naming must work and stay silent.
-  vk::ContextCreateInfo info;
-  info.instance = device->instance();
-  info.physicalDevice = device->physicalDevice();
-  info.device = device->device();
-  info.queueFamilyIndex = device->queueFamily();
+  vk::ContextCreateInfo info = contextInfo();
   info.debugUtils = true;
   info.getInstanceProcAddr = vkGetInstanceProcAddr;
   info.getDeviceProcAddr = vkGetDeviceProcAddr;
@@ -440,17 +451,11 @@ TEST_F(Vulkan, NamesItsObjectsWhenDebugUtilsIsEnabled) {
   vk::destroyContext(ctx);
 }
 
-// Misuse: each call fails with a readable message and records nothing (the validation layer,
-// watching the submitted command buffer, stays silent).
 // What a context holds grows with the frame's pixels: at least the bytes its per-pixel images
 // need (two CSZ atlases of 1.5x R32F, two RGBA16F histories, the RGBA16F raw AO, the R16F blur
 // intermediate: 12 + 16 + 8 + 2 = 38 bytes a pixel), and about 4x for 4x the pixels.
 TEST_F(Vulkan, ReportsTheDeviceMemoryItHolds) {
-  vk::ContextCreateInfo info;
-  info.instance = device->instance();
-  info.physicalDevice = device->physicalDevice();
-  info.device = device->device();
-  info.queueFamilyIndex = device->queueFamily();
+  vk::ContextCreateInfo info = contextInfo();
   vk::Context* ctx = nullptr;
   ASSERT_TRUE(vk::createContext(info, &ctx).ok());
   const std::uint64_t empty = ctx->deviceMemoryBytes();
@@ -463,23 +468,26 @@ TEST_F(Vulkan, ReportsTheDeviceMemoryItHolds) {
   EXPECT_NEAR(static_cast<double>(large) / static_cast<double>(small), 4.0, 0.2);
 }
 
+// Misuse: each call fails with a readable message and records nothing (the validation layer,
+// watching the submitted command buffer, stays silent).
 TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
-  vk::ContextCreateInfo info;
-  info.instance = device->instance();
-  info.physicalDevice = device->physicalDevice();
-  info.device = device->device();
-  info.queueFamilyIndex = device->queueFamily();
+  vk::ContextCreateInfo info = contextInfo();
   vk::Context* ctx = nullptr;
   ASSERT_TRUE(vk::createContext(info, &ctx).ok());
   harness::DeviceImage depth, motion, out, small;
-  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
-                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, depth).ok());
-  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R16G16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
-                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, motion).ok());
-  ASSERT_TRUE(device->createImage(64, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                                  out).ok());
-  ASSERT_TRUE(device->createImage(32, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                                  small).ok());
+  ASSERT_TRUE(device
+                  ->createImage(64, 32, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
+                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, depth)
+                  .ok());
+  ASSERT_TRUE(device
+                  ->createImage(64, 32, VK_FORMAT_R16G16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
+                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, motion)
+                  .ok());
+  ASSERT_TRUE(
+      device->createImage(64, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, out).ok());
+  ASSERT_TRUE(
+      device->createImage(32, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, small)
+          .ok());
   auto refOf = [](const harness::DeviceImage& d) { return vk::ImageRef{d.view, d.format, d.width, d.height}; };
   vk::FrameImages good;
   good.depth = refOf(depth);

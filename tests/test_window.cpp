@@ -7,6 +7,7 @@
 
 #include <stb/stb_image.h>
 
+#include "test_dirs.h"
 #include "viewer/window.h"
 
 namespace {
@@ -23,11 +24,7 @@ viewer::ViewOptions options(const std::filesystem::path& out) {
   return o;
 }
 
-std::filesystem::path freshDir(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / ("tsao_window_test_" + name);
-  std::filesystem::remove_all(p);
-  return p;
-}
+using tsao::test::freshDir;
 
 struct Picture {
   int w = 0;

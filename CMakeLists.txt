@@ -223,7 +223,8 @@ if(TSAO_BUILD_HARNESS)
     add_custom_target(tsao_viewer_spirv DEPENDS ${TSAO_VIEWER_INCS})
     add_library(tsao_viewer STATIC src/viewer/raster_pipelines.cpp src/viewer/renderer.cpp src/viewer/viewer.cpp)
     add_dependencies(tsao_viewer tsao_viewer_spirv)
-    target_include_directories(tsao_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${TSAO_SPIRV_DIR})
+    target_include_directories(tsao_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${TSAO_SPIRV_DIR}
+                                                  ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
     target_link_libraries(tsao_viewer PUBLIC tsao_harness PRIVATE fmt::fmt)
     target_compile_options(tsao_viewer PRIVATE ${TSAO_WARNINGS})
     # The window: GLFW, and Dear ImGui's core library with its GLFW and Vulkan backends, which

@@ -42,7 +42,7 @@ if(TSAO_GXX AND TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 
 if(TSAO_VULKAN)
-  add_executable(tsao_vulkan_tests test_vulkan.cpp)
+  add_executable(tsao_vulkan_tests test_vulkan.cpp test_spirv.cpp)
   target_include_directories(tsao_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_vulkan_tests PRIVATE tsao_harness GTest::gtest_main)
   target_compile_options(tsao_vulkan_tests PRIVATE ${TSAO_WARNINGS})
@@ -56,6 +56,7 @@ if(TSAO_VULKAN)
 
   add_executable(tsao_viewer_tests test_viewer.cpp)
   target_link_libraries(tsao_viewer_tests PRIVATE tsao_viewer GTest::gtest_main)
+  target_include_directories(tsao_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
   target_compile_options(tsao_viewer_tests PRIVATE ${TSAO_WARNINGS})
   gtest_discover_tests(tsao_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS vulkan ${TSAO_VULKAN_TEST_ENV})
 

@@ -13,6 +13,9 @@
 
 #include "harness/scene/gbuffer.h"
 #include "harness/vulkan/vulkan_effect.h"
+#include "shared/dispatch.h"
+#include "spirv_reflect.h"
+#include "viewer/raster_pipelines.h"
 #include "viewer/viewer.h"
 
 namespace {
@@ -286,6 +289,44 @@ TEST_F(Viewer, EveryViewRendersAndBadSettingsAreRefused) {
   EXPECT_TRUE(state.set("intensity", "0.5").ok());
   EXPECT_EQ(state.a.intensity, 0.5f);
   EXPECT_FALSE(state.set("intensity", "0.5", true).ok());  // no configuration B
+}
+
+// The viewer's side of the GPU boundary, reflected from its embedded SPIR-V: the push-constant
+// blocks have DrawPush's and CompositePush's member offsets and sizes, the object buffer's
+// struct has ObjectData's, and the composite runs the workgroup the renderer dispatches for.
+TEST(ViewerShaders, MatchTheStructsAndTheDispatchOfTheCpp) {
+  auto reflectViewer = [](viewer::ViewerShader s) {
+    const std::span<const std::uint32_t> words = viewer::viewerSpirv(s);
+    return test::reflect(words.data(), words.size_bytes());
+  };
+  const std::vector<std::uint32_t> draw = {offsetof(viewer::DrawPush, object), offsetof(viewer::DrawPush, width),
+                                           offsetof(viewer::DrawPush, height)};
+  for (viewer::ViewerShader s : {viewer::ViewerShader::GbufferVert, viewer::ViewerShader::GbufferFrag}) {
+    const test::Reflection r = reflectViewer(s);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.pushOffsets, draw);
+    EXPECT_EQ(r.pushBytes, sizeof(viewer::DrawPush));
+  }
+  const test::Reflection vert = reflectViewer(viewer::ViewerShader::GbufferVert);
+  const std::vector<std::uint32_t> object = {
+      offsetof(viewer::ObjectData, clip), offsetof(viewer::ObjectData, prevClip), offsetof(viewer::ObjectData, view),
+      offsetof(viewer::ObjectData, normalToView), offsetof(viewer::ObjectData, flags)};
+  EXPECT_NE(std::find(vert.structOffsets.begin(), vert.structOffsets.end(), object), vert.structOffsets.end())
+      << "no struct in gbuffer.vert has ObjectData's member offsets";
+  EXPECT_NE(std::find(vert.arrayStrides.begin(), vert.arrayStrides.end(), sizeof(viewer::ObjectData)),
+            vert.arrayStrides.end())
+      << "the objects buffer's stride is not sizeof(ObjectData)";
+
+  const test::Reflection comp = reflectViewer(viewer::ViewerShader::Composite);
+  ASSERT_TRUE(comp.error.empty()) << comp.error;
+  const std::vector<std::uint32_t> composite = {
+      offsetof(viewer::CompositePush, view), offsetof(viewer::CompositePush, split),
+      offsetof(viewer::CompositePush, farDepth), offsetof(viewer::CompositePush, mipLevels),
+      offsetof(viewer::CompositePush, debugShift)};
+  EXPECT_EQ(comp.pushOffsets, composite);
+  EXPECT_EQ(comp.pushBytes, sizeof(viewer::CompositePush));
+  const auto g = static_cast<std::uint32_t>(shader::TSAO_GROUP_SIZE);
+  EXPECT_EQ(comp.localSize, (std::array<std::uint32_t, 3>{g, g, 1u}));
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // tsao view's last pass: the picture on screen from the G-buffer and tsao's output; one of the
 // views (shaded, AO, a debug image) and, with a split, configuration B right of the line.
 #extension GL_EXT_samplerless_texture_functions : require
-layout(local_size_x = 8, local_size_y = 8) in;
+#extension GL_GOOGLE_include_directive : require
+#include "shared/dispatch.h"
+layout(local_size_x = TSAO_GROUP_SIZE, local_size_y = TSAO_GROUP_SIZE) in;
 
 layout(set = 0, binding = 0, rgba8) uniform writeonly image2D picture;
 layout(set = 0, binding = 1, r16f) uniform readonly image2D aoA;

@@ -1,6 +1,7 @@
 #version 450
-// Pass 5, fused: both blur axes in one dispatch. Each 8x8 group loads its tile and an apron of
-// radius * stride (<= TSAO_APRON_MAX) texels into shared memory (AO 2-4 B + CSZ 4 B each),
+// Pass 5, fused: both blur axes in one dispatch. Each workgroup (TSAO_GROUP_SIZE square,
+// shared/dispatch.h) loads its tile and an apron of radius * stride (<= TSAO_APRON_MAX) texels
+// into shared memory (AO 2-4 B + CSZ 4 B each),
 // runs the shared x pass over the tile's rows, then the y pass, and writes the output
 // (clamped, TSAO_OUT_FORMAT). Same arithmetic as two separate passes: edge clamping maps onto
 // tile cells that hold the clamped texels.
@@ -12,11 +13,9 @@ layout(set = 0, binding = 2, r32f) uniform readonly image2D cszTex;             
 layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
 layout(push_constant) uniform Push { int radius; } pc;
 
-const int TSAO_APRON_MAX = 8;
-const int TSAO_TILE_MAX = 8 + 2 * TSAO_APRON_MAX;
 shared float sAo[TSAO_TILE_MAX][TSAO_TILE_MAX];
 shared float sZ[TSAO_TILE_MAX][TSAO_TILE_MAX];
-shared float sX[TSAO_TILE_MAX][8];
+shared float sX[TSAO_TILE_MAX][TSAO_GROUP_SIZE];
 
 int gStage;      // 0: x pass reads sAo; 1: y pass reads sX
 ivec2 gOrigin;   // image position of tile cell (0, 0)
@@ -37,11 +36,11 @@ float tsao_loadBlurFrames(ivec2 p) { return TSAO_BLUR_BY_HISTORY ? imageLoad(src
 
 void main() {
   gApron = pc.radius * int(k.blurParams.z);
-  gOrigin = ivec2(gl_WorkGroupID.xy) * 8 - ivec2(gApron);
-  int size = 8 + 2 * gApron;
+  gOrigin = ivec2(gl_WorkGroupID.xy) * TSAO_GROUP_SIZE - ivec2(gApron);
+  int size = TSAO_GROUP_SIZE + 2 * gApron;
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
   int lid = int(gl_LocalInvocationIndex);
-  for (int i = lid; i < size * size; i += 64) {
+  for (int i = lid; i < size * size; i += TSAO_GROUP_INVOCATIONS) {
     ivec2 t = ivec2(i % size, i / size);
     ivec2 g = clamp(gOrigin + t, ivec2(0), last);
     sAo[t.y][t.x] = imageLoad(srcTex, g).x;
@@ -49,8 +48,8 @@ void main() {
   }
   barrier();
   gStage = 0;
-  for (int i = lid; i < size * 8; i += 64) {
-    ivec2 t = ivec2(i % 8 + gApron, i / 8);
+  for (int i = lid; i < size * TSAO_GROUP_SIZE; i += TSAO_GROUP_INVOCATIONS) {
+    ivec2 t = ivec2(i % TSAO_GROUP_SIZE + gApron, i / TSAO_GROUP_SIZE);
     sX[t.y][t.x - gApron] = tsao_blurAtPixel(clamp(gOrigin + t, ivec2(0), last), ivec2(1, 0), pc.radius, k);
   }
   barrier();

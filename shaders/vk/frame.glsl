@@ -15,11 +15,12 @@ layout(constant_id = 5) const int TSAO_FOLDED_GTAO_SLICES = 0;
 layout(constant_id = 6) const int TSAO_FOLDED_GTAO_STEPS = 0;
 layout(constant_id = 7) const int TSAO_FOLDED_CLAMP_RADIUS = 0;
 #include "shared/constants.h"
+#include "shared/dispatch.h"
 layout(std430, set = 0, binding = 0) readonly buffer Frame {
   TsaoConstants k;
   uint tsao_noiseTable[];  // the blue-noise table (shared/noise.h), four bytes a word
 };
 uint tsao_blueNoiseByte(int index) { return (tsao_noiseTable[index >> 2] >> (8u * uint(index & 3))) & 255u; }
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = TSAO_GROUP_SIZE, local_size_y = TSAO_GROUP_SIZE) in;
 
 bool tsao_outside(ivec2 p) { return p.x >= k.size.x || p.y >= k.size.y; }

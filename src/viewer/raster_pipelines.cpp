@@ -254,4 +254,16 @@ void RasterPipelines::destroy(VkDevice device) {
   *this = {};
 }
 
+std::span<const std::uint32_t> viewerSpirv(ViewerShader s) {
+  switch (s) {
+    case ViewerShader::GbufferVert:
+      return kGbufferVert;
+    case ViewerShader::GbufferFrag:
+      return kGbufferFrag;
+    case ViewerShader::Composite:
+      return kComposite;
+  }
+  return {};
+}
+
 }  // namespace tsao::viewer

@@ -7,6 +7,10 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <span>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
 
 #include "tsao/tsao.h"
 
@@ -17,6 +21,17 @@ constexpr VkFormat kMotionFormat = VK_FORMAT_R16G16_SFLOAT;
 constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kMaskFormat = VK_FORMAT_R8_UINT;
 
+// One object's constants, as gbuffer.vert reads them (std430; checked against the shader's
+// SPIR-V by ViewerShaders.MatchTheStructsAndTheDispatchOfTheCpp).
+struct ObjectData {
+  glm::mat4 clip;
+  glm::mat4 prevClip;
+  glm::mat4 view;
+  glm::mat4 normalToView;
+  glm::vec4 flags;
+};
+
+// The push constants of gbuffer.vert/.frag and composite.comp (the same check).
 struct DrawPush {
   std::uint32_t object;
   float width;
@@ -30,6 +45,10 @@ struct CompositePush {
   float mipLevels;
   std::int32_t debugShift;  // A's debug images are at 1 / 2^this of the frame's size (half resolution: 1)
 };
+
+// The viewer's SPIR-V, embedded at build time, for the boundary test.
+enum class ViewerShader { GbufferVert, GbufferFrag, Composite };
+std::span<const std::uint32_t> viewerSpirv(ViewerShader s);
 
 struct RasterPipelines {
   VkRenderPass renderPass = VK_NULL_HANDLE;

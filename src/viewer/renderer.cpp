@@ -1,5 +1,6 @@
 #include "viewer/renderer.h"
 
+#include "shared/dispatch.h"
 #include "viewer/raster_pipelines.h"
 
 #include <algorithm>
@@ -16,15 +17,6 @@ constexpr VkFormat kAoFormat = VK_FORMAT_R16_SFLOAT;
 constexpr VkFormat kTermsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kPictureFormat = VK_FORMAT_R8G8B8A8_UNORM;
 constexpr std::uint32_t kStamps = 5;  // frame start, after the G-buffer, after A, after B, end
-
-// One object's constants, as gbuffer.vert reads them (std430).
-struct ObjectData {
-  glm::mat4 clip;
-  glm::mat4 prevClip;
-  glm::mat4 view;
-  glm::mat4 normalToView;
-  glm::vec4 flags;
-};
 
 // One mesh flattened for drawing: three vertices a triangle, each with the triangle's normal.
 std::vector<float> flatVertices(const harness::Mesh& mesh) {
@@ -421,7 +413,8 @@ struct Renderer::Impl {
                              rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
                              static_cast<float>(rq.a.mipLevels), resolutionA == Resolution::Half ? 1 : 0};
     vkCmdPushConstants(cmd, raster.compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-    vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
+    constexpr auto g = static_cast<std::uint32_t>(shader::TSAO_GROUP_SIZE);  // composite.comp's workgroup
+    vkCmdDispatch(cmd, (width + g - 1) / g, (height + g - 1) / g, 1);
     // The picture goes to a transfer next (the swapchain blit, or a copy to the host).
     ib.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
     ib.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/frame_constants.h"
+#include "shared/dispatch.h"
 #include "shared/noise.h"
 #include "shared/resolution.h"
 #include "tsao/vulkan.h"
@@ -28,8 +29,8 @@ static_assert(sizeof(TsaoConstants) % 4 == 0 && kNoiseBytes <= 65536, "vkCmdUpda
 // downsample's and the upsample's stamps follow the ones before them at once).
 enum Stamp : std::uint32_t { kStart, kDownsampled, kCsz, kMips, kAo, kTemporal, kBlurred, kUpsampled };
 constexpr std::uint32_t kTimestampsPerFrame = 8;
-constexpr std::uint32_t kGroup = 8;         // local_size of every pass (shaders/vk/frame.glsl)
-constexpr std::int32_t kMaxFusedApron = 8;  // TSAO_APRON_MAX in shaders/vk/blur2d.comp
+constexpr auto kGroup = static_cast<std::uint32_t>(shader::TSAO_GROUP_SIZE);  // shaders/shared/dispatch.h
+constexpr std::int32_t kMaxFusedApron = shader::TSAO_APRON_MAX;
 
 struct Image {
   VkImage image = VK_NULL_HANDLE;

@@ -10,12 +10,6 @@ std::string vkError(VkResult r, std::string_view what) {
 
 namespace {
 
-// Binding 0 of every pass holds the per-frame constants, as a read-only storage buffer rather
-// than a uniform buffer: lavapipe (Mesa 22.3) inlines uniform-buffer values into the shader and
-// compiles a new variant at every dispatch, keeping each until the pipeline is destroyed (0.45
-// MiB a frame, without bound; measured in docs/VULKAN.md).
-enum Binding : int { Constants, Sampled, Storage, StorageBuffer };
-
 bool isBlur(Shader s) { return s >= Shader::BlurX && s <= Shader::Blur2dR32F; }
 
 // The passes built again for each prepared set of settings, their code folded (prepare()):
@@ -25,22 +19,12 @@ constexpr std::array<const char*, 3> kFoldedLabels = {"tsao.ao", "tsao.ao_tempor
 
 }  // namespace
 
-Status PipelineSet::create(const DeviceFns& fn, VkDevice device, const VkAllocationCallbacks* allocator,
-                           NameObject name) {
-  fn_ = &fn;
-  device_ = device;
-  allocator_ = allocator;
-  name_ = std::move(name);
-  struct Spec {
-    Shader shader;
-    std::vector<int> bindings;
-    std::uint32_t push;
-    const char* label;
-  };
-  // The blur passes come twice: with the specialization constant TSAO_BLUR_BY_HISTORY off
-  // (the blur at full strength: no history read, no per-tap factor; what the article's
-  // default runs) and on (blurHistoryScale > 0). Both are built here: record never compiles.
-  const Spec specs[] = {
+const std::vector<PassLayout>& passLayouts() {
+  constexpr VkDescriptorType Constants = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  constexpr VkDescriptorType Sampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  constexpr VkDescriptorType Storage = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  constexpr VkDescriptorType StorageBuffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  static const std::vector<PassLayout> layouts = {
       {Shader::Csz, {Constants, Sampled, Sampled, Sampled, Storage}, 0, "tsao.csz"},
       {Shader::Mip, {Constants, Storage}, 4, "tsao.mip"},
       {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer}, 8, "tsao.ao"},
@@ -68,12 +52,24 @@ Status PipelineSet::create(const DeviceFns& fn, VkDevice device, const VkAllocat
       {Shader::UpsampleR16F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r16f"},
       {Shader::UpsampleR32F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r32f"},
   };
-  for (const Spec& s : specs) {
-    if (Status st = makeGeneric(s.shader, s.bindings, s.push, s.label, false); !st) {
+  return layouts;
+}
+
+Status PipelineSet::create(const DeviceFns& fn, VkDevice device, const VkAllocationCallbacks* allocator,
+                           NameObject name) {
+  fn_ = &fn;
+  device_ = device;
+  allocator_ = allocator;
+  name_ = std::move(name);
+  // The blur passes come twice: with the specialization constant TSAO_BLUR_BY_HISTORY off
+  // (the blur at full strength: no history read, no per-tap factor; what the article's
+  // default runs) and on (blurHistoryScale > 0). Both are built here: record never compiles.
+  for (const PassLayout& s : passLayouts()) {
+    if (Status st = makeGeneric(s.shader, s.bindings, s.pushBytes, s.label, false); !st) {
       return st;
     }
     if (isBlur(s.shader)) {
-      if (Status st = makeGeneric(s.shader, s.bindings, s.push, std::string(s.label) + ".by_history", true); !st) {
+      if (Status st = makeGeneric(s.shader, s.bindings, s.pushBytes, std::string(s.label) + ".by_history", true); !st) {
         return st;
       }
     }
@@ -157,16 +153,12 @@ Pipeline PipelineSet::forFrame(Shader shader, int folded) const {
   return p;
 }
 
-Status PipelineSet::makeGeneric(Shader shader, const std::vector<int>& bindings, std::uint32_t pushBytes,
+Status PipelineSet::makeGeneric(Shader shader, const std::vector<VkDescriptorType>& bindings, std::uint32_t pushBytes,
                                 const std::string& label, bool blurByHistory) {
   Pipeline& p = (blurByHistory ? byHistory_ : generic_)[static_cast<std::size_t>(shader)];
   std::vector<VkDescriptorSetLayoutBinding> b;
   for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-    VkDescriptorType t = bindings[i] == Constants ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
-                         : bindings[i] == Sampled ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
-                         : bindings[i] == Storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
-                                                  : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    b.push_back({i, t, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    b.push_back({i, bindings[i], 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
   }
   VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   dl.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;

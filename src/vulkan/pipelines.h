@@ -28,6 +28,21 @@ struct Pipeline {
   VkPipeline pipeline = VK_NULL_HANDLE;
 };
 
+// What each pass's pipeline layout declares: descriptor i of `bindings` is binding i of set 0
+// (pushed: VK_KHR_push_descriptor), and `pushBytes` of push constants from offset 0. Binding 0 of
+// every pass holds the per-frame constants, as a read-only storage buffer rather than a uniform
+// buffer: lavapipe (Mesa 22.3) inlines uniform-buffer values into the shader and compiles a new
+// variant at every dispatch, keeping each until the pipeline is destroyed (0.45 MiB a frame,
+// without bound; measured in docs/VULKAN.md). SpirvReflection.EveryPassMatchesItsTable checks
+// each entry against its shader's SPIR-V.
+struct PassLayout {
+  Shader shader;
+  std::vector<VkDescriptorType> bindings;
+  std::uint32_t pushBytes;
+  const char* label;
+};
+const std::vector<PassLayout>& passLayouts();
+
 // Names an object for VK_EXT_debug_utils (a no-op when naming is off).
 using NameObject = std::function<void(VkObjectType, std::uint64_t, const std::string&)>;
 
@@ -51,8 +66,8 @@ class PipelineSet {
   std::size_t foldedSets() const { return folded_.size(); }
 
  private:
-  Status makeGeneric(Shader shader, const std::vector<int>& bindings, std::uint32_t pushBytes, const std::string& label,
-                     bool blurByHistory);
+  Status makeGeneric(Shader shader, const std::vector<VkDescriptorType>& bindings, std::uint32_t pushBytes,
+                     const std::string& label, bool blurByHistory);
   Status build(Shader shader, VkPipelineLayout layout, const VkSpecializationInfo* spec, const std::string& label,
                VkPipeline& out);
 

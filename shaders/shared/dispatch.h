@@ -1,0 +1,23 @@
+// The numbers of the GPU boundary that both sides use: the shaders' workgroup and the fused
+// blur's shared-memory apron (shaders/vk/), and the Vulkan backend's dispatch and its choice of
+// the fused blur (src/vulkan/context.cpp). Written once here; the binding and push-constant
+// tables live with the pipelines (src/vulkan/pipelines.cpp, passLayouts()), and the test
+// SpirvReflection.EveryPassMatchesItsTable checks both against the built SPIR-V.
+#ifndef TSAO_SHARED_DISPATCH_H
+#define TSAO_SHARED_DISPATCH_H
+
+#include "prelude.h"
+
+TSAO_BEGIN
+
+// Every compute pass runs TSAO_GROUP_SIZE x TSAO_GROUP_SIZE invocations a workgroup.
+TSAO_CONST int TSAO_GROUP_SIZE = 8;
+TSAO_CONST int TSAO_GROUP_INVOCATIONS = TSAO_GROUP_SIZE * TSAO_GROUP_SIZE;
+// The fused blur (blur2d.comp) holds a tile and an apron of radius * stride texels a side in
+// shared memory; a wider blur runs as two passes.
+TSAO_CONST int TSAO_APRON_MAX = 8;
+TSAO_CONST int TSAO_TILE_MAX = TSAO_GROUP_SIZE + 2 * TSAO_APRON_MAX;
+
+TSAO_END
+
+#endif

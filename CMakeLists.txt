@@ -250,7 +250,8 @@ if(TSAO_BUILD_HARNESS)
     endif()
   endif()
 
-  add_executable(tsao_cli apps/tsao/main.cpp apps/tsao/cli_util.cpp apps/tsao/tune_command.cpp)
+  add_executable(tsao_cli apps/tsao/main.cpp apps/tsao/cli_util.cpp apps/tsao/run_command.cpp apps/tsao/capture_command.cpp
+                        apps/tsao/info_command.cpp apps/tsao/tune_command.cpp)
   set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)
   target_link_libraries(tsao_cli PRIVATE tsao_harness CLI11::CLI11 fmt::fmt)
   target_compile_options(tsao_cli PRIVATE ${TSAO_WARNINGS})

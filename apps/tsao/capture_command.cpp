@@ -1,0 +1,51 @@
+#include "capture_command.h"
+
+#include <fmt/format.h>
+
+#include "cli_util.h"
+#include "harness/sources/capture_source.h"
+
+namespace tsao::cli {
+
+CLI::App* addCaptureCommand(CLI::App& app, CommonArgs& a) {
+  CLI::App* captureCmd = app.add_subcommand(
+      "capture",
+      "render a scene or glTF file into an engine-capture folder (EXR depth, motion, normals, mask, and "
+      "camera JSON per frame; docs/INPUTS.md)");
+  captureCmd->add_option("scene", a.scene, "built-in scene name or glTF file (the same as --scene)");
+  a.size = "640x360";
+  a.frames = 32;
+  a.out = "tsao-capture";
+  a.sizeOption = captureCmd->add_option("--size", a.size, "frame size WIDTHxHEIGHT")->capture_default_str();
+  a.framesOption = captureCmd->add_option("--frames", a.frames, "number of frames (default: the shot's, else this)")
+                       ->capture_default_str();
+  a.depthOption = captureCmd->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")
+                      ->capture_default_str();
+  captureCmd->add_option("--out", a.out, "capture folder (created; an earlier capture there is replaced)")
+      ->capture_default_str();
+  captureCmd->add_flag("-q,--quiet", a.quiet, "no progress bar");
+  addSource(captureCmd, a, false);
+  return captureCmd;
+}
+
+int runCaptureCommand(const CommonArgs& a) {
+  std::unique_ptr<harness::FrameSource> source;
+  if (Status st = openSource(a, source); !st) {
+    return fail(st.message());
+  }
+  harness::CaptureWriteOptions o;
+  if (Status st = parseSize(a.size, o.width, o.height); !st) {
+    return fail(st.message());
+  }
+  o.frames = a.framesOption->count() == 0 && source->defaultFrameCount() > 0 ? source->defaultFrameCount() : a.frames;
+  o.out = a.out;
+  o.progress = !a.quiet;
+  if (Status st = harness::writeCapture(*source, o); !st) {
+    return fail(st.message());
+  }
+  fmt::print("capture of {} {}x{}, {} frames: {}\n", source->name(), o.width, o.height, o.frames,
+             (o.out / "capture.json").string());
+  return 0;
+}
+
+}  // namespace tsao::cli

@@ -56,17 +56,23 @@ double memoryFloorMs(int w, int h, int repeats) {
   return best;
 }
 
-void runEffect(benchmark::State& state, tsao::Settings settings) {
-  const int w = static_cast<int>(state.range(0));
-  const int h = static_cast<int>(state.range(1));
-  tsao::harness::Scene scene = tsao::harness::builtinScene();
-  tsao::harness::GBufferSource source(scene, tsao::harness::DepthConvention::Standard);
+// Frame 10 of the built-in scene at the benchmark's size (range 0 x range 1); false (and the
+// benchmark skipped with the reason) where Embree cannot start.
+bool benchFrame(benchmark::State& state, tsao::harness::GBuffer& gb) {
+  tsao::harness::GBufferSource source(tsao::harness::builtinScene(), tsao::harness::DepthConvention::Standard);
   if (!source.status()) {
     state.SkipWithError(source.status().message().c_str());
+    return false;
+  }
+  source.render(10, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb);
+  return true;
+}
+
+void runEffect(benchmark::State& state, tsao::Settings settings) {
+  tsao::harness::GBuffer gb;
+  if (!benchFrame(state, gb)) {
     return;
   }
-  tsao::harness::GBuffer gb;
-  source.render(10, w, h, gb);
   tsao::CpuEffect effect;
   tsao::CpuFrameInputs in = gb.inputs(false);
   in.camera.resetHistory = true;
@@ -99,7 +105,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
   state.counters["taps_per_pixel"] = taps;
   state.counters["mb_held"] = static_cast<double>(effect.memoryBytes()) / 1e6;
   // Measured beside the effect, in the same run: how far above the memory floor it is.
-  const double floorMs = memoryFloorMs(w, h, 20);
+  const double floorMs = memoryFloorMs(gb.width, gb.height, 20);
   state.counters["ms_memory_floor"] = floorMs;
   state.counters["x_memory_floor"] = mean.total / floorMs;
 }
@@ -117,16 +123,10 @@ void BM_FirstFrame(benchmark::State& state) {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
-  const int w = static_cast<int>(state.range(0));
-  const int h = static_cast<int>(state.range(1));
-  tsao::harness::Scene scene = tsao::harness::builtinScene();
-  tsao::harness::GBufferSource source(scene, tsao::harness::DepthConvention::Standard);
-  if (!source.status()) {
-    state.SkipWithError(source.status().message().c_str());
+  tsao::harness::GBuffer gb;
+  if (!benchFrame(state, gb)) {
     return;
   }
-  tsao::harness::GBuffer gb;
-  source.render(10, w, h, gb);
   constexpr int kSteady = 4;
   double first = 0;
   double firstValidate = 0;

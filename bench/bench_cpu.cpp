@@ -218,14 +218,24 @@ void BM_Truth(benchmark::State& state) {
   state.counters["embree_stream_mrays_s"] = embree.stream / 1e6;
 }
 
-BENCHMARK(BM_Article)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Article)
+    ->Args({1920, 1080})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Truth)->Args({480, 270})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
-BENCHMARK(BM_FirstFrame)->Args({1920, 1080})->Args({640, 360})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_FirstFrame)
+    ->Args({1920, 1080})
+    ->Args({640, 360})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
 int main(int argc, char** argv) {
   // Which compiler built this (the row loops' speed depends on it: docs/PERFORMANCE.md).
 #if defined(__clang__)

@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   articleGeneric.fold = false;
   bareGeneric.settings = bare.settings;
   bareGeneric.fold = false;
-  std::vector<Config*> configs = {&article, &plain,  &fused, &bare,  &accumulate,     &accumulateFused,
+  std::vector<Config*> configs = {&article, &plain,  &fused, &bare,        &accumulate,    &accumulateFused,
                                   &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
   // What creation costs with the quality levels' folded pipelines built and without.
   double createMs[2] = {0, 0};
@@ -186,8 +186,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;
     }
-    std::printf("%dx%d\n\n| configuration | taps/px | csz | mips | ao | temporal | blur | resample | total |\n", w,
-                h);
+    std::printf("%dx%d\n\n| configuration | taps/px | csz | mips | ao | temporal | blur | resample | total |\n", w, h);
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (const Config* c : configs) {
       print(c->name, c->row);

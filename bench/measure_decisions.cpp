@@ -9,10 +9,10 @@
 #include <functional>
 #include <string>
 
+#include "harness/metrics/metrics.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
 #include "harness/scene/scene.h"
-#include "harness/metrics/metrics.h"
 #include "tsao/cpu.h"
 
 namespace {
@@ -59,7 +59,11 @@ int main(int argc, char** argv) {
       {"combine=printed", [](Settings& s) { s.combine = SimilarityCombine::Printed; }},
       {"depthRatio=printed", [](Settings& s) { s.depthRatio = DepthRatio::Printed; }},
       {"linearAccumulation=false", [](Settings& s) { s.linearAccumulation = false; }},
-      {"blurRadius=4 blurStride=2 (SAO)", [](Settings& s) { s.blurRadius = 4; s.blurStride = 2; }},
+      {"blurRadius=4 blurStride=2 (SAO)",
+       [](Settings& s) {
+         s.blurRadius = 4;
+         s.blurStride = 2;
+       }},
       {"blur=false", [](Settings& s) { s.blur = false; }},
       {"blurHistory=true", [](Settings& s) { s.blurHistory = true; }},
       {"temporal=false", [](Settings& s) { s.temporal = false; }},

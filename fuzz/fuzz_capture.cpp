@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   --size;
   if (mode == 0) {
     CaptureManifest m;
-    const tsao::Status st = parseCaptureManifest(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz", m);
+    const tsao::Status st =
+        parseCaptureManifest(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz", m);
     if (!st && st.message().empty()) {
       std::abort();
     }

@@ -47,8 +47,11 @@ class GltfBuilder {
   }
 
   int accessor(int view, int componentType, std::size_t count, const char* type, std::size_t offset = 0) {
-    json_["accessors"].push_back(
-        {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}, {"byteOffset", offset}});
+    json_["accessors"].push_back({{"bufferView", view},
+                                  {"componentType", componentType},
+                                  {"count", count},
+                                  {"type", type},
+                                  {"byteOffset", offset}});
     return static_cast<int>(json_["accessors"].size() - 1);
   }
 

@@ -6,13 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <unistd.h>
 
-#include "harness/sources/frame_source.h"
 #include "harness/scene/gbuffer.h"
+#include "harness/sources/frame_source.h"
 #include "sanitizer.h"
 #include "tsao/cpu.h"
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "gltf_builder.h"
-#include "harness/sources/frame_source.h"
 #include "harness/formats/gltf_document.h"
+#include "harness/sources/frame_source.h"
 #include "harness/sources/gltf_scene.h"
 
 namespace {
@@ -53,8 +53,8 @@ TEST(Gltf, EveryTriangleModeAndIndexTypeGivesItsTriangles) {
   b.node({{"mesh", b.mesh(pos, b.indices(std::vector<std::uint8_t>{0, 1, 2, 0, 2, 3}), 4)}});
   b.node({{"mesh", b.mesh(pos, b.indices(std::vector<std::uint16_t>{0, 1, 3, 2}), 5)}});  // strip
   b.node({{"mesh", b.mesh(pos, b.indices(std::vector<std::uint32_t>{0, 1, 2, 3}), 6)}});  // fan
-  b.node({{"mesh", b.mesh(pos, -1, 6)}});                                                   // no indices
-  b.node({{"mesh", b.mesh(pos, -1, 1)}});                                                   // lines: skipped
+  b.node({{"mesh", b.mesh(pos, -1, 6)}});                                                 // no indices
+  b.node({{"mesh", b.mesh(pos, -1, 1)}});                                                 // lines: skipped
   GltfDocument doc;
   ASSERT_TRUE(parse(b, doc)) << parse(b, doc).message();
   ASSERT_EQ(doc.meshes().size(), 5u);
@@ -69,7 +69,8 @@ TEST(Gltf, EveryTriangleModeAndIndexTypeGivesItsTriangles) {
   for (int m : {1, 2}) {
     const auto& mesh = doc.meshes()[static_cast<std::size_t>(m)];
     for (const auto& t : mesh.triangles) {
-      const glm::vec3 n = glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]);
+      const glm::vec3 n =
+          glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]);
       EXPECT_GT(n.z, 0.0f) << "mesh " << m;
     }
   }
@@ -86,9 +87,8 @@ TEST(Gltf, StridedSparseAndQuantizedAccessorsReadTheRightValues) {
   const std::vector<float> sparseValue = {0, 0, 5};
   const int iv = b.view(sparseIndex.data(), 1);
   const int vv = b.view(sparseValue.data(), 12);
-  b.json()["accessors"][pos]["sparse"] = {{"count", 1},
-                                          {"indices", {{"bufferView", iv}, {"componentType", 5121}}},
-                                          {"values", {{"bufferView", vv}}}};
+  b.json()["accessors"][pos]["sparse"] = {
+      {"count", 1}, {"indices", {{"bufferView", iv}, {"componentType", 5121}}}, {"values", {{"bufferView", vv}}}};
   b.node({{"mesh", b.mesh(pos)}});
   // Normalized unsigned shorts (KHR_mesh_quantization): 65535 is 1.0.
   const std::vector<std::uint16_t> q = {0, 0, 0, 65535, 0, 0, 0, 65535, 0, 0};
@@ -143,7 +143,7 @@ TEST(Gltf, AnimationSamplersInterpolateAsTheSpecSays) {
   linear.values = {{0, 0, 0, 0}, {10, 0, 0, 0}, {10, 20, 0, 0}};
   EXPECT_EQ(linear.sample(0.5), glm::vec4(5, 0, 0, 0));
   EXPECT_EQ(linear.sample(1.5), glm::vec4(10, 10, 0, 0));
-  EXPECT_EQ(linear.sample(-1.0), glm::vec4(0, 0, 0, 0));  // clamped before the first key
+  EXPECT_EQ(linear.sample(-1.0), glm::vec4(0, 0, 0, 0));   // clamped before the first key
   EXPECT_EQ(linear.sample(9.0), glm::vec4(10, 20, 0, 0));  // and after the last
   GltfTrack step = linear;
   step.interpolation = GltfTrack::Interpolation::Step;
@@ -175,9 +175,10 @@ TEST(Gltf, AnimatedNodesBecomeMovingObjectsWithMotion) {
   const std::vector<float> times = {0, 1};
   const std::vector<float> xs = {-1, 0.1f, -1, 1, 0.1f, -1};
   b.json()["animations"] = {{{"channels", {{{"sampler", 0}, {"target", {{"node", box}, {"path", "translation"}}}}}},
-                             {"samplers", {{{"input", b.floats(times, "SCALAR", 1)},
-                                            {"output", b.floats(xs, "VEC3", 3)},
-                                            {"interpolation", "LINEAR"}}}}}};
+                             {"samplers",
+                              {{{"input", b.floats(times, "SCALAR", 1)},
+                                {"output", b.floats(xs, "VEC3", 3)},
+                                {"interpolation", "LINEAR"}}}}}};
   b.json()["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 1.0}, {"znear", 0.05}}}}};
   b.node({{"camera", 0}, {"translation", {0, 2, 4}}, {"rotation", {-0.2588f, 0, 0, 0.9659f}}});  // 30 deg down
   const fs::path file = b.writeText(tmpDir("gltf_anim") / "anim.gltf");
@@ -187,7 +188,7 @@ TEST(Gltf, AnimatedNodesBecomeMovingObjectsWithMotion) {
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source)) << tsao::harness::openFrameSource(spec, source).message();
   const nlohmann::json d = source->description();
   EXPECT_EQ(d["scene"]["moving_objects"], 1);  // the animated box
-  EXPECT_EQ(d["shot"]["props"].size(), 1u);      // and the default ball
+  EXPECT_EQ(d["shot"]["props"].size(), 1u);    // and the default ball
   EXPECT_EQ(d["shot"]["camera"]["kind"], "file camera");
   tsao::harness::GBuffer gb;
   ASSERT_TRUE(source->frame(0, 96, 54, gb));
@@ -213,8 +214,8 @@ TEST(Gltf, BinaryAndExternalBuffersLoadTheSameGeometry) {
   GltfDocument fromBin;
   ASSERT_TRUE(GltfDocument::load(b.writeWithBin(dir, "cube"), fromBin));
   const std::vector<std::uint8_t> glb = b.glb();
-  std::ofstream(dir / "cube.glb", std::ios::binary).write(reinterpret_cast<const char*>(glb.data()),
-                                                          static_cast<std::streamsize>(glb.size()));
+  std::ofstream(dir / "cube.glb", std::ios::binary)
+      .write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
   GltfDocument fromGlb;
   ASSERT_TRUE(GltfDocument::load(dir / "cube.glb", fromGlb)) << GltfDocument::load(dir / "cube.glb", fromGlb).message();
   ASSERT_EQ(fromBin.meshes().size(), 1u);
@@ -239,26 +240,47 @@ TEST(Gltf, BrokenFilesFailWithOneMessageNamingTheProblem) {
        "accessor 7 does not exist"},
       {"wrong accessor type", [](auto& j) { j["accessors"][0]["type"] = "VEC2"; }, "type is VEC2, expected VEC3"},
       {"component type", [](auto& j) { j["accessors"][0]["componentType"] = 5130; }, "not a glTF 2.0 component type"},
-      {"count beyond the view", [](auto& j) { j["accessors"][0]["count"] = 80; }, "need 960 bytes, but buffer view 0 has 96"},
+      {"count beyond the view", [](auto& j) { j["accessors"][0]["count"] = 80; },
+       "need 960 bytes, but buffer view 0 has 96"},
       {"view beyond the buffer", [](auto& j) { j["bufferViews"][1]["byteLength"] = 5000; }, "lies outside buffer 0"},
       {"missing buffer", [](auto& j) { j["bufferViews"][0]["buffer"] = 3; }, "names buffer 3, which does not exist"},
       {"missing mesh", [](auto& j) { j["nodes"][0]["mesh"] = 4; }, "names mesh 4, which does not exist"},
-      {"cycle", [](auto& j) { j["nodes"].push_back({{"children", {2}}}); j["nodes"].push_back({{"children", {1}}}); },
+      {"cycle",
+       [](auto& j) {
+         j["nodes"].push_back({{"children", {2}}});
+         j["nodes"].push_back({{"children", {1}}});
+       },
        "is its own ancestor"},
       {"self child", [](auto& j) { j["nodes"][0]["children"] = {0}; }, "node 0 is its own child"},
-      {"two parents", [](auto& j) { j["nodes"].push_back({{"children", {0}}}); j["nodes"].push_back({{"children", {0}}}); },
+      {"two parents",
+       [](auto& j) {
+         j["nodes"].push_back({{"children", {0}}});
+         j["nodes"].push_back({{"children", {0}}});
+       },
        "node 0 has two parents"},
-      {"no scene", [](auto& j) { j["scenes"] = nlohmann::json::array(); j.erase("scene"); }, "has no scene to draw"},
-      {"no triangles", [](auto& j) { j["meshes"][0]["primitives"][0]["mode"] = 0; }, "no triangles to draw (1 primitive"},
+      {"no scene",
+       [](auto& j) {
+         j["scenes"] = nlohmann::json::array();
+         j.erase("scene");
+       },
+       "has no scene to draw"},
+      {"no triangles", [](auto& j) { j["meshes"][0]["primitives"][0]["mode"] = 0; },
+       "no triangles to draw (1 primitive"},
       {"absurd matrix", [](auto& j) { j["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1e300}; },
        "node 0 matrix has a NaN, infinite or absurd element"},
-      {"short rotation", [](auto& j) { j["nodes"][0]["rotation"] = {0, 0, 1}; }, "node 0 rotation has 3 numbers"},
+      {"short rotation",
+       [](auto& j) {
+         j["nodes"][0]["rotation"] = {0, 0, 1};
+       },
+       "node 0 rotation has 3 numbers"},
       {"version 1", [](auto& j) { j["asset"]["version"] = "1.0"; }, "glTF version '1.0' is not 2.x"},
-      {"draco", [](auto& j) { j["extensionsRequired"] = {"KHR_draco_mesh_compression"}; }, "KHR_draco_mesh_compression"},
+      {"draco", [](auto& j) { j["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
+       "KHR_draco_mesh_compression"},
       {"unknown required extension", [](auto& j) { j["extensionsRequired"] = {"EXT_nonsense"}; },
        "requires extension EXT_nonsense"},
       {"strip of 3 indices not multiple", [](auto& j) { j["accessors"][1]["count"] = 35; }, "35 indices for TRIANGLES"},
-      {"bad animation target", [](auto& j) {
+      {"bad animation target",
+       [](auto& j) {
          j["animations"] = {{{"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}},
                              {"samplers", {{{"input", 1}, {"output", 0}}}}}};
        },

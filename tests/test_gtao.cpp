@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "harness/metrics/metrics.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
-#include "harness/metrics/metrics.h"
 #include "shared/gtao.h"
 #include "tsao/cpu.h"
 

@@ -9,12 +9,12 @@
 #include <stb/stb_image.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "harness/scene/gbuffer.h"
 #include "harness/io/image_io.h"
-#include "harness/metrics/metrics.h"
 #include "harness/io/progress.h"
+#include "harness/metrics/metrics.h"
 #include "harness/run/run.h"
 #include "harness/run/tune.h"
+#include "harness/scene/gbuffer.h"
 
 namespace tsao::harness {
 namespace {
@@ -506,8 +506,7 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
         EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
       }
     }
-    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default" || high)
-        << presets[i].name;
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default" || high) << presets[i].name;
   }
   NamedConfig sao;
   ASSERT_TRUE(findPreset("sao", sao).ok());

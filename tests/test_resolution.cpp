@@ -69,8 +69,8 @@ TEST(HalfResolution, HalfTexelCentresAreTheBlocksCentresAtEverySize) {
       for (float z : {0.5f, 7.0f}) {
         const glm::vec3 atHalf = shader::tsao_viewPosition(vec2(t) + vec2(0.5f), z, c.half.projInfo);
         const glm::vec3 atFull = shader::tsao_viewPosition(2.0f * vec2(t) + vec2(1.0f), z, c.full.projInfo);
-        EXPECT_NEAR(glm::distance(atHalf, atFull), 0.0f, 2e-6f * z) << s.w << "x" << s.h << " texel " << t.x << ","
-                                                                      << t.y;
+        EXPECT_NEAR(glm::distance(atHalf, atFull), 0.0f, 2e-6f * z)
+            << s.w << "x" << s.h << " texel " << t.x << "," << t.y;
       }
     }
     // Every child of every block is inside the frame: an odd side repeats its last pixel.
@@ -93,10 +93,11 @@ TEST(HalfResolution, DownsampleKeepsTheChosenChildInEitherDepthConvention) {
   Settings s;
   const vec4 standard(0.5f, 0.3f, 0.7f, 0.4f);  // child 1 nearest, child 2 farthest
   for (bool reversed : {false, true}) {
-    const FrameCamera cam = cameraFor({8, 8}, reversed ? harness::DepthConvention::Reversed
-                                                       : harness::DepthConvention::Standard);
+    const FrameCamera cam =
+        cameraFor({8, 8}, reversed ? harness::DepthConvention::Reversed : harness::DepthConvention::Standard);
     const vec4 d = reversed ? vec4(1.0f) - standard : standard;  // reversed: nearer is larger
-    for (auto [mode, at00, at10] : {std::tuple{DownsampleDepth::Nearest, 1, 1}, {DownsampleDepth::Farthest, 2, 2},
+    for (auto [mode, at00, at10] : {std::tuple{DownsampleDepth::Nearest, 1, 1},
+                                    {DownsampleDepth::Farthest, 2, 2},
                                     {DownsampleDepth::Checkerboard, 1, 2}}) {
       s.downsampleDepth = mode;
       TsaoConstants k{};
@@ -283,11 +284,10 @@ TEST(HalfResolution, TheCornerMatchesFullResolutionAtTheEdgesAndTheCentre) {
     EXPECT_LT(interior, 0.03) << what;
     // Line means: the AO's darkening is kept to within 0.02 on each line, the interior's error
     // level plus what one line's average of 6-tap-scale noise leaves.
-    for (auto [label, fv, hv] :
-         {std::tuple{"last row", meanOfRow(fa, s.h - 1), meanOfRow(hb, s.h - 1)},
-          {"last column", meanOfColumn(fa, s.w - 1), meanOfColumn(hb, s.w - 1)},
-          {"centre row", meanOfRow(fa, s.h / 2), meanOfRow(hb, s.h / 2)},
-          {"centre column", meanOfColumn(fa, s.w / 2), meanOfColumn(hb, s.w / 2)}}) {
+    for (auto [label, fv, hv] : {std::tuple{"last row", meanOfRow(fa, s.h - 1), meanOfRow(hb, s.h - 1)},
+                                 {"last column", meanOfColumn(fa, s.w - 1), meanOfColumn(hb, s.w - 1)},
+                                 {"centre row", meanOfRow(fa, s.h / 2), meanOfRow(hb, s.h / 2)},
+                                 {"centre column", meanOfColumn(fa, s.w / 2), meanOfColumn(hb, s.w / 2)}}) {
       EXPECT_NEAR(hv, fv, interior + 0.02) << what << " " << label;
     }
   }

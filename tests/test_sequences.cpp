@@ -182,8 +182,8 @@ TEST(Sequences, BlueNoiseTableIsBlueInSpaceAndTime) {
 // Each sequence's numbers are in [0, 1), change from frame to frame, and (but for the
 // article's) ignore the three switches it replaces.
 TEST(Sequences, EverySequenceTurnsAndOffsetsTheTapsPerPixelAndFrame) {
-  for (tsao::SampleSequence seq : {tsao::SampleSequence::Ign, tsao::SampleSequence::R2Blue,
-                                   tsao::SampleSequence::Stbn, tsao::SampleSequence::HilbertR2}) {
+  for (tsao::SampleSequence seq : {tsao::SampleSequence::Ign, tsao::SampleSequence::R2Blue, tsao::SampleSequence::Stbn,
+                                   tsao::SampleSequence::HilbertR2}) {
     tsao::Settings s;
     s.sampleSequence = seq;
     tsao::FrameShape shape{64, 64};

@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "gltf_builder.h"
-#include "harness/sources/frame_source.h"
 #include "harness/formats/shot.h"
+#include "harness/sources/frame_source.h"
 
 namespace {
 
@@ -42,7 +42,8 @@ TEST(Shot, AFullShotParses) {
                "path": {"type": "line", "from": [-1, 0.3, 0], "to": [1, 0.3, 0], "speed": 2}},
               {"shape": "box", "size": [0.5, 1, 0.5], "roll": false,
                "path": {"type": "keys", "keys": [{"frame": 0, "position": [0, 0.5, 0]}, {"frame": 10, "position": [1, 0.5, 0]}]}}]
-  })", "shot.json", shot);
+  })",
+                                             "shot.json", shot);
   ASSERT_TRUE(st) << st.message();
   EXPECT_EQ(*shot.frames, 48);
   EXPECT_EQ(*shot.fps, 24.0);
@@ -172,7 +173,8 @@ TEST(Shot, KeyedCameraCutsPropsAndRadiusReachTheFrames) {
 }
 
 TEST(Shot, ACameraThatSeesNothingOrSitsInsideGeometryIsAnError) {
-  const fs::path away = writeFile("away.json", R"({"camera": {"keys": [{"frame": 0, "eye": [0, 100, 0], "target": [0, 200, 0]}]}})");
+  const fs::path away =
+      writeFile("away.json", R"({"camera": {"keys": [{"frame": 0, "eye": [0, 100, 0], "target": [0, 200, 0]}]}})");
   tsao::harness::SourceSpec spec;
   spec.shotFile = away;
   std::unique_ptr<tsao::harness::FrameSource> source;
@@ -181,8 +183,8 @@ TEST(Shot, ACameraThatSeesNothingOrSitsInsideGeometryIsAnError) {
   Status st = source->frame(0, 32, 18, gb);
   EXPECT_NE(st.message().find("frame 0: nothing in view (camera at (0, 100, 0)"), std::string::npos) << st.message();
   // Inside a pillar of the hall (x = -4.5, z = -2.5).
-  const fs::path inside =
-      writeFile("inside.json", R"({"camera": {"keys": [{"frame": 0, "eye": [-4.5, 1.5, -2.5], "target": [0, 1, 0]}]}})");
+  const fs::path inside = writeFile(
+      "inside.json", R"({"camera": {"keys": [{"frame": 0, "eye": [-4.5, 1.5, -2.5], "target": [0, 1, 0]}]}})");
   spec.shotFile = inside;
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source));
   st = source->frame(0, 32, 18, gb);
@@ -198,16 +200,19 @@ TEST(Shot, MoversAndFileCamerasMustExist) {
   tsao::harness::SourceSpec spec;
   spec.sceneFile = file;
   std::unique_ptr<tsao::harness::FrameSource> source;
-  spec.shotFile = writeFile("mover.json", R"({"movers": [{"node": "Barrel", "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})");
+  spec.shotFile = writeFile(
+      "mover.json", R"({"movers": [{"node": "Barrel", "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})");
   Status st = tsao::harness::openFrameSource(spec, source);
-  EXPECT_NE(st.message().find("mover.json: movers[0]: the scene has no node 'Barrel'"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("mover.json: movers[0]: the scene has no node 'Barrel'"), std::string::npos)
+      << st.message();
   spec.shotFile = writeFile("filecam.json", R"({"camera": {"file_camera": 2}})");
   st = tsao::harness::openFrameSource(spec, source);
   EXPECT_NE(st.message().find("camera.file_camera: the scene has no perspective camera '2' (it has: none)"),
             std::string::npos)
       << st.message();
   // A named mover moves: its node becomes a moving object.
-  spec.shotFile = writeFile("crate.json", R"({"camera": {"orbit": {"center": [0.5, 0.5, 0.5], "radius": 4, "height": 2}},
+  spec.shotFile =
+      writeFile("crate.json", R"({"camera": {"orbit": {"center": [0.5, 0.5, 0.5], "radius": 4, "height": 2}},
     "movers": [{"node": "Crate", "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})");
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source)) << tsao::harness::openFrameSource(spec, source).message();
   EXPECT_EQ(source->description()["scene"]["moving_objects"], 1);

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "harness/metrics/metrics.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
-#include "harness/metrics/metrics.h"
 #include "tsao/cpu.h"
 
 namespace tsao::test {

@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot write %s\n", argv[1]);
     return 1;
   }
-  std::fprintf(out, "// Generated at build time by tools/make_blue_noise.cpp: %dx%dx%d, one byte a texel,\n", kW, kH, kD);
+  std::fprintf(out, "// Generated at build time by tools/make_blue_noise.cpp: %dx%dx%d, one byte a texel,\n", kW, kH,
+               kD);
   std::fprintf(out, "// texel (x, y, t) at (t * %d + y) * %d + x, value = rank * 256 / %d.\n", kH, kW, kN);
   for (int i = 0; i < kN; ++i) {
     std::fprintf(out, "%d,%s", rank[i] * 256 / kN, i % 32 == 31 ? "\n" : "");

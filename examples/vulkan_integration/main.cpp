@@ -15,13 +15,13 @@
 
 namespace {
 
-#define CHECK(x)                                                             \
-  do {                                                                       \
-    VkResult r_ = (x);                                                       \
-    if (r_ != VK_SUCCESS) {                                                  \
+#define CHECK(x)                                                                  \
+  do {                                                                            \
+    VkResult r_ = (x);                                                            \
+    if (r_ != VK_SUCCESS) {                                                       \
       std::fprintf(stderr, "%s failed: VkResult %d\n", #x, static_cast<int>(r_)); \
-      std::exit(1);                                                          \
-    }                                                                        \
+      std::exit(1);                                                               \
+    }                                                                             \
   } while (0)
 
 struct App {
@@ -141,8 +141,8 @@ HostBuffer createHostBuffer(const App& app, VkDeviceSize size) {
   vkGetBufferMemoryRequirements(app.device, b.buffer, &req);
   VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   mai.allocationSize = req.size;
-  mai.memoryTypeIndex = memoryType(app, req.memoryTypeBits,
-                                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  mai.memoryTypeIndex =
+      memoryType(app, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   CHECK(vkAllocateMemory(app.device, &mai, nullptr, &b.memory));
   CHECK(vkBindBufferMemory(app.device, b.buffer, b.memory, 0));
   CHECK(vkMapMemory(app.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.data));
@@ -171,7 +171,7 @@ std::vector<float> renderDepth(std::uint32_t w, std::uint32_t h, const glm::mat4
     for (std::uint32_t x = 0; x < w; ++x) {
       glm::vec2 ndc((x + 0.5f) / w * 2.0f - 1.0f, (y + 0.5f) / h * 2.0f - 1.0f);
       glm::vec3 dir = glm::mat3(invView) * glm::vec3(ndc.x / proj[0][0], ndc.y / proj[1][1], -1.0f);
-      float t = dir.y < 0.0f ? -eye.y / dir.y : 1e9f;  // floor y = 0
+      float t = dir.y < 0.0f ? -eye.y / dir.y : 1e9f;    // floor y = 0
       glm::vec3 oc = eye - glm::vec3(0.0f, 0.6f, 0.0f);  // sphere radius 0.6 on the floor
       float b = glm::dot(oc, dir);
       float c = glm::dot(oc, oc) - 0.36f;
@@ -196,10 +196,12 @@ int main() {
   App app = createApp();
 
   // The application's images: depth and motion it renders, and an AO image for tsao to write.
-  Texture depth = createTexture(app, w, h, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  Texture motion = createTexture(app, w, h, VK_FORMAT_R16G16_SFLOAT,
-                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  Texture ao = createTexture(app, w, h, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  Texture depth =
+      createTexture(app, w, h, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  Texture motion =
+      createTexture(app, w, h, VK_FORMAT_R16G16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  Texture ao =
+      createTexture(app, w, h, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   HostBuffer staging = createHostBuffer(app, static_cast<VkDeviceSize>(w) * h * 4);
 
   // 1. Create the context once: pipelines are built here, never per frame.

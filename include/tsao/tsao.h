@@ -101,6 +101,8 @@ enum class DownsampleDepth : int {
 
 // Every setting of the effect. Each field: meaning; unit; range; default. Settings are
 // validated on every frame (validate()); `tsao run --set NAME=VALUE` uses the same names.
+// (The members' comments sit in hand-aligned columns that clang-format would reflow.)
+// clang-format off
 struct Settings {
   // --- The estimator ---
   Estimator estimator = Estimator::Sao;
@@ -222,6 +224,7 @@ struct Settings {
 
   Status validate() const;
 };
+// clang-format on
 
 // Quality levels: sets of resolution and tap count for a budget, the way engines offer them;
 // all four keep the default filter. Each differs from the defaults only in what it names.
@@ -240,7 +243,7 @@ std::string_view qualityName(Quality level);
 // One entry of the settings table: what `--set`, reports and --help use.
 struct SettingInfo {
   std::string_view name;
-  std::string_view help;           // one line: meaning, unit, range
+  std::string_view help;                  // one line: meaning, unit, range
   std::vector<std::string_view> choices;  // enum names, empty for numbers and booleans
   bool isBool = false;
   bool isInt = false;

@@ -31,10 +31,10 @@ Status checkProjection(const glm::mat4& m, std::string_view what) {
     return Status::error(fmt::format("{}: the matrix has a NaN or infinite element", what));
   }
   if (m[2][3] != -1.0f || m[3][3] != 0.0f || m[0][0] == 0.0f || m[1][1] == 0.0f || m[3][2] == 0.0f) {
-    return Status::error(fmt::format(
-        "{}: not a right-handed perspective projection (need m[2][3] == -1, m[3][3] == 0, "
-        "non-zero m[0][0], m[1][1], m[3][2]; glm column-major)",
-        what));
+    return Status::error(
+        fmt::format("{}: not a right-handed perspective projection (need m[2][3] == -1, m[3][3] == 0, "
+                    "non-zero m[0][0], m[1][1], m[3][2]; glm column-major)",
+                    what));
   }
   return {};
 }
@@ -99,8 +99,8 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   const auto w = static_cast<float>(shape.width);
   const auto h = static_cast<float>(shape.height);
 
-  k.projInfo = glm::vec4(2.0f / (w * p[0][0]), 2.0f / (h * p[1][1]), (p[2][0] - 1.0f) / p[0][0],
-                         (p[2][1] - 1.0f) / p[1][1]);
+  k.projInfo =
+      glm::vec4(2.0f / (w * p[0][0]), 2.0f / (h * p[1][1]), (p[2][0] - 1.0f) / p[0][0], (p[2][1] - 1.0f) / p[1][1]);
 
   // z = P32 / (ndc + P22), ndc = d (ZeroToOne) or 2d - 1 (MinusOneToOne).
   const bool gl = cam.depthRange == DepthRange::MinusOneToOne;

@@ -7,6 +7,8 @@
 
 namespace tsao::vk {
 
+// (A table set by hand, one row of functions a line; clang-format would stair-step it.)
+// clang-format off
 #define TSAO_VK_DEVICE_FUNCTIONS(X)                                                                        \
   X(vkCreateImage) X(vkDestroyImage) X(vkCreateImageView) X(vkDestroyImageView) X(vkGetImageMemoryRequirements) \
   X(vkAllocateMemory) X(vkFreeMemory) X(vkBindImageMemory) X(vkBindBufferMemory) X(vkCreateBuffer)            \
@@ -17,6 +19,7 @@ namespace tsao::vk {
   X(vkGetQueryPoolResults) X(vkCmdBindPipeline) X(vkCmdDispatch) X(vkCmdPipelineBarrier)                      \
   X(vkCmdPushConstants) X(vkCmdUpdateBuffer) X(vkCmdFillBuffer) X(vkCmdResetQueryPool) X(vkCmdWriteTimestamp) \
   X(vkCmdPushDescriptorSetKHR)
+// clang-format on
 
 struct DeviceFns {
 #define TSAO_VK_DECLARE(name) PFN_##name name = nullptr;

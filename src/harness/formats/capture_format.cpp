@@ -80,9 +80,9 @@ Status convertCamera(const CaptureConventions& c, const CaptureCamera& in, const
   }
   const bool reversed = depthModelOf(proj, in.depthRange).farDepth == 0.0f;
   if (in.reversedZ && *in.reversedZ != reversed) {
-    return Status::error(fmt::format(
-        "{}: reversed_z is {}, but the projection maps the far plane to depth {} ({} Z)", name,
-        *in.reversedZ ? "true" : "false", reversed ? 0 : 1, reversed ? "reversed" : "standard"));
+    return Status::error(fmt::format("{}: reversed_z is {}, but the projection maps the far plane to depth {} ({} Z)",
+                                     name, *in.reversedZ ? "true" : "false", reversed ? 0 : 1,
+                                     reversed ? "reversed" : "standard"));
   }
   return {};
 }
@@ -109,9 +109,9 @@ Status channelOf(const ExrImage& exr, const std::string& channel, const std::str
   for (const auto& [n, v] : exr.channels) {
     present.push_back(n);
   }
-  return Status::error(fmt::format(
-      "{}: no channel '{}' ({}); the file has: {} (capture.json's \"channels\" maps other names)", name, channel, role,
-      present.empty() ? std::string("none") : fmt::format("{}", fmt::join(present, ", "))));
+  return Status::error(
+      fmt::format("{}: no channel '{}' ({}); the file has: {} (capture.json's \"channels\" maps other names)", name,
+                  channel, role, present.empty() ? std::string("none") : fmt::format("{}", fmt::join(present, ", "))));
 }
 
 }  // namespace
@@ -165,10 +165,9 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
   c.worldNormals = r.choice("normals", {"view", "world"}).value_or("view") == "world";
   if (const json* channels = r.raw("channels"); channels != nullptr && st) {
     ObjectReader m(*channels, "channels", st);
-    std::pair<const char*, std::string*> names[] = {{"depth", &c.depth},       {"motion_x", &c.motionX},
-                                                    {"motion_y", &c.motionY},   {"normal_x", &c.normalX},
-                                                    {"normal_y", &c.normalY},   {"normal_z", &c.normalZ},
-                                                    {"moving", &c.moving}};
+    std::pair<const char*, std::string*> names[] = {
+        {"depth", &c.depth},      {"motion_x", &c.motionX}, {"motion_y", &c.motionY}, {"normal_x", &c.normalX},
+        {"normal_y", &c.normalY}, {"normal_z", &c.normalZ}, {"moving", &c.moving}};
     for (auto& [key, slot] : names) {
       if (auto v = m.string(key)) {
         if (v->empty()) {
@@ -206,7 +205,8 @@ std::string captureManifestJson(const CaptureManifest& m) {
               {"points_to", c.motionToPrevious ? "previous" : "current"},
               {"y", c.motionYDown ? "down" : "up"},
               {"includes_jitter", c.motionHasJitter}}},
-            {"matrices", {{"layout", c.rowMajor ? "row-major" : "column-major"}, {"ndc_y_of_top_row", c.ndcYDown ? "-1" : "+1"}}},
+            {"matrices",
+             {{"layout", c.rowMajor ? "row-major" : "column-major"}, {"ndc_y_of_top_row", c.ndcYDown ? "-1" : "+1"}}},
             {"normals", c.worldNormals ? "world" : "view"},
             {"channels",
              {{"depth", c.depth},
@@ -264,9 +264,10 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
                           GBuffer& out) {
   const CaptureConventions& c = manifest.conventions;
   if (exr.width != manifest.width || exr.height != manifest.height) {
-    return Status::error(fmt::format("{}: the image is {}x{}, but the capture is {}x{} (every frame must have the "
-                                     "capture's size)",
-                                     name, exr.width, exr.height, manifest.width, manifest.height));
+    return Status::error(
+        fmt::format("{}: the image is {}x{}, but the capture is {}x{} (every frame must have the "
+                    "capture's size)",
+                    name, exr.width, exr.height, manifest.width, manifest.height));
   }
   const int w = exr.width;
   const int h = exr.height;
@@ -320,7 +321,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
                              ? glm::vec2(1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h))
                          : c.motionUnits == CaptureConventions::MotionUnits::Ndc ? glm::vec2(0.5f)
                                                                                  : glm::vec2(1.0f);
-  const glm::vec2 sign((c.motionToPrevious ? 1.0f : -1.0f), (c.motionToPrevious ? 1.0f : -1.0f) * (c.motionYDown ? 1.0f : -1.0f));
+  const glm::vec2 sign((c.motionToPrevious ? 1.0f : -1.0f),
+                       (c.motionToPrevious ? 1.0f : -1.0f) * (c.motionYDown ? 1.0f : -1.0f));
   glm::vec2 jitter(0.0f);
   if (!c.motionHasJitter && previous != nullptr) {
     jitter = (previous->jitterPixels - camera.jitterPixels) / glm::vec2(static_cast<float>(w), static_cast<float>(h));
@@ -330,8 +332,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
     const glm::vec2 m = glm::vec2((*mx)[i], (*my)[i]) * unit * sign + jitter;
     if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > kMaxMotion || std::abs(m.y) > kMaxMotion) {
       return Status::error(fmt::format(
-          "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)",
-          name, c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
+          "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)", name,
+          c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
           unitsName(c.motionUnits)));
     }
     out.motion[i] = m;
@@ -370,8 +372,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       out.object[i] = out.moving[i];
     }
   }
-  const int normalChannels = static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) +
-                                              exr.channels.count(c.normalZ));
+  const int normalChannels =
+      static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) + exr.channels.count(c.normalZ));
   if (normalChannels != 0 && normalChannels != 3) {
     return Status::error(fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
                                      c.normalX, c.normalY, c.normalZ, normalChannels));
@@ -389,8 +391,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       }
       glm::vec3 v(nx[i], ny[i], nz[i]);
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-        return Status::error(fmt::format("{}: normal channels, pixel {} are not finite", name,
-                                         pixelOf(static_cast<long long>(i))));
+        return Status::error(
+            fmt::format("{}: normal channels, pixel {} are not finite", name, pixelOf(static_cast<long long>(i))));
       }
       if (c.worldNormals) {
         v = toView * v;
@@ -398,8 +400,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       // Unit normals pass through bit for bit; others (quantized, world-space) are normalized.
       const float len = glm::length(v);
       if (!(len > 0.0f)) {
-        return Status::error(fmt::format("{}: normal channels, pixel {} hold a zero vector", name,
-                                         pixelOf(static_cast<long long>(i))));
+        return Status::error(
+            fmt::format("{}: normal channels, pixel {} hold a zero vector", name, pixelOf(static_cast<long long>(i))));
       }
       out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
     }

@@ -56,7 +56,7 @@ struct CaptureCamera {
   std::optional<bool> reversedZ;  // when given, checked against the projection
   std::uint64_t frameIndex = 0;
   bool cut = false;
-  glm::vec2 jitterPixels{0.0f};   // how far the projection shifts the image (right, down)
+  glm::vec2 jitterPixels{0.0f};  // how far the projection shifts the image (right, down)
 };
 
 // capture.json. A capture whose "status" is not "complete" is refused with its recorded error.

@@ -115,8 +115,8 @@ Status viewBytes(const tinygltf::Model& model, int viewIndex, std::uint64_t offs
                  std::uint64_t elementSize, int strideOverride, const std::string& what, const unsigned char*& data,
                  std::uint64_t& stride) {
   if (viewIndex < 0 || static_cast<std::size_t>(viewIndex) >= model.bufferViews.size()) {
-    return Status::error(fmt::format("{}: buffer view {} does not exist (the file has {})", what, viewIndex,
-                                     model.bufferViews.size()));
+    return Status::error(
+        fmt::format("{}: buffer view {} does not exist (the file has {})", what, viewIndex, model.bufferViews.size()));
   }
   const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(viewIndex)];
   if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) {
@@ -136,8 +136,8 @@ Status viewBytes(const tinygltf::Model& model, int viewIndex, std::uint64_t offs
   }
   stride = viewStride == 0 ? elementSize : static_cast<std::uint64_t>(viewStride);
   if (stride < elementSize) {
-    return Status::error(fmt::format("{}: byte stride {} is smaller than an element ({} bytes)", what, stride,
-                                     elementSize));
+    return Status::error(
+        fmt::format("{}: byte stride {} is smaller than an element ({} bytes)", what, stride, elementSize));
   }
   if (count > 0) {
     const std::uint64_t end = offset + stride * (count - 1) + elementSize;
@@ -158,8 +158,8 @@ Status checkedAccessor(const tinygltf::Model& model, int index, const std::strin
   }
   out = &model.accessors[static_cast<std::size_t>(index)];
   if (out->count > kMaxElements) {
-    return Status::error(
-        fmt::format("{}: accessor {} has {} elements, more than tsao reads ({})", what, index, out->count, kMaxElements));
+    return Status::error(fmt::format("{}: accessor {} has {} elements, more than tsao reads ({})", what, index,
+                                     out->count, kMaxElements));
   }
   return {};
 }
@@ -190,9 +190,8 @@ Status forEachElement(const tinygltf::Model& model, const tinygltf::Accessor& a,
   if (indexSize == 0 || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
       sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
       sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
-    return Status::error(
-        fmt::format("{}: sparse indices have component type {}, not an unsigned integer type", what,
-                    sp.indices.componentType));
+    return Status::error(fmt::format("{}: sparse indices have component type {}, not an unsigned integer type", what,
+                                     sp.indices.componentType));
   }
   if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) {
     return Status::error(fmt::format("{}: sparse byte offsets must not be negative", what));
@@ -215,9 +214,8 @@ Status forEachElement(const tinygltf::Model& model, const tinygltf::Accessor& a,
   for (std::uint64_t k = 0; k < n; ++k) {
     const std::uint32_t target = indexAt(indices + k * indexStride, sp.indices.componentType);
     if (target >= a.count) {
-      return Status::error(
-          fmt::format("{}: sparse index {} (entry {}) is out of range (the accessor has {} elements)", what, target,
-                      k, a.count));
+      return Status::error(fmt::format("{}: sparse index {} (entry {}) is out of range (the accessor has {} elements)",
+                                       what, target, k, a.count));
     }
     readElement(values + k * valueStride, target);
   }
@@ -243,13 +241,13 @@ Status readFloats(const tinygltf::Model& model, int index, int components, const
   }
   const std::string where = fmt::format("{} (accessor {})", what, index);
   if (componentsOf(a->type) != components) {
-    return Status::error(fmt::format("{}: type is {}, expected {}", where, typeName(componentsOf(a->type)),
-                                     typeName(components)));
+    return Status::error(
+        fmt::format("{}: type is {}, expected {}", where, typeName(componentsOf(a->type)), typeName(components)));
   }
   const int size = componentSize(a->componentType);
   if (size == 0) {
-    return Status::error(fmt::format("{}: component type {} is not a glTF 2.0 component type", where,
-                                     a->componentType));
+    return Status::error(
+        fmt::format("{}: component type {} is not a glTF 2.0 component type", where, a->componentType));
   }
   if (a->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && !a->normalized) {
     // Allowed for indices only; as floats it would lose precision silently.
@@ -279,8 +277,8 @@ Status readIndices(const tinygltf::Model& model, int index, const std::string& w
   const int type = a->componentType;
   if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
       type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-    return Status::error(fmt::format(
-        "{}: component type {} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT", where, type));
+    return Status::error(
+        fmt::format("{}: component type {} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT", where, type));
   }
   out.assign(a->count, 0u);
   return forEachElement(model, *a, static_cast<std::uint64_t>(componentSize(type)), where,

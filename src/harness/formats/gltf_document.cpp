@@ -12,8 +12,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
-#include "harness/io/file_bytes.h"
 #include "harness/formats/gltf_accessor.h"
+#include "harness/io/file_bytes.h"
 
 namespace tsao::harness {
 namespace {
@@ -81,15 +81,13 @@ std::string firstLine(const std::string& text) {
 
 // Extensions that change how geometry is stored and that tsao does not decode.
 bool geometryExtension(const std::string& name) {
-  return name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression" ||
-         name == "KHR_meshopt_compression";
+  return name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression" || name == "KHR_meshopt_compression";
 }
 
 // Extensions tsao handles, or that only concern appearance (materials, textures, lights).
 bool extensionHarmless(const std::string& name) {
-  return name == "KHR_mesh_quantization" || name == "EXT_mesh_gpu_instancing" ||
-         name.rfind("KHR_materials_", 0) == 0 || name.rfind("KHR_texture_", 0) == 0 ||
-         name.rfind("EXT_texture_", 0) == 0 || name == "KHR_lights_punctual";
+  return name == "KHR_mesh_quantization" || name == "EXT_mesh_gpu_instancing" || name.rfind("KHR_materials_", 0) == 0 ||
+         name.rfind("KHR_texture_", 0) == 0 || name.rfind("EXT_texture_", 0) == 0 || name == "KHR_lights_punctual";
 }
 
 // extensionsRequired read straight from the JSON (.gltf text, or a .glb's JSON chunk), so
@@ -122,10 +120,10 @@ std::vector<std::string> requiredExtensions(const std::uint8_t* data, std::size_
 Status unsupportedExtension(const std::vector<std::string>& required) {
   for (const std::string& e : required) {
     if (geometryExtension(e)) {
-      return Status::error(fmt::format(
-          "the file requires extension {} (compressed geometry), which tsao does not decode; export it "
-          "without compression",
-          e));
+      return Status::error(
+          fmt::format("the file requires extension {} (compressed geometry), which tsao does not decode; export it "
+                      "without compression",
+                      e));
     }
     if (!extensionHarmless(e)) {
       return Status::error(fmt::format("the file requires extension {}, which tsao does not support", e));
@@ -171,8 +169,8 @@ glm::vec4 GltfTrack::sample(double seconds) const {
   const glm::vec4 b0 = values[3 * k + 2];
   const glm::vec4 a1 = values[3 * after];
   const glm::vec4 v1 = values[3 * after + 1];
-  glm::vec4 v = (2.0f * s3 - 3.0f * s2 + 1.0f) * v0 + span * (s3 - 2.0f * s2 + s) * b0 +
-                (-2.0f * s3 + 3.0f * s2) * v1 + span * (s3 - s2) * a1;
+  glm::vec4 v = (2.0f * s3 - 3.0f * s2 + 1.0f) * v0 + span * (s3 - 2.0f * s2 + s) * b0 + (-2.0f * s3 + 3.0f * s2) * v1 +
+                span * (s3 - s2) * a1;
   if (rotation) {
     const float len = glm::length(v);
     v = len > 0.0f ? v / len : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
@@ -218,10 +216,9 @@ struct GltfBuilder {
     if (model.scenes.empty()) {
       return Status::error("the file has no scene to draw (its 'scenes' list is empty)");
     }
-    const int sceneIndex =
-        model.defaultScene >= 0 && static_cast<std::size_t>(model.defaultScene) < model.scenes.size()
-            ? model.defaultScene
-            : 0;
+    const int sceneIndex = model.defaultScene >= 0 && static_cast<std::size_t>(model.defaultScene) < model.scenes.size()
+                               ? model.defaultScene
+                               : 0;
     if (Status st = buildMeshes(); !st) {
       return st;
     }
@@ -249,10 +246,11 @@ struct GltfBuilder {
       }
     }
     if (doc.triangleCount() == 0) {
-      return Status::error(skippedPrimitives > 0
-                               ? fmt::format("the file has no triangles to draw ({} primitive(s) of points or lines only)",
-                                             skippedPrimitives)
-                               : std::string("the file has no triangles to draw"));
+      return Status::error(
+          skippedPrimitives > 0
+              ? fmt::format("the file has no triangles to draw ({} primitive(s) of points or lines only)",
+                            skippedPrimitives)
+              : std::string("the file has no triangles to draw"));
     }
     return {};
   }
@@ -363,8 +361,8 @@ struct GltfBuilder {
       cam.name = gc.name.empty() ? fmt::format("camera {}", c) : gc.name;
       if (gc.type == "perspective") {
         const auto& p = gc.perspective;
-        if (!std::isfinite(p.yfov) || p.yfov <= 0.0 || p.yfov >= 3.14159 || !std::isfinite(p.znear) ||
-            p.znear <= 0.0 || !std::isfinite(p.zfar) || p.zfar < 0.0 || (p.zfar > 0.0 && p.zfar <= p.znear)) {
+        if (!std::isfinite(p.yfov) || p.yfov <= 0.0 || p.yfov >= 3.14159 || !std::isfinite(p.znear) || p.znear <= 0.0 ||
+            !std::isfinite(p.zfar) || p.zfar < 0.0 || (p.zfar > 0.0 && p.zfar <= p.znear)) {
           return Status::error(fmt::format("camera {}: yfov {}, znear {}, zfar {} do not make a perspective camera", c,
                                            p.yfov, p.znear, p.zfar));
         }
@@ -423,9 +421,9 @@ struct GltfBuilder {
       float t[3] = {0, 0, 0};
       float r[4] = {0, 0, 0, 1};
       float s[3] = {1, 1, 1};
-      for (auto [v, count, out, name] : {std::tuple{&gn.translation, 3, t, "translation"},
-                                         std::tuple{&gn.rotation, 4, r, "rotation"},
-                                         std::tuple{&gn.scale, 3, s, "scale"}}) {
+      for (auto [v, count, out, name] :
+           {std::tuple{&gn.translation, 3, t, "translation"}, std::tuple{&gn.rotation, 4, r, "rotation"},
+            std::tuple{&gn.scale, 3, s, "scale"}}) {
         if (Status st = vectorOf(*v, static_cast<std::size_t>(count), what + " " + name, out); !st) {
           return st;
         }
@@ -526,8 +524,7 @@ struct GltfBuilder {
       if (!channels[2].empty()) {
         s = glm::vec3(channels[2][3 * i], channels[2][3 * i + 1], channels[2][3 * i + 2]);
       }
-      node.instances.push_back(glm::translate(glm::mat4(1.0f), t) * glm::mat4_cast(r) *
-                               glm::scale(glm::mat4(1.0f), s));
+      node.instances.push_back(glm::translate(glm::mat4(1.0f), t) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), s));
     }
     return {};
   }
@@ -561,8 +558,8 @@ struct GltfBuilder {
           doc.notes_.push_back(fmt::format("{}: morph weights are not animated", what));
           continue;
         } else {
-          return Status::error(fmt::format("{}: target path '{}' is not translation, rotation, scale or weights", what,
-                                           ch.target_path));
+          return Status::error(
+              fmt::format("{}: target path '{}' is not translation, rotation, scale or weights", what, ch.target_path));
         }
         GltfTrack track;
         if (Status st = readTrack(anim.samplers[static_cast<std::size_t>(ch.sampler)], components, what, track); !st) {
@@ -583,8 +580,8 @@ struct GltfBuilder {
     } else if (s.interpolation == "CUBICSPLINE") {
       track.interpolation = GltfTrack::Interpolation::CubicSpline;
     } else {
-      return Status::error(fmt::format("{}: interpolation '{}' is not LINEAR, STEP or CUBICSPLINE", what,
-                                       s.interpolation));
+      return Status::error(
+          fmt::format("{}: interpolation '{}' is not LINEAR, STEP or CUBICSPLINE", what, s.interpolation));
     }
     if (Status st = gltf::readFloats(model, s.input, 1, what + " input", track.times); !st) {
       return st;
@@ -629,7 +626,8 @@ std::size_t GltfDocument::triangleCount() const {
     const GltfNode& node = nodes_[static_cast<std::size_t>(stack.back())];
     stack.pop_back();
     if (node.mesh >= 0) {
-      n += meshes_[static_cast<std::size_t>(node.mesh)].triangles.size() * std::max<std::size_t>(1, node.instances.size());
+      n += meshes_[static_cast<std::size_t>(node.mesh)].triangles.size() *
+           std::max<std::size_t>(1, node.instances.size());
     }
     stack.insert(stack.end(), node.children.begin(), node.children.end());
   }
@@ -683,9 +681,9 @@ Status parseModel(const std::uint8_t* data, std::size_t size, const std::string&
   std::string err;
   std::string warn;
   const auto n = static_cast<unsigned>(size);
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, n, baseDir)
-                         : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), n,
-                                                      baseDir);
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, n, baseDir)
+             : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), n, baseDir);
   if (!ok) {
     if (Status st = unsupportedExtension(requiredExtensions(data, size, binary)); !st) {
       return Status::error(fmt::format("{}: {}", who, st.message()));
@@ -724,8 +722,8 @@ Status GltfDocument::load(const fs::path& file, GltfDocument& out) {
   out = GltfDocument();
   out.name_ = file.filename().string();
   tinygltf::Model model;
-  if (Status st = parseModel(bytes.data(), bytes.size(), file.string(), binary, file.parent_path().string(), true,
-                             model);
+  if (Status st =
+          parseModel(bytes.data(), bytes.size(), file.string(), binary, file.parent_path().string(), true, model);
       !st) {
     return st;
   }

@@ -127,7 +127,8 @@ void readCamera(const json& j, Status& st, Shot& shot) {
     } else if (file->is_string() && !file->get<std::string>().empty()) {
       shot.camera = file->get<std::string>();
     } else {
-      r.fail("camera.file_camera", fmt::format("expected a camera index or a camera node's name, got {}", file->dump()));
+      r.fail("camera.file_camera",
+             fmt::format("expected a camera index or a camera node's name, got {}", file->dump()));
     }
   }
   r.finish({"keys", "orbit", "file_camera"});

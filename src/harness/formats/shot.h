@@ -44,9 +44,9 @@ struct ShotPath {
 // An object added to the scene so that it has moving occlusion.
 struct ShotProp {
   std::string name;
-  bool sphere = true;     // else a box
-  glm::vec3 size{0.4f};   // sphere: radius in x; box: full extent (metres)
-  bool roll = true;       // spheres on lines and keys roll
+  bool sphere = true;    // else a box
+  glm::vec3 size{0.4f};  // sphere: radius in x; box: full extent (metres)
+  bool roll = true;      // spheres on lines and keys roll
   ShotPath path;
 };
 
@@ -67,7 +67,7 @@ struct ShotCameraKey {
 struct ShotOrbit {
   glm::vec3 center{0.0f};
   float radius = 5.0f;
-  float height = 1.6f;        // eye height (y, metres)
+  float height = 1.6f;  // eye height (y, metres)
   float degreesPerSecond = 15.0f;
   float startDegrees = 0.0f;
   float fovDegrees = 60.0f;

@@ -95,8 +95,8 @@ Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::
     const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
     const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
     if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide) {
-      return Status::error(fmt::format("{}: data window {}x{} is empty or larger than {}x{}", name, w, h, kMaxSide,
-                                       kMaxSide));
+      return Status::error(
+          fmt::format("{}: data window {}x{} is empty or larger than {}x{}", name, w, h, kMaxSide, kMaxSide));
     }
     out.width = static_cast<int>(w);
     out.height = static_cast<int>(h);
@@ -107,8 +107,8 @@ Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::
         return Status::error(fmt::format("{}: more than {} channels", name, kMaxChannels));
       }
       if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
-        return Status::error(fmt::format("{}: channel {} is subsampled; tsao reads full-resolution channels only", name,
-                                         it.name()));
+        return Status::error(
+            fmt::format("{}: channel {} is subsampled; tsao reads full-resolution channels only", name, it.name()));
       }
     }
     Imf::FrameBuffer fb;

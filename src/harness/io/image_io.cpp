@@ -41,7 +41,8 @@ namespace {
 
 // giflib writes through this: appends to the std::string in UserData.
 int appendToString(GifFileType* gif, const GifByteType* bytes, int count) {
-  static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(count));
+  static_cast<std::string*>(gif->UserData)
+      ->append(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(count));
   return count;
 }
 

@@ -33,8 +33,7 @@ Status parseJsonText(std::string_view text, const std::string& name, json& out) 
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     const std::string what = e.what();
     const auto at = what.find("parse error");
-    return Status::error(
-        fmt::format("{}: not valid JSON: {}", name, at == std::string::npos ? what : what.substr(at)));
+    return Status::error(fmt::format("{}: not valid JSON: {}", name, at == std::string::npos ? what : what.substr(at)));
   }
   return {};
 }
@@ -177,8 +176,8 @@ std::optional<glm::mat4> ObjectReader::mat4(const char* key) {
     return std::nullopt;
   }
   if (!v->is_array() || v->size() != 16) {
-    fail(where(key), fmt::format("expected 16 numbers, got {}", v->is_array() ? fmt::format("{} values", v->size())
-                                                                                : jsonTypeName(*v)));
+    fail(where(key), fmt::format("expected 16 numbers, got {}",
+                                 v->is_array() ? fmt::format("{} values", v->size()) : jsonTypeName(*v)));
     return std::nullopt;
   }
   glm::mat4 m;

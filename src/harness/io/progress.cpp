@@ -45,7 +45,8 @@ void Progress::update(int done) {
   const auto now = std::chrono::steady_clock::now();
   const int total = static_cast<int>(kinds_.size());
   if (done > static_cast<int>(seconds_.size()) && done <= total) {
-    const double share = std::chrono::duration<double>(now - last_).count() / (done - static_cast<int>(seconds_.size()));
+    const double share =
+        std::chrono::duration<double>(now - last_).count() / (done - static_cast<int>(seconds_.size()));
     seconds_.resize(static_cast<std::size_t>(done), share);
     last_ = now;
   }

@@ -129,7 +129,8 @@ std::int32_t Reprojector::locate(std::size_t pixel) const {
   if (!seenInPast(pixel, s)) {
     return -1;
   }
-  if (!(s.u >= 0.0f && s.v >= 0.0f && s.u < static_cast<float>(past_.width) && s.v < static_cast<float>(past_.height))) {
+  if (!(s.u >= 0.0f && s.v >= 0.0f && s.u < static_cast<float>(past_.width) &&
+        s.v < static_cast<float>(past_.height))) {
     return -1;
   }
   const auto q = static_cast<std::size_t>(static_cast<int>(s.v)) * static_cast<std::size_t>(past_.width) +
@@ -302,8 +303,7 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
       continue;
     }
     const std::int32_t q = m.previous[i];
-    const std::uint16_t before =
-        q >= 0 && !lastAge_.empty() ? lastAge_[static_cast<std::size_t>(q)] : kBackgroundAge;
+    const std::uint16_t before = q >= 0 && !lastAge_.empty() ? lastAge_[static_cast<std::size_t>(q)] : kBackgroundAge;
     age[i] = before == kBackgroundAge ? 0 : static_cast<std::uint16_t>(std::min<int>(before + 1, 0xFFFE));
   }
   m.age = age;

@@ -107,7 +107,7 @@ struct PreviousFootprint {
 // The per-frame masks shared by every configuration.
 struct FrameMasks {
   std::vector<std::uint8_t> geometry;
-  std::vector<std::int32_t> previous;     // pixel in the previous frame, -1 where not valid in both
+  std::vector<std::int32_t> previous;  // pixel in the previous frame, -1 where not valid in both
   // The same point resampled: the previous frame's four pixels around it (exact motion only;
   // q[0] < 0 where they do not all show the surface, and for captures).
   std::vector<PreviousFootprint> previousFootprint;

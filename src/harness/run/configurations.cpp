@@ -205,8 +205,8 @@ namespace {
 void debugImagesToFrameSize(CpuFrameResult& r) {
   const int w = r.ao.width;
   const int h = r.ao.height;
-  for (Image* im : {&r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity, &r.similarity,
-                    &r.moving, &r.movingTaps, &r.mipLevel}) {
+  for (Image* im : {&r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity, &r.similarity, &r.moving,
+                    &r.movingTaps, &r.mipLevel}) {
     if ((im->width == w && im->height == h) || im->pixels.empty()) {
       continue;
     }
@@ -301,8 +301,8 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
     return {};
   }
 #ifdef TSAO_HAS_VULKAN
-  if (Status st = m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask,
-                                   m.vk);
+  if (Status st =
+          m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask, m.vk);
       !st) {
     return st;
   }

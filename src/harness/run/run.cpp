@@ -84,8 +84,7 @@ Status checkRunOptions(const RunOptions& o) {
   const bool known = o.backend.backend == "cpu";
 #endif
   if (!known) {
-    return Status::error(
-        fmt::format("backend '{}' is not available (available: {})", o.backend.backend, available));
+    return Status::error(fmt::format("backend '{}' is not available (available: {})", o.backend.backend, available));
   }
   if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
     return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
@@ -138,8 +137,8 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
     return st;
   }
   if (const auto size = source.fixedSize(); size && (size->x != o.width || size->y != o.height)) {
-    return Status::error(fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(), size->x, size->y, o.width,
-                                     o.height));
+    return Status::error(
+        fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(), size->x, size->y, o.width, o.height));
   }
   if (source.maxFrameCount() > 0 && o.frames > source.maxFrameCount()) {
     return Status::error(
@@ -243,8 +242,8 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
       {"reference", costs.referenceSeconds},
       {"truth", costs.truthSeconds},
       {"masks", costs.masksSeconds},
-      {"metrics_other", std::max(0.0, prepareSeconds - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) +
-                            scoreSeconds},
+      {"metrics_other",
+       std::max(0.0, prepareSeconds - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) + scoreSeconds},
       {"effect", effectSeconds},
       {"images", imageSeconds},
   };

@@ -26,16 +26,16 @@ struct RunOptions {
   Settings settings;                 // the configuration when `configs` is empty
   std::vector<NamedConfig> configs;  // several configurations, run on the same frames; they share
                                      // the radius, which defines the ray-traced truth
-  int referenceTaps = 256;    // taps of the converged reference
-  int referenceEvery = 1;     // compute the reference on every Nth frame (and the last);
-                              // RMSE is scored on those frames only
-  int truthRays = 256;        // rays per pixel of the ray-traced ground truth
-  int truthEvery = 8;         // trace it on every Nth frame and the last; 0: never
-  bool writeImages = true;    // PNG frames and debug views (first configuration)
-  bool writeExr = false;      // the output AO of every frame as EXR too (ao_exr/)
-  bool writeHtml = true;      // report.html
-  std::filesystem::path out;  // output folder (created)
-  bool progress = true;       // progress bar on stderr
+  int referenceTaps = 256;           // taps of the converged reference
+  int referenceEvery = 1;            // compute the reference on every Nth frame (and the last);
+                                     // RMSE is scored on those frames only
+  int truthRays = 256;               // rays per pixel of the ray-traced ground truth
+  int truthEvery = 8;                // trace it on every Nth frame and the last; 0: never
+  bool writeImages = true;           // PNG frames and debug views (first configuration)
+  bool writeExr = false;             // the output AO of every frame as EXR too (ao_exr/)
+  bool writeHtml = true;             // report.html
+  std::filesystem::path out;         // output folder (created)
+  bool progress = true;              // progress bar on stderr
 };
 
 // Checks the options; names the bad one.

@@ -94,7 +94,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     // intensity 1 serves every SAO configuration with the same bias (the most expensive step
     // of a comparison that mixes intensities, like the demo's).
     std::vector<std::pair<float, Image>> unit;  // bias, 1 - obscurance at intensity 1
-    std::size_t computed = 0;                     // references traced this frame
+    std::size_t computed = 0;                   // references traced this frame
     for (Track& t : tracks_) {
       if (t.settings.estimator != Estimator::Sao) {
         if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {

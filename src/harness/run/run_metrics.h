@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "harness/sources/frame_source.h"
 #include "harness/metrics/metrics.h"
 #include "harness/run/run.h"
+#include "harness/sources/frame_source.h"
 
 namespace tsao::harness {
 
@@ -50,7 +50,7 @@ class RunMetrics {
   bool scored() const { return scored_; }  // this frame has a converged reference
   bool traced() const { return traced_; }  // this frame has ray-traced truth
   bool tracesTruth() const { return source_.hasScene() && options_.truthEvery > 0; }  // some frames will
-  const Image& reference() const { return tracks_.front().reference; }  // the first configuration's
+  const Image& reference() const { return tracks_.front().reference; }                // the first configuration's
   const TruthImages& truth() const { return truth_; }
   int frame() const { return frame_; }
   int firstScored() const { return firstScored_; }

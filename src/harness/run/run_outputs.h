@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "harness/sources/frame_source.h"
 #include "harness/run/run.h"
 #include "harness/run/run_metrics.h"
+#include "harness/sources/frame_source.h"
 
 namespace tsao::harness {
 
@@ -36,7 +36,7 @@ class RunOutputs {
   struct Stills {
     int frame = -1;
     bool withHistory = false;  // not a cut: the similarity terms show something
-    std::size_t moving = 0;  // moving-object pixels in the still frame
+    std::size_t moving = 0;    // moving-object pixels in the still frame
     Image shaded, raw, ao, reference, truth, truthVisibility, error;
     Image simDepth, simVelocity, simSamples, simCombined, moving_;
   };

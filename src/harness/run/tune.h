@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "harness/sources/frame_source.h"
 #include "harness/run/configurations.h"
+#include "harness/sources/frame_source.h"
 #include "tsao/tsao.h"
 
 namespace tsao::harness {
@@ -25,9 +25,9 @@ namespace tsao::harness {
 // configuration's on that scene (so every scene counts alike whatever its scale), over the
 // metrics the scene has (ghosting needs movers); then the mean over scenes. 1 is the base.
 struct TuneWeights {
-  double error = 1.0;    // rmse_raytraced (SAO) or rmse_raytraced_visibility (GTAO)
-  double flicker = 0.5;  // flicker
-  double ghosting = 0.5; // ghosting
+  double error = 1.0;     // rmse_raytraced (SAO) or rmse_raytraced_visibility (GTAO)
+  double flicker = 0.5;   // flicker
+  double ghosting = 0.5;  // ghosting
 };
 
 // One configuration's scores on one scene, and the mean darkening (1 - AO) of its converged
@@ -49,11 +49,11 @@ struct TuneOptions {
   std::vector<std::string> params;  // the constants searched, in order (empty: tuneParameters(base))
   int width = 320;
   int height = 180;
-  int frames = 48;       // per scene (a shot's own count is not used: every scene the same)
-  int truthEvery = 8;    // frames between ray-traced truths
-  int rounds = 2;        // passes over the constants; each later round takes half the steps
+  int frames = 48;     // per scene (a shot's own count is not used: every scene the same)
+  int truthEvery = 8;  // frames between ray-traced truths
+  int rounds = 2;      // passes over the constants; each later round takes half the steps
   TuneWeights weights;
-  std::filesystem::path out;  // tune.json, tune.md and each scene's last runs (runs/)
+  std::filesystem::path out;                    // tune.json, tune.md and each scene's last runs (runs/)
   std::function<void(const std::string&)> log;  // one line per step; may be empty
 };
 

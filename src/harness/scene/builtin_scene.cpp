@@ -16,7 +16,8 @@ void Mesh::addBox(glm::vec3 lo, glm::vec3 hi, const glm::mat4& transform) {
   }
   // Two triangles per face, counter-clockwise seen from outside (glTF's and Embree's front face);
   // corner indices by bit (x = 1, y = 2, z = 4).
-  static const unsigned faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  static const unsigned faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                       {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
   for (const auto& f : faces) {
     triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
     triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
@@ -29,8 +30,8 @@ void Mesh::addSphere(glm::vec3 centre, float radius, int segments, int rings) {
     float phi = 3.14159265f * static_cast<float>(r) / static_cast<float>(rings);
     for (int s = 0; s <= segments; ++s) {
       float theta = 6.2831853f * static_cast<float>(s) / static_cast<float>(segments);
-      positions.push_back(centre + radius * glm::vec3(std::sin(phi) * std::cos(theta), std::cos(phi),
-                                                      std::sin(phi) * std::sin(theta)));
+      positions.push_back(
+          centre + radius * glm::vec3(std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)));
     }
   }
   const auto row = static_cast<unsigned>(segments + 1);
@@ -64,12 +65,12 @@ constexpr float kPillarZ[] = {-2.5f, 2.5f};
 
 void addShell(Mesh& m) {
   const float t = 0.3f;
-  m.addBox({-kHalfX - t, -t, -kHalfZ - t}, {kHalfX + t, 0.0f, kHalfZ + t});               // floor
-  m.addBox({-kHalfX - t, kHeight, -kHalfZ - t}, {kHalfX + t, kHeight + t, kHalfZ + t});   // ceiling
-  m.addBox({-kHalfX - t, 0.0f, -kHalfZ - t}, {-kHalfX, kHeight, kHalfZ + t});             // left wall
-  m.addBox({kHalfX, 0.0f, -kHalfZ - t}, {kHalfX + t, kHeight, kHalfZ + t});               // right wall
-  m.addBox({-kHalfX, 0.0f, -kHalfZ - t}, {kHalfX, kHeight, -kHalfZ});                     // back wall
-  m.addBox({-kHalfX, 0.0f, kHalfZ}, {kHalfX, kHeight, kHalfZ + t});                       // front wall
+  m.addBox({-kHalfX - t, -t, -kHalfZ - t}, {kHalfX + t, 0.0f, kHalfZ + t});              // floor
+  m.addBox({-kHalfX - t, kHeight, -kHalfZ - t}, {kHalfX + t, kHeight + t, kHalfZ + t});  // ceiling
+  m.addBox({-kHalfX - t, 0.0f, -kHalfZ - t}, {-kHalfX, kHeight, kHalfZ + t});            // left wall
+  m.addBox({kHalfX, 0.0f, -kHalfZ - t}, {kHalfX + t, kHeight, kHalfZ + t});              // right wall
+  m.addBox({-kHalfX, 0.0f, -kHalfZ - t}, {kHalfX, kHeight, -kHalfZ});                    // back wall
+  m.addBox({-kHalfX, 0.0f, kHalfZ}, {kHalfX, kHeight, kHalfZ + t});                      // front wall
   // A skirting board along the back wall and a doorway frame in the left wall.
   m.addBox({-kHalfX, 0.0f, -kHalfZ}, {kHalfX, 0.15f, -kHalfZ + 0.06f});
   m.addBox({-kHalfX, 0.0f, -1.2f}, {-kHalfX + 0.12f, 2.4f, -1.0f});
@@ -80,9 +81,9 @@ void addShell(Mesh& m) {
 void addPillarsArchesBeams(Mesh& m) {
   for (float z : kPillarZ) {
     for (float x : kPillarX) {
-      m.addBox({x - 0.45f, 0.0f, z - 0.45f}, {x + 0.45f, 0.3f, z + 0.45f});           // plinth
-      m.addBox({x - 0.3f, 0.3f, z - 0.3f}, {x + 0.3f, 3.6f, z + 0.3f});               // shaft
-      m.addBox({x - 0.42f, 3.6f, z - 0.42f}, {x + 0.42f, 3.85f, z + 0.42f});          // capital
+      m.addBox({x - 0.45f, 0.0f, z - 0.45f}, {x + 0.45f, 0.3f, z + 0.45f});   // plinth
+      m.addBox({x - 0.3f, 0.3f, z - 0.3f}, {x + 0.3f, 3.6f, z + 0.3f});       // shaft
+      m.addBox({x - 0.42f, 3.6f, z - 0.42f}, {x + 0.42f, 3.85f, z + 0.42f});  // capital
     }
     // Arches between neighbouring pillars: voussoirs on a half circle over the gap.
     for (int i = 0; i + 1 < 4; ++i) {

@@ -64,9 +64,9 @@ class FrameSource {
 // file (with an optional shot file), or a capture folder.
 struct SourceSpec {
   std::string builtin = "hall";
-  std::filesystem::path sceneFile;    // .gltf or .glb
-  std::filesystem::path shotFile;     // optional, with sceneFile or a built-in scene: see INPUTS.md
-  std::filesystem::path captureDir;   // a capture folder (INPUTS.md)
+  std::filesystem::path sceneFile;                    // .gltf or .glb
+  std::filesystem::path shotFile;                     // optional, with sceneFile or a built-in scene: see INPUTS.md
+  std::filesystem::path captureDir;                   // a capture folder (INPUTS.md)
   DepthConvention depth = DepthConvention::Standard;  // scenes only: the G-buffer's depth
 };
 

@@ -41,8 +41,7 @@ Status buildGltfScene(const std::shared_ptr<const GltfDocument>& doc, const Gltf
   for (std::size_t k = 0; k < o.movers.size(); ++k) {
     const int n = doc->findNode(o.movers[k].node);
     if (n < 0) {
-      return Status::error(
-          fmt::format("movers[{}]: the scene has no node '{}' (name or index)", k, o.movers[k].node));
+      return Status::error(fmt::format("movers[{}]: the scene has no node '{}' (name or index)", k, o.movers[k].node));
     }
     moverOf[static_cast<std::size_t>(n)] = static_cast<int>(k);
   }
@@ -144,7 +143,8 @@ std::vector<FileCamera> fileCameras(const GltfDocument& doc) {
 }
 
 CameraPose fileCameraPose(const GltfDocument& doc, const FileCamera& cam, double seconds, float scale, bool animate) {
-  const glm::mat4 w = glm::scale(glm::mat4(1.0f), glm::vec3(scale)) * doc.world(cam.node, loopTime(doc, seconds), animate);
+  const glm::mat4 w =
+      glm::scale(glm::mat4(1.0f), glm::vec3(scale)) * doc.world(cam.node, loopTime(doc, seconds), animate);
   CameraPose pose;
   pose.eye = glm::vec3(w * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   glm::vec3 forward = glm::vec3(w * glm::vec4(0.0f, 0.0f, -1.0f, 0.0f));

@@ -11,15 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/formats/gltf_document.h"
-#include "harness/scene/scene.h"
 #include "harness/formats/shot.h"
+#include "harness/scene/scene.h"
 
 namespace tsao::harness {
 
 struct GltfSceneOptions {
-  float scale = 1.0f;     // file units to metres
-  bool animate = true;    // play the file's animations
-  double fps = 30.0;      // for keyed mover paths
+  float scale = 1.0f;             // file units to metres
+  bool animate = true;            // play the file's animations
+  double fps = 30.0;              // for keyed mover paths
   std::vector<ShotMover> movers;  // nodes a shot makes move
 };
 

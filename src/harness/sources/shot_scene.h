@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/formats/gltf_document.h"
-#include "harness/scene/scene.h"
 #include "harness/formats/shot.h"
+#include "harness/scene/scene.h"
 
 namespace tsao::harness {
 

@@ -139,7 +139,8 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     images.normals = ref(normals_);
   }
   Status recorded;
-  Status submitted = device_.submit([&](VkCommandBuffer cmd) { recorded = ctx_->record(cmd, settings, gb.camera, images); });
+  Status submitted =
+      device_.submit([&](VkCommandBuffer cmd) { recorded = ctx_->record(cmd, settings, gb.camera, images); });
   if (!recorded) {
     return recorded;
   }

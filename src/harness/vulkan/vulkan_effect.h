@@ -15,14 +15,14 @@ namespace tsao::harness {
 
 // The output has the frame's size; the debug images the pipeline's (half at half resolution).
 struct VulkanFrameResult {
-  Image ao;                  // the output
-  Image rawAo;               // clamped single-frame AO
-  Image accumulationInput;   // what the temporal pass accumulates
+  Image ao;                 // the output
+  Image rawAo;              // clamped single-frame AO
+  Image accumulationInput;  // what the temporal pass accumulates
   Image movingTaps;
   Image mipLevel;
   Image depthSimilarity, velocitySimilarity, samplesSimilarity, similarity;
-  Image csz;                 // stored CSZ, level 0 (signed: moving bit)
-  bool haveTimes = false;    // GPU times of an earlier frame were ready
+  Image csz;               // stored CSZ, level 0 (signed: moving bit)
+  bool haveTimes = false;  // GPU times of an earlier frame were ready
   vk::GpuFrameTimes times;
 };
 

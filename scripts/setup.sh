@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  g++ clang cmake ninja-build ccache pkg-config
+  g++ clang clang-format cmake ninja-build ccache pkg-config
   libembree-dev libtbb-dev libglm-dev libstb-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

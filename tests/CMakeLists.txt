@@ -23,6 +23,9 @@ target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})
 target_compile_definitions(tsao_tests PRIVATE TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(tsao_tests DISCOVERY_TIMEOUT 60)
 
+# Every C++ file outside shaders/ as clang-format writes it (scripts/check-format.sh).
+add_test(NAME Format.ClangFormatClean COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+
 # Which way includes point: the library never includes the harness or the viewer, the harness
 # layers only those below them, no include loops (scripts/check-layers.sh, docs/ARCHITECTURE.md).
 add_test(NAME Layers.IncludesPointDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh ${PROJECT_SOURCE_DIR})

@@ -458,6 +458,98 @@ struct Window::Impl {
     }
   }
 
+  // The last frame's times into the panel's plots (200 frames of each series).
+  void pushTimes(const FrameTimes& t) {
+    last = t;
+    const double values[kSeries] = {t.gbuffer, t.tsaoA + t.tsaoB, t.composite, t.total};
+    for (int i = 0; i < kSeries; ++i) {
+      history[i].push_back(static_cast<float>(values[i]));
+      if (history[i].size() > 200) {
+        history[i].pop_front();
+      }
+    }
+  }
+
+  // Records, after the picture: its blit to swapchain image `image` (`target`), the panel over
+  // it and, with `readScreen`, the window's copy for windowShot.
+  void recordToScreen(VkCommandBuffer cmd, VkImage target, std::uint32_t image, bool readScreen) {
+    // The swapchain image: whatever it held is replaced by the picture (UNDEFINED), blitted as a
+    // transfer destination, then a colour attachment for the panel, then presented.
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.srcAccessMask = 0;
+    b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = target;
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr,
+                         1, &b);
+    const harness::DeviceImage& pic = loop->renderer().picture();
+    VkImageBlit blit{};
+    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.srcOffsets[1] = {static_cast<std::int32_t>(pic.width), static_cast<std::int32_t>(pic.height), 1};
+    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.dstOffsets[1] = {static_cast<std::int32_t>(extent.width), static_cast<std::int32_t>(extent.height), 1};
+    vkCmdBlitImage(cmd, pic.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   1, &blit, VK_FILTER_NEAREST);
+    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.newLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0, 0,
+                         nullptr, 0, nullptr, 1, &b);
+    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rp.renderPass = uiPass;
+    rp.framebuffer = framebuffers[image];
+    rp.renderArea = {{0, 0}, extent};
+    vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+    vkCmdEndRenderPass(cmd);
+    if (readScreen) {  // the whole window, panel included, for windowShot
+      harness::recordCopyToHost(cmd, target, surfaceFormat.format, extent.width, extent.height,
+                                VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, screenBuffer.buffer);
+    }
+  }
+
+  // Presents swapchain image `image` once its frame is rendered; an out-of-date swapchain is
+  // recreated at the next step.
+  Status presentImage(std::uint32_t image) {
+    VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    pi.waitSemaphoreCount = 1;
+    pi.pWaitSemaphores = &rendered[image];
+    pi.swapchainCount = 1;
+    pi.pSwapchains = &swapchain;
+    pi.pImageIndices = &image;
+    const VkResult r = vkQueuePresentKHR(loop->device().queue(), &pi);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
+      needRecreate = true;
+    } else if (r != VK_SUCCESS) {
+      return Status::error(harness::vkFail(r, "vkQueuePresentKHR"));
+    }
+    return {};
+  }
+
+  // Writes the window shot that windowShot() asked for, from this frame's copy of the screen.
+  Status saveWindowShot(bool readScreen, const FrameLoop::Done& done) {
+    const std::filesystem::path path = windowShotPath;
+    windowShotPath.clear();
+    if (!readScreen) {
+      return Status::error("Vulkan: this window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
+    }
+    if (Status st = loop->finish(done); !st) {
+      return st;
+    }
+    const auto* p = static_cast<const std::uint8_t*>(screenBuffer.mapped);
+    std::vector<std::uint8_t> rgba(p, p + screenBuffer.size);
+    if (surfaceFormat.format == VK_FORMAT_B8G8R8A8_UNORM || surfaceFormat.format == VK_FORMAT_B8G8R8A8_SRGB) {
+      for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
+        std::swap(rgba[i], rgba[i + 2]);
+      }
+    }
+    return writePicture(path, rgba, static_cast<int>(extent.width), static_cast<int>(extent.height));
+  }
+
   void panel() {
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440, std::min(560.0f, static_cast<float>(extent.height) - 16.0f)),
@@ -677,16 +769,7 @@ Status Window::step(bool& open) {
   const int slot = m.slot;
   m.slot = (m.slot + 1) % m.loop->framesInFlight();
   // The slot's previous frame must be done before its semaphore is signalled again.
-  const auto done = [&](int, const std::vector<std::uint8_t>&, const FrameTimes& t) {
-    m.last = t;
-    const double values[Impl::kSeries] = {t.gbuffer, t.tsaoA + t.tsaoB, t.composite, t.total};
-    for (int i = 0; i < Impl::kSeries; ++i) {
-      m.history[i].push_back(static_cast<float>(values[i]));
-      if (m.history[i].size() > 200) {
-        m.history[i].pop_front();
-      }
-    }
-  };
+  const auto done = [&](int, const std::vector<std::uint8_t>&, const FrameTimes& t) { m.pushTimes(t); };
   if (Status st = m.loop->waitSlot(slot, done); !st) {
     return st;
   }
@@ -713,85 +796,20 @@ Status Window::step(bool& open) {
       }
     }
   }
-  const auto present = [&](VkCommandBuffer cmd) {
-    // The swapchain image: whatever it held is replaced by the picture (UNDEFINED), blitted as a
-    // transfer destination, then a colour attachment for the panel, then presented.
-    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-    b.srcAccessMask = 0;
-    b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = target;
-    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr,
-                         1, &b);
-    const harness::DeviceImage& pic = m.loop->renderer().picture();
-    VkImageBlit blit{};
-    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    blit.srcOffsets[1] = {static_cast<std::int32_t>(pic.width), static_cast<std::int32_t>(pic.height), 1};
-    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    blit.dstOffsets[1] = {static_cast<std::int32_t>(m.extent.width), static_cast<std::int32_t>(m.extent.height), 1};
-    vkCmdBlitImage(cmd, pic.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                   1, &blit, VK_FILTER_NEAREST);
-    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    b.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.newLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0, 0,
-                         nullptr, 0, nullptr, 1, &b);
-    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    rp.renderPass = m.uiPass;
-    rp.framebuffer = m.framebuffers[image];
-    rp.renderArea = {{0, 0}, m.extent};
-    vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
-    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
-    vkCmdEndRenderPass(cmd);
-    if (readScreen) {  // the whole window, panel included, for windowShot
-      harness::recordCopyToHost(cmd, target, m.surfaceFormat.format, m.extent.width, m.extent.height,
-                                VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, m.screenBuffer.buffer);
-    }
-  };
+  const auto present = [&](VkCommandBuffer cmd) { m.recordToScreen(cmd, target, image, readScreen); };
   if (Status st = m.loop->renderFrame(slot, m.framesRendered, fs, m.state, done, present,
                                       m.acquired[static_cast<std::size_t>(slot)], m.rendered[image]);
       !st) {
     return st;
   }
   ++m.framesRendered;
-  VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
-  pi.waitSemaphoreCount = 1;
-  pi.pWaitSemaphores = &m.rendered[image];
-  pi.swapchainCount = 1;
-  pi.pSwapchains = &m.swapchain;
-  pi.pImageIndices = &image;
-  r = vkQueuePresentKHR(m.loop->device().queue(), &pi);
-  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
-    m.needRecreate = true;
-  } else if (r != VK_SUCCESS) {
-    return Status::error(harness::vkFail(r, "vkQueuePresentKHR"));
+  if (Status st = m.presentImage(image); !st) {
+    return st;
   }
   if (gImGuiResult != VK_SUCCESS) {
     return Status::error(harness::vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
   }
-  if (!m.windowShotPath.empty()) {
-    const std::filesystem::path path = m.windowShotPath;
-    m.windowShotPath.clear();
-    if (!readScreen) {
-      return Status::error("Vulkan: this window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
-    }
-    if (Status st = m.loop->finish(done); !st) {
-      return st;
-    }
-    const auto* p = static_cast<const std::uint8_t*>(m.screenBuffer.mapped);
-    std::vector<std::uint8_t> rgba(p, p + m.screenBuffer.size);
-    if (m.surfaceFormat.format == VK_FORMAT_B8G8R8A8_UNORM || m.surfaceFormat.format == VK_FORMAT_B8G8R8A8_SRGB) {
-      for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
-        std::swap(rgba[i], rgba[i + 2]);
-      }
-    }
-    return writePicture(path, rgba, static_cast<int>(m.extent.width), static_cast<int>(m.extent.height));
-  }
-  return {};
+  return m.windowShotPath.empty() ? Status{} : m.saveWindowShot(readScreen, done);
 }
 
 void Window::windowShot(const std::filesystem::path& path) { impl_->windowShotPath = path; }

@@ -22,11 +22,11 @@
 
 namespace {
 
-// The memory floor (issue 10): the time these cores take to stream the bytes the effect cannot
-// avoid touching, in the CPU backend's own formats, with a plain loop over buffers of that
-// size: read depth (4 B), motion (8 B) and the history (AO, samples term, frame count, camera
-// distance: 16 B); write the AO (4 B) and the history (16 B). 48 bytes a pixel; the best of
-// `repeats` passes, parallel over rows like the effect.
+// The memory floor (docs/PERFORMANCE.md, "The CPU backend against its memory floor"): the time these cores take to
+// stream the bytes the effect cannot avoid touching, in the CPU backend's own formats, with a plain loop over buffers
+// of that size: read depth (4 B), motion (8 B) and the history (AO, samples term, frame count, camera distance: 16 B);
+// write the AO (4 B) and the history (16 B). 48 bytes a pixel; the best of `repeats` passes, parallel over rows like
+// the effect.
 double memoryFloorMs(int w, int h, int repeats) {
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   std::vector<float> depth(n, 0.5f), motion(2 * n, 0.001f), historyIn(4 * n, 0.25f), ao(n), historyOut(4 * n);
@@ -174,7 +174,8 @@ void runPreset(benchmark::State& state, const char* name) {
 }
 void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
 // The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
-// half resolution, whose ratio to BM_Article is issue 17's goal (<= 0.35).
+// half resolution, whose ratio to BM_Article the levels were built to keep at or under 0.35
+// (docs/PERFORMANCE.md, "2026-12-18 (later)").
 void BM_Low(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Low)); }
 void BM_Medium(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Medium)); }
 void BM_Ultra(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Ultra)); }
@@ -192,7 +193,7 @@ void BM_PlainSao11(benchmark::State& state) {
 
 }  // namespace
 
-// The ray-traced truth (issue 10, goal 3): the harness's own rate (making, tracing and tallying
+// The ray-traced truth: the harness's own rate (making, tracing and tallying
 // 256 rays a pixel, as traceGroundTruth does) against Embree's alone on the same rays, by
 // 8-wide packets and by its stream path (GBufferSource::measureTracePaths). 480x270, the demo's
 // size, frame 30 of the hall.

@@ -2,7 +2,8 @@
 // the article's configuration (6 taps, temporal, blur) and the plain SAO it replaced (11 taps,
 // no temporal, SAO's radius-4 stride-2 blur), the accumulating filter and the quality levels,
 // prints per-pass GPU milliseconds, taps per pixel and bytes per pixel per pass, half
-// resolution's ratio to full (goal <= 0.5), and checks the ratios issue 3 asks for:
+// resolution's ratio to full (goal <= 0.5), and checks the Vulkan backend's two cost ratios
+// (their history: docs/PERFORMANCE.md):
 //   whole effect (6 taps) <= 1.8 x its bare 6-tap AO pass;
 //   article configuration <= 0.7 x plain SAO.
 // Run: build/release/tsao_bench_vulkan [--frames N] [--device I] [--size WxH ...]

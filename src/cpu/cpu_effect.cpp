@@ -153,7 +153,6 @@ struct CpuEffect::Impl {
     images.historyCountData = historyCount.pixels.data();
     images.historyZData = historyZ.pixels.data();
     images.width = k.size.x;
-    images.clampWindow = shader::tsao_clampRadius(k);  // the generic kernel's; each row's is a constant
     // The row loop for this frame's filter, history fetch and clamp window, with the other
     // option bits folded where they are the defaults' (see temporalRow).
     using Row = decltype(&temporalRow<false, false, 1, false>);
@@ -166,7 +165,7 @@ struct CpuEffect::Impl {
     const int cubic = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_CUBIC_HISTORY) ? 1 : 0;
     const int folded = cpu::temporalOptionsFold(k.options.x) ? 1 : 0;
     const Row row = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_ACCUMULATE)
-                        ? kAccumulate[folded][k.accumBlur.z > 1.5f ? 1 : 0][cubic]
+                        ? kAccumulate[folded][shader::tsao_clampRadius(k) == 2 ? 1 : 0][cubic]
                         : kArticle[folded][cubic];
     cpu::parallelRows(k.size.y, [&](int y) {
       const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
@@ -195,7 +194,6 @@ struct CpuEffect::Impl {
         kCubic ? (k.options.x | shader::TSAO_OPT_CUBIC_HISTORY) : (k.options.x & ~shader::TSAO_OPT_CUBIC_HISTORY);
     k.options.x =
         kAccumulate ? (k.options.x | shader::TSAO_OPT_ACCUMULATE) : (k.options.x & ~shader::TSAO_OPT_ACCUMULATE);
-    k.accumBlur.z = static_cast<float>(kRadius);
     if constexpr (kFolded) {
       k.options.x = (k.options.x & ~cpu::kTemporalOptionBits) | cpu::kDefaultTemporalOptions |
                     (k.options.x & (shader::TSAO_OPT_CUBIC_HISTORY | shader::TSAO_OPT_ACCUMULATE));

@@ -75,7 +75,7 @@ struct TemporalImages {
   const float* historyCountData = nullptr;
   const float* historyZData = nullptr;
   int width = 0;
-  int clampWindow = 1;  // the frame's tsao_clampRadius
+  int clampWindow = 1;  // the clamp window of TemporalKernel (kWindow 0); the CPU effect's rows fix theirs
 };
 
 // The temporal pass over TemporalImages. kWindow > 0: the clamp window's radius as a constant of

@@ -73,6 +73,7 @@ add_library(tsao
   ${TSAO_GENERATED_DIR}/blue_noise.inc
   src/core/frame_constants.cpp
   src/cpu/stages.cpp
+  src/cpu/resolution.cpp
   src/cpu/cpu_effect.cpp)
 add_library(tsao::tsao ALIAS tsao)
 target_include_directories(tsao

@@ -67,6 +67,7 @@ add_custom_command(OUTPUT ${TSAO_GENERATED_DIR}/blue_noise.inc
 
 # --- libtsao: the effect (settings, constants, CPU backend) ---
 add_library(tsao
+  src/core/status.cpp
   src/core/settings.cpp
   src/core/sequences.cpp
   src/core/blue_noise.cpp

@@ -20,6 +20,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using tsao::ErrorCode;
 using tsao::Status;
 using namespace tsao::harness;
 
@@ -49,25 +50,19 @@ fs::path captureOfHall(const std::string& name, int frames) {
   return dir;
 }
 
-std::string openError(const fs::path& dir) {
-  std::unique_ptr<FrameSource> s;
-  const Status st = openCaptureSource(dir, s);
-  return st ? std::string("(opened)") : st.message();
-}
-
-// The first error reading frames 0..frames-1, or "(read)".
-std::string readError(const fs::path& dir, int frames) {
+// The first error opening the capture, then reading frames 0..frames-1 (ok if none).
+Status firstError(const fs::path& dir, int frames) {
   std::unique_ptr<FrameSource> s;
   if (Status st = openCaptureSource(dir, s); !st) {
-    return st.message();
+    return st;
   }
   GBuffer gb;
   for (int f = 0; f < frames; ++f) {
     if (Status st = s->frame(f, kW, kH, gb); !st) {
-      return st.message();
+      return st;
     }
   }
-  return "(read)";
+  return {};
 }
 
 void editExr(const fs::path& file, const std::function<void(ExrImage&)>& edit) {
@@ -111,13 +106,15 @@ TEST(Exr, FloatChannelsRoundTripExactlyAndCorruptFilesAreErrors) {
   const auto size = fs::file_size(dir / "t.exr");
   fs::resize_file(dir / "t.exr", size / 2);
   Status st = readExr(dir / "t.exr", im);
+  EXPECT_EQ(st.code(), ErrorCode::MalformedData) << st.message();
   EXPECT_NE(st.message().find("t.exr: "), std::string::npos) << st.message();
-  EXPECT_FALSE(st);
   std::ofstream(dir / "text.exr") << "not an image";
   st = readExr(dir / "text.exr", im);
-  EXPECT_NE(st.message().find("not an OpenEXR file"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::MalformedData) << st.message();
+  EXPECT_NE(st.message().find("text.exr: "), std::string::npos) << st.message();
   st = readExr(dir / "absent.exr", im);
-  EXPECT_NE(st.message().find("absent.exr: no such file"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::Io) << st.message();
+  EXPECT_NE(st.message().find("absent.exr: "), std::string::npos) << st.message();
 }
 
 TEST(Capture, ACaptureOfTheHallGivesTheSameEffectOutputFrameByFrame) {
@@ -227,14 +224,14 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
   struct Case {
     const char* what;
     std::function<void(const fs::path&)> breakIt;
-    const char* expect;
+    ErrorCode code;
+    const char* names;  // the file, and the element where there is one
   };
   const Case cases[] = {
-      {"missing frame", [](const fs::path& d) { fs::remove(d / "frame_0002.exr"); },
-       "frame 2 of 4 is missing (frame_0002.exr does not exist)"},
-      {"no manifest", [](const fs::path& d) { fs::remove(d / "capture.json"); }, "capture.json: no such file"},
+      {"missing frame", [](const fs::path& d) { fs::remove(d / "frame_0002.exr"); }, ErrorCode::Io, "frame_0002.exr"},
+      {"no manifest", [](const fs::path& d) { fs::remove(d / "capture.json"); }, ErrorCode::Io, "capture.json"},
       {"manifest key", [](const fs::path& d) { editJson(d / "capture.json", [](auto& j) { j["widht"] = 3; }); },
-       "capture.json: widht: unknown key"},
+       ErrorCode::MalformedData, "capture.json: widht"},
       {"failed capture",
        [](const fs::path& d) {
          editJson(d / "capture.json", [](auto& j) {
@@ -242,10 +239,10 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
            j["error"] = "disk full";
          });
        },
-       "the capture is not complete (status 'failed': disk full)"},
+       ErrorCode::MalformedData, "capture.json: "},
       {"missing channel",
        [](const fs::path& d) { editExr(d / "frame_0001.exr", [](ExrImage& im) { im.channels.erase("motion.y"); }); },
-       "frame_0001.exr: no channel 'motion.y' (motion y); the file has: Z, motion.x, moving, normal.x"},
+       ErrorCode::MalformedData, "frame_0001.exr: no channel 'motion.y'"},
       {"misnamed channel",
        [](const fs::path& d) {
          editExr(d / "frame_0000.exr", [](ExrImage& im) {
@@ -253,32 +250,32 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
            im.channels.erase("Z");
          });
        },
-       "frame_0000.exr: no channel 'Z' (hardware depth)"},
+       ErrorCode::MalformedData, "frame_0000.exr: no channel 'Z'"},
       {"nan depth",
        [](const fs::path& d) {
          editExr(d / "frame_0001.exr", [](ExrImage& im) { im.channels["Z"][kW + 3] = std::nanf(""); });
        },
-       "frame_0001.exr: channel Z, pixel (3, 1) holds nan; hardware depth must be finite and in [0, 1]"},
+       ErrorCode::MalformedData, "frame_0001.exr: channel Z, pixel (3, 1)"},
       {"depth out of range",
        [](const fs::path& d) { editExr(d / "frame_0003.exr", [](ExrImage& im) { im.channels["Z"][5] = 1.5f; }); },
-       "frame_0003.exr: channel Z, pixel (5, 0) holds 1.5"},
+       ErrorCode::MalformedData, "frame_0003.exr: channel Z, pixel (5, 0)"},
       {"infinite motion",
        [](const fs::path& d) {
          editExr(d / "frame_0002.exr", [](ExrImage& im) { im.channels["motion.x"][0] = INFINITY; });
        },
-       "frame_0002.exr: channels motion.x/motion.y, pixel (0, 0) hold (inf, "},
+       ErrorCode::MalformedData, "frame_0002.exr: channels motion.x/motion.y, pixel (0, 0)"},
       {"absurd motion",
        [](const fs::path& d) {
          editExr(d / "frame_0002.exr", [](ExrImage& im) { im.channels["motion.y"][0] = 400.0f; });
        },
-       "must be finite and within 8 screens"},
+       ErrorCode::MalformedData, "frame_0002.exr: channels motion.x/motion.y, pixel (0, 0)"},
       {"frame of another size",
        [](const fs::path& d) {
          std::vector<float> z(10 * 10, 1.0f);
          ASSERT_TRUE(
              writeExr(d / "frame_0002.exr", 10, 10, {{"Z", z.data()}, {"motion.x", z.data()}, {"motion.y", z.data()}}));
        },
-       "frame_0002.exr: the image is 10x10, but the capture is 48x27"},
+       ErrorCode::MalformedData, "frame_0002.exr: "},
       {"orthographic projection",
        [](const fs::path& d) {
          editJson(d / "frame_0001.json", [](auto& j) {
@@ -286,35 +283,38 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
            j["projection"][15] = 1.0;
          });
        },
-       "frame_0001.json: projection: not a right-handed perspective projection"},
+       ErrorCode::InvalidInput, "frame_0001.json: projection"},
       {"singular view",
        [](const fs::path& d) {
          editJson(d / "frame_0002.json", [](auto& j) { j["view"] = std::vector<double>(16, 0.0); });
        },
-       "frame_0002.json: view: the matrix is not invertible"},
+       ErrorCode::InvalidInput, "frame_0002.json: view"},
       {"short matrix", [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) {
                                                  j["view"] = {1, 2};
                                                }); },
-       "frame_0000.json: view: expected 16 numbers, got 2 values"},
+       ErrorCode::MalformedData, "frame_0000.json: view"},
       {"frame index gap", [](const fs::path& d) { editJson(d / "frame_0002.json", [](auto& j) { j["frame"] = 7; }); },
-       "frame_0002.json: frame index 7 follows 1: it must grow by exactly one (a missing frame?)"},
+       ErrorCode::MalformedData, "frame_0002.json: frame index 7"},
       {"reversed flag wrong",
        [](const fs::path& d) { editJson(d / "frame_0000.json", [](auto& j) { j["reversed_z"] = true; }); },
-       "reversed_z is true, but the projection maps the far plane to depth 1"},
+       ErrorCode::MalformedData, "frame_0000.json: reversed_z"},
       {"camera key", [](const fs::path& d) { editJson(d / "frame_0001.json", [](auto& j) { j["fov"] = 60; }); },
-       "frame_0001.json: fov: unknown key"},
-      {"truncated exr", [](const fs::path& d) { fs::resize_file(d / "frame_0001.exr", 100); }, "frame_0001.exr: "},
+       ErrorCode::MalformedData, "frame_0001.json: fov"},
+      {"truncated exr", [](const fs::path& d) { fs::resize_file(d / "frame_0001.exr", 100); }, ErrorCode::MalformedData,
+       "frame_0001.exr: "},
       {"not json", [](const fs::path& d) { std::ofstream(d / "frame_0003.json") << "{ view: "; },
-       "frame_0003.json: not valid JSON"},
+       ErrorCode::MalformedData, "frame_0003.json: "},
   };
   for (const Case& c : cases) {
     const fs::path dir = captureOfHall("capture_broken", 4);
     c.breakIt(dir);
-    const std::string open = openError(dir);
-    const std::string message = open != "(opened)" ? open : readError(dir, 4);
-    EXPECT_NE(message.find(c.expect), std::string::npos) << c.what << ": " << message;
+    const Status st = firstError(dir, 4);
+    EXPECT_EQ(st.code(), c.code) << c.what << ": " << st.message();
+    EXPECT_NE(st.message().find(c.names), std::string::npos) << c.what << ": " << st.message();
   }
-  EXPECT_NE(openError(fs::path(TSAO_TEST_TMP) / "no_such_capture").find("no such folder"), std::string::npos);
+  const Status absent = firstError(fs::path(TSAO_TEST_TMP) / "no_such_capture", 0);
+  EXPECT_EQ(absent.code(), ErrorCode::Io) << absent.message();
+  EXPECT_NE(absent.message().find("no_such_capture"), std::string::npos) << absent.message();
 }
 
 TEST(Capture, MotionVectorsFollowSurfacesLikeTheExactMotion) {

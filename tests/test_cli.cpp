@@ -598,6 +598,7 @@ TEST(Cli, ARunThatFailsPartWaySaysSoAndLeavesNoCompleteLookingReport) {
   const nlohmann::json j = readJson(dir / "out" / "report.json");
   EXPECT_EQ(j["status"], "failed");
   EXPECT_EQ(j["frames_completed"], 3);
+  EXPECT_EQ(j["error_code"], "malformed-data");
   EXPECT_NE(j["error"].get<std::string>().find("frame_0003.exr"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out" / "report.html"));
   EXPECT_FALSE(fs::exists(dir / "out" / "compare.json"));

@@ -13,6 +13,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using tsao::ErrorCode;
 using tsao::Status;
 using tsao::harness::GltfDocument;
 using tsao::harness::GltfTrack;
@@ -31,11 +32,10 @@ Status parse(const GltfBuilder& b, GltfDocument& doc) {
 }
 
 // The error of a file after `edit` changes its JSON.
-std::string errorOf(GltfBuilder b, const std::function<void(nlohmann::json&)>& edit) {
+Status errorOf(GltfBuilder b, const std::function<void(nlohmann::json&)>& edit) {
   edit(b.json());
   GltfDocument doc;
-  const Status st = parse(b, doc);
-  return st ? std::string("(loaded)") : st.message();
+  return parse(b, doc);
 }
 
 GltfBuilder cubeFile() {
@@ -229,7 +229,8 @@ TEST(Gltf, BrokenFilesFailWithOneMessageNamingTheProblem) {
   struct Case {
     const char* what;
     std::function<void(nlohmann::json&)> edit;
-    const char* expect;
+    const char* expect;  // names the element and what is wrong with it
+    ErrorCode code = ErrorCode::MalformedData;
   };
   const Case cases[] = {
       {"index out of range", [](auto& j) { j["accessors"][0]["count"] = 4; },
@@ -274,10 +275,10 @@ TEST(Gltf, BrokenFilesFailWithOneMessageNamingTheProblem) {
        },
        "node 0 rotation has 3 numbers"},
       {"version 1", [](auto& j) { j["asset"]["version"] = "1.0"; }, "glTF version '1.0' is not 2.x"},
-      {"draco", [](auto& j) { j["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
-       "KHR_draco_mesh_compression"},
+      {"draco", [](auto& j) { j["extensionsRequired"] = {"KHR_draco_mesh_compression"}; }, "KHR_draco_mesh_compression",
+       ErrorCode::Unsupported},
       {"unknown required extension", [](auto& j) { j["extensionsRequired"] = {"EXT_nonsense"}; },
-       "requires extension EXT_nonsense"},
+       "requires extension EXT_nonsense", ErrorCode::Unsupported},
       {"strip of 3 indices not multiple", [](auto& j) { j["accessors"][1]["count"] = 35; }, "35 indices for TRIANGLES"},
       {"bad animation target",
        [](auto& j) {
@@ -287,9 +288,10 @@ TEST(Gltf, BrokenFilesFailWithOneMessageNamingTheProblem) {
        "animation 0 channel 0 input: key times decrease at key 3"},
   };
   for (const Case& c : cases) {
-    const std::string message = errorOf(good, c.edit);
-    EXPECT_NE(message.find("test.gltf: "), std::string::npos) << c.what << ": " << message;
-    EXPECT_NE(message.find(c.expect), std::string::npos) << c.what << ": " << message;
+    const Status st = errorOf(good, c.edit);
+    EXPECT_EQ(st.code(), c.code) << c.what << ": " << st.message();
+    EXPECT_NE(st.message().find("test.gltf: "), std::string::npos) << c.what << ": " << st.message();
+    EXPECT_NE(st.message().find(c.expect), std::string::npos) << c.what << ": " << st.message();
   }
 }
 
@@ -299,22 +301,24 @@ TEST(Gltf, NanOrInfinitePositionsAreRefused) {
   b.node({{"mesh", b.mesh(b.positions(p))}});
   GltfDocument doc;
   const Status st = parse(b, doc);
-  ASSERT_FALSE(st);
-  EXPECT_NE(st.message().find("a position is NaN or infinite"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::MalformedData) << st.message();
+  EXPECT_NE(st.message().find("POSITION"), std::string::npos) << st.message();
 }
 
 TEST(Gltf, MissingFilesAndExternalBuffersFromMemoryAreErrors) {
   GltfDocument doc;
   Status st = GltfDocument::load("/nonexistent/scene.glb", doc);
-  EXPECT_NE(st.message().find("/nonexistent/scene.glb: no such file"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::Io) << st.message();
+  EXPECT_NE(st.message().find("/nonexistent/scene.glb: "), std::string::npos) << st.message();
   st = GltfDocument::load(TSAO_TEST_TMP, doc);
-  EXPECT_NE(st.message().find("not a .gltf or .glb file"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::Unsupported) << st.message();
+  EXPECT_NE(st.message().find(TSAO_TEST_TMP), std::string::npos) << st.message();
   // A .gltf whose .bin is missing.
   const fs::path dir = tmpDir("gltf_missing_bin");
   const fs::path file = cubeFile().writeWithBin(dir, "cube");
   fs::remove(dir / "cube.bin");
   st = GltfDocument::load(file, doc);
-  ASSERT_FALSE(st);
+  EXPECT_EQ(st.code(), ErrorCode::MalformedData) << st.message();
   EXPECT_NE(st.message().find(file.string()), std::string::npos) << st.message();
   EXPECT_NE(st.message().find("cube.bin"), std::string::npos) << st.message();
   // Parsing from memory never reads files.

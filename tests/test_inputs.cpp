@@ -111,8 +111,8 @@ TEST_F(BadInput, SkippedFrameIndexAndFailureKeepsState) {
   in.camera.frameIndex = 5;
   in.camera.resetHistory = false;
   Status st = effect.render(Settings{}, in);
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("frame index 5 follows 0"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::InvalidInput) << st.message();
+  EXPECT_NE(st.message().find("frame index 5"), std::string::npos) << st.message();
   EXPECT_EQ(effect.result().ao.pixels, before);
   in.camera.frameIndex = 1;
   EXPECT_TRUE(effect.render(Settings{}, in).ok());
@@ -139,16 +139,22 @@ TEST(SettingsTable, SetByNameChecksNamesValuesAndRanges) {
   EXPECT_TRUE(setSetting(s, "temporal", "false").ok());
   EXPECT_FALSE(s.temporal);
   EXPECT_EQ(getSetting(s, "movingBitMips"), "sampled");
-  Status st = setSetting(s, "radus", "1");
-  EXPECT_NE(st.message().find("unknown setting 'radus'"), std::string::npos) << st.message();
-  st = setSetting(s, "radius", "-2");
-  EXPECT_NE(st.message().find("out of range"), std::string::npos) << st.message();
-  st = setSetting(s, "tapCount", "2.5");
-  EXPECT_NE(st.message().find("whole number"), std::string::npos) << st.message();
-  st = setSetting(s, "radius", "abc");
-  EXPECT_NE(st.message().find("not a finite number"), std::string::npos) << st.message();
-  st = setSetting(s, "combine", "fancy");
-  EXPECT_NE(st.message().find("printed, normalized"), std::string::npos) << st.message();
+  // Each mistake: its code, and a message that names the setting (and, for a choice, the choices).
+  const std::pair<const char*, const char*> bad[][2] = {
+      {{"radus", "1"}, {"'radus'", ""}},
+      {{"radius", "-2"}, {"'radius'", ""}},
+      {{"tapCount", "2.5"}, {"'tapCount'", ""}},
+      {{"radius", "abc"}, {"'radius'", ""}},
+      {{"combine", "fancy"}, {"'combine'", "printed, normalized"}},
+  };
+  for (const auto& [nameValue, expect] : bad) {
+    const Settings before = s;
+    const Status st = setSetting(s, nameValue.first, nameValue.second);
+    EXPECT_EQ(st.code(), ErrorCode::InvalidSetting) << nameValue.first << "=" << nameValue.second;
+    EXPECT_NE(st.message().find(expect.first), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find(expect.second), std::string::npos) << st.message();
+    EXPECT_EQ(getSetting(s, "radius"), getSetting(before, "radius")) << "a refused value changes nothing";
+  }
   // Every table row round-trips its default.
   Settings d;
   for (const SettingInfo& info : settingsTable()) {
@@ -165,11 +171,11 @@ TEST(SettingsTable, SetByNameChecksNamesValuesAndRanges) {
 TEST(OutputFiles, AFailedOpenWriteOrFinalFlushIsAnError) {
   const std::filesystem::path missing = std::filesystem::path(TSAO_TEST_TMP) / "no_such_folder" / "out.json";
   tsao::Status st = tsao::harness::writeFileText(missing, "{}");
-  ASSERT_FALSE(st);
+  EXPECT_EQ(st.code(), tsao::ErrorCode::Io) << st.message();
   EXPECT_NE(st.message().find(missing.string()), std::string::npos) << st.message();
   if (std::filesystem::exists("/dev/full")) {
     st = tsao::harness::writeFileText("/dev/full", "a few bytes, held in the buffer until close");
-    ASSERT_FALSE(st);
+    EXPECT_EQ(st.code(), tsao::ErrorCode::Io) << st.message();
     EXPECT_NE(st.message().find("/dev/full"), std::string::npos) << st.message();
   }
   const std::filesystem::path ok = std::filesystem::path(TSAO_TEST_TMP) / "write_file_text.txt";
@@ -182,7 +188,7 @@ TEST(OutputFiles, AFailedOpenWriteOrFinalFlushIsAnError) {
 // name, rather than a picture of nothing. With Embree's defaults it renders the scene.
 TEST(RayTracing, AnEmbreeThatCannotStartIsAnErrorNotAThrowNorAnEmptyPicture) {
   harness::GBufferSource bad(test::cornerScene(), harness::DepthConvention::Standard, "threads=abc");
-  ASSERT_FALSE(bad.status());
+  EXPECT_EQ(bad.status().code(), ErrorCode::Device) << bad.status().message();
   EXPECT_NE(bad.status().message().find("Embree"), std::string::npos) << bad.status().message();
   harness::GBuffer gb;
   bad.render(0, 64, 36, gb);
@@ -190,8 +196,8 @@ TEST(RayTracing, AnEmbreeThatCannotStartIsAnErrorNotAThrowNorAnEmptyPicture) {
   EXPECT_FALSE(bad.castRay(glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, -1.0f), 100.0f).has_value());
   CpuEffect effect;
   const Status st = effect.render(Settings{}, gb.inputs(false));
-  ASSERT_FALSE(st);
-  EXPECT_NE(st.message().find("depth image is missing"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::InvalidInput) << st.message();
+  EXPECT_NE(st.message().find("depth image"), std::string::npos) << st.message();
 
   harness::GBufferSource good(test::cornerScene(), harness::DepthConvention::Standard);
   ASSERT_TRUE(good.status()) << good.status().message();

@@ -530,15 +530,17 @@ TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {
   wider.radius = 2.0f;
   o.configs = {{"seed", Settings{}}, {"wide", wider}};
   const Status st = checkRunOptions(o);
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("configuration 'wide': the radius must be the same"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("configuration 'wide': "), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("radius"), std::string::npos) << st.message();
   // Intensity defines only the converged reference, which each configuration gets its own of.
   Settings darker;
   darker.intensity = 0.8f;
   o.configs = {{"seed", Settings{}}, {"darker", darker}};
   EXPECT_TRUE(checkRunOptions(o).ok()) << checkRunOptions(o).message();
   o.configs = {{"seed", Settings{}}, {"seed", Settings{}}};
-  EXPECT_NE(checkRunOptions(o).message().find("'seed' is given twice"), std::string::npos);
+  EXPECT_EQ(checkRunOptions(o).code(), ErrorCode::InvalidArgument);
+  EXPECT_NE(checkRunOptions(o).message().find("'seed'"), std::string::npos);
   o.configs = {{"seed", Settings{}}, {"other", Settings{}}};
   EXPECT_TRUE(checkRunOptions(o).ok()) << checkRunOptions(o).message();
 }

@@ -16,12 +16,6 @@ namespace fs = std::filesystem;
 using tsao::Status;
 using tsao::harness::Shot;
 
-std::string shotError(const std::string& text) {
-  Shot shot;
-  const Status st = tsao::harness::parseShot(text, "shot.json", shot);
-  return st ? std::string("(parsed)") : st.message();
-}
-
 fs::path writeFile(const std::string& name, const std::string& text) {
   const fs::path p = fs::path(TSAO_TEST_TMP) / "shots" / name;
   fs::create_directories(p.parent_path());
@@ -63,53 +57,52 @@ TEST(Shot, AFullShotParses) {
 }
 
 TEST(Shot, MistakesAreErrorsThatNameTheKey) {
+  // Each case: the text, and the key path its message must name.
   const std::pair<const char*, const char*> cases[] = {
-      {"[1, 2]", "shot.json: the file: expected an object, got an array"},
-      {"{\"frames\": 10,}", "shot.json: not valid JSON"},
-      {"{\"frames\": 1e999}", "shot.json: not valid JSON"},  // out of double range (found by fuzz_shot)
-      {R"({"frame": 10})", "shot.json: frame: unknown key (known here: comment, frames"},
-      {R"({"frames": "ten"})", "shot.json: frames: expected a whole number, got a string"},
-      {R"({"frames": 0})", "shot.json: frames: 0 is out of range [1, 100000]"},
-      {R"({"frames": 2.5})", "frames: expected a whole number, got 2.5"},
-      {R"({"fps": -30})", "fps: -30 is out of range (0, 1000]"},
-      {R"({"scale": 0})", "scale: 0 is out of range (0, 1000000]"},
-      {R"({"near": 1, "far": 0.5})", "far: 0.5 is not beyond near (1)"},
-      {R"({"camera": {}})", "camera: give exactly one of 'keys', 'orbit' and 'file_camera'"},
-      {R"({"camera": {"keys": []}})", "camera.keys: expected a non-empty array"},
-      {R"({"camera": {"keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 0]}]}})",
-       "camera.keys[0]: eye and target are the same point"},
+      {"[1, 2]", "shot.json: the file: "},
+      {"{\"frames\": 10,}", "shot.json: "},
+      {"{\"frames\": 1e999}", "shot.json: "},  // out of double range (found by fuzz_shot)
+      {R"({"frame": 10})", "shot.json: frame: "},
+      {R"({"frames": "ten"})", "shot.json: frames: "},
+      {R"({"frames": 0})", "shot.json: frames: "},
+      {R"({"frames": 2.5})", "frames: "},
+      {R"({"fps": -30})", "fps: "},
+      {R"({"scale": 0})", "scale: "},
+      {R"({"near": 1, "far": 0.5})", "far: "},
+      {R"({"camera": {}})", "camera: "},
+      {R"({"camera": {"keys": []}})", "camera.keys: "},
+      {R"({"camera": {"keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 0]}]}})", "camera.keys[0]: "},
       {R"({"camera": {"keys": [{"frame": 0, "eye": [0, 0, 1], "target": [0, 0, 0], "fov": 200}]}})",
-       "camera.keys[0].fov: 200 is out of range [1, 170]"},
+       "camera.keys[0].fov: "},
       {R"({"camera": {"keys": [{"frame": 5, "eye": [0, 0, 1], "target": [0, 0, 0]},
                                {"frame": 5, "eye": [0, 0, 2], "target": [0, 0, 0]}]}})",
-       "camera.keys[1].frame: key frames must increase"},
-      {R"({"camera": {"keys": [{"frame": 0, "eye": [0, 0], "target": [0, 0, 0]}]}})",
-       "camera.keys[0].eye: expected [x, y, z] (three numbers), got [0,0]"},
-      {R"({"camera": {"keys": [{"frame": 0, "target": [0, 0, 0]}]}})", "camera.keys[0].eye: missing (required)"},
-      {R"({"camera": {"orbit": {"center": [0, 0, 0], "radius": -2}}})", "camera.orbit.radius: -2 is out of range"},
-      {R"({"frames": 10, "cuts": [12]})", "cuts: frame 12 is not within the shot's 10 frames"},
-      {R"({"cuts": [0]})", "cuts[0]: 0 is not a frame number"},
+       "camera.keys[1].frame: "},
+      {R"({"camera": {"keys": [{"frame": 0, "eye": [0, 0], "target": [0, 0, 0]}]}})", "camera.keys[0].eye: "},
+      {R"({"camera": {"keys": [{"frame": 0, "target": [0, 0, 0]}]}})", "camera.keys[0].eye: "},
+      {R"({"camera": {"orbit": {"center": [0, 0, 0], "radius": -2}}})", "camera.orbit.radius: "},
+      {R"({"frames": 10, "cuts": [12]})", "cuts: "},
+      {R"({"cuts": [0]})", "cuts[0]: "},
       {R"({"props": [{"shape": "cone", "size": 1, "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})",
-       "props[0].shape: 'cone' is not a shape"},
+       "props[0].shape: "},
       {R"({"props": [{"shape": "sphere", "size": [1, 1, 1], "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})",
-       "props[0].size: a sphere's size is its radius"},
+       "props[0].size: "},
       {R"({"props": [{"shape": "box", "size": -1, "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})",
-       "props[0].size: -1 is out of range"},
-      {R"({"props": [{"shape": "box", "size": 1, "path": {"type": "zigzag"}}]})",
-       "props[0].path.type: 'zigzag' is not a path type"},
+       "props[0].size: "},
+      {R"({"props": [{"shape": "box", "size": 1, "path": {"type": "zigzag"}}]})", "props[0].path.type: "},
       {R"({"props": [{"shape": "box", "size": 1, "path": {"type": "circle", "center": [0,0,0]}}]})",
-       "props[0].path.radius: missing (required)"},
+       "props[0].path.radius: "},
       {R"({"props": [{"shape": "box", "size": 1, "path": {"type": "line", "from": [0,0,0], "to": [1,0,0], "speed": 0}}]})",
-       "props[0].path.speed: 0 is out of range (0, 1000]"},
+       "props[0].path.speed: "},
       {R"({"props": [{"shape": "box", "size": 1, "path": {"type": "line", "from": [0,0,0], "to": [1e9,0,0]}}]})",
-       "props[0].path.to: [1000000000.0,0,0] is not a usable coordinate"},
-      {R"({"movers": [{"node": true, "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})",
-       "movers[0].node: expected a node index or name"},
-      {R"({"animations": "yes"})", "animations: expected true or false, got a string"},
+       "props[0].path.to: "},
+      {R"({"movers": [{"node": true, "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})", "movers[0].node: "},
+      {R"({"animations": "yes"})", "animations: "},
   };
   for (const auto& [text, expect] : cases) {
-    const std::string message = shotError(text);
-    EXPECT_NE(message.find(expect), std::string::npos) << text << "\n  -> " << message;
+    Shot shot;
+    const Status st = tsao::harness::parseShot(text, "shot.json", shot);
+    EXPECT_EQ(st.code(), tsao::ErrorCode::MalformedData) << text << "\n  -> " << st.message();
+    EXPECT_NE(st.message().find(expect), std::string::npos) << text << "\n  -> " << st.message();
   }
 }
 
@@ -181,15 +174,17 @@ TEST(Shot, ACameraThatSeesNothingOrSitsInsideGeometryIsAnError) {
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source));
   tsao::harness::GBuffer gb;
   Status st = source->frame(0, 32, 18, gb);
-  EXPECT_NE(st.message().find("frame 0: nothing in view (camera at (0, 100, 0)"), std::string::npos) << st.message();
+  EXPECT_EQ(st.code(), tsao::ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("frame 0: "), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("(0, 100, 0)"), std::string::npos) << st.message();  // names the camera
   // Inside a pillar of the hall (x = -4.5, z = -2.5).
   const fs::path inside = writeFile(
       "inside.json", R"({"camera": {"keys": [{"frame": 0, "eye": [-4.5, 1.5, -2.5], "target": [0, 1, 0]}]}})");
   spec.shotFile = inside;
   ASSERT_TRUE(tsao::harness::openFrameSource(spec, source));
   st = source->frame(0, 32, 18, gb);
-  EXPECT_NE(st.message().find("frame 0: the camera at (-4.5, 1.5, -2.5) is inside geometry"), std::string::npos)
-      << st.message();
+  EXPECT_EQ(st.code(), tsao::ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("frame 0: the camera at (-4.5, 1.5, -2.5)"), std::string::npos) << st.message();
 }
 
 TEST(Shot, MoversAndFileCamerasMustExist) {
@@ -203,13 +198,13 @@ TEST(Shot, MoversAndFileCamerasMustExist) {
   spec.shotFile = writeFile(
       "mover.json", R"({"movers": [{"node": "Barrel", "path": {"type": "line", "from": [0,0,0], "to": [1,0,0]}}]})");
   Status st = tsao::harness::openFrameSource(spec, source);
-  EXPECT_NE(st.message().find("mover.json: movers[0]: the scene has no node 'Barrel'"), std::string::npos)
-      << st.message();
+  EXPECT_EQ(st.code(), tsao::ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("mover.json: movers[0]: "), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("'Barrel'"), std::string::npos) << st.message();
   spec.shotFile = writeFile("filecam.json", R"({"camera": {"file_camera": 2}})");
   st = tsao::harness::openFrameSource(spec, source);
-  EXPECT_NE(st.message().find("camera.file_camera: the scene has no perspective camera '2' (it has: none)"),
-            std::string::npos)
-      << st.message();
+  EXPECT_EQ(st.code(), tsao::ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("camera.file_camera: "), std::string::npos) << st.message();
   // A named mover moves: its node becomes a moving object.
   spec.shotFile =
       writeFile("crate.json", R"({"camera": {"orbit": {"center": [0.5, 0.5, 0.5], "radius": 4, "height": 2}},

@@ -250,8 +250,8 @@ TEST_F(Viewer, ResizeAndSceneSwitchLeaveNothingBehind) {
   harness::SourceSpec capture;
   capture.captureDir = "/nonexistent";
   const Status st = loop->openScene(capture);
-  EXPECT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("capture"), std::string::npos);
+  EXPECT_EQ(st.code(), ErrorCode::InvalidArgument) << st.message();
+  EXPECT_NE(st.message().find("capture"), std::string::npos) << st.message();
   run(1, state, &picture);
 }
 

@@ -400,7 +400,7 @@ TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
   Settings bad;
   bad.tapCount = 0;
   Status st = ctx.prepare(bad);
-  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.code(), ErrorCode::InvalidSetting) << st.message();
   EXPECT_NE(st.message().find("tapCount"), std::string::npos) << st.message();
   EXPECT_EQ(ctx.preparedVariants(), 1u);
 }

@@ -10,7 +10,8 @@ namespace tsao::cli {
 
 Status parseDepthOption(const std::string& text, harness::DepthConvention& out) {
   if (!harness::parseDepthConvention(text, out)) {
-    return Status::error(fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", text));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("--depth '{}': expected one of standard, reversed, reversed-infinite", text));
   }
   return {};
 }
@@ -47,7 +48,8 @@ Status parseSize(const std::string& text, int& w, int& h) {
       throw std::invalid_argument("junk");
     }
   } catch (const std::exception&) {
-    return Status::error(fmt::format("--size '{}': expected WIDTHxHEIGHT, for example 1280x720", text));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("--size '{}': expected WIDTHxHEIGHT, for example 1280x720", text));
   }
   return {};
 }
@@ -57,10 +59,10 @@ Status applySets(const std::vector<std::string>& sets, tsao::Settings& settings)
   for (const std::string& kv : sets) {
     auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
-      return Status::error(fmt::format("--set '{}': expected NAME=VALUE", kv));
+      return Status::error(ErrorCode::InvalidArgument, fmt::format("--set '{}': expected NAME=VALUE", kv));
     }
     if (Status st = tsao::setSetting(settings, kv.substr(0, eq), kv.substr(eq + 1)); !st) {
-      return Status::error(fmt::format("--set: {}", st.message()));
+      return st.within("--set");
     }
   }
   return {};

@@ -19,10 +19,12 @@ Status toSourceSpec(const CommonArgs& a, harness::SourceSpec& spec) {
   }
   if (!a.capture.empty()) {
     if (!a.scene.empty() || !a.shot.empty()) {
-      return Status::error("--capture reads an engine capture: it cannot be combined with a scene or --shot");
+      return Status::error(ErrorCode::InvalidArgument,
+                           "--capture reads an engine capture: it cannot be combined with a scene or --shot");
     }
     if (a.depthOption != nullptr && a.depthOption->count() > 0) {
-      return Status::error("--depth applies to scenes; a capture's projection matrices give its depth convention");
+      return Status::error(ErrorCode::InvalidArgument,
+                           "--depth applies to scenes; a capture's projection matrices give its depth convention");
     }
     spec.captureDir = a.capture;
     return {};

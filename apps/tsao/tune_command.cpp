@@ -12,7 +12,7 @@ namespace {
 // scene with a shot file).
 Status sceneSpecOf(const std::string& item, harness::SourceSpec& spec) {
   if (item.empty()) {
-    return Status::error("an empty scene name in the list");
+    return Status::error(ErrorCode::InvalidArgument, "an empty scene name in the list");
   }
   const auto at = item.find('@');
   const std::string scene = item.substr(0, at);
@@ -31,7 +31,7 @@ Status sceneListOf(const char* option, const std::string& text, std::vector<harn
   for (const std::string& item : splitList(text)) {
     harness::SourceSpec spec;
     if (Status st = sceneSpecOf(item, spec); !st) {
-      return Status::error(fmt::format("{} '{}': {}", option, text, st.message()));
+      return st.within(fmt::format("{} '{}'", option, text));
     }
     out.push_back(spec);
   }
@@ -48,6 +48,7 @@ Status weightsOf(const std::string& text, harness::TuneWeights& w) {
                                         : nullptr;
     if (eq == std::string::npos || slot == nullptr) {
       return Status::error(
+          ErrorCode::InvalidArgument,
           fmt::format("--weights '{}': expected NAME=NUMBER with NAME error, flicker or ghosting", item));
     }
     try {
@@ -57,7 +58,8 @@ Status weightsOf(const std::string& text, harness::TuneWeights& w) {
         throw std::invalid_argument("junk");
       }
     } catch (const std::exception&) {
-      return Status::error(fmt::format("--weights '{}': '{}' is not a number", item, item.substr(eq + 1)));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("--weights '{}': '{}' is not a number", item, item.substr(eq + 1)));
     }
   }
   return {};

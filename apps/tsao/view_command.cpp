@@ -21,7 +21,8 @@ Status parseDepthFormat(const std::string& name, VkFormat& out) {
   } else if (name == "d24s8") {
     out = VK_FORMAT_D24_UNORM_S8_UINT;
   } else {
-    return Status::error(fmt::format("--depth-format '{}': expected d32, d32s8 or d24s8", name));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("--depth-format '{}': expected d32, d32s8 or d24s8", name));
   }
   return {};
 }

@@ -28,19 +28,43 @@
 
 namespace tsao {
 
-// The outcome of anything that depends on input: ok, or a readable reason.
+// What kind of error a Status reports. Callers (and tests) branch on the code; the message is
+// for people and names the input and the problem.
+enum class ErrorCode : int {
+  None = 0,         // not an error
+  InvalidSetting,   // a Settings field, or a setting's name or value text, is out of range
+  InvalidInput,     // a frame's images or matrices: missing, mismatched sizes, NaN, not perspective
+  InvalidArgument,  // a request to the library or harness: a null handle, an unknown name, a value
+                    // out of range, options that cannot be combined, a call made out of order
+  Io,               // a file or folder cannot be found, opened, read, written or created
+  MalformedData,    // bytes that do not parse or break their format's rules (glTF, EXR, JSON,
+                    // captures, shots)
+  Unsupported,      // well-formed, but outside what tsao (or this build of it) handles
+  Device,           // Vulkan, Embree or the window system failed, or lacks what tsao needs
+};
+
+// The code's name in kebab case ("invalid-setting"), as summaries and the command print it.
+const char* errorCodeName(ErrorCode code);
+
+// The outcome of anything that depends on input: ok, or a code and a readable reason.
 class Status {
  public:
   Status() = default;
-  static Status error(std::string message) { return Status(std::move(message)); }
-  bool ok() const { return !failed_; }
+  static Status error(ErrorCode code, std::string message) { return Status(code, std::move(message)); }
+  bool ok() const { return code_ == ErrorCode::None; }
   explicit operator bool() const { return ok(); }
+  ErrorCode code() const { return code_; }
   const std::string& message() const { return message_; }
+  // The same error, its message prefixed with where it happened ("context: message").
+  Status within(std::string_view context) const {
+    return ok() ? *this : Status(code_, std::string(context) + ": " + message_);
+  }
 
  private:
-  explicit Status(std::string message) : message_(std::move(message)), failed_(true) {}
+  Status(ErrorCode code, std::string message)
+      : message_(std::move(message)), code_(code == ErrorCode::None ? ErrorCode::InvalidArgument : code) {}
   std::string message_;
-  bool failed_ = false;
+  ErrorCode code_ = ErrorCode::None;
 };
 
 // How the depth mips carry the moving bit down the chain.

@@ -28,24 +28,24 @@ bool finite(const glm::mat4& m) {
 
 Status checkProjection(const glm::mat4& m, std::string_view what) {
   if (!finite(m)) {
-    return Status::error(fmt::format("{}: the matrix has a NaN or infinite element", what));
+    return Status::error(ErrorCode::InvalidInput, fmt::format("{}: the matrix has a NaN or infinite element", what));
   }
   if (m[2][3] != -1.0f || m[3][3] != 0.0f || m[0][0] == 0.0f || m[1][1] == 0.0f || m[3][2] == 0.0f) {
-    return Status::error(
-        fmt::format("{}: not a right-handed perspective projection (need m[2][3] == -1, m[3][3] == 0, "
-                    "non-zero m[0][0], m[1][1], m[3][2]; glm column-major)",
-                    what));
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("{}: not a right-handed perspective projection (need m[2][3] == -1, m[3][3] == 0, "
+                                     "non-zero m[0][0], m[1][1], m[3][2]; glm column-major)",
+                                     what));
   }
   return {};
 }
 
 Status checkView(const glm::mat4& m, std::string_view what) {
   if (!finite(m)) {
-    return Status::error(fmt::format("{}: the matrix has a NaN or infinite element", what));
+    return Status::error(ErrorCode::InvalidInput, fmt::format("{}: the matrix has a NaN or infinite element", what));
   }
   float det = glm::determinant(m);
   if (!std::isfinite(det) || std::abs(det) < 1e-12f) {
-    return Status::error(fmt::format("{}: the matrix is not invertible", what));
+    return Status::error(ErrorCode::InvalidInput, fmt::format("{}: the matrix is not invertible", what));
   }
   return {};
 }
@@ -83,7 +83,8 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
     return st;
   }
   if (shape.width <= 0 || shape.height <= 0) {
-    return Status::error(fmt::format("frame size {}x{}: width and height must be positive", shape.width, shape.height));
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("frame size {}x{}: width and height must be positive", shape.width, shape.height));
   }
   for (auto [m, name] : {std::pair{&cam.projection, "projection"}, {&cam.prevProjection, "previous projection"}}) {
     if (Status st = checkProjection(*m, name); !st) {

@@ -187,7 +187,8 @@ const std::vector<SettingInfo>& settingsTable() {
 Status setSetting(Settings& settings, std::string_view name, std::string_view value) {
   const Row* row = findRow(name);
   if (row == nullptr) {
-    return Status::error(fmt::format("unknown setting '{}'; known settings: {}", name, knownNames()));
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("unknown setting '{}'; known settings: {}", name, knownNames()));
   }
   const SettingInfo& info = row->info;
   if (!info.choices.empty()) {
@@ -202,7 +203,8 @@ Status setSetting(Settings& settings, std::string_view name, std::string_view va
       names += names.empty() ? "" : ", ";
       names += c;
     }
-    return Status::error(fmt::format("setting '{}': '{}' is not one of: {}", name, value, names));
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting '{}': '{}' is not one of: {}", name, value, names));
   }
   if (info.isBool) {
     if (value == "true" || value == "1" || value == "on") {
@@ -213,19 +215,23 @@ Status setSetting(Settings& settings, std::string_view name, std::string_view va
       row->set(settings, 0.0);
       return {};
     }
-    return Status::error(fmt::format("setting '{}': '{}' is not a boolean (true or false)", name, value));
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting '{}': '{}' is not a boolean (true or false)", name, value));
   }
   double v = 0;
   const char* end = value.data() + value.size();
   auto [ptr, ec] = std::from_chars(value.data(), end, v);
   if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    return Status::error(fmt::format("setting '{}': '{}' is not a finite number", name, value));
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting '{}': '{}' is not a finite number", name, value));
   }
   if (info.isInt && v != std::floor(v)) {
-    return Status::error(fmt::format("setting '{}': '{}' is not a whole number", name, value));
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting '{}': '{}' is not a whole number", name, value));
   }
   if (v < row->min || v > row->max) {
-    return Status::error(fmt::format("setting '{}' = {} is out of range [{}, {}]", name, value,
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting '{}' = {} is out of range [{}, {}]", name, value,
                                      formatNumber(row->min, info.isInt), formatNumber(row->max, info.isInt)));
   }
   row->set(settings, v);
@@ -286,23 +292,28 @@ Status Settings::validate() const {
   for (const Row& r : rows()) {
     double v = r.get(*this);
     if (!std::isfinite(v) || v < r.min || v > r.max) {
-      return Status::error(fmt::format("setting '{}' = {} is out of range [{}, {}]", r.info.name,
-                                       formatNumber(v, r.info.isInt), formatNumber(r.min, r.info.isInt),
-                                       formatNumber(r.max, r.info.isInt)));
+      return Status::error(
+          ErrorCode::InvalidSetting,
+          fmt::format("setting '{}' = {} is out of range [{}, {}]", r.info.name, formatNumber(v, r.info.isInt),
+                      formatNumber(r.min, r.info.isInt), formatNumber(r.max, r.info.isInt)));
     }
   }
   if (estimator == Estimator::Gtao && tapCount % (2 * gtaoSlices) != 0) {
-    return Status::error(fmt::format(
-        "setting 'tapCount' = {} is not a multiple of 2 * 'gtaoSlices' = {}: GTAO takes the same number of steps "
-        "on both sides of every slice",
-        tapCount, 2 * gtaoSlices));
+    return Status::error(
+        ErrorCode::InvalidSetting,
+        fmt::format(
+            "setting 'tapCount' = {} is not a multiple of 2 * 'gtaoSlices' = {}: GTAO takes the same number of steps "
+            "on both sides of every slice",
+            tapCount, 2 * gtaoSlices));
   }
   if (highVelocitySimilarity > lowVelocitySimilarity) {
-    return Status::error(fmt::format("setting 'highVelocitySimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",
+    return Status::error(ErrorCode::InvalidSetting,
+                         fmt::format("setting 'highVelocitySimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",
                                      highVelocitySimilarity, lowVelocitySimilarity));
   }
   if (movingSamplesMinSimilarity > lowVelocitySimilarity) {
     return Status::error(
+        ErrorCode::InvalidSetting,
         fmt::format("setting 'movingSamplesMinSimilarity' = {:g} exceeds 'lowVelocitySimilarity' = {:g}",
                     movingSamplesMinSimilarity, lowVelocitySimilarity));
   }

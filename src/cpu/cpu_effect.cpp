@@ -258,6 +258,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   }
   if (m.haveHistory && !in.camera.resetHistory && in.camera.frameIndex != m.lastFrameIndex + 1) {
     return Status::error(
+        ErrorCode::InvalidInput,
         fmt::format("frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
                     in.camera.frameIndex, m.lastFrameIndex));
   }
@@ -359,7 +360,8 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
 Status convergedReference(const Settings& requested, const CpuFrameInputs& in, int taps, Image& out, Image* linear) {
   if (taps < 16 || taps > 4096) {
-    return Status::error(fmt::format("converged reference: {} taps is out of range [16, 4096]", taps));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("converged reference: {} taps is out of range [16, 4096]", taps));
   }
   if (Status st = cpu::validateInputs(in); !st) {
     return st;

@@ -31,10 +31,12 @@ template <class T>
 Status checkSize(const ImageView<T>& v, std::string_view name, int w, int h) {
   if (v.width != w || v.height != h) {
     return Status::error(
+        ErrorCode::InvalidInput,
         fmt::format("{} image is {}x{} but the depth image is {}x{}: sizes must match", name, v.width, v.height, w, h));
   }
   if (v.stride != 0 && v.stride < v.width) {
-    return Status::error(fmt::format("{} image: stride {} is smaller than its width {}", name, v.stride, v.width));
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("{} image: stride {} is smaller than its width {}", name, v.stride, v.width));
   }
   return {};
 }
@@ -99,18 +101,21 @@ ivec2 findBad(const ImageView<T>& v, RowBad rowBad, F bad) {
 
 Status validateInputs(const CpuFrameInputs& in) {
   if (in.depth.empty()) {
-    return Status::error("depth image is missing: it is required");
+    return Status::error(ErrorCode::InvalidInput, "depth image is missing: it is required");
   }
   if (in.motion.empty()) {
-    return Status::error("motion image is missing: it is required (use zeros for a static camera and scene)");
+    return Status::error(ErrorCode::InvalidInput,
+                         "motion image is missing: it is required (use zeros for a static camera and scene)");
   }
   const int w = in.depth.width;
   const int h = in.depth.height;
   if (w <= 0 || h <= 0) {
-    return Status::error(fmt::format("depth image is {}x{}: width and height must be positive", w, h));
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("depth image is {}x{}: width and height must be positive", w, h));
   }
   if (in.depth.stride != 0 && in.depth.stride < w) {
-    return Status::error(fmt::format("depth image: stride {} is smaller than its width {}", in.depth.stride, w));
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("depth image: stride {} is smaller than its width {}", in.depth.stride, w));
   }
   if (Status st = checkSize(in.motion, "motion", w, h); !st) {
     return st;
@@ -128,6 +133,7 @@ Status validateInputs(const CpuFrameInputs& in) {
   ivec2 p = findBad(in.depth, depthRowBad, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
   if (p.x >= 0) {
     return Status::error(
+        ErrorCode::InvalidInput,
         fmt::format("depth image: pixel ({}, {}) holds {}; hardware depth must be finite and in [0, 1]", p.x, p.y,
                     in.depth.at(p.x, p.y)));
   }
@@ -135,7 +141,7 @@ Status validateInputs(const CpuFrameInputs& in) {
       in.motion, [](const float* row, int n) { return notFiniteRow(row, 2 * n); },
       [](glm::vec2 m) { return !std::isfinite(m.x) || !std::isfinite(m.y); });
   if (p.x >= 0) {
-    return Status::error(fmt::format("motion image: pixel ({}, {}) is not finite", p.x, p.y));
+    return Status::error(ErrorCode::InvalidInput, fmt::format("motion image: pixel ({}, {}) is not finite", p.x, p.y));
   }
   if (!in.normals.empty()) {
     p = findBad(
@@ -144,7 +150,8 @@ Status validateInputs(const CpuFrameInputs& in) {
           return !std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z) || !(glm::dot(n, n) > 0.0f);
         });
     if (p.x >= 0) {
-      return Status::error(fmt::format("normals image: pixel ({}, {}) is not a finite non-zero vector", p.x, p.y));
+      return Status::error(ErrorCode::InvalidInput,
+                           fmt::format("normals image: pixel ({}, {}) is not a finite non-zero vector", p.x, p.y));
     }
   }
   return {};

@@ -76,7 +76,7 @@ struct Builder {
     ci.dependencyCount = static_cast<std::uint32_t>(deps.size());
     ci.pDependencies = deps.data();
     if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &made.renderPass); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateRenderPass"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateRenderPass"));
     }
     return {};
   }
@@ -86,7 +86,7 @@ struct Builder {
     ci.codeSize = bytes;
     ci.pCode = code;
     if (VkResult r = vkCreateShaderModule(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateShaderModule"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateShaderModule"));
     }
     return {};
   }
@@ -102,7 +102,7 @@ struct Builder {
     ci.bindingCount = static_cast<std::uint32_t>(b.size());
     ci.pBindings = b.data();
     if (VkResult r = vkCreateDescriptorSetLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateDescriptorSetLayout"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateDescriptorSetLayout"));
     }
     return {};
   }
@@ -116,7 +116,7 @@ struct Builder {
     ci.pushConstantRangeCount = 1;
     ci.pPushConstantRanges = &range;
     if (VkResult r = vkCreatePipelineLayout(device, &ci, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreatePipelineLayout"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreatePipelineLayout"));
     }
     return {};
   }
@@ -199,7 +199,8 @@ struct Builder {
     VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &made.drawPipeline);
     vkDestroyShaderModule(device, vert, nullptr);
     vkDestroyShaderModule(device, frag, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateGraphicsPipelines"));
+    return r == VK_SUCCESS ? Status{}
+                           : Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateGraphicsPipelines"));
   }
 
   Status createCompositePipeline() {
@@ -227,7 +228,8 @@ struct Builder {
     ci.layout = made.compositeLayout;
     VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &made.compositePipeline);
     vkDestroyShaderModule(device, module, nullptr);
-    return r == VK_SUCCESS ? Status{} : Status::error(harness::vkFail(r, "vkCreateComputePipelines"));
+    return r == VK_SUCCESS ? Status{}
+                           : Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateComputePipelines"));
   }
 };
 

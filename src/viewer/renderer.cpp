@@ -129,11 +129,13 @@ struct Renderer::Impl {
     const VkFormatFeatureFlags depthFeatures =
         VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT;
     if (!harness::isDepthFormat(options.depthFormat) || !dev.supportsFormat(options.depthFormat, depthFeatures)) {
-      return Status::error(fmt::format("depth format {}: {} cannot use it as a sampled depth attachment",
+      return Status::error(ErrorCode::Device,
+                           fmt::format("depth format {}: {} cannot use it as a sampled depth attachment",
                                        static_cast<int>(options.depthFormat), dev.deviceName()));
     }
     if (options.framesInFlight < 1 || options.framesInFlight > 4) {
-      return Status::error(fmt::format("frames in flight {}: must be 1 to 4", options.framesInFlight));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("frames in flight {}: must be 1 to 4", options.framesInFlight));
     }
     pushDescriptors =
         reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(device, "vkCmdPushDescriptorSetKHR"));
@@ -147,7 +149,7 @@ struct Renderer::Impl {
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qi.queryCount = kStamps * static_cast<std::uint32_t>(options.framesInFlight);
     if (VkResult r = vkCreateQueryPool(device, &qi, nullptr, &queries); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateQueryPool"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateQueryPool"));
     }
     slotRecorded.assign(static_cast<std::size_t>(options.framesInFlight), false);
     slotHadB.assign(static_cast<std::size_t>(options.framesInFlight), false);
@@ -231,14 +233,15 @@ struct Renderer::Impl {
     vi.format = format;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     if (VkResult r = vkCreateImageView(device, &vi, nullptr, &out); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateImageView"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateImageView"));
     }
     return {};
   }
 
   Status resize(std::uint32_t w, std::uint32_t h) {
     if (w == 0 || h == 0) {
-      return Status::error(fmt::format("viewer size {}x{}: width and height must be positive", w, h));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("viewer size {}x{}: width and height must be positive", w, h));
     }
     vkDeviceWaitIdle(device);
     destroySized();
@@ -280,7 +283,7 @@ struct Renderer::Impl {
     fi.height = h;
     fi.layers = 1;
     if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateFramebuffer"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFramebuffer"));
     }
     if (Status st = ctxA->resize(w, h, resolutionA); !st) {
       return st;
@@ -426,10 +429,11 @@ struct Renderer::Impl {
 
   Status record(VkCommandBuffer cmd, const FrameRequest& rq) {
     if (width == 0 || objects.empty()) {
-      return Status::error("viewer: record before resize() and setScene()");
+      return Status::error(ErrorCode::InvalidArgument, "viewer: record before resize() and setScene()");
     }
     if (rq.slot < 0 || rq.slot >= options.framesInFlight) {
-      return Status::error(fmt::format("viewer: slot {} is out of range [0, {})", rq.slot, options.framesInFlight));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("viewer: slot {} is out of range [0, {})", rq.slot, options.framesInFlight));
     }
     // A change of resolution reallocates tsao's images (and A's debug images), as a quality
     // change does in an engine: before anything is recorded, waiting for the frames in flight.
@@ -444,11 +448,11 @@ struct Renderer::Impl {
     // Pipelines folded for the settings (a no-op unless a setting that chooses code changed;
     // then it compiles here, in the frame of the change, as an engine's settings menu would).
     if (Status st = ctxA->prepare(rq.a); !st) {
-      return Status::error("configuration A: " + st.message());
+      return st.within("configuration A");
     }
     if (rq.b != nullptr) {
       if (Status st = ctxB->prepare(*rq.b); !st) {
-        return Status::error("configuration B: " + st.message());
+        return st.within("configuration B");
       }
     }
     writeObjects(rq.slot, rq.state);
@@ -472,14 +476,14 @@ struct Renderer::Impl {
       images.terms = ref(terms);
     }
     if (Status st = ctxA->record(cmd, rq.a, camera, images); !st) {
-      return Status::error("configuration A: " + st.message());
+      return st.within("configuration A");
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 2);
     if (rq.b != nullptr) {
       images.output = ref(aoB);
       images.terms = vk::ImageRef{};
       if (Status st = ctxB->record(cmd, *rq.b, camera, images); !st) {
-        return Status::error("configuration B: " + st.message());
+        return st.within("configuration B");
       }
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 3);
@@ -494,13 +498,13 @@ struct Renderer::Impl {
   Status readTimes(int slot, FrameTimes& out) {
     out = FrameTimes{};
     if (slot < 0 || slot >= options.framesInFlight || !slotRecorded[static_cast<std::size_t>(slot)]) {
-      return Status::error("viewer: no frame recorded in that slot");
+      return Status::error(ErrorCode::InvalidArgument, "viewer: no frame recorded in that slot");
     }
     std::array<std::uint64_t, kStamps> t{};
     VkResult r = vkGetQueryPoolResults(device, queries, static_cast<std::uint32_t>(slot) * kStamps, kStamps, sizeof t,
                                        t.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT);
     if (r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkGetQueryPoolResults"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkGetQueryPoolResults"));
     }
     auto ms = [&](int a, int b) { return static_cast<double>(t[b] - t[a]) * timestampMs; };
     out.gbuffer = ms(0, 1);

@@ -16,7 +16,7 @@ namespace {}  // namespace
 
 Status ViewState::set(std::string_view name, std::string_view value, bool ofB) {
   if (ofB && !b) {
-    return Status::error("no configuration B to set (give --compare)");
+    return Status::error(ErrorCode::InvalidArgument, "no configuration B to set (give --compare)");
   }
   Settings& target = ofB ? *b : a;
   Settings changed = target;
@@ -75,7 +75,7 @@ struct FrameLoop::Impl {
     }
     VkDevice d = device->device();
     if (VkResult r = vkWaitForFences(d, 1, &s.fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkWaitForFences"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkWaitForFences"));
     }
     FrameTimes times;
     if (Status st = renderer->readTimes(index, times); !st) {
@@ -124,7 +124,7 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = m.device->queueFamily();
   if (VkResult r = vkCreateCommandPool(d, &pci, nullptr, &m.pool); r != VK_SUCCESS) {
-    return Status::error(harness::vkFail(r, "vkCreateCommandPool"));
+    return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateCommandPool"));
   }
   m.slots.resize(static_cast<std::size_t>(o.renderer.framesInFlight));
   for (Impl::Slot& s : m.slots) {
@@ -133,11 +133,11 @@ Status FrameLoop::create(const ViewOptions& o, const std::vector<std::string>& i
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     if (VkResult r = vkAllocateCommandBuffers(d, &ai, &s.cmd); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkAllocateCommandBuffers"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkAllocateCommandBuffers"));
     }
     VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     if (VkResult r = vkCreateFence(d, &fi, nullptr, &s.fence); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateFence"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFence"));
     }
   }
   out = std::move(loop);
@@ -156,14 +156,15 @@ const std::vector<std::string>& FrameLoop::validationMessages() const { return i
 
 Status FrameLoop::openScene(const harness::SourceSpec& spec) {
   if (!spec.captureDir.empty()) {
-    return Status::error("tsao view renders scenes: a capture has no geometry to rasterize (use tsao run --capture)");
+    return Status::error(ErrorCode::InvalidArgument,
+                         "tsao view renders scenes: a capture has no geometry to rasterize (use tsao run --capture)");
   }
   std::unique_ptr<harness::FrameSource> source;
   if (Status st = harness::openFrameSource(spec, source); !st) {
     return st;
   }
   if (source->scene() == nullptr) {
-    return Status::error(fmt::format("{}: not a scene", source->name()));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("{}: not a scene", source->name()));
   }
   if (Status st = impl_->renderer->setScene(*source->scene()); !st) {
     return st;
@@ -177,7 +178,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
                               VkSemaphore signal) {
   Impl& m = *impl_;
   if (slotIndex < 0 || slotIndex >= framesInFlight()) {
-    return Status::error(fmt::format("viewer: slot {} is out of range", slotIndex));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("viewer: slot {} is out of range", slotIndex));
   }
   Impl::Slot& s = m.slots[static_cast<std::size_t>(slotIndex)];
   if (Status st = m.collect(s, slotIndex, done); !st) {
@@ -213,7 +214,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
     extra(s.cmd);
   }
   if (VkResult r = vkEndCommandBuffer(s.cmd); r != VK_SUCCESS) {
-    return Status::error(harness::vkFail(r, "vkEndCommandBuffer"));
+    return Status::error(ErrorCode::Device, harness::vkFail(r, "vkEndCommandBuffer"));
   }
   const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -225,7 +226,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
   si.signalSemaphoreCount = signal != VK_NULL_HANDLE ? 1 : 0;
   si.pSignalSemaphores = &signal;
   if (VkResult r = vkQueueSubmit(m.device->queue(), 1, &si, s.fence); r != VK_SUCCESS) {
-    return Status::error(harness::vkFail(r, "vkQueueSubmit"));
+    return Status::error(ErrorCode::Device, harness::vkFail(r, "vkQueueSubmit"));
   }
   s.frame = frame;
   return {};
@@ -233,7 +234,7 @@ Status FrameLoop::renderFrame(int slotIndex, int frame, const harness::FrameStat
 
 Status FrameLoop::waitSlot(int slot, const Done& done) {
   if (slot < 0 || slot >= framesInFlight()) {
-    return Status::error(fmt::format("viewer: slot {} is out of range", slot));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("viewer: slot {} is out of range", slot));
   }
   return impl_->collect(impl_->slots[static_cast<std::size_t>(slot)], slot, done);
 }
@@ -250,8 +251,8 @@ Status FrameLoop::finish(const Done& done) {
 Status writePicture(const std::filesystem::path& path, const std::vector<std::uint8_t>& rgba, int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (rgba.size() != 4 * n) {
-    return Status::error(fmt::format("{}: the picture has {} bytes, not {} for {}x{}", path.string(), rgba.size(),
-                                     4 * n, width, height));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("{}: the picture has {} bytes, not {} for {}x{}",
+                                                                 path.string(), rgba.size(), 4 * n, width, height));
   }
   std::vector<std::uint8_t> rgb(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -276,7 +277,8 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) {
-    return Status::error(fmt::format("{}: cannot create the output folder: {}", o.out.string(), ec.message()));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("{}: cannot create the output folder: {}", o.out.string(), ec.message()));
   }
   std::unique_ptr<FrameLoop> loop;
   if (Status st = FrameLoop::create(o, {}, false, loop); !st) {
@@ -321,7 +323,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
     }
     const harness::FrameState fs = harness::frameState(scene, f, o.width, o.height, o.renderer.convention);
     if (Status st = loop->renderFrame(f % loop->framesInFlight(), f, fs, state, done); !st) {
-      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+      return st.within(fmt::format("frame {}", f));
     }
     if (!o.quiet) {
       std::fprintf(stderr, "\rtsao view: frame %d/%d", f + 1, frames);
@@ -339,7 +341,8 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
   }
   times.rendered = frames;
   if (!loop->validationMessages().empty()) {
-    return Status::error(fmt::format("{} validation message(s); the first: {}", loop->validationMessages().size(),
+    return Status::error(ErrorCode::Device,
+                         fmt::format("{} validation message(s); the first: {}", loop->validationMessages().size(),
                                      loop->validationMessages().front()));
   }
   if (times.frames > 0) {

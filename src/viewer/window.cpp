@@ -145,7 +145,7 @@ struct Window::Impl {
     std::vector<VkSurfaceFormatKHR> formats(n);
     vkGetPhysicalDeviceSurfaceFormatsKHR(loop->device().physicalDevice(), surface, &n, formats.data());
     if (formats.empty()) {
-      return Status::error("Vulkan: the window's surface has no formats");
+      return Status::error(ErrorCode::Device, "Vulkan: the window's surface has no formats");
     }
     surfaceFormat = formats[0];
     for (const VkSurfaceFormatKHR& f : formats) {  // UNORM: the picture is already display-ready
@@ -188,7 +188,7 @@ struct Window::Impl {
     ci.dependencyCount = 1;
     ci.pDependencies = &dep;
     if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &uiPass); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateRenderPass"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateRenderPass"));
     }
     return {};
   }
@@ -210,7 +210,8 @@ struct Window::Impl {
     minImages = std::max(2u, caps.minImageCount);
     std::uint32_t count = caps.maxImageCount > 0 ? std::min(minImages + 1, caps.maxImageCount) : minImages + 1;
     if ((caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT) == 0) {
-      return Status::error("Vulkan: the window's swapchain images cannot be blitted to (no TRANSFER_DST usage)");
+      return Status::error(ErrorCode::Device,
+                           "Vulkan: the window's swapchain images cannot be blitted to (no TRANSFER_DST usage)");
     }
     VkSwapchainCreateInfoKHR ci{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
     ci.surface = surface;
@@ -228,7 +229,7 @@ struct Window::Impl {
     ci.presentMode = VK_PRESENT_MODE_FIFO_KHR;  // always there; vsync
     ci.clipped = VK_TRUE;
     if (VkResult r = vkCreateSwapchainKHR(device, &ci, nullptr, &swapchain); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateSwapchainKHR"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateSwapchainKHR"));
     }
     vkGetSwapchainImagesKHR(device, swapchain, &count, nullptr);
     images.resize(count);
@@ -241,7 +242,7 @@ struct Window::Impl {
       vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       VkImageView v = VK_NULL_HANDLE;
       if (VkResult r = vkCreateImageView(device, &vi, nullptr, &v); r != VK_SUCCESS) {
-        return Status::error(harness::vkFail(r, "vkCreateImageView"));
+        return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateImageView"));
       }
       views.push_back(v);
       VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
@@ -253,13 +254,13 @@ struct Window::Impl {
       fi.layers = 1;
       VkFramebuffer fb = VK_NULL_HANDLE;
       if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &fb); r != VK_SUCCESS) {
-        return Status::error(harness::vkFail(r, "vkCreateFramebuffer"));
+        return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFramebuffer"));
       }
       framebuffers.push_back(fb);
       VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
       VkSemaphore s = VK_NULL_HANDLE;
       if (VkResult r = vkCreateSemaphore(device, &si, nullptr, &s); r != VK_SUCCESS) {
-        return Status::error(harness::vkFail(r, "vkCreateSemaphore"));
+        return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateSemaphore"));
       }
       rendered.push_back(s);
     }
@@ -306,7 +307,7 @@ struct Window::Impl {
     pi.poolSizeCount = 1;
     pi.pPoolSizes = sizes;
     if (VkResult r = vkCreateDescriptorPool(device, &pi, nullptr, &uiPool); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateDescriptorPool"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateDescriptorPool"));
     }
     ImGui_ImplVulkan_InitInfo info{};
     info.Instance = instance;
@@ -320,7 +321,7 @@ struct Window::Impl {
     info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
     info.CheckVkResultFn = onImGuiResult;
     if (!ImGui_ImplVulkan_Init(&info, uiPass)) {
-      return Status::error("Dear ImGui: the Vulkan backend did not start");
+      return Status::error(ErrorCode::Device, "Dear ImGui: the Vulkan backend did not start");
     }
     imguiStarted = true;
     if (Status st = loop->device().submit([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); }); !st) {
@@ -525,7 +526,7 @@ struct Window::Impl {
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
       needRecreate = true;
     } else if (r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkQueuePresentKHR"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkQueuePresentKHR"));
     }
     return {};
   }
@@ -535,7 +536,8 @@ struct Window::Impl {
     const std::filesystem::path path = windowShotPath;
     windowShotPath.clear();
     if (!readScreen) {
-      return Status::error("Vulkan: this window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
+      return Status::error(ErrorCode::Device,
+                           "Vulkan: this window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
     }
     if (Status st = loop->finish(done); !st) {
       return st;
@@ -666,12 +668,13 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   if (!glfwInit()) {
     const char* why = nullptr;
     glfwGetError(&why);
-    return Status::error(fmt::format("GLFW: cannot open the display ({}; is DISPLAY set? use --headless without one)",
+    return Status::error(ErrorCode::Device,
+                         fmt::format("GLFW: cannot open the display ({}; is DISPLAY set? use --headless without one)",
                                      why != nullptr ? why : "no reason given"));
   }
   m.glfwStarted = true;
   if (!glfwVulkanSupported()) {
-    return Status::error("GLFW: no Vulkan loader with a window-system surface");
+    return Status::error(ErrorCode::Device, "GLFW: no Vulkan loader with a window-system surface");
   }
   std::uint32_t n = 0;
   const char** names = glfwGetRequiredInstanceExtensions(&n);
@@ -679,7 +682,7 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   m.window = glfwCreateWindow(options.width, options.height, "tsao view", nullptr, nullptr);
   if (m.window == nullptr) {
-    return Status::error("GLFW: cannot create the window");
+    return Status::error(ErrorCode::Device, "GLFW: cannot create the window");
   }
   if (Status st = FrameLoop::create(options, extensions, true, m.loop); !st) {
     return st;
@@ -687,20 +690,21 @@ Status Window::create(const ViewOptions& options, std::unique_ptr<Window>& out) 
   m.instance = m.loop->device().instance();
   m.device = m.loop->device().device();
   if (VkResult r = glfwCreateWindowSurface(m.instance, m.window, nullptr, &m.surface); r != VK_SUCCESS) {
-    return Status::error(harness::vkFail(r, "glfwCreateWindowSurface"));
+    return Status::error(ErrorCode::Device, harness::vkFail(r, "glfwCreateWindowSurface"));
   }
   VkBool32 present = VK_FALSE;
   vkGetPhysicalDeviceSurfaceSupportKHR(m.loop->device().physicalDevice(), m.loop->device().queueFamily(), m.surface,
                                        &present);
   if (!present) {
     return Status::error(
+        ErrorCode::Device,
         fmt::format("Vulkan: {} cannot present to this window from its compute queue", m.loop->device().deviceName()));
   }
   for (int i = 0; i < m.loop->framesInFlight(); ++i) {
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     VkSemaphore s = VK_NULL_HANDLE;
     if (VkResult r = vkCreateSemaphore(m.device, &si, nullptr, &s); r != VK_SUCCESS) {
-      return Status::error(harness::vkFail(r, "vkCreateSemaphore"));
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateSemaphore"));
     }
     m.acquired.push_back(s);
   }
@@ -781,7 +785,7 @@ Status Window::step(bool& open) {
     return {};
   }
   if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) {
-    return Status::error(harness::vkFail(r, "vkAcquireNextImageKHR"));
+    return Status::error(ErrorCode::Device, harness::vkFail(r, "vkAcquireNextImageKHR"));
   }
   const harness::FrameState fs = m.nextState();
   const VkImage target = m.images[image];
@@ -807,7 +811,7 @@ Status Window::step(bool& open) {
     return st;
   }
   if (gImGuiResult != VK_SUCCESS) {
-    return Status::error(harness::vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
+    return Status::error(ErrorCode::Device, harness::vkFail(gImGuiResult, "Dear ImGui's Vulkan backend"));
   }
   return m.windowShotPath.empty() ? Status{} : m.saveWindowShot(readScreen, done);
 }
@@ -830,8 +834,8 @@ Status Window::screenshot(std::filesystem::path& written) {
   std::error_code ec;
   std::filesystem::create_directories(m.options.out, ec);
   if (ec) {
-    return Status::error(
-        fmt::format("{}: cannot create the screenshot folder: {}", m.options.out.string(), ec.message()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: cannot create the screenshot folder: {}",
+                                                    m.options.out.string(), ec.message()));
   }
   // The picture of the current state, rendered once more offscreen and read back.
   if (Status st = m.loop->finish({}); !st) {
@@ -920,9 +924,9 @@ Status runWindow(const ViewOptions& options, int closeAfter) {
         window->framesRendered(), ms, 1000.0 / ms, t.gbuffer, t.tsaoA + t.tsaoB, t.composite);
   }
   if (!window->loop().validationMessages().empty()) {
-    return Status::error(fmt::format("{} validation message(s); the first: {}",
-                                     window->loop().validationMessages().size(),
-                                     window->loop().validationMessages().front()));
+    return Status::error(ErrorCode::Device, fmt::format("{} validation message(s); the first: {}",
+                                                        window->loop().validationMessages().size(),
+                                                        window->loop().validationMessages().front()));
   }
   return {};
 }

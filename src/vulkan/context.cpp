@@ -74,7 +74,8 @@ class ContextImpl final : public Context {
   Status init(const ContextCreateInfo& info) {
     info_ = info;
     if (info.instance == VK_NULL_HANDLE || info.physicalDevice == VK_NULL_HANDLE || info.device == VK_NULL_HANDLE) {
-      return Status::error("createContext: instance, physicalDevice and device are required");
+      return Status::error(ErrorCode::InvalidArgument,
+                           "createContext: instance, physicalDevice and device are required");
     }
     PFN_vkGetInstanceProcAddr gipa = info.getInstanceProcAddr ? info.getInstanceProcAddr : vkGetInstanceProcAddr;
     PFN_vkGetDeviceProcAddr gdpa = info.getDeviceProcAddr ? info.getDeviceProcAddr : vkGetDeviceProcAddr;
@@ -85,17 +86,18 @@ class ContextImpl final : public Context {
     auto getQueues = reinterpret_cast<PFN_vkGetPhysicalDeviceQueueFamilyProperties>(
         gipa(info.instance, "vkGetPhysicalDeviceQueueFamilyProperties"));
     if (getProps == nullptr || getMem == nullptr || getQueues == nullptr) {
-      return Status::error("createContext: the instance does not provide the Vulkan 1.0 physical-device functions");
+      return Status::error(ErrorCode::Device,
+                           "createContext: the instance does not provide the Vulkan 1.0 physical-device functions");
     }
 #define TSAO_VK_LOAD(name) fn_.name = reinterpret_cast<PFN_##name>(gdpa(info.device, #name));
     TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_LOAD)
 #undef TSAO_VK_LOAD
-#define TSAO_VK_CHECK(name)                                                                   \
-  if (fn_.name == nullptr) {                                                                  \
-    return Status::error(std::string("createContext: device function " #name " is missing") + \
-                         (std::string_view(#name) == "vkCmdPushDescriptorSetKHR"              \
-                              ? " (enable the device extension VK_KHR_push_descriptor)"       \
-                              : ""));                                                         \
+#define TSAO_VK_CHECK(name)                                                                                      \
+  if (fn_.name == nullptr) {                                                                                     \
+    return Status::error(ErrorCode::Device, std::string("createContext: device function " #name " is missing") + \
+                                                (std::string_view(#name) == "vkCmdPushDescriptorSetKHR"          \
+                                                     ? " (enable the device extension VK_KHR_push_descriptor)"   \
+                                                     : ""));                                                     \
   }
     TSAO_VK_DEVICE_FUNCTIONS(TSAO_VK_CHECK)
 #undef TSAO_VK_CHECK
@@ -106,9 +108,10 @@ class ContextImpl final : public Context {
     VkPhysicalDeviceProperties props{};
     getProps(info.physicalDevice, &props);
     if (VK_API_VERSION_MAJOR(props.apiVersion) == 1 && VK_API_VERSION_MINOR(props.apiVersion) < 2) {
-      return Status::error(fmt::format("createContext: device '{}' supports Vulkan {}.{}; tsao needs 1.2",
-                                       props.deviceName, VK_API_VERSION_MAJOR(props.apiVersion),
-                                       VK_API_VERSION_MINOR(props.apiVersion)));
+      return Status::error(
+          ErrorCode::Device,
+          fmt::format("createContext: device '{}' supports Vulkan {}.{}; tsao needs 1.2", props.deviceName,
+                      VK_API_VERSION_MAJOR(props.apiVersion), VK_API_VERSION_MINOR(props.apiVersion)));
     }
     timestampPeriodNs_ = props.limits.timestampPeriod;
     std::uint32_t familyCount = 0;
@@ -117,8 +120,8 @@ class ContextImpl final : public Context {
     getQueues(info.physicalDevice, &familyCount, families.data());
     if (info.queueFamilyIndex >= familyCount ||
         (families[info.queueFamilyIndex].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
-      return Status::error(
-          fmt::format("createContext: queue family {} does not support compute", info.queueFamilyIndex));
+      return Status::error(ErrorCode::Device, fmt::format("createContext: queue family {} does not support compute",
+                                                          info.queueFamilyIndex));
     }
     timestamps_ = families[info.queueFamilyIndex].timestampValidBits > 0 && timestampPeriodNs_ > 0.0f;
     getMem(info.physicalDevice, &memory_);
@@ -129,7 +132,7 @@ class ContextImpl final : public Context {
     sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     sci.maxLod = VK_LOD_CLAMP_NONE;
     if (VkResult r = fn_.vkCreateSampler(dev(), &sci, alloc(), &sampler_); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateSampler"));
+      return Status::error(ErrorCode::Device, vkError(r, "vkCreateSampler"));
     }
     name(VK_OBJECT_TYPE_SAMPLER, sampler_, "tsao.sampler");
 
@@ -164,7 +167,7 @@ class ContextImpl final : public Context {
       q.queryType = VK_QUERY_TYPE_TIMESTAMP;
       q.queryCount = kFramesInFlight * kTimestampsPerFrame;
       if (VkResult r = fn_.vkCreateQueryPool(dev(), &q, alloc(), &queries_); r != VK_SUCCESS) {
-        return Status::error(vkError(r, "vkCreateQueryPool"));
+        return Status::error(ErrorCode::Device, vkError(r, "vkCreateQueryPool"));
       }
       name(VK_OBJECT_TYPE_QUERY_POOL, queries_, "tsao.timestamps");
     }
@@ -183,11 +186,12 @@ class ContextImpl final : public Context {
 
   Status resize(std::uint32_t w, std::uint32_t h, Resolution resolution) override {
     if (w == 0 || h == 0 || w > 16384 || h > 16384) {
-      return Status::error(fmt::format("resize: {}x{} is not a valid frame size (1 to 16384 on each side)", w, h));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("resize: {}x{} is not a valid frame size (1 to 16384 on each side)", w, h));
     }
     if (resolution != Resolution::Full && resolution != Resolution::Half) {
-      return Status::error(
-          fmt::format("resize: resolution {} is not full (0) or half (1)", static_cast<int>(resolution)));
+      return Status::error(ErrorCode::InvalidArgument, fmt::format("resize: resolution {} is not full (0) or half (1)",
+                                                                   static_cast<int>(resolution)));
     }
     releaseFrameImages();
     width_ = w;
@@ -244,30 +248,34 @@ class ContextImpl final : public Context {
   Status record(VkCommandBuffer cmd, const Settings& settings, const FrameCamera& camera,
                 const FrameImages& images) override {
     if (cmd == VK_NULL_HANDLE) {
-      return Status::error("record: the command buffer is null");
+      return Status::error(ErrorCode::InvalidArgument, "record: the command buffer is null");
     }
     if (width_ == 0) {
-      return Status::error("record: call resize() before the first frame");
+      return Status::error(ErrorCode::InvalidArgument, "record: call resize() before the first frame");
     }
     if (Status st = checkImages(images); !st) {
       return st;
     }
     if (settings.resolution != resolution_) {
-      return Status::error(fmt::format(
-          "record: setting 'resolution' = {} but the context was resized for {}: call resize(width, height, "
-          "Resolution::{}) first (it reallocates the internal images; record never allocates)",
-          getSetting(settings, "resolution"), resolution_ == Resolution::Half ? "half" : "full",
-          settings.resolution == Resolution::Half ? "Half" : "Full"));
+      return Status::error(
+          ErrorCode::InvalidInput,
+          fmt::format(
+              "record: setting 'resolution' = {} but the context was resized for {}: call resize(width, height, "
+              "Resolution::{}) first (it reallocates the internal images; record never allocates)",
+              getSetting(settings, "resolution"), resolution_ == Resolution::Half ? "half" : "full",
+              settings.resolution == Resolution::Half ? "Half" : "Full"));
     }
     if (settings.blurHistory) {
-      return Status::error(
-          "setting 'blurHistory' = true is not supported by the Vulkan backend "
-          "(measured worse, docs/DECISIONS.md); use false");
+      return Status::error(ErrorCode::InvalidInput,
+                           "setting 'blurHistory' = true is not supported by the Vulkan backend "
+                           "(measured worse, docs/DECISIONS.md); use false");
     }
     if (haveHistory_ && !camera.resetHistory && camera.frameIndex != lastFrameIndex_ + 1) {
-      return Status::error(fmt::format(
-          "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
-          camera.frameIndex, lastFrameIndex_));
+      return Status::error(
+          ErrorCode::InvalidInput,
+          fmt::format(
+              "frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
+              camera.frameIndex, lastFrameIndex_));
     }
     const bool half = resolution_ == Resolution::Half;
     FrameShape shape;
@@ -520,23 +528,23 @@ class ContextImpl final : public Context {
     ci.usage = usage;
     ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     if (VkResult r = fn_.vkCreateImage(dev(), &ci, alloc(), &out.image); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateImage " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkCreateImage " + label));
     }
     VkMemoryRequirements req;
     fn_.vkGetImageMemoryRequirements(dev(), out.image, &req);
     int type = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     if (type < 0) {
-      return Status::error("no device-local memory type for " + label);
+      return Status::error(ErrorCode::Device, "no device-local memory type for " + label);
     }
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
     if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkAllocateMemory " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkAllocateMemory " + label));
     }
     out.bytes = req.size;
     if (VkResult r = fn_.vkBindImageMemory(dev(), out.image, out.memory, 0); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkBindImageMemory " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkBindImageMemory " + label));
     }
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image;
@@ -544,7 +552,7 @@ class ContextImpl final : public Context {
     vi.format = format;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     if (VkResult r = fn_.vkCreateImageView(dev(), &vi, alloc(), &out.view); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateImageView " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkCreateImageView " + label));
     }
     name(VK_OBJECT_TYPE_IMAGE, out.image, label);
     name(VK_OBJECT_TYPE_IMAGE_VIEW, out.view, label);
@@ -558,7 +566,7 @@ class ContextImpl final : public Context {
     ci.size = size;
     ci.usage = usage;
     if (VkResult r = fn_.vkCreateBuffer(dev(), &ci, alloc(), &out.buffer); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkCreateBuffer " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkCreateBuffer " + label));
     }
     VkMemoryRequirements req;
     fn_.vkGetBufferMemoryRequirements(dev(), out.buffer, &req);
@@ -567,22 +575,22 @@ class ContextImpl final : public Context {
                                      : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
     int type = memoryType(req.memoryTypeBits, want);
     if (type < 0) {
-      return Status::error("no suitable memory type for " + label);
+      return Status::error(ErrorCode::Device, "no suitable memory type for " + label);
     }
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
     if (VkResult r = fn_.vkAllocateMemory(dev(), &ai, alloc(), &out.memory); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkAllocateMemory " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkAllocateMemory " + label));
     }
     out.bytes = req.size;
     if (VkResult r = fn_.vkBindBufferMemory(dev(), out.buffer, out.memory, 0); r != VK_SUCCESS) {
-      return Status::error(vkError(r, "vkBindBufferMemory " + label));
+      return Status::error(ErrorCode::Device, vkError(r, "vkBindBufferMemory " + label));
     }
     if (hostVisible) {
       if (VkResult r = fn_.vkMapMemory(dev(), out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped); r != VK_SUCCESS) {
         out.mapped = nullptr;
-        return Status::error(vkError(r, "vkMapMemory " + label));
+        return Status::error(ErrorCode::Device, vkError(r, "vkMapMemory " + label));
       }
       std::memset(out.mapped, 0, static_cast<std::size_t>(size));
     }
@@ -594,24 +602,27 @@ class ContextImpl final : public Context {
     auto check = [&](const ImageRef& r, const char* what, bool required,
                      std::initializer_list<VkFormat> formats) -> Status {
       if (r.view == VK_NULL_HANDLE) {
-        return required ? Status::error(fmt::format("record: the {} image is missing: it is required", what))
+        return required ? Status::error(ErrorCode::InvalidInput,
+                                        fmt::format("record: the {} image is missing: it is required", what))
                         : Status{};
       }
       if (!oneOf(r.format, formats)) {
-        return Status::error(
-            fmt::format("record: the {} image has format {}, which tsao does not accept for it "
-                        "(see tsao/vulkan.h)",
-                        what, static_cast<int>(r.format)));
+        return Status::error(ErrorCode::InvalidInput,
+                             fmt::format("record: the {} image has format {}, which tsao does not accept for it "
+                                         "(see tsao/vulkan.h)",
+                                         what, static_cast<int>(r.format)));
       }
       // The debug terms are written at the pipeline's size: half the frame's at half resolution.
       const bool pipelineSized = &r == &im.terms;
       const std::uint32_t w = pipelineSized ? pw_ : width_;
       const std::uint32_t h = pipelineSized ? ph_ : height_;
       if (r.width != w || r.height != h) {
-        return Status::error(fmt::format(
-            "record: the {} image is {}x{} but the context was resized to {}x{}{}", what, r.width, r.height, width_,
-            height_,
-            pipelineSized && w != width_ ? fmt::format(" at half resolution, for which it must be {}x{}", w, h) : ""));
+        return Status::error(ErrorCode::InvalidInput,
+                             fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}{}", what,
+                                         r.width, r.height, width_, height_,
+                                         pipelineSized && w != width_
+                                             ? fmt::format(" at half resolution, for which it must be {}x{}", w, h)
+                                             : ""));
       }
       return {};
     };
@@ -626,11 +637,11 @@ class ContextImpl final : public Context {
     if (!(dl == VK_IMAGE_LAYOUT_UNDEFINED || dl == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
           (depthFormat &&
            (dl == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL || dl == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)))) {
-      return Status::error(
-          fmt::format("record: the depth image's layout {} is not one tsao reads it in "
-                      "(SHADER_READ_ONLY_OPTIMAL; for a depth format also "
-                      "DEPTH_STENCIL_READ_ONLY_OPTIMAL or DEPTH_READ_ONLY_OPTIMAL)",
-                      static_cast<int>(dl)));
+      return Status::error(ErrorCode::InvalidInput,
+                           fmt::format("record: the depth image's layout {} is not one tsao reads it in "
+                                       "(SHADER_READ_ONLY_OPTIMAL; for a depth format also "
+                                       "DEPTH_STENCIL_READ_ONLY_OPTIMAL or DEPTH_READ_ONLY_OPTIMAL)",
+                                       static_cast<int>(dl)));
     }
     for (auto [r, what] : {std::pair{&im.motion, "motion"},
                            {&im.movingMask, "moving mask"},
@@ -638,10 +649,10 @@ class ContextImpl final : public Context {
                            {&im.output, "output"},
                            {&im.terms, "terms"}}) {
       if (r->layout != VK_IMAGE_LAYOUT_UNDEFINED) {
-        return Status::error(
-            fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
-                        "ImageRef::layout UNDEFINED",
-                        what));
+        return Status::error(ErrorCode::InvalidInput,
+                             fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
+                                         "ImageRef::layout UNDEFINED",
+                                         what));
       }
     }
     if (Status st = check(im.motion, "motion", true, {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT}); !st) {
@@ -860,7 +871,7 @@ class ContextImpl final : public Context {
 
 Status createContext(const ContextCreateInfo& info, Context** out) {
   if (out == nullptr) {
-    return Status::error("createContext: out is null");
+    return Status::error(ErrorCode::InvalidArgument, "createContext: out is null");
   }
   *out = nullptr;
   auto ctx = std::make_unique<ContextImpl>();

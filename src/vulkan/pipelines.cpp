@@ -125,7 +125,7 @@ Status PipelineSet::prepare(const FoldedCode& code) {
       for (VkPipeline p : f.pipelines) {
         if (p) fn_->vkDestroyPipeline(device_, p, allocator_);
       }
-      return Status::error("prepare: " + st.message());
+      return st.within("prepare");
     }
   }
   folded_.push_back(f);
@@ -165,7 +165,7 @@ Status PipelineSet::makeGeneric(Shader shader, const std::vector<VkDescriptorTyp
   dl.bindingCount = static_cast<std::uint32_t>(b.size());
   dl.pBindings = b.data();
   if (VkResult r = fn_->vkCreateDescriptorSetLayout(device_, &dl, allocator_, &p.setLayout); r != VK_SUCCESS) {
-    return Status::error(vkError(r, "vkCreateDescriptorSetLayout " + label));
+    return Status::error(ErrorCode::Device, vkError(r, "vkCreateDescriptorSetLayout " + label));
   }
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
   VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -174,7 +174,7 @@ Status PipelineSet::makeGeneric(Shader shader, const std::vector<VkDescriptorTyp
   pl.pushConstantRangeCount = pushBytes > 0 ? 1 : 0;
   pl.pPushConstantRanges = &range;
   if (VkResult r = fn_->vkCreatePipelineLayout(device_, &pl, allocator_, &p.layout); r != VK_SUCCESS) {
-    return Status::error(vkError(r, "vkCreatePipelineLayout " + label));
+    return Status::error(ErrorCode::Device, vkError(r, "vkCreatePipelineLayout " + label));
   }
   // constant_id 0 of the blur shaders: TSAO_BLUR_BY_HISTORY (shaders/vk/blur.comp, blur2d.comp).
   const VkBool32 byHistory = blurByHistory ? VK_TRUE : VK_FALSE;
@@ -196,7 +196,7 @@ Status PipelineSet::build(Shader shader, VkPipelineLayout layout, const VkSpecia
   sm.pCode = blob.code;
   VkShaderModule module = VK_NULL_HANDLE;
   if (VkResult r = fn_->vkCreateShaderModule(device_, &sm, allocator_, &module); r != VK_SUCCESS) {
-    return Status::error(vkError(r, "vkCreateShaderModule " + label));
+    return Status::error(ErrorCode::Device, vkError(r, "vkCreateShaderModule " + label));
   }
   VkComputePipelineCreateInfo cp{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   cp.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -209,7 +209,7 @@ Status PipelineSet::build(Shader shader, VkPipelineLayout layout, const VkSpecia
   fn_->vkDestroyShaderModule(device_, module, allocator_);
   if (r != VK_SUCCESS) {
     out = VK_NULL_HANDLE;
-    return Status::error(vkError(r, "vkCreateComputePipelines " + label));
+    return Status::error(ErrorCode::Device, vkError(r, "vkCreateComputePipelines " + label));
   }
   name_(VK_OBJECT_TYPE_PIPELINE, reinterpret_cast<std::uint64_t>(out), label);
   return {};

@@ -73,16 +73,17 @@ Status convertCamera(const CaptureConventions& c, const CaptureCamera& in, const
     proj = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, -1.0f, 1.0f)) * proj;
   }
   if (Status st = checkProjection(proj, "projection"); !st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   if (Status st = checkView(view, "view"); !st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   const bool reversed = depthModelOf(proj, in.depthRange).farDepth == 0.0f;
   if (in.reversedZ && *in.reversedZ != reversed) {
-    return Status::error(fmt::format("{}: reversed_z is {}, but the projection maps the far plane to depth {} ({} Z)",
-                                     name, *in.reversedZ ? "true" : "false", reversed ? 0 : 1,
-                                     reversed ? "reversed" : "standard"));
+    return Status::error(
+        ErrorCode::MalformedData,
+        fmt::format("{}: reversed_z is {}, but the projection maps the far plane to depth {} ({} Z)", name,
+                    *in.reversedZ ? "true" : "false", reversed ? 0 : 1, reversed ? "reversed" : "standard"));
   }
   return {};
 }
@@ -110,6 +111,7 @@ Status channelOf(const ExrImage& exr, const std::string& channel, const std::str
     present.push_back(n);
   }
   return Status::error(
+      ErrorCode::MalformedData,
       fmt::format("{}: no channel '{}' ({}); the file has: {} (capture.json's \"channels\" maps other names)", name,
                   channel, role, present.empty() ? std::string("none") : fmt::format("{}", fmt::join(present, ", "))));
 }
@@ -181,10 +183,11 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
   r.finish({"format", "version", "status", "error", "frames_written", "width", "height", "frames", "fps", "source",
             "motion", "matrices", "normals", "channels"});
   if (!st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   if (status != "complete") {
-    return Status::error(fmt::format("{}: the capture is not complete (status '{}'{}); re-run `tsao capture`", name,
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: the capture is not complete (status '{}'{}); re-run `tsao capture`", name,
                                      status, error.empty() ? "" : ": " + error));
   }
   return {};
@@ -241,7 +244,7 @@ Status parseCaptureCamera(std::string_view text, const std::string& name, Captur
   out.jitterPixels = r.vec2("jitter_pixels", 64.0).value_or(glm::vec2(0.0f));
   r.finish({"frame", "view", "projection", "depth_range", "reversed_z", "cut", "jitter_pixels"});
   if (!st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   return {};
 }
@@ -264,10 +267,10 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
                           GBuffer& out) {
   const CaptureConventions& c = manifest.conventions;
   if (exr.width != manifest.width || exr.height != manifest.height) {
-    return Status::error(
-        fmt::format("{}: the image is {}x{}, but the capture is {}x{} (every frame must have the "
-                    "capture's size)",
-                    name, exr.width, exr.height, manifest.width, manifest.height));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: the image is {}x{}, but the capture is {}x{} (every frame must have the "
+                                     "capture's size)",
+                                     name, exr.width, exr.height, manifest.width, manifest.height));
   }
   const int w = exr.width;
   const int h = exr.height;
@@ -300,7 +303,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
     return st;
   }
   if (long long i = firstBad(*depth, [](float d) { return d >= 0.0f && d <= 1.0f; }); i >= 0) {
-    return Status::error(fmt::format("{}: channel {}, pixel {} holds {}; hardware depth must be finite and in [0, 1]",
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: channel {}, pixel {} holds {}; hardware depth must be finite and in [0, 1]",
                                      name, c.depth, pixelOf(i), (*depth)[static_cast<std::size_t>(i)]));
   }
 
@@ -331,10 +335,12 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   for (std::size_t i = 0; i < n; ++i) {
     const glm::vec2 m = glm::vec2((*mx)[i], (*my)[i]) * unit * sign + jitter;
     if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > kMaxMotion || std::abs(m.y) > kMaxMotion) {
-      return Status::error(fmt::format(
-          "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)", name,
-          c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
-          unitsName(c.motionUnits)));
+      return Status::error(
+          ErrorCode::MalformedData,
+          fmt::format(
+              "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)",
+              name, c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
+              unitsName(c.motionUnits)));
     }
     out.motion[i] = m;
   }
@@ -345,7 +351,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   if (out.hasMovingMask) {
     moving = &exr.channels.at(c.moving);
     if (long long i = firstBad(*moving, [](float v) { return std::isfinite(v); }); i >= 0) {
-      return Status::error(fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelOf(i)));
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelOf(i)));
     }
     for (std::size_t i = 0; i < n; ++i) {
       out.moving[i] = (*moving)[i] > 0.5f ? 1 : 0;
@@ -375,7 +382,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   const int normalChannels =
       static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) + exr.channels.count(c.normalZ));
   if (normalChannels != 0 && normalChannels != 3) {
-    return Status::error(fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
                                      c.normalX, c.normalY, c.normalZ, normalChannels));
   }
   out.hasNormals = normalChannels == 3;
@@ -391,8 +399,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       }
       glm::vec3 v(nx[i], ny[i], nz[i]);
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-        return Status::error(
-            fmt::format("{}: normal channels, pixel {} are not finite", name, pixelOf(static_cast<long long>(i))));
+        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} are not finite", name,
+                                                                   pixelOf(static_cast<long long>(i))));
       }
       if (c.worldNormals) {
         v = toView * v;
@@ -400,8 +408,8 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
       // Unit normals pass through bit for bit; others (quantized, world-space) are normalized.
       const float len = glm::length(v);
       if (!(len > 0.0f)) {
-        return Status::error(
-            fmt::format("{}: normal channels, pixel {} hold a zero vector", name, pixelOf(static_cast<long long>(i))));
+        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} hold a zero vector",
+                                                                   name, pixelOf(static_cast<long long>(i))));
       }
       out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
     }

@@ -115,34 +115,39 @@ Status viewBytes(const tinygltf::Model& model, int viewIndex, std::uint64_t offs
                  std::uint64_t elementSize, int strideOverride, const std::string& what, const unsigned char*& data,
                  std::uint64_t& stride) {
   if (viewIndex < 0 || static_cast<std::size_t>(viewIndex) >= model.bufferViews.size()) {
-    return Status::error(
-        fmt::format("{}: buffer view {} does not exist (the file has {})", what, viewIndex, model.bufferViews.size()));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: buffer view {} does not exist (the file has {})",
+                                                               what, viewIndex, model.bufferViews.size()));
   }
   const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(viewIndex)];
   if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) {
     return Status::error(
+        ErrorCode::MalformedData,
         fmt::format("{}: buffer view {} names buffer {}, which does not exist", what, viewIndex, view.buffer));
   }
   const tinygltf::Buffer& buffer = model.buffers[static_cast<std::size_t>(view.buffer)];
   const std::uint64_t bufferSize = buffer.data.size();
   if (view.byteOffset > bufferSize || view.byteLength > bufferSize - view.byteOffset) {
-    return Status::error(fmt::format("{}: buffer view {} (bytes {} to {}) lies outside buffer {} ({} bytes{})", what,
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: buffer view {} (bytes {} to {}) lies outside buffer {} ({} bytes{})", what,
                                      viewIndex, view.byteOffset, view.byteOffset + view.byteLength, view.buffer,
                                      bufferSize, bufferSize == 0 ? ": missing or empty" : ""));
   }
   const int viewStride = strideOverride >= 0 ? strideOverride : view.byteStride;
   if (viewStride < 0 || viewStride > 4096) {
-    return Status::error(fmt::format("{}: buffer view {} has byte stride {}", what, viewIndex, viewStride));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: buffer view {} has byte stride {}", what, viewIndex, viewStride));
   }
   stride = viewStride == 0 ? elementSize : static_cast<std::uint64_t>(viewStride);
   if (stride < elementSize) {
     return Status::error(
+        ErrorCode::MalformedData,
         fmt::format("{}: byte stride {} is smaller than an element ({} bytes)", what, stride, elementSize));
   }
   if (count > 0) {
     const std::uint64_t end = offset + stride * (count - 1) + elementSize;
     if (offset > view.byteLength || end > view.byteLength) {
-      return Status::error(fmt::format("{}: {} elements from byte {} need {} bytes, but buffer view {} has {}", what,
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: {} elements from byte {} need {} bytes, but buffer view {} has {}", what,
                                        count, offset, end, viewIndex, view.byteLength));
     }
   }
@@ -153,12 +158,13 @@ Status viewBytes(const tinygltf::Model& model, int viewIndex, std::uint64_t offs
 Status checkedAccessor(const tinygltf::Model& model, int index, const std::string& what,
                        const tinygltf::Accessor*& out) {
   if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) {
-    return Status::error(
-        fmt::format("{}: accessor {} does not exist (the file has {})", what, index, model.accessors.size()));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: accessor {} does not exist (the file has {})", what,
+                                                               index, model.accessors.size()));
   }
   out = &model.accessors[static_cast<std::size_t>(index)];
   if (out->count > kMaxElements) {
-    return Status::error(fmt::format("{}: accessor {} has {} elements, more than tsao reads ({})", what, index,
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: accessor {} has {} elements, more than tsao reads ({})", what, index,
                                      out->count, kMaxElements));
   }
   return {};
@@ -184,17 +190,19 @@ Status forEachElement(const tinygltf::Model& model, const tinygltf::Accessor& a,
   }
   const auto& sp = a.sparse;
   if (sp.count < 1 || static_cast<std::uint64_t>(sp.count) > a.count) {
-    return Status::error(fmt::format("{}: sparse count {} is not in [1, {}]", what, sp.count, a.count));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: sparse count {} is not in [1, {}]", what, sp.count, a.count));
   }
   const int indexSize = componentSize(sp.indices.componentType);
   if (indexSize == 0 || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
       sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
       sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
-    return Status::error(fmt::format("{}: sparse indices have component type {}, not an unsigned integer type", what,
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: sparse indices have component type {}, not an unsigned integer type", what,
                                      sp.indices.componentType));
   }
   if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) {
-    return Status::error(fmt::format("{}: sparse byte offsets must not be negative", what));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: sparse byte offsets must not be negative", what));
   }
   const unsigned char* indices = nullptr;
   const unsigned char* values = nullptr;
@@ -214,7 +222,8 @@ Status forEachElement(const tinygltf::Model& model, const tinygltf::Accessor& a,
   for (std::uint64_t k = 0; k < n; ++k) {
     const std::uint32_t target = indexAt(indices + k * indexStride, sp.indices.componentType);
     if (target >= a.count) {
-      return Status::error(fmt::format("{}: sparse index {} (entry {}) is out of range (the accessor has {} elements)",
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: sparse index {} (entry {}) is out of range (the accessor has {} elements)",
                                        what, target, k, a.count));
     }
     readElement(values + k * valueStride, target);
@@ -241,17 +250,18 @@ Status readFloats(const tinygltf::Model& model, int index, int components, const
   }
   const std::string where = fmt::format("{} (accessor {})", what, index);
   if (componentsOf(a->type) != components) {
-    return Status::error(
-        fmt::format("{}: type is {}, expected {}", where, typeName(componentsOf(a->type)), typeName(components)));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: type is {}, expected {}", where,
+                                                               typeName(componentsOf(a->type)), typeName(components)));
   }
   const int size = componentSize(a->componentType);
   if (size == 0) {
-    return Status::error(
-        fmt::format("{}: component type {} is not a glTF 2.0 component type", where, a->componentType));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: component type {} is not a glTF 2.0 component type",
+                                                               where, a->componentType));
   }
   if (a->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && !a->normalized) {
     // Allowed for indices only; as floats it would lose precision silently.
-    return Status::error(fmt::format("{}: component type UNSIGNED_INT is not allowed here", where));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: component type UNSIGNED_INT is not allowed here", where));
   }
   out.assign(a->count * static_cast<std::size_t>(components), 0.0f);
   const int type = a->componentType;
@@ -272,12 +282,14 @@ Status readIndices(const tinygltf::Model& model, int index, const std::string& w
   }
   const std::string where = fmt::format("{} (accessor {})", what, index);
   if (a->type != TINYGLTF_TYPE_SCALAR) {
-    return Status::error(fmt::format("{}: type is {}, expected SCALAR", where, typeName(componentsOf(a->type))));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: type is {}, expected SCALAR", where, typeName(componentsOf(a->type))));
   }
   const int type = a->componentType;
   if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
       type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
     return Status::error(
+        ErrorCode::MalformedData,
         fmt::format("{}: component type {} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT", where, type));
   }
   out.assign(a->count, 0u);

@@ -121,12 +121,14 @@ Status unsupportedExtension(const std::vector<std::string>& required) {
   for (const std::string& e : required) {
     if (geometryExtension(e)) {
       return Status::error(
+          ErrorCode::Unsupported,
           fmt::format("the file requires extension {} (compressed geometry), which tsao does not decode; export it "
                       "without compression",
                       e));
     }
     if (!extensionHarmless(e)) {
-      return Status::error(fmt::format("the file requires extension {}, which tsao does not support", e));
+      return Status::error(ErrorCode::Unsupported,
+                           fmt::format("the file requires extension {}, which tsao does not support", e));
     }
   }
   return {};
@@ -208,13 +210,14 @@ struct GltfBuilder {
 
   Status build() {
     if (model.asset.version.rfind("2.", 0) != 0) {
-      return Status::error(fmt::format("glTF version '{}' is not 2.x (tsao reads glTF 2.0)", model.asset.version));
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("glTF version '{}' is not 2.x (tsao reads glTF 2.0)", model.asset.version));
     }
     if (Status st = unsupportedExtension(model.extensionsRequired); !st) {
       return st;
     }
     if (model.scenes.empty()) {
-      return Status::error("the file has no scene to draw (its 'scenes' list is empty)");
+      return Status::error(ErrorCode::MalformedData, "the file has no scene to draw (its 'scenes' list is empty)");
     }
     const int sceneIndex = model.defaultScene >= 0 && static_cast<std::size_t>(model.defaultScene) < model.scenes.size()
                                ? model.defaultScene
@@ -235,10 +238,12 @@ struct GltfBuilder {
     std::set<int> seen;
     for (int root : scene.nodes) {
       if (root < 0 || static_cast<std::size_t>(root) >= doc.nodes_.size()) {
-        return Status::error(fmt::format("scene {} names node {}, which does not exist", sceneIndex, root));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("scene {} names node {}, which does not exist", sceneIndex, root));
       }
       if (doc.nodes_[static_cast<std::size_t>(root)].parent >= 0) {
-        return Status::error(fmt::format("scene {}: node {} is a root of the scene but also a child of node {}",
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("scene {}: node {} is a root of the scene but also a child of node {}",
                                          sceneIndex, root, doc.nodes_[static_cast<std::size_t>(root)].parent));
       }
       if (seen.insert(root).second) {
@@ -247,6 +252,7 @@ struct GltfBuilder {
     }
     if (doc.triangleCount() == 0) {
       return Status::error(
+          ErrorCode::MalformedData,
           skippedPrimitives > 0
               ? fmt::format("the file has no triangles to draw ({} primitive(s) of points or lines only)",
                             skippedPrimitives)
@@ -271,7 +277,8 @@ struct GltfBuilder {
       }
       total += mesh.triangles.size();
       if (total > kMaxTriangles) {
-        return Status::error(fmt::format("more than {} triangles, more than tsao renders", kMaxTriangles));
+        return Status::error(ErrorCode::Unsupported,
+                             fmt::format("more than {} triangles, more than tsao renders", kMaxTriangles));
       }
       doc.meshes_.push_back(std::move(mesh));
     }
@@ -286,18 +293,19 @@ struct GltfBuilder {
       return {};
     }
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-      return Status::error(fmt::format("{}: mode {} is not a glTF primitive mode", what, mode));
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: mode {} is not a glTF primitive mode", what, mode));
     }
     const auto pos = prim.attributes.find("POSITION");
     if (pos == prim.attributes.end()) {
-      return Status::error(fmt::format("{}: no POSITION attribute", what));
+      return Status::error(ErrorCode::MalformedData, fmt::format("{}: no POSITION attribute", what));
     }
     std::vector<float> xyz;
     if (Status st = gltf::readFloats(model, pos->second, 3, what + " POSITION", xyz); !st) {
       return st;
     }
     if (!finite(xyz)) {
-      return Status::error(fmt::format("{} POSITION: a position is NaN or infinite", what));
+      return Status::error(ErrorCode::MalformedData, fmt::format("{} POSITION: a position is NaN or infinite", what));
     }
     const std::size_t vertexCount = xyz.size() / 3;
     std::vector<std::uint32_t> indices;
@@ -307,7 +315,8 @@ struct GltfBuilder {
       }
       for (std::size_t i = 0; i < indices.size(); ++i) {
         if (indices[i] >= vertexCount) {
-          return Status::error(fmt::format("{} indices: index {} is {}, out of range (the primitive has {} vertices)",
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("{} indices: index {} is {}, out of range (the primitive has {} vertices)",
                                            what, i, indices[i], vertexCount));
         }
       }
@@ -318,12 +327,13 @@ struct GltfBuilder {
       }
     }
     if (mode == TINYGLTF_MODE_TRIANGLES && indices.size() % 3 != 0) {
-      return Status::error(fmt::format("{}: {} {} for TRIANGLES, not a multiple of 3", what, indices.size(),
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: {} {} for TRIANGLES, not a multiple of 3", what, indices.size(),
                                        prim.indices >= 0 ? "indices" : "vertices"));
     }
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
     if (mesh.positions.size() + vertexCount > std::numeric_limits<std::uint32_t>::max()) {
-      return Status::error(fmt::format("{}: too many vertices in one mesh", what));
+      return Status::error(ErrorCode::Unsupported, fmt::format("{}: too many vertices in one mesh", what));
     }
     for (std::size_t v = 0; v < vertexCount; ++v) {
       mesh.positions.emplace_back(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
@@ -363,7 +373,8 @@ struct GltfBuilder {
         const auto& p = gc.perspective;
         if (!std::isfinite(p.yfov) || p.yfov <= 0.0 || p.yfov >= 3.14159 || !std::isfinite(p.znear) || p.znear <= 0.0 ||
             !std::isfinite(p.zfar) || p.zfar < 0.0 || (p.zfar > 0.0 && p.zfar <= p.znear)) {
-          return Status::error(fmt::format("camera {}: yfov {}, znear {}, zfar {} do not make a perspective camera", c,
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("camera {}: yfov {}, znear {}, zfar {} do not make a perspective camera", c,
                                            p.yfov, p.znear, p.zfar));
         }
         cam.perspective = true;
@@ -381,11 +392,11 @@ struct GltfBuilder {
       return {};
     }
     if (v.size() != n) {
-      return Status::error(fmt::format("{} has {} numbers, expected {}", what, v.size(), n));
+      return Status::error(ErrorCode::MalformedData, fmt::format("{} has {} numbers, expected {}", what, v.size(), n));
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e30) {
-        return Status::error(fmt::format("{} has a NaN, infinite or absurd element", what));
+        return Status::error(ErrorCode::MalformedData, fmt::format("{} has a NaN, infinite or absurd element", what));
       }
       out[i] = static_cast<float>(v[i]);
     }
@@ -401,10 +412,12 @@ struct GltfBuilder {
       node.name = gn.name.empty() ? fmt::format("node {}", i) : gn.name;
       const std::string what = fmt::format("node {}", i);
       if (gn.mesh >= 0 && static_cast<std::size_t>(gn.mesh) >= doc.meshes_.size()) {
-        return Status::error(fmt::format("{} names mesh {}, which does not exist", what, gn.mesh));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("{} names mesh {}, which does not exist", what, gn.mesh));
       }
       if (gn.camera >= 0 && static_cast<std::size_t>(gn.camera) >= doc.cameras_.size()) {
-        return Status::error(fmt::format("{} names camera {}, which does not exist", what, gn.camera));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("{} names camera {}, which does not exist", what, gn.camera));
       }
       node.mesh = gn.mesh;
       node.camera = gn.camera;
@@ -432,7 +445,7 @@ struct GltfBuilder {
       node.scale = glm::vec3(s[0], s[1], s[2]);
       const glm::quat q(r[3], r[0], r[1], r[2]);
       if (glm::length(q) < 1e-6f) {
-        return Status::error(fmt::format("{} rotation is a zero quaternion", what));
+        return Status::error(ErrorCode::MalformedData, fmt::format("{} rotation is a zero quaternion", what));
       }
       node.rotation = glm::normalize(q);
       if (Status st = readInstances(gn, what, node); !st) {
@@ -440,10 +453,12 @@ struct GltfBuilder {
       }
       for (int c : gn.children) {
         if (c < 0 || static_cast<std::size_t>(c) >= n) {
-          return Status::error(fmt::format("{} names child {}, which does not exist", what, c));
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("{} names child {}, which does not exist", what, c));
         }
         if (static_cast<std::size_t>(c) == i) {
-          return Status::error(fmt::format("{} is its own child (a cycle in the node hierarchy)", what));
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("{} is its own child (a cycle in the node hierarchy)", what));
         }
         node.children.push_back(c);
       }
@@ -452,7 +467,8 @@ struct GltfBuilder {
       for (int c : doc.nodes_[i].children) {
         GltfNode& child = doc.nodes_[static_cast<std::size_t>(c)];
         if (child.parent >= 0 && static_cast<std::size_t>(child.parent) != i) {
-          return Status::error(fmt::format("node {} has two parents (nodes {} and {}); glTF node hierarchies are trees",
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("node {} has two parents (nodes {} and {}); glTF node hierarchies are trees",
                                            c, child.parent, i));
         }
         child.parent = static_cast<int>(i);
@@ -464,7 +480,8 @@ struct GltfBuilder {
       std::size_t steps = 0;
       while (p >= 0) {
         if (++steps > n) {
-          return Status::error(fmt::format("node {} is its own ancestor (a cycle in the node hierarchy)", i));
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("node {} is its own ancestor (a cycle in the node hierarchy)", i));
         }
         p = doc.nodes_[static_cast<std::size_t>(p)].parent;
       }
@@ -479,7 +496,8 @@ struct GltfBuilder {
       return {};
     }
     if (!ext->second.IsObject() || !ext->second.Has("attributes") || !ext->second.Get("attributes").IsObject()) {
-      return Status::error(fmt::format("{} EXT_mesh_gpu_instancing: no 'attributes' object", what));
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{} EXT_mesh_gpu_instancing: no 'attributes' object", what));
     }
     const tinygltf::Value& attributes = ext->second.Get("attributes");
     std::vector<float> channels[3];
@@ -493,18 +511,20 @@ struct GltfBuilder {
       }
       const tinygltf::Value& index = attributes.Get(names[k]);
       if (!index.IsNumber()) {
-        return Status::error(fmt::format("{} EXT_mesh_gpu_instancing {}: not an accessor index", what, names[k]));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("{} EXT_mesh_gpu_instancing {}: not an accessor index", what, names[k]));
       }
       const std::string part = fmt::format("{} EXT_mesh_gpu_instancing {}", what, names[k]);
       if (Status st = gltf::readFloats(model, index.GetNumberAsInt(), components[k], part, channels[k]); !st) {
         return st;
       }
       if (!finite(channels[k])) {
-        return Status::error(part + ": a value is NaN or infinite");
+        return Status::error(ErrorCode::MalformedData, part + ": a value is NaN or infinite");
       }
       const std::size_t c = channels[k].size() / static_cast<std::size_t>(components[k]);
       if (any && c != count) {
-        return Status::error(fmt::format("{}: {} instances, but another attribute has {}", part, c, count));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("{}: {} instances, but another attribute has {}", part, c, count));
       }
       count = c;
       any = true;
@@ -539,10 +559,12 @@ struct GltfBuilder {
           if (ch.target_node < 0) {
             continue;  // no target: the spec says to ignore the channel
           }
-          return Status::error(fmt::format("{} targets node {}, which does not exist", what, ch.target_node));
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("{} targets node {}, which does not exist", what, ch.target_node));
         }
         if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= anim.samplers.size()) {
-          return Status::error(fmt::format("{} names sampler {}, which does not exist", what, ch.sampler));
+          return Status::error(ErrorCode::MalformedData,
+                               fmt::format("{} names sampler {}, which does not exist", what, ch.sampler));
         }
         GltfNode& node = doc.nodes_[static_cast<std::size_t>(ch.target_node)];
         std::optional<GltfTrack>* slot = nullptr;
@@ -559,6 +581,7 @@ struct GltfBuilder {
           continue;
         } else {
           return Status::error(
+              ErrorCode::MalformedData,
               fmt::format("{}: target path '{}' is not translation, rotation, scale or weights", what, ch.target_path));
         }
         GltfTrack track;
@@ -581,20 +604,22 @@ struct GltfBuilder {
       track.interpolation = GltfTrack::Interpolation::CubicSpline;
     } else {
       return Status::error(
+          ErrorCode::MalformedData,
           fmt::format("{}: interpolation '{}' is not LINEAR, STEP or CUBICSPLINE", what, s.interpolation));
     }
     if (Status st = gltf::readFloats(model, s.input, 1, what + " input", track.times); !st) {
       return st;
     }
     if (track.times.empty()) {
-      return Status::error(what + " input: no key times");
+      return Status::error(ErrorCode::MalformedData, what + " input: no key times");
     }
     for (std::size_t i = 0; i < track.times.size(); ++i) {
       if (!std::isfinite(track.times[i]) || track.times[i] < 0.0f || track.times[i] > 1e6f) {
-        return Status::error(fmt::format("{} input: key time {} is {}", what, i, track.times[i]));
+        return Status::error(ErrorCode::MalformedData,
+                             fmt::format("{} input: key time {} is {}", what, i, track.times[i]));
       }
       if (i > 0 && track.times[i] < track.times[i - 1]) {
-        return Status::error(fmt::format("{} input: key times decrease at key {}", what, i));
+        return Status::error(ErrorCode::MalformedData, fmt::format("{} input: key times decrease at key {}", what, i));
       }
     }
     std::vector<float> out;
@@ -602,12 +627,13 @@ struct GltfBuilder {
       return st;
     }
     if (!finite(out)) {
-      return Status::error(what + " output: a value is NaN or infinite");
+      return Status::error(ErrorCode::MalformedData, what + " output: a value is NaN or infinite");
     }
     const std::size_t perKey = track.interpolation == GltfTrack::Interpolation::CubicSpline ? 3 : 1;
     const std::size_t values = out.size() / static_cast<std::size_t>(components);
     if (values != perKey * track.times.size()) {
-      return Status::error(fmt::format("{}: {} output values for {} key times (expected {})", what, values,
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: {} output values for {} key times (expected {})", what, values,
                                        track.times.size(), perKey * track.times.size()));
     }
     track.rotation = components == 4;
@@ -672,7 +698,7 @@ namespace {
 Status parseModel(const std::uint8_t* data, std::size_t size, const std::string& who, bool binary,
                   const std::string& baseDir, bool allowFiles, tinygltf::Model& model) {
   if (size > std::numeric_limits<unsigned>::max()) {
-    return Status::error(fmt::format("{}: too large for the glTF parser", who));
+    return Status::error(ErrorCode::Unsupported, fmt::format("{}: too large for the glTF parser", who));
   }
   FileAccess access{allowFiles};
   tinygltf::TinyGLTF loader;
@@ -686,9 +712,9 @@ Status parseModel(const std::uint8_t* data, std::size_t size, const std::string&
              : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), n, baseDir);
   if (!ok) {
     if (Status st = unsupportedExtension(requiredExtensions(data, size, binary)); !st) {
-      return Status::error(fmt::format("{}: {}", who, st.message()));
+      return st.within(who);
     }
-    return Status::error(fmt::format("{}: {}", who, firstLine(err)));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: {}", who, firstLine(err)));
   }
   return {};
 }
@@ -704,7 +730,7 @@ Status GltfDocument::parse(const std::uint8_t* data, std::size_t size, const std
     return st;
   }
   if (Status st = GltfBuilder{model, out}.build(); !st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   return {};
 }
@@ -713,7 +739,7 @@ Status GltfDocument::load(const fs::path& file, GltfDocument& out) {
   const std::string ext = file.extension().string();
   const bool binary = ext == ".glb" || ext == ".GLB";
   if (!binary && ext != ".gltf" && ext != ".GLTF") {
-    return Status::error(fmt::format("{}: not a .gltf or .glb file", file.string()));
+    return Status::error(ErrorCode::Unsupported, fmt::format("{}: not a .gltf or .glb file", file.string()));
   }
   std::vector<std::uint8_t> bytes;
   if (Status st = readFileBytes(file, kMaxFileBytes, bytes); !st) {
@@ -728,7 +754,7 @@ Status GltfDocument::load(const fs::path& file, GltfDocument& out) {
     return st;
   }
   if (Status st = GltfBuilder{model, out}.build(); !st) {
-    return Status::error(fmt::format("{}: {}", file.string(), st.message()));
+    return st.within(file.string());
   }
   return {};
 }

@@ -136,7 +136,8 @@ void readCamera(const json& j, Status& st, Shot& shot) {
 
 void readProps(const json& j, Status& st, Shot& shot) {
   if (!j.is_array()) {
-    st = Status::error(fmt::format("props: expected an array of props, got {}", jsonTypeName(j)));
+    st = Status::error(ErrorCode::MalformedData,
+                       fmt::format("props: expected an array of props, got {}", jsonTypeName(j)));
     return;
   }
   for (std::size_t i = 0; i < j.size() && st; ++i) {
@@ -180,7 +181,7 @@ void readProps(const json& j, Status& st, Shot& shot) {
 
 void readMovers(const json& j, Status& st, Shot& shot) {
   if (!j.is_array()) {
-    st = Status::error(fmt::format("movers: expected an array, got {}", jsonTypeName(j)));
+    st = Status::error(ErrorCode::MalformedData, fmt::format("movers: expected an array, got {}", jsonTypeName(j)));
     return;
   }
   for (std::size_t i = 0; i < j.size() && st; ++i) {
@@ -314,13 +315,14 @@ Status parseShot(std::string_view text, const std::string& name, Shot& out) {
   if (st && out.frames) {
     for (int c : out.cuts) {
       if (c >= *out.frames) {
-        st = Status::error(fmt::format("cuts: frame {} is not within the shot's {} frames", c, *out.frames));
+        st = Status::error(ErrorCode::MalformedData,
+                           fmt::format("cuts: frame {} is not within the shot's {} frames", c, *out.frames));
         break;
       }
     }
   }
   if (!st) {
-    return Status::error(fmt::format("{}: {}", name, st.message()));
+    return st.within(name);
   }
   return {};
 }

@@ -54,7 +54,8 @@ class MemoryStream : public Imf::IStream {
 
 Status writeExr(const std::filesystem::path& path, int width, int height, const std::vector<ExrChannel>& channels) {
   if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide) {
-    return Status::error(fmt::format("{}: cannot write a {}x{} EXR image", path.string(), width, height));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("{}: cannot write a {}x{} EXR image", path.string(), width, height));
   }
   try {
     Imf::Header header(width, height);
@@ -69,7 +70,7 @@ Status writeExr(const std::filesystem::path& path, int width, int height, const 
     file.setFrameBuffer(fb);
     file.writePixels(height);
   } catch (const std::exception& e) {
-    return Status::error(fmt::format("{}: cannot write the EXR file: {}", path.string(), e.what()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: cannot write the EXR file: {}", path.string(), e.what()));
   }
   return {};
 }
@@ -77,16 +78,17 @@ Status writeExr(const std::filesystem::path& path, int width, int height, const 
 Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::string& name, ExrImage& out) {
   out = ExrImage();
   if (size < 8) {
-    return Status::error(fmt::format("{}: not an OpenEXR file ({} bytes)", name, size));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: not an OpenEXR file ({} bytes)", name, size));
   }
   const std::uint8_t magic[4] = {0x76, 0x2f, 0x31, 0x01};
   if (std::memcmp(data, magic, 4) != 0) {
-    return Status::error(fmt::format("{}: not an OpenEXR file (no EXR signature)", name));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: not an OpenEXR file (no EXR signature)", name));
   }
   // OpenEXR's own checker reads the whole file with its bounds and memory limits; only a file it
   // passes is read for real.
   if (Imf::checkOpenEXRFile(reinterpret_cast<const char*>(data), size, true, true, false)) {
-    return Status::error(fmt::format("{}: the EXR file is corrupt or truncated (OpenEXR's check failed)", name));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: the EXR file is corrupt or truncated (OpenEXR's check failed)", name));
   }
   try {
     MemoryStream stream(data, size, name);
@@ -95,8 +97,8 @@ Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::
     const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
     const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
     if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide) {
-      return Status::error(
-          fmt::format("{}: data window {}x{} is empty or larger than {}x{}", name, w, h, kMaxSide, kMaxSide));
+      return Status::error(ErrorCode::MalformedData, fmt::format("{}: data window {}x{} is empty or larger than {}x{}",
+                                                                 name, w, h, kMaxSide, kMaxSide));
     }
     out.width = static_cast<int>(w);
     out.height = static_cast<int>(h);
@@ -104,10 +106,11 @@ Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::
     std::size_t count = 0;
     for (auto it = list.begin(); it != list.end(); ++it) {
       if (++count > kMaxChannels) {
-        return Status::error(fmt::format("{}: more than {} channels", name, kMaxChannels));
+        return Status::error(ErrorCode::Unsupported, fmt::format("{}: more than {} channels", name, kMaxChannels));
       }
       if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
         return Status::error(
+            ErrorCode::Unsupported,
             fmt::format("{}: channel {} is subsampled; tsao reads full-resolution channels only", name, it.name()));
       }
     }
@@ -126,7 +129,7 @@ Status readExrFromMemory(const std::uint8_t* data, std::size_t size, const std::
     file.readPixels(dw.min.y, dw.max.y);
   } catch (const std::exception& e) {
     out = ExrImage();
-    return Status::error(fmt::format("{}: cannot read the EXR file: {}", name, e.what()));
+    return Status::error(ErrorCode::MalformedData, fmt::format("{}: cannot read the EXR file: {}", name, e.what()));
   }
   return {};
 }

@@ -12,26 +12,28 @@ Status readFileBytes(const std::filesystem::path& path, std::uintmax_t limit, st
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) {
-    return Status::error(fmt::format("{}: no such file", path.string()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: no such file", path.string()));
   }
   if (!fs::is_regular_file(status)) {
-    return Status::error(fmt::format("{}: not a regular file", path.string()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: not a regular file", path.string()));
   }
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) {
-    return Status::error(fmt::format("{}: cannot read its size: {}", path.string(), ec.message()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: cannot read its size: {}", path.string(), ec.message()));
   }
   if (size > limit) {
-    return Status::error(fmt::format("{}: {} bytes is more than tsao reads here ({})", path.string(), size, limit));
+    return Status::error(ErrorCode::Unsupported,
+                         fmt::format("{}: {} bytes is more than tsao reads here ({})", path.string(), size, limit));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    return Status::error(fmt::format("{}: cannot open it for reading", path.string()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: cannot open it for reading", path.string()));
   }
   out.resize(static_cast<std::size_t>(size));
   in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
   if (static_cast<std::uintmax_t>(in.gcount()) != size) {
-    return Status::error(fmt::format("{}: read failed after {} of {} bytes", path.string(), in.gcount(), size));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("{}: read failed after {} of {} bytes", path.string(), in.gcount(), size));
   }
   return {};
 }
@@ -48,12 +50,13 @@ Status readFileText(const std::filesystem::path& path, std::uintmax_t limit, std
 Status writeFileText(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) {
-    return Status::error(fmt::format("{}: cannot open it for writing", path.string()));
+    return Status::error(ErrorCode::Io, fmt::format("{}: cannot open it for writing", path.string()));
   }
   file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   file.close();  // the final flush: a full disk shows here
   if (!file) {
-    return Status::error(fmt::format("{}: cannot write it (disk full, or the file went away?)", path.string()));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("{}: cannot write it (disk full, or the file went away?)", path.string()));
   }
   return {};
 }

@@ -23,7 +23,7 @@ std::vector<std::uint8_t> toGrey8(const Image& image, float lo, float hi) {
 Status writeGreyPng(const std::filesystem::path& path, const Image& image, float lo, float hi) {
   const std::vector<std::uint8_t> bytes = toGrey8(image, lo, hi);
   if (stbi_write_png(path.c_str(), image.width, image.height, 1, bytes.data(), image.width) == 0) {
-    return Status::error(fmt::format("cannot write {}", path.string()));
+    return Status::error(ErrorCode::Io, fmt::format("cannot write {}", path.string()));
   }
   return {};
 }

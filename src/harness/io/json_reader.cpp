@@ -33,7 +33,8 @@ Status parseJsonText(std::string_view text, const std::string& name, json& out) 
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     const std::string what = e.what();
     const auto at = what.find("parse error");
-    return Status::error(fmt::format("{}: not valid JSON: {}", name, at == std::string::npos ? what : what.substr(at)));
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: not valid JSON: {}", name, at == std::string::npos ? what : what.substr(at)));
   }
   return {};
 }
@@ -43,14 +44,15 @@ std::optional<glm::vec3> jsonVec3(const json& v, const std::string& where, Statu
     return std::nullopt;
   }
   if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
-    st = Status::error(fmt::format("{}: expected [x, y, z] (three numbers), got {}", where, v.dump()));
+    st = Status::error(ErrorCode::MalformedData,
+                       fmt::format("{}: expected [x, y, z] (three numbers), got {}", where, v.dump()));
     return std::nullopt;
   }
   glm::vec3 out;
   for (int i = 0; i < 3; ++i) {
     const double x = v[static_cast<std::size_t>(i)].get<double>();
     if (!std::isfinite(x) || std::abs(x) > kMaxCoordinate) {
-      st = Status::error(fmt::format("{}: {} is not a usable coordinate", where, v.dump()));
+      st = Status::error(ErrorCode::MalformedData, fmt::format("{}: {} is not a usable coordinate", where, v.dump()));
       return std::nullopt;
     }
     out[i] = static_cast<float>(x);
@@ -202,7 +204,7 @@ void ObjectReader::require(const char* key) {
 
 void ObjectReader::fail(const std::string& where, const std::string& what) {
   if (status_) {
-    status_ = Status::error(fmt::format("{}: {}", where, what));
+    status_ = Status::error(ErrorCode::MalformedData, fmt::format("{}: {}", where, what));
   }
 }
 

@@ -178,7 +178,8 @@ Status findPreset(const std::string& name, NamedConfig& out) {
     }
     names.push_back(c.name);
   }
-  return Status::error(fmt::format("preset '{}' is not known (known: {})", name, fmt::join(names, ", ")));
+  return Status::error(ErrorCode::InvalidArgument,
+                       fmt::format("preset '{}' is not known (known: {})", name, fmt::join(names, ", ")));
 }
 
 nlohmann::json settingsJson(const Settings& settings) {
@@ -282,7 +283,8 @@ Status ConfigEffect::init(const BackendOptions& o, const Settings& settings) {
   m.deviceName = m.device->deviceName();
   return VulkanEffect::create(*m.device, m.vulkan);
 #else
-  return Status::error("this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
+  return Status::error(ErrorCode::Unsupported,
+                       "this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
 #endif
 }
 
@@ -307,7 +309,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
     return st;
   }
   if (o.validation && !m.device->validationMessages().empty()) {
-    return Status::error("Vulkan validation: " + m.device->validationMessages().front());
+    return Status::error(ErrorCode::Device, "Vulkan validation: " + m.device->validationMessages().front());
   }
   m.convert(gb);
   debugImagesToFrameSize(m.asCpu);
@@ -320,7 +322,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   return {};
 #else
   timed = false;
-  return Status::error("no Vulkan backend in this build");
+  return Status::error(ErrorCode::Unsupported, "no Vulkan backend in this build");
 #endif
 }
 

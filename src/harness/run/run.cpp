@@ -27,7 +27,7 @@ Status startConfigurations(const RunOptions& o, std::vector<std::unique_ptr<Conf
     auto run = std::make_unique<ConfigRun>();
     run->config = c;
     if (Status st = c.settings.validate(); !st) {
-      return Status::error(fmt::format("configuration '{}': {}", c.name, st.message()));
+      return st.within(fmt::format("configuration '{}'", c.name));
     }
     if (Status st = run->effect.init(o.backend, c.settings); !st) {
       return st;
@@ -84,19 +84,24 @@ Status checkRunOptions(const RunOptions& o) {
   const bool known = o.backend.backend == "cpu";
 #endif
   if (!known) {
-    return Status::error(fmt::format("backend '{}' is not available (available: {})", o.backend.backend, available));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("backend '{}' is not available (available: {})", o.backend.backend, available));
   }
   if (o.referenceTaps < 16 || o.referenceTaps > 4096) {
-    return Status::error(fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("reference taps {}: must be in [16, 4096]", o.referenceTaps));
   }
   if (o.referenceEvery < 1 || o.referenceEvery > 1000) {
-    return Status::error(fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("reference every {} frames: must be in [1, 1000]", o.referenceEvery));
   }
   if (o.truthRays < 256 || o.truthRays > 65536 || o.truthRays % 8 != 0) {
-    return Status::error(fmt::format("truth rays {}: must be a multiple of 8 in [256, 65536]", o.truthRays));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("truth rays {}: must be a multiple of 8 in [256, 65536]", o.truthRays));
   }
   if (o.truthEvery < 0 || o.truthEvery > 100000) {
-    return Status::error(fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
   }
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
     const Settings& a = o.configs[i].settings;
@@ -104,23 +109,25 @@ Status checkRunOptions(const RunOptions& o) {
     if (a.radius != first.radius) {
       // The truth is traced once, with the radius; each distinct converged reference once
       // (RunMetrics, sameReference).
-      return Status::error(
-          fmt::format("configuration '{}': the radius must be the same in every configuration of a "
-                      "comparison (it defines the ray-traced truth)",
-                      o.configs[i].name));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("configuration '{}': the radius must be the same in every configuration of a "
+                                       "comparison (it defines the ray-traced truth)",
+                                       o.configs[i].name));
     }
     if (o.backend.backend == "vulkan" && o.configs[i].settings.blurHistory) {
-      return Status::error(fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
+      return Status::error(ErrorCode::Unsupported,
+                           fmt::format("configuration '{}': blurHistory=true is not supported by the Vulkan backend",
                                        o.configs[i].name));
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (o.configs[i].name == o.configs[j].name) {
-        return Status::error(fmt::format("configuration '{}' is given twice", o.configs[i].name));
+        return Status::error(ErrorCode::InvalidArgument,
+                             fmt::format("configuration '{}' is given twice", o.configs[i].name));
       }
     }
   }
   if (o.out.empty()) {
-    return Status::error("no output folder given");
+    return Status::error(ErrorCode::InvalidArgument, "no output folder given");
   }
   return o.settings.validate();
 }
@@ -137,12 +144,12 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
     return st;
   }
   if (const auto size = source.fixedSize(); size && (size->x != o.width || size->y != o.height)) {
-    return Status::error(
-        fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(), size->x, size->y, o.width, o.height));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(),
+                                                                 size->x, size->y, o.width, o.height));
   }
   if (source.maxFrameCount() > 0 && o.frames > source.maxFrameCount()) {
-    return Status::error(
-        fmt::format("{} has {} frames; the run asks for {}", source.name(), source.maxFrameCount(), o.frames));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("{} has {} frames; the run asks for {}", source.name(),
+                                                                 source.maxFrameCount(), o.frames));
   }
   RunOutputs outputs(o);
   if (Status st = outputs.begin(); !st) {
@@ -188,7 +195,8 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
       return fail(st);
     }
     if (o.backend.inputNormals && !gb.hasNormals) {
-      return fail(Status::error(fmt::format("--normals: {} has no normals to hand the effect", source.name())));
+      return fail(Status::error(ErrorCode::InvalidArgument,
+                                fmt::format("--normals: {} has no normals to hand the effect", source.name())));
     }
     if (Status st = timed(prepareSeconds, [&] { return metrics.prepare(f, gb); }); !st) {
       return fail(st);
@@ -198,7 +206,7 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
       ConfigRun& run = *runs[i];
       bool effectTimed = false;
       if (Status st = timed(effectSeconds, [&] { return run.effect.render(gb, effectTimed); }); !st) {
-        return fail(Status::error(fmt::format("frame {} ({}): {}", f, run.config.name, st.message())));
+        return fail(st.within(fmt::format("frame {} ({})", f, run.config.name)));
       }
       timed(scoreSeconds, [&] {
         run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));

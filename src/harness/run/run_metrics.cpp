@@ -98,7 +98,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     for (Track& t : tracks_) {
       if (t.settings.estimator != Estimator::Sao) {
         if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
-          return Status::error(fmt::format("frame {}: {}", f, st.message()));
+          return st.within(fmt::format("frame {}", f));
         }
         ++computed;
         continue;
@@ -110,7 +110,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         Image clamped;
         unit.emplace_back(t.settings.bias, Image());
         if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().second); !st) {
-          return Status::error(fmt::format("frame {}: {}", f, st.message()));
+          return st.within(fmt::format("frame {}", f));
         }
         ++computed;
         shared = unit.end() - 1;
@@ -128,7 +128,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   if (traced_) {
     const Clock::time_point start = Clock::now();
     if (Status st = source_.traceGroundTruth(gb, {primary_.radius, o.truthRays}, truth_); !st) {
-      return Status::error(fmt::format("frame {}: {}", f, st.message()));
+      return st.within(fmt::format("frame {}", f));
     }
     costs_.truthSeconds += secondsSince(start);
     costs_.truthRays += static_cast<double>(geometryPixels) * o.truthRays;

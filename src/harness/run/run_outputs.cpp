@@ -92,12 +92,13 @@ Status RunOutputs::begin() {
   std::error_code ec;
   fs::create_directories(o_.out, ec);
   if (ec) {
-    return Status::error(fmt::format("cannot create output folder {}: {}", o_.out.string(), ec.message()));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("cannot create output folder {}: {}", o_.out.string(), ec.message()));
   }
   for (const char* name : kReports) {
     fs::remove(o_.out / name, ec);
     if (ec) {
-      return Status::error(fmt::format("cannot replace {}: {}", (o_.out / name).string(), ec.message()));
+      return Status::error(ErrorCode::Io, fmt::format("cannot replace {}: {}", (o_.out / name).string(), ec.message()));
     }
   }
   std::vector<const char*> names;
@@ -112,7 +113,7 @@ Status RunOutputs::begin() {
   for (const char* name : names) {
     fs::create_directories(o_.out / name, ec);
     if (ec) {
-      return Status::error(fmt::format("cannot create {}: {}", (o_.out / name).string(), ec.message()));
+      return Status::error(ErrorCode::Io, fmt::format("cannot create {}: {}", (o_.out / name).string(), ec.message()));
     }
   }
   return {};
@@ -261,6 +262,7 @@ void RunOutputs::failed(const Status& error, int framesDone, const nlohmann::jso
   nlohmann::json j = runFields;
   j["status"] = "failed";
   j["error"] = error.message();
+  j["error_code"] = errorCodeName(error.code());
   j["frames_completed"] = framesDone;
   (void)writeJson(o_.out / "report.json", j);
 }

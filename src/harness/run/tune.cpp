@@ -123,7 +123,7 @@ class Evaluator {
     nlohmann::json report;
     nlohmann::json comparison;
     if (Status st = runSequence(r, *sources_[i], report, comparison); !st) {
-      return Status::error(fmt::format("scene {}: {}", labels_[i], st.message()));
+      return st.within(fmt::format("scene {}", labels_[i]));
     }
     const bool gtao = configs.front().estimator == Estimator::Gtao;
     out.clear();
@@ -232,26 +232,29 @@ std::vector<std::string> tuneParameters(const Settings& base) {
 
 Status checkTuneOptions(const TuneOptions& o) {
   if (o.train.empty()) {
-    return Status::error("--train: at least one training scene is needed");
+    return Status::error(ErrorCode::InvalidArgument, "--train: at least one training scene is needed");
   }
   if (o.rounds < 1 || o.rounds > 8) {
-    return Status::error(fmt::format("--rounds {}: must be in [1, 8]", o.rounds));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("--rounds {}: must be in [1, 8]", o.rounds));
   }
   if (o.frames < 2 || o.frames > 10000) {
-    return Status::error(fmt::format("--frames {}: must be in [2, 10000] (flicker needs two frames)", o.frames));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("--frames {}: must be in [2, 10000] (flicker needs two frames)", o.frames));
   }
   if (o.truthEvery < 1 || o.truthEvery > 10000) {
     return Status::error(
+        ErrorCode::InvalidArgument,
         fmt::format("--truth-every {}: must be in [1, 10000] (the error is against the truth)", o.truthEvery));
   }
   for (const auto& [name, w] : {std::pair{"error", o.weights.error}, std::pair{"flicker", o.weights.flicker},
                                 std::pair{"ghosting", o.weights.ghosting}}) {
     if (!std::isfinite(w) || w < 0.0 || w > 100.0) {
-      return Status::error(fmt::format("--weights: {} weight {} must be in [0, 100]", name, w));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("--weights: {} weight {} must be in [0, 100]", name, w));
     }
   }
   if (o.weights.error + o.weights.flicker + o.weights.ghosting <= 0.0) {
-    return Status::error("--weights: at least one weight must be positive");
+    return Status::error(ErrorCode::InvalidArgument, "--weights: at least one weight must be positive");
   }
   for (const std::string& p : o.params.empty() ? tuneParameters(o.base.settings) : o.params) {
     if (ruleOf(p) == nullptr) {
@@ -259,11 +262,12 @@ Status checkTuneOptions(const TuneOptions& o) {
       for (const ParamRule& r : kRules) {
         known.emplace_back(r.name);
       }
-      return Status::error(fmt::format("--params: '{}' cannot be tuned (tunable: {})", p, fmt::join(known, ", ")));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("--params: '{}' cannot be tuned (tunable: {})", p, fmt::join(known, ", ")));
     }
   }
   if (Status st = o.base.settings.validate(); !st) {
-    return Status::error(fmt::format("base configuration '{}': {}", o.base.name, st.message()));
+    return st.within(fmt::format("base configuration '{}'", o.base.name));
   }
   RunOptions r;
   r.width = o.width;
@@ -294,7 +298,8 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
       return st;
     }
     if (!s->hasScene()) {
-      return Status::error(fmt::format("{}: tuning needs scenes with a ray-traced truth (not captures)", s->name()));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("{}: tuning needs scenes with a ray-traced truth (not captures)", s->name()));
     }
     sources.push_back(std::move(s));
     labels.push_back(sceneLabel(spec));
@@ -302,7 +307,7 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) {
-    return Status::error(fmt::format("output folder {}: {}", o.out.string(), ec.message()));
+    return Status::error(ErrorCode::Io, fmt::format("output folder {}: {}", o.out.string(), ec.message()));
   }
   Evaluator eval(o, sources, labels);
   const bool gtao = o.base.settings.estimator == Estimator::Gtao;

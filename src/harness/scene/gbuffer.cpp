@@ -263,7 +263,8 @@ struct GBufferSource::Impl {
   Impl(const Scene& s, DepthConvention c, const std::string& config) : scene(s), convention(c) {
     device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (device == nullptr) {
-      status = Status::error(fmt::format("Embree: rtcNewDevice failed (error {}): no ray tracing for scene {}",
+      status = Status::error(ErrorCode::Device,
+                             fmt::format("Embree: rtcNewDevice failed (error {}): no ray tracing for scene {}",
                                          static_cast<int>(rtcGetDeviceError(nullptr)), s.name));
       return;
     }

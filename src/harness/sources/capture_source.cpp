@@ -58,12 +58,13 @@ class CaptureSource : public FrameSource {
 
   Status frame(int index, int width, int height, GBuffer& out) override {
     if (width != manifest_.width || height != manifest_.height) {
-      return Status::error(fmt::format("{}: the capture is {}x{}; it cannot be read at {}x{}", dir_.string(),
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("{}: the capture is {}x{}; it cannot be read at {}x{}", dir_.string(),
                                        manifest_.width, manifest_.height, width, height));
     }
     if (index < 0 || index >= manifest_.frames) {
-      return Status::error(
-          fmt::format("{}: frame {} is beyond the capture's {} frames", dir_.string(), index, manifest_.frames));
+      return Status::error(ErrorCode::InvalidArgument, fmt::format("{}: frame {} is beyond the capture's {} frames",
+                                                                   dir_.string(), index, manifest_.frames));
     }
     const std::string stem = captureFrameStem(index);
     const fs::path jsonPath = dir_ / (stem + ".json");
@@ -77,10 +78,12 @@ class CaptureSource : public FrameSource {
     }
     const bool follows = previous_ && index == lastIndex_ + 1;
     if (follows && !camera.cut && camera.frameIndex != previous_->frameIndex + 1) {
-      return Status::error(fmt::format(
-          "{}: frame index {} follows {}: it must grow by exactly one (a missing frame?), or the frame must say "
-          "\"cut\": true",
-          jsonPath.string(), camera.frameIndex, previous_->frameIndex));
+      return Status::error(
+          ErrorCode::MalformedData,
+          fmt::format(
+              "{}: frame index {} follows {}: it must grow by exactly one (a missing frame?), or the frame must say "
+              "\"cut\": true",
+              jsonPath.string(), camera.frameIndex, previous_->frameIndex));
     }
     ExrImage exr;
     const fs::path exrPath = dir_ / (stem + ".exr");
@@ -97,6 +100,7 @@ class CaptureSource : public FrameSource {
       hasMask_ = out.hasMovingMask;
     } else if (out.hasNormals != hasNormals_ || out.hasMovingMask != hasMask_) {
       return Status::error(
+          ErrorCode::MalformedData,
           fmt::format("{}: its channels differ from frame 0's (normals {} vs {}, moving mask {} vs {})",
                       exrPath.string(), out.hasNormals ? "present" : "absent", hasNormals_ ? "present" : "absent",
                       out.hasMovingMask ? "present" : "absent", hasMask_ ? "present" : "absent"));
@@ -120,13 +124,14 @@ class CaptureSource : public FrameSource {
 Status openCaptureSource(const fs::path& dir, std::unique_ptr<FrameSource>& out) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    return Status::error(fmt::format("{}: {}", dir.string(),
+    return Status::error(ErrorCode::Io,
+                         fmt::format("{}: {}", dir.string(),
                                      fs::exists(dir, ec) ? "not a folder (a capture is a folder)" : "no such folder"));
   }
   const fs::path manifestPath = dir / "capture.json";
   std::string text;
   if (Status st = readFileText(manifestPath, kMaxJsonBytes, text); !st) {
-    return Status::error(st.message() + " (a capture folder starts with capture.json; see docs/INPUTS.md)");
+    return Status::error(st.code(), st.message() + " (a capture folder starts with capture.json; see docs/INPUTS.md)");
   }
   CaptureManifest manifest;
   if (Status st = parseCaptureManifest(text, manifestPath.string(), manifest); !st) {
@@ -136,8 +141,8 @@ Status openCaptureSource(const fs::path& dir, std::unique_ptr<FrameSource>& out)
     for (const char* ext : {".exr", ".json"}) {
       const fs::path p = dir / (captureFrameStem(i) + ext);
       if (!fs::is_regular_file(p, ec)) {
-        return Status::error(fmt::format("{}: frame {} of {} is missing ({} does not exist)", dir.string(), i,
-                                         manifest.frames, p.filename().string()));
+        return Status::error(ErrorCode::Io, fmt::format("{}: frame {} of {} is missing ({} does not exist)",
+                                                        dir.string(), i, manifest.frames, p.filename().string()));
       }
     }
   }
@@ -152,7 +157,8 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) {
-    return Status::error(fmt::format("cannot create output folder {}: {}", o.out.string(), ec.message()));
+    return Status::error(ErrorCode::Io,
+                         fmt::format("cannot create output folder {}: {}", o.out.string(), ec.message()));
   }
   const fs::path manifestPath = o.out / "capture.json";
   fs::remove(manifestPath, ec);  // an earlier capture's manifest must not vouch for these frames

@@ -10,7 +10,7 @@ namespace tsao::harness {
 Status openFrameSource(const SourceSpec& spec, std::unique_ptr<FrameSource>& out) {
   if (!spec.captureDir.empty()) {
     if (!spec.sceneFile.empty() || !spec.shotFile.empty()) {
-      return Status::error("a capture cannot be combined with a scene file or a shot");
+      return Status::error(ErrorCode::InvalidArgument, "a capture cannot be combined with a scene file or a shot");
     }
     return openCaptureSource(spec.captureDir, out);
   }
@@ -19,10 +19,11 @@ Status openFrameSource(const SourceSpec& spec, std::unique_ptr<FrameSource>& out
 
 Status checkFrameRange(int width, int height, int frames) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
-    return Status::error(fmt::format("size {}x{}: width and height must be in [16, 8192]", width, height));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("size {}x{}: width and height must be in [16, 8192]", width, height));
   }
   if (frames < 1 || frames > 100000) {
-    return Status::error(fmt::format("frames {}: must be in [1, 100000]", frames));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("frames {}: must be in [1, 100000]", frames));
   }
   return {};
 }

@@ -41,7 +41,8 @@ Status buildGltfScene(const std::shared_ptr<const GltfDocument>& doc, const Gltf
   for (std::size_t k = 0; k < o.movers.size(); ++k) {
     const int n = doc->findNode(o.movers[k].node);
     if (n < 0) {
-      return Status::error(fmt::format("movers[{}]: the scene has no node '{}' (name or index)", k, o.movers[k].node));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("movers[{}]: the scene has no node '{}' (name or index)", k, o.movers[k].node));
     }
     moverOf[static_cast<std::size_t>(n)] = static_cast<int>(k);
   }
@@ -77,7 +78,7 @@ Status buildGltfScene(const std::shared_ptr<const GltfDocument>& doc, const Gltf
       continue;
     }
     if (out.movers.size() >= kMaxMovers) {
-      return Status::error(fmt::format("more than {} moving mesh nodes", kMaxMovers));
+      return Status::error(ErrorCode::Unsupported, fmt::format("more than {} moving mesh nodes", kMaxMovers));
     }
     std::optional<ShotPath> shotPath;
     glm::mat4 pathStart(1.0f);
@@ -101,15 +102,16 @@ Status buildGltfScene(const std::shared_ptr<const GltfDocument>& doc, const Gltf
     out.movers.push_back(std::move(mover));
   }
   if (staticTriangles + movingTriangles == 0) {
-    return Status::error(fmt::format("{}: the drawn scene has no triangles", doc->name()));
+    return Status::error(ErrorCode::InvalidArgument, fmt::format("{}: the drawn scene has no triangles", doc->name()));
   }
   const auto [lo, hi] = sceneBounds(out);
   constexpr float kLargest = 1e7f;  // metres: past this, float positions lose the precision AO needs
   for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || std::abs(lo[k]) > kLargest || std::abs(hi[k]) > kLargest) {
-      return Status::error(fmt::format("{}: after scale {}, the scene reaches coordinate {} m (at most +-{} m)",
-                                       doc->name(), o.scale, std::abs(lo[k]) > std::abs(hi[k]) ? lo[k] : hi[k],
-                                       kLargest));
+      return Status::error(
+          ErrorCode::InvalidArgument,
+          fmt::format("{}: after scale {}, the scene reaches coordinate {} m (at most +-{} m)", doc->name(), o.scale,
+                      std::abs(lo[k]) > std::abs(hi[k]) ? lo[k] : hi[k], kLargest));
     }
   }
   info = {{"triangles", staticTriangles + movingTriangles},

@@ -11,7 +11,7 @@
 namespace tsao::harness {
 
 Status FrameSource::traceGroundTruth(const GBuffer&, const TruthOptions&, TruthImages&) {
-  return Status::error(fmt::format("{}: this source has no scene to ray-trace", name()));
+  return Status::error(ErrorCode::InvalidArgument, fmt::format("{}: this source has no scene to ray-trace", name()));
 }
 
 SceneSource::SceneSource(const Scene& scene, DepthConvention depth, nlohmann::json description, int defaultFrames,
@@ -31,10 +31,12 @@ Status SceneSource::frame(int index, int width, int height, GBuffer& out) {
   source_.render(index, width, height, out);
   if (std::none_of(out.viewDepth.begin(), out.viewDepth.end(), [](float z) { return z > 0.0f; })) {
     const CameraPose p = scene_.camera(index);
-    return Status::error(fmt::format(
-        "frame {}: nothing in view (camera at ({:.3g}, {:.3g}, {:.3g}) looking at ({:.3g}, {:.3g}, {:.3g}), clip "
-        "planes {:.3g} to {:.3g} m)",
-        index, p.eye.x, p.eye.y, p.eye.z, p.target.x, p.target.y, p.target.z, scene_.nearPlane, scene_.farPlane));
+    return Status::error(
+        ErrorCode::InvalidArgument,
+        fmt::format(
+            "frame {}: nothing in view (camera at ({:.3g}, {:.3g}, {:.3g}) looking at ({:.3g}, {:.3g}, {:.3g}), clip "
+            "planes {:.3g} to {:.3g} m)",
+            index, p.eye.x, p.eye.y, p.eye.z, p.target.x, p.target.y, p.target.z, scene_.nearPlane, scene_.farPlane));
   }
   return checkCameraOutsideGeometry(source_, scene_.camera(index), index, size_);
 }
@@ -49,17 +51,20 @@ namespace {
 Status builtinSource(const SourceSpec& spec, const Shot* shot, std::unique_ptr<FrameSource>& out) {
   const auto names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), spec.builtin) == names.end()) {
-    return Status::error(fmt::format("scene '{}' is not a built-in scene (known: {}; or give a .gltf or .glb file)",
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("scene '{}' is not a built-in scene (known: {}; or give a .gltf or .glb file)",
                                      spec.builtin, fmt::join(names, ", ")));
   }
   Scene scene = builtinScene(spec.builtin);
   nlohmann::json description = {{"kind", "built-in"}, {"name", spec.builtin}};
   if (shot != nullptr) {
     if (!shot->movers.empty()) {
-      return Status::error(fmt::format("{}: movers: a built-in scene has no nodes to move (use props)", shot->name));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("{}: movers: a built-in scene has no nodes to move (use props)", shot->name));
     }
     if (shot->scale && *shot->scale != 1.0f) {
-      return Status::error(fmt::format("{}: scale: a built-in scene is already in metres", shot->name));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("{}: scale: a built-in scene is already in metres", shot->name));
     }
     nlohmann::json chosen;
     if (Status st = filmScene(shot, nullptr, 1.0f, scene, chosen); !st) {
@@ -92,14 +97,13 @@ Status gltfSource(const SourceSpec& spec, const Shot* shot, std::unique_ptr<Fram
   Scene scene;
   nlohmann::json built;
   if (Status st = buildGltfScene(doc, o, scene, built); !st) {
-    return shot != nullptr && !shot->movers.empty() && st.message().rfind("movers", 0) == 0
-               ? Status::error(fmt::format("{}: {}", shot->name, st.message()))
-               : st;
+    return shot != nullptr && !shot->movers.empty() && st.message().rfind("movers", 0) == 0 ? st.within(shot->name)
+                                                                                            : st;
   }
   scene.framesPerSecond = o.fps;
   nlohmann::json chosen;
   if (Status st = filmScene(shot, doc, o.scale, scene, chosen); !st) {
-    return Status::error(fmt::format("{}: {}", spec.sceneFile.string(), st.message()));
+    return st.within(spec.sceneFile.string());
   }
   nlohmann::json description = {
       {"kind", "gltf"}, {"name", doc->name()}, {"file", spec.sceneFile.string()}, {"scene", built}, {"shot", chosen}};

@@ -260,7 +260,8 @@ Status fileCameraOf(const GltfDocument& doc, const std::string& key, FileCamera&
   for (const FileCamera& c : cams) {
     names.push_back(fmt::format("{} ({})", c.camera, c.name));
   }
-  return Status::error(fmt::format("camera.file_camera: the scene has no perspective camera '{}' (it has: {})", key,
+  return Status::error(ErrorCode::InvalidArgument,
+                       fmt::format("camera.file_camera: the scene has no perspective camera '{}' (it has: {})", key,
                                    names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
 }
 
@@ -271,10 +272,12 @@ Status checkCameraOutsideGeometry(const GBufferSource& probe, const CameraPose& 
   // Inside a closed object every ray leaves through the back of a surface, and soon. A room
   // modelled with inward-facing walls looks the same from inside but its far wall is far.
   if (s.hitShare >= 0.9f && s.backShare >= 0.9f && s.farthest < 0.5f * sceneSize) {
-    return Status::error(fmt::format(
-        "frame {}: the camera at ({:.3g}, {:.3g}, {:.3g}) is inside geometry ({:.0f}% of rays from it see the "
-        "back of a surface within {:.3g} m)",
-        frame, pose.eye.x, pose.eye.y, pose.eye.z, 100.0f * s.backShare * s.hitShare, s.farthest));
+    return Status::error(
+        ErrorCode::InvalidArgument,
+        fmt::format(
+            "frame {}: the camera at ({:.3g}, {:.3g}, {:.3g}) is inside geometry ({:.0f}% of rays from it see the "
+            "back of a surface within {:.3g} m)",
+            frame, pose.eye.x, pose.eye.y, pose.eye.z, 100.0f * s.backShare * s.hitShare, s.farthest));
   }
   return {};
 }
@@ -318,11 +321,12 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
     cameraSet = true;
   } else if (shot != nullptr && std::holds_alternative<std::string>(shot->camera)) {
     if (doc == nullptr) {
-      return Status::error(fmt::format("{}: camera.file_camera: a built-in scene has no file cameras", shot->name));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("{}: camera.file_camera: a built-in scene has no file cameras", shot->name));
     }
     FileCamera fc;
     if (Status st = fileCameraOf(*doc, std::get<std::string>(shot->camera), fc); !st) {
-      return Status::error(fmt::format("{}: {}", shot->name, st.message()));
+      return st.within(shot->name);
     }
     fileCamera = fc;
   } else if (doc != nullptr) {
@@ -385,7 +389,8 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
     scene.farPlane = *shot->farPlane;
   }
   if (scene.farPlane <= scene.nearPlane) {
-    return Status::error(fmt::format("{}: the far plane ({} m) is not beyond the near plane ({} m)",
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("{}: the far plane ({} m) is not beyond the near plane ({} m)",
                                      shot != nullptr ? shot->name : scene.name, scene.farPlane, scene.nearPlane));
   }
   chosen["near"] = scene.nearPlane;

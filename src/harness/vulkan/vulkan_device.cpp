@@ -183,7 +183,7 @@ struct VulkanDevice::Impl {
     ci.size = size;
     ci.usage = usage;
     if (VkResult r = vkCreateBuffer(device, &ci, nullptr, &b); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkCreateBuffer"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkCreateBuffer"));
     }
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(device, b, &req);
@@ -191,18 +191,18 @@ struct VulkanDevice::Impl {
     ai.allocationSize = req.size;
     int t = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
     if (t < 0) {
-      return Status::error("no host-visible memory");
+      return Status::error(ErrorCode::Device, "no host-visible memory");
     }
     ai.memoryTypeIndex = static_cast<std::uint32_t>(t);
     if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &m); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkAllocateMemory"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkAllocateMemory"));
     }
     if (VkResult r = vkBindBufferMemory(device, b, m, 0); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkBindBufferMemory"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkBindBufferMemory"));
     }
     if (VkResult r = vkMapMemory(device, m, 0, VK_WHOLE_SIZE, 0, mapped); r != VK_SUCCESS) {
       *mapped = nullptr;
-      return Status::error(vkFail(r, "vkMapMemory"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkMapMemory"));
     }
     return {};
   }
@@ -235,8 +235,8 @@ Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out) {
   ci.pApplicationInfo = &app;
   VkInstance instance = VK_NULL_HANDLE;
   if (VkResult r = vkCreateInstance(&ci, nullptr, &instance); r != VK_SUCCESS) {
-    return Status::error(
-        fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r), kInstallHint));
+    return Status::error(ErrorCode::Device, fmt::format("Vulkan: cannot create an instance (VkResult {}): {}",
+                                                        static_cast<int>(r), kInstallHint));
   }
   std::uint32_t n = 0;
   vkEnumeratePhysicalDevices(instance, &n, nullptr);
@@ -248,7 +248,7 @@ Status listVulkanDevices(std::vector<VulkanDeviceInfo>& out) {
   }
   vkDestroyInstance(instance, nullptr);
   if (out.empty()) {
-    return Status::error(std::string("Vulkan: ") + kInstallHint);
+    return Status::error(ErrorCode::Device, std::string("Vulkan: ") + kInstallHint);
   }
   return {};
 }
@@ -281,9 +281,9 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
       found = found || std::strcmp(p.layerName, "VK_LAYER_KHRONOS_validation") == 0;
     }
     if (!found) {
-      return Status::error(
-          "Vulkan: the validation layer VK_LAYER_KHRONOS_validation is not installed "
-          "(apt-get install vulkan-validationlayers; scripts/setup.sh does this)");
+      return Status::error(ErrorCode::Device,
+                           "Vulkan: the validation layer VK_LAYER_KHRONOS_validation is not installed "
+                           "(apt-get install vulkan-validationlayers; scripts/setup.sh does this)");
     }
     layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
@@ -301,14 +301,14 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
   ci.ppEnabledExtensionNames = extensions.data();
   if (VkResult r = vkCreateInstance(&ci, nullptr, &m.instance); r != VK_SUCCESS) {
-    return Status::error(
-        fmt::format("Vulkan: cannot create an instance (VkResult {}): {}", static_cast<int>(r), kInstallHint));
+    return Status::error(ErrorCode::Device, fmt::format("Vulkan: cannot create an instance (VkResult {}): {}",
+                                                        static_cast<int>(r), kInstallHint));
   }
   if (o.validation) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(m.instance, "vkCreateDebugUtilsMessengerEXT"));
     if (create == nullptr || create(m.instance, &mci, nullptr, &m.messenger) != VK_SUCCESS) {
-      return Status::error("Vulkan: cannot create the debug messenger");
+      return Status::error(ErrorCode::Device, "Vulkan: cannot create the debug messenger");
     }
   }
   std::uint32_t n = 0;
@@ -316,17 +316,18 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   std::vector<VkPhysicalDevice> pds(n);
   vkEnumeratePhysicalDevices(m.instance, &n, pds.data());
   if (pds.empty()) {
-    return Status::error(std::string("Vulkan: ") + kInstallHint);
+    return Status::error(ErrorCode::Device, std::string("Vulkan: ") + kInstallHint);
   }
   if (o.deviceIndex >= 0) {
     if (o.deviceIndex >= static_cast<int>(pds.size())) {
       return Status::error(
+          ErrorCode::Device,
           fmt::format("Vulkan: device {} does not exist ({} found; see `tsao info`)", o.deviceIndex, pds.size()));
     }
     VulkanDeviceInfo info = describe(pds[static_cast<std::size_t>(o.deviceIndex)]);
     if (!info.suitable) {
-      return Status::error(
-          fmt::format("Vulkan: device {} ({}) cannot run tsao: {}", o.deviceIndex, info.name, info.whyNot));
+      return Status::error(ErrorCode::Device, fmt::format("Vulkan: device {} ({}) cannot run tsao: {}", o.deviceIndex,
+                                                          info.name, info.whyNot));
     }
     m.physical = pds[static_cast<std::size_t>(o.deviceIndex)];
   } else {
@@ -337,19 +338,21 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
       }
     }
     if (m.physical == VK_NULL_HANDLE) {
-      return Status::error(
-          "Vulkan: no device supports what tsao needs (Vulkan 1.2, VK_KHR_push_descriptor); "
-          "see `tsao info`");
+      return Status::error(ErrorCode::Device,
+                           "Vulkan: no device supports what tsao needs (Vulkan 1.2, VK_KHR_push_descriptor); "
+                           "see `tsao info`");
     }
   }
   m.name = describe(m.physical).name;
   const int family = computeFamily(m.physical, o.graphics);
   if (family < 0) {
-    return Status::error(fmt::format("Vulkan: {} has no queue family with graphics, compute and timestamps", m.name));
+    return Status::error(ErrorCode::Device,
+                         fmt::format("Vulkan: {} has no queue family with graphics, compute and timestamps", m.name));
   }
   m.family = static_cast<std::uint32_t>(family);
   if (o.swapchain && !hasExtension(m.physical, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
-    return Status::error(fmt::format("Vulkan: {} cannot present to a window (no VK_KHR_swapchain)", m.name));
+    return Status::error(ErrorCode::Device,
+                         fmt::format("Vulkan: {} cannot present to a window (no VK_KHR_swapchain)", m.name));
   }
   vkGetPhysicalDeviceMemoryProperties(m.physical, &m.memory);
   const float priority = 1.0f;
@@ -367,14 +370,14 @@ Status VulkanDevice::create(const VulkanDeviceOptions& o, std::unique_ptr<Vulkan
   dci.enabledExtensionCount = static_cast<std::uint32_t>(deviceExtensions.size());
   dci.ppEnabledExtensionNames = deviceExtensions.data();
   if (VkResult r = vkCreateDevice(m.physical, &dci, nullptr, &m.device); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateDevice"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkCreateDevice"));
   }
   vkGetDeviceQueue(m.device, m.family, 0, &m.queue);
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   pci.queueFamilyIndex = m.family;
   if (VkResult r = vkCreateCommandPool(m.device, &pci, nullptr, &m.pool); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateCommandPool"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkCreateCommandPool"));
   }
   out = std::move(d);
   return {};
@@ -414,7 +417,7 @@ Status VulkanDevice::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, b
   ci.size = size;
   ci.usage = usage | (hostVisible ? 0 : VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   if (VkResult r = vkCreateBuffer(m.device, &ci, nullptr, &out.buffer); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateBuffer"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkCreateBuffer"));
   }
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(m.device, out.buffer, &req);
@@ -423,22 +426,22 @@ Status VulkanDevice::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, b
                                           : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
   const int type = m.memoryType(req.memoryTypeBits, props);
   if (type < 0) {
-    return Status::error("Vulkan: no memory type for a buffer");
+    return Status::error(ErrorCode::Device, "Vulkan: no memory type for a buffer");
   }
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
   if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkAllocateMemory"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkAllocateMemory"));
   }
   ++m.live;
   if (VkResult r = vkBindBufferMemory(m.device, out.buffer, out.memory, 0); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkBindBufferMemory"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkBindBufferMemory"));
   }
   if (hostVisible) {
     if (VkResult r = vkMapMemory(m.device, out.memory, 0, VK_WHOLE_SIZE, 0, &out.mapped); r != VK_SUCCESS) {
       out.mapped = nullptr;
-      return Status::error(vkFail(r, "vkMapMemory"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkMapMemory"));
     }
     if (bytes != nullptr) {
       std::memcpy(out.mapped, bytes, size);
@@ -486,21 +489,21 @@ Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     if (VkResult r = vkAllocateCommandBuffers(m.device, &ai, &m.cmd); r != VK_SUCCESS) {
-      return Status::error(vkFail(r, "vkAllocateCommandBuffers"));
+      return Status::error(ErrorCode::Device, vkFail(r, "vkAllocateCommandBuffers"));
     }
   }
   VkCommandBuffer cmd = m.cmd;
   if (VkResult r = vkResetCommandBuffer(cmd, VK_COMMAND_BUFFER_RESET_RELEASE_RESOURCES_BIT); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkResetCommandBuffer"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkResetCommandBuffer"));
   }
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   if (VkResult r = vkBeginCommandBuffer(cmd, &bi); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkBeginCommandBuffer"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkBeginCommandBuffer"));
   }
   body(cmd);
   if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkEndCommandBuffer"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkEndCommandBuffer"));
   }
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
@@ -509,7 +512,7 @@ Status VulkanDevice::submit(const std::function<void(VkCommandBuffer)>& body) {
   if (r == VK_SUCCESS) {
     r = vkQueueWaitIdle(m.queue);
   }
-  return r == VK_SUCCESS ? Status{} : Status::error(vkFail(r, "vkQueueSubmit"));
+  return r == VK_SUCCESS ? Status{} : Status::error(ErrorCode::Device, vkFail(r, "vkQueueSubmit"));
 }
 
 Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
@@ -528,7 +531,7 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   if (VkResult r = vkCreateImage(m.device, &ci, nullptr, &out.image); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateImage"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkCreateImage"));
   }
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(m.device, out.image, &req);
@@ -537,11 +540,11 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
   ai.memoryTypeIndex =
       static_cast<std::uint32_t>(m.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
   if (VkResult r = vkAllocateMemory(m.device, &ai, nullptr, &out.memory); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkAllocateMemory"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkAllocateMemory"));
   }
   ++m.live;
   if (VkResult r = vkBindImageMemory(m.device, out.image, out.memory, 0); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkBindImageMemory"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkBindImageMemory"));
   }
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = out.image;
@@ -550,7 +553,7 @@ Status VulkanDevice::createImage(std::uint32_t w, std::uint32_t h, VkFormat form
   // A depth-stencil image's view shows its depth aspect only: what a shader samples.
   vi.subresourceRange = {isDepthFormat(format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
   if (VkResult r = vkCreateImageView(m.device, &vi, nullptr, &out.view); r != VK_SUCCESS) {
-    return Status::error(vkFail(r, "vkCreateImageView"));
+    return Status::error(ErrorCode::Device, vkFail(r, "vkCreateImageView"));
   }
   return submit([&](VkCommandBuffer cmd) {
     VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
@@ -586,7 +589,8 @@ Status VulkanDevice::upload(DeviceImage& im, const void* bytes, std::size_t size
   Impl& m = *impl_;
   const std::size_t expect = static_cast<std::size_t>(im.width) * im.height * texelBytes(im.format);
   if (size != expect) {
-    return Status::error(fmt::format("upload: {} bytes given, the image holds {}", size, expect));
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("upload: {} bytes given, the image holds {}", size, expect));
   }
   if (Status st = m.staging(m.up, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT); !st) {
     return st;
@@ -652,7 +656,7 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
   Impl& m = *impl_;
   const std::size_t tb = texelBytes(format);
   if (tb == 0) {
-    return Status::error("readback: unsupported format");
+    return Status::error(ErrorCode::Unsupported, "readback: unsupported format");
   }
   const std::size_t size = static_cast<std::size_t>(w) * h * tb;
   if (Status st = m.staging(m.down, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !st) {

@@ -1,6 +1,6 @@
 // The numbers of the GPU boundary that both sides use: the shaders' workgroup and the fused
 // blur's shared-memory apron (shaders/vk/), and the Vulkan backend's dispatch and its choice of
-// the fused blur (src/vulkan/context.cpp). Written once here; the binding and push-constant
+// the fused blur (src/vulkan/context_record.cpp). Written once here; the binding and push-constant
 // tables live with the pipelines (src/vulkan/pipelines.cpp, passLayouts()), and the test
 // SpirvReflection.EveryPassMatchesItsTable checks both against the built SPIR-V.
 #ifndef TSAO_SHARED_DISPATCH_H

@@ -181,6 +181,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/scene/gbuffer.cpp
     src/harness/formats/gltf_accessor.cpp
     src/harness/formats/gltf_document.cpp
+    src/harness/formats/gltf_builder.cpp
     src/harness/sources/gltf_scene.cpp
     src/harness/formats/shot.cpp
     src/harness/sources/shot_scene.cpp

@@ -209,7 +209,7 @@ if(TSAO_BUILD_HARNESS)
                                              OpenEXR::OpenEXRUtil GIF::GIF)
   target_compile_options(tsao_harness PRIVATE ${TSAO_WARNINGS})
   if(TSAO_VULKAN)
-    target_sources(tsao_harness PRIVATE src/harness/vulkan/vulkan_device.cpp src/harness/vulkan/vulkan_effect.cpp)
+    target_sources(tsao_harness PRIVATE src/harness/vulkan/vulkan_device.cpp src/harness/vulkan/vulkan_resources.cpp src/harness/vulkan/vulkan_effect.cpp)
   endif()
 
   if(TSAO_VULKAN)

@@ -277,19 +277,11 @@ Status checkTuneOptions(const TuneOptions& o) {
   return checkRunOptions(r);
 }
 
-Status runTune(const TuneOptions& o, nlohmann::json& result) {
-  if (Status st = checkTuneOptions(o); !st) {
-    return st;
-  }
-  auto log = [&o](const std::string& line) {
-    if (o.log) {
-      o.log(line);
-    }
-  };
-  // Every scene opened first, so a bad one fails before any work.
-  std::vector<std::unique_ptr<FrameSource>> sources;
-  std::vector<std::string> labels;
-  std::size_t trainCount = o.train.size();
+namespace {
+
+// Every scene opened first, so a bad one fails before any work.
+Status openTuneScenes(const TuneOptions& o, std::vector<std::unique_ptr<FrameSource>>& sources,
+                      std::vector<std::string>& labels) {
   std::vector<SourceSpec> all = o.train;
   all.insert(all.end(), o.heldOut.begin(), o.heldOut.end());
   for (const SourceSpec& spec : all) {
@@ -304,35 +296,39 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
     sources.push_back(std::move(s));
     labels.push_back(sceneLabel(spec));
   }
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) {
-    return Status::error(ErrorCode::Io, fmt::format("output folder {}: {}", o.out.string(), ec.message()));
-  }
-  Evaluator eval(o, sources, labels);
-  const bool gtao = o.base.settings.estimator == Estimator::Gtao;
+  return {};
+}
 
-  // The base on every scene (training and held out): what the ratios divide by.
-  std::vector<TuneScores> base(sources.size());
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    std::vector<TuneScores> s;
-    if (Status st = eval.run(i, {o.base.settings}, s); !st) {
-      return st;
-    }
-    base[i] = s.front();
+// The mean objective over scenes [from, to) of `scores` against the base's scores.
+double meanObjective(const std::vector<TuneScores>& scores, const std::vector<TuneScores>& base,
+                     const TuneWeights& weights, std::size_t from, std::size_t to) {
+  double sum = 0.0;
+  for (std::size_t i = from; i < to; ++i) {
+    sum += tuneObjective(scores[i], base[i], weights);
   }
-  auto meanObjective = [&](const std::vector<TuneScores>& scores, std::size_t from, std::size_t to) {
-    double sum = 0.0;
-    for (std::size_t i = from; i < to; ++i) {
-      sum += tuneObjective(scores[i], base[i], o.weights);
-    }
-    return to > from ? sum / static_cast<double>(to - from) : 1.0;
-  };
+  return to > from ? sum / static_cast<double>(to - from) : 1.0;
+}
 
-  Settings current = o.base.settings;
-  std::vector<TuneScores> currentScores(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(trainCount));
-  double currentObjective = 1.0;
+// Where the coordinate search ends: the settings, their training scores and objective, and
+// every step (one per parameter and round) with the values it tried.
+struct SearchResult {
+  Settings current;
+  std::vector<TuneScores> scores;
+  double objective = 1.0;
   nlohmann::json steps = nlohmann::json::array();
+};
+
+// Coordinate descent on the training scenes (the first trainCount): each round tries every
+// parameter's candidates around the current value and keeps the best one that wins by more than
+// rounding.
+Status coordinateSearch(const TuneOptions& o, Evaluator& eval, const std::vector<TuneScores>& base,
+                        std::size_t trainCount, const std::function<void(const std::string&)>& log, SearchResult& out) {
+  Settings& current = out.current;
+  std::vector<TuneScores>& currentScores = out.scores;
+  double& currentObjective = out.objective;
+  nlohmann::json& steps = out.steps;
+  current = o.base.settings;
+  currentScores.assign(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(trainCount));
   const std::vector<std::string> params = o.params.empty() ? tuneParameters(o.base.settings) : o.params;
   for (int round = 0; round < o.rounds; ++round) {
     for (const std::string& name : params) {
@@ -356,7 +352,7 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
       std::size_t best = candidates.size();
       double bestObjective = currentObjective;
       for (std::size_t c = 0; c < candidates.size(); ++c) {
-        const double obj = meanObjective(perCandidate[c], 0, trainCount);
+        const double obj = meanObjective(perCandidate[c], base, o.weights, 0, trainCount);
         tried.push_back({{"value", valueOf(candidates[c], name)}, {"objective", obj}});
         // A candidate must win by more than rounding to move the search.
         if (obj < bestObjective - 1e-4) {
@@ -380,6 +376,51 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
                       valueOf(current, name), currentObjective));
     }
   }
+  return {};
+}
+
+}  // namespace
+
+Status runTune(const TuneOptions& o, nlohmann::json& result) {
+  if (Status st = checkTuneOptions(o); !st) {
+    return st;
+  }
+  auto log = [&o](const std::string& line) {
+    if (o.log) {
+      o.log(line);
+    }
+  };
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  std::vector<std::string> labels;
+  if (Status st = openTuneScenes(o, sources, labels); !st) {
+    return st;
+  }
+  const std::size_t trainCount = o.train.size();
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    return Status::error(ErrorCode::Io, fmt::format("output folder {}: {}", o.out.string(), ec.message()));
+  }
+  Evaluator eval(o, sources, labels);
+  const bool gtao = o.base.settings.estimator == Estimator::Gtao;
+
+  // The base on every scene (training and held out): what the ratios divide by.
+  std::vector<TuneScores> base(sources.size());
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    std::vector<TuneScores> s;
+    if (Status st = eval.run(i, {o.base.settings}, s); !st) {
+      return st;
+    }
+    base[i] = s.front();
+  }
+  SearchResult search;
+  if (Status st = coordinateSearch(o, eval, base, trainCount, log, search); !st) {
+    return st;
+  }
+  const Settings& current = search.current;
+  const double currentObjective = search.objective;
+  const std::vector<TuneScores>& currentScores = search.scores;
+  const nlohmann::json& steps = search.steps;
 
   // The tuned settings on the held-out scenes, and both tables.
   std::vector<TuneScores> tuned(sources.size());
@@ -401,7 +442,7 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
          {"tuned", scoresJson(tuned[i])},
          {"objective", tuneObjective(tuned[i], base[i], o.weights)}});
   }
-  const double heldOut = meanObjective(tuned, trainCount, sources.size());
+  const double heldOut = meanObjective(tuned, base, o.weights, trainCount, sources.size());
   result = {
       {"base", o.base.name},
       {"base_settings", settingsJson(o.base.settings)},

@@ -322,17 +322,10 @@ window.addEventListener('load', function () {
 });
 )";
 
-}  // namespace
-
-std::string reportHtml(const ReportPage& page) {
-  const nlohmann::json& c = *page.comparison;
+// The run's facts (backend, references, truth, source, shot, notes) and the metrics it could not have.
+std::string metaSection(const nlohmann::json& c) {
   const nlohmann::json& configs = c["configs"];
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
-  html += fmt::format("<title>tsao report: {} {}x{}</title>\n<style>{}</style>\n<script>{}</script>\n</head><body>\n",
-                      escape(c["scene"].get<std::string>()), c["width"].get<int>(), c["height"].get<int>(), kStyle,
-                      kScript);
-  html += fmt::format("<h1>tsao: {} at {}x{}, {} frames</h1>\n", escape(c["scene"].get<std::string>()),
-                      c["width"].get<int>(), c["height"].get<int>(), c["frames"].get<int>());
+  std::string html;
   html += "<table class=\"meta\">\n";
   auto row = [&html](const std::string& k, const std::string& v) {
     html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", escape(k), escape(v));
@@ -372,19 +365,12 @@ std::string reportHtml(const ReportPage& page) {
     }
     html += "</ul>\n";
   }
-  html +=
-      "<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the "
-      "best value is green.</p>\n";
+  return html;
+}
 
-  html += "<h2>Comparison</h2>\n" + table(configs);
-  html += convergencePlot(configs);
-  html += "<p class=\"legend\">";
-  for (std::size_t i = 0; i < configs.size(); ++i) {
-    html += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", colour(i, configs.size()),
-                        escape(configs[i]["name"].get<std::string>()));
-  }
-  html += "</p>\n";
-
+// The stills, debug views, the frame under motion and the animation.
+std::string imageSections(const ReportPage& page, const nlohmann::json& configs) {
+  std::string html;
   html += fmt::format("<h2>Stills: frame {}, configuration '{}'</h2>\n<div class=\"grid\">\n", page.stillFrame,
                       escape(configs[0]["name"].get<std::string>()));
   int index = 0;
@@ -422,6 +408,36 @@ std::string reportHtml(const ReportPage& page) {
   } else {
     html += "<p>No animation in this run.</p>\n";
   }
+
+  return html;
+}
+
+}  // namespace
+
+std::string reportHtml(const ReportPage& page) {
+  const nlohmann::json& c = *page.comparison;
+  const nlohmann::json& configs = c["configs"];
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
+  html += fmt::format("<title>tsao report: {} {}x{}</title>\n<style>{}</style>\n<script>{}</script>\n</head><body>\n",
+                      escape(c["scene"].get<std::string>()), c["width"].get<int>(), c["height"].get<int>(), kStyle,
+                      kScript);
+  html += fmt::format("<h1>tsao: {} at {}x{}, {} frames</h1>\n", escape(c["scene"].get<std::string>()),
+                      c["width"].get<int>(), c["height"].get<int>(), c["frames"].get<int>());
+  html += metaSection(c);
+  html +=
+      "<p>Metric definitions: docs/METRICS.md in the tsao repository. Lower is better in every column; the "
+      "best value is green.</p>\n";
+
+  html += "<h2>Comparison</h2>\n" + table(configs);
+  html += convergencePlot(configs);
+  html += "<p class=\"legend\">";
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    html += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", colour(i, configs.size()),
+                        escape(configs[i]["name"].get<std::string>()));
+  }
+  html += "</p>\n";
+
+  html += imageSections(page, configs);
 
   html += "<h2>Metrics over frames</h2>\n<p>Dashed red lines: camera cuts (history reset).</p>\n<div class=\"grid\">\n";
   const int frames = c["frames"].get<int>();

@@ -139,10 +139,10 @@ std::vector<NamedConfig> runConfigs(const RunOptions& o) {
   return {{"run", o.settings}};
 }
 
-Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& report, nlohmann::json& comparison) {
-  if (Status st = checkRunOptions(o); !st) {
-    return st;
-  }
+namespace {
+
+// A source of a fixed size or length (a capture) must fit the run.
+Status checkSourceFits(const RunOptions& o, const FrameSource& source) {
   if (const auto size = source.fixedSize(); size && (size->x != o.width || size->y != o.height)) {
     return Status::error(ErrorCode::InvalidArgument, fmt::format("{} is {}x{}; the run asks for {}x{}", source.name(),
                                                                  size->x, size->y, o.width, o.height));
@@ -150,6 +150,123 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   if (source.maxFrameCount() > 0 && o.frames > source.maxFrameCount()) {
     return Status::error(ErrorCode::InvalidArgument, fmt::format("{} has {} frames; the run asks for {}", source.name(),
                                                                  source.maxFrameCount(), o.frames));
+  }
+  return {};
+}
+
+// Where the time goes, by step (the references' share is RunMetrics::costs()).
+struct StepSeconds {
+  double gbuffer = 0.0, prepare = 0.0, effect = 0.0, score = 0.0, image = 0.0;
+  double frames = 0.0;  // the whole loop
+};
+
+// Every frame: the G-buffer from its source, its references and masks, every configuration's
+// effect on it, each scored, and the first configuration's images. `done` counts the frames
+// finished, for a failed run's report.
+Status runFrames(const RunOptions& o, FrameSource& source, std::vector<std::unique_ptr<ConfigRun>>& runs,
+                 RunMetrics& metrics, RunOutputs& outputs, Progress& progress, StepSeconds& seconds, int& done) {
+  using Clock = std::chrono::steady_clock;
+  auto timed = [](double& total, auto&& step) {
+    const Clock::time_point start = Clock::now();
+    Status st = step();
+    total += std::chrono::duration<double>(Clock::now() - start).count();
+    return st;
+  };
+  const Clock::time_point runStart = Clock::now();
+  GBuffer gb;
+  for (int f = 0; f < o.frames; ++f) {
+    // The frame from its source, then its references and masks.
+    if (Status st = timed(seconds.gbuffer, [&] { return source.frame(f, o.width, o.height, gb); }); !st) {
+      return (st);
+    }
+    if (o.backend.inputNormals && !gb.hasNormals) {
+      return (Status::error(ErrorCode::InvalidArgument,
+                            fmt::format("--normals: {} has no normals to hand the effect", source.name())));
+    }
+    if (Status st = timed(seconds.prepare, [&] { return metrics.prepare(f, gb); }); !st) {
+      return (st);
+    }
+    // Every configuration on the same frame, each scored.
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      ConfigRun& run = *runs[i];
+      bool effectTimed = false;
+      if (Status st = timed(seconds.effect, [&] { return run.effect.render(gb, effectTimed); }); !st) {
+        return (st.within(fmt::format("frame {} ({})", f, run.config.name)));
+      }
+      timed(seconds.score, [&] {
+        run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
+        return Status();
+      });
+    }
+    // The first configuration's images.
+    if (Status st = timed(seconds.image, [&] { return outputs.frame(gb, runs.front()->effect.result(), metrics); });
+        !st) {
+      return (st);
+    }
+    done = f + 1;
+    progress.update(done);
+  }
+  seconds.frames = std::chrono::duration<double>(Clock::now() - runStart).count();
+  return {};
+}
+
+// report.json (the first configuration) and compare.json (every configuration) of a complete run.
+void assembleReports(const RunOptions& o, const FrameSource& source,
+                     const std::vector<std::unique_ptr<ConfigRun>>& runs, const RunMetrics& metrics,
+                     const RunOutputs& outputs, const StepSeconds& seconds, nlohmann::json& report,
+                     nlohmann::json& comparison) {
+  nlohmann::json configs = nlohmann::json::array();
+  for (const auto& run : runs) {
+    configs.push_back({{"name", run->config.name},
+                       {"settings", settingsJson(run->config.settings)},
+                       {"summary", metrics.summary(run->perFrame, run->convergence)},
+                       {"per_frame", run->perFrame}});
+  }
+  const std::optional<double> noise = metrics.truthStandardError();
+  const nlohmann::json fields = runFields(o, source, runs.front()->effect.deviceName());
+  report = fields;
+  report["status"] = "complete";
+  report["truth_standard_error"] = noise ? nlohmann::json(*noise) : nlohmann::json(nullptr);
+  report["configuration"] = runs.front()->config.name;
+  report["settings"] = configs[0]["settings"];
+  report["summary"] = configs[0]["summary"];
+  report["images"] = outputs.folders();
+  report["per_frame"] = configs[0]["per_frame"];
+  const RunMetrics::Costs& costs = metrics.costs();
+  auto perSecond = [](double work, double seconds) {
+    return seconds > 0.0 ? nlohmann::json(work / seconds) : nlohmann::json(nullptr);
+  };
+  report["harness_seconds"] = {
+      {"frames", seconds.frames},
+      {"gbuffer", seconds.gbuffer},
+      {"reference", costs.referenceSeconds},
+      {"truth", costs.truthSeconds},
+      {"masks", costs.masksSeconds},
+      {"metrics_other",
+       std::max(0.0, seconds.prepare - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) +
+           seconds.score},
+      {"effect", seconds.effect},
+      {"images", seconds.image},
+  };
+  report["reference_taps_per_second"] = perSecond(costs.referenceTaps, costs.referenceSeconds);
+  report["truth_rays_per_second"] = perSecond(costs.truthRays, costs.truthSeconds);
+  comparison = fields;
+  comparison["status"] = "complete";
+  for (const char* key : {"harness_seconds", "reference_taps_per_second", "truth_rays_per_second"}) {
+    comparison[key] = report[key];
+  }
+  comparison["truth_standard_error"] = report["truth_standard_error"];
+  comparison["configs"] = configs;
+}
+
+}  // namespace
+
+Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& report, nlohmann::json& comparison) {
+  if (Status st = checkRunOptions(o); !st) {
+    return st;
+  }
+  if (Status st = checkSourceFits(o, source); !st) {
+    return st;
   }
   RunOutputs outputs(o);
   if (Status st = outputs.begin(); !st) {
@@ -178,92 +295,12 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   Progress progress(fmt::format("tsao: {} {}x{}, {} configuration{}", source.name(), o.width, o.height, runs.size(),
                                 runs.size() == 1 ? "" : "s"),
                     frameKinds, o.progress);
-  // Where the time goes, by step (the references' share is RunMetrics::costs()).
-  using Clock = std::chrono::steady_clock;
-  double gbufferSeconds = 0.0, prepareSeconds = 0.0, effectSeconds = 0.0, scoreSeconds = 0.0, imageSeconds = 0.0;
-  auto timed = [](double& seconds, auto&& step) {
-    const Clock::time_point start = Clock::now();
-    Status st = step();
-    seconds += std::chrono::duration<double>(Clock::now() - start).count();
-    return st;
-  };
-  const Clock::time_point runStart = Clock::now();
-  GBuffer gb;
-  for (int f = 0; f < o.frames; ++f) {
-    // The frame from its source, then its references and masks.
-    if (Status st = timed(gbufferSeconds, [&] { return source.frame(f, o.width, o.height, gb); }); !st) {
-      return fail(st);
-    }
-    if (o.backend.inputNormals && !gb.hasNormals) {
-      return fail(Status::error(ErrorCode::InvalidArgument,
-                                fmt::format("--normals: {} has no normals to hand the effect", source.name())));
-    }
-    if (Status st = timed(prepareSeconds, [&] { return metrics.prepare(f, gb); }); !st) {
-      return fail(st);
-    }
-    // Every configuration on the same frame, each scored.
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      ConfigRun& run = *runs[i];
-      bool effectTimed = false;
-      if (Status st = timed(effectSeconds, [&] { return run.effect.render(gb, effectTimed); }); !st) {
-        return fail(st.within(fmt::format("frame {} ({})", f, run.config.name)));
-      }
-      timed(scoreSeconds, [&] {
-        run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
-        return Status();
-      });
-    }
-    // The first configuration's images.
-    if (Status st = timed(imageSeconds, [&] { return outputs.frame(gb, runs.front()->effect.result(), metrics); });
-        !st) {
-      return fail(st);
-    }
-    done = f + 1;
-    progress.update(done);
+  StepSeconds seconds;
+  if (Status st = runFrames(o, source, runs, metrics, outputs, progress, seconds, done); !st) {
+    return fail(st);
   }
   progress.finish();
-
-  nlohmann::json configs = nlohmann::json::array();
-  for (auto& run : runs) {
-    configs.push_back({{"name", run->config.name},
-                       {"settings", settingsJson(run->config.settings)},
-                       {"summary", metrics.summary(run->perFrame, run->convergence)},
-                       {"per_frame", run->perFrame}});
-  }
-  const std::optional<double> noise = metrics.truthStandardError();
-  const nlohmann::json fields = runFields(o, source, runs.front()->effect.deviceName());
-  report = fields;
-  report["status"] = "complete";
-  report["truth_standard_error"] = noise ? nlohmann::json(*noise) : nlohmann::json(nullptr);
-  report["configuration"] = runs.front()->config.name;
-  report["settings"] = configs[0]["settings"];
-  report["summary"] = configs[0]["summary"];
-  report["images"] = outputs.folders();
-  report["per_frame"] = configs[0]["per_frame"];
-  const RunMetrics::Costs& costs = metrics.costs();
-  auto perSecond = [](double work, double seconds) {
-    return seconds > 0.0 ? nlohmann::json(work / seconds) : nlohmann::json(nullptr);
-  };
-  report["harness_seconds"] = {
-      {"frames", std::chrono::duration<double>(Clock::now() - runStart).count()},
-      {"gbuffer", gbufferSeconds},
-      {"reference", costs.referenceSeconds},
-      {"truth", costs.truthSeconds},
-      {"masks", costs.masksSeconds},
-      {"metrics_other",
-       std::max(0.0, prepareSeconds - costs.referenceSeconds - costs.truthSeconds - costs.masksSeconds) + scoreSeconds},
-      {"effect", effectSeconds},
-      {"images", imageSeconds},
-  };
-  report["reference_taps_per_second"] = perSecond(costs.referenceTaps, costs.referenceSeconds);
-  report["truth_rays_per_second"] = perSecond(costs.truthRays, costs.truthSeconds);
-  comparison = fields;
-  comparison["status"] = "complete";
-  for (const char* key : {"harness_seconds", "reference_taps_per_second", "truth_rays_per_second"}) {
-    comparison[key] = report[key];
-  }
-  comparison["truth_standard_error"] = report["truth_standard_error"];
-  comparison["configs"] = configs;
+  assembleReports(o, source, runs, metrics, outputs, seconds, report, comparison);
   if (Status st = outputs.finish(report, comparison); !st) {
     return fail(st);
   }

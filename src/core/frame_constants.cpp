@@ -78,10 +78,10 @@ FrameCamera halfResolutionCamera(const FrameCamera& camera, int fullWidth, int f
   return half;
 }
 
-Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
-  if (Status st = s.validate(); !st) {
-    return st;
-  }
+namespace {
+
+// The frame's size and matrices, checked (the settings are validated by the caller).
+Status checkFrame(const FrameCamera& cam, const FrameShape& shape) {
   if (shape.width <= 0 || shape.height <= 0) {
     return Status::error(ErrorCode::InvalidInput,
                          fmt::format("frame size {}x{}: width and height must be positive", shape.width, shape.height));
@@ -96,6 +96,12 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
       return st;
     }
   }
+  return {};
+}
+
+// The camera's constants: view-space reconstruction, CSZ's depth conversion, the AO's radius,
+// intensity and spiral (with this frame's rotation).
+void cameraConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
   const glm::mat4& p = cam.projection;
   const auto w = static_cast<float>(shape.width);
   const auto h = static_cast<float>(shape.height);
@@ -124,7 +130,10 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   k.aoPattern = glm::vec4(projScale, static_cast<float>(s.tapCount), static_cast<float>(s.spiralTurns), frameRotation);
   const float angleStep = k.aoPattern.z * 2.0f * shader::TSAO_PI / k.aoPattern.y;
   k.aoStep = glm::vec4(std::cos(angleStep), std::sin(angleStep), 0.0f, 0.0f);
+}
 
+// The temporal filters' and the blur's constants, the blur's Gaussian weights included.
+void filterConstants(const Settings& s, TsaoConstants& k) {
   k.temporalParams =
       glm::vec4(s.depthMinSimilarity, s.velocityScalar, s.lowVelocitySimilarity, s.highVelocitySimilarity);
   k.samplesParams =
@@ -147,7 +156,10 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   for (int i = 0; i < 3; ++i) {
     k.blurGauss[i] = glm::vec4(gauss[4 * i], gauss[4 * i + 1], gauss[4 * i + 2], gauss[4 * i + 3]);
   }
+}
 
+// The CSZ mip chain: its levels and each level's origin in the atlas.
+void mipConstants(const Settings& s, const FrameShape& shape, TsaoConstants& k) {
   // Never more levels than halvings of the smaller side allow.
   int levels = 1;
   while (levels < s.mipLevels && (std::min(shape.width, shape.height) >> levels) >= 1) {
@@ -159,7 +171,10 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   for (int i = 0; i < 4; ++i) {
     k.mipOrigin[i] = glm::ivec4(origins[2 * i], origins[2 * i + 1]);
   }
+}
 
+// The TSAO_OPT_* bits (shaders/shared/constants.h) of the settings and this frame's inputs.
+int optionBits(const Settings& s, const FrameShape& shape) {
   int o = 0;
   o |= s.pixelSpin ? shader::TSAO_OPT_PIXEL_SPIN : 0;
   o |= s.radiusDither ? shader::TSAO_OPT_RADIUS_DITHER : 0;
@@ -181,16 +196,22 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
   o |= s.cubicHistory ? shader::TSAO_OPT_CUBIC_HISTORY : 0;
   o |= s.temporalFilter == TemporalFilter::Accumulate ? shader::TSAO_OPT_ACCUMULATE : 0;
-  k.options = glm::ivec4(o, static_cast<int>(s.downsampleDepth), shape.fullWidth, shape.fullHeight);
+  return o;
+}
 
+// GTAO's falloff and counts.
+void gtaoConstants(const Settings& s, TsaoConstants& k) {
+  const float r = s.radius;
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.
   const float falloffRange = s.gtaoFalloff * r;
   const float falloffFrom = r - falloffRange;
   k.gtaoParams = glm::vec4(-1.0f / falloffRange, falloffFrom / falloffRange + 1.0f, s.gtaoPower, 1.3f);
   k.gtaoCounts = glm::ivec4(s.gtaoSlices, std::max(1, s.tapCount / (2 * s.gtaoSlices)), 0, 0);
+}
 
-  // The sample sequence's per-frame parts (shaders/shared/noise.h), as exact integers.
-  const std::uint64_t f = cam.frameIndex;
+// The sample sequence's per-frame parts (shaders/shared/noise.h), as exact integers.
+void sequenceConstants(const Settings& s, std::uint64_t frameIndex, TsaoConstants& k) {
+  const std::uint64_t f = frameIndex;
   k.sequence = glm::ivec4(static_cast<int>(s.sampleSequence),
                           static_cast<int>(f % static_cast<std::uint64_t>(shader::TSAO_BLUE_NOISE_SLICES)),
                           static_cast<int>(288u * static_cast<std::uint32_t>(f % 64)), 0);
@@ -204,7 +225,23 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   const auto n = static_cast<std::uint32_t>(f);
   k.sequenceOffsets = glm::ivec4(fraction(ignPhase), static_cast<int>(n * shader::TSAO_R2_A),
                                  static_cast<int>(n * shader::TSAO_R2_B), 0);
+}
 
+}  // namespace
+
+Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameShape& shape, TsaoConstants& k) {
+  if (Status st = s.validate(); !st) {
+    return st;
+  }
+  if (Status st = checkFrame(cam, shape); !st) {
+    return st;
+  }
+  cameraConstants(s, cam, shape, k);
+  filterConstants(s, k);
+  mipConstants(s, shape, k);
+  k.options = glm::ivec4(optionBits(s, shape), static_cast<int>(s.downsampleDepth), shape.fullWidth, shape.fullHeight);
+  gtaoConstants(s, k);
+  sequenceConstants(s, cam.frameIndex, k);
   const glm::mat4 toPrev = cam.prevView * glm::inverse(cam.view);
   k.viewToPrevView = toPrev;
   k.prevEye = glm::inverse(toPrev) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);

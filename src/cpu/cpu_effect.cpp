@@ -224,6 +224,11 @@ struct CpuEffect::Impl {
     }
     haveHistory = true;
   }
+
+  // This frame's constants for the pipeline's w x h frame (the caller's, or half of it).
+  Status frameConstants(const Settings& settings, const CpuFrameInputs& in, int w, int h, TsaoConstants& k) const;
+  // The estimator, the temporal filter and the blur (or its copy) into `out`, each timed.
+  void estimateAndFilter(const Settings& settings, const CpuFrameInputs& src, const TsaoConstants& k, Image& out);
 };
 
 CpuEffect::CpuEffect() : impl_(std::make_unique<Impl>()) {}
@@ -250,6 +255,58 @@ std::uint64_t CpuEffect::memoryBytes() const {
 
 void CpuEffect::resetHistory() { impl_->haveHistory = false; }
 
+Status CpuEffect::Impl::frameConstants(const Settings& settings, const CpuFrameInputs& in, int w, int h,
+                                       TsaoConstants& k) const {
+  const bool half = settings.resolution == Resolution::Half;
+  const bool sizeMatches = historyAo.width == w && historyAo.height == h;
+  FrameShape shape;
+  shape.width = w;
+  shape.height = h;
+  shape.normalsGiven = !in.normals.empty();
+  shape.maskGiven = !in.movingMask.empty();
+  shape.historyValid = haveHistory && sizeMatches && !in.camera.resetHistory && half == lastHalf &&
+                       in.depth.width == lastInputWidth && in.depth.height == lastInputHeight;
+  if (half) {
+    shape.fullWidth = in.depth.width;
+    shape.fullHeight = in.depth.height;
+  }
+  if (Status st = deriveConstants(
+          settings, half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera, shape, k);
+      !st) {
+    return st;
+  }
+  return {};
+}
+
+void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrameInputs& src, const TsaoConstants& k,
+                                        Image& out) {
+  CpuFrameResult& r = result;
+  const int w = src.depth.width;
+  const int h = src.depth.height;
+  auto t = Clock::now();
+  const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel};
+  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(src, k, levels, nullptr, images, flatCsz)
+                                                            : cpu::computeAo(src, k, levels, nullptr, images, flatCsz);
+  r.tapsPerPixel = taps / (static_cast<double>(w) * h);
+  r.times.ao = msSince(t);
+
+  t = Clock::now();
+  temporalPass(src, k);
+  r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
+  r.times.temporal = msSince(t);
+
+  t = Clock::now();
+  if (settings.blur) {
+    cpu::blurImage(k, accumulated, levels[0], &count, linearAo, out);
+  } else {
+    out.pixels = accumulated.pixels;
+  }
+  for (float& v : out.pixels) {
+    v = shader::tsao_outputValue(v, k);
+  }
+  r.times.blur = msSince(t);
+}
+
 Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
@@ -267,22 +324,8 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   const bool half = settings.resolution == Resolution::Half;
   const int w = half ? halfExtent(in.depth.width) : in.depth.width;
   const int h = half ? halfExtent(in.depth.height) : in.depth.height;
-  const bool sizeMatches = m.historyAo.width == w && m.historyAo.height == h;
-  FrameShape shape;
-  shape.width = w;
-  shape.height = h;
-  shape.normalsGiven = !in.normals.empty();
-  shape.maskGiven = !in.movingMask.empty();
-  shape.historyValid = m.haveHistory && sizeMatches && !in.camera.resetHistory && half == m.lastHalf &&
-                       in.depth.width == m.lastInputWidth && in.depth.height == m.lastInputHeight;
-  if (half) {
-    shape.fullWidth = in.depth.width;
-    shape.fullHeight = in.depth.height;
-  }
   TsaoConstants k{};
-  if (Status st = deriveConstants(
-          settings, half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera, shape, k);
-      !st) {
+  if (Status st = m.frameConstants(settings, in, w, h, k); !st) {
     return st;
   }
   m.allocate(w, h, k.size.z);
@@ -319,29 +362,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   cpu::buildMips(k, m.levels);
   r.times.mips = msSince(t);
 
-  t = Clock::now();
-  const cpu::AoImages images{&r.rawAo, &m.linearAo, &r.movingTaps, &r.mipLevel};
-  const double taps = settings.estimator == Estimator::Gtao
-                          ? cpu::computeGtao(src, k, m.levels, nullptr, images, m.flatCsz)
-                          : cpu::computeAo(src, k, m.levels, nullptr, images, m.flatCsz);
-  r.tapsPerPixel = taps / (static_cast<double>(w) * h);
-  r.times.ao = msSince(t);
-
-  t = Clock::now();
-  m.temporalPass(src, k);
-  r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
-  r.times.temporal = msSince(t);
-
-  t = Clock::now();
-  if (settings.blur) {
-    cpu::blurImage(k, m.accumulated, m.levels[0], &m.count, m.linearAo, pipelineOut);
-  } else {
-    pipelineOut.pixels = m.accumulated.pixels;
-  }
-  for (float& v : pipelineOut.pixels) {
-    v = shader::tsao_outputValue(v, k);
-  }
-  r.times.blur = msSince(t);
+  m.estimateAndFilter(settings, src, k, pipelineOut);
 
   if (half) {
     t = Clock::now();

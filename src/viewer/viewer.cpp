@@ -273,6 +273,56 @@ Status writeViewSettings(const std::filesystem::path& path, const ViewState& sta
   return harness::writeFileText(path, j.dump(2) + "\n");
 }
 
+namespace {
+
+// Adds one frame's GPU times to `times` (sums; meanTimes divides them).
+void addTimes(const FrameTimes& t, ViewTimes& times) {
+  times.frames += 1;
+  times.gbuffer += t.gbuffer;
+  times.tsaoA += t.tsaoA;
+  times.tsaoB += t.tsaoB;
+  times.composite += t.composite;
+  times.gpuTotal += t.total;
+  if (t.havePasses) {
+    times.passesA += t.passesA.passes;
+  }
+}
+
+// The sums of the timed frames as means, the wall time per frame from `wallMs` over them.
+void meanTimes(double wallMs, ViewTimes& times) {
+  if (times.frames > 0) {
+    const double n = times.frames;
+    times.gbuffer /= n;
+    times.tsaoA /= n;
+    times.tsaoB /= n;
+    times.composite /= n;
+    times.gpuTotal /= n;
+    times.passesA = times.passesA / n;
+    times.wall = wallMs / n;
+  }
+}
+
+// times.json: the device, the size and the means.
+nlohmann::json timesJson(const ViewOptions& o, const std::string& deviceName, const ViewTimes& times) {
+  return {{"device", deviceName},
+          {"size", {o.width, o.height}},
+          {"frames_timed", times.frames},
+          {"ms_gbuffer", times.gbuffer},
+          {"ms_tsao_a", times.tsaoA},
+          {"ms_tsao_b", times.tsaoB},
+          {"ms_composite", times.composite},
+          {"ms_gpu_total", times.gpuTotal},
+          {"ms_wall", times.wall},
+          {"fps_wall", times.wall > 0 ? 1000.0 / times.wall : 0.0},
+          {"tsao_a_passes_ms",
+           {{"csz", times.passesA.csz},
+            {"mips", times.passesA.mips},
+            {"ao", times.passesA.ao},
+            {"blur", times.passesA.blur}}}};
+}
+
+}  // namespace
+
 Status runHeadless(const ViewOptions& o, ViewTimes& times) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
@@ -304,15 +354,7 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
       last = rgba;
     }
     if (frame >= warmUp) {
-      times.frames += 1;
-      times.gbuffer += t.gbuffer;
-      times.tsaoA += t.tsaoA;
-      times.tsaoB += t.tsaoB;
-      times.composite += t.composite;
-      times.gpuTotal += t.total;
-      if (t.havePasses) {
-        times.passesA += t.passesA.passes;
-      }
+      addTimes(t, times);
     }
   };
   const auto t0 = std::chrono::steady_clock::now();
@@ -345,38 +387,14 @@ Status runHeadless(const ViewOptions& o, ViewTimes& times) {
                          fmt::format("{} validation message(s); the first: {}", loop->validationMessages().size(),
                                      loop->validationMessages().front()));
   }
-  if (times.frames > 0) {
-    const double n = times.frames;
-    times.gbuffer /= n;
-    times.tsaoA /= n;
-    times.tsaoB /= n;
-    times.composite /= n;
-    times.gpuTotal /= n;
-    times.passesA = times.passesA / n;
-    times.wall = wall / n;
-  }
+  meanTimes(wall, times);
   if (Status st = writePicture(o.out / "view.png", last, o.width, o.height); !st) {
     return st;
   }
   if (Status st = writeViewSettings(o.out / "settings.json", state); !st) {
     return st;
   }
-  nlohmann::json j = {{"device", loop->device().deviceName()},
-                      {"size", {o.width, o.height}},
-                      {"frames_timed", times.frames},
-                      {"ms_gbuffer", times.gbuffer},
-                      {"ms_tsao_a", times.tsaoA},
-                      {"ms_tsao_b", times.tsaoB},
-                      {"ms_composite", times.composite},
-                      {"ms_gpu_total", times.gpuTotal},
-                      {"ms_wall", times.wall},
-                      {"fps_wall", times.wall > 0 ? 1000.0 / times.wall : 0.0},
-                      {"tsao_a_passes_ms",
-                       {{"csz", times.passesA.csz},
-                        {"mips", times.passesA.mips},
-                        {"ao", times.passesA.ao},
-                        {"blur", times.passesA.blur}}}};
-  return harness::writeFileText(o.out / "times.json", j.dump(2) + "\n");
+  return harness::writeFileText(o.out / "times.json", timesJson(o, loop->device().deviceName(), times).dump(2) + "\n");
 }
 
 }  // namespace tsao::viewer

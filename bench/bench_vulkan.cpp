@@ -48,7 +48,7 @@ struct Config {
 // Mean GPU times over `frames` frames after 4 of warm-up. The configurations take turns frame
 // by frame, so that a change of the machine's load (lavapipe shares the CPU) reaches all of
 // them alike and their ratios hold within one run.
-Status measureInterleaved(std::vector<Config*>& configs, const harness::GBuffer& first, int frames) {
+Status measureInterleaved(const std::vector<Config*>& configs, const harness::GBuffer& first, int frames) {
   for (Config* c : configs) {
     c->gb = first;
     c->gb.camera.resetHistory = true;
@@ -87,6 +87,105 @@ void print(const char* name, const Row& r) {
 
 }  // namespace
 
+// Every row of the table, set up as its name says.
+struct Rows {
+  Config article{"article (6 taps, temporal, blur r2)"};
+  Config plain{"plain SAO (11 taps, blur r4 s2)"};
+  Config fused{"article, fused blur (fusedBlur)"};
+  Config bare{"article, no temporal (ao = bare AO)"};
+  Config accumulate{"accumulate (two dispatches)"};
+  Config accumulateFused{"accumulate, fused blur"};
+  Config low{"low (half, 4 taps)"};
+  Config medium{"medium (half, 6 taps)"};
+  Config ultra{"ultra (12 taps)"};
+  Config articleGeneric{"article, generic pipelines"};
+  Config bareGeneric{"article, no temporal, generic pipelines"};
+
+  Status setUp() {
+    // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
+    // (its column is then 0), so the AO pass alone is timed in a run with accumulation off.
+    fused.fusedBlur = true;
+    plain.settings.tapCount = 11;
+    plain.settings.spiralTurns = 7;
+    plain.settings.temporal = false;
+    plain.settings.haltonRotation = false;
+    plain.settings.radiusDither = false;
+    plain.settings.blurRadius = 4;
+    plain.settings.blurStride = 2;
+    bare.settings.temporal = false;
+    // The accumulating filter (the `accumulate` preset): AO and temporal as two dispatches.
+    harness::NamedConfig preset;
+    if (Status st = harness::findPreset("accumulate", preset); !st) {
+      return st;
+    }
+    accumulate.settings = preset.settings;
+    accumulateFused.settings = preset.settings;
+    accumulateFused.fusedBlur = true;
+    // The quality levels (tsao::qualitySettings; high is `article`, the defaults): medium is the
+    // defaults at half resolution, the pair the half-resolution goal compares (docs/PERFORMANCE.md).
+    low.settings = qualitySettings(Quality::Low);
+    medium.settings = qualitySettings(Quality::Medium);
+    ultra.settings = qualitySettings(Quality::Ultra);
+    // The same two without prepare(): the generic pipelines, which read the code-choosing
+    // values from the constants buffer (what every frame ran before they were folded).
+    articleGeneric.fold = false;
+    bareGeneric.settings = bare.settings;
+    bareGeneric.fold = false;
+
+    return {};
+  }
+
+  std::vector<Config*> all() {
+    return {&article, &plain,  &fused, &bare,        &accumulate,    &accumulateFused,
+            &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
+  }
+};
+
+// Creates every row's effect, and prints what creation costs with the quality levels' folded
+// pipelines built and without.
+Status createEffects(harness::VulkanDevice& dev, const std::vector<Config*>& configs) {
+  double createMs[2] = {0, 0};
+  int created[2] = {0, 0};
+  for (Config* c : configs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Status st = harness::VulkanEffect::create(dev, c->effect, c->fusedBlur, c->fold); !st) {
+      return st;
+    }
+    createMs[c->fold ? 1 : 0] +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ++created[c->fold ? 1 : 0];
+  }
+  std::printf("createContext (wall, mean): %.0f ms with the quality levels prepared, %.0f ms without\n",
+              createMs[1] / created[1], createMs[0] / created[0]);
+  return {};
+}
+
+// The ratios the goals are stated in, for one size; true when the targets are met.
+bool printRatios(Rows& r, int w, int h) {
+  std::printf("\nfolded / generic pipelines: bare AO pass %.2f, whole article frame %.2f\n",
+              r.bare.row.mean.ao / r.bareGeneric.row.mean.ao,
+              r.article.row.mean.total / r.articleGeneric.row.mean.total);
+  std::printf("accumulate / article (both fused blur) = %.2f\n",
+              r.accumulateFused.row.mean.total / r.fused.row.mean.total);
+  const double halfOverFull = r.medium.row.mean.total / r.article.row.mean.total;
+  std::printf("half / full resolution (medium / article) = %.2f (target <= 0.5: %s); low %.2f, ultra %.2f\n",
+              halfOverFull, halfOverFull <= 0.5 ? "met" : "NOT met", r.low.row.mean.total / r.article.row.mean.total,
+              r.ultra.row.mean.total / r.article.row.mean.total);
+  std::printf("device memory at half resolution: %.1f MB (%.1f bytes a pixel of the frame)\n",
+              static_cast<double>(r.medium.effect->context().deviceMemoryBytes()) / 1e6,
+              static_cast<double>(r.medium.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
+  const double wholeOverAo = r.article.row.mean.total / r.bare.row.mean.ao;
+  const double articleOverPlain = r.article.row.mean.total / r.plain.row.mean.total;
+  std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,
+              static_cast<double>(r.article.effect->context().deviceMemoryBytes()) / 1e6,
+              static_cast<double>(r.article.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
+  std::printf("whole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
+              wholeOverAo <= 1.8 ? "met" : "NOT met");
+  std::printf("article / plain SAO = %.2f (target <= 0.7: %s)\n\n", articleOverPlain,
+              articleOverPlain <= 0.7 ? "met" : "NOT met");
+  return wholeOverAo <= 1.8 && articleOverPlain <= 0.7;
+}
+
 int main(int argc, char** argv) {
   int frames = 10;
   int device = -1;
@@ -114,64 +213,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
     return 1;
   }
-  Config article{"article (6 taps, temporal, blur r2)"};
-  Config plain{"plain SAO (11 taps, blur r4 s2)"};
-  Config fused{"article, fused blur (fusedBlur)"};
-  // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
-  // (its column is then 0), so the AO pass alone is timed in a run with accumulation off.
-  Config bare{"article, no temporal (ao = bare AO)"};
-  fused.fusedBlur = true;
-  plain.settings.tapCount = 11;
-  plain.settings.spiralTurns = 7;
-  plain.settings.temporal = false;
-  plain.settings.haltonRotation = false;
-  plain.settings.radiusDither = false;
-  plain.settings.blurRadius = 4;
-  plain.settings.blurStride = 2;
-  bare.settings.temporal = false;
-  // The accumulating filter (the `accumulate` preset): AO and temporal as two dispatches.
-  Config accumulate{"accumulate (two dispatches)"};
-  Config accumulateFused{"accumulate, fused blur"};
-  harness::NamedConfig preset;
-  if (Status st = harness::findPreset("accumulate", preset); !st) {
+  Rows rows;
+  if (Status st = rows.setUp(); !st) {
     std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
     return 1;
   }
-  accumulate.settings = preset.settings;
-  accumulateFused.settings = preset.settings;
-  accumulateFused.fusedBlur = true;
-  // The quality levels (tsao::qualitySettings; high is `article`, the defaults): medium is the
-  // defaults at half resolution, the issue-17 goal's pair.
-  Config low{"low (half, 4 taps)"};
-  Config medium{"medium (half, 6 taps)"};
-  Config ultra{"ultra (12 taps)"};
-  low.settings = qualitySettings(Quality::Low);
-  medium.settings = qualitySettings(Quality::Medium);
-  ultra.settings = qualitySettings(Quality::Ultra);
-  // The same two without prepare(): the generic pipelines, which read the code-choosing
-  // values from the constants buffer (what every frame ran before they were folded).
-  Config articleGeneric{"article, generic pipelines"};
-  Config bareGeneric{"article, no temporal, generic pipelines"};
-  articleGeneric.fold = false;
-  bareGeneric.settings = bare.settings;
-  bareGeneric.fold = false;
-  std::vector<Config*> configs = {&article, &plain,  &fused, &bare,        &accumulate,    &accumulateFused,
-                                  &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
-  // What creation costs with the quality levels' folded pipelines built and without.
-  double createMs[2] = {0, 0};
-  int created[2] = {0, 0};
-  for (Config* c : configs) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (Status st = harness::VulkanEffect::create(*dev, c->effect, c->fusedBlur, c->fold); !st) {
-      std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
-      return 1;
-    }
-    createMs[c->fold ? 1 : 0] +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ++created[c->fold ? 1 : 0];
+  const std::vector<Config*> configs = rows.all();
+  if (Status st = createEffects(*dev, configs); !st) {
+    std::fprintf(stderr, "tsao_bench_vulkan: %s\n", st.message().c_str());
+    return 1;
   }
-  std::printf("createContext (wall, mean): %.0f ms with the quality levels prepared, %.0f ms without\n",
-              createMs[1] / created[1], createMs[0] / created[0]);
   std::printf("GPU: %s, %d timed frames per row, rows interleaved frame by frame (GPU timestamps, ms)\n\n",
               dev->deviceName().c_str(), frames);
   bool ok = true;
@@ -192,27 +243,7 @@ int main(int argc, char** argv) {
     for (const Config* c : configs) {
       print(c->name, c->row);
     }
-    std::printf("\nfolded / generic pipelines: bare AO pass %.2f, whole article frame %.2f\n",
-                bare.row.mean.ao / bareGeneric.row.mean.ao, article.row.mean.total / articleGeneric.row.mean.total);
-    std::printf("accumulate / article (both fused blur) = %.2f\n",
-                accumulateFused.row.mean.total / fused.row.mean.total);
-    const double halfOverFull = medium.row.mean.total / article.row.mean.total;
-    std::printf("half / full resolution (medium / article) = %.2f (target <= 0.5: %s); low %.2f, ultra %.2f\n",
-                halfOverFull, halfOverFull <= 0.5 ? "met" : "NOT met", low.row.mean.total / article.row.mean.total,
-                ultra.row.mean.total / article.row.mean.total);
-    std::printf("device memory at half resolution: %.1f MB (%.1f bytes a pixel of the frame)\n",
-                static_cast<double>(medium.effect->context().deviceMemoryBytes()) / 1e6,
-                static_cast<double>(medium.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
-    const double wholeOverAo = article.row.mean.total / bare.row.mean.ao;
-    const double articleOverPlain = article.row.mean.total / plain.row.mean.total;
-    std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,
-                static_cast<double>(article.effect->context().deviceMemoryBytes()) / 1e6,
-                static_cast<double>(article.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
-    std::printf("whole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
-                wholeOverAo <= 1.8 ? "met" : "NOT met");
-    std::printf("article / plain SAO = %.2f (target <= 0.7: %s)\n\n", articleOverPlain,
-                articleOverPlain <= 0.7 ? "met" : "NOT met");
-    ok = ok && wholeOverAo <= 1.8 && articleOverPlain <= 0.7;
+    ok = printRatios(rows, w, h) && ok;
   }
   std::printf(
       "Bytes per pixel per pass (texel formats; each texel counted once, as if every\n"

@@ -189,6 +189,50 @@ std::vector<float> renderDepth(std::uint32_t w, std::uint32_t h, const glm::mat4
   return depth;
 }
 
+// The application's own work before tsao: upload this frame's G-buffer (here: the same depth,
+// no motion) and make the AO image writable.
+void recordGBufferUpload(VkCommandBuffer cmd, const HostBuffer& staging, const Texture& depth, const Texture& motion,
+                         const Texture& ao, const std::vector<float>& depthPixels, std::uint32_t w, std::uint32_t h) {
+  std::memcpy(staging.data, depthPixels.data(), depthPixels.size() * sizeof(float));
+  VkBufferImageCopy copy{};
+  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.imageExtent = {w, h, 1};
+  barrier(cmd, depth.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  vkCmdCopyBufferToImage(cmd, staging.buffer, depth.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  barrier(cmd, depth.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  barrier(cmd, motion.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  VkClearColorValue zero{};
+  VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdClearColorImage(cmd, motion.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
+  barrier(cmd, motion.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  barrier(cmd, ao.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+}
+
+// The application's teardown: its images, its staging buffer, then the device and instance.
+void destroyApp(App& app, std::initializer_list<Texture*> textures, HostBuffer& staging) {
+  for (Texture* t : textures) {
+    destroyTexture(app, *t);
+  }
+  vkDestroyBuffer(app.device, staging.buffer, nullptr);
+  vkFreeMemory(app.device, staging.memory, nullptr);
+  vkDestroyCommandPool(app.device, app.pool, nullptr);
+  vkDestroyDevice(app.device, nullptr);
+  vkDestroyInstance(app.instance, nullptr);
+}
+
+// The mean of a half-float image read back into `data`.
+double meanOfHalfImage(const void* data, std::size_t pixels) {
+  const auto* half = static_cast<const std::uint16_t*>(data);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const std::uint16_t v = half[i];
+    const int e = (v >> 10) & 31;
+    const float m = static_cast<float>(v & 1023) / 1024.0f;
+    sum += e == 0 ? std::ldexp(m, -14) : std::ldexp(1.0f + m, e - 15);
+  }
+  return sum / static_cast<double>(pixels);
+}
+
 }  // namespace
 
 int main() {
@@ -248,20 +292,7 @@ int main() {
   for (std::uint64_t frame = 0; frame < 8; ++frame) {
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     CHECK(vkBeginCommandBuffer(cmd, &bi));
-    // The application's own work: upload this frame's G-buffer (here: the same depth, no motion).
-    std::memcpy(staging.data, depthPixels.data(), depthPixels.size() * sizeof(float));
-    VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.imageExtent = {w, h, 1};
-    barrier(cmd, depth.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-    vkCmdCopyBufferToImage(cmd, staging.buffer, depth.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-    barrier(cmd, depth.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    barrier(cmd, motion.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-    VkClearColorValue zero{};
-    VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, motion.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
-    barrier(cmd, motion.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    barrier(cmd, ao.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+    recordGBufferUpload(cmd, staging, depth, motion, ao, depthPixels, w, h);
 
     // 4. Record tsao into the application's command buffer. It only records; barriers between
     //    its passes and around its inputs and output are its own.
@@ -278,6 +309,9 @@ int main() {
 
     // The application reads the AO (a renderer would sample it in its lighting pass instead).
     barrier(cmd, ao.image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {w, h, 1};
     vkCmdCopyImageToBuffer(cmd, ao.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &copy);
     CHECK(vkEndCommandBuffer(cmd));
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -288,16 +322,7 @@ int main() {
 
     tsao::vk::GpuFrameTimes times;
     const bool timed = ctx->latestTimes(times);  // an earlier frame's GPU times, never waiting
-    // Mean AO over the half-float output.
-    const auto* half = static_cast<const std::uint16_t*>(staging.data);
-    double sum = 0.0;
-    for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i) {
-      const std::uint16_t v = half[i];
-      const int e = (v >> 10) & 31;
-      const float m = static_cast<float>(v & 1023) / 1024.0f;
-      sum += e == 0 ? std::ldexp(m, -14) : std::ldexp(1.0f + m, e - 15);
-    }
-    meanAo = sum / (static_cast<double>(w) * h);
+    meanAo = meanOfHalfImage(staging.data, static_cast<std::size_t>(w) * h);
     std::printf("frame %llu: mean AO %.3f", static_cast<unsigned long long>(frame), meanAo);
     if (timed) {
       std::printf(", GPU %.2f ms for frame %llu", times.passes.total,
@@ -309,14 +334,7 @@ int main() {
   // 5. Destroy once the GPU is done with it.
   CHECK(vkDeviceWaitIdle(app.device));
   tsao::vk::destroyContext(ctx);
-  destroyTexture(app, depth);
-  destroyTexture(app, motion);
-  destroyTexture(app, ao);
-  vkDestroyBuffer(app.device, staging.buffer, nullptr);
-  vkFreeMemory(app.device, staging.memory, nullptr);
-  vkDestroyCommandPool(app.device, app.pool, nullptr);
-  vkDestroyDevice(app.device, nullptr);
-  vkDestroyInstance(app.instance, nullptr);
+  destroyApp(app, {&depth, &motion, &ao}, staging);
   // A floor with a sphere is partly occluded: the mean must be clearly below 1 and above 0.
   return meanAo > 0.5 && meanAo < 0.999 ? 0 : 2;
 }

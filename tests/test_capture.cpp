@@ -149,10 +149,10 @@ TEST(Capture, ACaptureOfTheHallGivesTheSameEffectOutputFrameByFrame) {
   EXPECT_EQ(cuts, 1);
 }
 
+// Frame 1 of the hall, written as an engine with every other convention would write it:
+// motion in pixels pointing from the previous frame to this one with +y up, row-major
+// left-handed matrices whose projection puts the top row at NDC +1, world-space normals.
 TEST(Capture, EngineConventionsConvertToTsaosExactly) {
-  // Frame 1 of the hall, written as an engine with every other convention would write it:
-  // motion in pixels pointing from the previous frame to this one with +y up, row-major
-  // left-handed matrices whose projection puts the top row at NDC +1, world-space normals.
   const fs::path dir = captureOfHall("capture_conventions", 2);
   auto source = hall();
   GBuffer f0;
@@ -317,9 +317,9 @@ TEST(Capture, BrokenCapturesFailWithOneMessageNamingTheFile) {
   EXPECT_NE(absent.message().find("no_such_capture"), std::string::npos) << absent.message();
 }
 
+// With a still camera on the disocclusion lab scene, the capture's motion-vector reprojection
+// must find the same previous pixels as the exact scene motion on static surfaces.
 TEST(Capture, MotionVectorsFollowSurfacesLikeTheExactMotion) {
-  // With a still camera on the disocclusion lab scene, the capture's motion-vector reprojection
-  // must find the same previous pixels as the exact scene motion on static surfaces.
   const fs::path dir = freshDir("capture_follow");
   SourceSpec spec;
   spec.builtin = "rolling-ball";

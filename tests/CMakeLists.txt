@@ -46,7 +46,7 @@ if(TSAO_GXX AND TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 
 if(TSAO_VULKAN)
-  add_executable(tsao_vulkan_tests test_vulkan.cpp test_spirv.cpp)
+  add_executable(tsao_vulkan_tests test_vulkan.cpp test_vulkan_context.cpp test_spirv.cpp)
   target_include_directories(tsao_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
   target_link_libraries(tsao_vulkan_tests PRIVATE tsao_harness GTest::gtest_main)
   target_compile_options(tsao_vulkan_tests PRIVATE ${TSAO_WARNINGS})

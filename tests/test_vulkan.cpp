@@ -1,103 +1,25 @@
 // The Vulkan backend on lavapipe (or any device), with the Khronos validation layer and
 // synchronization validation: any validation message fails the test. Without a Vulkan device
 // the tests fail and say how to install lavapipe; they never skip.
+//
+// Parity: the Vulkan backend gives the CPU backend's images, pass by pass, for every estimator,
+// filter, sequence, blur path and resolution (its behaviour as a context: test_vulkan_context.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <functional>
 #include <string>
-#include <tuple>
-#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 
-#include "harness/run/configurations.h"
-#include "harness/scene/gbuffer.h"
-#include "harness/scene/lab_scenes.h"
-#include "harness/scene/scene.h"
-#include "harness/vulkan/vulkan_device.h"
-#include "harness/vulkan/vulkan_effect.h"
-#include "soak.h"
-#include "tsao/cpu.h"
+#include "vulkan_fixture.h"
 
 namespace {
 
 using namespace tsao;
 using harness::VulkanFrameResult;
-
-constexpr int kW = 160;
-constexpr int kH = 90;
-
-class Vulkan : public ::testing::Test {
- protected:
-  void SetUp() override {
-    harness::VulkanDeviceOptions o;
-    o.validation = true;
-    Status st = harness::VulkanDevice::create(o, device);
-    ASSERT_TRUE(st.ok()) << st.message();
-    st = harness::VulkanEffect::create(*device, effect);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-  void TearDown() override {
-    effect.reset();
-    if (device) {
-      for (const std::string& m : device->validationMessages()) {
-        ADD_FAILURE() << "validation: " << m;
-      }
-    }
-  }
-  // Frames [0, frames) of `source` through a fresh CPU effect and a fresh Vulkan context (with
-  // the fused blur or not), both with `s`; `check(f, gpu, cpu)` after each frame.
-  void renderBoth(harness::GBufferSource& source, const Settings& s, int frames,
-                  const std::function<void(int, const VulkanFrameResult&, const CpuFrameResult&)>& check,
-                  bool fusedBlur = false) {
-    CpuEffect cpu;
-    std::unique_ptr<harness::VulkanEffect> fresh;
-    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh, fusedBlur).ok());
-    harness::GBuffer gb;
-    VulkanFrameResult gpu;
-    for (int f = 0; f < frames; ++f) {
-      source.render(f, kW, kH, gb);
-      ASSERT_TRUE(cpu.render(s, gb.inputs(false)).ok());
-      ASSERT_TRUE(fresh->render(s, gb, false, true, gpu).ok());
-      check(f, gpu, cpu.result());
-    }
-  }
-  // A context's create info on the test device (what an engine fills from its own objects).
-  vk::ContextCreateInfo contextInfo() const {
-    vk::ContextCreateInfo info;
-    info.instance = device->instance();
-    info.physicalDevice = device->physicalDevice();
-    info.device = device->device();
-    info.queueFamilyIndex = device->queueFamily();
-    return info;
-  }
-  std::unique_ptr<harness::VulkanDevice> device;
-  std::unique_ptr<harness::VulkanEffect> effect;
-};
-
-// Differences between two images: mean absolute, the q-quantile of absolute, and the maximum.
-struct Diff {
-  double mean = 0;
-  double quantile = 0;
-  double max = 0;
-};
-
-Diff diff(const Image& a, const Image& b, double q = 0.995) {
-  std::vector<double> d(a.pixels.size());
-  Diff r;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    d[i] = std::abs(static_cast<double>(a.pixels[i]) - b.pixels[i]);
-    r.mean += d[i] / static_cast<double>(d.size());
-  }
-  std::sort(d.begin(), d.end());
-  r.quantile = d[static_cast<std::size_t>(q * static_cast<double>(d.size() - 1))];
-  r.max = d.back();
-  return r;
-}
+using namespace tsao::test;
 
 // Tolerances, and why (measured on lavapipe: raw max 4.9e-4, output max 2.2e-3 by frame 9,
 // terms max 1.8e-3):
@@ -363,200 +285,6 @@ TEST_F(Vulkan, FoldedPipelinesGiveTheGenericOutput) {
   }
 }
 
-// What prepare() builds and when record() runs it: the quality levels at creation (medium and
-// high fold alike), one set per code-choosing change, none for a value-only change, the
-// generic pipelines for settings never prepared, and a clear error for invalid settings.
-TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
-  EXPECT_EQ(effect->context().preparedVariants(), 3u);
-  std::unique_ptr<harness::VulkanEffect> bare;
-  ASSERT_TRUE(harness::VulkanEffect::create(*device, bare, false, false).ok());
-  vk::Context& ctx = bare->context();
-  EXPECT_EQ(ctx.preparedVariants(), 0u);
-  Settings nine;
-  nine.tapCount = 9;
-  ASSERT_TRUE(ctx.prepare(nine).ok());
-  EXPECT_EQ(ctx.preparedVariants(), 1u);
-  Settings wider = nine;
-  wider.radius = 2.0f;
-  wider.intensity = 0.5f;
-  wider.blurRadius = 3;
-  wider.resolution = Resolution::Half;
-  ASSERT_TRUE(ctx.prepare(wider).ok());
-  EXPECT_EQ(ctx.preparedVariants(), 1u) << "values alone share the folded code";
-  ASSERT_TRUE(ctx.prepare(nine).ok());
-  EXPECT_EQ(ctx.preparedVariants(), 1u);
-
-  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  VulkanFrameResult out;
-  source.render(0, kW, kH, gb);
-  ASSERT_TRUE(bare->render(nine, gb, false, true, out).ok());
-  EXPECT_TRUE(ctx.lastFrameFolded());
-  source.render(1, kW, kH, gb);
-  ASSERT_TRUE(bare->render(Settings{}, gb, false, true, out).ok());
-  EXPECT_FALSE(ctx.lastFrameFolded()) << "6 taps were never prepared on this context";
-  EXPECT_EQ(ctx.preparedVariants(), 1u) << "record never builds pipelines";
-
-  Settings bad;
-  bad.tapCount = 0;
-  Status st = ctx.prepare(bad);
-  EXPECT_EQ(st.code(), ErrorCode::InvalidSetting) << st.message();
-  EXPECT_NE(st.message().find("tapCount"), std::string::npos) << st.message();
-  EXPECT_EQ(ctx.preparedVariants(), 1u);
-}
-
-TEST_F(Vulkan, GpuTimesArriveAFrameLaterWithoutWaiting) {
-  harness::Scene scene = harness::builtinScene();
-  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  VulkanFrameResult gpu;
-  source.render(0, kW, kH, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  EXPECT_FALSE(gpu.haveTimes) << "the newest frame is never read";
-  source.render(1, kW, kH, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  ASSERT_TRUE(gpu.haveTimes);
-  EXPECT_EQ(gpu.times.frameIndex, 0u);
-  const PassTimes& t = gpu.times.passes;
-  EXPECT_GT(t.ao, 0.0);
-  EXPECT_GE(t.total + 1e-9, t.csz + t.mips + t.ao + t.temporal + t.blur);
-}
-
-TEST_F(Vulkan, ResizeStartsWithoutHistory) {
-  harness::Scene scene = harness::builtinScene();
-  harness::GBufferSource source(scene, harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  VulkanFrameResult gpu;
-  source.render(0, kW, kH, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  source.render(1, kW, kH, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  // The second frame uses its one frame of history (historyConfidence: weight 1/2).
-  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.4f);
-  source.render(2, kW / 2, kH / 2, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);
-}
-
-TEST_F(Vulkan, NamesItsObjectsWhenDebugUtilsIsEnabled) {
-  // The validation instance enables VK_EXT_debug_utils; naming must work and stay silent.
-  vk::ContextCreateInfo info = contextInfo();
-  info.debugUtils = true;
-  info.getInstanceProcAddr = vkGetInstanceProcAddr;
-  info.getDeviceProcAddr = vkGetDeviceProcAddr;
-  vk::Context* ctx = nullptr;
-  Status st = vk::createContext(info, &ctx);
-  ASSERT_TRUE(st.ok()) << st.message();
-  EXPECT_TRUE(ctx->resize(64, 32).ok());
-  vk::destroyContext(ctx);
-}
-
-// What a context holds grows with the frame's pixels: at least the bytes its per-pixel images
-// need (two CSZ atlases of 1.5x R32F, two RGBA16F histories, the RGBA16F raw AO, the R16F blur
-// intermediate: 12 + 16 + 8 + 2 = 38 bytes a pixel), and about 4x for 4x the pixels.
-TEST_F(Vulkan, ReportsTheDeviceMemoryItHolds) {
-  vk::ContextCreateInfo info = contextInfo();
-  vk::Context* ctx = nullptr;
-  ASSERT_TRUE(vk::createContext(info, &ctx).ok());
-  const std::uint64_t empty = ctx->deviceMemoryBytes();
-  ASSERT_TRUE(ctx->resize(320, 180).ok());
-  const std::uint64_t small = ctx->deviceMemoryBytes() - empty;
-  ASSERT_TRUE(ctx->resize(640, 360).ok());
-  const std::uint64_t large = ctx->deviceMemoryBytes() - empty;
-  vk::destroyContext(ctx);
-  EXPECT_GE(small, 320u * 180u * 38u);
-  EXPECT_NEAR(static_cast<double>(large) / static_cast<double>(small), 4.0, 0.2);
-}
-
-// Misuse: each call fails with a readable message and records nothing (the validation layer,
-// watching the submitted command buffer, stays silent).
-TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
-  vk::ContextCreateInfo info = contextInfo();
-  vk::Context* ctx = nullptr;
-  ASSERT_TRUE(vk::createContext(info, &ctx).ok());
-  harness::DeviceImage depth, motion, out, small;
-  ASSERT_TRUE(device
-                  ->createImage(64, 32, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, depth)
-                  .ok());
-  ASSERT_TRUE(device
-                  ->createImage(64, 32, VK_FORMAT_R16G16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, motion)
-                  .ok());
-  ASSERT_TRUE(
-      device->createImage(64, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, out).ok());
-  ASSERT_TRUE(
-      device->createImage(32, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, small)
-          .ok());
-  auto refOf = [](const harness::DeviceImage& d) { return vk::ImageRef{d.view, d.format, d.width, d.height}; };
-  vk::FrameImages good;
-  good.depth = refOf(depth);
-  good.motion = refOf(motion);
-  good.output = refOf(out);
-  FrameCamera cam;
-  cam.projection = cam.prevProjection =
-      harness::makeProjection(60.0f, 2.0f, 0.1f, 100.0f, harness::DepthConvention::Standard);
-
-  auto expectError = [&](const Settings& s, const FrameCamera& c, const vk::FrameImages& im, const char* fragment) {
-    Status st;
-    ASSERT_TRUE(device->submit([&](VkCommandBuffer cmd) { st = ctx->record(cmd, s, c, im); }).ok());
-    ASSERT_FALSE(st.ok()) << "expected: " << fragment;
-    EXPECT_NE(st.message().find(fragment), std::string::npos) << st.message();
-  };
-
-  expectError(Settings{}, cam, good, "call resize() before the first frame");
-  EXPECT_FALSE(ctx->resize(0, 10).ok());
-  ASSERT_TRUE(ctx->resize(64, 32).ok());
-  vk::FrameImages im = good;
-  im.depth.format = VK_FORMAT_R8G8B8A8_UNORM;
-  expectError(Settings{}, cam, im, "depth image has format");
-  im = good;
-  im.output = refOf(small);
-  expectError(Settings{}, cam, im, "output image is 32x32 but the context was resized to 64x32");
-  im = good;
-  im.motion = {};
-  expectError(Settings{}, cam, im, "motion image is missing");
-  im = good;  // an R32F depth copy is read in SHADER_READ_ONLY_OPTIMAL only
-  im.depth.layout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
-  expectError(Settings{}, cam, im, "depth image's layout");
-  im = good;
-  im.motion.layout = VK_IMAGE_LAYOUT_GENERAL;
-  expectError(Settings{}, cam, im, "motion image's layout is fixed");
-  Settings half;
-  half.resolution = Resolution::Half;
-  expectError(half, cam, good, "'resolution' = half but the context was resized for full");
-  Settings bad;
-  bad.tapCount = 0;
-  expectError(bad, cam, good, "tapCount");
-  bad = Settings{};
-  bad.blurHistory = true;
-  expectError(bad, cam, good, "blurHistory");
-  FrameCamera ortho = cam;
-  ortho.projection = glm::mat4(1.0f);
-  expectError(Settings{}, ortho, good, "perspective");
-  Status st;
-  ASSERT_TRUE(device->submit([&](VkCommandBuffer cmd) { st = ctx->record(cmd, Settings{}, cam, good); }).ok());
-  ASSERT_TRUE(st.ok()) << st.message();
-  FrameCamera skipped = cam;
-  skipped.frameIndex = 3;
-  expectError(Settings{}, skipped, good, "frame index 3 follows 0");
-  ASSERT_TRUE(ctx->resize(32, 32).ok());
-  im = good;
-  expectError(Settings{}, cam, im, "depth image is 64x32 but the context was resized to 32x32");
-  expectError(Settings{}, cam, good, "resized to 32x32");
-  // A null command buffer.
-  EXPECT_FALSE(ctx->record(VK_NULL_HANDLE, Settings{}, cam, good).ok());
-  vk::destroyContext(ctx);
-  for (harness::DeviceImage* d : {&depth, &motion, &out, &small}) {
-    device->destroyImage(*d);
-  }
-  vk::Context* none = nullptr;
-  vk::ContextCreateInfo empty;
-  Status created = vk::createContext(empty, &none);
-  EXPECT_FALSE(created.ok());
-  EXPECT_EQ(none, nullptr);
-}
-
 // Half resolution (resolution = half): the downsample, the pipeline at ceil(w/2) x ceil(h/2)
 // and the upsample agree with the CPU at even and odd sizes (160x90, 161x91, 3x2), for each
 // downsample choice, with standard and reversed-infinite depth, with the input normals and
@@ -601,47 +329,6 @@ TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
       EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << what << " frame " << f;
     }
   }
-}
-
-// Changing the resolution through the harness's effect resizes the context (record itself
-// refuses it, MisuseGivesAResultAndRecordsNothing): the first half-resolution frame starts
-// without history, and its output is the frame's size.
-TEST_F(Vulkan, HalfResolutionHoldsLessMemoryAndStartsWithoutHistory) {
-  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  VulkanFrameResult gpu;
-  source.render(0, kW, kH, gb);
-  ASSERT_TRUE(effect->render(Settings{}, gb, false, true, gpu).ok());
-  const std::uint64_t fullBytes = effect->context().deviceMemoryBytes();
-  Settings half;
-  half.resolution = Resolution::Half;
-  source.render(1, kW, kH, gb);
-  ASSERT_TRUE(effect->render(half, gb, false, true, gpu).ok());
-  EXPECT_EQ(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.0f);
-  EXPECT_EQ(gpu.ao.width, kW);
-  const std::uint64_t halfBytes = effect->context().deviceMemoryBytes();
-  // A quarter of the pixels, plus the five half-size images of the downsample and upsample
-  // (23 B a half pixel, against the full pipeline's 38 B a pixel; docs/VULKAN.md): under half.
-  EXPECT_LT(halfBytes, fullBytes / 2) << halfBytes << " against " << fullBytes;
-  source.render(2, kW, kH, gb);
-  ASSERT_TRUE(effect->render(half, gb, false, true, gpu).ok());
-  EXPECT_GT(*std::max_element(gpu.similarity.pixels.begin(), gpu.similarity.pixels.end()), 0.4f);
-}
-
-// Soak on Vulkan: 500 frames of the still corner, then 500 of the hall, with validation on
-// (tests/soak.h says what is checked and why); only the output is read back, as an engine runs.
-TEST_F(Vulkan, SoakFiveHundredFramesNoNanNoDriftBoundedMemory) {
-  const Settings settings;
-  VulkanFrameResult r;
-  test::soak(
-      [&](const harness::GBuffer& gb, Image& ao) {
-        if (Status st = effect->render(settings, gb, false, true, r, false); !st) {
-          return st;
-        }
-        ao = r.ao;
-        return Status();
-      },
-      500, 500);
 }
 
 }  // namespace

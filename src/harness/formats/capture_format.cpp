@@ -262,6 +262,142 @@ std::string captureCameraJson(const CaptureCamera& c) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// Pixel `i` of a `w`-wide image, as "(x, y)" for messages.
+std::string pixelName(long long i, int w) { return fmt::format("({}, {})", i % w, i / w); }
+
+// Motion in tsao's convention: UV units, to the previous frame, +y down, jitter included.
+Status decodeMotion(const CaptureConventions& c, const std::vector<float>& mxs, const std::vector<float>& mys,
+                    const std::string& name, const CaptureCamera& camera, const CaptureCamera* previous, GBuffer& out) {
+  const int w = out.width;
+  const int h = out.height;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const std::vector<float>* mx = &mxs;
+  const std::vector<float>* my = &mys;
+  auto pixelOf = [w](long long i) { return pixelName(i, w); };
+  const glm::vec2 unit = c.motionUnits == CaptureConventions::MotionUnits::Pixels
+                             ? glm::vec2(1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h))
+                         : c.motionUnits == CaptureConventions::MotionUnits::Ndc ? glm::vec2(0.5f)
+                                                                                 : glm::vec2(1.0f);
+  const glm::vec2 sign((c.motionToPrevious ? 1.0f : -1.0f),
+                       (c.motionToPrevious ? 1.0f : -1.0f) * (c.motionYDown ? 1.0f : -1.0f));
+  glm::vec2 jitter(0.0f);
+  if (!c.motionHasJitter && previous != nullptr) {
+    jitter = (previous->jitterPixels - camera.jitterPixels) / glm::vec2(static_cast<float>(w), static_cast<float>(h));
+  }
+  out.motion.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec2 m = glm::vec2((*mx)[i], (*my)[i]) * unit * sign + jitter;
+    if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > kMaxMotion || std::abs(m.y) > kMaxMotion) {
+      return Status::error(
+          ErrorCode::MalformedData,
+          fmt::format(
+              "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)",
+              name, c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
+              unitsName(c.motionUnits)));
+    }
+    out.motion[i] = m;
+  }
+
+  return {};
+}
+
+// The moving mask, where the capture has one (> 0.5: moving).
+Status decodeMovingMask(const CaptureConventions& c, const ExrImage& exr, const std::string& name, GBuffer& out) {
+  const int w = out.width;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(out.height);
+  auto pixelOf = [w](long long i) { return pixelName(i, w); };
+  const std::vector<float>* moving = nullptr;
+  out.hasMovingMask = exr.channels.count(c.moving) > 0;
+  out.moving.assign(n, 0);
+  if (out.hasMovingMask) {
+    moving = &exr.channels.at(c.moving);
+    if (long long i = firstBad(*moving, [](float v) { return std::isfinite(v); }); i >= 0) {
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelOf(i)));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      out.moving[i] = (*moving)[i] > 0.5f ? 1 : 0;
+    }
+  }
+
+  return {};
+}
+
+// Camera distance and world position of every pixel, for the metrics' masks.
+void reconstructPositions(const glm::mat4& view, const glm::mat4& proj, DepthRange depthRange, GBuffer& out) {
+  const int w = out.width;
+  const int h = out.height;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const DepthModel model = depthModelOf(proj, depthRange);
+  const glm::mat4 invView = glm::inverse(view);
+  out.viewDepth.assign(n, 0.0f);
+  out.position.assign(n, glm::vec3(0.0f));
+  out.object.assign(n, 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const double z = model.distance(out.depth[i]);
+      if (out.depth[i] == model.farDepth || !std::isfinite(z)) {
+        continue;
+      }
+      const glm::vec2 ndc((static_cast<float>(x) + 0.5f) / static_cast<float>(w) * 2.0f - 1.0f,
+                          (static_cast<float>(y) + 0.5f) / static_cast<float>(h) * 2.0f - 1.0f);
+      out.viewDepth[i] = static_cast<float>(z);
+      out.position[i] = glm::vec3(invView * glm::vec4(viewDirection(ndc, proj) * static_cast<float>(z), 1.0f));
+      out.object[i] = out.moving[i];
+    }
+  }
+}
+
+// Normals in view space, where the capture has all three channels (world-space ones turned).
+Status decodeNormals(const CaptureConventions& c, const ExrImage& exr, const std::string& name, const glm::mat4& view,
+                     GBuffer& out) {
+  const int w = out.width;
+  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(out.height);
+  auto pixelOf = [w](long long i) { return pixelName(i, w); };
+  const int normalChannels =
+      static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) + exr.channels.count(c.normalZ));
+  if (normalChannels != 0 && normalChannels != 3) {
+    return Status::error(ErrorCode::MalformedData,
+                         fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
+                                     c.normalX, c.normalY, c.normalZ, normalChannels));
+  }
+  out.hasNormals = normalChannels == 3;
+  out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
+  if (out.hasNormals) {
+    const auto& nx = exr.channels.at(c.normalX);
+    const auto& ny = exr.channels.at(c.normalY);
+    const auto& nz = exr.channels.at(c.normalZ);
+    const glm::mat3 toView(view);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (out.viewDepth[i] <= 0.0f) {
+        continue;  // background: engines often write zeros there
+      }
+      glm::vec3 v(nx[i], ny[i], nz[i]);
+      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} are not finite", name,
+                                                                   pixelOf(static_cast<long long>(i))));
+      }
+      if (c.worldNormals) {
+        v = toView * v;
+      }
+      // Unit normals pass through bit for bit; others (quantized, world-space) are normalized.
+      const float len = glm::length(v);
+      if (!(len > 0.0f)) {
+        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} hold a zero vector",
+                                                                   name, pixelOf(static_cast<long long>(i))));
+      }
+      out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
+    }
+  }
+
+  return {};
+}
+
+}  // namespace
+
 Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const std::string& name,
                           const CaptureCamera& camera, const std::string& cameraName, const CaptureCamera* previous,
                           GBuffer& out) {
@@ -274,8 +410,7 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   }
   const int w = exr.width;
   const int h = exr.height;
-  const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  auto pixelOf = [w](long long i) { return fmt::format("({}, {})", i % w, i / w); };
+  auto pixelOf = [w](long long i) { return pixelName(i, w); };
 
   glm::mat4 view;
   glm::mat4 proj;
@@ -320,101 +455,16 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   out.camera.depthRange = camera.depthRange;
   out.depth = *depth;
 
-  // Motion in tsao's convention: UV units, to the previous frame, +y down, jitter included.
-  const glm::vec2 unit = c.motionUnits == CaptureConventions::MotionUnits::Pixels
-                             ? glm::vec2(1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h))
-                         : c.motionUnits == CaptureConventions::MotionUnits::Ndc ? glm::vec2(0.5f)
-                                                                                 : glm::vec2(1.0f);
-  const glm::vec2 sign((c.motionToPrevious ? 1.0f : -1.0f),
-                       (c.motionToPrevious ? 1.0f : -1.0f) * (c.motionYDown ? 1.0f : -1.0f));
-  glm::vec2 jitter(0.0f);
-  if (!c.motionHasJitter && previous != nullptr) {
-    jitter = (previous->jitterPixels - camera.jitterPixels) / glm::vec2(static_cast<float>(w), static_cast<float>(h));
+  if (Status st = decodeMotion(c, *mx, *my, name, camera, previous, out); !st) {
+    return st;
   }
-  out.motion.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::vec2 m = glm::vec2((*mx)[i], (*my)[i]) * unit * sign + jitter;
-    if (!std::isfinite(m.x) || !std::isfinite(m.y) || std::abs(m.x) > kMaxMotion || std::abs(m.y) > kMaxMotion) {
-      return Status::error(
-          ErrorCode::MalformedData,
-          fmt::format(
-              "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)",
-              name, c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
-              unitsName(c.motionUnits)));
-    }
-    out.motion[i] = m;
+  if (Status st = decodeMovingMask(c, exr, name, out); !st) {
+    return st;
   }
-
-  const std::vector<float>* moving = nullptr;
-  out.hasMovingMask = exr.channels.count(c.moving) > 0;
-  out.moving.assign(n, 0);
-  if (out.hasMovingMask) {
-    moving = &exr.channels.at(c.moving);
-    if (long long i = firstBad(*moving, [](float v) { return std::isfinite(v); }); i >= 0) {
-      return Status::error(ErrorCode::MalformedData,
-                           fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelOf(i)));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      out.moving[i] = (*moving)[i] > 0.5f ? 1 : 0;
-    }
+  reconstructPositions(view, proj, camera.depthRange, out);
+  if (Status st = decodeNormals(c, exr, name, view, out); !st) {
+    return st;
   }
-
-  // Camera distance and world position of every pixel, for the metrics' masks.
-  const DepthModel model = depthModelOf(proj, camera.depthRange);
-  const glm::mat4 invView = glm::inverse(view);
-  out.viewDepth.assign(n, 0.0f);
-  out.position.assign(n, glm::vec3(0.0f));
-  out.object.assign(n, 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      const double z = model.distance(out.depth[i]);
-      if (out.depth[i] == model.farDepth || !std::isfinite(z)) {
-        continue;
-      }
-      const glm::vec2 ndc((static_cast<float>(x) + 0.5f) / static_cast<float>(w) * 2.0f - 1.0f,
-                          (static_cast<float>(y) + 0.5f) / static_cast<float>(h) * 2.0f - 1.0f);
-      out.viewDepth[i] = static_cast<float>(z);
-      out.position[i] = glm::vec3(invView * glm::vec4(viewDirection(ndc, proj) * static_cast<float>(z), 1.0f));
-      out.object[i] = out.moving[i];
-    }
-  }
-  const int normalChannels =
-      static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) + exr.channels.count(c.normalZ));
-  if (normalChannels != 0 && normalChannels != 3) {
-    return Status::error(ErrorCode::MalformedData,
-                         fmt::format("{}: normals need all three channels {}, {}, {}; the file has {} of them", name,
-                                     c.normalX, c.normalY, c.normalZ, normalChannels));
-  }
-  out.hasNormals = normalChannels == 3;
-  out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
-  if (out.hasNormals) {
-    const auto& nx = exr.channels.at(c.normalX);
-    const auto& ny = exr.channels.at(c.normalY);
-    const auto& nz = exr.channels.at(c.normalZ);
-    const glm::mat3 toView(view);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (out.viewDepth[i] <= 0.0f) {
-        continue;  // background: engines often write zeros there
-      }
-      glm::vec3 v(nx[i], ny[i], nz[i]);
-      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} are not finite", name,
-                                                                   pixelOf(static_cast<long long>(i))));
-      }
-      if (c.worldNormals) {
-        v = toView * v;
-      }
-      // Unit normals pass through bit for bit; others (quantized, world-space) are normalized.
-      const float len = glm::length(v);
-      if (!(len > 0.0f)) {
-        return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} hold a zero vector",
-                                                                   name, pixelOf(static_cast<long long>(i))));
-      }
-      out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
-    }
-  }
-
   return {};
 }
 

@@ -282,20 +282,15 @@ Status checkCameraOutsideGeometry(const GBufferSource& probe, const CameraPose& 
   return {};
 }
 
-Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& doc, float scale, Scene& scene,
-                 json& chosen) {
-  chosen = json::object();
-  const auto [lo, hi] = sceneBounds(scene);
-  const Bounds b{lo, hi};
-  const float diag = std::max(b.diagonal(), 1e-3f);
-  chosen["bounds"] = {{"min", vec(lo)}, {"max", vec(hi)}};
-  chosen["shot"] = shot != nullptr ? shot->name : "default (no shot file)";
-  scene.framesPerSecond = shot != nullptr && shot->fps ? *shot->fps : scene.framesPerSecond;
-  const double fps = scene.framesPerSecond;
+namespace {
 
-  std::optional<FileCamera> fileCamera;
-  bool cameraSet = false;
-  std::vector<int> keyCuts;
+// What the shot's camera is: keys, an orbit, a named file camera or (for a file without a
+// shot camera) its first camera. `cameraSet` is false where none of these applies; `keyCuts`
+// are the keys' cuts.
+Status chooseCamera(const Shot* shot, const std::shared_ptr<const GltfDocument>& doc, float scale, double fps,
+                    Scene& scene, json& chosen, std::optional<FileCamera>& fileCamera, bool& cameraSet,
+                    std::vector<int>& keyCuts) {
+  cameraSet = false;
   if (shot != nullptr && std::holds_alternative<std::vector<ShotCameraKey>>(shot->camera)) {
     const auto& keys = std::get<std::vector<ShotCameraKey>>(shot->camera);
     scene.camera = keyedCamera(keys);
@@ -351,35 +346,31 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
     cameraSet = true;
   }
 
-  std::optional<GBufferSource> probe;
-  if (!cameraSet && doc != nullptr) {
-    probe.emplace(staticOnly(scene), DepthConvention::Standard);
-    if (const Status& st = probe->status(); !st) {
-      return st;
-    }
-    defaultCamera(*probe, b, fps, scene, chosen);
-  } else if (!cameraSet) {
-    chosen["camera"] = {{"kind", "the built-in scene's own"}};
-  }
+  return {};
+}
 
-  // Cuts: the shot's, plus the keys'; a built-in scene keeps its own unless the camera changed.
+// Cuts: the shot's, plus the keys'; a built-in scene keeps its own unless the camera changed.
+void chooseCuts(const Shot* shot, bool builtin, bool cameraSet, const std::vector<int>& keyCuts, Scene& scene,
+                json& chosen) {
   std::set<int> cuts(keyCuts.begin(), keyCuts.end());
   if (shot != nullptr) {
     cuts.insert(shot->cuts.begin(), shot->cuts.end());
   }
-  if (doc == nullptr && !cameraSet) {
+  if (builtin && !cameraSet) {
     const auto own = scene.isCut;
     scene.isCut = [own, cuts](int frame) { return own(frame) || cuts.count(frame) > 0; };
   } else {
     scene.isCut = [cuts](int frame) { return cuts.count(frame) > 0; };
   }
   chosen["cuts"] = std::vector<int>(cuts.begin(), cuts.end());
+}
 
-  // Clip planes: the shot's, the file camera's, or from the scene's size.
-  if (doc != nullptr && !fileCamera) {
+// Clip planes: the shot's, the file camera's, or from the scene's size (diagonal `diag`).
+Status chooseClipPlanes(const Shot* shot, bool builtin, bool fileCamera, float diag, Scene& scene, json& chosen) {
+  if (!builtin && !fileCamera) {
     scene.nearPlane = std::min(0.05f, 0.002f * diag);
   }
-  if (doc != nullptr) {
+  if (!builtin) {
     scene.farPlane = std::max({scene.farPlane, 100.0f, 4.0f * diag});
   }
   if (shot != nullptr && shot->nearPlane) {
@@ -396,17 +387,13 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
   chosen["near"] = scene.nearPlane;
   chosen["far"] = scene.farPlane;
 
-  if (shot == nullptr || !shot->propsGiven) {
-    if (doc != nullptr) {  // a file without movers of ours gets the default ball
-      if (!probe) {
-        probe.emplace(staticOnly(scene), DepthConvention::Standard);
-      }
-      defaultProp(*probe, b, fps, scene, chosen);
-    }
-    return {};
-  }
+  return {};
+}
+
+// The shot's props: boxes and spheres moved along their paths (a sphere may roll).
+void addProps(const Shot& shot, double fps, Scene& scene, json& chosen) {
   json props = json::array();
-  for (const ShotProp& p : shot->props) {
+  for (const ShotProp& p : shot.props) {
     MovingObject m;
     m.name = p.name;
     if (p.sphere) {
@@ -421,6 +408,54 @@ Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& do
     props.push_back({{"name", p.name}, {"shape", p.sphere ? "sphere" : "box"}});
   }
   chosen["props"] = props;
+}
+
+}  // namespace
+
+Status filmScene(const Shot* shot, const std::shared_ptr<const GltfDocument>& doc, float scale, Scene& scene,
+                 json& chosen) {
+  chosen = json::object();
+  const auto [lo, hi] = sceneBounds(scene);
+  const Bounds b{lo, hi};
+  const float diag = std::max(b.diagonal(), 1e-3f);
+  chosen["bounds"] = {{"min", vec(lo)}, {"max", vec(hi)}};
+  chosen["shot"] = shot != nullptr ? shot->name : "default (no shot file)";
+  scene.framesPerSecond = shot != nullptr && shot->fps ? *shot->fps : scene.framesPerSecond;
+  const double fps = scene.framesPerSecond;
+
+  std::optional<FileCamera> fileCamera;
+  bool cameraSet = false;
+  std::vector<int> keyCuts;
+  if (Status st = chooseCamera(shot, doc, scale, fps, scene, chosen, fileCamera, cameraSet, keyCuts); !st) {
+    return st;
+  }
+
+  std::optional<GBufferSource> probe;
+  if (!cameraSet && doc != nullptr) {
+    probe.emplace(staticOnly(scene), DepthConvention::Standard);
+    if (const Status& st = probe->status(); !st) {
+      return st;
+    }
+    defaultCamera(*probe, b, fps, scene, chosen);
+  } else if (!cameraSet) {
+    chosen["camera"] = {{"kind", "the built-in scene's own"}};
+  }
+
+  chooseCuts(shot, doc == nullptr, cameraSet, keyCuts, scene, chosen);
+  if (Status st = chooseClipPlanes(shot, doc == nullptr, fileCamera.has_value(), diag, scene, chosen); !st) {
+    return st;
+  }
+
+  if (shot == nullptr || !shot->propsGiven) {
+    if (doc != nullptr) {  // a file without movers of ours gets the default ball
+      if (!probe) {
+        probe.emplace(staticOnly(scene), DepthConvention::Standard);
+      }
+      defaultProp(*probe, b, fps, scene, chosen);
+    }
+    return {};
+  }
+  addProps(*shot, fps, scene, chosen);
   return {};
 }
 

@@ -58,13 +58,8 @@ enum : std::uint32_t {
   kStorageStorageBuffer = 12,
 };
 
-inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
-  Reflection r;
-  const std::size_t n = bytes / 4;
-  if (n < 5 || w[0] != 0x07230203u) {
-    r.error = "not SPIR-V";
-    return r;
-  }
+// The module's ids that reflection needs: types, constants, variables and their decorations.
+struct SpirvModule {
   struct Type {
     std::uint32_t op = 0;
     std::vector<std::uint32_t> operands;  // the words after the result id
@@ -75,12 +70,17 @@ inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
   std::map<std::uint32_t, std::uint32_t> binding, set;
   std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>> memberOffsets;  // struct -> member -> offset
   std::map<std::uint32_t, bool> bufferBlock;
+};
+
+// Reads the n words' instructions into `m` (and the local size and array strides into `r`);
+// false, with r.error, on a truncated instruction.
+inline bool readInstructions(const std::uint32_t* w, std::size_t n, SpirvModule& m, Reflection& r) {
   for (std::size_t i = 5; i < n;) {
     const std::uint32_t op = w[i] & 0xffffu;
     const std::uint32_t count = w[i] >> 16;
     if (count == 0 || i + count > n) {
       r.error = "a truncated instruction";
-      return r;
+      return false;
     }
     const std::uint32_t* a = w + i + 1;  // operands
     switch (op) {
@@ -98,28 +98,28 @@ inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
       case kOpTypeArray:
       case kOpTypeStruct:
       case kOpTypePointer:
-        types[a[0]] = {op, std::vector<std::uint32_t>(a + 1, a + count - 1)};
+        m.types[a[0]] = {op, std::vector<std::uint32_t>(a + 1, a + count - 1)};
         break;
       case kOpConstant:
-        constants[a[1]] = a[2];
+        m.constants[a[1]] = a[2];
         break;
       case kOpVariable:
-        variables[a[1]] = {a[0], a[2]};
+        m.variables[a[1]] = {a[0], a[2]};
         break;
       case kOpDecorate:
         if (a[1] == kDecorationBinding) {
-          binding[a[0]] = a[2];
+          m.binding[a[0]] = a[2];
         } else if (a[1] == kDecorationDescriptorSet) {
-          set[a[0]] = a[2];
+          m.set[a[0]] = a[2];
         } else if (a[1] == kDecorationArrayStride) {
           r.arrayStrides.push_back(a[2]);
         } else if (a[1] == kDecorationBufferBlock) {
-          bufferBlock[a[0]] = true;
+          m.bufferBlock[a[0]] = true;
         }
         break;
       case kOpMemberDecorate:
         if (a[2] == kDecorationOffset) {
-          memberOffsets[a[0]][a[1]] = a[3];
+          m.memberOffsets[a[0]][a[1]] = a[3];
         }
         break;
       default:
@@ -127,27 +127,33 @@ inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
     }
     i += count;
   }
+  return true;
+}
+
+// The bindings, push-constant members and struct offsets of the module's variables.
+inline void resolveVariables(SpirvModule& m, Reflection& r) {
+  using Type = SpirvModule::Type;
   // Bytes of a scalar or vector type (what push constants hold here).
   auto bytesOf = [&](std::uint32_t id) -> std::uint32_t {
-    const Type& t = types[id];
+    const Type& t = m.types[id];
     if (t.op == kOpTypeInt || t.op == kOpTypeFloat) {
       return t.operands[0] / 8;
     }
     if (t.op == kOpTypeVector) {
-      const Type& c = types[t.operands[0]];
+      const Type& c = m.types[t.operands[0]];
       return c.operands[0] / 8 * t.operands[1];
     }
     return 0;
   };
-  for (const auto& [id, var] : variables) {
-    const Type& pointer = types[var.first];
+  for (const auto& [id, var] : m.variables) {
+    const Type& pointer = m.types[var.first];
     if (pointer.op != kOpTypePointer) {
       continue;
     }
     std::uint32_t pointee = pointer.operands[1];
     if (var.second == kStoragePushConstant) {
-      const Type& block = types[pointee];
-      for (const auto& [member, offset] : memberOffsets[pointee]) {
+      const Type& block = m.types[pointee];
+      for (const auto& [member, offset] : m.memberOffsets[pointee]) {
         r.pushOffsets.push_back(offset);
         const std::uint32_t size = bytesOf(block.operands.at(member));
         if (size == 0) {
@@ -157,19 +163,19 @@ inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
       }
       continue;
     }
-    if (!binding.count(id)) {
+    if (!m.binding.count(id)) {
       continue;
     }
-    if (set[id] != 0) {
+    if (m.set[id] != 0) {
       r.error = "a descriptor outside set 0";
       continue;
     }
-    while (types[pointee].op == kOpTypeArray) {
-      pointee = types[pointee].operands[0];
+    while (m.types[pointee].op == kOpTypeArray) {
+      pointee = m.types[pointee].operands[0];
     }
-    const Type& t = types[pointee];
+    const Type& t = m.types[pointee];
     VkDescriptorType d = VK_DESCRIPTOR_TYPE_MAX_ENUM;
-    if (var.second == kStorageStorageBuffer || (var.second == kStorageUniform && bufferBlock[pointee])) {
+    if (var.second == kStorageStorageBuffer || (var.second == kStorageUniform && m.bufferBlock[pointee])) {
       d = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     } else if (var.second == kStorageUniform) {
       d = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
@@ -178,14 +184,27 @@ inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
     } else if (var.second == kStorageUniformConstant && t.op == kOpTypeImage) {
       d = t.operands[5] == 2 ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
     }
-    r.bindings[binding[id]] = d;
+    r.bindings[m.binding[id]] = d;
   }
-  for (const auto& [id, members] : memberOffsets) {
+  for (const auto& [id, members] : m.memberOffsets) {
     std::vector<std::uint32_t> offsets;
     for (const auto& [member, offset] : members) {
       offsets.push_back(offset);
     }
     r.structOffsets.push_back(offsets);
+  }
+}
+
+inline Reflection reflect(const std::uint32_t* w, std::size_t bytes) {
+  Reflection r;
+  const std::size_t n = bytes / 4;
+  if (n < 5 || w[0] != 0x07230203u) {
+    r.error = "not SPIR-V";
+    return r;
+  }
+  SpirvModule m;
+  if (readInstructions(w, n, m, r)) {
+    resolveVariables(m, r);
   }
   return r;
 }

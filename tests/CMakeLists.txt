@@ -29,6 +29,9 @@ add_test(NAME Format.ClangFormatClean COMMAND ${PROJECT_SOURCE_DIR}/scripts/chec
 # Which way includes point: the library never includes the harness or the viewer, the harness
 # layers only those below them, no include loops (scripts/check-layers.sh, docs/ARCHITECTURE.md).
 add_test(NAME Layers.IncludesPointDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh ${PROJECT_SOURCE_DIR})
+# No C++ file over about 600 lines, no function over about 100, unless it says why
+# (scripts/check-sizes.sh, CONTRIBUTING.md "Size").
+add_test(NAME Sizes.FilesAndFunctions COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-sizes.sh ${PROJECT_SOURCE_DIR})
 
 # g++ has no -Wpass-failed: this compiles the CPU backend's two row-loop files with g++ and the
 # library's flags (whichever compiler builds the project) and fails where a TSAO_ROW_LOOP loop

@@ -43,8 +43,8 @@ static void accumulatingFilter(Settings& s) {
   s.blurMinStrength = 0.25f;
 }
 
-// One table, one entry a preset, in the order `tsao run --presets` lists them: it is longer than
-// the project's 100-line guide for functions because splitting a table would scatter it.
+// One table, one entry a preset, in the order `tsao run --presets` lists them. It is longer than
+// the 100-line guide for functions (CONTRIBUTING.md) because splitting a table would scatter it.
 const std::vector<NamedConfig>& comparePresets() {
   static const std::vector<NamedConfig> presets = [] {
     std::vector<NamedConfig> p;

@@ -233,8 +233,8 @@ void assembleReports(const RunOptions& o, const FrameSource& source,
   report["images"] = outputs.folders();
   report["per_frame"] = configs[0]["per_frame"];
   const RunMetrics::Costs& costs = metrics.costs();
-  auto perSecond = [](double work, double seconds) {
-    return seconds > 0.0 ? nlohmann::json(work / seconds) : nlohmann::json(nullptr);
+  auto perSecond = [](double work, double secs) {
+    return secs > 0.0 ? nlohmann::json(work / secs) : nlohmann::json(nullptr);
   };
   report["harness_seconds"] = {
       {"frames", seconds.frames},

@@ -81,9 +81,16 @@ enum class SimilarityCombine : int { Printed = 0, Normalized = 1 };
 
 // The per-pixel estimator: SAO's obscurance over a spiral, or GTAO's horizon-based visibility.
 enum class Estimator : int {
-  Sao = 0,   // McGuire et al. 2012, the article's
-  Gtao = 1,  // Jimenez et al. 2016: slices, horizons on both sides, cosine-weighted visibility
+  Sao = 0,      // McGuire et al. 2012, the article's
+  Gtao = 1,     // Jimenez et al. 2016: slices, horizons on both sides, cosine-weighted visibility
+  Bitmask = 2,  // Therrien et al. 2023: GTAO's slices, each with 32 sectors that every depth
+                // sample marks between its front and its back pushed away by a thickness (so
+                // thin occluders hide only what they cover); cosine-weighted visibility
 };
+
+// Whether the estimator is horizon based (GTAO's slices: gtaoSlices, gtaoPower, gtaoFalloff
+// apply, and it estimates visibility rather than obscurance).
+inline bool slicedEstimator(Estimator e) { return e != Estimator::Sao; }
 
 // How taps are spread over pixels and frames (shaders/shared/noise.h, docs/DECISIONS.md).
 enum class SampleSequence : int {
@@ -137,6 +144,10 @@ struct Settings {
                                    // toward the radius; [0.01, 1]. Near the ray-traced truth's
                                    // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
                                    // corner scene (docs/DECISIONS.md, "GTAO")
+  float bitmaskThickness = 0.5f;   // bitmask: how far behind each depth sample its occluder
+                                   // reaches (m); [0.001, 100]
+  float bitmaskDepthThickness = 0.0f;  // bitmask: thickness added per metre of the pixel's
+                                   // distance (Filament's growing thickness); [0, 1]
 
   // --- Resolution ---
   Resolution resolution = Resolution::Full;

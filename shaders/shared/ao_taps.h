@@ -77,7 +77,8 @@ TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TS
 }
 
 // GTAO at a pixel (gtao.h): `slices` slices turned by angleOffset (a fraction of the half turn
-// they share), `steps` steps a side offset by stepOffset; 2 * slices * steps depth taps.
+// they share), `steps` steps a side offset by stepOffset; 2 * slices * steps depth taps. With
+// TSAO_OPT_BITMASK the same taps mark each slice's sectors instead of raising its horizons.
 TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffset, int slices, int steps,
                                       TSAO_IN(TsaoConstants) k) {
   TsaoAoPixel px = tsao_aoSetup(p, k);
@@ -95,10 +96,15 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
   float visibility = 0.0f;
   float moving = 0.0f;
   float mipSum = 0.0f;
+  // The visibility bitmask (gtao.h): samples within the radius occlude from their front to
+  // their back, thickness metres (plus a share of the pixel's distance) farther along the view.
+  bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
+  float thickness = k.bitmaskParams.x + k.bitmaskParams.y * length(px.c);
   for (int slice = 0; slice < slices; ++slice) {
     TsaoGtaoSlice s = tsao_gtaoSlice((float(slice) + angleOffset) / float(slices) * TSAO_PI, viewVec, px.n);
     vec2 low = tsao_gtaoLowHorizons(s);
     vec2 horizon = low;
+    uint occluded = 0u;
     for (int j = 0; j < steps; ++j) {
       float dist = tsao_gtaoStepDistance(j, steps, stepOffset, px.ssRadius, k);
       int mip = tsao_tapMip(dist, k.size.z);
@@ -110,7 +116,12 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
         ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
         float csz = tsao_loadCsz(texel, mip);
         vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
-        if (side == 0) {
+        if (bitmask) {
+          vec3 front = q - px.c;
+          if (dot(front, front) < k.aoParams.y) {
+            occluded |= tsao_bitmaskSample(s, front, viewVec, thickness, sign);
+          }
+        } else if (side == 0) {
           horizon.x = max(horizon.x, tsao_gtaoHorizonCos(q - px.c, viewVec, low.x, k));
         } else {
           horizon.y = max(horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
@@ -119,7 +130,7 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
         mipSum += float(mip);
       }
     }
-    visibility += tsao_gtaoSliceVisibility(s, horizon);
+    visibility += bitmask ? tsao_bitmaskSliceVisibility(s, occluded) : tsao_gtaoSliceVisibility(s, horizon);
   }
   float tapCount = float(2 * slices * steps);
   // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):

@@ -29,6 +29,7 @@ TSAO_CONST int TSAO_OPT_SAMPLES_DISOCCLUSION = 65536;  // the stored samples ter
 TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the frames it holds (running mean first)
 TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, not bilinear
 TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;     // the accumulating filter, not the article's similarity
+TSAO_CONST int TSAO_OPT_BITMASK = 1048576;       // with TSAO_OPT_GTAO: the visibility bitmask's sectors
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;
@@ -81,6 +82,9 @@ struct TsaoConstants {
   vec4 gtaoParams;
   // GTAO: x slices per pixel per frame, y steps on each side of a slice.
   ivec4 gtaoCounts;
+  // The visibility bitmask (gtao.h): x the occluders' thickness (m), y the thickness added per
+  // metre of the pixel's distance; zw unused.
+  vec4 bitmaskParams;
   // The sample sequence (noise.h): x its kind (TSAO_SEQ_*), y this frame's blue-noise slice,
   // z this frame's Hilbert-curve offset.
   ivec4 sequence;

@@ -82,6 +82,82 @@ TSAO_FN float tsao_gtaoStepDistance(int j, int steps, float offset, float ssRadi
   return max(s * s * ssRadius, k.gtaoParams.w);
 }
 
+// --- The visibility bitmask (Therrien, Levesque, Gilet 2023, "Screen Space Indirect Lighting
+// with Visibility Bitmask"). A slice's half circle around the projected normal, from gamma -
+// pi/2 to gamma + pi/2, is cut into 32 equal sectors, one bit each. A depth sample is an
+// occluder from its front (the depth buffer's surface) to its back (the same point pushed away
+// from the camera by the thickness); it marks the sectors between the two angles. The slice's
+// visibility is the cosine-weighted share of the unmarked sectors, so that with every sector
+// open it equals GTAO's (the tangent-plane horizons), and a thin occluder hides only the
+// sectors it covers, not everything below it.
+TSAO_CONST int TSAO_BITMASK_SECTORS = 32;
+
+// The sectors an occluder covers between its two angles (signed, from the view vector, + toward
+// the slice's screen direction), as bits: every sector the span touches.
+TSAO_FN uint tsao_bitmaskSectors(TSAO_IN(TsaoGtaoSlice) s, float angleA, float angleB) {
+  float a = (min(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;  // 0 and 1: the half circle's ends
+  float b = (max(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;
+  if (b <= 0.0f || a >= 1.0f) {
+    return 0u;  // wholly below the tangent plane
+  }
+  a = tsao_saturate(a);
+  b = tsao_saturate(b);
+  int first = min(int(floor(a * float(TSAO_BITMASK_SECTORS))), TSAO_BITMASK_SECTORS - 1);
+  int last = int(ceil(b * float(TSAO_BITMASK_SECTORS)));
+  if (last <= first) {
+    return 0u;
+  }
+  uint below = last >= TSAO_BITMASK_SECTORS ? 0xFFFFFFFFu : ((1u << uint(last)) - 1u);
+  return below & ~((1u << uint(first)) - 1u);
+}
+
+// The angle from the view vector whose cosine is x: Lagarde's acos without tsao_acos's Newton
+// step. Its error (under 1e-3 rad) is a hundredth of a sector (pi/32).
+TSAO_FN float tsao_bitmaskAcos(float x) {
+  float ax = min(abs(x), 1.0f);
+  float r = (-0.156583f * ax + 1.5707963f) * sqrt(1.0f - ax);
+  return x >= 0.0f ? r : 3.14159265f - r;
+}
+
+// The sectors a depth sample `front` (from the pixel, view space) occludes on `side` (+1 or -1)
+// of the slice: from its own angle to that of its back, `thickness` farther along the view
+// ray (-viewVec). The back's angle comes from dot products: |back|^2 = |front|^2 - 2 t
+// front.v + t^2, back.v = front.v - t.
+TSAO_FN uint tsao_bitmaskSample(TSAO_IN(TsaoGtaoSlice) s, vec3 front, vec3 viewVec, float thickness, float side) {
+  float along = dot(front, viewVec);
+  float len2 = dot(front, front);
+  float backAlong = along - thickness;
+  float backLen2 = max(len2 - 2.0f * thickness * along + thickness * thickness, 1e-12f);
+  float frontAngle = side * tsao_bitmaskAcos(along * inversesqrt(max(len2, 1e-12f)));
+  float backAngle = side * tsao_bitmaskAcos(backAlong * inversesqrt(backLen2));
+  return tsao_bitmaskSectors(s, frontAngle, backAngle);
+}
+
+// The slice measure's integral from the view vector to angle t: C(t) = sign(t) (cos gamma +
+// 2 t sin gamma - cos(2t - gamma)) / 4, that of cos(t - gamma) |sin t| / 2, which
+// tsao_gtaoSliceVisibility integrates between the horizons.
+TSAO_FN float tsao_bitmaskMeasure(TSAO_IN(TsaoGtaoSlice) s, float t) {
+  return (t >= 0.0f ? 0.25f : -0.25f) * (s.cosGamma + 2.0f * t * s.sinGamma - tsao_cosSin(2.0f * t - s.gamma).x);
+}
+
+// The cosine-weighted visibility of a slice whose occluded sectors are `occluded`: the whole
+// half circle's measure less each occluded run's (sector i spans [t_i, t_i+1), t_i = gamma -
+// pi/2 + i pi/32), a run at a time, so that an open slice costs nothing per sector.
+TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occluded) {
+  const float step = TSAO_PI / float(TSAO_BITMASK_SECTORS);
+  float t0 = s.gamma - 0.5f * TSAO_PI;
+  float visible = tsao_bitmaskMeasure(s, s.gamma + 0.5f * TSAO_PI) - tsao_bitmaskMeasure(s, t0);
+  uint m = occluded;
+  for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && m != 0u; ++run) {
+    int first = tsao_findLSB(m);
+    uint through = m | ((1u << uint(first)) - 1u);  // every bit below the run's end set
+    int last = through == 0xFFFFFFFFu ? TSAO_BITMASK_SECTORS : tsao_findLSB(~through);
+    visible -= tsao_bitmaskMeasure(s, t0 + float(last) * step) - tsao_bitmaskMeasure(s, t0 + float(first) * step);
+    m = last >= TSAO_BITMASK_SECTORS ? 0u : (m & ~((1u << uint(last)) - 1u));
+  }
+  return s.projectedLength * visible;
+}
+
 TSAO_END
 
 #endif

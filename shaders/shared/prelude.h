@@ -76,11 +76,14 @@ TSAO_FN vec2 tsao_cosSin(float a) {
   return vec2((quadrant == 1 || quadrant == 2) ? -cc : cc, quadrant >= 2 ? -ss : ss);
 }
 
-// The bits of a float as an int: GLSL's floatBitsToInt.
+// The bits of a float as an int: GLSL's floatBitsToInt. The lowest set bit of a non-zero uint:
+// GLSL's findLSB.
 #ifdef __cplusplus
 TSAO_FN int tsao_floatBits(float v) { return std::bit_cast<int>(v); }
+TSAO_FN int tsao_findLSB(uint x) { return std::countr_zero(x); }
 #else
 int tsao_floatBits(float v) { return floatBitsToInt(v); }
+int tsao_findLSB(uint x) { return findLSB(x); }
 #endif
 
 TSAO_END

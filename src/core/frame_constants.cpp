@@ -190,7 +190,8 @@ int optionBits(const Settings& s, const FrameShape& shape) {
   o |= (s.linearAccumulation && s.temporal) ? shader::TSAO_OPT_LINEAR : 0;
   o |= shape.maskGiven ? shader::TSAO_OPT_MASK_INPUT : 0;
   o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
-  o |= s.estimator == Estimator::Gtao ? shader::TSAO_OPT_GTAO : 0;
+  o |= slicedEstimator(s.estimator) ? shader::TSAO_OPT_GTAO : 0;
+  o |= s.estimator == Estimator::Bitmask ? shader::TSAO_OPT_BITMASK : 0;
   o |= s.movingSamplesInRange ? shader::TSAO_OPT_MOVING_IN_RANGE : 0;
   o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
@@ -207,6 +208,7 @@ void gtaoConstants(const Settings& s, TsaoConstants& k) {
   const float falloffFrom = r - falloffRange;
   k.gtaoParams = glm::vec4(-1.0f / falloffRange, falloffFrom / falloffRange + 1.0f, s.gtaoPower, 1.3f);
   k.gtaoCounts = glm::ivec4(s.gtaoSlices, std::max(1, s.tapCount / (2 * s.gtaoSlices)), 0, 0);
+  k.bitmaskParams = glm::vec4(s.bitmaskThickness, s.bitmaskDepthThickness, 0.0f, 0.0f);
 }
 
 // The sample sequence's per-frame parts (shaders/shared/noise.h), as exact integers.

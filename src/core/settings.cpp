@@ -61,13 +61,19 @@ Row choice(std::string_view name, std::string_view help, E Settings::*field, std
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> table = {
-      choice("estimator", "per-pixel estimator: SAO's obscurance or GTAO's visibility", &Settings::estimator,
-             {"sao", "gtao"}),
+      choice("estimator",
+             "per-pixel estimator: SAO's obscurance, GTAO's visibility, or the visibility bitmask (GTAO's slices "
+             "with occluders of a thickness)",
+             &Settings::estimator, {"sao", "gtao", "bitmask"}),
       number("gtaoSlices", "GTAO slices per pixel per frame, tapCount / (2 slices) steps a side, [1, 16]",
              &Settings::gtaoSlices, 1, 16),
       number("gtaoPower", "GTAO visibility^power, [0.1, 10]", &Settings::gtaoPower, 0.1, 10),
       number("gtaoFalloff", "GTAO: share of the radius over which occluders fade out, [0.01, 1]",
              &Settings::gtaoFalloff, 0.01, 1),
+      number("bitmaskThickness", "bitmask: how far behind each depth sample its occluder reaches, m, [0.001, 100]",
+             &Settings::bitmaskThickness, 0.001, 100),
+      number("bitmaskDepthThickness", "bitmask: thickness added per metre of the pixel's distance, [0, 1]",
+             &Settings::bitmaskDepthThickness, 0, 1),
       choice("resolution", "resolution of the AO and its filter: full, or half in each axis (upsampled on depth)",
              &Settings::resolution, {"full", "half"}),
       choice("downsampleDepth", "half resolution: which depth of each 2x2 block is kept", &Settings::downsampleDepth,
@@ -298,7 +304,7 @@ Status Settings::validate() const {
                       formatNumber(r.min, r.info.isInt), formatNumber(r.max, r.info.isInt)));
     }
   }
-  if (estimator == Estimator::Gtao && tapCount % (2 * gtaoSlices) != 0) {
+  if (slicedEstimator(estimator) && tapCount % (2 * gtaoSlices) != 0) {
     return Status::error(
         ErrorCode::InvalidSetting,
         fmt::format(

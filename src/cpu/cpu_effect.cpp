@@ -285,8 +285,8 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   const int h = src.depth.height;
   auto t = Clock::now();
   const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel};
-  const double taps = settings.estimator == Estimator::Gtao ? cpu::computeGtao(src, k, levels, nullptr, images, flatCsz)
-                                                            : cpu::computeAo(src, k, levels, nullptr, images, flatCsz);
+  const double taps = slicedEstimator(settings.estimator) ? cpu::computeGtao(src, k, levels, nullptr, images, flatCsz)
+                                                          : cpu::computeAo(src, k, levels, nullptr, images, flatCsz);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
@@ -414,7 +414,7 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   if (linear != nullptr) {
     linear->resize(shape.width, shape.height);
   }
-  if (requested.estimator == Estimator::Gtao) {
+  if (slicedEstimator(requested.estimator)) {
     // Evenly turned slices and evenly placed steps: taps / 16 slices (at least 2), the rest steps.
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));

@@ -134,6 +134,12 @@ const std::vector<NamedConfig>& comparePresets() {
       gtao(s);
       s.sampleSequence = SampleSequence::HaltonBayer;
     });
+    // The visibility bitmask (shaders/shared/gtao.h): GTAO's preset with sectors and a
+    // thickness instead of horizons.
+    add("bitmask", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+    });
     // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
     // accumulating filter"), then each of its rules taken out alone.
     add("accumulate", accumulatingFilter);

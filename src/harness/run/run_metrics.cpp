@@ -46,6 +46,10 @@ bool sameReference(const Settings& a, const Settings& b) {
   if (a.estimator != b.estimator) {
     return false;
   }
+  if (a.estimator == Estimator::Bitmask) {
+    return a.gtaoPower == b.gtaoPower && a.bitmaskThickness == b.bitmaskThickness &&
+           a.bitmaskDepthThickness == b.bitmaskDepthThickness;
+  }
   if (a.estimator == Estimator::Gtao) {
     return a.gtaoPower == b.gtaoPower && a.gtaoFalloff == b.gtaoFalloff;
   }

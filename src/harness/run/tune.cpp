@@ -30,6 +30,8 @@ constexpr ParamRule kRules[] = {
     {"depthMinSimilarity", false, 0.05},
     {"intensity", true, 1.25},
     {"gtaoPower", false, 0.2},
+    {"bitmaskThickness", true, 2.0},
+    {"bitmaskDepthThickness", false, 0.02},
 };
 
 const ParamRule* ruleOf(const std::string& name) {
@@ -125,7 +127,7 @@ class Evaluator {
     if (Status st = runSequence(r, *sources_[i], report, comparison); !st) {
       return st.within(fmt::format("scene {}", labels_[i]));
     }
-    const bool gtao = configs.front().estimator == Estimator::Gtao;
+    const bool gtao = slicedEstimator(configs.front().estimator);
     out.clear();
     for (const auto& c : comparison["configs"]) {
       out.push_back(scoresOf(c["summary"], gtao));
@@ -226,7 +228,10 @@ std::vector<std::string> tuneParameters(const Settings& base) {
   std::vector<std::string> p = {"lowVelocitySimilarity", "highVelocitySimilarity",     "velocityScalar",
                                 "movingSamplesScalar",   "movingSamplesMinSimilarity", "samplesSmoothing",
                                 "depthMinSimilarity"};
-  p.push_back(base.estimator == Estimator::Gtao ? "gtaoPower" : "intensity");
+  p.push_back(slicedEstimator(base.estimator) ? "gtaoPower" : "intensity");
+  if (base.estimator == Estimator::Bitmask) {
+    p.push_back("bitmaskThickness");
+  }
   return p;
 }
 
@@ -402,7 +407,7 @@ Status runTune(const TuneOptions& o, nlohmann::json& result) {
     return Status::error(ErrorCode::Io, fmt::format("output folder {}: {}", o.out.string(), ec.message()));
   }
   Evaluator eval(o, sources, labels);
-  const bool gtao = o.base.settings.estimator == Estimator::Gtao;
+  const bool gtao = slicedEstimator(o.base.settings.estimator);
 
   // The base on every scene (training and held out): what the ratios divide by.
   std::vector<TuneScores> base(sources.size());

@@ -202,6 +202,30 @@ TEST_F(Vulkan, ParityHoldsForGtao) {
   }
 }
 
+// The visibility bitmask: the same sectors on both backends, with a thin and a wide thickness,
+// one slice and three, and a thickness that grows with distance.
+TEST_F(Vulkan, ParityHoldsForTheBitmask) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  for (auto [slices, thickness, growth] :
+       {std::tuple{1, 0.1f, 0.0f}, std::tuple{3, 2.0f, 0.0f}, std::tuple{1, 0.05f, 0.05f}}) {
+    Settings s;
+    s.estimator = Estimator::Bitmask;
+    s.gtaoSlices = slices;
+    s.bitmaskThickness = thickness;
+    s.bitmaskDepthThickness = growth;
+    const int n = slices;
+    renderBoth(source, s, 9, [n](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+      if (f % 4 == 0) {
+        // A sample on a sector boundary can fall either side of it (the angle's last bit): a
+        // pixel then differs by one sector's weight, at most pi/64. The 99.5% quantile must agree.
+        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).quantile, 2e-3) << "slices " << n << " frame " << f;
+        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).max, 0.05) << "slices " << n << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << "slices " << n << " frame " << f;
+      }
+    });
+  }
+}
+
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);

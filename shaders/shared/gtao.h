@@ -111,11 +111,12 @@ TSAO_FN uint tsao_bitmaskSectors(TSAO_IN(TsaoGtaoSlice) s, float angleA, float a
   return below & ~((1u << uint(first)) - 1u);
 }
 
-// The angle from the view vector whose cosine is x: Lagarde's acos without tsao_acos's Newton
-// step. Its error (under 1e-3 rad) is a hundredth of a sector (pi/32).
+// The angle from the view vector whose cosine is x: the cubic of Abramowitz and Stegun (4.4.45)
+// times sqrt(1 - |x|), error under 7e-5 rad (a thousandth of a sector, pi/32), without
+// tsao_acos's Newton step and its cosine.
 TSAO_FN float tsao_bitmaskAcos(float x) {
   float ax = min(abs(x), 1.0f);
-  float r = (-0.156583f * ax + 1.5707963f) * sqrt(1.0f - ax);
+  float r = (((-0.0187293f * ax + 0.0742610f) * ax - 0.2121144f) * ax + 1.5707288f) * sqrt(1.0f - ax);
   return x >= 0.0f ? r : 3.14159265f - r;
 }
 

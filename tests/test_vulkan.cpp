@@ -216,11 +216,14 @@ TEST_F(Vulkan, ParityHoldsForTheBitmask) {
     const int n = slices;
     renderBoth(source, s, 9, [n](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
       if (f % 4 == 0) {
-        // A sample on a sector boundary can fall either side of it (the angle's last bit): a
-        // pixel then differs by one sector's weight, at most pi/64. The 99.5% quantile must agree.
-        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).quantile, 2e-3) << "slices " << n << " frame " << f;
-        EXPECT_LT(diff(gpu.rawAo, cpu.rawAo).max, 0.05) << "slices " << n << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << "slices " << n << " frame " << f;
+        // The raw AO is stored as RGBA16F (half a thousandth near 1). A sample whose span ends
+        // on a sector boundary can still fall either side of it between backends: that pixel
+        // differs by one sector's weight, at most pi/64 (0.05); such pixels are rare.
+        const Diff raw = diff(gpu.rawAo, cpu.rawAo);
+        EXPECT_LT(raw.mean, 2e-4) << "slices " << n << " frame " << f;
+        EXPECT_LT(raw.quantile, 1e-3) << "slices " << n << " frame " << f;
+        EXPECT_LT(raw.max, 0.05) << "slices " << n << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << "slices " << n << " frame " << f;  // as GTAO's
       }
     });
   }

@@ -93,7 +93,7 @@ TSAO_FN float tsao_gtaoStepDistance(int j, int steps, float offset, float ssRadi
 TSAO_CONST int TSAO_BITMASK_SECTORS = 32;
 
 // The sectors an occluder covers between its two angles (signed, from the view vector, + toward
-// the slice's screen direction), as bits: every sector the span touches.
+// the slice's screen direction), as bits: every sector the span reaches into.
 TSAO_FN uint tsao_bitmaskSectors(TSAO_IN(TsaoGtaoSlice) s, float angleA, float angleB) {
   float a = (min(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;  // 0 and 1: the half circle's ends
   float b = (max(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;
@@ -102,8 +102,10 @@ TSAO_FN uint tsao_bitmaskSectors(TSAO_IN(TsaoGtaoSlice) s, float angleA, float a
   }
   a = tsao_saturate(a);
   b = tsao_saturate(b);
-  int first = min(int(floor(a * float(TSAO_BITMASK_SECTORS))), TSAO_BITMASK_SECTORS - 1);
-  int last = int(ceil(b * float(TSAO_BITMASK_SECTORS)));
+  // A sector counts once the span reaches 5% into it: a sample on the pixel's own plane (a flat
+  // wall's) then marks nothing, rather than an end sector at the whim of float rounding.
+  int first = min(int(floor(a * float(TSAO_BITMASK_SECTORS) + 0.05f)), TSAO_BITMASK_SECTORS - 1);
+  int last = int(ceil(b * float(TSAO_BITMASK_SECTORS) - 0.05f));
   if (last <= first) {
     return 0u;
   }
@@ -120,18 +122,25 @@ TSAO_FN float tsao_bitmaskAcos(float x) {
   return x >= 0.0f ? r : 3.14159265f - r;
 }
 
-// The sectors a depth sample `front` (from the pixel, view space) occludes on `side` (+1 or -1)
-// of the slice: from its own angle to that of its back, `thickness` farther along the view
-// ray (-viewVec). The back's angle comes from dot products: |back|^2 = |front|^2 - 2 t
-// front.v + t^2, back.v = front.v - t.
-TSAO_FN uint tsao_bitmaskSample(TSAO_IN(TsaoGtaoSlice) s, vec3 front, vec3 viewVec, float thickness, float side) {
+// A depth sample's angle in the slice: `front` (from the pixel, view space) on `side` (+1 or
+// -1), signed from the view vector. (A division by sqrt, not inversesqrt: GPUs may approximate
+// inversesqrt to 1e-4, which moves angles across sector boundaries between backends.)
+TSAO_FN float tsao_bitmaskFrontAngle(vec3 front, vec3 viewVec, float side) {
+  return side * tsao_bitmaskAcos(dot(front, viewVec) / sqrt(max(dot(front, front), 1e-12f)));
+}
+
+// The angle of its back, `thickness` farther along the view ray (-viewVec), from dot products:
+// |back|^2 = |front|^2 - 2 t front.v + t^2, back.v = front.v - t.
+TSAO_FN float tsao_bitmaskBackAngle(vec3 front, vec3 viewVec, float thickness, float side) {
   float along = dot(front, viewVec);
-  float len2 = dot(front, front);
-  float backAlong = along - thickness;
-  float backLen2 = max(len2 - 2.0f * thickness * along + thickness * thickness, 1e-12f);
-  float frontAngle = side * tsao_bitmaskAcos(along * inversesqrt(max(len2, 1e-12f)));
-  float backAngle = side * tsao_bitmaskAcos(backAlong * inversesqrt(backLen2));
-  return tsao_bitmaskSectors(s, frontAngle, backAngle);
+  float backLen2 = max(dot(front, front) - 2.0f * thickness * along + thickness * thickness, 1e-12f);
+  return side * tsao_bitmaskAcos((along - thickness) / sqrt(backLen2));
+}
+
+// The sectors a depth sample occludes: from its front's angle to its back's.
+TSAO_FN uint tsao_bitmaskSample(TSAO_IN(TsaoGtaoSlice) s, vec3 front, vec3 viewVec, float thickness, float side) {
+  return tsao_bitmaskSectors(s, tsao_bitmaskFrontAngle(front, viewVec, side),
+                             tsao_bitmaskBackAngle(front, viewVec, thickness, side));
 }
 
 // The slice measure's integral from the view vector to angle t: C(t) = sign(t) (cos gamma +

@@ -198,7 +198,7 @@ Scene builtinScene() {
 }
 
 std::vector<std::string> builtinSceneNames() {
-  return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut"};
+  return {"hall", "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut", "thin"};
 }
 
 Scene builtinScene(const std::string& name) {
@@ -216,6 +216,9 @@ Scene builtinScene(const std::string& name) {
   }
   if (name == "still-cut") {
     return stillCutScene();
+  }
+  if (name == "thin") {
+    return thinScene();
   }
   return builtinScene();
 }

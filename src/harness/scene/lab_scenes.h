@@ -22,6 +22,12 @@ Scene closePassScene();
 // convergence half-life must be a number for every configuration with history).
 constexpr int kStillCutFrame = 24;
 Scene stillCutScene();
+// Thin occluders in front of a wall and on a floor, where horizon-based AO casts halos and loses
+// occlusion: two rails on posts (4 cm, 0.3 m and 1 m from the wall), three poles (5 cm; 0.2, 0.6
+// and 1.2 m from it), a stool on four 3.5 cm legs, a 2 cm plate hung 0.5 m from the wall, a
+// 0.5 m deep shelf (real occlusion behind thin boards), and a 5 cm pole sweeping 1 m in front
+// of the wall at 0.6 m/s; the camera dollies slowly sideways. No cuts.
+Scene thinScene();
 
 }  // namespace tsao::harness
 

@@ -59,7 +59,7 @@ struct Scene {
 Scene builtinScene();
 
 // Names of the built-in scenes, for --help and errors: "hall" and the fixed-camera lab scenes
-// "corner", "rolling-ball", "disocclusion", "close-pass" and "still-cut" (lab_scenes.h).
+// "corner", "rolling-ball", "disocclusion", "close-pass", "still-cut" and "thin" (lab_scenes.h).
 std::vector<std::string> builtinSceneNames();
 
 // A built-in scene by one of those names (anything else: "hall").

@@ -178,6 +178,7 @@ if(TSAO_BUILD_HARNESS)
     # frame sources: built-in scenes, glTF files with shots, engine captures
     src/harness/scene/builtin_scene.cpp
     src/harness/scene/lab_scenes.cpp
+    src/harness/scene/thin.cpp
     src/harness/scene/gbuffer.cpp
     src/harness/formats/gltf_accessor.cpp
     src/harness/formats/gltf_document.cpp

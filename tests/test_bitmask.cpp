@@ -9,6 +9,7 @@
 #include "harness/metrics/metrics.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
+#include "harness/scene/thin.h"
 #include "shared/gtao.h"
 #include "tsao/cpu.h"
 
@@ -122,5 +123,75 @@ TEST(Bitmask, WithAWideThicknessItIsGtaoOnTheCorner) {
   EXPECT_LT(bitmaskError, 0.05);
 }
 
+// The pixel that shows world point `p` in the G-buffer's frame.
+std::size_t pixelOf(const harness::GBuffer& gb, glm::vec3 p) {
+  const glm::vec4 clip = gb.camera.projection * gb.camera.view * glm::vec4(p, 1.0f);
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  const int x = static_cast<int>((ndc.x * 0.5f + 0.5f) * static_cast<float>(gb.width));
+  const int y = static_cast<int>((ndc.y * 0.5f + 0.5f) * static_cast<float>(gb.height));
+  return static_cast<std::size_t>(y) * static_cast<std::size_t>(gb.width) + static_cast<std::size_t>(x);
+}
+
+// The thin-occluder mask on the lab scene made for it: the poles are thin and the wall just
+// behind them is marked; the wall far from everything, the floor in front of the poles, and the
+// deep shelf's back (behind 3 cm boards, but thick sides) are handled as the mask's rule says.
+TEST(ThinMetric, MarksTheWallBehindThinOccludersOnly) {
+  harness::GBufferSource source(harness::thinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 320, 180, gb);
+  const auto thin = harness::thinPixels(source, gb);
+  const auto behind = harness::behindThinOccluders(gb, thin, 1.0f);
+  ASSERT_EQ(thin.size(), gb.viewDepth.size());
+  // The middle pole (0.7, z -3.4; 5 cm) at 1.5 m, and the wall right behind it.
+  EXPECT_EQ(thin[pixelOf(gb, {0.7f, 1.5f, -3.375f})], 1);
+  EXPECT_EQ(behind[pixelOf(gb, {0.75f, 1.5f, -3.999f})], 1);
+  // The wall at 2.8 m, far above and beside everything: neither.
+  EXPECT_EQ(thin[pixelOf(gb, {-1.2f, 2.8f, -3.999f})], 0);
+  EXPECT_EQ(behind[pixelOf(gb, {-1.2f, 2.8f, -3.999f})], 0);
+  // The floor 1.5 m in front of the poles is nearer the camera than any of them.
+  EXPECT_EQ(behind[pixelOf(gb, {0.7f, 0.001f, -1.6f})], 0);
+  std::size_t thinCount = 0, behindCount = 0;
+  for (std::size_t i = 0; i < thin.size(); ++i) {
+    thinCount += thin[i];
+    behindCount += behind[i];
+    EXPECT_FALSE(thin[i] != 0 && behind[i] != 0) << "a thin pixel is not behind another";
+  }
+  EXPECT_GT(thinCount, 300u);
+  EXPECT_GT(behindCount, 3 * thinCount) << "the radius reaches far beyond each thin pixel";
+}
+
+// Behind the poles (the wall between x -0.3 and 1.5 m, within their radius) the converged
+// bitmask with a thickness near theirs is far closer to the ray-traced visibility than GTAO,
+// whose horizons darken everything below them (a halo). Over the whole mask it is not: the
+// deep shelf's 3 cm boards, thin along the camera's rays, hide its inside from the truth's rays
+// far more than a 10 cm thickness says (docs/DECISIONS.md, "The visibility bitmask").
+TEST(ThinMetric, TheBitmaskRemovesTheHaloGtaoCastsBehindThePoles) {
+  harness::GBufferSource source(harness::thinScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 320, 180, gb);
+  harness::TruthImages truth;
+  source.traceGroundTruth(gb, {1.0f, 256}, truth);
+  std::vector<std::uint8_t> poles = harness::behindThinOccluders(gb, harness::thinPixels(source, gb), 1.0f);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    const glm::vec3 p = gb.position[i];
+    poles[i] = poles[i] != 0 && p.z < -3.99f && p.x > -0.3f && p.x < 1.5f ? 1 : 0;
+    count += poles[i];
+  }
+  ASSERT_GT(count, 500u);
+  Settings gtao;
+  gtao.estimator = Estimator::Gtao;
+  Settings bitmask = gtao;
+  bitmask.estimator = Estimator::Bitmask;
+  bitmask.bitmaskThickness = 0.1f;
+  Image gtaoRef, bitmaskRef;
+  ASSERT_TRUE(convergedReference(gtao, gb.inputs(false), 256, gtaoRef).ok());
+  ASSERT_TRUE(convergedReference(bitmask, gb.inputs(false), 256, bitmaskRef).ok());
+  const double g = *harness::maskedRmse(gtaoRef, truth.visibility, poles);
+  const double b = *harness::maskedRmse(bitmaskRef, truth.visibility, poles);
+  RecordProperty("gtao_rmse_behind_poles", std::to_string(g));
+  RecordProperty("bitmask_rmse_behind_poles", std::to_string(b));
+  EXPECT_LT(b, 0.6 * g);  // measured 0.51x (0.073 against 0.143) at 320x180
+}
 }  // namespace
 }  // namespace tsao

@@ -165,8 +165,8 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
-  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening, refChange,
-      eFlickerResampled, refChangeResampled;
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eThinVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening,
+      refChange, eFlickerResampled, refChangeResampled;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
@@ -175,6 +175,9 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   if (traced_) {
     eTruth = rmse(r.ao, truth_.obscurance, geometry_);
     eTruthVis = rmse(r.ao, truth_.visibility, geometry_);
+    if (truth_.behindThin.size() == r.ao.pixels.size()) {
+      eThinVis = maskedRmse(r.ao, truth_.visibility, truth_.behindThin);
+    }
   }
   if (masks != nullptr) {
     if (track.previous != nullptr && !previousAo.pixels.empty()) {
@@ -209,6 +212,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"rmse_raw_converged", orNull(eRaw)},
           {"rmse_raytraced", orNull(eTruth)},
           {"rmse_raytraced_visibility", orNull(eTruthVis)},
+          {"rmse_thin_visibility", orNull(eThinVis)},
           {"flicker", orNull(eFlicker)},
           {"flicker_resampled", orNull(eFlickerResampled)},
           {"ghosting", orNull(eGhost)},
@@ -262,6 +266,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"ms_per_pass", passTimes(sum / std::max(1, timed))},
       {"rmse_raytraced", meanOf("rmse_raytraced", first)},
       {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
+      {"rmse_thin_visibility", meanOf("rmse_thin_visibility", first)},
       {"flicker", meanOf("flicker", first)},
       {"flicker_resampled", meanOf("flicker_resampled", first)},
       {"ghosting", meanOf("ghosting", first)},

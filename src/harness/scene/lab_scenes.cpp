@@ -88,8 +88,10 @@ Scene thinScene() {
   Scene s;
   s.name = "thin";
   Mesh& m = s.staticMesh;
-  m.addBox({-4.0f, -0.2f, -4.0f}, {4.0f, 0.0f, 1.5f});  // floor
-  m.addBox({-4.0f, 0.0f, -4.2f}, {4.0f, 3.0f, -4.0f});  // back wall
+  // A floor and a back wall 1 m thick and a wall 5 m tall, so that no camera ray passes
+  // through either within the thin-occluder size (thin.h): only the props are thin.
+  m.addBox({-4.0f, -1.0f, -4.0f}, {4.0f, 0.0f, 1.5f});  // floor
+  m.addBox({-4.0f, 0.0f, -5.0f}, {4.0f, 5.0f, -4.0f});  // back wall
   // Two rails (4 cm square) on posts, 0.3 m and 1.0 m in front of the wall.
   for (auto [z, y] : {std::pair{-3.7f, 0.9f}, std::pair{-3.0f, 0.5f}}) {
     m.addBox({-2.1f, y - 0.04f, z - 0.02f}, {-0.3f, y, z + 0.02f});

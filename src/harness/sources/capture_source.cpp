@@ -51,6 +51,7 @@ class CaptureSource : public FrameSource {
     const std::string noScene = "a capture holds no scene geometry to ray-trace";
     return {{"rmse_raytraced", noScene},
             {"rmse_raytraced_visibility", noScene},
+            {"rmse_thin_visibility", noScene},
             {"ghosting",
              "it needs to know where the moving objects are (their bounds in the world); a capture has only a "
              "per-pixel moving mask"}};

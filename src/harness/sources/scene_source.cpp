@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "harness/formats/shot.h"
+#include "harness/scene/thin.h"
 #include "harness/sources/gltf_scene.h"
 #include "harness/sources/shot_scene.h"
 
@@ -43,6 +44,7 @@ Status SceneSource::frame(int index, int width, int height, GBuffer& out) {
 
 Status SceneSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) {
   source_.traceGroundTruth(gb, options, out);
+  out.behindThin = behindThinOccluders(gb, thinPixels(source_, gb), options.radius);
   return {};
 }
 

@@ -200,9 +200,10 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
 
 // --scene, --shot and --capture: where a run's frames come from.
 void addSource(CLI::App* app, CommonArgs& a, bool withCapture) {
-  app->add_option("--scene", a.scene,
-                  "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass, still-cut) or a glTF 2.0 file "
-                  "(.gltf, .glb); default: hall");
+  app->add_option(
+      "--scene", a.scene,
+      "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass, still-cut, thin) or a glTF 2.0 file "
+      "(.gltf, .glb); default: hall");
   app->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera, cuts, frames, props, movers, scale");
   if (withCapture) {
     app->add_option("--capture", a.capture, "an engine capture folder (docs/INPUTS.md) instead of a scene");

@@ -54,7 +54,7 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
       "window, or --headless to render the shot's frames to PNG files");
   v->add_option("scene", a.scene, "built-in scene name or glTF file (the same as --scene)");
   v->add_option("--scene", a.scene,
-                "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass, still-cut) or a glTF "
+                "built-in scene (hall, corner, rolling-ball, disocclusion, close-pass, still-cut, thin) or a glTF "
                 "2.0 file (.gltf, .glb); default: hall");
   v->add_option("--shot", a.shot, "shot file (JSON, docs/INPUTS.md): camera path, frames, props, movers, scale");
   v->add_option("--size", a.size, "picture size WIDTHxHEIGHT (the window's first size)")->capture_default_str();

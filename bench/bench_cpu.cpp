@@ -173,6 +173,9 @@ void runPreset(benchmark::State& state, const char* name) {
   runEffect(state, preset.settings);
 }
 void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
+// GTAO and the visibility bitmask at the same six taps: the bitmask's cost goal is <= 1.2x GTAO.
+void BM_Gtao(benchmark::State& state) { runPreset(state, "gtao"); }
+void BM_Bitmask(benchmark::State& state) { runPreset(state, "bitmask"); }
 // The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
 // half resolution, whose ratio to BM_Article the levels were built to keep at or under 0.35
 // (docs/PERFORMANCE.md, "2026-12-18 (later)").
@@ -220,6 +223,13 @@ void BM_Truth(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Article)
+    ->Args({1920, 1080})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
+BENCHMARK(BM_Gtao)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_Bitmask)
     ->Args({1920, 1080})
     ->Args({1280, 720})
     ->Unit(benchmark::kMillisecond)

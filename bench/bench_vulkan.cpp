@@ -100,6 +100,8 @@ struct Rows {
   Config ultra{"ultra (12 taps)"};
   Config articleGeneric{"article, generic pipelines"};
   Config bareGeneric{"article, no temporal, generic pipelines"};
+  Config gtao{"gtao (6 taps)"};
+  Config bitmask{"bitmask (6 taps)"};
 
   Status setUp() {
     // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
@@ -132,12 +134,19 @@ struct Rows {
     bareGeneric.settings = bare.settings;
     bareGeneric.fold = false;
 
+    for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"}}) {
+      harness::NamedConfig p;
+      if (Status st = harness::findPreset(name, p); !st) {
+        return st;
+      }
+      row->settings = p.settings;
+    }
     return {};
   }
 
   std::vector<Config*> all() {
-    return {&article, &plain,  &fused, &bare,        &accumulate,    &accumulateFused,
-            &low,     &medium, &ultra, &bareGeneric, &articleGeneric};
+    return {&article, &plain, &fused,       &bare,           &accumulate, &accumulateFused, &low,
+            &medium,  &ultra, &bareGeneric, &articleGeneric, &gtao,       &bitmask};
   }
 };
 
@@ -165,6 +174,8 @@ bool printRatios(Rows& r, int w, int h) {
   std::printf("\nfolded / generic pipelines: bare AO pass %.2f, whole article frame %.2f\n",
               r.bare.row.mean.ao / r.bareGeneric.row.mean.ao,
               r.article.row.mean.total / r.articleGeneric.row.mean.total);
+  std::printf("bitmask / gtao = %.2f (target <= 1.2: %s)\n", r.bitmask.row.mean.total / r.gtao.row.mean.total,
+              r.bitmask.row.mean.total / r.gtao.row.mean.total <= 1.2 ? "met" : "NOT met");
   std::printf("accumulate / article (both fused blur) = %.2f\n",
               r.accumulateFused.row.mean.total / r.fused.row.mean.total);
   const double halfOverFull = r.medium.row.mean.total / r.article.row.mean.total;

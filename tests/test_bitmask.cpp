@@ -95,7 +95,7 @@ TEST(Bitmask, SamplesBelowTheTangentPlaneOccludeNothing) {
 
 // On the corner scene (thick walls and a solid box) the converged bitmask estimate with a
 // thickness beyond the scene's depth range is GTAO's own (the same horizons, in sectors), and
-// both track the ray-traced visibility.
+// both track the ray-traced visibility; the open floor is open whatever the thickness.
 TEST(Bitmask, WithAWideThicknessItIsGtaoOnTheCorner) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
   harness::GBuffer gb;
@@ -121,6 +121,23 @@ TEST(Bitmask, WithAWideThicknessItIsGtaoOnTheCorner) {
   // hundredths apart at most (the sectors' rounding adds under one sector's weight).
   EXPECT_LT(between, 0.03);
   EXPECT_LT(bitmaskError, 0.05);
+
+  // The open floor (no ray hit anything: an infinite plane as far as the radius sees) stays
+  // open at any thickness.
+  Settings thin = bitmask;
+  thin.bitmaskThickness = 0.05f;
+  Image thinRef;
+  ASSERT_TRUE(convergedReference(thin, gb.inputs(false), 256, thinRef).ok());
+  double open = 0.0;
+  int openCount = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i] && truth.visibility.pixels[i] == 1.0f) {
+      open += thinRef.pixels[i];
+      ++openCount;
+    }
+  }
+  ASSERT_GT(openCount, 1000);
+  EXPECT_GT(open / openCount, 0.98);
 }
 
 // The pixel that shows world point `p` in the G-buffer's frame.

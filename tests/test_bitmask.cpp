@@ -210,5 +210,44 @@ TEST(ThinMetric, TheBitmaskRemovesTheHaloGtaoCastsBehindThePoles) {
   RecordProperty("bitmask_rmse_behind_poles", std::to_string(b));
   EXPECT_LT(b, 0.6 * g);  // measured 0.51x (0.073 against 0.143) at 320x180
 }
+// The ray-traced bent normal (TruthImages::bentNormal): on the open floor it is the surface
+// normal (up to the mean of 512 rays' noise); on the floor near the corner's back wall it leans
+// away from the wall; and surface_normal_error_deg's mean angle reads both.
+TEST(BentNormalTruth, IsTheNormalInTheOpenAndLeansAwayFromWalls) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  harness::GBuffer gb;
+  source.render(0, 160, 90, gb);
+  harness::TruthImages truth;
+  source.traceGroundTruth(gb, {1.0f, 512}, truth);
+  ASSERT_EQ(truth.bentNormal.size(), gb.normals.size());
+  const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));
+  std::vector<std::uint8_t> open(gb.normals.size(), 0), nearWall(gb.normals.size(), 0);
+  double lean = 0.0;
+  for (std::size_t i = 0; i < gb.normals.size(); ++i) {
+    if (gb.viewDepth[i] <= 0.0f) {
+      continue;
+    }
+    const glm::vec3 n = viewToWorld * gb.normals[i];
+    const glm::vec3 p = gb.position[i];
+    open[i] = truth.visibility.pixels[i] == 1.0f ? 1 : 0;
+    // Floor (normal up) within 0.5 m of the back wall (z = -4), away from the box and left wall.
+    if (n.y > 0.99f && p.z < -3.5f && p.x > 0.5f && truth.visibility.pixels[i] < 0.9f) {
+      nearWall[i] = 1;
+      lean += (viewToWorld * truth.bentNormal[i]).z;
+    }
+  }
+  const auto openError = harness::meanAngleDegrees(gb.normals, truth.bentNormal, open);
+  const auto wallError = harness::meanAngleDegrees(gb.normals, truth.bentNormal, nearWall);
+  ASSERT_TRUE(openError && wallError);
+  std::size_t count = 0;
+  for (std::uint8_t m : nearWall) {
+    count += m;
+  }
+  ASSERT_GT(count, 20u);
+  EXPECT_LT(*openError, 3.0) << "512 cosine rays: the mean direction's noise is about 1.3 degrees";
+  EXPECT_GT(*wallError, 3.0 * *openError) << "a wall in the hemisphere bends the normal away";
+  EXPECT_GT(lean / static_cast<double>(count), 0.1) << "toward +z: away from the back wall";
+}
+
 }  // namespace
 }  // namespace tsao

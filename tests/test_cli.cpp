@@ -345,7 +345,7 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) {
       ++plots;
     }
-    EXPECT_EQ(plots, 8u);
+    EXPECT_EQ(plots, 9u);
     for (const char* part : {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term",
                              "moving bit", "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error",
                              "history weight far from movers", "Under motion: frame"}) {

@@ -72,6 +72,23 @@ std::optional<double> maskedRmse(const Image& a, const Image& b, const std::vect
   return std::nullopt;
 }
 
+std::optional<double> meanAngleDegrees(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b,
+                                       const std::vector<std::uint8_t>& mask) {
+  if (a.size() != b.size() || a.size() != mask.size()) {
+    return std::nullopt;
+  }
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (mask[i] != 0) {
+      const double c = std::clamp(static_cast<double>(glm::dot(glm::normalize(a[i]), glm::normalize(b[i]))), -1.0, 1.0);
+      sum += std::acos(c) * (180.0 / 3.14159265358979);
+      ++n;
+    }
+  }
+  return n == 0 ? std::nullopt : std::optional<double>(sum / static_cast<double>(n));
+}
+
 MetricFrame metricFrameOf(const GBuffer& gb, const Image& reference, bool exactMotion) {
   MetricFrame f;
   f.exactMotion = exactMotion;

@@ -24,6 +24,11 @@ double rmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mas
 
 // The same, but "no value" when no pixel is selected.
 std::optional<double> maskedRmse(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask);
+// The mean angle in degrees between unit vectors a[i] and b[i] where mask[i] != 0 (the bent-normal
+// metrics: the surface normal, or an estimate, against the ray-traced bent normal); none
+// without such pixels or when the sizes differ.
+std::optional<double> meanAngleDegrees(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b,
+                                       const std::vector<std::uint8_t>& mask);
 
 // Mean of 1 - ao over the pixels where mask is non-zero: how much an AO image darkens. Flicker
 // and ghosting scale with it, so comparisons across intensities divide by it. No value when no

@@ -47,6 +47,7 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
     unavailable["rmse_raytraced"] = "not traced in this run (--truth-every 0)";
     unavailable["rmse_raytraced_visibility"] = "not traced in this run (--truth-every 0)";
     unavailable["rmse_thin_visibility"] = "not traced in this run (--truth-every 0)";
+    unavailable["surface_normal_error_deg"] = "not traced in this run (--truth-every 0)";
   }
   if (o.referenceEvery != 1) {
     const std::string why = "needs the reference on every frame (--reference-every 1)";

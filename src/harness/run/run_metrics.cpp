@@ -145,6 +145,9 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
       }
     }
     truthNoise_.push_back(n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)));
+    surfaceNormalError_ = meanAngleDegrees(gb.normals, truth_.bentNormal, geometry_);
+  } else {
+    surfaceNormalError_.reset();
   }
   // Flicker, ghosting and disocclusion follow surfaces through consecutive references.
   const Clock::time_point masksStart = Clock::now();
@@ -213,6 +216,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"rmse_raytraced", orNull(eTruth)},
           {"rmse_raytraced_visibility", orNull(eTruthVis)},
           {"rmse_thin_visibility", orNull(eThinVis)},
+          {"surface_normal_error_deg", traced_ ? orNull(surfaceNormalError_) : nlohmann::json(nullptr)},
           {"flicker", orNull(eFlicker)},
           {"flicker_resampled", orNull(eFlickerResampled)},
           {"ghosting", orNull(eGhost)},
@@ -267,6 +271,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"rmse_raytraced", meanOf("rmse_raytraced", first)},
       {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
       {"rmse_thin_visibility", meanOf("rmse_thin_visibility", first)},
+      {"surface_normal_error_deg", meanOf("surface_normal_error_deg", first)},
       {"flicker", meanOf("flicker", first)},
       {"flicker_resampled", meanOf("flicker_resampled", first)},
       {"ghosting", meanOf("ghosting", first)},

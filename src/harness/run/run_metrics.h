@@ -89,6 +89,7 @@ class RunMetrics {
   bool scored_ = false;
   bool traced_ = false;
   TruthImages truth_;
+  std::optional<double> surfaceNormalError_;  // degrees, on traced frames (surfaceNormalError)
   std::vector<std::uint8_t> geometry_;
   std::vector<double> truthNoise_;
   Costs costs_;

@@ -137,6 +137,22 @@ glm::vec4 tallyTruth(const RTCRayHit8* packets, const TruthOptions& o) {
           static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))};
 }
 
+// The bent normal at one point from its traced rays: the mean direction of those that hit
+// nothing, which for cosine-weighted rays is the cosine-weighted mean unoccluded direction
+// (unit; zero where every ray is blocked).
+glm::vec3 unoccludedMean(const RTCRayHit8* packets, int rays) {
+  glm::vec3 sum(0.0f);
+  for (int i = 0; i < rays; ++i) {
+    const RTCRayHit8& rh = packets[i / 8];
+    const int lane = i % 8;
+    if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
+      sum += glm::vec3(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
+    }
+  }
+  const float len = glm::length(sum);
+  return len > 0.0f ? sum / len : glm::vec3(0.0f);
+}
+
 // Per-thread packet storage for one point's rays.
 std::vector<RTCRayHit8>& packetBuffer(const TruthOptions& o) {
   thread_local std::vector<RTCRayHit8> packets;
@@ -533,7 +549,9 @@ void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& opti
   std::fill(out.obscurance.pixels.begin(), out.obscurance.pixels.end(), 1.0f);
   std::fill(out.visibilityError.pixels.begin(), out.visibilityError.pixels.end(), 0.0f);
   std::fill(out.obscuranceError.pixels.begin(), out.obscuranceError.pixels.end(), 0.0f);
+  out.bentNormal.assign(gb.viewDepth.size(), glm::vec3(0.0f));
   const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));  // rigid view matrix
+  const glm::mat3 worldToView(gb.camera.view);
   tbb::parallel_for(
       tbb::blocked_range2d<int>(0, gb.height, 4, 0, gb.width, 32), [&](const tbb::blocked_range2d<int>& r) {
         for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
@@ -548,6 +566,8 @@ void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& opti
             out.obscurance.pixels[i] = v.y;
             out.visibilityError.pixels[i] = v.z;
             out.obscuranceError.pixels[i] = v.w;
+            const glm::vec3 bent = unoccludedMean(packetBuffer(options).data(), options.rays);  // this point's rays
+            out.bentNormal[i] = glm::length(bent) > 0.0f ? worldToView * bent : gb.normals[i];
           }
         }
       });

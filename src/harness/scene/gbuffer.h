@@ -91,6 +91,9 @@ struct TruthImages {
   Image obscurance;       // 1 - mean of SAO's falloff (1 - t^2 / r^2)^3 over the rays
   Image visibilityError;  // standard error of `visibility`
   Image obscuranceError;  // standard error of `obscurance`
+  // View space: the cosine-weighted mean of the unoccluded ray directions (the true bent
+  // normal, unit); the surface normal where every ray is blocked; zero on background.
+  std::vector<glm::vec3> bentNormal;
   // 1 on pixels within the radius of, and behind, an occluder thinner than kThinOccluder
   // (thin.h); filled by the scene sources, empty where there is no scene.
   std::vector<std::uint8_t> behindThin;

@@ -145,7 +145,10 @@ struct Settings {
                                    // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
                                    // corner scene (docs/DECISIONS.md, "GTAO")
   float bitmaskThickness = 0.5f;   // bitmask: how far behind each depth sample its occluder
-                                   // reaches (m); [0.001, 100]
+                                   // reaches (m); [0.001, 100]. 0.5: best of a sweep on `thin`
+                                   // at 6 taps; `tsao tune` on five training scenes moved it to
+                                   // 1 m, which the held-out Cornell box refused, so it stays
+                                   // (docs/TUNING.md, run 6)
   float bitmaskDepthThickness = 0.0f;  // bitmask: thickness added per metre of the pixel's
                                    // distance (Filament's growing thickness); [0, 1]
 

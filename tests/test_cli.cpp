@@ -315,6 +315,37 @@ TEST(Cli, LabScenesRunByName) {
   EXPECT_FALSE(fs::exists(out / "report.html"));
 }
 
+// The thin lab scene with both sliced estimators: the thin-occluder error and the bent-normal
+// baseline are numbers where the truth is traced, and null where it is not.
+TEST(Cli, TheThinSceneScoresThinOccludersAndTheSurfaceNormal) {
+  fs::path out = freshDir("cli_thin");
+  CliRun r = runTsao(
+      "compare --scene thin --presets gtao,bitmask --frames 2 --size 160x90 --truth-every 1 --reference-every 100 "
+      "--no-images --no-html -q --out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = readJson(out / "compare.json");
+  ASSERT_EQ(j["configs"].size(), 2u);
+  for (const auto& c : j["configs"]) {
+    const nlohmann::json& s = c["summary"];
+    ASSERT_TRUE(s["rmse_thin_visibility"].is_number()) << c["name"];
+    EXPECT_GT(s["rmse_thin_visibility"].get<double>(), 0.0);
+    EXPECT_LT(s["rmse_thin_visibility"].get<double>(), 0.5);
+    ASSERT_TRUE(s["surface_normal_error_deg"].is_number()) << c["name"];
+    EXPECT_GT(s["surface_normal_error_deg"].get<double>(), 1.0);  // the wall's crease and the props bend it
+    EXPECT_LT(s["surface_normal_error_deg"].get<double>(), 45.0);
+  }
+  EXPECT_EQ(j["configs"][1]["settings"]["estimator"], "bitmask");
+  r = runTsao(
+      "compare --scene thin --presets bitmask --frames 2 --size 96x54 --truth-every 0 --no-images --no-html -q "
+      "--out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json untraced = readJson(out / "compare.json");
+  EXPECT_TRUE(untraced["configs"][0]["summary"]["rmse_thin_visibility"].is_null());
+  EXPECT_TRUE(untraced["unavailable_metrics"].contains("surface_normal_error_deg"));
+}
+
 TEST(Cli, CompareListsItsPresets) {
   CliRun r = runTsao("compare --list");
   ASSERT_EQ(r.code, 0) << r.output;

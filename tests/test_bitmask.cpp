@@ -11,6 +11,7 @@
 #include "harness/scene/lab_scenes.h"
 #include "harness/scene/thin.h"
 #include "shared/gtao.h"
+#include "test_util.h"
 #include "tsao/cpu.h"
 
 namespace tsao {
@@ -128,16 +129,9 @@ TEST(Bitmask, WithAWideThicknessItIsGtaoOnTheCorner) {
   thin.bitmaskThickness = 0.05f;
   Image thinRef;
   ASSERT_TRUE(convergedReference(thin, gb.inputs(false), 256, thinRef).ok());
-  double open = 0.0;
-  int openCount = 0;
-  for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (mask[i] && truth.visibility.pixels[i] == 1.0f) {
-      open += thinRef.pixels[i];
-      ++openCount;
-    }
-  }
-  ASSERT_GT(openCount, 1000);
-  EXPECT_GT(open / openCount, 0.98);
+  const test::OpenMean open = test::meanWhereOpen(thinRef, truth, mask);
+  ASSERT_GT(open.pixels, 1000);
+  EXPECT_GT(open.mean, 0.98);
 }
 
 // The pixel that shows world point `p` in the G-buffer's frame.

@@ -9,6 +9,7 @@
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
 #include "shared/gtao.h"
+#include "test_util.h"
 #include "tsao/cpu.h"
 
 namespace tsao {
@@ -81,16 +82,9 @@ TEST(Gtao, ConvergedEstimateTracksTheRayTracedVisibility) {
   EXPECT_LT(gtaoError, 0.6 * saoError);
 
   // Unoccluded pixels (no ray hit anything): GTAO sees them as open.
-  double open = 0.0;
-  int openCount = 0;
-  for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (mask[i] && truth.visibility.pixels[i] == 1.0f) {
-      open += gtaoRef.pixels[i];
-      ++openCount;
-    }
-  }
-  ASSERT_GT(openCount, 1000);
-  EXPECT_GT(open / openCount, 0.97);
+  const test::OpenMean open = test::meanWhereOpen(gtaoRef, truth, mask);
+  ASSERT_GT(open.pixels, 1000);
+  EXPECT_GT(open.mean, 0.97);
 }
 
 // Six taps a frame (one slice of three steps a side) accumulated through time on a still view

@@ -3,6 +3,8 @@
 #define TSAO_TESTS_TEST_UTIL_H
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "harness/metrics/metrics.h"
 #include "harness/scene/gbuffer.h"
@@ -30,6 +32,27 @@ inline Image imageOf(const std::vector<float>& v, int w, int h) {
   im.height = h;
   im.pixels = v;
   return im;
+}
+
+// The mean of `estimate` over the pixels in `mask` where no truth ray hit anything (open to the
+// radius), and how many there are.
+struct OpenMean {
+  double mean = 0.0;
+  int pixels = 0;
+};
+
+inline OpenMean meanWhereOpen(const Image& estimate, const harness::TruthImages& truth,
+                              const std::vector<std::uint8_t>& mask) {
+  OpenMean r;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i] && truth.visibility.pixels[i] == 1.0f) {
+      sum += estimate.pixels[i];
+      ++r.pixels;
+    }
+  }
+  r.mean = r.pixels > 0 ? sum / r.pixels : 0.0;
+  return r;
 }
 
 }  // namespace tsao::test

@@ -123,8 +123,7 @@ TSAO_FN float tsao_bitmaskAcos(float x) {
 }
 
 // A depth sample's angle in the slice: `front` (from the pixel, view space) on `side` (+1 or
-// -1), signed from the view vector. (A division by sqrt, not inversesqrt: GPUs may approximate
-// inversesqrt to 1e-4, which moves angles across sector boundaries between backends.)
+// -1), signed from the view vector.
 TSAO_FN float tsao_bitmaskFrontAngle(vec3 front, vec3 viewVec, float side) {
   return side * tsao_bitmaskAcos(dot(front, viewVec) / sqrt(max(dot(front, front), 1e-12f)));
 }

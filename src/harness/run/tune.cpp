@@ -31,7 +31,7 @@ constexpr ParamRule kRules[] = {
     {"intensity", true, 1.25},
     {"gtaoPower", false, 0.2},
     {"bitmaskThickness", true, 2.0},
-    {"bitmaskDepthThickness", false, 0.02},
+    {"bitmaskDepthThickness", false, 0.05},
 };
 
 const ParamRule* ruleOf(const std::string& name) {

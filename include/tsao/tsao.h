@@ -148,9 +148,11 @@ struct Settings {
                                    // reaches (m); [0.001, 100]. 0.5: best of a sweep on `thin`
                                    // at 6 taps; `tsao tune` on five training scenes moved it to
                                    // 1 m, which the held-out Cornell box refused, so it stays
-                                   // (docs/TUNING.md, run 6)
+                                   // (docs/TUNING.md, runs 6 and 7)
   float bitmaskDepthThickness = 0.0f;  // bitmask: thickness added per metre of the pixel's
-                                   // distance (Filament's growing thickness); [0, 1]
+                                   // distance (Filament's growing thickness); [0, 1]. 0.1 with
+                                   // a 0.25 m thickness lowers the error on nine scenes but
+                                   // ghosts 6% more on a held-out one (TUNING.md, run 7)
 
   // --- Resolution ---
   Resolution resolution = Resolution::Full;

@@ -99,10 +99,9 @@ TEST(Bitmask, SamplesBelowTheTangentPlaneOccludeNothing) {
 // both track the ray-traced visibility; the open floor is open whatever the thickness.
 TEST(Bitmask, WithAWideThicknessItIsGtaoOnTheCorner) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  source.render(0, 320, 180, gb);
-  harness::TruthImages truth;
-  source.traceGroundTruth(gb, {1.0f, 512}, truth);
+  const test::TracedFrame traced = test::tracedFrame(source, 0, 320, 180, 512);
+  const harness::GBuffer& gb = traced.gb;
+  const harness::TruthImages& truth = traced.truth;
   const auto mask = harness::geometryMask(gb.depth, 1.0f);
   Settings gtao;
   gtao.estimator = Estimator::Gtao;
@@ -178,10 +177,9 @@ TEST(ThinMetric, MarksTheWallBehindThinOccludersOnly) {
 // far more than a 10 cm thickness says (docs/DECISIONS.md, "The visibility bitmask").
 TEST(ThinMetric, TheBitmaskRemovesTheHaloGtaoCastsBehindThePoles) {
   harness::GBufferSource source(harness::thinScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  source.render(0, 320, 180, gb);
-  harness::TruthImages truth;
-  source.traceGroundTruth(gb, {1.0f, 256}, truth);
+  const test::TracedFrame traced = test::tracedFrame(source, 0, 320, 180, 256);
+  const harness::GBuffer& gb = traced.gb;
+  const harness::TruthImages& truth = traced.truth;
   std::vector<std::uint8_t> poles = harness::behindThinOccluders(gb, harness::thinPixels(source, gb), 1.0f);
   std::size_t count = 0;
   for (std::size_t i = 0; i < poles.size(); ++i) {
@@ -209,10 +207,9 @@ TEST(ThinMetric, TheBitmaskRemovesTheHaloGtaoCastsBehindThePoles) {
 // away from the wall; and surface_normal_error_deg's mean angle reads both.
 TEST(BentNormalTruth, IsTheNormalInTheOpenAndLeansAwayFromWalls) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  source.render(0, 160, 90, gb);
-  harness::TruthImages truth;
-  source.traceGroundTruth(gb, {1.0f, 512}, truth);
+  const test::TracedFrame traced = test::tracedFrame(source, 0, 160, 90, 512);
+  const harness::GBuffer& gb = traced.gb;
+  const harness::TruthImages& truth = traced.truth;
   ASSERT_EQ(truth.bentNormal.size(), gb.normals.size());
   const glm::mat3 viewToWorld = glm::transpose(glm::mat3(gb.camera.view));
   std::vector<std::uint8_t> open(gb.normals.size(), 0), nearWall(gb.normals.size(), 0);

@@ -62,10 +62,9 @@ TEST(Gtao, OneRaisedHorizonHidesItsCosineWeightedShare) {
 // closer to it than SAO's converged obscurance is; open floor far from the walls is unoccluded.
 TEST(Gtao, ConvergedEstimateTracksTheRayTracedVisibility) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  source.render(0, 320, 180, gb);
-  harness::TruthImages truth;
-  source.traceGroundTruth(gb, {1.0f, 512}, truth);
+  const test::TracedFrame traced = test::tracedFrame(source, 0, 320, 180, 512);
+  const harness::GBuffer& gb = traced.gb;
+  const harness::TruthImages& truth = traced.truth;
   const auto mask = harness::geometryMask(gb.depth, 1.0f);
 
   Settings gtao;

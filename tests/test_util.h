@@ -55,6 +55,19 @@ inline OpenMean meanWhereOpen(const Image& estimate, const harness::TruthImages&
   return r;
 }
 
+// Frame `frame` of `source` at w x h and its ray-traced truth (`rays` a pixel, radius 1 m).
+struct TracedFrame {
+  harness::GBuffer gb;
+  harness::TruthImages truth;
+};
+
+inline TracedFrame tracedFrame(harness::GBufferSource& source, int frame, int w, int h, int rays) {
+  TracedFrame t;
+  source.render(frame, w, h, t.gb);
+  source.traceGroundTruth(t.gb, {1.0f, rays}, t.truth);
+  return t;
+}
+
 }  // namespace tsao::test
 
 #endif

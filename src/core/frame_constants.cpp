@@ -200,7 +200,7 @@ int optionBits(const Settings& s, const FrameShape& shape) {
   return o;
 }
 
-// GTAO's falloff and counts.
+// GTAO's falloff and counts, and the bitmask's thickness.
 void gtaoConstants(const Settings& s, TsaoConstants& k) {
   const float r = s.radius;
   // GTAO's falloff: full weight up to (1 - gtaoFalloff) r, none at r.

@@ -107,17 +107,26 @@ void traceRays(RTCScene scene, TracePath path, RTCRayHit8* packets, int count) {
   }
 }
 
-// The ground truth at one point from its traced rays: (visibility, obscurance, their standard
-// errors).
-glm::vec4 tallyTruth(const RTCRayHit8* packets, const TruthOptions& o) {
+// The ground truth at one point from its traced rays: `values` (visibility, obscurance, their
+// standard errors) and `bent`, the mean direction of the rays that hit nothing, which for
+// cosine-weighted rays is the cosine-weighted mean unoccluded direction (unit; zero where every
+// ray is blocked).
+struct PointTruth {
+  glm::vec4 values;
+  glm::vec3 bent;
+};
+
+PointTruth tallyTruth(const RTCRayHit8* packets, const TruthOptions& o) {
   const float r2 = o.radius * o.radius;
   double hits = 0.0;
   double obscured = 0.0;
   double obscuredSq = 0.0;
+  glm::vec3 open(0.0f);
   for (int i = 0; i < o.rays; ++i) {
     const RTCRayHit8& rh = packets[i / 8];
     const int lane = i % 8;
     if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
+      open += glm::vec3(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
       continue;
     }
     const float dist = rh.ray.tfar[lane];
@@ -133,24 +142,10 @@ glm::vec4 tallyTruth(const RTCRayHit8* packets, const TruthOptions& o) {
   // Sample variances (Bessel-corrected), then the standard error of each mean.
   const double hitVar = hitMean * (1.0 - hitMean) * count / (count - 1.0);
   const double obsVar = std::max(0.0, obscuredSq / count - obsMean * obsMean) * count / (count - 1.0);
-  return {static_cast<float>(1.0 - hitMean), static_cast<float>(1.0 - obsMean),
-          static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))};
-}
-
-// The bent normal at one point from its traced rays: the mean direction of those that hit
-// nothing, which for cosine-weighted rays is the cosine-weighted mean unoccluded direction
-// (unit; zero where every ray is blocked).
-glm::vec3 unoccludedMean(const RTCRayHit8* packets, int rays) {
-  glm::vec3 sum(0.0f);
-  for (int i = 0; i < rays; ++i) {
-    const RTCRayHit8& rh = packets[i / 8];
-    const int lane = i % 8;
-    if (rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-      sum += glm::vec3(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
-    }
-  }
-  const float len = glm::length(sum);
-  return len > 0.0f ? sum / len : glm::vec3(0.0f);
+  const float openLength = glm::length(open);
+  return {{static_cast<float>(1.0 - hitMean), static_cast<float>(1.0 - obsMean),
+           static_cast<float>(std::sqrt(hitVar / count)), static_cast<float>(std::sqrt(obsVar / count))},
+          openLength > 0.0f ? open / openLength : glm::vec3(0.0f)};
 }
 
 // Per-thread packet storage for one point's rays.
@@ -161,7 +156,7 @@ std::vector<RTCRayHit8>& packetBuffer(const TruthOptions& o) {
 }
 
 // The ground truth at one point (rays: truthRays; result: tallyTruth).
-glm::vec4 traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o) {
+PointTruth traceOnePoint(RTCScene scene, glm::vec3 p, glm::vec3 n, std::uint32_t seed, const TruthOptions& o) {
   std::vector<RTCRayHit8>& packets = packetBuffer(o);
   truthRays(p, n, seed, o, packets.data());
   traceRays(scene, o.path, packets.data(), o.rays / 8);
@@ -532,7 +527,8 @@ void GBufferSource::traceAtPoints(const std::vector<glm::vec3>& points, const st
   }
   out.assign(points.size(), glm::vec4(1.0f, 1.0f, 0.0f, 0.0f));
   tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
-    out[i] = traceOnePoint(impl_->top, points[i], glm::normalize(normals[i]), static_cast<std::uint32_t>(i), options);
+    out[i] =
+        traceOnePoint(impl_->top, points[i], glm::normalize(normals[i]), static_cast<std::uint32_t>(i), options).values;
   });
 }
 
@@ -561,13 +557,13 @@ void GBufferSource::traceGroundTruth(const GBuffer& gb, const TruthOptions& opti
               continue;
             }
             const glm::vec3 n = glm::normalize(viewToWorld * gb.normals[i]);
-            const glm::vec4 v = traceOnePoint(impl_->top, gb.position[i], n, static_cast<std::uint32_t>(i), options);
+            const PointTruth t = traceOnePoint(impl_->top, gb.position[i], n, static_cast<std::uint32_t>(i), options);
+            const glm::vec4 v = t.values;
             out.visibility.pixels[i] = v.x;
             out.obscurance.pixels[i] = v.y;
             out.visibilityError.pixels[i] = v.z;
             out.obscuranceError.pixels[i] = v.w;
-            const glm::vec3 bent = unoccludedMean(packetBuffer(options).data(), options.rays);  // this point's rays
-            out.bentNormal[i] = glm::length(bent) > 0.0f ? worldToView * bent : gb.normals[i];
+            out.bentNormal[i] = glm::length(t.bent) > 0.0f ? worldToView * t.bent : gb.normals[i];
           }
         }
       });

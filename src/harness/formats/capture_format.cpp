@@ -275,7 +275,6 @@ Status decodeMotion(const CaptureConventions& c, const std::vector<float>& mxs, 
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   const std::vector<float>* mx = &mxs;
   const std::vector<float>* my = &mys;
-  auto pixelOf = [w](long long i) { return pixelName(i, w); };
   const glm::vec2 unit = c.motionUnits == CaptureConventions::MotionUnits::Pixels
                              ? glm::vec2(1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h))
                          : c.motionUnits == CaptureConventions::MotionUnits::Ndc ? glm::vec2(0.5f)
@@ -294,7 +293,7 @@ Status decodeMotion(const CaptureConventions& c, const std::vector<float>& mxs, 
           ErrorCode::MalformedData,
           fmt::format(
               "{}: channels {}/{}, pixel {} hold ({}, {}): motion must be finite and within {} screens (as {} units)",
-              name, c.motionX, c.motionY, pixelOf(static_cast<long long>(i)), (*mx)[i], (*my)[i], kMaxMotion,
+              name, c.motionX, c.motionY, pixelName(static_cast<long long>(i), w), (*mx)[i], (*my)[i], kMaxMotion,
               unitsName(c.motionUnits)));
     }
     out.motion[i] = m;
@@ -307,7 +306,6 @@ Status decodeMotion(const CaptureConventions& c, const std::vector<float>& mxs, 
 Status decodeMovingMask(const CaptureConventions& c, const ExrImage& exr, const std::string& name, GBuffer& out) {
   const int w = out.width;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(out.height);
-  auto pixelOf = [w](long long i) { return pixelName(i, w); };
   const std::vector<float>* moving = nullptr;
   out.hasMovingMask = exr.channels.count(c.moving) > 0;
   out.moving.assign(n, 0);
@@ -315,7 +313,7 @@ Status decodeMovingMask(const CaptureConventions& c, const ExrImage& exr, const 
     moving = &exr.channels.at(c.moving);
     if (long long i = firstBad(*moving, [](float v) { return std::isfinite(v); }); i >= 0) {
       return Status::error(ErrorCode::MalformedData,
-                           fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelOf(i)));
+                           fmt::format("{}: channel {}, pixel {} is not finite", name, c.moving, pixelName(i, w)));
     }
     for (std::size_t i = 0; i < n; ++i) {
       out.moving[i] = (*moving)[i] > 0.5f ? 1 : 0;
@@ -356,7 +354,6 @@ Status decodeNormals(const CaptureConventions& c, const ExrImage& exr, const std
                      GBuffer& out) {
   const int w = out.width;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(out.height);
-  auto pixelOf = [w](long long i) { return pixelName(i, w); };
   const int normalChannels =
       static_cast<int>(exr.channels.count(c.normalX) + exr.channels.count(c.normalY) + exr.channels.count(c.normalZ));
   if (normalChannels != 0 && normalChannels != 3) {
@@ -378,7 +375,7 @@ Status decodeNormals(const CaptureConventions& c, const ExrImage& exr, const std
       glm::vec3 v(nx[i], ny[i], nz[i]);
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
         return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} are not finite", name,
-                                                                   pixelOf(static_cast<long long>(i))));
+                                                                   pixelName(static_cast<long long>(i), w)));
       }
       if (c.worldNormals) {
         v = toView * v;
@@ -387,7 +384,7 @@ Status decodeNormals(const CaptureConventions& c, const ExrImage& exr, const std
       const float len = glm::length(v);
       if (!(len > 0.0f)) {
         return Status::error(ErrorCode::MalformedData, fmt::format("{}: normal channels, pixel {} hold a zero vector",
-                                                                   name, pixelOf(static_cast<long long>(i))));
+                                                                   name, pixelName(static_cast<long long>(i), w)));
       }
       out.normals[i] = std::abs(len - 1.0f) <= 1e-4f ? v : v / len;
     }
@@ -410,7 +407,6 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   }
   const int w = exr.width;
   const int h = exr.height;
-  auto pixelOf = [w](long long i) { return pixelName(i, w); };
 
   glm::mat4 view;
   glm::mat4 proj;
@@ -440,7 +436,7 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   if (long long i = firstBad(*depth, [](float d) { return d >= 0.0f && d <= 1.0f; }); i >= 0) {
     return Status::error(ErrorCode::MalformedData,
                          fmt::format("{}: channel {}, pixel {} holds {}; hardware depth must be finite and in [0, 1]",
-                                     name, c.depth, pixelOf(i), (*depth)[static_cast<std::size_t>(i)]));
+                                     name, c.depth, pixelName(i, w), (*depth)[static_cast<std::size_t>(i)]));
   }
 
   out = GBuffer();

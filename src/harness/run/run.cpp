@@ -44,10 +44,10 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
     unavailable[metric] = why;
   }
   if (o.truthEvery == 0 && source.hasScene()) {
-    unavailable["rmse_raytraced"] = "not traced in this run (--truth-every 0)";
-    unavailable["rmse_raytraced_visibility"] = "not traced in this run (--truth-every 0)";
-    unavailable["rmse_thin_visibility"] = "not traced in this run (--truth-every 0)";
-    unavailable["surface_normal_error_deg"] = "not traced in this run (--truth-every 0)";
+    for (const char* m :
+         {"rmse_raytraced", "rmse_raytraced_visibility", "rmse_thin_visibility", "surface_normal_error_deg"}) {
+      unavailable[m] = "not traced in this run (--truth-every 0)";
+    }
   }
   if (o.referenceEvery != 1) {
     const std::string why = "needs the reference on every frame (--reference-every 1)";
@@ -179,21 +179,21 @@ Status runFrames(const RunOptions& o, FrameSource& source, std::vector<std::uniq
   for (int f = 0; f < o.frames; ++f) {
     // The frame from its source, then its references and masks.
     if (Status st = timed(seconds.gbuffer, [&] { return source.frame(f, o.width, o.height, gb); }); !st) {
-      return (st);
+      return st;
     }
     if (o.backend.inputNormals && !gb.hasNormals) {
-      return (Status::error(ErrorCode::InvalidArgument,
-                            fmt::format("--normals: {} has no normals to hand the effect", source.name())));
+      return Status::error(ErrorCode::InvalidArgument,
+                           fmt::format("--normals: {} has no normals to hand the effect", source.name()));
     }
     if (Status st = timed(seconds.prepare, [&] { return metrics.prepare(f, gb); }); !st) {
-      return (st);
+      return st;
     }
     // Every configuration on the same frame, each scored.
     for (std::size_t i = 0; i < runs.size(); ++i) {
       ConfigRun& run = *runs[i];
       bool effectTimed = false;
       if (Status st = timed(seconds.effect, [&] { return run.effect.render(gb, effectTimed); }); !st) {
-        return (st.within(fmt::format("frame {} ({})", f, run.config.name)));
+        return st.within(fmt::format("frame {} ({})", f, run.config.name));
       }
       timed(seconds.score, [&] {
         run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
@@ -203,7 +203,7 @@ Status runFrames(const RunOptions& o, FrameSource& source, std::vector<std::uniq
     // The first configuration's images.
     if (Status st = timed(seconds.image, [&] { return outputs.frame(gb, runs.front()->effect.result(), metrics); });
         !st) {
-      return (st);
+      return st;
     }
     done = f + 1;
     progress.update(done);

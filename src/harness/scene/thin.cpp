@@ -10,10 +10,10 @@ namespace tsao::harness {
 
 std::vector<std::uint8_t> thinPixels(const GBufferSource& source, const GBuffer& gb) {
   const std::size_t n = gb.viewDepth.size();
-  std::vector<std::uint8_t> thin(n, 0);
   if (!source.status() || gb.position.size() != n) {
     return {};
   }
+  std::vector<std::uint8_t> thin(n, 0);
   const glm::vec3 eye(glm::inverse(gb.camera.view)[3]);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     if (gb.viewDepth[i] <= 0.0f) {
@@ -21,9 +21,7 @@ std::vector<std::uint8_t> thinPixels(const GBufferSource& source, const GBuffer&
     }
     const glm::vec3 dir = glm::normalize(gb.position[i] - eye);
     // Past the front surface by a millimetre, so that the ray does not meet it again.
-    if (const auto hit = source.castRay(gb.position[i] + 1e-3f * dir, dir, kThinOccluder)) {
-      thin[i] = 1;
-    }
+    thin[i] = source.castRay(gb.position[i] + 1e-3f * dir, dir, kThinOccluder) ? 1 : 0;
   });
   return thin;
 }

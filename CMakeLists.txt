@@ -73,8 +73,10 @@ add_library(tsao
   src/core/blue_noise.cpp
   ${TSAO_GENERATED_DIR}/blue_noise.inc
   src/core/frame_constants.cpp
+  src/core/bent_normal.cpp
   src/cpu/stages.cpp
   src/cpu/resolution.cpp
+  src/cpu/bent.cpp
   src/cpu/cpu_effect.cpp)
 add_library(tsao::tsao ALIAS tsao)
 target_include_directories(tsao

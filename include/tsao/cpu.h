@@ -60,11 +60,29 @@ struct Image {
   float at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x]; }
 };
 
+// An image of unit vectors the effect owns (the bent normals).
+struct NormalImage {
+  int width = 0;
+  int height = 0;
+  std::vector<glm::vec3> pixels;
+
+  void resize(int w, int h) {
+    width = w;
+    height = h;
+    pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), glm::vec3(0.0f, 0.0f, 1.0f));
+  }
+  const glm::vec3& at(int x, int y) const {
+    return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x];
+  }
+};
+
 // Everything one frame produced. Debug views are in [0, 1] unless stated. The output has the
 // inputs' size; the debug views have the size the pipeline ran at: at resolution = half,
 // ceil(w / 2) x ceil(h / 2).
 struct CpuFrameResult {
   Image ao;                  // the output: visibility, 1 = unoccluded
+  NormalImage bentNormals;   // with Settings::bentNormals: the unit bent normal in view space,
+                             // the output's size ((0, 0, 1) on background); else empty (0 x 0)
   Image rawAo;               // this frame's AO before temporal accumulation and blur
   Image depthSimilarity;     // disocclusion term
   Image velocitySimilarity;  // velocity term

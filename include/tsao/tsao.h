@@ -153,6 +153,11 @@ struct Settings {
                                    // distance (Filament's growing thickness); [0, 1]. 0.1 with
                                    // a 0.25 m thickness lowers the error on nine scenes but
                                    // ghosts 6% more on a held-out one (TUNING.md, run 7)
+  bool bentNormals = false;        // also estimate the bent normal (the cosine-weighted mean
+                                   // unoccluded direction, view space) from the slices, through
+                                   // the temporal filter: gtao and bitmask only. CPU:
+                                   // CpuFrameResult::bentNormals; Vulkan: FrameImages::bentNormals
+                                   // (docs/ALGORITHM.md, "3d. Bent normals")
 
   // --- Resolution ---
   Resolution resolution = Resolution::Full;
@@ -346,6 +351,12 @@ struct PassTimes {
     return {validate / n, csz / n, mips / n, ao / n, temporal / n, blur / n, resample / n, total / n};
   }
 };
+
+// The bent normal's encoding in the Vulkan backend's output (FrameImages::bentNormals,
+// R16G16_SNORM): octahedral, a unit vector folded onto [-1, 1]^2 (shaders/shared/bent.h).
+// decodeBentNormal returns a unit vector; encodeBentNormal takes one.
+glm::vec2 encodeBentNormal(glm::vec3 unit);
+glm::vec3 decodeBentNormal(glm::vec2 encoded);
 
 // The base-3 Halton rotation of frame `frameIndex` (radians; cycles every 8 frames).
 float haltonRotation(std::uint64_t frameIndex);

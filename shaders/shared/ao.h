@@ -132,6 +132,8 @@ struct TsaoAoResult {
   float movingTaps;   // taps whose moving bit was set (num_moving_samples)
   float meanMip;      // mean mip level the taps read
   float taps;         // depth taps taken
+  vec3 bent;          // GTAO and the bitmask with TSAO_OPT_BENT_NORMALS: the bent normal's
+                      // moment (gtao.h, tsao_gtaoSliceBent), view space; else 0
 };
 
 // The output from the accumulated (and blurred) value: clamped to [0, 1]; for GTAO with
@@ -176,6 +178,7 @@ TSAO_FN TsaoAoResult tsao_aoEnd(TsaoAoState s, int count, TSAO_IN(TsaoConstants)
   r.movingTaps = s.moving;
   r.meanMip = s.mipSum * invCount;
   r.taps = float(count);
+  r.bent = vec3(0.0f);
   return r;
 }
 

@@ -88,6 +88,7 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
   r.movingTaps = 0.0f;
   r.meanMip = 0.0f;
   r.taps = 0.0f;
+  r.bent = vec3(0.0f);
   if (px.background) {
     return r;
   }
@@ -99,6 +100,8 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
   // The visibility bitmask (gtao.h): samples within the radius occlude from their front to
   // their back, thickness metres (plus a share of the pixel's distance) farther along the view.
   bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
+  bool bentOn = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
+  vec3 bent = vec3(0.0f);
   float thickness = k.bitmaskParams.x + k.bitmaskParams.y * length(px.c);
   for (int slice = 0; slice < slices; ++slice) {
     TsaoGtaoSlice s = tsao_gtaoSlice((float(slice) + angleOffset) / float(slices) * TSAO_PI, viewVec, px.n);
@@ -131,6 +134,11 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
       }
     }
     visibility += bitmask ? tsao_bitmaskSliceVisibility(s, occluded) : tsao_gtaoSliceVisibility(s, horizon);
+    if (bentOn) {
+      vec2 h = tsao_gtaoHorizonAngles(s, horizon);
+      vec3 m = bitmask ? tsao_bitmaskSliceBent(s, viewVec, occluded) : tsao_gtaoSliceBent(s, viewVec, h.x, h.y);
+      bent += m * tsao_gtaoSliceDensity(s, viewVec);
+    }
   }
   float tapCount = float(2 * slices * steps);
   // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):
@@ -142,6 +150,9 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
   r.movingTaps = moving;
   r.meanMip = mipSum / tapCount;
   r.taps = tapCount;
+  // 3/2: an open plane's moment is then its normal (gtao.h). A wholly occluded pixel's moment
+  // is 0; a thousandth of the normal keeps its direction defined (the normal's).
+  r.bent = bent * (1.5f / float(slices)) + px.n * 1e-3f;
   return r;
 }
 

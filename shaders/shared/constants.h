@@ -30,6 +30,7 @@ TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the fr
 TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, not bilinear
 TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;     // the accumulating filter, not the article's similarity
 TSAO_CONST int TSAO_OPT_BITMASK = 1048576;       // with TSAO_OPT_GTAO: the visibility bitmask's sectors
+TSAO_CONST int TSAO_OPT_BENT_NORMALS = 2097152;  // with TSAO_OPT_GTAO: the bent normal too (bent.h)
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;

@@ -167,6 +167,75 @@ TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occlude
   return s.projectedLength * visible;
 }
 
+// --- Bent normals (docs/ALGORITHM.md, "3d. Bent normals"). The bent normal is the cosine-
+// weighted mean of the unoccluded directions, the integral of w (n . w) over the visible part
+// of the hemisphere. In a slice, the direction at angle t from the view vector v is
+// w(t) = cos t v + sin t o (o: the slice's in-plane axis toward +screenDir), n . w(t) =
+// projectedLength cos(t - gamma), and the slices' measure is |sin t| dt, as for the visibility.
+// So a slice's share is projectedLength times the integral of cos(t - gamma) |sin t| w(t)
+// between its visible angles, in closed form from the antiderivatives below. Summed over
+// slice angles it is (2/3) n on an open plane; the estimator scales it by 3/2, so an open
+// pixel's moment is its normal and an occluded one's is shorter and leans toward the opening.
+
+// The slice's in-plane axis o in view space: the screen direction made orthogonal to v.
+TSAO_FN vec3 tsao_gtaoSliceAxis(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec) {
+  vec3 dir = vec3(s.screenDir.x, -s.screenDir.y, 0.0f);  // view space has +y up
+  return normalize(dir - viewVec * dot(dir, viewVec));
+}
+
+// The slices are spread evenly in screen angle, which is not even around the view vector v
+// when v is off the axis: a slice whose screen direction d lies nearer v's own screen direction
+// turns faster around v. Its share of the half turn around v, per unit of screen angle, is
+// v.z / (1 - (d . v)^2) (its mean over screen angles is 1); the moment weighs each slice by it,
+// so that an open plane's moment is its normal anywhere in the frame (AO's estimate does not:
+// its tuning predates it; docs/ALGORITHM.md, "3d. Bent normals").
+TSAO_FN float tsao_gtaoSliceDensity(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec) {
+  float dv = s.screenDir.x * viewVec.x - s.screenDir.y * viewVec.y;
+  return viewVec.z / max(1.0f - dv * dv, 1e-4f);
+}
+
+// The moment's antiderivative from the view vector to angle t: (along o, along v), the
+// integrals of cos(t - gamma) |sin t| sin t and of cos(t - gamma) |sin t| cos t from 0 to t.
+// For t >= 0 they are cos g sin^3 t / 3 + sin g (cos^3 t / 3 - cos t + 2/3) and
+// cos g (1 - cos^3 t) / 3 + sin g sin^3 t / 3; for t < 0 the same negated (|sin t| = -sin t).
+TSAO_FN vec2 tsao_bentMoment(TSAO_IN(TsaoGtaoSlice) s, float t) {
+  vec2 cs = tsao_cosSin(t);
+  float c3 = cs.x * cs.x * cs.x;
+  float s3 = cs.y * cs.y * cs.y;
+  float along = s.cosGamma * s3 + s.sinGamma * (c3 - 3.0f * cs.x + 2.0f);
+  float toward = s.cosGamma * (1.0f - c3) + s.sinGamma * s3;
+  return (t >= 0.0f ? 1.0f / 3.0f : -1.0f / 3.0f) * vec2(along, toward);
+}
+
+// The moment of a slice visible between angles lo and hi (GTAO's horizons), in view space.
+TSAO_FN vec3 tsao_gtaoSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, float lo, float hi) {
+  vec2 m = tsao_bentMoment(s, hi) - tsao_bentMoment(s, lo);
+  return s.projectedLength * (m.x * tsao_gtaoSliceAxis(s, viewVec) + m.y * viewVec);
+}
+
+// The horizon angles GTAO integrates between (tsao_gtaoSliceVisibility's hMinus, hPlus).
+TSAO_FN vec2 tsao_gtaoHorizonAngles(TSAO_IN(TsaoGtaoSlice) s, vec2 horizonCos) {
+  return vec2(s.gamma + max(-tsao_acos(horizonCos.y) - s.gamma, -1.5707963f),
+              s.gamma + min(tsao_acos(horizonCos.x) - s.gamma, 1.5707963f));
+}
+
+// The moment of a bitmask slice: the half circle's less each occluded run's (as
+// tsao_bitmaskSliceVisibility walks them).
+TSAO_FN vec3 tsao_bitmaskSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, uint occluded) {
+  const float step = TSAO_PI / float(TSAO_BITMASK_SECTORS);
+  float t0 = s.gamma - 0.5f * TSAO_PI;
+  vec2 m = tsao_bentMoment(s, s.gamma + 0.5f * TSAO_PI) - tsao_bentMoment(s, t0);
+  uint bits = occluded;
+  for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && bits != 0u; ++run) {
+    int first = tsao_findLSB(bits);
+    uint through = bits | ((1u << uint(first)) - 1u);
+    int last = through == 0xFFFFFFFFu ? TSAO_BITMASK_SECTORS : tsao_findLSB(~through);
+    m -= tsao_bentMoment(s, t0 + float(last) * step) - tsao_bentMoment(s, t0 + float(first) * step);
+    bits = last >= TSAO_BITMASK_SECTORS ? 0u : (bits & ~((1u << uint(last)) - 1u));
+  }
+  return s.projectedLength * (m.x * tsao_gtaoSliceAxis(s, viewVec) + m.y * viewVec);
+}
+
 TSAO_END
 
 #endif

@@ -105,19 +105,24 @@ TSAO_FN ivec2 tsao_upsampleTexel(TsaoUpsampleTap t, int c, TSAO_IN(TsaoConstants
 }
 
 // Joint bilateral upsample: the four half texels' AO `ao` (corners 0..3) weighted bilinearly
-// and by how close their camera distances `zHalf` are to this pixel's `zFull`:
+// and by how close their camera distances `zHalf` are to this pixel's `zFull` (the weights:
+// tsao_upsampleWeights, which the bent normal's upsample shares):
 // 1 / (1 + (relative difference / TSAO_UPSAMPLE_TOLERANCE)^2), never 0, so the weights always
 // sum to more than 0 and a pixel whose four texels all lie on other surfaces takes the nearest
 // in depth. Background pixels get 1, as at full resolution.
-TSAO_FN float tsao_upsampleAo(float zFull, vec4 zHalf, vec4 ao, vec2 f) {
-  if (tsao_isBackground(zFull)) {
-    return 1.0f;
-  }
+TSAO_FN vec4 tsao_upsampleWeights(float zFull, vec4 zHalf, vec2 f) {
   vec4 bilinear = vec4((1.0f - f.x) * (1.0f - f.y), f.x * (1.0f - f.y), (1.0f - f.x) * f.y, f.x * f.y);
   vec4 rel = abs(zHalf - vec4(zFull)) * (1.0f / (TSAO_UPSAMPLE_TOLERANCE * zFull));
   vec4 w = bilinear / (vec4(1.0f) + rel * rel);
   // A bilinear weight of 0 (a pixel exactly on a texel row) must not leave the sum at 0.
-  w = max(w, vec4(1e-30f));
+  return max(w, vec4(1e-30f));
+}
+
+TSAO_FN float tsao_upsampleAo(float zFull, vec4 zHalf, vec4 ao, vec2 f) {
+  if (tsao_isBackground(zFull)) {
+    return 1.0f;
+  }
+  vec4 w = tsao_upsampleWeights(zFull, zHalf, f);
   return dot(w, ao) / dot(w, vec4(1.0f));
 }
 

@@ -192,6 +192,7 @@ int optionBits(const Settings& s, const FrameShape& shape) {
   o |= s.temporal ? shader::TSAO_OPT_TEMPORAL : 0;
   o |= slicedEstimator(s.estimator) ? shader::TSAO_OPT_GTAO : 0;
   o |= s.estimator == Estimator::Bitmask ? shader::TSAO_OPT_BITMASK : 0;
+  o |= s.bentNormals && slicedEstimator(s.estimator) ? shader::TSAO_OPT_BENT_NORMALS : 0;
   o |= s.movingSamplesInRange ? shader::TSAO_OPT_MOVING_IN_RANGE : 0;
   o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;

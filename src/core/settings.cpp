@@ -74,6 +74,7 @@ const std::vector<Row>& rows() {
              &Settings::bitmaskThickness, 0.001, 100),
       number("bitmaskDepthThickness", "bitmask: thickness added per metre of the pixel's distance, [0, 1]",
              &Settings::bitmaskDepthThickness, 0, 1),
+      flag("bentNormals", "also estimate the bent normal from the slices (gtao and bitmask)", &Settings::bentNormals),
       choice("resolution", "resolution of the AO and its filter: full, or half in each axis (upsampled on depth)",
              &Settings::resolution, {"full", "half"}),
       choice("downsampleDepth", "half resolution: which depth of each 2x2 block is kept", &Settings::downsampleDepth,
@@ -311,6 +312,11 @@ Status Settings::validate() const {
             "setting 'tapCount' = {} is not a multiple of 2 * 'gtaoSlices' = {}: GTAO takes the same number of steps "
             "on both sides of every slice",
             tapCount, 2 * gtaoSlices));
+  }
+  if (bentNormals && !slicedEstimator(estimator)) {
+    return Status::error(ErrorCode::InvalidSetting,
+                         "setting 'bentNormals' = true needs a horizon estimator: set 'estimator' to gtao or bitmask "
+                         "(SAO's spiral has no directions to average)");
   }
   if (highVelocitySimilarity > lowVelocitySimilarity) {
     return Status::error(ErrorCode::InvalidSetting,

@@ -43,7 +43,13 @@ struct CpuEffect::Impl {
   Image count;         // this frame's, stored as historyCount
   Image historyZ;
   std::vector<float> flatCsz;  // the chain's levels end to end, for the tap loop (cpu::computeAo)
+  // Bent normals (Settings::bentNormals): this frame's moments, after the temporal step, and the
+  // history's (empty while the setting is off).
+  std::vector<glm::vec3> bentCurrent;
+  std::vector<glm::vec3> bentFiltered;
+  std::vector<glm::vec3> historyBent;
   bool haveHistory = false;
+  bool lastBent = false;  // the history holds bent normals too
   std::uint64_t lastFrameIndex = 0;
   // Half resolution: the kept child of each 2x2 block of the caller's inputs, and the AO before
   // the upsample (at full resolution the pipeline writes result.ao and these stay empty).
@@ -141,7 +147,7 @@ struct CpuEffect::Impl {
     return fresh;
   }
 
-  void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
+  shader::TemporalImages temporalImages(const CpuFrameInputs& in, const TsaoConstants& k) const {
     shader::TemporalImages images;
     images.currentData = linearAo.pixels.data();
     images.movingTapsData = result.movingTaps.pixels.data();
@@ -153,6 +159,11 @@ struct CpuEffect::Impl {
     images.historyCountData = historyCount.pixels.data();
     images.historyZData = historyZ.pixels.data();
     images.width = k.size.x;
+    return images;
+  }
+
+  void temporalPass(const CpuFrameInputs& in, const TsaoConstants& k) {
+    const shader::TemporalImages images = temporalImages(in, k);
     // The row loop for this frame's filter, history fetch and clamp window, with the other
     // option bits folded where they are the defaults' (see temporalRow).
     using Row = decltype(&temporalRow<false, false, 1, false>);
@@ -215,6 +226,14 @@ struct CpuEffect::Impl {
     historyAo = ao;
     historySamples = result.samplesSimilarity;
     historyCount = count;
+    if (s.bentNormals) {
+      historyBent.swap(bentFiltered);
+    } else if (!historyBent.empty()) {
+      historyBent = {};
+      bentCurrent = {};
+      bentFiltered = {};
+    }
+    lastBent = s.bentNormals;
     const Image& csz = levels[0];
     if (historyZ.width != csz.width || historyZ.height != csz.height) {
       historyZ.resize(csz.width, csz.height);
@@ -246,6 +265,9 @@ std::uint64_t CpuEffect::memoryBytes() const {
     total += level.pixels.capacity() * sizeof(float);
   }
   total += m.flatCsz.capacity() * sizeof(float);
+  total += (m.bentCurrent.capacity() + m.bentFiltered.capacity() + m.historyBent.capacity() +
+            m.result.bentNormals.pixels.capacity()) *
+           sizeof(glm::vec3);
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
   const cpu::HalfInputs& hi = m.halfInputs;
   total += hi.depth.capacity() * sizeof(float) + hi.motion.capacity() * sizeof(glm::vec2) +
@@ -264,8 +286,10 @@ Status CpuEffect::Impl::frameConstants(const Settings& settings, const CpuFrameI
   shape.height = h;
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
+  // Both histories hold the same frames: switching bent normals on starts the history over.
   shape.historyValid = haveHistory && sizeMatches && !in.camera.resetHistory && half == lastHalf &&
-                       in.depth.width == lastInputWidth && in.depth.height == lastInputHeight;
+                       in.depth.width == lastInputWidth && in.depth.height == lastInputHeight &&
+                       (lastBent || !settings.bentNormals);
   if (half) {
     shape.fullWidth = in.depth.width;
     shape.fullHeight = in.depth.height;
@@ -284,7 +308,13 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   const int w = src.depth.width;
   const int h = src.depth.height;
   auto t = Clock::now();
-  const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel};
+  const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
+  if (bent) {
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    bentCurrent.resize(n);
+    historyBent.resize(n, glm::vec3(0.0f));  // read (and unused) before the first frame is stored
+  }
+  const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel, bent ? &bentCurrent : nullptr};
   const double taps = slicedEstimator(settings.estimator) ? cpu::computeGtao(src, k, levels, nullptr, images, flatCsz)
                                                           : cpu::computeAo(src, k, levels, nullptr, images, flatCsz);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
@@ -293,6 +323,10 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   t = Clock::now();
   temporalPass(src, k);
   r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
+  if (bent) {
+    cpu::bentTemporal(temporalImages(src, k), k, {&bentCurrent, &historyBent, &r.similarity, r.historyUsed},
+                      bentFiltered);
+  }
   r.times.temporal = msSince(t);
 
   t = Clock::now();
@@ -368,6 +402,13 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
     t = Clock::now();
     cpu::upsampleAo(in, k, m.pipelineAo, m.levels[0], r.ao);
     r.times.resample += msSince(t);
+  }
+  if (settings.bentNormals) {
+    t = Clock::now();
+    cpu::bentOutput(in, k, m.bentFiltered, m.levels[0], r.bentNormals);
+    (half ? r.times.resample : r.times.temporal) += msSince(t);
+  } else if (r.bentNormals.width != 0) {
+    r.bentNormals = {};
   }
 
   m.storeHistory(settings);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "shared/ao.h"
+#include "shared/bent.h"
 #include "shared/blur.h"
 #include "shared/temporal.h"
 #include "tsao/cpu.h"
@@ -103,6 +104,18 @@ struct TemporalKernelT : TemporalImages {
 #include "shared/temporal_taps.h"
 };
 using TemporalKernel = TemporalKernelT<0>;
+
+// The bent normal's temporal step (shared/bent_taps.h): the temporal pass's images and the
+// moments, this frame's and the history's.
+struct BentKernel : TemporalKernel {
+  const glm::vec3* currentBent = nullptr;
+  const glm::vec3* historyBent = nullptr;
+
+  vec3 tsao_loadCurrentBent(ivec2 p) const { return currentBent[p.y * width + p.x]; }
+  vec3 tsao_loadHistoryBent(ivec2 p) const { return historyBent[p.y * width + p.x]; }
+
+#include "shared/bent_taps.h"
+};
 
 }  // namespace tsao::shader
 

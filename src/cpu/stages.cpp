@@ -325,6 +325,10 @@ static void store(const shader::TsaoAoResult& r, const TsaoConstants& k, const A
   if (out.mipLevel != nullptr) {
     out.mipLevel->at(x, y) = r.meanMip;
   }
+  if (out.bent != nullptr) {
+    (*out.bent)[static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x) + static_cast<std::size_t>(x)] =
+        r.bent;
+  }
 }
 
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,

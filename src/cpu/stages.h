@@ -11,6 +11,10 @@
 #include "shared/resolution.h"
 #include "tsao/cpu.h"
 
+namespace tsao::shader {
+struct TemporalImages;  // cpu/kernels.h
+}
+
 namespace tsao::cpu {
 
 // The option bits the temporal pass reads (shaders/shared/temporal*.h).
@@ -47,10 +51,12 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
 
 struct AoImages {
-  Image* ao = nullptr;          // SAO's clamped visibility
-  Image* accumulate = nullptr;  // optional: what the temporal pass accumulates
-  Image* movingTaps = nullptr;  // optional
-  Image* mipLevel = nullptr;    // optional
+  Image* ao = nullptr;                     // SAO's clamped visibility
+  Image* accumulate = nullptr;             // optional: what the temporal pass accumulates
+  Image* movingTaps = nullptr;             // optional
+  Image* mipLevel = nullptr;               // optional
+  std::vector<glm::vec3>* bent = nullptr;  // optional (GTAO, TSAO_OPT_BENT_NORMALS): the bent
+                                           // normal's moment, row by row
 };
 
 // AO at every pixel, with the effect's tap pattern (tsao_effectPattern) or, when `fixedPattern`
@@ -92,6 +98,24 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
 // depth's camera distances and the kept children's (level 0 of the half CSZ chain).
 void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz,
                 Image& out);
+
+// The bent normal's temporal step (shaders/shared/bent_taps.h): this frame's moments `current`
+// blended with the history's under each pixel's AO history weight `similarity` (0 everywhere
+// when `historyValid` is false) into `out`. `images` as the temporal pass read them.
+struct TemporalBent {
+  const std::vector<glm::vec3>* current = nullptr;
+  const std::vector<glm::vec3>* history = nullptr;
+  const Image* similarity = nullptr;
+  bool historyValid = false;
+};
+void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, const TemporalBent& bent,
+                  std::vector<glm::vec3>& out);
+
+// The output's bent normals from the pipeline's filtered moments: their directions at full
+// resolution; at half (k.options.zw: the full size) upsampled as the AO is (tsao_bentUpsample),
+// on the full depth's camera distances and the half CSZ level 0.
+void bentOutput(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<glm::vec3>& moments,
+                const Image& csz, NormalImage& out);
 
 // Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch); `frames`, when given,
 // holds each pixel's history length, which sets its blur strength (tsao_blurStrength).

@@ -11,7 +11,7 @@ TSAO_BEGIN
 // The bent moment's spatial window: (2 r + 1)^2 pixels (bent_taps.h, tsao_bentSpatial); r = 2
 // measured against r = 1 and r = 3 (docs/DECISIONS.md, "Bent normals").
 #ifndef TSAO_BENT_RADIUS
-#define TSAO_BENT_RADIUS 2
+#define TSAO_BENT_RADIUS 1
 #endif
 
 // The bent normal a moment stands for: its direction; a moment of (almost) no length, which

@@ -18,9 +18,9 @@ TSAO_FN vec3 tsao_bentSpatial(ivec2 p, float z, TSAO_IN(TsaoConstants) k) {
     for (int dx = -TSAO_BENT_RADIUS; dx <= TSAO_BENT_RADIUS; ++dx) {
       ivec2 q = clamp(p + ivec2(dx, dy), ivec2(0), last);
       float tolerance = base + slope * float(max(abs(dx), abs(dy)));
-      bool same = abs(tsao_loadCurrentZ(q) - z) <= tolerance;
-      sum += same ? tsao_loadCurrentBent(q) : vec3(0.0f);
-      count += same ? 1.0f : 0.0f;
+      float same = abs(tsao_loadCurrentZ(q) - z) <= tolerance ? 1.0f : 0.0f;
+      sum += tsao_loadCurrentBent(q) * same;  // this frame's moments are finite
+      count += same;
     }
   }
   return sum * (1.0f / max(count, 1.0f));
@@ -53,6 +53,8 @@ TSAO_FN vec3 tsao_bentTemporalAtPixel(ivec2 p, float similarity, TSAO_IN(TsaoCon
            tsao_loadHistoryBent(b.p1) * w3;
   h = tsao_bentToCurrentView(h * (1.0f / max(sum, 1e-4f)), k);
   // Selected, not multiplied: a history that is not used may hold anything (NaN included).
+  // Component by component: a select of whole vectors keeps the CPU's row out of SIMD lanes.
   bool use = similarity > 0.0f && sum > 1e-4f;
-  return use ? cur + (h - cur) * similarity : cur;
+  vec3 held = vec3(use ? h.x : cur.x, use ? h.y : cur.y, use ? h.z : cur.z);
+  return cur + (held - cur) * (use ? similarity : 0.0f);
 }

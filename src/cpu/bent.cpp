@@ -1,7 +1,7 @@
 // The bent normal's CPU passes (shaders/shared/bent.h, bent_taps.h): its temporal step after
-// the AO's, and the output (the directions, or at half resolution the upsample). Plain row
-// loops: a pixel's step is a few dozen operations on vec3s, a small share of the estimator's
-// (docs/PERFORMANCE.md, "bent normals").
+// the AO's, and the output (the directions, or at half resolution the upsample). The temporal
+// step's row runs in SIMD lanes (its 3x3 window and bilinear history are most of the cost);
+// the output's is a plain loop (docs/PERFORMANCE.md, "Bent normals").
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
 
@@ -12,20 +12,34 @@ using shader::vec2;
 using shader::vec3;
 using shader::vec4;
 
+// One row of the temporal step, in SIMD lanes (local copies and restrict pointers, as the AO's
+// temporal row: the vectorizer then knows the output aliases no input).
+__attribute__((noinline)) static void bentTemporalRow(const shader::BentKernel& kern0, const TsaoConstants& k0, int y,
+                                                      int w, const float* __restrict similarity, float valid,
+                                                      float* __restrict out) {
+  shader::BentKernel kern = kern0;
+  const TsaoConstants k = k0;
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    const vec3 m = kern.tsao_bentTemporalAtPixel(ivec2(x, y), similarity[x] * valid, k);
+    out[3 * x] = m.x;
+    out[3 * x + 1] = m.y;
+    out[3 * x + 2] = m.z;
+  }
+}
+
 void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, const TemporalBent& bent,
                   std::vector<glm::vec3>& out) {
   const int w = k.size.x;
   out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(k.size.y));
+  shader::BentKernel kern;
+  static_cast<shader::TemporalImages&>(kern) = images;
+  kern.currentBent = bent.current->data();
+  kern.historyBent = bent.history->data();
+  const float valid = bent.historyValid ? 1.0f : 0.0f;
   parallelRows(k.size.y, [&](int y) {
-    shader::BentKernel kern;
-    static_cast<shader::TemporalImages&>(kern) = images;
-    kern.currentBent = bent.current->data();
-    kern.historyBent = bent.history->data();
-    const float* similarity = bent.similarity->pixels.data() + static_cast<std::size_t>(y) * w;
-    glm::vec3* row = out.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      row[x] = kern.tsao_bentTemporalAtPixel(ivec2(x, y), bent.historyValid ? similarity[x] : 0.0f, k);
-    }
+    const std::size_t row = static_cast<std::size_t>(y) * w;
+    bentTemporalRow(kern, k, y, w, bent.similarity->pixels.data() + row, valid, &out[row].x);
   });
 }
 

@@ -111,8 +111,15 @@ struct BentKernel : TemporalKernel {
   const glm::vec3* currentBent = nullptr;
   const glm::vec3* historyBent = nullptr;
 
-  vec3 tsao_loadCurrentBent(ivec2 p) const { return currentBent[p.y * width + p.x]; }
-  vec3 tsao_loadHistoryBent(ivec2 p) const { return historyBent[p.y * width + p.x]; }
+  // Component loads, as tsao_loadMotion's.
+  vec3 tsao_loadCurrentBent(ivec2 p) const {
+    const float* m = &currentBent[p.y * width + p.x].x;
+    return vec3(m[0], m[1], m[2]);
+  }
+  vec3 tsao_loadHistoryBent(ivec2 p) const {
+    const float* m = &historyBent[p.y * width + p.x].x;
+    return vec3(m[0], m[1], m[2]);
+  }
 
 #include "shared/bent_taps.h"
 };

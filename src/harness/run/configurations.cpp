@@ -140,6 +140,17 @@ const std::vector<NamedConfig>& comparePresets() {
       gtao(s);
       s.estimator = Estimator::Bitmask;
     });
+    // Both with the bent normal (bentNormals; docs/ALGORITHM.md, "3d. Bent normals"), which
+    // bent_normal_error_deg scores.
+    add("gtao-bent", [&](Settings& s) {
+      gtao(s);
+      s.bentNormals = true;
+    });
+    add("bitmask-bent", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.bentNormals = true;
+    });
     // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
     // accumulating filter"), then each of its rules taken out alone.
     add("accumulate", accumulatingFilter);

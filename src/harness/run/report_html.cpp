@@ -158,6 +158,7 @@ constexpr Column kColumns[] = {
     {"rmse_raytraced_visibility", "RMSE vs ray-traced visibility", "{:.4f}", true},
     {"rmse_thin_visibility", "RMSE vs visibility behind thin occluders", "{:.4f}", true},
     {"surface_normal_error_deg", "surface normal vs true bent normal (deg)", "{:.2f}", true},
+    {"bent_normal_error_deg", "bent normal estimate vs true (deg)", "{:.2f}", true},
     {"flicker", "flicker", "{:.4f}", true},
     {"ghosting", "ghosting", "{:.4f}", true},
     {"disocclusion_error", "disocclusion error", "{:.4f}", true},

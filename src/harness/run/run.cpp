@@ -44,8 +44,8 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
     unavailable[metric] = why;
   }
   if (o.truthEvery == 0 && source.hasScene()) {
-    for (const char* m :
-         {"rmse_raytraced", "rmse_raytraced_visibility", "rmse_thin_visibility", "surface_normal_error_deg"}) {
+    for (const char* m : {"rmse_raytraced", "rmse_raytraced_visibility", "rmse_thin_visibility",
+                          "surface_normal_error_deg", "bent_normal_error_deg"}) {
       unavailable[m] = "not traced in this run (--truth-every 0)";
     }
   }

@@ -168,8 +168,8 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
-  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eThinVis, eFlicker, eGhost, eDisocc, eFar, farWeight, darkening,
-      refChange, eFlickerResampled, refChangeResampled;
+  std::optional<double> eOut, eRaw, eTruth, eTruthVis, eThinVis, eBent, eFlicker, eGhost, eDisocc, eFar, farWeight,
+      darkening, refChange, eFlickerResampled, refChangeResampled;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
@@ -180,6 +180,9 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
     eTruthVis = rmse(r.ao, truth_.visibility, geometry_);
     if (truth_.behindThin.size() == r.ao.pixels.size()) {
       eThinVis = maskedRmse(r.ao, truth_.visibility, truth_.behindThin);
+    }
+    if (r.bentNormals.pixels.size() == truth_.bentNormal.size()) {  // the configuration estimates them
+      eBent = meanAngleDegrees(r.bentNormals.pixels, truth_.bentNormal, geometry_);
     }
   }
   if (masks != nullptr) {
@@ -217,6 +220,7 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"rmse_raytraced_visibility", orNull(eTruthVis)},
           {"rmse_thin_visibility", orNull(eThinVis)},
           {"surface_normal_error_deg", traced_ ? orNull(surfaceNormalError_) : nlohmann::json(nullptr)},
+          {"bent_normal_error_deg", orNull(eBent)},
           {"flicker", orNull(eFlicker)},
           {"flicker_resampled", orNull(eFlickerResampled)},
           {"ghosting", orNull(eGhost)},
@@ -272,6 +276,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"rmse_raytraced_visibility", meanOf("rmse_raytraced_visibility", first)},
       {"rmse_thin_visibility", meanOf("rmse_thin_visibility", first)},
       {"surface_normal_error_deg", meanOf("surface_normal_error_deg", first)},
+      {"bent_normal_error_deg", meanOf("bent_normal_error_deg", first)},
       {"flicker", meanOf("flicker", first)},
       {"flicker_resampled", meanOf("flicker_resampled", first)},
       {"ghosting", meanOf("ghosting", first)},

@@ -53,6 +53,7 @@ class CaptureSource : public FrameSource {
             {"rmse_raytraced_visibility", noScene},
             {"rmse_thin_visibility", noScene},
             {"surface_normal_error_deg", noScene},
+            {"bent_normal_error_deg", noScene},
             {"ghosting",
              "it needs to know where the moving objects are (their bounds in the world); a capture has only a "
              "per-pixel moving mask"}};

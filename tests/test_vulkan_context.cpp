@@ -186,6 +186,13 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   bad = Settings{};
   bad.blurHistory = true;
   expectError(bad, cam, good, "blurHistory");
+  bad = Settings{};
+  bad.estimator = Estimator::Gtao;
+  bad.bentNormals = true;
+  expectError(bad, cam, good, "ContextCreateInfo::bentNormals");  // this context was created without them
+  im = good;
+  im.bentNormals = refOf(out);  // R16_SFLOAT
+  expectError(Settings{}, cam, im, "bent normals image has format");
   FrameCamera ortho = cam;
   ortho.projection = glm::mat4(1.0f);
   expectError(Settings{}, ortho, good, "perspective");

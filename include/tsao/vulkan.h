@@ -49,6 +49,10 @@ struct ContextCreateInfo {
   // Prepare the quality levels at creation (Context::prepare for qualitySettings of low,
   // medium, high and ultra: three sets of folded pipelines, since medium and high fold alike).
   bool prepareQualityLevels = true;
+  // Allocate the bent normal's internal images (Settings::bentNormals: this frame's moments and
+  // two histories, 24 B a pixel of the pipeline's frame), so that record() can write them.
+  // Without it record() refuses settings with bentNormals on.
+  bool bentNormals = false;
   const VkAllocationCallbacks* allocator = nullptr;
 };
 
@@ -89,6 +93,11 @@ struct FrameImages {
   // half resolution it has the half frame's size, ceil(width / 2) x ceil(height / 2).
   // Giving it also makes the frame write the raw AO (rawAoImage), 16 B a pixel more.
   ImageRef terms;
+  // Required with Settings::bentNormals, else unused: the bent normal (the cosine-weighted mean
+  // unoccluded direction, unit, view space: +x right, +y up, +z toward the camera), octahedral
+  // in R16G16_SNORM (tsao::decodeBentNormal in tsao.h unfolds it; (0, 0, 1) on background);
+  // usage STORAGE; layout GENERAL on entry and exit; the frame's full size. Written, never read.
+  ImageRef bentNormals;
 };
 
 // GPU time of each pass of one recorded frame (timestamps) and the taps it took.

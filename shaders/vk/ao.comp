@@ -27,6 +27,15 @@ vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, p, 0).xyz; }
 
 #include "shared/ao_taps.h"
 
+// With bent normals on (TSAO_OPT_BENT_NORMALS): this frame's moment (.xyz) and, after the fused
+// temporal step, the AO's history weight (.w), which bent.comp reads (8 B).
+#ifdef TSAO_FUSED_TEMPORAL
+#define TSAO_BENT_BINDING 10
+#else
+#define TSAO_BENT_BINDING 5
+#endif
+layout(set = 0, binding = TSAO_BENT_BINDING, rgba16f) uniform writeonly image2D bentOut;
+
 #ifdef TSAO_FUSED_TEMPORAL
 layout(set = 0, binding = 5) uniform sampler2D motionTex;
 layout(set = 0, binding = 6, rgba16f) uniform readonly image2D historyTex;
@@ -56,16 +65,23 @@ void main() {
   if (!tsao_outside(p)) {
     TsaoAoResult r = tsao_effectAoAtPixel(p, k);
     vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
+    bool bent = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
 #ifdef TSAO_FUSED_TEMPORAL
     gCurrent = raw.xy;
     TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
     imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
+    if (bent) {
+      imageStore(bentOut, p, vec4(r.bent, t.similarity));
+    }
     if (pc.writeDebug != 0u) {
       imageStore(aoOut, p, raw);
       imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
     }
 #else
     imageStore(aoOut, p, raw);
+    if (bent) {
+      imageStore(bentOut, p, vec4(r.bent, 0.0f));  // temporal.comp writes .w where it runs
+    }
 #endif
     atomicAdd(groupTaps, uint(r.taps));
   }

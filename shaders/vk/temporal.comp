@@ -17,6 +17,8 @@ layout(set = 0, binding = 4, rgba16f) uniform readonly image2D historyTex;
 layout(set = 0, binding = 5, r32f) uniform readonly image2D prevCszTex;
 layout(set = 0, binding = 6, rgba16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D termsOut;
+// With bent normals on: the AO pass's moment, to which this pass adds the history weight (.w).
+layout(set = 0, binding = 8, rgba16f) uniform image2D bentRaw;
 layout(push_constant) uniform Push { uint writeDebug; } pc;
 
 vec2 tsao_loadCurrent(ivec2 p) { return imageLoad(rawAo, p).xy; }
@@ -35,6 +37,9 @@ void main() {
   }
   TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
   imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS)) {
+    imageStore(bentRaw, p, vec4(imageLoad(bentRaw, p).xyz, t.similarity));
+  }
   if (pc.writeDebug != 0u) {
     imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
   }

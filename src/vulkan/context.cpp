@@ -187,6 +187,16 @@ Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resoluti
       }
     }
   }
+  if (info_.bentNormals) {
+    // This frame's moments (with the AO's history weight) and the two histories (bent.comp).
+    for (auto [image, label] : {std::pair{&bentRaw_, "tsao.bent_raw"},
+                                {&bentHistory_[0], "tsao.bent_history[0]"},
+                                {&bentHistory_[1], "tsao.bent_history[1]"}}) {
+      if (Status st = makeImage(pw_, ph_, VK_FORMAT_R16G16B16A16_SFLOAT, su, *image, label); !st) {
+        return st;
+      }
+    }
+  }
   needsInit_ = true;
   haveHistory_ = false;
   return {};
@@ -317,7 +327,7 @@ void ContextImpl::destroyImage(Image& im) {
 
 void ContextImpl::releaseFrameImages() {
   for (Image* im : {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_, &halfDepth_, &halfMotion_,
-                    &halfMask_, &halfNormals_, &halfAo_}) {
+                    &halfMask_, &halfNormals_, &halfAo_, &bentRaw_, &bentHistory_[0], &bentHistory_[1]}) {
     if (im->image != VK_NULL_HANDLE) {
       std::erase(allImages_, im);
       destroyImage(*im);

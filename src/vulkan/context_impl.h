@@ -106,6 +106,11 @@ class ContextImpl final : public Context {
   void recordAoAndTemporal(VkCommandBuffer cmd, const Settings& settings, const FrameImages& images, const Inputs& in,
                            std::uint32_t slot, int cur, int variant);
 
+  // 4b. With bent normals: their temporal step and, at full resolution, the output (bent.comp).
+  void recordBent(VkCommandBuffer cmd, const FrameImages& images, const Inputs& in, int cur);
+  // 6b. At half resolution, the bent normals' upsample into the caller's image (bent_upsample.comp).
+  void recordBentUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur);
+
   // 5. Blur (or a copy with radius 0) into the output: both axes in one dispatch when the
   //    footprint fits the shared-memory apron (blur2d.comp), else an x and a y pass.
   void recordBlur(VkCommandBuffer cmd, const Settings& settings, VkImageView output, VkFormat outputFormat, int cur);
@@ -191,12 +196,14 @@ class ContextImpl final : public Context {
   Image dummyMask_, dummyColor_;
   Image csz_[2], history_[2], rawAo_, blurTmp_;
   Image halfDepth_, halfMotion_, halfMask_, halfNormals_, halfAo_;  // half resolution only
+  Image bentRaw_, bentHistory_[2];                                  // ContextCreateInfo::bentNormals only
   std::vector<Image*> allImages_;
   std::uint32_t width_ = 0, height_ = 0;  // the caller's frame
   std::uint32_t pw_ = 0, ph_ = 0;         // the pipeline's: the frame, or at half resolution its half
   Resolution resolution_ = Resolution::Full;
   bool needsInit_ = true;
   bool haveHistory_ = false;
+  bool lastBent_ = false;  // the history holds bent normals too
   std::uint64_t lastFrameIndex_ = 0;
   std::uint64_t recorded_ = 0;
   int lastCur_ = 0;

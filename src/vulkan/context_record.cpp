@@ -33,6 +33,11 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   stamp(cmd, slot, kDownsampled);
   recordCszAndMips(cmd, in, k.size.z, cur, slot);
   recordAoAndTemporal(cmd, settings, images, in, slot, cur, variant);
+  const bool bent = settings.bentNormals;
+  if (bent) {
+    recordBent(cmd, images, in, cur);
+  }
+  stamp(cmd, slot, kTemporal);
   // 5. The blur into the output, or at half resolution into the half AO; then 6. the upsample.
   recordBlur(cmd, settings, half ? halfAo_.view : images.output.view,
              half ? VK_FORMAT_R16_SFLOAT : images.output.format, cur);
@@ -40,6 +45,9 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   if (half) {
     computeBarrier(cmd);
     recordUpsample(cmd, images, full.depth, cur);
+    if (bent) {
+      recordBentUpsample(cmd, images, full.depth, cur);
+    }
   }
   // Our writes visible to whatever comes next: the caller, the host (tap counter), our next frame.
   memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -48,6 +56,7 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   stamp(cmd, slot, kUpsampled);
 
   haveHistory_ = settings.temporal;  // without accumulation no history was written
+  lastBent_ = bent;
   lastFrameIndex_ = camera.frameIndex;
   pixels_[slot] = static_cast<double>(pw_) * ph_;
   ++recorded_;
@@ -75,6 +84,15 @@ Status ContextImpl::checkRecord(VkCommandBuffer cmd, const Settings& settings, c
                     getSetting(settings, "resolution"), resolution_ == Resolution::Half ? "half" : "full",
                     settings.resolution == Resolution::Half ? "Half" : "Full"));
   }
+  if (settings.bentNormals && !info_.bentNormals) {
+    return Status::error(ErrorCode::InvalidInput,
+                         "setting 'bentNormals' = true needs a context created with ContextCreateInfo::bentNormals "
+                         "(it allocates the bent normal's images; record never allocates)");
+  }
+  if (settings.bentNormals && images.bentNormals.view == VK_NULL_HANDLE) {
+    return Status::error(ErrorCode::InvalidInput,
+                         "record: the bent normals image is missing: it is required with setting 'bentNormals' = true");
+  }
   if (settings.blurHistory) {
     return Status::error(ErrorCode::InvalidInput,
                          "setting 'blurHistory' = true is not supported by the Vulkan backend "
@@ -97,7 +115,8 @@ Status ContextImpl::frameConstants(const Settings& settings, const FrameCamera& 
   shape.height = static_cast<int>(ph_);
   shape.normalsGiven = images.normals.view != VK_NULL_HANDLE;
   shape.maskGiven = images.movingMask.view != VK_NULL_HANDLE;
-  shape.historyValid = haveHistory_ && !camera.resetHistory;
+  // Both histories hold the same frames: switching bent normals on starts the history over.
+  shape.historyValid = haveHistory_ && !camera.resetHistory && (lastBent_ || !settings.bentNormals);
   if (half) {
     shape.fullWidth = static_cast<int>(width_);
     shape.fullHeight = static_cast<int>(height_);
@@ -192,33 +211,49 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
   const std::uint32_t push[2] = {slot, writeDebug};
   const Resource& normals = in.normals;
   const bool accumulate = settings.temporal && settings.temporalFilter == TemporalFilter::Accumulate;
+  // The bent moments' image, or a stand-in the passes do not write (bent normals off).
+  const Resource bentRaw = storage(settings.bentNormals ? bentRaw_.view : dummyColor_.view);
   if (accumulate) {
     // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
     // each pixel (temporal.comp).
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push, sizeof push);
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw}, push,
+             sizeof push);
     computeBarrier(cmd);
     stamp(cmd, slot, kAo);
     dispatch(cmd, pipelines_.forFrame(Shader::Temporal, variant), pw_, ph_,
              {storage(rawAo_.view), storage(csz_[cur].view), in.motion, storage(history_[prev].view),
               storage(csz_[prev].view), storage(history_[cur].view),
-              storage(images.terms.view ? images.terms.view : dummyColor_.view)},
+              storage(images.terms.view ? images.terms.view : dummyColor_.view), bentRaw},
              &writeDebug, sizeof writeDebug);
   } else if (settings.temporal) {
     dispatch(cmd, pipelines_.forFrame(Shader::AoTemporal, variant), pw_, ph_,
              {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), in.motion,
               storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
-              storage(images.terms.view ? images.terms.view : dummyColor_.view)},
+              storage(images.terms.view ? images.terms.view : dummyColor_.view), bentRaw},
              push, sizeof push);
   } else {
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer)}, push, sizeof push);
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw}, push,
+             sizeof push);
   }
   computeBarrier(cmd);
   if (!accumulate) {
     stamp(cmd, slot, kAo);  // the article's temporal step has no time of its own: it is part of the AO dispatch
   }
-  stamp(cmd, slot, kTemporal);
+}
+
+void ContextImpl::recordBent(VkCommandBuffer cmd, const FrameImages& images, const Inputs& in, int cur) {
+  dispatch(cmd, pipelines_.generic(Shader::Bent), pw_, ph_,
+           {storage(bentRaw_.view), storage(csz_[cur].view), in.motion, storage(csz_[1 - cur].view),
+            storage(bentHistory_[1 - cur].view), storage(bentHistory_[cur].view), storage(images.bentNormals.view)},
+           nullptr, 0);
+}
+
+void ContextImpl::recordBentUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur) {
+  dispatch(cmd, pipelines_.generic(Shader::BentUpsample), width_, height_,
+           {depth, storage(bentHistory_[cur].view), storage(csz_[cur].view), storage(images.bentNormals.view)}, nullptr,
+           0);
 }
 
 void ContextImpl::recordBlur(VkCommandBuffer cmd, const Settings& settings, VkImageView output, VkFormat outputFormat,
@@ -300,7 +335,8 @@ Status ContextImpl::checkImages(const FrameImages& im) const {
                          {&im.movingMask, "moving mask"},
                          {&im.normals, "normals"},
                          {&im.output, "output"},
-                         {&im.terms, "terms"}}) {
+                         {&im.terms, "terms"},
+                         {&im.bentNormals, "bent normals"}}) {
     if (r->layout != VK_IMAGE_LAYOUT_UNDEFINED) {
       return Status::error(ErrorCode::InvalidInput,
                            fmt::format("record: the {} image's layout is fixed (see tsao/vulkan.h): leave "
@@ -321,6 +357,9 @@ Status ContextImpl::checkImages(const FrameImages& im) const {
   }
   if (Status st = check(im.output, "output", true, {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT});
       !st) {
+    return st;
+  }
+  if (Status st = check(im.bentNormals, "bent normals", false, {VK_FORMAT_R16G16_SNORM}); !st) {
     return st;
   }
   return check(im.terms, "terms", false, {VK_FORMAT_R16G16B16A16_SFLOAT});
@@ -346,8 +385,8 @@ Resource ContextImpl::storageBuffer(VkBuffer b) {
 
 void ContextImpl::dispatch(VkCommandBuffer cmd, const Pipeline& p, std::uint32_t w, std::uint32_t h,
                            std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
-  std::array<VkWriteDescriptorSet, 10> writes{};
-  std::array<Resource, 10> res{};
+  std::array<VkWriteDescriptorSet, 12> writes{};  // the most a pass binds: ao_temporal's 11
+  std::array<Resource, 12> res{};
   VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, kConstantsBytes};
   writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   writes[0].dstBinding = 0;

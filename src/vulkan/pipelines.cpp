@@ -27,13 +27,13 @@ const std::vector<PassLayout>& passLayouts() {
   static const std::vector<PassLayout> layouts = {
       {Shader::Csz, {Constants, Sampled, Sampled, Sampled, Storage}, 0, "tsao.csz"},
       {Shader::Mip, {Constants, Storage}, 4, "tsao.mip"},
-      {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer}, 8, "tsao.ao"},
+      {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer, Storage}, 8, "tsao.ao"},
       {Shader::AoTemporal,
-       {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage},
+       {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage, Storage},
        8,
        "tsao.ao_temporal"},
       {Shader::Temporal,
-       {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage},
+       {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage, Storage},
        4,
        "tsao.temporal"},
       {Shader::BlurX, {Constants, Storage, Storage, Storage, Storage}, 4, "tsao.blur_x"},
@@ -51,6 +51,8 @@ const std::vector<PassLayout>& passLayouts() {
       {Shader::UpsampleR8, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r8"},
       {Shader::UpsampleR16F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r16f"},
       {Shader::UpsampleR32F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r32f"},
+      {Shader::Bent, {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage}, 0, "tsao.bent"},
+      {Shader::BentUpsample, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.bent_upsample"},
   };
   return layouts;
 }

@@ -54,6 +54,12 @@ const std::uint32_t kUpsampleR16F[] = {
 const std::uint32_t kUpsampleR32F[] = {
 #include "upsample_r32f.inc"
 };
+const std::uint32_t kBent[] = {
+#include "bent.inc"
+};
+const std::uint32_t kBentUpsample[] = {
+#include "bent_upsample.inc"
+};
 
 }  // namespace
 
@@ -93,6 +99,10 @@ SpirvBlob spirv(Shader s) {
       return {kUpsampleR16F, sizeof kUpsampleR16F};
     case Shader::UpsampleR32F:
       return {kUpsampleR32F, sizeof kUpsampleR32F};
+    case Shader::Bent:
+      return {kBent, sizeof kBent};
+    case Shader::BentUpsample:
+      return {kBentUpsample, sizeof kBentUpsample};
     case Shader::Count:
       break;
   }

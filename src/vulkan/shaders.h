@@ -31,6 +31,8 @@ enum class Shader {
   UpsampleR8,
   UpsampleR16F,
   UpsampleR32F,
+  Bent,
+  BentUpsample,
   Count
 };
 

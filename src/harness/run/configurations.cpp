@@ -259,6 +259,7 @@ struct ConfigEffect::Impl {
   void convert(const GBuffer& gb) {
     CpuFrameResult& r = asCpu;
     r.ao = vk.ao;
+    r.bentNormals = vk.bentNormals;
     r.rawAo = vk.rawAo;
     r.depthSimilarity = vk.depthSimilarity;
     r.velocitySimilarity = vk.velocitySimilarity;
@@ -300,7 +301,7 @@ Status ConfigEffect::init(const BackendOptions& o, const Settings& settings) {
     return st;
   }
   m.deviceName = m.device->deviceName();
-  return VulkanEffect::create(*m.device, m.vulkan);
+  return VulkanEffect::create(*m.device, m.vulkan, false, true, settings.bentNormals);
 #else
   return Status::error(ErrorCode::Unsupported,
                        "this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");

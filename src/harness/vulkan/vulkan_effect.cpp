@@ -4,7 +4,8 @@
 
 namespace tsao::harness {
 
-Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur, bool fold) {
+Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur, bool fold,
+                            bool bentNormals) {
   std::unique_ptr<VulkanEffect> e(new VulkanEffect(device));
   e->fold_ = fold;
   vk::ContextCreateInfo info;
@@ -14,6 +15,7 @@ Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>&
   info.queueFamilyIndex = device.queueFamily();
   info.fusedBlur = fusedBlur;
   info.prepareQualityLevels = fold;
+  info.bentNormals = bentNormals;
   if (Status st = vk::createContext(info, &e->ctx_); !st) {
     return st;
   }
@@ -22,7 +24,7 @@ Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>&
 }
 
 VulkanEffect::~VulkanEffect() {
-  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_}) {
+  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
     if (im->image) {
       device_.destroyImage(*im);
     }
@@ -36,7 +38,7 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   if (w == w_ && h == h_ && resolution == resolution_) {
     return {};
   }
-  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_}) {
+  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
     if (im->image) {
       device_.destroyImage(*im);
     }
@@ -56,6 +58,7 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
       {&normals_, VK_FORMAT_R32G32B32A32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
       {&output_, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, gen},
       {&terms_, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, gen},
+      {&bent_, VK_FORMAT_R16G16_SNORM, VK_IMAGE_USAGE_STORAGE_BIT, gen},
   };
   // The debug terms have the pipeline's size (tsao/vulkan.h).
   const bool half = resolution == Resolution::Half;
@@ -122,6 +125,9 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   if (debugImages) {
     images.terms = ref(terms_);
   }
+  if (settings.bentNormals) {
+    images.bentNormals = ref(bent_);
+  }
   if (withMask) {
     if (Status st = device_.upload(mask_, gb.moving.data(), gb.moving.size(), ro); !st) {
       return st;
@@ -154,6 +160,17 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     return st;
   }
   out.ao = channel(data, 1, 0, iw, ih);
+  if (settings.bentNormals) {
+    if (Status st = device_.readback(bent_.image, VK_FORMAT_R16G16_SNORM, w, h, gen, data); !st) {
+      return st;
+    }
+    out.bentNormals.resize(iw, ih);
+    for (std::size_t i = 0; i < out.bentNormals.pixels.size(); ++i) {
+      out.bentNormals.pixels[i] = decodeBentNormal(glm::vec2(data[2 * i], data[2 * i + 1]));
+    }
+  } else {
+    out.bentNormals = {};
+  }
   if (!debugImages) {
     out.haveTimes = ctx_->latestTimes(out.times);
     return {};

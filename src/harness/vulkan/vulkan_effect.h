@@ -21,8 +21,9 @@ struct VulkanFrameResult {
   Image movingTaps;
   Image mipLevel;
   Image depthSimilarity, velocitySimilarity, samplesSimilarity, similarity;
-  Image csz;               // stored CSZ, level 0 (signed: moving bit)
-  bool haveTimes = false;  // GPU times of an earlier frame were ready
+  Image csz;                // stored CSZ, level 0 (signed: moving bit)
+  NormalImage bentNormals;  // with Settings::bentNormals (a context created for them): decoded, the frame's size
+  bool haveTimes = false;   // GPU times of an earlier frame were ready
   vk::GpuFrameTimes times;
 };
 
@@ -30,8 +31,10 @@ class VulkanEffect {
  public:
   // fold: prepare the context for each frame's settings (vk::Context::prepare) and its quality
   // levels at creation; false runs the generic pipelines (for tests and the bench's comparison).
+  // bentNormals: create the context with the bent normal's images (vk::ContextCreateInfo), so
+  // that settings with bentNormals on can run.
   static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false,
-                       bool fold = true);
+                       bool fold = true, bool bentNormals = false);
   ~VulkanEffect();
 
   // debugImages: also ask for (and read back) the raw AO, the similarity terms and CSZ; without
@@ -45,7 +48,7 @@ class VulkanEffect {
   Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
-  DeviceImage depth_, motion_, mask_, normals_, output_, terms_;
+  DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_;
   std::uint32_t w_ = 0, h_ = 0;
   Resolution resolution_ = Resolution::Full;
   bool fold_ = true;

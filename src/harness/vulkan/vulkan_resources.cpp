@@ -1,4 +1,5 @@
 // The harness's Vulkan device: images and buffers, one-off submissions, uploads and readbacks.
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -21,6 +22,7 @@ std::size_t texelBytes(VkFormat f) {
     case VK_FORMAT_D32_SFLOAT_S8_UINT:  // its depth aspect, as a copy lays it out
     case VK_FORMAT_D24_UNORM_S8_UINT:   // the same: 24 bits of depth in 32
     case VK_FORMAT_R16G16_SFLOAT:
+    case VK_FORMAT_R16G16_SNORM:
     case VK_FORMAT_R8G8B8A8_SNORM:
     case VK_FORMAT_R8G8B8A8_UNORM:
       return 4;
@@ -346,6 +348,12 @@ Status VulkanDevice::readback(VkImage image, VkFormat format, std::uint32_t w, s
         out.resize(texels);
         const auto* wp = reinterpret_cast<const std::uint32_t*>(p);
         for (std::size_t i = 0; i < texels; ++i) out[i] = static_cast<float>(wp[i] & 0xFFFFFFu) / 16777215.0f;
+        break;
+      }
+      case VK_FORMAT_R16G16_SNORM: {  // -32768 and -32767 both read -1, as Vulkan unpacks them
+        out.resize(size / 2);
+        const auto* sp = reinterpret_cast<const std::int16_t*>(p);
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] = std::max(static_cast<float>(sp[i]) / 32767.0f, -1.0f);
         break;
       }
       case VK_FORMAT_R16_SFLOAT:

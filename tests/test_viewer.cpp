@@ -65,12 +65,17 @@ class Viewer : public ::testing::Test {
     ASSERT_TRUE(loop->finish(done).ok());
   }
   // Renders 3 frames of every view the panel offers with `state`: each is a picture of the
-  // renderer's size with some contrast.
+  // renderer's size with some contrast. A view that A's estimator cannot show (the bent
+  // normals under SAO) runs with GTAO, as the panel offers it only then.
   void expectEveryViewRenders(viewer::ViewState& state, const char* what) {
     for (std::size_t v = 0; v < viewer::viewModeNames().size(); ++v) {
       state.view = static_cast<viewer::ViewMode>(v);
+      viewer::ViewState shown = state;
+      if (!viewer::viewUnavailable(shown.view, shown.a).empty()) {
+        shown.a.estimator = Estimator::Gtao;
+      }
       std::vector<std::uint8_t> picture;
-      run(3, state, &picture);
+      run(3, shown, &picture);
       ASSERT_EQ(picture.size(), static_cast<std::size_t>(kW) * kH * 4u);
       const auto [lo, hi] = std::minmax_element(picture.begin(), picture.end());
       EXPECT_LT(*lo, *hi) << viewer::viewModeNames()[v] << " is a flat picture" << what;
@@ -289,6 +294,39 @@ TEST_F(Viewer, EveryViewRendersAndBadSettingsAreRefused) {
   EXPECT_TRUE(state.set("intensity", "0.5").ok());
   EXPECT_EQ(state.a.intensity, 0.5f);
   EXPECT_FALSE(state.set("intensity", "0.5", true).ok());  // no configuration B
+}
+
+// The bent-normals view shows A's bent normals, coloured as the normals view colours the surface
+// normals: the same on open ground, tilted away from walls (the hall's floor against its
+// walls and pillars); with SAO, which estimates none, the renderer refuses the view.
+TEST_F(Viewer, TheBentNormalsViewShowsTheEstimateAndNeedsAHorizonEstimator) {
+  open(options());
+  viewer::ViewState state;
+  state.a.estimator = Estimator::Gtao;
+  std::vector<std::uint8_t> normals, bent;
+  state.view = viewer::ViewMode::Normals;
+  run(4, state, &normals);
+  state.view = viewer::ViewMode::BentNormals;
+  run(4, state, &bent);
+  ASSERT_EQ(normals.size(), bent.size());
+  std::size_t same = 0, differ = 0;
+  for (std::size_t i = 0; i < normals.size(); i += 4) {
+    int d = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      d = std::max(d, std::abs(static_cast<int>(normals[i + c]) - static_cast<int>(bent[i + c])));
+    }
+    same += d <= 12 ? 1 : 0;
+    differ += d >= 24 ? 1 : 0;
+  }
+  const std::size_t pixels = normals.size() / 4;
+  EXPECT_GT(same, pixels / 3) << "most surfaces are open: bent normal near the normal";
+  EXPECT_GT(differ, pixels / 50) << "occluded pixels' bent normals lean away";
+  state.a.estimator = Estimator::Sao;
+  EXPECT_NE(viewer::viewUnavailable(state.view, state.a).find("gtao or bitmask"), std::string::npos);
+  const harness::FrameState fs = harness::frameState(loop->scene(), 4, kW, kH, harness::DepthConvention::Standard);
+  Status st = loop->renderFrame(0, 4, fs, state, {});
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("bent-normals view"), std::string::npos) << st.message();
 }
 
 // The viewer's side of the GPU boundary, reflected from its embedded SPIR-V: the push-constant

@@ -67,8 +67,9 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
   v->add_option("--split", a.split, "where the split line is, a fraction of the width")->capture_default_str();
   v->add_option("--view", a.view,
                 "what the picture shows: shaded, ao, raw-ao, depth-similarity, velocity-similarity, "
-                "samples-similarity, similarity, moving-bit, mip-level, normals, motion, moving-mask "
-                "(with temporalFilter=accumulate, depth-similarity shows the history footprint's valid share and "
+                "samples-similarity, similarity, moving-bit, mip-level, normals, motion, moving-mask, bent-normals "
+                "(A's bent normals: estimator gtao or bitmask; with temporalFilter=accumulate, depth-similarity shows "
+                "the history footprint's valid share and "
                 "velocity-similarity how far the clamp moved the history)")
       ->capture_default_str();
   v->add_option("--depth-format", a.depthFormat, "the depth attachment: d32, d32s8 or d24s8 (where the device has it)")
@@ -123,6 +124,9 @@ int runViewCommand(const ViewArgs& a) {
   o.split = a.split;
   if (!viewer::parseViewMode(a.view, o.view)) {
     return fail(fmt::format("--view '{}': not a view (see tsao view --help)", a.view));
+  }
+  if (std::string why = viewer::viewUnavailable(o.view, o.a); !why.empty()) {
+    return fail(fmt::format("--view {}: {}", a.view, why));
   }
   o.validation = a.validation;
   o.deviceIndex = a.device;

@@ -16,6 +16,7 @@ layout(set = 0, binding = 6, rgba16f) uniform readonly image2D rawAo;   // A's r
 layout(set = 0, binding = 7, r32f) uniform readonly image2D csz;        // A's CSZ atlas, level 0 at the origin
 layout(set = 0, binding = 8) uniform utexture2D mask;
 layout(set = 0, binding = 9) uniform texture2D motion;
+layout(set = 0, binding = 10, rg16_snorm) uniform readonly image2D bent;  // A's bent normals, octahedral
 
 layout(push_constant) uniform Push {
   int view;     // ViewMode (src/viewer/renderer.h)
@@ -62,8 +63,14 @@ void main() {
     c = n * 0.5 + 0.5;
   } else if (pc.view == 10) {
     c = vec3(0.5 + 20.0 * texelFetch(motion, p, 0).xy, 0.5);
-  } else {
+  } else if (pc.view == 11) {
     c = texelFetch(mask, p, 0).x != 0u ? vec3(1.0) : vec3(0.0);
+  } else {  // the bent normal, unfolded (tsao::decodeBentNormal), coloured as the normals are
+    vec2 e = imageLoad(bent, p).xy;
+    vec3 b = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    float t = max(-b.z, 0.0);
+    b.xy += vec2(b.x >= 0.0 ? -t : t, b.y >= 0.0 ? -t : t);
+    c = background ? sky(p, size) : normalize(b) * 0.5 + 0.5;
   }
   if (pc.split < size.x && p.x == pc.split) {
     c = vec3(1.0, 0.85, 0.2);

@@ -206,8 +206,8 @@ struct Builder {
   Status createCompositePipeline() {
     const VkDescriptorType si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
     const VkDescriptorType sa = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
-    if (Status st =
-            setLayout({si, si, si, sa, sa, si, si, si, sa, sa}, VK_SHADER_STAGE_COMPUTE_BIT, made.compositeSetLayout);
+    if (Status st = setLayout({si, si, si, sa, sa, si, si, si, sa, sa, si}, VK_SHADER_STAGE_COMPUTE_BIT,
+                              made.compositeSetLayout);
         !st) {
       return st;
     }

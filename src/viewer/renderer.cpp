@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <optional>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr VkFormat kAoFormat = VK_FORMAT_R16_SFLOAT;
 constexpr VkFormat kTermsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kBentFormat = VK_FORMAT_R16G16_SNORM;  // tsao's bent normal output (tsao/vulkan.h)
 constexpr VkFormat kPictureFormat = VK_FORMAT_R8G8B8A8_UNORM;
 constexpr std::uint32_t kStamps = 5;  // frame start, after the G-buffer, after A, after B, end
 
@@ -50,7 +52,8 @@ const std::vector<std::string_view>& viewModeNames() {
                                                       "mip-level",
                                                       "normals",
                                                       "motion",
-                                                      "moving-mask"};
+                                                      "moving-mask",
+                                                      "bent-normals"};
   return names;
 }
 
@@ -62,6 +65,16 @@ bool parseViewMode(std::string_view name, ViewMode& out) {
   }
   out = static_cast<ViewMode>(it - names.begin());
   return true;
+}
+
+std::string viewUnavailable(ViewMode mode, const Settings& a) {
+  if (mode == ViewMode::BentNormals && !slicedEstimator(a.estimator)) {
+    return fmt::format(
+        "the bent-normals view shows configuration A's bent normals, which only the horizon "
+        "estimators estimate: A has estimator {}; set it to gtao or bitmask",
+        getSetting(a, "estimator"));
+  }
+  return {};
 }
 
 bool viewNeedsDebugImages(ViewMode m) {
@@ -93,7 +106,7 @@ struct Renderer::Impl {
   std::vector<harness::DeviceBuffer> objectData;  // per slot, host-visible ObjectData per object
 
   // Size-dependent objects.
-  harness::DeviceImage depth, motion, normals, mask, aoA, aoB, terms, picture;
+  harness::DeviceImage depth, motion, normals, mask, aoA, aoB, terms, bent, picture;
   VkFramebuffer framebuffer = VK_NULL_HANDLE;
   VkImageView rawAoView = VK_NULL_HANDLE;  // views of tsao A's internal images (debug views)
   VkImageView cszView = VK_NULL_HANDLE;
@@ -158,9 +171,11 @@ struct Renderer::Impl {
     info.physicalDevice = dev.physicalDevice();
     info.device = device;
     info.queueFamilyIndex = dev.queueFamily();
+    info.bentNormals = true;  // A's, for the bent-normals view and for settings that ask for them
     if (Status st = vk::createContext(info, &ctxA); !st) {
       return st;
     }
+    info.bentNormals = false;  // B's are never shown (record)
     return vk::createContext(info, &ctxB);
   }
 
@@ -213,7 +228,7 @@ struct Renderer::Impl {
   // --- size-dependent objects ---------------------------------------------------------------
 
   void destroySized() {
-    for (harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &picture}) {
+    for (harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &bent, &picture}) {
       if (im->image) {
         dev.destroyImage(*im);
       }
@@ -263,6 +278,7 @@ struct Renderer::Impl {
         {&aoA, kAoFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
         {&aoB, kAoFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
         {&terms, kTermsFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
+        {&bent, kBentFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
         {&picture, kPictureFormat, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
     };
     // A's debug terms have its pipeline's size (tsao/vulkan.h).
@@ -388,7 +404,7 @@ struct Renderer::Impl {
     auto storage = [](VkImageView v) { return VkDescriptorImageInfo{VK_NULL_HANDLE, v, VK_IMAGE_LAYOUT_GENERAL}; };
     auto sampled = [](VkImageView v, VkImageLayout l) { return VkDescriptorImageInfo{VK_NULL_HANDLE, v, l}; };
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    const std::array<VkDescriptorImageInfo, 10> infos = {
+    const std::array<VkDescriptorImageInfo, 11> infos = {
         storage(picture.view),
         storage(aoA.view),
         storage(rq.b != nullptr ? aoB.view : aoA.view),
@@ -399,8 +415,9 @@ struct Renderer::Impl {
         storage(cszView),
         sampled(mask.view, ro),
         sampled(motion.view, ro),
+        storage(bent.view),
     };
-    std::array<VkWriteDescriptorSet, 10> writes{};
+    std::array<VkWriteDescriptorSet, 11> writes{};
     for (std::size_t i = 0; i < writes.size(); ++i) {
       writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       writes[i].dstBinding = static_cast<std::uint32_t>(i);
@@ -462,6 +479,18 @@ struct Renderer::Impl {
     recordGBuffer(cmd, rq.slot);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
 
+    // A with bent normals where the view shows them; B never writes them (it has no image for
+    // them, and its output is the same either way).
+    if (std::string why = viewUnavailable(rq.view, rq.a); !why.empty()) {
+      return Status::error(ErrorCode::InvalidSetting, why);
+    }
+    Settings a = rq.a;
+    a.bentNormals = a.bentNormals || rq.view == ViewMode::BentNormals;
+    std::optional<Settings> b;
+    if (rq.b != nullptr) {
+      b = *rq.b;
+      b->bentNormals = false;
+    }
     FrameCamera camera = rq.state.camera;
     camera.resetHistory = camera.resetHistory || historyReset;
     vk::FrameImages images;
@@ -475,14 +504,18 @@ struct Renderer::Impl {
     if (viewNeedsDebugImages(rq.view)) {
       images.terms = ref(terms);
     }
-    if (Status st = ctxA->record(cmd, rq.a, camera, images); !st) {
+    if (a.bentNormals) {
+      images.bentNormals = ref(bent);
+    }
+    if (Status st = ctxA->record(cmd, a, camera, images); !st) {
       return st.within("configuration A");
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 2);
     if (rq.b != nullptr) {
       images.output = ref(aoB);
       images.terms = vk::ImageRef{};
-      if (Status st = ctxB->record(cmd, *rq.b, camera, images); !st) {
+      images.bentNormals = vk::ImageRef{};
+      if (Status st = ctxB->record(cmd, *b, camera, images); !st) {
         return st.within("configuration B");
       }
     }
@@ -527,7 +560,7 @@ struct Renderer::Impl {
           static_cast<const void*>(cszView)}) {
       n += h != nullptr ? 1 : 0;
     }
-    for (const harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &picture}) {
+    for (const harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &bent, &picture}) {
       n += im->image != VK_NULL_HANDLE ? 3 : 0;  // image, memory, view
     }
     for (const Object& o : objects) {

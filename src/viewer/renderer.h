@@ -27,11 +27,12 @@ enum class ViewMode {
   VelocitySimilarity,
   SamplesSimilarity,
   Similarity,
-  MovingBit,   // red where the CSZ's moving bit is set
-  MipLevel,    // mean mip level of the taps
-  Normals,     // the G-buffer's view-space normals
-  Motion,      // the G-buffer's motion vectors
-  MovingMask,  // the G-buffer's moving mask
+  MovingBit,    // red where the CSZ's moving bit is set
+  MipLevel,     // mean mip level of the taps
+  Normals,      // the G-buffer's view-space normals
+  Motion,       // the G-buffer's motion vectors
+  MovingMask,   // the G-buffer's moving mask
+  BentNormals,  // A's bent normals (view space, as `normals` shows them); A's estimator gtao or bitmask
 };
 
 // The names `--view` and the panel use, in ViewMode's order ("shaded", "ao", "raw-ao", ...).
@@ -39,6 +40,9 @@ const std::vector<std::string_view>& viewModeNames();
 bool parseViewMode(std::string_view name, ViewMode& out);
 // Whether the view needs tsao's debug images (terms, raw AO), which cost a little each frame.
 bool viewNeedsDebugImages(ViewMode mode);
+// Why configuration `a` cannot be shown in `mode` (the bent normals need a horizon estimator),
+// or empty when it can.
+std::string viewUnavailable(ViewMode mode, const Settings& a);
 
 struct RendererOptions {
   // The depth attachment's format, handed to tsao as it is: D32_SFLOAT, or a depth-stencil

@@ -92,11 +92,18 @@ void Window::Impl::panel() {
   const std::string current(modes[static_cast<std::size_t>(state.view)]);
   if (ImGui::BeginCombo("view", current.c_str())) {
     for (std::size_t i = 0; i < modes.size(); ++i) {
-      if (ImGui::Selectable(std::string(modes[i]).c_str(), static_cast<std::size_t>(state.view) == i)) {
+      // Views A cannot show (bent normals under SAO) are greyed out.
+      const bool unavailable = !viewUnavailable(static_cast<ViewMode>(i), state.a).empty();
+      if (ImGui::Selectable(std::string(modes[i]).c_str(), static_cast<std::size_t>(state.view) == i,
+                            unavailable ? ImGuiSelectableFlags_Disabled : 0)) {
         state.view = static_cast<ViewMode>(i);
       }
     }
     ImGui::EndCombo();
+  }
+  // A changed to an estimator that cannot show the view: the surface normals instead.
+  if (!viewUnavailable(state.view, state.a).empty()) {
+    state.view = ViewMode::Normals;
   }
   ImGui::Checkbox("paused (P)", &state.paused);
   ImGui::SameLine();

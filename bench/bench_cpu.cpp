@@ -176,6 +176,8 @@ void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
 // GTAO and the visibility bitmask at the same six taps: the bitmask's cost goal is <= 1.2x GTAO.
 void BM_Gtao(benchmark::State& state) { runPreset(state, "gtao"); }
 void BM_Bitmask(benchmark::State& state) { runPreset(state, "bitmask"); }
+void BM_GtaoBent(benchmark::State& state) { runPreset(state, "gtao-bent"); }
+void BM_BitmaskBent(benchmark::State& state) { runPreset(state, "bitmask-bent"); }
 // The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
 // half resolution, whose ratio to BM_Article the levels were built to keep at or under 0.35
 // (docs/PERFORMANCE.md, "2026-12-18 (later)").
@@ -235,6 +237,8 @@ BENCHMARK(BM_Bitmask)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
+BENCHMARK(BM_GtaoBent)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_BitmaskBent)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "harness/run/configurations.h"
@@ -102,6 +103,8 @@ struct Rows {
   Config bareGeneric{"article, no temporal, generic pipelines"};
   Config gtao{"gtao (6 taps)"};
   Config bitmask{"bitmask (6 taps)"};
+  Config gtaoBent{"gtao, bent normals"};
+  Config bitmaskBent{"bitmask, bent normals"};
 
   Status setUp() {
     // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
@@ -134,7 +137,8 @@ struct Rows {
     bareGeneric.settings = bare.settings;
     bareGeneric.fold = false;
 
-    for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"}}) {
+    for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"},
+                             std::pair{&gtaoBent, "gtao-bent"}, std::pair{&bitmaskBent, "bitmask-bent"}}) {
       harness::NamedConfig p;
       if (Status st = harness::findPreset(name, p); !st) {
         return st;
@@ -145,8 +149,8 @@ struct Rows {
   }
 
   std::vector<Config*> all() {
-    return {&article, &plain, &fused,       &bare,           &accumulate, &accumulateFused, &low,
-            &medium,  &ultra, &bareGeneric, &articleGeneric, &gtao,       &bitmask};
+    return {&article, &plain,       &fused,          &bare, &accumulate, &accumulateFused, &low,        &medium,
+            &ultra,   &bareGeneric, &articleGeneric, &gtao, &bitmask,    &gtaoBent,        &bitmaskBent};
   }
 };
 
@@ -157,7 +161,8 @@ Status createEffects(harness::VulkanDevice& dev, const std::vector<Config*>& con
   int created[2] = {0, 0};
   for (Config* c : configs) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (Status st = harness::VulkanEffect::create(dev, c->effect, c->fusedBlur, c->fold); !st) {
+    if (Status st = harness::VulkanEffect::create(dev, c->effect, c->fusedBlur, c->fold, c->settings.bentNormals);
+        !st) {
       return st;
     }
     createMs[c->fold ? 1 : 0] +=
@@ -176,6 +181,12 @@ bool printRatios(Rows& r, int w, int h) {
               r.article.row.mean.total / r.articleGeneric.row.mean.total);
   std::printf("bitmask / gtao = %.2f (target <= 1.2: %s)\n", r.bitmask.row.mean.total / r.gtao.row.mean.total,
               r.bitmask.row.mean.total / r.gtao.row.mean.total <= 1.2 ? "met" : "NOT met");
+  for (auto [with, without, name] :
+       {std::tuple{&r.gtaoBent, &r.gtao, "gtao"}, std::tuple{&r.bitmaskBent, &r.bitmask, "bitmask"}}) {
+    const double ratio = with->row.mean.total / without->row.mean.total;
+    std::printf("%s with bent normals / without = %.2f (target <= 1.25: %s)\n", name, ratio,
+                ratio <= 1.25 ? "met" : "NOT met");
+  }
   std::printf("accumulate / article (both fused blur) = %.2f\n",
               r.accumulateFused.row.mean.total / r.fused.row.mean.total);
   const double halfOverFull = r.medium.row.mean.total / r.article.row.mean.total;

@@ -149,6 +149,18 @@ TSAO_FN float tsao_bitmaskMeasure(TSAO_IN(TsaoGtaoSlice) s, float t) {
   return (t >= 0.0f ? 0.25f : -0.25f) * (s.cosGamma + 2.0f * t * s.sinGamma - tsao_cosSin(2.0f * t - s.gamma).x);
 }
 
+// The lowest run of set bits of a non-zero mask: its first sector and one past its last.
+TSAO_FN ivec2 tsao_bitmaskFirstRun(uint bits) {
+  int first = tsao_findLSB(bits);
+  uint through = bits | ((1u << uint(first)) - 1u);  // every bit below the run's end set
+  return ivec2(first, through == 0xFFFFFFFFu ? TSAO_BITMASK_SECTORS : tsao_findLSB(~through));
+}
+
+// The mask with the run that ends before sector `last` cleared (and everything below it).
+TSAO_FN uint tsao_bitmaskAfterRun(uint bits, int last) {
+  return last >= TSAO_BITMASK_SECTORS ? 0u : (bits & ~((1u << uint(last)) - 1u));
+}
+
 // The cosine-weighted visibility of a slice whose occluded sectors are `occluded`: the whole
 // half circle's measure less each occluded run's (sector i spans [t_i, t_i+1), t_i = gamma -
 // pi/2 + i pi/32), a run at a time, so that an open slice costs nothing per sector.
@@ -158,11 +170,9 @@ TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occlude
   float visible = tsao_bitmaskMeasure(s, s.gamma + 0.5f * TSAO_PI) - tsao_bitmaskMeasure(s, t0);
   uint m = occluded;
   for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && m != 0u; ++run) {
-    int first = tsao_findLSB(m);
-    uint through = m | ((1u << uint(first)) - 1u);  // every bit below the run's end set
-    int last = through == 0xFFFFFFFFu ? TSAO_BITMASK_SECTORS : tsao_findLSB(~through);
-    visible -= tsao_bitmaskMeasure(s, t0 + float(last) * step) - tsao_bitmaskMeasure(s, t0 + float(first) * step);
-    m = last >= TSAO_BITMASK_SECTORS ? 0u : (m & ~((1u << uint(last)) - 1u));
+    ivec2 r = tsao_bitmaskFirstRun(m);
+    visible -= tsao_bitmaskMeasure(s, t0 + float(r.y) * step) - tsao_bitmaskMeasure(s, t0 + float(r.x) * step);
+    m = tsao_bitmaskAfterRun(m, r.y);
   }
   return s.projectedLength * visible;
 }
@@ -227,11 +237,9 @@ TSAO_FN vec3 tsao_bitmaskSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, uint 
   vec2 m = tsao_bentMoment(s, s.gamma + 0.5f * TSAO_PI) - tsao_bentMoment(s, t0);
   uint bits = occluded;
   for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && bits != 0u; ++run) {
-    int first = tsao_findLSB(bits);
-    uint through = bits | ((1u << uint(first)) - 1u);
-    int last = through == 0xFFFFFFFFu ? TSAO_BITMASK_SECTORS : tsao_findLSB(~through);
-    m -= tsao_bentMoment(s, t0 + float(last) * step) - tsao_bentMoment(s, t0 + float(first) * step);
-    bits = last >= TSAO_BITMASK_SECTORS ? 0u : (bits & ~((1u << uint(last)) - 1u));
+    ivec2 r = tsao_bitmaskFirstRun(bits);
+    m -= tsao_bentMoment(s, t0 + float(r.y) * step) - tsao_bentMoment(s, t0 + float(r.x) * step);
+    bits = tsao_bitmaskAfterRun(bits, r.y);
   }
   return s.projectedLength * (m.x * tsao_gtaoSliceAxis(s, viewVec) + m.y * viewVec);
 }

@@ -38,16 +38,20 @@ TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
   ivec2 pr = ivec2(min(p.x + 1, last.x), p.y);
   ivec2 pu = ivec2(p.x, max(p.y - 1, 0));
   ivec2 pd = ivec2(p.x, min(p.y + 1, last.y));
-  vec3 left = tsao_viewPosition(vec2(float(pl.x) + 0.5f, float(pl.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pl, 0)), k.projInfo);
-  vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pr, 0)), k.projInfo);
-  vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pu, 0)), k.projInfo);
-  vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pd, 0)), k.projInfo);
+  vec3 left = tsao_viewPosition(vec2(float(pl.x) + 0.5f, float(pl.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pl, 0)),
+                                k.projInfo);
+  vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pr, 0)),
+                                 k.projInfo);
+  vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pu, 0)),
+                              k.projInfo);
+  vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pd, 0)),
+                                k.projInfo);
   return tsao_reconstructNormal(c, left, right, up, down, p.x == 0, p.x == last.x, p.y == 0, p.y == last.y);
 }
 
 // Visibility at a pixel whose view position is c and normal n, from taps of `pattern`.
-TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float ssRadius, TSAO_IN(TsaoTapPattern) pattern,
-                                            TSAO_IN(TsaoConstants) k) {
+TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float ssRadius,
+                                            TSAO_IN(TsaoTapPattern) pattern, TSAO_IN(TsaoConstants) k) {
   TsaoAoState s = tsao_aoBegin(pattern.startRotation);
   float invCount = 1.0f / float(pattern.count);
   for (int i = 0; i < pattern.count; ++i) {
@@ -133,10 +137,12 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
         mipSum += float(mip);
       }
     }
-    visibility += bitmask ? tsao_bitmaskSliceVisibility(s, occluded) : tsao_gtaoSliceVisibility(s, horizon);
+    // The bitmask's one walk over its runs gives both its visibility and its moment.
+    vec3 walk = bitmask ? tsao_bitmaskSliceWalk(s, occluded, bentOn) : vec3(0.0f);
+    visibility += bitmask ? s.projectedLength * walk.x : tsao_gtaoSliceVisibility(s, horizon);
     if (bentOn) {
       vec2 h = tsao_gtaoHorizonAngles(s, horizon);
-      vec3 m = bitmask ? tsao_bitmaskSliceBent(s, viewVec, occluded) : tsao_gtaoSliceBent(s, viewVec, h.x, h.y);
+      vec3 m = bitmask ? tsao_bitmaskWalkBent(s, viewVec, walk) : tsao_gtaoSliceBent(s, viewVec, h.x, h.y);
       bent += m * tsao_gtaoSliceDensity(s, viewVec);
     }
   }

@@ -14,7 +14,9 @@ TSAO_FN vec3 tsao_bentSpatial(ivec2 p, float z, TSAO_IN(TsaoConstants) k) {
   float slope = tsao_depthSlope(p, z, k);
   vec3 sum = vec3(0.0f);
   float count = 0.0f;
+  TSAO_UNROLL
   for (int dy = -TSAO_BENT_RADIUS; dy <= TSAO_BENT_RADIUS; ++dy) {
+    TSAO_UNROLL
     for (int dx = -TSAO_BENT_RADIUS; dx <= TSAO_BENT_RADIUS; ++dx) {
       ivec2 q = clamp(p + ivec2(dx, dy), ivec2(0), last);
       float tolerance = base + slope * float(max(abs(dx), abs(dy)));

@@ -27,8 +27,8 @@ TSAO_FN float tsao_acos(float x) {
 
 // One slice's frame: the slice direction in view space, and the normal projected into it.
 struct TsaoGtaoSlice {
-  vec2 screenDir;    // (cos, sin) of the slice angle, in pixels (x right, y down)
-  float gamma;       // angle of the projected normal from the view vector, signed toward +dir
+  vec2 screenDir;  // (cos, sin) of the slice angle, in pixels (x right, y down)
+  float gamma;     // angle of the projected normal from the view vector, signed toward +dir
   float cosGamma;
   float sinGamma;
   float projectedLength;  // |normal projected into the slice plane|
@@ -145,8 +145,8 @@ TSAO_FN uint tsao_bitmaskSample(TSAO_IN(TsaoGtaoSlice) s, vec3 front, vec3 viewV
 // The slice measure's integral from the view vector to angle t: C(t) = sign(t) (cos gamma +
 // 2 t sin gamma - cos(2t - gamma)) / 4, that of cos(t - gamma) |sin t| / 2, which
 // tsao_gtaoSliceVisibility integrates between the horizons.
-TSAO_FN float tsao_bitmaskMeasure(TSAO_IN(TsaoGtaoSlice) s, float t) {
-  return (t >= 0.0f ? 0.25f : -0.25f) * (s.cosGamma + 2.0f * t * s.sinGamma - tsao_cosSin(2.0f * t - s.gamma).x);
+TSAO_FN float tsao_bitmaskMeasure(TSAO_IN(TsaoGtaoSlice) s, float t, float cos2tg) {
+  return (t >= 0.0f ? 0.25f : -0.25f) * (s.cosGamma + 2.0f * t * s.sinGamma - cos2tg);
 }
 
 // The lowest run of set bits of a non-zero mask: its first sector and one past its last.
@@ -159,22 +159,6 @@ TSAO_FN ivec2 tsao_bitmaskFirstRun(uint bits) {
 // The mask with the run that ends before sector `last` cleared (and everything below it).
 TSAO_FN uint tsao_bitmaskAfterRun(uint bits, int last) {
   return last >= TSAO_BITMASK_SECTORS ? 0u : (bits & ~((1u << uint(last)) - 1u));
-}
-
-// The cosine-weighted visibility of a slice whose occluded sectors are `occluded`: the whole
-// half circle's measure less each occluded run's (sector i spans [t_i, t_i+1), t_i = gamma -
-// pi/2 + i pi/32), a run at a time, so that an open slice costs nothing per sector.
-TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occluded) {
-  const float step = TSAO_PI / float(TSAO_BITMASK_SECTORS);
-  float t0 = s.gamma - 0.5f * TSAO_PI;
-  float visible = tsao_bitmaskMeasure(s, s.gamma + 0.5f * TSAO_PI) - tsao_bitmaskMeasure(s, t0);
-  uint m = occluded;
-  for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && m != 0u; ++run) {
-    ivec2 r = tsao_bitmaskFirstRun(m);
-    visible -= tsao_bitmaskMeasure(s, t0 + float(r.y) * step) - tsao_bitmaskMeasure(s, t0 + float(r.x) * step);
-    m = tsao_bitmaskAfterRun(m, r.y);
-  }
-  return s.projectedLength * visible;
 }
 
 // --- Bent normals (docs/ALGORITHM.md, "3d. Bent normals"). The bent normal is the cosine-
@@ -208,8 +192,7 @@ TSAO_FN float tsao_gtaoSliceDensity(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec) {
 // integrals of cos(t - gamma) |sin t| sin t and of cos(t - gamma) |sin t| cos t from 0 to t.
 // For t >= 0 they are cos g sin^3 t / 3 + sin g (cos^3 t / 3 - cos t + 2/3) and
 // cos g (1 - cos^3 t) / 3 + sin g sin^3 t / 3; for t < 0 the same negated (|sin t| = -sin t).
-TSAO_FN vec2 tsao_bentMoment(TSAO_IN(TsaoGtaoSlice) s, float t) {
-  vec2 cs = tsao_cosSin(t);
+TSAO_FN vec2 tsao_bentMoment(TSAO_IN(TsaoGtaoSlice) s, float t, vec2 cs) {
   float c3 = cs.x * cs.x * cs.x;
   float s3 = cs.y * cs.y * cs.y;
   float along = s.cosGamma * s3 + s.sinGamma * (c3 - 3.0f * cs.x + 2.0f);
@@ -219,7 +202,7 @@ TSAO_FN vec2 tsao_bentMoment(TSAO_IN(TsaoGtaoSlice) s, float t) {
 
 // The moment of a slice visible between angles lo and hi (GTAO's horizons), in view space.
 TSAO_FN vec3 tsao_gtaoSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, float lo, float hi) {
-  vec2 m = tsao_bentMoment(s, hi) - tsao_bentMoment(s, lo);
+  vec2 m = tsao_bentMoment(s, hi, tsao_cosSin(hi)) - tsao_bentMoment(s, lo, tsao_cosSin(lo));
   return s.projectedLength * (m.x * tsao_gtaoSliceAxis(s, viewVec) + m.y * viewVec);
 }
 
@@ -229,19 +212,47 @@ TSAO_FN vec2 tsao_gtaoHorizonAngles(TSAO_IN(TsaoGtaoSlice) s, vec2 horizonCos) {
               s.gamma + min(tsao_acos(horizonCos.x) - s.gamma, 1.5707963f));
 }
 
-// The moment of a bitmask slice: the half circle's less each occluded run's (as
-// tsao_bitmaskSliceVisibility walks them).
-TSAO_FN vec3 tsao_bitmaskSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, uint occluded) {
-  const float step = TSAO_PI / float(TSAO_BITMASK_SECTORS);
-  float t0 = s.gamma - 0.5f * TSAO_PI;
-  vec2 m = tsao_bentMoment(s, s.gamma + 0.5f * TSAO_PI) - tsao_bentMoment(s, t0);
-  uint bits = occluded;
-  for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && bits != 0u; ++run) {
-    ivec2 r = tsao_bitmaskFirstRun(bits);
-    m -= tsao_bentMoment(s, t0 + float(r.y) * step) - tsao_bentMoment(s, t0 + float(r.x) * step);
-    bits = tsao_bitmaskAfterRun(bits, r.y);
+// --- The bitmask's walk over its occluded runs, for its visibility and its bent moment
+// together. The integrals a slice needs at sector boundary i (t_i = gamma - pi/2 + i pi/32):
+// the measure's (x, tsao_bitmaskMeasure) and, if `moment`, the bent moment's (yz,
+// tsao_bentMoment; else 0), from one cosine and sine.
+TSAO_FN vec3 tsao_bitmaskBoundary(TSAO_IN(TsaoGtaoSlice) s, int i, bool moment) {
+  float t = s.gamma - 0.5f * TSAO_PI + float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS));
+  if (!moment) {  // a cosine alone (half of tsao_cosSin's polynomials): 2% of the CPU's frame
+    return vec3(tsao_bitmaskMeasure(s, t, tsao_cosSin(2.0f * t - s.gamma).x), 0.0f, 0.0f);
   }
-  return s.projectedLength * (m.x * tsao_gtaoSliceAxis(s, viewVec) + m.y * viewVec);
+  vec2 cs = tsao_cosSin(t);  // and cos(2t - gamma) from its double angle
+  float cos2tg = (cs.x * cs.x - cs.y * cs.y) * s.cosGamma + 2.0f * cs.x * cs.y * s.sinGamma;
+  return vec3(tsao_bitmaskMeasure(s, t, cos2tg), tsao_bentMoment(s, t, cs));
+}
+
+// A slice whose occluded sectors are `occluded`, walked a run at a time (so that an open slice
+// costs nothing per sector): the whole half circle's integrals less each occluded run's. x: the
+// cosine-weighted visibility before projectedLength; yz: if `moment`, the bent moment's in-slice
+// components before it (tsao_bitmaskWalkBent).
+TSAO_FN vec3 tsao_bitmaskSliceWalk(TSAO_IN(TsaoGtaoSlice) s, uint occluded, bool moment) {
+  vec3 sum = tsao_bitmaskBoundary(s, TSAO_BITMASK_SECTORS, moment) - tsao_bitmaskBoundary(s, 0, moment);
+  uint m = occluded;
+  for (int run = 0; run < TSAO_BITMASK_SECTORS / 2 && m != 0u; ++run) {
+    ivec2 r = tsao_bitmaskFirstRun(m);
+    sum -= tsao_bitmaskBoundary(s, r.y, moment) - tsao_bitmaskBoundary(s, r.x, moment);
+    m = tsao_bitmaskAfterRun(m, r.y);
+  }
+  return sum;
+}
+
+// The cosine-weighted visibility of a slice whose occluded sectors are `occluded`.
+TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occluded) {
+  return s.projectedLength * tsao_bitmaskSliceWalk(s, occluded, false).x;
+}
+
+// The moment of a bitmask slice, in view space, from its walk (tsao_bitmaskSliceWalk).
+TSAO_FN vec3 tsao_bitmaskWalkBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, vec3 walk) {
+  return s.projectedLength * (walk.y * tsao_gtaoSliceAxis(s, viewVec) + walk.z * viewVec);
+}
+
+TSAO_FN vec3 tsao_bitmaskSliceBent(TSAO_IN(TsaoGtaoSlice) s, vec3 viewVec, uint occluded) {
+  return tsao_bitmaskWalkBent(s, viewVec, tsao_bitmaskSliceWalk(s, occluded, true));
 }
 
 TSAO_END

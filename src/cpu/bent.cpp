@@ -34,8 +34,8 @@ void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, 
   out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(k.size.y));
   shader::BentKernel kern;
   static_cast<shader::TemporalImages&>(kern) = images;
-  kern.currentBent = bent.current->data();
-  kern.historyBent = bent.history->data();
+  kern.currentBent = &bent.current->data()->x;
+  kern.historyBent = &bent.history->data()->x;
   const float valid = bent.historyValid ? 1.0f : 0.0f;
   parallelRows(k.size.y, [&](int y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;

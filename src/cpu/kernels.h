@@ -108,17 +108,18 @@ using TemporalKernel = TemporalKernelT<0>;
 // The bent normal's temporal step (shared/bent_taps.h): the temporal pass's images and the
 // moments, this frame's and the history's.
 struct BentKernel : TemporalKernel {
-  const glm::vec3* currentBent = nullptr;
-  const glm::vec3* historyBent = nullptr;
+  const float* currentBent = nullptr;  // glm::vec3 each, as flat floats
+  const float* historyBent = nullptr;
 
-  // Component loads, as tsao_loadMotion's.
+  // Component loads at a float index (3 i + c): a gather's index scales by 1, 2, 4 or 8 bytes,
+  // so a vec3's stride of 12 keeps g++ from gathering them and the row loop from its SIMD lanes.
   vec3 tsao_loadCurrentBent(ivec2 p) const {
-    const float* m = &currentBent[p.y * width + p.x].x;
-    return vec3(m[0], m[1], m[2]);
+    const int i = 3 * (p.y * width + p.x);
+    return vec3(currentBent[i], currentBent[i + 1], currentBent[i + 2]);
   }
   vec3 tsao_loadHistoryBent(ivec2 p) const {
-    const float* m = &historyBent[p.y * width + p.x].x;
-    return vec3(m[0], m[1], m[2]);
+    const int i = 3 * (p.y * width + p.x);
+    return vec3(historyBent[i], historyBent[i + 1], historyBent[i + 2]);
   }
 
 #include "shared/bent_taps.h"

@@ -8,8 +8,8 @@
 
 TSAO_BEGIN
 
-// The bent moment's spatial window: (2 r + 1)^2 pixels (bent_taps.h, tsao_bentSpatial); r = 2
-// measured against r = 1 and r = 3 (docs/DECISIONS.md, "Bent normals").
+// The bent moment's spatial window: (2 r + 1)^2 pixels (bent_taps.h, tsao_bentSpatial); r = 1
+// measured against r = 0, 2 and 3 on the corner (docs/DECISIONS.md, "bent normals").
 #ifndef TSAO_BENT_RADIUS
 #define TSAO_BENT_RADIUS 1
 #endif

@@ -75,6 +75,7 @@ add_library(tsao
   src/core/frame_constants.cpp
   src/core/bent_normal.cpp
   src/cpu/stages.cpp
+  src/cpu/sliced.cpp
   src/cpu/resolution.cpp
   src/cpu/bent.cpp
   src/cpu/cpu_effect.cpp)

@@ -203,6 +203,103 @@ TSAO_FN TsaoAoResult tsao_aoFinish(TsaoAoState s, bool background, int count, TS
   return r;
 }
 
+// --- The sliced estimators' steps at a pixel that read no image (the taps: ao_taps.h,
+// tsao_gtaoSliceTap).
+
+// One slice of GTAO or the bitmask at a pixel: the slice's frame, and what its taps found.
+struct TsaoGtaoSamples {
+  TsaoGtaoSlice s;
+  vec2 horizon;   // GTAO: the horizon cosines (+ side, - side)
+  uint occluded;  // the bitmask: the occluded sectors
+  float moving;   // taps whose moving bit was set
+  float mipSum;   // the taps' mip levels, summed
+};
+
+// A slice at angle sliceAngle (radians) through a pixel: its frame, the tangent-plane
+// horizons, no sector occluded, no taps yet.
+TSAO_FN TsaoGtaoSamples tsao_gtaoSliceBegin(float sliceAngle, vec3 viewVec, vec3 n) {
+  TsaoGtaoSamples g;
+  g.s = tsao_gtaoSlice(sliceAngle, viewVec, n);
+  g.horizon = tsao_gtaoLowHorizons(g.s);
+  g.occluded = 0u;
+  g.moving = 0.0f;
+  g.mipSum = 0.0f;
+  return g;
+}
+
+// The sum over a pixel's slices so far.
+struct TsaoGtaoSum {
+  float visibility;
+  float moving;
+  float mipSum;
+  vec3 bent;  // with TSAO_OPT_BENT_NORMALS: the slices' moments, each weighted by its density
+};
+
+TSAO_FN TsaoGtaoSum tsao_gtaoSumBegin() {
+  TsaoGtaoSum t;
+  t.visibility = 0.0f;
+  t.moving = 0.0f;
+  t.mipSum = 0.0f;
+  t.bent = vec3(0.0f);
+  return t;
+}
+
+// Adds one slice's visibility (and moment) to the sum.
+TSAO_FN TsaoGtaoSum tsao_gtaoSumSlice(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g, vec3 viewVec,
+                                      TSAO_IN(TsaoConstants) k) {
+  bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
+  bool bentOn = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
+  // The bitmask's one walk over its runs gives both its visibility and its moment.
+  vec3 walk = bitmask ? tsao_bitmaskSliceWalk(g.s, g.occluded, bentOn) : vec3(0.0f);
+  t.visibility += bitmask ? g.s.projectedLength * walk.x : tsao_gtaoSliceVisibility(g.s, g.horizon);
+  if (bentOn) {
+    vec2 h = tsao_gtaoHorizonAngles(g.s, g.horizon);
+    vec3 m = bitmask ? tsao_bitmaskWalkBent(g.s, viewVec, walk) : tsao_gtaoSliceBent(g.s, viewVec, h.x, h.y);
+    t.bent += m * tsao_gtaoSliceDensity(g.s, viewVec);
+  }
+  t.moving += g.moving;
+  t.mipSum += g.mipSum;
+  return t;
+}
+
+// The pixel's result from the sum over its `slices` slices of `steps` steps a side (normal n).
+TSAO_FN TsaoAoResult tsao_gtaoFinish(TSAO_IN(TsaoGtaoSum) t, vec3 n, int slices, int steps,
+                                     TSAO_IN(TsaoConstants) k) {
+  TsaoAoResult r;
+  float tapCount = float(2 * slices * steps);
+  // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):
+  // only the mean over slice angles is the visibility, so the temporal filter accumulates the
+  // unclamped value, and the output is clamped and raised to gtaoPower (tsao_outputValue).
+  float visibility = t.visibility / float(slices);
+  r.ao = pow(max(tsao_saturate(visibility), 1e-6f), k.gtaoParams.z);
+  r.linear = visibility;
+  r.movingTaps = t.moving;
+  r.meanMip = t.mipSum / tapCount;
+  r.taps = tapCount;
+  // 3/2: an open plane's moment is then its normal (gtao.h). A wholly occluded pixel's moment
+  // is 0; a thousandth of the normal keeps its direction defined (the normal's).
+  r.bent = t.bent * (1.5f / float(slices)) + n * 1e-3f;
+  return r;
+}
+
+// A background pixel's result: unoccluded, no taps.
+TSAO_FN TsaoAoResult tsao_gtaoBackground() {
+  TsaoAoResult r;
+  r.ao = 1.0f;
+  r.linear = 1.0f;
+  r.movingTaps = 0.0f;
+  r.meanMip = 0.0f;
+  r.taps = 0.0f;
+  r.bent = vec3(0.0f);
+  return r;
+}
+
+// The slice angle of slice i of `slices` turned by angleOffset (a fraction of the half turn
+// they share).
+TSAO_FN float tsao_gtaoSliceAngle(int i, int slices, float angleOffset) {
+  return (float(i) + angleOffset) / float(slices) * TSAO_PI;
+}
+
 TSAO_END
 
 #endif

@@ -80,86 +80,64 @@ TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TS
   return tsao_ambientObscurance(p, px.c, px.n, px.ssRadius, pattern, k);
 }
 
-// GTAO at a pixel (gtao.h): `slices` slices turned by angleOffset (a fraction of the half turn
-// they share), `steps` steps a side offset by stepOffset; 2 * slices * steps depth taps. With
-// TSAO_OPT_BITMASK the same taps mark each slice's sectors instead of raising its horizons.
+// One tap of a slice through the pixel px (not background): step j of `steps` (offset by
+// stepOffset) on `side` (0: toward the slice's screen direction, 1: away). GTAO raises that
+// side's horizon; with TSAO_OPT_BITMASK the tap marks the sectors it occludes instead. The
+// taps' order does not matter (maxima, a union and whole counts). (The CPU backend runs each
+// tap over a row of pixels in SIMD lanes, as SAO's.)
+TSAO_FN TsaoGtaoSamples tsao_gtaoSliceTap(TsaoGtaoSamples g, ivec2 p, TSAO_IN(TsaoAoPixel) px, vec3 viewVec, int j,
+                                          int steps, int side, float stepOffset, TSAO_IN(TsaoConstants) k) {
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  float dist = tsao_gtaoStepDistance(j, steps, stepOffset, px.ssRadius, k);
+  int mip = tsao_tapMip(dist, k.size.z);
+  ivec2 mipSize = tsao_mipSize(mip);
+  float sign = side == 0 ? 1.0f : -1.0f;
+  ivec2 tap = p + ivec2(floor(sign * g.s.screenDir.x * dist + 0.5f), floor(sign * g.s.screenDir.y * dist + 0.5f));
+  tap = clamp(tap, ivec2(0), last);
+  ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
+  float csz = tsao_loadCsz(texel, mip);
+  vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)) {
+    // Samples within the radius occlude from their front to their back, thickness metres
+    // (plus a share of the pixel's distance) farther along the view (gtao.h).
+    vec3 front = q - px.c;
+    float thickness = k.bitmaskParams.x + k.bitmaskParams.y * length(px.c);
+    if (dot(front, front) < k.aoParams.y) {
+      g.occluded |= tsao_bitmaskSample(g.s, front, viewVec, thickness, sign);
+    }
+  } else {
+    vec2 low = tsao_gtaoLowHorizons(g.s);
+    if (side == 0) {
+      g.horizon.x = max(g.horizon.x, tsao_gtaoHorizonCos(q - px.c, viewVec, low.x, k));
+    } else {
+      g.horizon.y = max(g.horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
+    }
+  }
+  g.moving += tsao_tapCountsAsMoving(csz, px.c, q, k) ? 1.0f : 0.0f;
+  g.mipSum += float(mip);
+  return g;
+}
+
+// GTAO at a pixel (gtao.h): `slices` slices turned by angleOffset, `steps` steps a side offset
+// by stepOffset; 2 * slices * steps depth taps.
 TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffset, int slices, int steps,
                                       TSAO_IN(TsaoConstants) k) {
   TsaoAoPixel px = tsao_aoSetup(p, k);
-  TsaoAoResult r;
-  r.ao = 1.0f;
-  r.linear = 1.0f;
-  r.movingTaps = 0.0f;
-  r.meanMip = 0.0f;
-  r.taps = 0.0f;
-  r.bent = vec3(0.0f);
   if (px.background) {
-    return r;
+    return tsao_gtaoBackground();
   }
   vec3 viewVec = normalize(-px.c);
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
-  float visibility = 0.0f;
-  float moving = 0.0f;
-  float mipSum = 0.0f;
-  // The visibility bitmask (gtao.h): samples within the radius occlude from their front to
-  // their back, thickness metres (plus a share of the pixel's distance) farther along the view.
-  bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
-  bool bentOn = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
-  vec3 bent = vec3(0.0f);
-  float thickness = k.bitmaskParams.x + k.bitmaskParams.y * length(px.c);
+  TsaoGtaoSum t = tsao_gtaoSumBegin();
   for (int slice = 0; slice < slices; ++slice) {
-    TsaoGtaoSlice s = tsao_gtaoSlice((float(slice) + angleOffset) / float(slices) * TSAO_PI, viewVec, px.n);
-    vec2 low = tsao_gtaoLowHorizons(s);
-    vec2 horizon = low;
-    uint occluded = 0u;
+    TsaoGtaoSamples g = tsao_gtaoSliceBegin(tsao_gtaoSliceAngle(slice, slices, angleOffset), viewVec, px.n);
     for (int j = 0; j < steps; ++j) {
-      float dist = tsao_gtaoStepDistance(j, steps, stepOffset, px.ssRadius, k);
-      int mip = tsao_tapMip(dist, k.size.z);
-      ivec2 mipSize = tsao_mipSize(mip);
       for (int side = 0; side < 2; ++side) {
-        float sign = side == 0 ? 1.0f : -1.0f;
-        ivec2 tap = p + ivec2(floor(sign * s.screenDir.x * dist + 0.5f), floor(sign * s.screenDir.y * dist + 0.5f));
-        tap = clamp(tap, ivec2(0), last);
-        ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
-        float csz = tsao_loadCsz(texel, mip);
-        vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
-        if (bitmask) {
-          vec3 front = q - px.c;
-          if (dot(front, front) < k.aoParams.y) {
-            occluded |= tsao_bitmaskSample(s, front, viewVec, thickness, sign);
-          }
-        } else if (side == 0) {
-          horizon.x = max(horizon.x, tsao_gtaoHorizonCos(q - px.c, viewVec, low.x, k));
-        } else {
-          horizon.y = max(horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
-        }
-        moving += tsao_tapCountsAsMoving(csz, px.c, q, k) ? 1.0f : 0.0f;
-        mipSum += float(mip);
+        g = tsao_gtaoSliceTap(g, p, px, viewVec, j, steps, side, stepOffset, k);
       }
     }
-    // The bitmask's one walk over its runs gives both its visibility and its moment.
-    vec3 walk = bitmask ? tsao_bitmaskSliceWalk(s, occluded, bentOn) : vec3(0.0f);
-    visibility += bitmask ? s.projectedLength * walk.x : tsao_gtaoSliceVisibility(s, horizon);
-    if (bentOn) {
-      vec2 h = tsao_gtaoHorizonAngles(s, horizon);
-      vec3 m = bitmask ? tsao_bitmaskWalkBent(s, viewVec, walk) : tsao_gtaoSliceBent(s, viewVec, h.x, h.y);
-      bent += m * tsao_gtaoSliceDensity(s, viewVec);
-    }
+    t = tsao_gtaoSumSlice(t, g, viewVec, k);
   }
-  float tapCount = float(2 * slices * steps);
-  // One slice's estimate can exceed 1 (slices whose plane holds the normal count for more):
-  // only the mean over slice angles is the visibility, so the temporal filter accumulates the
-  // unclamped value, and the output is clamped and raised to gtaoPower (tsao_outputValue).
-  visibility = visibility / float(slices);
-  r.ao = pow(max(tsao_saturate(visibility), 1e-6f), k.gtaoParams.z);
-  r.linear = visibility;
-  r.movingTaps = moving;
-  r.meanMip = mipSum / tapCount;
-  r.taps = tapCount;
-  // 3/2: an open plane's moment is then its normal (gtao.h). A wholly occluded pixel's moment
-  // is 0; a thousandth of the normal keeps its direction defined (the normal's).
-  r.bent = bent * (1.5f / float(slices)) + px.n * 1e-3f;
-  return r;
+  return tsao_gtaoFinish(t, px.n, slices, steps, k);
 }
 
 // The effect's AO at a pixel with the estimator the settings choose.

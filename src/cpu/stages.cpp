@@ -256,6 +256,12 @@ __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, co
   }
 }
 
+void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& rows) {
+  const auto setup =
+      shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_NORMALS_INPUT) ? setupRow<true> : setupRow<false>;
+  setup(kern, k, y, w, rows.cx, rows.cy, rows.cz, rows.nx, rows.ny, rows.nz, rows.radius, rows.background);
+}
+
 // The start of one row's tap loop: the tap pattern at each pixel (`fixed`, or the effect's
 // with sample sequence kSequence: a constant here, so that the sequence's branches fold away
 // and the loop runs in SIMD lanes) and tsao_aoBegin.
@@ -288,10 +294,7 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
   }
 }
 
-// The AO kernel over one flat copy of the CSZ chain (1.33x level 0), so that a vectorized tap
-// loop gathers from one base pointer; `flat` keeps the copy alive.
-static shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels,
-                                   std::vector<float>& flat) {
+shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat) {
   shader::AoKernel kernel;
   int offset = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
@@ -313,8 +316,7 @@ static shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<I
   return kernel;
 }
 
-// Writes one pixel's result into the images the caller asked for.
-static void store(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y) {
+void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y) {
   out.ao->at(x, y) = r.ao;
   if (out.accumulate != nullptr) {
     out.accumulate->at(x, y) = shader::tsao_accumulationInput(r, k);
@@ -369,9 +371,7 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     float* __restrict moving = rows[11].data();
     float* __restrict mipSum = rows[12].data();
     float* __restrict background = rows[13].data();
-    const auto setup =
-        shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_NORMALS_INPUT) ? setupRow<true> : setupRow<false>;
-    setup(kern, k, y, w, cx, cy, cz, nx, ny, nz, radius, background);
+    setupAoRow(kern, k, y, w, {cx, cy, cz, nx, ny, nz, radius, background});
     begin(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
     tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
                 mipSum);
@@ -383,29 +383,7 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
       s.moving = moving[x];
       s.mipSum = mipSum[x];
       const shader::TsaoAoResult r = shader::tsao_aoFinish(s, background[x] != 0.0f, count, k);
-      store(r, k, out, x, y);
-      taps += r.taps;
-    }
-    rowTaps[static_cast<std::size_t>(y)] = taps;
-  });
-  return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
-}
-
-double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
-  const shader::AoKernel kernel = flatKernel(in, levels, flat);
-  std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
-  parallelRows(k.size.y, [&](int y) {
-    // Scalar per pixel: the horizon search keeps a running maximum per side, which the
-    // spiral's row-in-SIMD-lanes form (computeAo) does not fit yet.
-    shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
-    double taps = 0;
-    for (int x = 0; x < k.size.x; ++x) {
-      const ivec2 p(x, y);
-      const shader::TsaoAoResult r =
-          fixedPattern != nullptr ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
-                                  : kern.tsao_effectAoAtPixel(p, k);
-      store(r, k, out, x, y);
+      storeAo(r, k, out, x, y);
       taps += r.taps;
     }
     rowTaps[static_cast<std::size_t>(y)] = taps;

@@ -13,7 +13,8 @@
 
 namespace tsao::shader {
 struct TemporalImages;  // cpu/kernels.h
-}
+struct AoKernel;        // cpu/kernels.h
+}  // namespace tsao::shader
 
 namespace tsao::cpu {
 
@@ -65,6 +66,25 @@ struct AoImages {
 // it from frame to frame allocates it once; see CpuEffect's first frame).
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                  const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat);
+
+// Shared by the AO passes (stages.cpp for SAO, sliced.cpp for GTAO and the bitmask):
+// The AO kernel over one flat copy of the CSZ chain (1.33x level 0), so that a vectorized tap
+// loop gathers from one base pointer; `flat` keeps the copy alive.
+shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat);
+// Writes one pixel's result into the images the caller asked for.
+void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y);
+// One row's per-pixel set-up (tsao_aoSetup), in SIMD lanes, as structures of arrays of w.
+struct AoRows {
+  float* cx;  // view position
+  float* cy;
+  float* cz;
+  float* nx;  // normal
+  float* ny;
+  float* nz;
+  float* radius;      // ssRadius
+  float* background;  // 1 or 0
+};
+void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& rows);
 
 // The converged GTAO reference's pattern: slices over the half turn at fixed angles, steps at
 // fixed offsets.

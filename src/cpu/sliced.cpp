@@ -1,0 +1,214 @@
+// The sliced estimators on the CPU: GTAO and the visibility bitmask (shaders/shared/ao_taps.h,
+// gtao.h). With one slice a pixel (the presets': 6 taps, 3 steps a side) each row runs in
+// passes, as SAO's does (stages.cpp): the set-up, the slice's frame and each of its taps in
+// SIMD lanes, then the rest of the pixel's steps (GTAO's arcs, the bitmask's walk over its runs,
+// the bent moment) a pixel at a time, since the walk's length depends on the pixel. More slices,
+// and the converged reference's fixed pattern, run the whole pixel at a time (tsao_gtaoAtPixel).
+#include <numeric>
+
+#include "cpu/kernels.h"
+#include "cpu/stages.h"
+
+namespace tsao::cpu {
+
+using shader::ivec2;
+using shader::uint;
+using shader::vec2;
+using shader::vec3;
+
+namespace {
+
+// Each pixel's pattern numbers (tsao_patternNumbers: the slice's turn and the step offset), for
+// sample sequence kSequence (a constant here, as in stages.cpp's beginRow).
+template <int kSequence>
+__attribute__((noinline)) void numbersRow(const TsaoConstants& k0, int y, int w, float* __restrict turn,
+                                          float* __restrict stepOffset) {
+  TsaoConstants k = k0;
+  k.sequence.x = kSequence;
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    const vec2 u = shader::tsao_patternNumbers(ivec2(x, y), k);
+    turn[x] = u.x;
+    stepOffset[x] = u.y;
+  }
+}
+
+using NumbersRow = decltype(&numbersRow<0>);
+
+NumbersRow numbersRowFor(int sequence) {  // the sequences in noise.h's order; any other: the last
+  constexpr NumbersRow kRows[] = {&numbersRow<shader::TSAO_SEQ_HALTON_BAYER>, &numbersRow<shader::TSAO_SEQ_IGN>,
+                                  &numbersRow<shader::TSAO_SEQ_R2_BLUE>, &numbersRow<shader::TSAO_SEQ_STBN>,
+                                  &numbersRow<shader::TSAO_SEQ_HILBERT_R2>};
+  return kRows[sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2];
+}
+
+// One row's slices (TsaoGtaoSamples) as structures of arrays.
+struct SliceRows {
+  float* dirX;  // TsaoGtaoSlice
+  float* dirY;
+  float* gamma;
+  float* cosGamma;
+  float* sinGamma;
+  float* projected;
+  float* horizonX;  // GTAO
+  float* horizonY;
+  uint* occluded;  // the bitmask
+  float* moving;
+  float* mipSum;
+
+  // Field by field: an aggregate's load or store would keep the row loops out of SIMD lanes.
+  shader::TsaoGtaoSamples load(int x) const {
+    shader::TsaoGtaoSamples g;
+    g.s.screenDir = vec2(dirX[x], dirY[x]);
+    g.s.gamma = gamma[x];
+    g.s.cosGamma = cosGamma[x];
+    g.s.sinGamma = sinGamma[x];
+    g.s.projectedLength = projected[x];
+    g.horizon = vec2(horizonX[x], horizonY[x]);
+    g.occluded = occluded[x];
+    g.moving = moving[x];
+    g.mipSum = mipSum[x];
+    return g;
+  }
+  void store(int x, const shader::TsaoGtaoSamples& g) const {
+    dirX[x] = g.s.screenDir.x;
+    dirY[x] = g.s.screenDir.y;
+    gamma[x] = g.s.gamma;
+    cosGamma[x] = g.s.cosGamma;
+    sinGamma[x] = g.s.sinGamma;
+    projected[x] = g.s.projectedLength;
+    horizonX[x] = g.horizon.x;
+    horizonY[x] = g.horizon.y;
+    occluded[x] = g.occluded;
+    moving[x] = g.moving;
+    mipSum[x] = g.mipSum;
+  }
+};
+
+vec3 position(const AoRows& px, int x) { return vec3(px.cx[x], px.cy[x], px.cz[x]); }
+vec3 normal(const AoRows& px, int x) { return vec3(px.nx[x], px.ny[x], px.nz[x]); }
+
+// Each pixel's slice frame (tsao_gtaoSliceBegin), in SIMD lanes.
+__attribute__((noinline)) void sliceBeginRow(int w, const AoRows& px, const float* turn, const SliceRows& out) {
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    const vec3 viewVec = normalize(-position(px, x));
+    out.store(x, shader::tsao_gtaoSliceBegin(shader::tsao_gtaoSliceAngle(0, 1, turn[x]), viewVec, normal(px, x)));
+  }
+}
+
+// One tap (step j on side kSide) over a row, in SIMD lanes; the estimator (kBitmask) and the
+// side are constants of each instance, so that only the estimator's own tap is computed. Each
+// array its own restrict pointer, so that the vectorizer knows the stores alias no load.
+template <bool kBitmask, int kSide>
+__attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w, int j,
+                                          int steps, const float* __restrict cx, const float* __restrict cy,
+                                          const float* __restrict cz, const float* __restrict radius,
+                                          const float* __restrict stepOffset, const float* __restrict dirX,
+                                          const float* __restrict dirY, const float* __restrict gamma,
+                                          const float* __restrict cosGamma, const float* __restrict sinGamma,
+                                          float* __restrict horizonX, float* __restrict horizonY,
+                                          uint* __restrict occluded, float* __restrict moving,
+                                          float* __restrict mipSum) {
+  shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
+  TsaoConstants k = k0;
+  k.options.x = kBitmask ? (k.options.x | shader::TSAO_OPT_BITMASK) : (k.options.x & ~shader::TSAO_OPT_BITMASK);
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoAoPixel p;
+    p.c = vec3(cx[x], cy[x], cz[x]);
+    p.n = vec3(0.0f, 0.0f, 1.0f);  // a tap reads the slice's frame, not the normal
+    p.ssRadius = radius[x];
+    p.background = false;  // a background pixel's taps are taken, and not used
+    shader::TsaoGtaoSamples g;
+    g.s.screenDir = vec2(dirX[x], dirY[x]);
+    g.s.gamma = gamma[x];
+    g.s.cosGamma = cosGamma[x];
+    g.s.sinGamma = sinGamma[x];
+    g.s.projectedLength = 0.0f;  // nor its projected length
+    g.horizon = vec2(horizonX[x], horizonY[x]);
+    g.occluded = occluded[x];
+    g.moving = moving[x];
+    g.mipSum = mipSum[x];
+    g = kern.tsao_gtaoSliceTap(g, ivec2(x, y), p, normalize(-p.c), j, steps, kSide, stepOffset[x], k);
+    horizonX[x] = g.horizon.x;
+    horizonY[x] = g.horizon.y;
+    occluded[x] = g.occluded;
+    moving[x] = g.moving;
+    mipSum[x] = g.mipSum;
+  }
+}
+
+template <bool kBitmask, int kSide>
+void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
+            const float* stepOffset, int j, int steps, const SliceRows& s) {
+  tapOverRow<kBitmask, kSide>(kern, k, y, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX, s.dirY,
+                              s.gamma, s.cosGamma, s.sinGamma, s.horizonX, s.horizonY, s.occluded, s.moving, s.mipSum);
+}
+
+// One slice a pixel: the row's passes. Returns the row's depth taps.
+double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const AoImages& out) {
+  const int w = k.size.x;
+  const int steps = shader::tsao_gtaoSteps(k);
+  const bool bitmask = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK);
+  thread_local std::vector<float> rows[20];
+  thread_local std::vector<uint> occludedRow;
+  for (auto& r : rows) {
+    r.resize(static_cast<std::size_t>(w));
+  }
+  occludedRow.resize(static_cast<std::size_t>(w));
+  auto row = [&](int i) { return rows[i].data(); };
+  const AoRows px{row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7)};
+  const SliceRows slice{row(8),  row(9), row(10), row(11), row(12), row(13), row(14), row(15), occludedRow.data(),
+                        row(16), row(17)};
+  float* turn = row(18);
+  float* stepOffset = row(19);
+  setupAoRow(kern, k, y, w, px);
+  numbersRowFor(k.sequence.x)(k, y, w, turn, stepOffset);
+  sliceBeginRow(w, px, turn, slice);
+  for (int j = 0; j < steps; ++j) {
+    (bitmask ? tapRow<true, 0> : tapRow<false, 0>)(kern, k, y, w, px, stepOffset, j, steps, slice);
+    (bitmask ? tapRow<true, 1> : tapRow<false, 1>)(kern, k, y, w, px, stepOffset, j, steps, slice);
+  }
+  double taps = 0;
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoAoResult r = shader::tsao_gtaoBackground();
+    if (px.background[x] == 0.0f) {
+      const vec3 viewVec = normalize(-position(px, x));
+      const shader::TsaoGtaoSum t = shader::tsao_gtaoSumSlice(shader::tsao_gtaoSumBegin(), slice.load(x), viewVec, k);
+      r = shader::tsao_gtaoFinish(t, normal(px, x), 1, steps, k);
+    }
+    storeAo(r, k, out, x, y);
+    taps += r.taps;
+  }
+  return taps;
+}
+
+}  // namespace
+
+double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
+  const shader::AoKernel kernel = flatKernel(in, levels, flat);
+  std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
+  const bool rowPasses = fixedPattern == nullptr && shader::tsao_gtaoSlices(k) == 1;
+  parallelRows(k.size.y, [&](int y) {
+    if (rowPasses) {
+      rowTaps[static_cast<std::size_t>(y)] = oneSliceRow(kernel, k, y, out);
+      return;
+    }
+    shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
+    double taps = 0;
+    for (int x = 0; x < k.size.x; ++x) {
+      const ivec2 p(x, y);
+      const shader::TsaoAoResult r =
+          fixedPattern != nullptr ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
+                                  : kern.tsao_effectAoAtPixel(p, k);
+      storeAo(r, k, out, x, y);
+      taps += r.taps;
+    }
+    rowTaps[static_cast<std::size_t>(y)] = taps;
+  });
+  return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
+}
+
+}  // namespace tsao::cpu

@@ -94,6 +94,13 @@ target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 # which is what vectorizes the row loops' conditions; tsao never reads the floating-point
 # exception flags, and the values are the same.
 set(TSAO_CPU_FLAGS -fopenmp-simd -fno-math-errno -fno-trapping-math)
+# clang on x86-64 Linux: calls to pow in a row loop go to glibc's vector variants (libmvec,
+# which libm's linker script brings in as needed), so that GTAO's power does not take each SIMD
+# lane apart (7% of the CPU's GTAO frame went to scalar powf; docs/PERFORMANCE.md, 2026-12-23).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_SYSTEM_NAME STREQUAL "Linux" AND
+   CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(TSAO_CPU_CLANG_FLAGS -fveclib=libmvec)
+endif()
 # g++ only: if-convert branches that join more than 4 ways (its default), as its `omp simd` would
 # (see TSAO_ROW_LOOP in src/cpu/kernels.h): the AO set-up's normal reconstruction has such joins.
 set(TSAO_CPU_GNU_FLAGS --param=max-tree-if-conversion-phi-args=64)
@@ -102,7 +109,7 @@ set(TSAO_CPU_GNU_FLAGS --param=max-tree-if-conversion-phi-args=64)
 # since g++ 12 cannot vectorize a select on a loop-invariant condition (docs/PERFORMANCE.md,
 # 2026-12-18, g++). The test CpuRows.VectorizeUnderGxx checks every row loop with these flags.
 set(TSAO_CPU_GNU_TEMPORAL_FLAGS --param=max-unswitch-insns=5000)
-target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} ${TSAO_CPU_FLAGS}
+target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} ${TSAO_CPU_FLAGS} ${TSAO_CPU_CLANG_FLAGS}
                                     $<$<CXX_COMPILER_ID:GNU>:${TSAO_CPU_GNU_FLAGS}>)
 set_source_files_properties(src/cpu/cpu_effect.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:${TSAO_CPU_GNU_TEMPORAL_FLAGS}>")

@@ -46,7 +46,7 @@ if(TSAO_GXX AND TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   string(JOIN " " temporal_flags ${TSAO_CPU_GNU_TEMPORAL_FLAGS})
   add_test(NAME CpuRows.VectorizeUnderGxx
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-row-loops-vectorize.sh ${TSAO_GXX} ${PROJECT_SOURCE_DIR}
-                   "${gxx_flags}" "src/cpu/stages.cpp" "src/cpu/resolution.cpp" "src/cpu/bent.cpp"
+                   "${gxx_flags}" "src/cpu/stages.cpp" "src/cpu/resolution.cpp" "src/cpu/bent.cpp" "src/cpu/sliced.cpp"
                    "src/cpu/cpu_effect.cpp:${temporal_flags}")
 endif()
 

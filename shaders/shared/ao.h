@@ -244,15 +244,13 @@ TSAO_FN TsaoGtaoSum tsao_gtaoSumBegin() {
   return t;
 }
 
-// Adds one slice's visibility (and moment) to the sum.
-TSAO_FN TsaoGtaoSum tsao_gtaoSumSlice(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g, vec3 viewVec,
-                                      TSAO_IN(TsaoConstants) k) {
+// Adds one slice's visibility (and moment) to the sum, given the bitmask's walk over its runs
+// (tsao_bitmaskSliceWalk; unused by GTAO).
+TSAO_FN TsaoGtaoSum tsao_gtaoSumWalked(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g, vec3 walk, vec3 viewVec,
+                                       TSAO_IN(TsaoConstants) k) {
   bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
-  bool bentOn = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
-  // The bitmask's one walk over its runs gives both its visibility and its moment.
-  vec3 walk = bitmask ? tsao_bitmaskSliceWalk(g.s, g.occluded, bentOn) : vec3(0.0f);
   t.visibility += bitmask ? g.s.projectedLength * walk.x : tsao_gtaoSliceVisibility(g.s, g.horizon);
-  if (bentOn) {
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS)) {
     vec2 h = tsao_gtaoHorizonAngles(g.s, g.horizon);
     vec3 m = bitmask ? tsao_bitmaskWalkBent(g.s, viewVec, walk) : tsao_gtaoSliceBent(g.s, viewVec, h.x, h.y);
     t.bent += m * tsao_gtaoSliceDensity(g.s, viewVec);
@@ -260,6 +258,25 @@ TSAO_FN TsaoGtaoSum tsao_gtaoSumSlice(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g,
   t.moving += g.moving;
   t.mipSum += g.mipSum;
   return t;
+}
+
+// The bitmask's walk over a slice's runs, which gives both its visibility and its moment (with
+// TSAO_OPT_BENT_NORMALS); GTAO: none.
+TSAO_FN vec3 tsao_gtaoWalk(TSAO_IN(TsaoGtaoSamples) g, TSAO_IN(TsaoConstants) k) {
+  return tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)
+             ? tsao_bitmaskSliceWalk(g.s, g.occluded, tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS))
+             : vec3(0.0f);
+}
+
+// Adds one slice's visibility (and moment) to the sum.
+TSAO_FN TsaoGtaoSum tsao_gtaoSumSlice(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g, vec3 viewVec,
+                                      TSAO_IN(TsaoConstants) k) {
+  return tsao_gtaoSumWalked(t, g, tsao_gtaoWalk(g, k), viewVec, k);
+}
+
+// The sliced estimators' AO from a visibility: clamped, raised to gtaoPower.
+TSAO_FN float tsao_gtaoPowered(float visibility, TSAO_IN(TsaoConstants) k) {
+  return pow(max(tsao_saturate(visibility), 1e-6f), k.gtaoParams.z);
 }
 
 // The pixel's result from the sum over its `slices` slices of `steps` steps a side (normal n).
@@ -271,7 +288,7 @@ TSAO_FN TsaoAoResult tsao_gtaoFinish(TSAO_IN(TsaoGtaoSum) t, vec3 n, int slices,
   // only the mean over slice angles is the visibility, so the temporal filter accumulates the
   // unclamped value, and the output is clamped and raised to gtaoPower (tsao_outputValue).
   float visibility = t.visibility / float(slices);
-  r.ao = pow(max(tsao_saturate(visibility), 1e-6f), k.gtaoParams.z);
+  r.ao = tsao_gtaoPowered(visibility, k);
   r.linear = visibility;
   r.movingTaps = t.moving;
   r.meanMip = t.mipSum / tapCount;

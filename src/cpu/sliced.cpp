@@ -4,6 +4,7 @@
 // SIMD lanes, then the rest of the pixel's steps (GTAO's arcs, the bitmask's walk over its runs,
 // the bent moment) a pixel at a time, since the walk's length depends on the pixel. More slices,
 // and the converged reference's fixed pattern, run the whole pixel at a time (tsao_gtaoAtPixel).
+#include <algorithm>
 #include <numeric>
 
 #include "cpu/kernels.h"
@@ -146,12 +147,68 @@ void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, 
                               s.gamma, s.cosGamma, s.sinGamma, s.horizonX, s.horizonY, s.occluded, s.moving, s.mipSum);
 }
 
+// The bitmask's walks over a row's slices (tsao_gtaoWalk), a pixel at a time: a walk's length
+// depends on the pixel's runs.
+void walkRow(const TsaoConstants& k, int w, const SliceRows& slice, float* walkX, float* walkY, float* walkZ) {
+  for (int x = 0; x < w; ++x) {
+    const vec3 m = shader::tsao_gtaoWalk(slice.load(x), k);
+    walkX[x] = m.x;
+    walkY[x] = m.y;
+    walkZ[x] = m.z;
+  }
+}
+
+// The row's results from its slices and walks (tsao_gtaoSumWalked, tsao_gtaoFinish), in SIMD
+// lanes; the estimator (kBitmask) and the bent normals (kBent) are constants of each instance.
+// (The power is applied after it.) A background pixel's result is selected field by field (a whole struct's select
+// keeps the loop out of SIMD lanes).
+template <bool kBitmask, bool kBent>
+__attribute__((noinline)) void finishRow(
+    const TsaoConstants& k0, int w, int steps, const float* __restrict cx, const float* __restrict cy,
+    const float* __restrict cz, const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
+    const float* __restrict background, const float* __restrict dirX, const float* __restrict dirY,
+    const float* __restrict gamma, const float* __restrict cosGamma, const float* __restrict sinGamma,
+    const float* __restrict projected, const float* __restrict horizonX, const float* __restrict horizonY,
+    const float* __restrict moving, const float* __restrict mipSum, const float* __restrict walkX,
+    const float* __restrict walkY, const float* __restrict walkZ, float* __restrict linear, float* __restrict movingOut,
+    float* __restrict meanMip, float* __restrict bentX, float* __restrict bentY, float* __restrict bentZ) {
+  TsaoConstants k = k0;
+  k.options.x = kBitmask ? (k.options.x | shader::TSAO_OPT_BITMASK) : (k.options.x & ~shader::TSAO_OPT_BITMASK);
+  k.options.x = kBent ? (k.options.x | shader::TSAO_OPT_BENT_NORMALS) : (k.options.x & ~shader::TSAO_OPT_BENT_NORMALS);
+  const shader::TsaoAoResult none = shader::tsao_gtaoBackground();
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoGtaoSamples g;
+    g.s.screenDir = vec2(dirX[x], dirY[x]);
+    g.s.gamma = gamma[x];
+    g.s.cosGamma = cosGamma[x];
+    g.s.sinGamma = sinGamma[x];
+    g.s.projectedLength = projected[x];
+    g.horizon = vec2(horizonX[x], horizonY[x]);
+    g.occluded = 0u;  // walked already
+    g.moving = moving[x];
+    g.mipSum = mipSum[x];
+    const vec3 viewVec = normalize(-vec3(cx[x], cy[x], cz[x]));
+    const shader::TsaoGtaoSum t =
+        shader::tsao_gtaoSumWalked(shader::tsao_gtaoSumBegin(), g, vec3(walkX[x], walkY[x], walkZ[x]), viewVec, k);
+    const shader::TsaoAoResult r = shader::tsao_gtaoFinish(t, vec3(nx[x], ny[x], nz[x]), 1, steps, k);
+    const bool bg = background[x] != 0.0f;
+    linear[x] = bg ? none.linear : r.linear;
+    movingOut[x] = bg ? none.movingTaps : r.movingTaps;
+    meanMip[x] = bg ? none.meanMip : r.meanMip;
+    bentX[x] = bg ? none.bent.x : r.bent.x;
+    bentY[x] = bg ? none.bent.y : r.bent.y;
+    bentZ[x] = bg ? none.bent.z : r.bent.z;
+  }
+}
+
 // One slice a pixel: the row's passes. Returns the row's depth taps.
 double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const AoImages& out) {
   const int w = k.size.x;
   const int steps = shader::tsao_gtaoSteps(k);
   const bool bitmask = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK);
-  thread_local std::vector<float> rows[20];
+  const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
+  thread_local std::vector<float> rows[30];
   thread_local std::vector<uint> occludedRow;
   for (auto& r : rows) {
     r.resize(static_cast<std::size_t>(w));
@@ -170,14 +227,45 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
     (bitmask ? tapRow<true, 0> : tapRow<false, 0>)(kern, k, y, w, px, stepOffset, j, steps, slice);
     (bitmask ? tapRow<true, 1> : tapRow<false, 1>)(kern, k, y, w, px, stepOffset, j, steps, slice);
   }
+  // The walks (the bitmask's; GTAO's are 0) reuse the pattern numbers' rows.
+  float* walkX = turn;
+  float* walkY = stepOffset;
+  float* walkZ = row(20);
+  if (bitmask) {
+    walkRow(k, w, slice, walkX, walkY, walkZ);
+  } else {
+    std::fill_n(walkX, w, 0.0f);
+    std::fill_n(walkY, w, 0.0f);
+    std::fill_n(walkZ, w, 0.0f);
+  }
+  constexpr decltype(&finishRow<false, false>) kFinish[2][2] = {{&finishRow<false, false>, &finishRow<false, true>},
+                                                                {&finishRow<true, false>, &finishRow<true, true>}};
+  float* ao = row(21);
+  float* linear = row(22);
+  float* movingOut = row(23);
+  float* meanMip = row(24);
+  float* bentX = row(25);
+  float* bentY = row(26);
+  float* bentZ = row(27);
+  kFinish[bitmask][bent](k, w, steps, px.cx, px.cy, px.cz, px.nx, px.ny, px.nz, px.background, slice.dirX, slice.dirY,
+                         slice.gamma, slice.cosGamma, slice.sinGamma, slice.projected, slice.horizonX, slice.horizonY,
+                         slice.moving, slice.mipSum, walkX, walkY, walkZ, linear, movingOut, meanMip, bentX, bentY,
+                         bentZ);
+  // The power apart: g++ cannot call powf from SIMD lanes (clang calls libmvec's), and the
+  // finish's loop then runs in them under both compilers.
+  TSAO_ROW_LOOP  // g++: scalar (powf)
+  for (int x = 0; x < w; ++x) {
+    ao[x] = px.background[x] != 0.0f ? shader::tsao_gtaoBackground().ao : shader::tsao_gtaoPowered(linear[x], k);
+  }
   double taps = 0;
   for (int x = 0; x < w; ++x) {
-    shader::TsaoAoResult r = shader::tsao_gtaoBackground();
-    if (px.background[x] == 0.0f) {
-      const vec3 viewVec = normalize(-position(px, x));
-      const shader::TsaoGtaoSum t = shader::tsao_gtaoSumSlice(shader::tsao_gtaoSumBegin(), slice.load(x), viewVec, k);
-      r = shader::tsao_gtaoFinish(t, normal(px, x), 1, steps, k);
-    }
+    shader::TsaoAoResult r;
+    r.ao = ao[x];
+    r.linear = linear[x];
+    r.movingTaps = movingOut[x];
+    r.meanMip = meanMip[x];
+    r.bent = vec3(bentX[x], bentY[x], bentZ[x]);
+    r.taps = px.background[x] != 0.0f ? 0.0f : float(2 * steps);
     storeAo(r, k, out, x, y);
     taps += r.taps;
   }

@@ -44,6 +44,31 @@ TEST(Bitmask, OpenSlicesMatchGtaoAndAClosedSliceIsDark) {
 // a wall thick enough to hide everything below its top (the back's angle past the tangent
 // plane): GTAO's raised horizon, 1/2 + cos^2(e) / 2, to within the sector's rounding (the
 // occluded span is widened to whole sectors of pi/32: at most one sector's weight).
+// The CPU rows' form (a sum over all 33 sector boundaries) against the walk over the runs
+// (what the GPU and a pixel at a time run): the same visibility and moment, for masks with no
+// run, one, many, every sector, and runs at both ends, across the projected normal's angles.
+TEST(Bitmask, TheBoundarySumIsTheWalk) {
+  const vec3 viewVec(0.0f, 0.0f, 1.0f);
+  const shader::uint masks[] = {0u,          0xFFFFFFFFu, 0x0000FF00u, 0x80000001u, 0xAAAAAAAAu,
+                                0x0F0F0F0Fu, 0x00000001u, 0x80000000u, 0x7FFFFFFEu, 0x12345678u};
+  for (float angle = -1.5f; angle <= 1.5f; angle += 0.25f) {
+    const vec3 n(std::sin(angle), 0.0f, std::cos(angle));
+    const shader::TsaoGtaoSlice s = shader::tsao_gtaoSlice(0.0f, viewVec, n);
+    for (shader::uint mask : masks) {
+      for (bool moment : {false, true}) {
+        const vec3 walk = shader::tsao_bitmaskSliceWalk(s, mask, moment);
+        const vec3 sum = shader::tsao_bitmaskSliceSum(s, mask, moment);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(sum[c], walk[c], 2e-6f) << "angle " << angle << " mask " << mask << " component " << c;
+        }
+      }
+    }
+  }
+  // Not trivially zero: an open slice facing the camera sees its whole measure.
+  const shader::TsaoGtaoSlice facing = shader::tsao_gtaoSlice(0.0f, viewVec, viewVec);
+  EXPECT_GT(shader::tsao_bitmaskSliceSum(facing, 0u, true).x, 0.4f);
+}
+
 TEST(Bitmask, AThickOccluderHidesWhatGtaosHorizonHides) {
   const vec3 viewVec(0.0f, 0.0f, 1.0f);
   const shader::TsaoGtaoSlice s = shader::tsao_gtaoSlice(0.0f, viewVec, vec3(0.0f, 0.0f, 1.0f));

@@ -1,13 +1,20 @@
 // Which of the CPU backend's row loops a frame runs. The temporal pass has a row loop with the
 // defaults' option bits compiled in (the one g++ vectorizes) beside the generic one; both run the
 // shared code, and the Vulkan parity tests compare each against the GPU (the folded one under
-// the default settings, the generic one under the others).
+// the default settings, the generic one under the others). The sliced estimators run a row in
+// passes (src/cpu/sliced.cpp): they must give what the shared per-pixel function gives.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/frame_constants.h"
+#include "cpu/kernels.h"
 #include "cpu/stages.h"
+#include "harness/scene/gbuffer.h"
+#include "harness/scene/lab_scenes.h"
 
 namespace {
 
@@ -48,6 +55,73 @@ TEST(CpuTemporalRow, AnyOtherTemporalBitTakesTheGenericRow) {
   s = Settings{};
   s.combine = s.combine == SimilarityCombine::Printed ? SimilarityCombine::Normalized : SimilarityCombine::Printed;
   EXPECT_FALSE(cpu::temporalOptionsFold(constantsWith(s, true).options.x));
+}
+
+// GTAO and the bitmask, with bent normals and without, on the corner at 96x54: the row passes
+// (one slice a pixel) against tsao_effectAoAtPixel a pixel at a time, over every output. The
+// bitmask's rows sum its sectors' boundaries where the pixel walks its runs (gtao.h): equal up
+// to float rounding.
+TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
+  harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
+  ASSERT_TRUE(source.status().ok()) << source.status().message();
+  harness::GBuffer gb;
+  const int w = 96;
+  const int h = 54;
+  source.render(3, w, h, gb);
+  const CpuFrameInputs in = gb.inputs(false);
+  for (Estimator e : {Estimator::Gtao, Estimator::Bitmask}) {
+    for (bool bent : {false, true}) {
+      Settings s;
+      s.estimator = e;
+      s.bentNormals = bent;
+      TsaoConstants k{};
+      ASSERT_TRUE(deriveConstants(s, in.camera, FrameShape{w, h, false, false, true}, k).ok());
+      ASSERT_EQ(k.gtaoCounts.x, 1);  // the row passes' case
+      std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
+      for (int l = 0; l < k.size.z; ++l) {
+        levels[static_cast<std::size_t>(l)].resize(mipExtent(w, l), mipExtent(h, l));
+      }
+      Image moving;
+      moving.resize(w, h);
+      cpu::buildCsz(in, k, levels[0], moving);
+      cpu::buildMips(k, levels);
+      Image ao, linear, movingTaps, mip;
+      for (Image* im : {&ao, &linear, &movingTaps, &mip}) {
+        im->resize(w, h);
+      }
+      std::vector<glm::vec3> moments(static_cast<std::size_t>(w * h));
+      std::vector<float> flat;
+      const double taps = cpu::computeGtao(
+          in, k, levels, nullptr, cpu::AoImages{&ao, &linear, &movingTaps, &mip, bent ? &moments : nullptr}, flat);
+      std::vector<float> flat2;
+      const shader::AoKernel kern = cpu::flatKernel(in, levels, flat2);
+      double expectedTaps = 0;
+      float worst = 0.0f;
+      float worstBent = 0.0f;
+      int exact = 0;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const shader::TsaoAoResult r = shader::AoKernel(kern).tsao_effectAoAtPixel(glm::ivec2(x, y), k);
+          expectedTaps += r.taps;
+          const float d = std::max({std::abs(ao.at(x, y) - r.ao), std::abs(linear.at(x, y) - r.linear),
+                                    std::abs(movingTaps.at(x, y) - r.movingTaps), std::abs(mip.at(x, y) - r.meanMip)});
+          worst = std::max(worst, d);
+          exact += d == 0.0f ? 1 : 0;
+          if (bent) {
+            const glm::vec3 m = moments[static_cast<std::size_t>(y * w + x)];
+            worstBent = std::max(worstBent, glm::length(m - r.bent));
+          }
+        }
+      }
+      const std::string what = std::string(e == Estimator::Gtao ? "gtao" : "bitmask") + (bent ? " bent" : "");
+      EXPECT_EQ(taps, expectedTaps) << what;
+      EXPECT_LE(worst, 2e-6f) << what;
+      EXPECT_LE(worstBent, 2e-6f) << what;
+      if (e == Estimator::Gtao) {
+        EXPECT_EQ(exact, w * h) << what << ": the same float operations, in SIMD lanes";
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -241,6 +241,33 @@ TSAO_FN vec3 tsao_bitmaskSliceWalk(TSAO_IN(TsaoGtaoSlice) s, uint occluded, bool
   return sum;
 }
 
+// The same integrals as tsao_bitmaskSliceWalk, summed over every sector boundary instead of
+// walked over the runs: boundary i counts where an open run starts or ends (beyond the half
+// circle's ends counts as occluded), and its cosine and sine come from the slice's by the angle
+// sum with i pi/32 (`a`: their cosine and sine), constants where i is. No branch and no loop
+// whose length depends on the pixel: the CPU backend's rows run the 33 boundaries in SIMD
+// lanes, for less than a walk a pixel at a time (docs/PERFORMANCE.md, 2026-12-23). Equal to
+// the walk up to float rounding (tests/test_bitmask.cpp). Boundary i's share:
+TSAO_FN vec3 tsao_bitmaskBoundaryTerm(TSAO_IN(TsaoGtaoSlice) s, uint occluded, int i, vec2 a, bool moment) {
+  uint previous = i == 0 ? 1u : (occluded >> uint(i - 1)) & 1u;
+  uint current = i == TSAO_BITMASK_SECTORS ? 1u : (occluded >> uint(i)) & 1u;
+  float weight = float(int(current) - int(previous));  // -1: open from here, +1: open until here
+  float t = s.gamma - 0.5f * TSAO_PI + float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS));
+  vec2 cs = vec2(s.sinGamma * a.x + s.cosGamma * a.y, s.sinGamma * a.y - s.cosGamma * a.x);
+  float cos2tg = (cs.x * cs.x - cs.y * cs.y) * s.cosGamma + 2.0f * cs.x * cs.y * s.sinGamma;
+  vec2 m = moment ? tsao_bentMoment(s, t, cs) : vec2(0.0f);
+  return weight * vec3(tsao_bitmaskMeasure(s, t, cos2tg), m.x, m.y);
+}
+
+TSAO_FN vec3 tsao_bitmaskSliceSum(TSAO_IN(TsaoGtaoSlice) s, uint occluded, bool moment) {
+  vec3 sum = vec3(0.0f);
+  for (int i = 0; i <= TSAO_BITMASK_SECTORS; ++i) {
+    vec2 a = tsao_cosSin(float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS)));
+    sum += tsao_bitmaskBoundaryTerm(s, occluded, i, a, moment);
+  }
+  return sum;
+}
+
 // The cosine-weighted visibility of a slice whose occluded sectors are `occluded`.
 TSAO_FN float tsao_bitmaskSliceVisibility(TSAO_IN(TsaoGtaoSlice) s, uint occluded) {
   return s.projectedLength * tsao_bitmaskSliceWalk(s, occluded, false).x;

@@ -6,6 +6,7 @@
 // and the converged reference's fixed pattern, run the whole pixel at a time (tsao_gtaoAtPixel).
 #include <algorithm>
 #include <numeric>
+#include <utility>
 
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
@@ -147,11 +148,36 @@ void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, 
                               s.gamma, s.cosGamma, s.sinGamma, s.horizonX, s.horizonY, s.occluded, s.moving, s.mipSum);
 }
 
-// The bitmask's walks over a row's slices (tsao_gtaoWalk), a pixel at a time: a walk's length
-// depends on the pixel's runs.
-void walkRow(const TsaoConstants& k, int w, const SliceRows& slice, float* walkX, float* walkY, float* walkZ) {
+// tsao_bitmaskSliceSum with its loop written out (a fold over the boundaries), so that each
+// boundary's angle is a constant and the row loop around it one straight-line body: clang does
+// not unroll 33 boundaries inside a row loop by itself.
+template <bool kMoment, int... kBoundary>
+__attribute__((always_inline)) inline vec3 boundarySum(const shader::TsaoGtaoSlice& s, uint occluded,
+                                                       std::integer_sequence<int, kBoundary...>) {
+  constexpr float kStep = shader::TSAO_PI / float(shader::TSAO_BITMASK_SECTORS);
+  vec3 sum(0.0f);
+  ((sum +=
+    shader::tsao_bitmaskBoundaryTerm(s, occluded, kBoundary, shader::tsao_cosSin(float(kBoundary) * kStep), kMoment)),
+   ...);
+  return sum;
+}
+
+// The bitmask's integrals over a row's slices (tsao_bitmaskSliceSum, equal to its walk), in
+// SIMD lanes; with the bent moment or without (kMoment).
+template <bool kMoment>
+__attribute__((noinline)) void sumRow(int w, const float* __restrict gamma, const float* __restrict cosGamma,
+                                      const float* __restrict sinGamma, const uint* __restrict occluded,
+                                      float* __restrict walkX, float* __restrict walkY, float* __restrict walkZ) {
+  TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    const vec3 m = shader::tsao_gtaoWalk(slice.load(x), k);
+    shader::TsaoGtaoSlice s;
+    s.screenDir = vec2(1.0f, 0.0f);  // the integrals read the projected normal's angle alone
+    s.gamma = gamma[x];
+    s.cosGamma = cosGamma[x];
+    s.sinGamma = sinGamma[x];
+    s.projectedLength = 1.0f;
+    const vec3 m =
+        boundarySum<kMoment>(s, occluded[x], std::make_integer_sequence<int, shader::TSAO_BITMASK_SECTORS + 1>());
     walkX[x] = m.x;
     walkY[x] = m.y;
     walkZ[x] = m.z;
@@ -232,7 +258,8 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
   float* walkY = stepOffset;
   float* walkZ = row(20);
   if (bitmask) {
-    walkRow(k, w, slice, walkX, walkY, walkZ);
+    (bent ? sumRow<true> : sumRow<false>)(w, slice.gamma, slice.cosGamma, slice.sinGamma, slice.occluded, walkX, walkY,
+                                          walkZ);
   } else {
     std::fill_n(walkX, w, 0.0f);
     std::fill_n(walkY, w, 0.0f);

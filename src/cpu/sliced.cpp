@@ -44,6 +44,27 @@ NumbersRow numbersRowFor(int sequence) {  // the sequences in noise.h's order; a
   return kRows[sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2];
 }
 
+// A pixel's slice from structures of arrays, field by field: an aggregate's load would keep the
+// row loops out of SIMD lanes. (Always inlined: the callers' restrict pointers then hold.)
+__attribute__((always_inline)) inline shader::TsaoGtaoSamples samplesAt(int x, const float* dirX, const float* dirY,
+                                                                        const float* gamma, const float* cosGamma,
+                                                                        const float* sinGamma, const float* projected,
+                                                                        const float* horizonX, const float* horizonY,
+                                                                        uint occluded, const float* moving,
+                                                                        const float* mipSum) {
+  shader::TsaoGtaoSamples g;
+  g.s.screenDir = vec2(dirX[x], dirY[x]);
+  g.s.gamma = gamma[x];
+  g.s.cosGamma = cosGamma[x];
+  g.s.sinGamma = sinGamma[x];
+  g.s.projectedLength = projected[x];
+  g.horizon = vec2(horizonX[x], horizonY[x]);
+  g.occluded = occluded;
+  g.moving = moving[x];
+  g.mipSum = mipSum[x];
+  return g;
+}
+
 // One row's slices (TsaoGtaoSamples) as structures of arrays.
 struct SliceRows {
   float* dirX;  // TsaoGtaoSlice
@@ -58,19 +79,9 @@ struct SliceRows {
   float* moving;
   float* mipSum;
 
-  // Field by field: an aggregate's load or store would keep the row loops out of SIMD lanes.
   shader::TsaoGtaoSamples load(int x) const {
-    shader::TsaoGtaoSamples g;
-    g.s.screenDir = vec2(dirX[x], dirY[x]);
-    g.s.gamma = gamma[x];
-    g.s.cosGamma = cosGamma[x];
-    g.s.sinGamma = sinGamma[x];
-    g.s.projectedLength = projected[x];
-    g.horizon = vec2(horizonX[x], horizonY[x]);
-    g.occluded = occluded[x];
-    g.moving = moving[x];
-    g.mipSum = mipSum[x];
-    return g;
+    return samplesAt(x, dirX, dirY, gamma, cosGamma, sinGamma, projected, horizonX, horizonY, occluded[x], moving,
+                     mipSum);
   }
   void store(int x, const shader::TsaoGtaoSamples& g) const {
     dirX[x] = g.s.screenDir.x;
@@ -109,9 +120,9 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
                                           const float* __restrict stepOffset, const float* __restrict dirX,
                                           const float* __restrict dirY, const float* __restrict gamma,
                                           const float* __restrict cosGamma, const float* __restrict sinGamma,
-                                          float* __restrict horizonX, float* __restrict horizonY,
-                                          uint* __restrict occluded, float* __restrict moving,
-                                          float* __restrict mipSum) {
+                                          const float* __restrict projected, float* __restrict horizonX,
+                                          float* __restrict horizonY, uint* __restrict occluded,
+                                          float* __restrict moving, float* __restrict mipSum) {
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
   TsaoConstants k = k0;
   k.options.x = kBitmask ? (k.options.x | shader::TSAO_OPT_BITMASK) : (k.options.x & ~shader::TSAO_OPT_BITMASK);
@@ -122,16 +133,8 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
     p.n = vec3(0.0f, 0.0f, 1.0f);  // a tap reads the slice's frame, not the normal
     p.ssRadius = radius[x];
     p.background = false;  // a background pixel's taps are taken, and not used
-    shader::TsaoGtaoSamples g;
-    g.s.screenDir = vec2(dirX[x], dirY[x]);
-    g.s.gamma = gamma[x];
-    g.s.cosGamma = cosGamma[x];
-    g.s.sinGamma = sinGamma[x];
-    g.s.projectedLength = 0.0f;  // nor its projected length
-    g.horizon = vec2(horizonX[x], horizonY[x]);
-    g.occluded = occluded[x];
-    g.moving = moving[x];
-    g.mipSum = mipSum[x];
+    shader::TsaoGtaoSamples g =
+        samplesAt(x, dirX, dirY, gamma, cosGamma, sinGamma, projected, horizonX, horizonY, occluded[x], moving, mipSum);
     g = kern.tsao_gtaoSliceTap(g, ivec2(x, y), p, normalize(-p.c), j, steps, kSide, stepOffset[x], k);
     horizonX[x] = g.horizon.x;
     horizonY[x] = g.horizon.y;
@@ -145,7 +148,8 @@ template <bool kBitmask, int kSide>
 void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
             const float* stepOffset, int j, int steps, const SliceRows& s) {
   tapOverRow<kBitmask, kSide>(kern, k, y, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX, s.dirY,
-                              s.gamma, s.cosGamma, s.sinGamma, s.horizonX, s.horizonY, s.occluded, s.moving, s.mipSum);
+                              s.gamma, s.cosGamma, s.sinGamma, s.projected, s.horizonX, s.horizonY, s.occluded,
+                              s.moving, s.mipSum);
 }
 
 // tsao_bitmaskSliceSum with its loop written out (a fold over the boundaries), so that each
@@ -204,16 +208,8 @@ __attribute__((noinline)) void finishRow(
   const shader::TsaoAoResult none = shader::tsao_gtaoBackground();
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    shader::TsaoGtaoSamples g;
-    g.s.screenDir = vec2(dirX[x], dirY[x]);
-    g.s.gamma = gamma[x];
-    g.s.cosGamma = cosGamma[x];
-    g.s.sinGamma = sinGamma[x];
-    g.s.projectedLength = projected[x];
-    g.horizon = vec2(horizonX[x], horizonY[x]);
-    g.occluded = 0u;  // walked already
-    g.moving = moving[x];
-    g.mipSum = mipSum[x];
+    const shader::TsaoGtaoSamples g = samplesAt(x, dirX, dirY, gamma, cosGamma, sinGamma, projected, horizonX, horizonY,
+                                                0u /* walked already */, moving, mipSum);
     const vec3 viewVec = normalize(-vec3(cx[x], cy[x], cz[x]));
     const shader::TsaoGtaoSum t =
         shader::tsao_gtaoSumWalked(shader::tsao_gtaoSumBegin(), g, vec3(walkX[x], walkY[x], walkZ[x]), viewVec, k);

@@ -89,7 +89,7 @@ TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
       for (Image* im : {&ao, &linear, &movingTaps, &mip}) {
         im->resize(w, h);
       }
-      std::vector<glm::vec3> moments(static_cast<std::size_t>(w * h));
+      std::vector<float> moments(static_cast<std::size_t>(3 * w * h));  // three planes
       std::vector<float> flat;
       const double taps = cpu::computeGtao(
           in, k, levels, nullptr, cpu::AoImages{&ao, &linear, &movingTaps, &mip, bent ? &moments : nullptr}, flat);
@@ -108,7 +108,9 @@ TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
           worst = std::max(worst, d);
           exact += d == 0.0f ? 1 : 0;
           if (bent) {
-            const glm::vec3 m = moments[static_cast<std::size_t>(y * w + x)];
+            const std::size_t i = static_cast<std::size_t>(y * w + x);
+            const std::size_t plane = static_cast<std::size_t>(w * h);
+            const glm::vec3 m(moments[i], moments[plane + i], moments[2 * plane + i]);
             worstBent = std::max(worstBent, glm::length(m - r.bent));
           }
         }

@@ -3,6 +3,8 @@
 // bent.h at file scope, and besides temporal_taps.h's accessors:
 //   vec3 tsao_loadCurrentBent(ivec2 p)  -- this frame's moment (TsaoAoResult.bent)
 //   vec3 tsao_loadHistoryBent(ivec2 p)  -- the previous frame's filtered moment (its view space)
+//   ivec2 tsao_bentWindowTexel(ivec2 q, ivec2 last) -- q clamped to [0, last] (where the CPU's
+//     row knows q inside, q itself)
 // This frame's moment at p, averaged over the (2 TSAO_BENT_RADIUS + 1)^2 pixels around it that
 // are the same surface (within the footprint rule's tolerance, widened by the depth slope per
 // pixel of offset): one pixel's moment holds one slice (or two), whose angle the pixel hash
@@ -18,7 +20,7 @@ TSAO_FN vec3 tsao_bentSpatial(ivec2 p, float z, TSAO_IN(TsaoConstants) k) {
   for (int dy = -TSAO_BENT_RADIUS; dy <= TSAO_BENT_RADIUS; ++dy) {
     TSAO_UNROLL
     for (int dx = -TSAO_BENT_RADIUS; dx <= TSAO_BENT_RADIUS; ++dx) {
-      ivec2 q = clamp(p + ivec2(dx, dy), ivec2(0), last);
+      ivec2 q = tsao_bentWindowTexel(p + ivec2(dx, dy), last);
       float tolerance = base + slope * float(max(abs(dx), abs(dy)));
       float same = abs(tsao_loadCurrentZ(q) - z) <= tolerance ? 1.0f : 0.0f;
       sum += tsao_loadCurrentBent(q) * same;  // this frame's moments are finite

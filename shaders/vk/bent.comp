@@ -29,6 +29,7 @@ int tsao_clampWindow() { return 1; }
 
 vec3 tsao_loadCurrentBent(ivec2 p) { return imageLoad(bentRaw, p).xyz; }
 vec3 tsao_loadHistoryBent(ivec2 p) { return imageLoad(bentHistoryIn, p).xyz; }
+ivec2 tsao_bentWindowTexel(ivec2 q, ivec2 last) { return clamp(q, ivec2(0), last); }
 #include "shared/bent_taps.h"
 
 void main() {

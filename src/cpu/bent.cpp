@@ -12,15 +12,21 @@ using shader::vec2;
 using shader::vec3;
 using shader::vec4;
 
-// One row of the temporal step, in SIMD lanes (local copies and restrict pointers, as the AO's
-// temporal row: the vectorizer then knows the output aliases no input).
+// Pixels [x0, x1) of one row of the temporal step, in SIMD lanes (local copies and restrict
+// pointers, as the AO's temporal row: the vectorizer then knows the output aliases no input);
+// kInside: every one of them has its window inside the image (shader::BentKernelT).
+template <bool kInside>
 __attribute__((noinline)) static void bentTemporalRow(const shader::BentKernel& kern0, const TsaoConstants& k0, int y,
-                                                      int w, const float* __restrict similarity, float valid,
+                                                      int x0, int x1, const float* __restrict similarity, float valid,
                                                       float* __restrict out) {
-  shader::BentKernel kern = kern0;
+  shader::BentKernelT<kInside> kern;
+  static_cast<shader::TemporalImages&>(kern) = kern0;
+  kern.currentBent = kern0.currentBent;
+  kern.plane = kern0.plane;
+  kern.historyBent = kern0.historyBent;
   const TsaoConstants k = k0;
   TSAO_ROW_LOOP
-  for (int x = 0; x < w; ++x) {
+  for (int x = x0; x < x1; ++x) {
     const vec3 m = kern.tsao_bentTemporalAtPixel(ivec2(x, y), similarity[x] * valid, k);
     out[3 * x] = m.x;
     out[3 * x + 1] = m.y;
@@ -31,15 +37,26 @@ __attribute__((noinline)) static void bentTemporalRow(const shader::BentKernel& 
 void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, const TemporalBent& bent,
                   std::vector<glm::vec3>& out) {
   const int w = k.size.x;
-  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(k.size.y));
+  const int h = k.size.y;
+  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   shader::BentKernel kern;
   static_cast<shader::TemporalImages&>(kern) = images;
-  kern.currentBent = &bent.current->data()->x;
+  kern.currentBent = bent.current->data();
+  kern.plane = w * h;
   kern.historyBent = &bent.history->data()->x;
   const float valid = bent.historyValid ? 1.0f : 0.0f;
-  parallelRows(k.size.y, [&](int y) {
+  parallelRows(h, [&](int y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;
-    bentTemporalRow(kern, k, y, w, bent.similarity->pixels.data() + row, valid, &out[row].x);
+    const float* similarity = bent.similarity->pixels.data() + row;
+    float* to = &out[row].x;
+    const int r = TSAO_BENT_RADIUS;
+    if (y < r || y >= h - r || w <= 2 * r) {  // the window leaves the image at every pixel
+      bentTemporalRow<false>(kern, k, y, 0, w, similarity, valid, to);
+      return;
+    }
+    bentTemporalRow<false>(kern, k, y, 0, r, similarity, valid, to);
+    bentTemporalRow<true>(kern, k, y, r, w - r, similarity, valid, to);
+    bentTemporalRow<false>(kern, k, y, w - r, w, similarity, valid, to);
   });
 }
 

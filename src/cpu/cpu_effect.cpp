@@ -45,7 +45,7 @@ struct CpuEffect::Impl {
   std::vector<float> flatCsz;  // the chain's levels end to end, for the tap loop (cpu::computeAo)
   // Bent normals (Settings::bentNormals): this frame's moments, after the temporal step, and the
   // history's (empty while the setting is off).
-  std::vector<glm::vec3> bentCurrent;
+  std::vector<float> bentCurrent;  // three planes (cpu::AoImages::bent)
   std::vector<glm::vec3> bentFiltered;
   std::vector<glm::vec3> historyBent;
   bool haveHistory = false;
@@ -265,8 +265,8 @@ std::uint64_t CpuEffect::memoryBytes() const {
     total += level.pixels.capacity() * sizeof(float);
   }
   total += m.flatCsz.capacity() * sizeof(float);
-  total += (m.bentCurrent.capacity() + m.bentFiltered.capacity() + m.historyBent.capacity() +
-            m.result.bentNormals.pixels.capacity()) *
+  total += m.bentCurrent.capacity() * sizeof(float);
+  total += (m.bentFiltered.capacity() + m.historyBent.capacity() + m.result.bentNormals.pixels.capacity()) *
            sizeof(glm::vec3);
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
   const cpu::HalfInputs& hi = m.halfInputs;
@@ -311,7 +311,7 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
   if (bent) {
     const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    bentCurrent.resize(n);
+    bentCurrent.resize(3 * n);
     historyBent.resize(n, glm::vec3(0.0f));  // read (and unused) before the first frame is stored
   }
   const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel, bent ? &bentCurrent : nullptr};

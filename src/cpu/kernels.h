@@ -106,17 +106,23 @@ struct TemporalKernelT : TemporalImages {
 using TemporalKernel = TemporalKernelT<0>;
 
 // The bent normal's temporal step (shared/bent_taps.h): the temporal pass's images and the
-// moments, this frame's and the history's.
-struct BentKernel : TemporalKernel {
-  const float* currentBent = nullptr;  // glm::vec3 each, as flat floats
-  const float* historyBent = nullptr;
+// moments, this frame's (three planes of `plane` floats) and the history's. kInside: every pixel
+// it runs at has its window inside the image (a row's inside, away from the first and last rows
+// and columns), so that the window's texels need no clamp and the vectorizer loads each of its
+// columns from the planes as a run of consecutive pixels instead of lane by lane.
+template <bool kInside>
+struct BentKernelT : TemporalKernel {
+  const float* currentBent = nullptr;
+  int plane = 0;
+  const float* historyBent = nullptr;  // glm::vec3 each, as flat floats
 
+  vec3 tsao_loadCurrentBent(ivec2 p) const {
+    const int i = p.y * width + p.x;
+    return vec3(currentBent[i], currentBent[plane + i], currentBent[2 * plane + i]);
+  }
+  ivec2 tsao_bentWindowTexel(ivec2 q, ivec2 last) const { return kInside ? q : clamp(q, ivec2(0), last); }
   // Component loads at a float index (3 i + c): a gather's index scales by 1, 2, 4 or 8 bytes,
   // so a vec3's stride of 12 keeps g++ from gathering them and the row loop from its SIMD lanes.
-  vec3 tsao_loadCurrentBent(ivec2 p) const {
-    const int i = 3 * (p.y * width + p.x);
-    return vec3(currentBent[i], currentBent[i + 1], currentBent[i + 2]);
-  }
   vec3 tsao_loadHistoryBent(ivec2 p) const {
     const int i = 3 * (p.y * width + p.x);
     return vec3(historyBent[i], historyBent[i + 1], historyBent[i + 2]);
@@ -124,6 +130,7 @@ struct BentKernel : TemporalKernel {
 
 #include "shared/bent_taps.h"
 };
+using BentKernel = BentKernelT<false>;
 
 }  // namespace tsao::shader
 

@@ -328,8 +328,12 @@ void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImag
     out.mipLevel->at(x, y) = r.meanMip;
   }
   if (out.bent != nullptr) {
-    (*out.bent)[static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x) + static_cast<std::size_t>(x)] =
-        r.bent;
+    const std::size_t plane = static_cast<std::size_t>(k.size.x) * static_cast<std::size_t>(k.size.y);
+    const std::size_t i =
+        static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x) + static_cast<std::size_t>(x);
+    (*out.bent)[i] = r.bent.x;
+    (*out.bent)[plane + i] = r.bent.y;
+    (*out.bent)[2 * plane + i] = r.bent.z;
   }
 }
 

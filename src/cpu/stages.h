@@ -52,12 +52,12 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
 
 struct AoImages {
-  Image* ao = nullptr;                     // SAO's clamped visibility
-  Image* accumulate = nullptr;             // optional: what the temporal pass accumulates
-  Image* movingTaps = nullptr;             // optional
-  Image* mipLevel = nullptr;               // optional
-  std::vector<glm::vec3>* bent = nullptr;  // optional (GTAO, TSAO_OPT_BENT_NORMALS): the bent
-                                           // normal's moment, row by row
+  Image* ao = nullptr;                 // SAO's clamped visibility
+  Image* accumulate = nullptr;         // optional: what the temporal pass accumulates
+  Image* movingTaps = nullptr;         // optional
+  Image* mipLevel = nullptr;           // optional
+  std::vector<float>* bent = nullptr;  // optional (GTAO, TSAO_OPT_BENT_NORMALS): the bent
+                                       // normal's moment, as three planes of w x h (x, y, z)
 };
 
 // AO at every pixel, with the effect's tap pattern (tsao_effectPattern) or, when `fixedPattern`
@@ -123,7 +123,7 @@ void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& h
 // blended with the history's under each pixel's AO history weight `similarity` (0 everywhere
 // when `historyValid` is false) into `out`. `images` as the temporal pass read them.
 struct TemporalBent {
-  const std::vector<glm::vec3>* current = nullptr;
+  const std::vector<float>* current = nullptr;  // three planes (AoImages::bent)
   const std::vector<glm::vec3>* history = nullptr;
   const Image* similarity = nullptr;
   bool historyValid = false;

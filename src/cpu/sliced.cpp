@@ -1,9 +1,10 @@
 // The sliced estimators on the CPU: GTAO and the visibility bitmask (shaders/shared/ao_taps.h,
 // gtao.h). With one slice a pixel (the presets': 6 taps, 3 steps a side) each row runs in
-// passes, as SAO's does (stages.cpp): the set-up, the slice's frame and each of its taps in
-// SIMD lanes, then the rest of the pixel's steps (GTAO's arcs, the bitmask's walk over its runs,
-// the bent moment) a pixel at a time, since the walk's length depends on the pixel. More slices,
-// and the converged reference's fixed pattern, run the whole pixel at a time (tsao_gtaoAtPixel).
+// passes, as SAO's does (stages.cpp), each in SIMD lanes: the set-up, the pattern numbers, the
+// slice's frame, each of its taps, the bitmask's sectors (summed over every boundary, where the
+// GPU walks their runs: tsao_bitmaskSliceSum), the finish (GTAO's arcs, the bent moment) and the
+// power. More slices, and the converged reference's fixed pattern, run the whole pixel at a
+// time (tsao_gtaoAtPixel). docs/PERFORMANCE.md, 2026-12-23 (later), has the numbers.
 #include <algorithm>
 #include <numeric>
 #include <utility>

@@ -213,17 +213,27 @@ TSAO_FN vec2 tsao_gtaoHorizonAngles(TSAO_IN(TsaoGtaoSlice) s, vec2 horizonCos) {
 }
 
 // --- The bitmask's walk over its occluded runs, for its visibility and its bent moment
-// together. The integrals a slice needs at sector boundary i (t_i = gamma - pi/2 + i pi/32):
-// the measure's (x, tsao_bitmaskMeasure) and, if `moment`, the bent moment's (yz,
-// tsao_bentMoment; else 0), from one cosine and sine.
+// together. Sector boundary i's angle from the view vector: t_i = gamma - pi/2 + i pi/32.
+TSAO_FN float tsao_bitmaskBoundaryAngle(TSAO_IN(TsaoGtaoSlice) s, int i) {
+  return s.gamma - 0.5f * TSAO_PI + float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS));
+}
+
+// The integrals a slice needs at angle t, from cs = (cos t, sin t): the measure's (x,
+// tsao_bitmaskMeasure, cos(2t - gamma) from cs's double angle) and, if `moment`, the bent
+// moment's (yz, tsao_bentMoment; else 0).
+TSAO_FN vec3 tsao_bitmaskIntegrals(TSAO_IN(TsaoGtaoSlice) s, float t, vec2 cs, bool moment) {
+  float cos2tg = (cs.x * cs.x - cs.y * cs.y) * s.cosGamma + 2.0f * cs.x * cs.y * s.sinGamma;
+  vec2 m = moment ? tsao_bentMoment(s, t, cs) : vec2(0.0f);
+  return vec3(tsao_bitmaskMeasure(s, t, cos2tg), m.x, m.y);
+}
+
+// The integrals at boundary i, from one cosine and sine.
 TSAO_FN vec3 tsao_bitmaskBoundary(TSAO_IN(TsaoGtaoSlice) s, int i, bool moment) {
-  float t = s.gamma - 0.5f * TSAO_PI + float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS));
+  float t = tsao_bitmaskBoundaryAngle(s, i);
   if (!moment) {  // a cosine alone (half of tsao_cosSin's polynomials): 2% of the CPU's frame
     return vec3(tsao_bitmaskMeasure(s, t, tsao_cosSin(2.0f * t - s.gamma).x), 0.0f, 0.0f);
   }
-  vec2 cs = tsao_cosSin(t);  // and cos(2t - gamma) from its double angle
-  float cos2tg = (cs.x * cs.x - cs.y * cs.y) * s.cosGamma + 2.0f * cs.x * cs.y * s.sinGamma;
-  return vec3(tsao_bitmaskMeasure(s, t, cos2tg), tsao_bentMoment(s, t, cs));
+  return tsao_bitmaskIntegrals(s, t, tsao_cosSin(t), true);
 }
 
 // A slice whose occluded sectors are `occluded`, walked a run at a time (so that an open slice
@@ -252,11 +262,8 @@ TSAO_FN vec3 tsao_bitmaskBoundaryTerm(TSAO_IN(TsaoGtaoSlice) s, uint occluded, i
   uint previous = i == 0 ? 1u : (occluded >> uint(i - 1)) & 1u;
   uint current = i == TSAO_BITMASK_SECTORS ? 1u : (occluded >> uint(i)) & 1u;
   float weight = float(int(current) - int(previous));  // -1: open from here, +1: open until here
-  float t = s.gamma - 0.5f * TSAO_PI + float(i) * (TSAO_PI / float(TSAO_BITMASK_SECTORS));
   vec2 cs = vec2(s.sinGamma * a.x + s.cosGamma * a.y, s.sinGamma * a.y - s.cosGamma * a.x);
-  float cos2tg = (cs.x * cs.x - cs.y * cs.y) * s.cosGamma + 2.0f * cs.x * cs.y * s.sinGamma;
-  vec2 m = moment ? tsao_bentMoment(s, t, cs) : vec2(0.0f);
-  return weight * vec3(tsao_bitmaskMeasure(s, t, cos2tg), m.x, m.y);
+  return weight * tsao_bitmaskIntegrals(s, tsao_bitmaskBoundaryAngle(s, i), cs, moment);
 }
 
 TSAO_FN vec3 tsao_bitmaskSliceSum(TSAO_IN(TsaoGtaoSlice) s, uint occluded, bool moment) {

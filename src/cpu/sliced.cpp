@@ -38,11 +38,11 @@ __attribute__((noinline)) void numbersRow(const TsaoConstants& k0, int y, int w,
 
 using NumbersRow = decltype(&numbersRow<0>);
 
-NumbersRow numbersRowFor(int sequence) {  // the sequences in noise.h's order; any other: the last
+NumbersRow numbersRowFor(int sequence) {
   constexpr NumbersRow kRows[] = {&numbersRow<shader::TSAO_SEQ_HALTON_BAYER>, &numbersRow<shader::TSAO_SEQ_IGN>,
                                   &numbersRow<shader::TSAO_SEQ_R2_BLUE>, &numbersRow<shader::TSAO_SEQ_STBN>,
                                   &numbersRow<shader::TSAO_SEQ_HILBERT_R2>};
-  return kRows[sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2];
+  return kRows[sequenceSlot(sequence)];
 }
 
 // A pixel's slice from structures of arrays, field by field: an aggregate's load would keep the

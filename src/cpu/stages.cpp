@@ -345,13 +345,11 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
   const int count = fixedPattern ? fixedPattern->count : static_cast<int>(k.aoPattern.y);
   const vec2 step = fixedPattern ? fixedPattern->stepRotation : vec2(k.aoStep.x, k.aoStep.y);
   const float invCount = 1.0f / static_cast<float>(count);
-  // beginRow for this frame's sequence (the sequences in noise.h's order; any other: the last).
+  // beginRow for this frame's sequence (sequenceSlot).
   constexpr decltype(&beginRow<0>) kBeginRow[] = {
       &beginRow<shader::TSAO_SEQ_HALTON_BAYER>, &beginRow<shader::TSAO_SEQ_IGN>, &beginRow<shader::TSAO_SEQ_R2_BLUE>,
       &beginRow<shader::TSAO_SEQ_STBN>, &beginRow<shader::TSAO_SEQ_HILBERT_R2>};
-  const int sequence = k.sequence.x;
-  const auto begin =
-      kBeginRow[sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2];
+  const auto begin = kBeginRow[sequenceSlot(k.sequence.x)];
   parallelRows(k.size.y, [&](int y) {
     // The shared per-pixel steps (tsao_aoAtPixel = set-up, taps, finish), each run over the
     // row: taps outer, pixels inner, so that a vectorizing compiler runs the row's pixels in

@@ -39,6 +39,12 @@ inline bool temporalOptionsFold(int options) {
   return (options & kTemporalOptionBits & ~chosen) == kDefaultTemporalOptions;
 }
 
+// Where sample sequence `sequence` (TSAO_SEQ_*) sits in a table of row-loop instances, one per
+// sequence in noise.h's order: its own slot, or for any other value the last's.
+inline int sequenceSlot(int sequence) {
+  return sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2;
+}
+
 // Runs body(y) for every row y in [0, height), in parallel.
 void parallelRows(int height, const std::function<void(int)>& body);
 

@@ -94,6 +94,7 @@ struct Frame {
     t.currentData = current.data();
     t.movingTapsData = movingTaps.data();
     t.cszData = csz.data();
+    t.cszStride = kW;
     t.motionData = motion.data();
     t.motionStride = kW;
     t.historyAoData = historyAo.data();

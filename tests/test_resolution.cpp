@@ -156,7 +156,7 @@ TEST(HalfResolution, TheCpuUpsampleIsThePerPixelRuleAtEveryPixel) {
     in.depth = {depth.data(), s.w, s.h, 0};
     Image out;
     out.resize(s.w, s.h);
-    cpu::upsampleAo(in, c.half, ao, csz, out);
+    cpu::upsampleAo(in, c.half, ao, cpu::frameCsz(csz, c.half), out);
     for (int y = 0; y < s.h; ++y) {
       for (int x = 0; x < s.w; ++x) {
         const shader::TsaoUpsampleTap tap = shader::tsao_upsampleTap(ivec2(x, y));

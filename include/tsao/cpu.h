@@ -43,6 +43,10 @@ struct CpuFrameInputs {
   ImageView<std::uint8_t> movingMask;  // optional: non-zero on moving objects; without it the
                                        // moving bit comes from motion that the camera does not explain
   ImageView<glm::vec3> normals;        // optional: unit view-space normals; without them, from depth
+  // The guard band (tsao.h, OutputRect): the output as a rectangle of the inputs above, which
+  // then all share the larger size; camera.projection and prevProjection are the inputs'. All
+  // zero (the default): the whole input.
+  OutputRect output;
 };
 
 // A single-channel float image the effect owns.
@@ -77,8 +81,8 @@ struct NormalImage {
 };
 
 // Everything one frame produced. Debug views are in [0, 1] unless stated. The output has the
-// inputs' size; the debug views have the size the pipeline ran at: at resolution = half,
-// ceil(w / 2) x ceil(h / 2).
+// output rect's size (the inputs' without a guard band); the debug views have the size the
+// pipeline ran at: at resolution = half, ceil(w / 2) x ceil(h / 2) of the output's w x h.
 struct CpuFrameResult {
   Image ao;                  // the output: visibility, 1 = unoccluded
   NormalImage bentNormals;   // with Settings::bentNormals: the unit bent normal in view space,

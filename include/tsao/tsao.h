@@ -317,6 +317,40 @@ struct FrameCamera {
   DepthRange depthRange = DepthRange::ZeroToOne;
 };
 
+// The guard band: inputs larger than the output, so that taps near the output's edges read
+// depth that lies off its screen (G3D renders a depth band for SAO the same way). The output is
+// this rectangle of the inputs, in input pixels: x, y its first pixel, width x height its size
+// (the output image's and the history's size). All zero (the default): the whole input, as
+// without a band. With a band the caller renders the inputs (depth, motion, normals, mask) with
+// a projection that covers the whole input image, and hands tsao that projection (FrameCamera's
+// projection and prevProjection are the inputs') and motion in the inputs' UV units; the taps
+// read the band, and the output, its history and its blur cover the rectangle only.
+// inputProjection() gives the projection to render the inputs with, for a camera that shows the
+// output. A band costs its pixels in the two depth passes only (docs/PERFORMANCE.md).
+struct OutputRect {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+
+  bool whole() const { return x == 0 && y == 0 && width == 0 && height == 0; }
+  bool operator==(const OutputRect&) const = default;
+};
+
+// The output rect of inputs with `band` pixels on every side of a width x height output
+// (inputs (width + 2 band) x (height + 2 band)).
+inline OutputRect guardBandRect(int width, int height, int band) { return OutputRect{band, band, width, height}; }
+
+// Checks `rect` against inputs of inputWidth x inputHeight and resolves the default (all zero)
+// to the whole input. The message names the rect and the inputs' size.
+Status resolveOutputRect(const OutputRect& rect, int inputWidth, int inputHeight, OutputRect& out);
+
+// The projection that renders the inputs of `rect` (inputWidth x inputHeight) so that the
+// rect shows exactly what `outputProjection` shows over the output's own size: the same
+// camera with a wider view. outputProjection() is its inverse.
+glm::mat4 inputProjection(const glm::mat4& outputProjection, const OutputRect& rect, int inputWidth, int inputHeight);
+glm::mat4 outputProjection(const glm::mat4& inputProjection, const OutputRect& rect, int inputWidth, int inputHeight);
+
 // The checks both backends make of each FrameCamera matrix, for code that reads matrices from
 // elsewhere (a capture loader) and wants the same error first: a projection must be a finite
 // perspective matrix, a view matrix finite and invertible. `what` names the matrix in the message.

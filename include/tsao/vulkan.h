@@ -68,7 +68,9 @@ struct ImageRef {
   VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
 };
 
-// The images of one frame. All must have the same size as resize() gave.
+// The images of one frame. All must have the same size as resize() gave, except with a guard
+// band (an output rect smaller than the inputs) the output and the bent normals, which have the
+// rect's size.
 struct FrameImages {
   // Required. Hardware depth, straight from the depth attachment: VK_FORMAT_D32_SFLOAT,
   // D32_SFLOAT_S8_UINT, D24_UNORM_S8_UINT or D16_UNORM (a view of the depth aspect only), or
@@ -119,7 +121,16 @@ class Context {
   // starts without history. record() refuses settings whose resolution differs: changing it
   // means calling resize() again, since record never allocates. Must not be called while a
   // recorded frame is pending on the GPU.
-  virtual Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution) = 0;
+  //
+  // With a guard band (tsao.h, OutputRect): width x height is the inputs' size and `output` the
+  // rectangle of them that the output covers; the output (and bent normals) images then have
+  // the rect's size, the internal images the rect's (history, AO) or the inputs' (the CSZ
+  // chain). A rect outside the inputs is refused. All zero: the whole input.
+  virtual Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution,
+                        const OutputRect& output) = 0;
+  Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution) {
+    return resize(width, height, resolution, OutputRect{});
+  }
   Status resize(std::uint32_t width, std::uint32_t height) { return resize(width, height, Resolution::Full); }
 
   // Records one frame into `cmd` (in the recording state, outside a render pass, of the

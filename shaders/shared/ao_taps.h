@@ -13,9 +13,10 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
   float ssR = (float(i) + radiusOffset) * invCount * ssRadius;
   int mip = tsao_tapMip(ssR, k.size.z);
   ivec2 tap = pixel + ivec2(floor(s.dir.x * ssR + 0.5f), floor(s.dir.y * ssR + 0.5f));
-  tap = clamp(tap, ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  tap = clamp(tap, tsao_tapLow(k), tsao_tapHigh(k));
   ivec2 mipSize = tsao_mipSize(mip);
-  ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
+  ivec2 chain = tsao_chainTexel(tap, k);
+  ivec2 texel = min(ivec2(chain.x >> mip, chain.y >> mip), mipSize - ivec2(1));
   float csz = tsao_loadCsz(texel, mip);
   vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
   TsaoAoState r;
@@ -33,20 +34,22 @@ TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
   if (tsao_hasFlag(tsao_options(k), TSAO_OPT_NORMALS_INPUT)) {
     return normalize(tsao_loadNormal(p));  // uniform: a vectorizer unswitches it
   }
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
-  ivec2 pl = ivec2(max(p.x - 1, 0), p.y);
+  // The neighbours may lie in the guard band: the chain's edges are the image's.
+  ivec2 first = tsao_tapLow(k);
+  ivec2 last = tsao_tapHigh(k);
+  ivec2 pl = ivec2(max(p.x - 1, first.x), p.y);
   ivec2 pr = ivec2(min(p.x + 1, last.x), p.y);
-  ivec2 pu = ivec2(p.x, max(p.y - 1, 0));
+  ivec2 pu = ivec2(p.x, max(p.y - 1, first.y));
   ivec2 pd = ivec2(p.x, min(p.y + 1, last.y));
-  vec3 left = tsao_viewPosition(vec2(float(pl.x) + 0.5f, float(pl.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pl, 0)),
-                                k.projInfo);
-  vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pr, 0)),
-                                 k.projInfo);
-  vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pu, 0)),
-                              k.projInfo);
-  vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f), tsao_cszDistance(tsao_loadCsz(pd, 0)),
-                                k.projInfo);
-  return tsao_reconstructNormal(c, left, right, up, down, p.x == 0, p.x == last.x, p.y == 0, p.y == last.y);
+  vec3 left = tsao_viewPosition(vec2(float(pl.x) + 0.5f, float(pl.y) + 0.5f),
+                                tsao_cszDistance(tsao_loadCsz(tsao_chainTexel(pl, k), 0)), k.projInfo);
+  vec3 right = tsao_viewPosition(vec2(float(pr.x) + 0.5f, float(pr.y) + 0.5f),
+                                 tsao_cszDistance(tsao_loadCsz(tsao_chainTexel(pr, k), 0)), k.projInfo);
+  vec3 up = tsao_viewPosition(vec2(float(pu.x) + 0.5f, float(pu.y) + 0.5f),
+                              tsao_cszDistance(tsao_loadCsz(tsao_chainTexel(pu, k), 0)), k.projInfo);
+  vec3 down = tsao_viewPosition(vec2(float(pd.x) + 0.5f, float(pd.y) + 0.5f),
+                                tsao_cszDistance(tsao_loadCsz(tsao_chainTexel(pd, k), 0)), k.projInfo);
+  return tsao_reconstructNormal(c, left, right, up, down, p.x == first.x, p.x == last.x, p.y == first.y, p.y == last.y);
 }
 
 // Visibility at a pixel whose view position is c and normal n, from taps of `pattern`.
@@ -62,7 +65,7 @@ TSAO_FN TsaoAoResult tsao_ambientObscurance(ivec2 pixel, vec3 c, vec3 n, float s
 
 TSAO_FN TsaoAoPixel tsao_aoSetup(ivec2 p, TSAO_IN(TsaoConstants) k) {
   TsaoAoPixel px;
-  float z = tsao_cszDistance(tsao_loadCsz(p, 0));
+  float z = tsao_cszDistance(tsao_loadCsz(tsao_chainTexel(p, k), 0));
   px.background = tsao_isBackground(z);
   px.c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
   px.n = tsao_pixelNormal(p, px.c, k);  // finite and unused on background pixels
@@ -87,14 +90,14 @@ TSAO_FN TsaoAoResult tsao_aoAtPixel(ivec2 p, TSAO_IN(TsaoTapPattern) pattern, TS
 // tap over a row of pixels in SIMD lanes, as SAO's.)
 TSAO_FN TsaoGtaoSamples tsao_gtaoSliceTap(TsaoGtaoSamples g, ivec2 p, TSAO_IN(TsaoAoPixel) px, vec3 viewVec, int j,
                                           int steps, int side, float stepOffset, TSAO_IN(TsaoConstants) k) {
-  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
   float dist = tsao_gtaoStepDistance(j, steps, stepOffset, px.ssRadius, k);
   int mip = tsao_tapMip(dist, k.size.z);
   ivec2 mipSize = tsao_mipSize(mip);
   float sign = side == 0 ? 1.0f : -1.0f;
   ivec2 tap = p + ivec2(floor(sign * g.s.screenDir.x * dist + 0.5f), floor(sign * g.s.screenDir.y * dist + 0.5f));
-  tap = clamp(tap, ivec2(0), last);
-  ivec2 texel = min(ivec2(tap.x >> mip, tap.y >> mip), mipSize - ivec2(1));
+  tap = clamp(tap, tsao_tapLow(k), tsao_tapHigh(k));
+  ivec2 chain = tsao_chainTexel(tap, k);
+  ivec2 texel = min(ivec2(chain.x >> mip, chain.y >> mip), mipSize - ivec2(1));
   float csz = tsao_loadCsz(texel, mip);
   vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
   if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)) {

@@ -9,24 +9,24 @@
 TSAO_BEGIN
 
 // Bits of TsaoConstants.options.x (feature switches).
-TSAO_CONST int TSAO_OPT_PIXEL_SPIN = 1;       // per-pixel spiral rotation (SAO hash)
-TSAO_CONST int TSAO_OPT_RADIUS_DITHER = 2;    // 4x4 Bayer offset of each tap's radius
-TSAO_CONST int TSAO_OPT_MOVING_OR = 4;        // depth mips OR the moving bits of 4 children
-TSAO_CONST int TSAO_OPT_DEPTH_TERM = 8;       // disocclusion term enabled
-TSAO_CONST int TSAO_OPT_VELOCITY_TERM = 16;   // velocity term enabled
-TSAO_CONST int TSAO_OPT_SAMPLES_TERM = 32;    // dangerous-samples term enabled
-TSAO_CONST int TSAO_OPT_SAMPLES_MAX = 64;     // smoothing keeps max(smoothed, current), not min
-TSAO_CONST int TSAO_OPT_COMBINE_PRINTED = 128;  // the article's combination, not the normalized
-TSAO_CONST int TSAO_OPT_DEPTH_RATIO_PRINTED = 256;  // prev/current as printed, not min/max
-TSAO_CONST int TSAO_OPT_USE_HISTORY = 512;    // history is valid this frame (no reset)
-TSAO_CONST int TSAO_OPT_NORMALS_INPUT = 1024; // normals come from the input image
-TSAO_CONST int TSAO_OPT_LINEAR = 2048;        // accumulate 1 - obscurance unclamped; clamp at output
-TSAO_CONST int TSAO_OPT_MASK_INPUT = 4096;    // the moving bit comes from the input mask
-TSAO_CONST int TSAO_OPT_TEMPORAL = 8192;      // temporal accumulation enabled
-TSAO_CONST int TSAO_OPT_GTAO = 16384;         // the GTAO estimator instead of SAO's
-TSAO_CONST int TSAO_OPT_MOVING_IN_RANGE = 32768;  // count only moving taps within the radius
+TSAO_CONST int TSAO_OPT_PIXEL_SPIN = 1;                // per-pixel spiral rotation (SAO hash)
+TSAO_CONST int TSAO_OPT_RADIUS_DITHER = 2;             // 4x4 Bayer offset of each tap's radius
+TSAO_CONST int TSAO_OPT_MOVING_OR = 4;                 // depth mips OR the moving bits of 4 children
+TSAO_CONST int TSAO_OPT_DEPTH_TERM = 8;                // disocclusion term enabled
+TSAO_CONST int TSAO_OPT_VELOCITY_TERM = 16;            // velocity term enabled
+TSAO_CONST int TSAO_OPT_SAMPLES_TERM = 32;             // dangerous-samples term enabled
+TSAO_CONST int TSAO_OPT_SAMPLES_MAX = 64;              // smoothing keeps max(smoothed, current), not min
+TSAO_CONST int TSAO_OPT_COMBINE_PRINTED = 128;         // the article's combination, not the normalized
+TSAO_CONST int TSAO_OPT_DEPTH_RATIO_PRINTED = 256;     // prev/current as printed, not min/max
+TSAO_CONST int TSAO_OPT_USE_HISTORY = 512;             // history is valid this frame (no reset)
+TSAO_CONST int TSAO_OPT_NORMALS_INPUT = 1024;          // normals come from the input image
+TSAO_CONST int TSAO_OPT_LINEAR = 2048;                 // accumulate 1 - obscurance unclamped; clamp at output
+TSAO_CONST int TSAO_OPT_MASK_INPUT = 4096;             // the moving bit comes from the input mask
+TSAO_CONST int TSAO_OPT_TEMPORAL = 8192;               // temporal accumulation enabled
+TSAO_CONST int TSAO_OPT_GTAO = 16384;                  // the GTAO estimator instead of SAO's
+TSAO_CONST int TSAO_OPT_MOVING_IN_RANGE = 32768;       // count only moving taps within the radius
 TSAO_CONST int TSAO_OPT_SAMPLES_DISOCCLUSION = 65536;  // the stored samples term is weighted by the disocclusion term
-TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;  // history weight capped by the frames it holds (running mean first)
+TSAO_CONST int TSAO_OPT_CONFIDENCE = 131072;     // history weight capped by the frames it holds (running mean first)
 TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, not bilinear
 TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;     // the accumulating filter, not the article's similarity
 TSAO_CONST int TSAO_OPT_BITMASK = 1048576;       // with TSAO_OPT_GTAO: the visibility bitmask's sectors
@@ -99,6 +99,18 @@ struct TsaoConstants {
   vec4 accumBlur;
   // The previous camera's position in this frame's view space (xyz), w unused.
   vec4 prevEye;
+  // The guard band (tsao.h, OutputRect): texels of the CSZ chain beyond the pipeline's frame on
+  // its left, top, right and bottom (x, y, z, w; all 0 without a band). The chain covers the
+  // inputs, the frame (`size`) only the output: the frame's pixel p is the chain's texel
+  // p + (x, y), and taps may read the whole chain (depth.h, tsao_chainTexel).
+  ivec4 band;
+  // At half resolution, the band of the caller's full-resolution inputs around the output (the
+  // half chain's band above is its half, rounded up); 0 at full resolution.
+  ivec4 inputBand;
+  // xy: what the passes multiply the motion they read by, to take it from the inputs' UV to the
+  // frame's: the inputs' size over the output's at full resolution, 1 at half resolution (whose
+  // downsample converts it); zw: that factor for the downsample. 1 without a band.
+  vec4 motionScale;
   // Current view space to previous view space (camera motion only).
   mat4 viewToPrevView;
   // Current view space to previous clip space: reprojection by camera motion only.
@@ -128,9 +140,7 @@ TSAO_FN int tsao_options(TSAO_IN(TsaoConstants) k) {
   return TSAO_FOLDED ? (TSAO_FOLDED_OPTIONS | (k.options.x & TSAO_OPT_PER_FRAME)) : k.options.x;
 }
 // SAO's taps per pixel (aoPattern.y).
-TSAO_FN float tsao_tapCount(TSAO_IN(TsaoConstants) k) {
-  return TSAO_FOLDED ? float(TSAO_FOLDED_TAPS) : k.aoPattern.y;
-}
+TSAO_FN float tsao_tapCount(TSAO_IN(TsaoConstants) k) { return TSAO_FOLDED ? float(TSAO_FOLDED_TAPS) : k.aoPattern.y; }
 // The sample sequence's kind (sequence.x, TSAO_SEQ_*).
 TSAO_FN int tsao_sequenceKind(TSAO_IN(TsaoConstants) k) { return TSAO_FOLDED ? TSAO_FOLDED_SEQUENCE : k.sequence.x; }
 // GTAO's slices per pixel and steps on each side of a slice (gtaoCounts.xy).

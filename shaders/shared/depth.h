@@ -35,9 +35,22 @@ TSAO_FN bool tsao_isBackground(float z) { return z >= TSAO_MAX_Z; }
 // SAO's rotated-grid minification: texel p of level L copies this texel of level L-1.
 TSAO_FN ivec2 tsao_mipSourceTexel(ivec2 p) { return ivec2(2 * p.x + (p.y & 1), 2 * p.y + (p.x & 1)); }
 
-// Size of CSZ level `mip` (level 0 is the frame size).
+// The guard band (constants.h, band). The CSZ chain's level-0 size: the frame's and the band's.
+TSAO_FN ivec2 tsao_chainSize(TSAO_IN(TsaoConstants) k) {
+  return ivec2(k.size.x + k.band.x + k.band.z, k.size.y + k.band.y + k.band.w);
+}
+// The chain texel (level 0) of the frame's pixel p; p may lie in the band (negative, or past the
+// frame's size).
+TSAO_FN ivec2 tsao_chainTexel(ivec2 p, TSAO_IN(TsaoConstants) k) { return ivec2(p.x + k.band.x, p.y + k.band.y); }
+// The first and the last pixel, in the frame's coordinates, that the chain holds: where taps are
+// clamped. Without a band, the frame's own corners.
+TSAO_FN ivec2 tsao_tapLow(TSAO_IN(TsaoConstants) k) { return ivec2(-k.band.x, -k.band.y); }
+TSAO_FN ivec2 tsao_tapHigh(TSAO_IN(TsaoConstants) k) { return ivec2(k.size.x + k.band.z - 1, k.size.y + k.band.w - 1); }
+
+// Size of CSZ level `mip` (level 0 is the chain's size: the frame's with the band).
 TSAO_FN ivec2 tsao_levelSize(int mip, TSAO_IN(TsaoConstants) k) {
-  return max(ivec2(1), ivec2(k.size.x >> mip, k.size.y >> mip));
+  ivec2 s = tsao_chainSize(k);
+  return max(ivec2(1), ivec2(s.x >> mip, s.y >> mip));
 }
 
 // Where level `mip` starts in the atlas (constants.h, mipOrigin).

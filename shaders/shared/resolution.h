@@ -29,12 +29,19 @@ TSAO_CONST int TSAO_DOWNSAMPLE_FARTHEST = 1;
 TSAO_CONST int TSAO_DOWNSAMPLE_CHECKERBOARD = 2;
 
 TSAO_FN ivec2 tsao_fullSize(TSAO_IN(TsaoConstants) k) { return ivec2(k.options.z, k.options.w); }
+// The caller's inputs' size: the full-resolution output's and its guard band (constants.h,
+// inputBand).
+TSAO_FN ivec2 tsao_inputSize(TSAO_IN(TsaoConstants) k) {
+  return ivec2(k.options.z + k.inputBand.x + k.inputBand.z, k.options.w + k.inputBand.y + k.inputBand.w);
+}
 
-// Full-resolution texel of child c (0: (0,0), 1: (1,0), 2: (0,1), 3: (1,1)) of half texel h,
-// clamped to the frame.
+// The input texel of child c (0: (0,0), 1: (1,0), 2: (0,1), 3: (1,1)) of texel h of the half
+// CSZ chain, clamped to the inputs. The blocks are aligned on the output: the half frame's pixel
+// (h minus the half band) covers the output's pixels 2 h and 2 h + 1, which sit the input band
+// further into the inputs. (Without a band: 2 h and 2 h + 1.)
 TSAO_FN ivec2 tsao_blockTexel(ivec2 h, int c, TSAO_IN(TsaoConstants) k) {
-  ivec2 p = ivec2(2 * h.x + (c & 1), 2 * h.y + (c >> 1));
-  return min(p, tsao_fullSize(k) - ivec2(1));
+  ivec2 p = ivec2(2 * (h.x - k.band.x) + k.inputBand.x + (c & 1), 2 * (h.y - k.band.y) + k.inputBand.y + (c >> 1));
+  return clamp(p, ivec2(0), tsao_inputSize(k) - ivec2(1));
 }
 
 // Which child of half texel h the downsample keeps, from the children's hardware depths
@@ -73,11 +80,12 @@ TSAO_FN float tsao_childValue(vec4 d, int c) {
 }
 
 // The motion of a kept child in half-resolution UV units: the half frame's UV is the full
-// frame's divided by 2 * ceil(w/2) / w (which is 1 for even sizes).
+// frame's divided by 2 * ceil(w/2) / w (which is 1 for even sizes), and the full frame's the
+// inputs' times motionScale.zw (1 without a guard band).
 TSAO_FN vec2 tsao_halfMotion(vec2 mv, TSAO_IN(TsaoConstants) k) {
   vec2 fullExtent = vec2(float(k.options.z), float(k.options.w));
   vec2 halfExtent = vec2(float(2 * k.size.x), float(2 * k.size.y));
-  return mv * (fullExtent / halfExtent);
+  return vec2(mv.x * k.motionScale.z, mv.y * k.motionScale.w) * (fullExtent / halfExtent);
 }
 
 // The upsample's footprint for full-resolution pixel p: the half texel below and left of it

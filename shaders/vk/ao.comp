@@ -23,7 +23,7 @@ layout(push_constant) uniform Push { uint tapSlot; uint writeDebug; } pc;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszAtlas, tsao_levelOrigin(mip, k) + t).x; }
 ivec2 tsao_mipSize(int mip) { return tsao_levelSize(mip, k); }
-vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, p, 0).xyz; }
+vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, tsao_bandTexel(p), 0).xyz; }
 
 #include "shared/ao_taps.h"
 
@@ -45,10 +45,10 @@ layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D termsOut;
 
 vec2 gCurrent;  // this pixel's (accumulation input, moving taps), just computed
 vec2 tsao_loadCurrent(ivec2 p) { return gCurrent; }
-float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }  // level 0 sits at the origin
-vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
+float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, tsao_bandTexel(p)).x); }  // level 0 at the origin
+vec2 tsao_loadMotion(ivec2 p) { return tsao_frameMotion(texelFetch(motionTex, tsao_bandTexel(p), 0).xy); }
 vec3 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xyz; }
-float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
+float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, tsao_bandTexel(p)).x); }
 int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/temporal_taps.h"

@@ -18,9 +18,9 @@ layout(set = 0, binding = 5, rgba16f) uniform readonly image2D bentHistoryIn;
 layout(set = 0, binding = 6, rgba16f) uniform writeonly image2D bentHistoryOut;
 layout(set = 0, binding = 7, rg16_snorm) uniform writeonly image2D dst;
 
-float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }
-vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
-float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
+float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, tsao_bandTexel(p)).x); }
+vec2 tsao_loadMotion(ivec2 p) { return tsao_frameMotion(texelFetch(motionTex, tsao_bandTexel(p), 0).xy); }
+float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, tsao_bandTexel(p)).x); }
 // temporal_taps.h's AO accessors, which the bent step never calls.
 vec2 tsao_loadCurrent(ivec2 p) { return vec2(0.0f); }
 vec3 tsao_loadHistory(ivec2 p) { return vec3(0.0f); }

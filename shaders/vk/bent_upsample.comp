@@ -21,10 +21,11 @@ void main() {
   vec3 m[4];
   for (int c = 0; c < 4; ++c) {
     ivec2 q = tsao_upsampleTexel(tap, c, k);
-    z[c] = tsao_cszDistance(imageLoad(cszTex, q).x);
+    z[c] = tsao_cszDistance(imageLoad(cszTex, tsao_bandTexel(q)).x);
     m[c] = imageLoad(bentTex, q).xyz;
   }
-  float zFull = tsao_cameraDistance(texelFetch(depthTex, p, 0).x, k.cszInfo);
+  // The caller's depth under output pixel p: the input band further in (shared/constants.h).
+  float zFull = tsao_cameraDistance(texelFetch(depthTex, p + ivec2(k.inputBand.x, k.inputBand.y), 0).x, k.cszInfo);
   vec3 d = tsao_bentUpsample(zFull, z, m[0], m[1], m[2], m[3], tap.f);
   imageStore(dst, p, vec4(tsao_octahedralEncode(d), 0.0f, 0.0f));
 }

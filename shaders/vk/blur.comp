@@ -13,7 +13,9 @@ layout(set = 0, binding = 3, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
 layout(set = 0, binding = 4, rgba16f) uniform readonly image2D historyTex;
 layout(push_constant) uniform Push { int radius; } pc;  // 0: copy (blur off)
 
-vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(srcTex, p).x, abs(imageLoad(cszTex, p).x)); }
+vec2 tsao_loadBlurTap(ivec2 p) {
+  return vec2(imageLoad(srcTex, p).x, abs(imageLoad(cszTex, tsao_bandTexel(p)).x));
+}
 // Specialization constant 0 (src/vulkan/pipelines.cpp builds both): off, the blur is at full
 // strength and reads no history (the article's default path costs what it did before).
 layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;

@@ -44,7 +44,7 @@ void main() {
     ivec2 t = ivec2(i % size, i / size);
     ivec2 g = clamp(gOrigin + t, ivec2(0), last);
     sAo[t.y][t.x] = imageLoad(srcTex, g).x;
-    sZ[t.y][t.x] = abs(imageLoad(cszTex, g).x);
+    sZ[t.y][t.x] = abs(imageLoad(cszTex, tsao_bandTexel(g)).x);
   }
   barrier();
   gStage = 0;

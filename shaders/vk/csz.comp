@@ -9,14 +9,15 @@ layout(set = 0, binding = 3) uniform usampler2D maskTex;
 layout(set = 0, binding = 4, r32f) uniform writeonly image2D cszOut;
 
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (tsao_outside(p)) {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);  // a chain texel: the frame and its guard band
+  if (tsao_outsideChain(p)) {
     return;
   }
   // With a mask the motion is not needed here: fetch one or the other.
   bool haveMask = tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT);
   bool masked = haveMask && texelFetch(maskTex, p, 0).x != 0u;
-  vec2 mv = haveMask ? vec2(0.0f) : texelFetch(motionTex, p, 0).xy;
-  float csz = tsao_cszFromInputs(p, texelFetch(depthTex, p, 0).x, masked, mv, k);
+  vec2 mv = haveMask ? vec2(0.0f) : tsao_frameMotion(texelFetch(motionTex, p, 0).xy);
+  ivec2 framePixel = p - ivec2(k.band.x, k.band.y);
+  float csz = tsao_cszFromInputs(framePixel, texelFetch(depthTex, p, 0).x, masked, mv, k);
   imageStore(cszOut, p, vec4(csz));
 }

@@ -1,7 +1,7 @@
 #version 450
 // Half resolution, pass 0: one child of each 2x2 block of the caller's inputs
-// (tsao_downsampleChild) with its motion in half-frame UV units, its mask and its normal, at the
-// half frame's size; what the passes after it read instead of the caller's images.
+// (tsao_downsampleChild) with its motion in half-frame UV units, its mask and its normal, over
+// the half CSZ chain (the half frame and its guard band); what the passes after it read instead of the caller's images.
 // Reads 4 depths (16 B) and the kept child's motion (4-8 B), mask (1 B) and normal (8 B, when
 // given); writes 4 + 8 + 1 + 8 B per half-resolution pixel.
 #include "frame.glsl"
@@ -16,8 +16,8 @@ layout(set = 0, binding = 7, r8ui) uniform writeonly uimage2D maskOut;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D normalsOut;
 
 void main() {
-  ivec2 h = ivec2(gl_GlobalInvocationID.xy);
-  if (tsao_outside(h)) {
+  ivec2 h = ivec2(gl_GlobalInvocationID.xy);  // a texel of the half CSZ chain: the frame and its band
+  if (tsao_outsideChain(h)) {
     return;
   }
   ivec2 t0 = tsao_blockTexel(h, 0, k);

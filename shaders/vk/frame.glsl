@@ -24,3 +24,11 @@ uint tsao_blueNoiseByte(int index) { return (tsao_noiseTable[index >> 2] >> (8u 
 layout(local_size_x = TSAO_GROUP_SIZE, local_size_y = TSAO_GROUP_SIZE) in;
 
 bool tsao_outside(ivec2 p) { return p.x >= k.size.x || p.y >= k.size.y; }
+// The guard band (shared/constants.h, band): the frame's pixel p is texel p + band.xy of the CSZ
+// chain and of the pipeline's inputs (the caller's at full resolution, the downsampled ones at
+// half), which cover the chain; motion read there is scaled to the frame's UV.
+ivec2 tsao_bandTexel(ivec2 p) { return p + ivec2(k.band.x, k.band.y); }
+bool tsao_outsideChain(ivec2 p) {
+  return p.x >= k.size.x + k.band.x + k.band.z || p.y >= k.size.y + k.band.y + k.band.w;
+}
+vec2 tsao_frameMotion(vec2 mv) { return vec2(mv.x * k.motionScale.x, mv.y * k.motionScale.y); }

@@ -22,10 +22,10 @@ layout(set = 0, binding = 8, rgba16f) uniform image2D bentRaw;
 layout(push_constant) uniform Push { uint writeDebug; } pc;
 
 vec2 tsao_loadCurrent(ivec2 p) { return imageLoad(rawAo, p).xy; }
-float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, p).x); }
-vec2 tsao_loadMotion(ivec2 p) { return texelFetch(motionTex, p, 0).xy; }
+float tsao_loadCurrentZ(ivec2 p) { return abs(imageLoad(cszAtlas, tsao_bandTexel(p)).x); }
+vec2 tsao_loadMotion(ivec2 p) { return tsao_frameMotion(texelFetch(motionTex, tsao_bandTexel(p), 0).xy); }
 vec3 tsao_loadHistory(ivec2 p) { return imageLoad(historyTex, p).xyz; }
-float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, p).x); }
+float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, tsao_bandTexel(p)).x); }
 int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/temporal_taps.h"

@@ -21,9 +21,10 @@ void main() {
   vec4 ao;
   for (int c = 0; c < 4; ++c) {
     ivec2 q = tsao_upsampleTexel(tap, c, k);
-    z[c] = tsao_cszDistance(imageLoad(cszTex, q).x);
+    z[c] = tsao_cszDistance(imageLoad(cszTex, tsao_bandTexel(q)).x);
     ao[c] = imageLoad(aoTex, q).x;
   }
-  float zFull = tsao_cameraDistance(texelFetch(depthTex, p, 0).x, k.cszInfo);
+  // The caller's depth under output pixel p: the input band further in (shared/constants.h).
+  float zFull = tsao_cameraDistance(texelFetch(depthTex, p + ivec2(k.inputBand.x, k.inputBand.y), 0).x, k.cszInfo);
   imageStore(dst, p, vec4(tsao_upsampleAo(zFull, z, ao, tap.f)));
 }

@@ -78,6 +78,120 @@ FrameCamera halfResolutionCamera(const FrameCamera& camera, int fullWidth, int f
   return half;
 }
 
+Status resolveOutputRect(const OutputRect& rect, int inputWidth, int inputHeight, OutputRect& out) {
+  if (rect.whole()) {
+    out = OutputRect{0, 0, inputWidth, inputHeight};
+    return {};
+  }
+  if (rect.width <= 0 || rect.height <= 0 || rect.x < 0 || rect.y < 0 || rect.x > inputWidth - rect.width ||
+      rect.y > inputHeight - rect.height) {
+    return Status::error(
+        ErrorCode::InvalidInput,
+        fmt::format("output rect {}x{} at ({}, {}) does not lie inside the {}x{} inputs: it needs a "
+                    "positive size, x + width <= {} and y + height <= {}",
+                    rect.width, rect.height, rect.x, rect.y, inputWidth, inputHeight, inputWidth, inputHeight));
+  }
+  out = rect;
+  return {};
+}
+
+namespace {
+
+// NDC of the output rect from the inputs' NDC, per axis: ndc_out = s ndc_in + t, s = inputs /
+// output, t = (inputs - 2 origin - output) / output (pixel p of the output is p + origin of the
+// inputs; both NDC run from -1 at the first pixel's edge to 1 at the last's).
+struct AxisMap {
+  double s;
+  double t;
+};
+AxisMap axisMap(int origin, int size, int inputs) {
+  return {static_cast<double>(inputs) / size, static_cast<double>(inputs - 2 * origin - size) / size};
+}
+
+}  // namespace
+
+glm::mat4 outputProjection(const glm::mat4& in, const OutputRect& rect, int inputWidth, int inputHeight) {
+  if (rect.whole()) {
+    return in;
+  }
+  const AxisMap mx = axisMap(rect.x, rect.width, inputWidth);
+  const AxisMap my = axisMap(rect.y, rect.height, inputHeight);
+  glm::mat4 out = in;
+  for (int c = 0; c < 4; ++c) {  // clip x' = s x + t w, for every column
+    out[c][0] = static_cast<float>(mx.s * in[c][0] + mx.t * in[c][3]);
+    out[c][1] = static_cast<float>(my.s * in[c][1] + my.t * in[c][3]);
+  }
+  return out;
+}
+
+glm::mat4 inputProjection(const glm::mat4& out, const OutputRect& rect, int inputWidth, int inputHeight) {
+  if (rect.whole()) {
+    return out;
+  }
+  const AxisMap mx = axisMap(rect.x, rect.width, inputWidth);
+  const AxisMap my = axisMap(rect.y, rect.height, inputHeight);
+  glm::mat4 in = out;
+  for (int c = 0; c < 4; ++c) {
+    in[c][0] = static_cast<float>((out[c][0] - mx.t * out[c][3]) / mx.s);
+    in[c][1] = static_cast<float>((out[c][1] - my.t * out[c][3]) / my.s);
+  }
+  return in;
+}
+
+Status frameLayout(int inputWidth, int inputHeight, const OutputRect& rect, Resolution resolution, FrameLayout& out) {
+  if (inputWidth <= 0 || inputHeight <= 0) {
+    return Status::error(ErrorCode::InvalidInput, fmt::format("the inputs are {}x{}: width and height must be positive",
+                                                              inputWidth, inputHeight));
+  }
+  FrameLayout l;
+  l.inputWidth = inputWidth;
+  l.inputHeight = inputHeight;
+  if (Status st = resolveOutputRect(rect, inputWidth, inputHeight, l.rect); !st) {
+    return st;
+  }
+  const OutputRect& r = l.rect;
+  const glm::ivec4 full(r.x, r.y, inputWidth - r.x - r.width, inputHeight - r.y - r.height);
+  l.half = resolution == Resolution::Half;
+  if (l.half) {
+    // The half frame's blocks start at the output's first pixel; the band's blocks around them
+    // reach past the inputs' edge where a band is odd (tsao_blockTexel clamps).
+    l.width = halfExtent(r.width);
+    l.height = halfExtent(r.height);
+    l.band = glm::ivec4(halfExtent(full.x), halfExtent(full.y), halfExtent(full.z), halfExtent(full.w));
+  } else {
+    l.width = r.width;
+    l.height = r.height;
+    l.band = full;
+  }
+  out = l;
+  return {};
+}
+
+void FrameLayout::fill(FrameShape& shape) const {
+  shape.width = width;
+  shape.height = height;
+  shape.band = band;
+  shape.fullWidth = half ? rect.width : 0;
+  shape.fullHeight = half ? rect.height : 0;
+  shape.inputBand =
+      half ? glm::ivec4(rect.x, rect.y, inputWidth - rect.x - rect.width, inputHeight - rect.y - rect.height)
+           : glm::ivec4(0);
+  // Inputs' UV to the output's; the half frame's downsample applies it (tsao_halfMotion).
+  const glm::vec2 scale(static_cast<float>(inputWidth) / static_cast<float>(rect.width),
+                        static_cast<float>(inputHeight) / static_cast<float>(rect.height));
+  shape.motionScale = half ? glm::vec4(1.0f, 1.0f, scale) : glm::vec4(scale, 1.0f, 1.0f);
+}
+
+FrameCamera FrameLayout::pipelineCamera(const FrameCamera& inputs) const {
+  FrameCamera cam = inputs;
+  const OutputRect whole{0, 0, inputWidth, inputHeight};
+  if (!(rect == whole)) {
+    cam.projection = outputProjection(inputs.projection, rect, inputWidth, inputHeight);
+    cam.prevProjection = outputProjection(inputs.prevProjection, rect, inputWidth, inputHeight);
+  }
+  return half ? halfResolutionCamera(cam, rect.width, rect.height) : cam;
+}
+
 namespace {
 
 // The frame's size and matrices, checked (the settings are validated by the caller).
@@ -160,14 +274,17 @@ void filterConstants(const Settings& s, TsaoConstants& k) {
 
 // The CSZ mip chain: its levels and each level's origin in the atlas.
 void mipConstants(const Settings& s, const FrameShape& shape, TsaoConstants& k) {
-  // Never more levels than halvings of the smaller side allow.
+  // The chain covers the frame and its guard band. Never more levels than halvings of its
+  // smaller side allow.
+  const int chainWidth = shape.width + shape.band.x + shape.band.z;
+  const int chainHeight = shape.height + shape.band.y + shape.band.w;
   int levels = 1;
-  while (levels < s.mipLevels && (std::min(shape.width, shape.height) >> levels) >= 1) {
+  while (levels < s.mipLevels && (std::min(chainWidth, chainHeight) >> levels) >= 1) {
     ++levels;
   }
   k.size = glm::ivec4(shape.width, shape.height, levels, 0);
   glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS] = {};
-  atlasLayout(shape.width, shape.height, origins);
+  atlasLayout(chainWidth, chainHeight, origins);
   for (int i = 0; i < 4; ++i) {
     k.mipOrigin[i] = glm::ivec4(origins[2 * i], origins[2 * i + 1]);
   }
@@ -243,6 +360,9 @@ Status deriveConstants(const Settings& s, const FrameCamera& cam, const FrameSha
   filterConstants(s, k);
   mipConstants(s, shape, k);
   k.options = glm::ivec4(optionBits(s, shape), static_cast<int>(s.downsampleDepth), shape.fullWidth, shape.fullHeight);
+  k.band = shape.band;
+  k.inputBand = shape.inputBand;
+  k.motionScale = shape.motionScale;
   gtaoConstants(s, k);
   sequenceConstants(s, cam.frameIndex, k);
   const glm::mat4 toPrev = cam.prevView * glm::inverse(cam.view);

@@ -21,7 +21,33 @@ struct FrameShape {
   // At half resolution: the caller's frame size (width and height above are the half frame's).
   int fullWidth = 0;
   int fullHeight = 0;
+  // The guard band (TsaoConstants.band, inputBand, motionScale; FrameLayout below).
+  glm::ivec4 band{0};
+  glm::ivec4 inputBand{0};
+  glm::vec4 motionScale{1.0f};
 };
+
+// Where the pipeline's frame lies in the caller's inputs (tsao.h, OutputRect), at the
+// resolution the effect runs at. Both backends derive it the same way from the inputs' size, the
+// output rect and the resolution.
+struct FrameLayout {
+  int inputWidth = 0;  // the caller's inputs
+  int inputHeight = 0;
+  OutputRect rect;  // resolved: the output, in the inputs
+  bool half = false;
+  int width = 0;  // the pipeline's frame: the rect, or at half resolution ceil(rect / 2)
+  int height = 0;
+  glm::ivec4 band{0};  // the CSZ chain beyond the frame: left, top, right, bottom (frame pixels)
+  int chainWidth() const { return width + band.x + band.z; }
+  int chainHeight() const { return height + band.y + band.w; }
+  bool banded() const { return band != glm::ivec4(0); }
+  // The shape's size, band and full size fields; the other fields are left as they are.
+  void fill(FrameShape& shape) const;
+  // The camera the pipeline runs with: the output rect's (outputProjection), and at half
+  // resolution its half frame's (halfResolutionCamera).
+  FrameCamera pipelineCamera(const FrameCamera& inputs) const;
+};
+Status frameLayout(int inputWidth, int inputHeight, const OutputRect& rect, Resolution resolution, FrameLayout& out);
 
 // The half-resolution frame of a full-resolution side: ceil(full / 2).
 inline int halfExtent(int full) { return (full + 1) / 2; }

@@ -60,8 +60,8 @@ void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, 
   });
 }
 
-void bentOutput(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<glm::vec3>& moments,
-                const Image& csz, NormalImage& out) {
+void bentOutput(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<glm::vec3>& moments, CszView csz,
+                NormalImage& out) {
   const int fw = in.depth.width;
   if (out.width != fw || out.height != in.depth.height) {
     out.resize(fw, in.depth.height);

@@ -58,6 +58,7 @@ struct CpuEffect::Impl {
   bool lastHalf = false;  // the history's resolution, and the frame it was computed for
   int lastInputWidth = 0;
   int lastInputHeight = 0;
+  OutputRect lastRect;
 
   void releaseHalfInputs() {
     if (!halfInputs.depth.empty()) {
@@ -65,10 +66,10 @@ struct CpuEffect::Impl {
     }
   }
 
-  // Every image of the pipeline's size (the frame's, or the half frame's): the result's debug
-  // images, the intermediates and the history. The history exists at every size (zeros until a
-  // frame is stored): the temporal step reads it unconditionally and selects, so it must be
-  // addressable even when not valid.
+  // Every image of the pipeline's size (the output's, or the half output's; not its guard
+  // band): the result's debug images, the intermediates and the history. The history exists at
+  // every size (zeros until a frame is stored): the temporal step reads it unconditionally and
+  // selects, so it must be addressable even when not valid.
   std::array<Image*, 15> pipelineImages() {
     return {&result.rawAo,
             &result.depthSimilarity,
@@ -90,7 +91,8 @@ struct CpuEffect::Impl {
   // Sizes the images, side by side on the worker threads: on a new size the zero-fill is the
   // first touch of every page (about 150 MB at 1080p), whose page faults cost more than a
   // frame's work (docs/PERFORMANCE.md, the first frame).
-  void allocate(int w, int h, int mipLevels) {
+  // The CSZ chain covers the frame and its guard band: chainW x chainH at level 0.
+  void allocate(int w, int h, int chainW, int chainH, int mipLevels) {
     struct Resize {
       Image* image;
       int width;
@@ -105,15 +107,15 @@ struct CpuEffect::Impl {
     levels.resize(static_cast<std::size_t>(mipLevels));
     for (int l = 0; l < mipLevels; ++l) {
       Image& im = levels[static_cast<std::size_t>(l)];
-      const int lw = mipExtent(w, l);
-      const int lh = mipExtent(h, l);
+      const int lw = mipExtent(chainW, l);
+      const int lh = mipExtent(chainH, l);
       if (im.width != lw || im.height != lh) {
         todo.push_back({&im, lw, lh});
       }
     }
     std::size_t chain = 0;
     for (int l = 0; l < mipLevels; ++l) {
-      chain += static_cast<std::size_t>(mipExtent(w, l)) * static_cast<std::size_t>(mipExtent(h, l));
+      chain += static_cast<std::size_t>(mipExtent(chainW, l)) * static_cast<std::size_t>(mipExtent(chainH, l));
     }
     const bool flatToo = flatCsz.size() != chain;
     cpu::parallelRows(static_cast<int>(todo.size()) + (flatToo ? 1 : 0), [&](int i) {
@@ -147,13 +149,17 @@ struct CpuEffect::Impl {
     return fresh;
   }
 
+  // `in`: the frame's part of the pipeline's inputs (cpu::frameInputs).
   shader::TemporalImages temporalImages(const CpuFrameInputs& in, const TsaoConstants& k) const {
     shader::TemporalImages images;
     images.currentData = linearAo.pixels.data();
     images.movingTapsData = result.movingTaps.pixels.data();
-    images.cszData = levels[0].pixels.data();
+    const cpu::CszView csz = cpu::frameCsz(levels[0], k);
+    images.cszData = csz.data;
+    images.cszStride = csz.stride;
     images.motionData = in.motion.data;
     images.motionStride = in.motion.stride ? in.motion.stride : in.motion.width;
+    images.motionScale = vec2(k.motionScale.x, k.motionScale.y);
     images.historyAoData = historyAo.pixels.data();
     images.historySamplesData = historySamples.pixels.data();
     images.historyCountData = historyCount.pixels.data();
@@ -221,7 +227,7 @@ struct CpuEffect::Impl {
     }
   }
 
-  void storeHistory(const Settings& s) {
+  void storeHistory(const Settings& s, const TsaoConstants& k) {
     const Image& ao = s.blurHistory ? (s.resolution == Resolution::Half ? pipelineAo : result.ao) : accumulated;
     historyAo = ao;
     historySamples = result.samplesSimilarity;
@@ -234,19 +240,25 @@ struct CpuEffect::Impl {
       bentFiltered = {};
     }
     lastBent = s.bentNormals;
-    const Image& csz = levels[0];
-    if (historyZ.width != csz.width || historyZ.height != csz.height) {
-      historyZ.resize(csz.width, csz.height);
+    // The frame's camera distances (not the guard band's: the history covers the output only).
+    const cpu::CszView csz = cpu::frameCsz(levels[0], k);
+    if (historyZ.width != k.size.x || historyZ.height != k.size.y) {
+      historyZ.resize(k.size.x, k.size.y);
     }
-    for (std::size_t i = 0; i < csz.pixels.size(); ++i) {
-      historyZ.pixels[i] = std::abs(csz.pixels[i]);
+    for (int y = 0; y < k.size.y; ++y) {
+      float* row = &historyZ.at(0, y);
+      for (int x = 0; x < k.size.x; ++x) {
+        row[x] = std::abs(csz.at(x, y));
+      }
     }
     haveHistory = true;
   }
 
-  // This frame's constants for the pipeline's w x h frame (the caller's, or half of it).
-  Status frameConstants(const Settings& settings, const CpuFrameInputs& in, int w, int h, TsaoConstants& k) const;
+  // This frame's constants for the pipeline's frame of `layout`.
+  Status frameConstants(const Settings& settings, const CpuFrameInputs& in, const FrameLayout& layout,
+                        TsaoConstants& k) const;
   // The estimator, the temporal filter and the blur (or its copy) into `out`, each timed.
+  // `src`: the pipeline's inputs, which cover the CSZ chain (the frame and its band).
   void estimateAndFilter(const Settings& settings, const CpuFrameInputs& src, const TsaoConstants& k, Image& out);
 };
 
@@ -277,36 +289,27 @@ std::uint64_t CpuEffect::memoryBytes() const {
 
 void CpuEffect::resetHistory() { impl_->haveHistory = false; }
 
-Status CpuEffect::Impl::frameConstants(const Settings& settings, const CpuFrameInputs& in, int w, int h,
+Status CpuEffect::Impl::frameConstants(const Settings& settings, const CpuFrameInputs& in, const FrameLayout& layout,
                                        TsaoConstants& k) const {
   const bool half = settings.resolution == Resolution::Half;
-  const bool sizeMatches = historyAo.width == w && historyAo.height == h;
+  const bool sizeMatches = historyAo.width == layout.width && historyAo.height == layout.height;
   FrameShape shape;
-  shape.width = w;
-  shape.height = h;
+  layout.fill(shape);
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
-  // Both histories hold the same frames: switching bent normals on starts the history over.
+  // Both histories hold the same frames: switching bent normals on starts the history over; so
+  // does moving the output rect.
   shape.historyValid = haveHistory && sizeMatches && !in.camera.resetHistory && half == lastHalf &&
                        in.depth.width == lastInputWidth && in.depth.height == lastInputHeight &&
-                       (lastBent || !settings.bentNormals);
-  if (half) {
-    shape.fullWidth = in.depth.width;
-    shape.fullHeight = in.depth.height;
-  }
-  if (Status st = deriveConstants(
-          settings, half ? halfResolutionCamera(in.camera, in.depth.width, in.depth.height) : in.camera, shape, k);
-      !st) {
-    return st;
-  }
-  return {};
+                       layout.rect == lastRect && (lastBent || !settings.bentNormals);
+  return deriveConstants(settings, layout.pipelineCamera(in.camera), shape, k);
 }
 
 void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrameInputs& src, const TsaoConstants& k,
                                         Image& out) {
   CpuFrameResult& r = result;
-  const int w = src.depth.width;
-  const int h = src.depth.height;
+  const int w = k.size.x;
+  const int h = k.size.y;
   auto t = Clock::now();
   const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
   if (bent) {
@@ -315,23 +318,24 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
     historyBent.resize(n, glm::vec3(0.0f));  // read (and unused) before the first frame is stored
   }
   const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel, bent ? &bentCurrent : nullptr};
-  const double taps = slicedEstimator(settings.estimator) ? cpu::computeGtao(src, k, levels, nullptr, images, flatCsz)
-                                                          : cpu::computeAo(src, k, levels, nullptr, images, flatCsz);
+  const CpuFrameInputs frame = cpu::frameInputs(src, k);  // the normals and motion the frame's pixels read
+  const double taps = slicedEstimator(settings.estimator) ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz)
+                                                          : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
   t = Clock::now();
-  temporalPass(src, k);
+  temporalPass(frame, k);
   r.historyUsed = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_USE_HISTORY);
   if (bent) {
-    cpu::bentTemporal(temporalImages(src, k), k, {&bentCurrent, &historyBent, &r.similarity, r.historyUsed},
+    cpu::bentTemporal(temporalImages(frame, k), k, {&bentCurrent, &historyBent, &r.similarity, r.historyUsed},
                       bentFiltered);
   }
   r.times.temporal = msSince(t);
 
   t = Clock::now();
   if (settings.blur) {
-    cpu::blurImage(k, accumulated, levels[0], &count, linearAo, out);
+    cpu::blurImage(k, accumulated, cpu::frameCsz(levels[0], k), &count, linearAo, out);
   } else {
     out.pixels = accumulated.pixels;
   }
@@ -353,16 +357,21 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
         fmt::format("frame index {} follows {}: it must grow by exactly one per frame (set resetHistory to start over)",
                     in.camera.frameIndex, m.lastFrameIndex));
   }
-  // The pipeline's frame: the caller's, or at half resolution ceil(w/2) x ceil(h/2) with the
-  // camera scaled to it (shaders/shared/resolution.h).
+  // The pipeline's frame: the output rect (the caller's whole inputs without a guard band), or
+  // at half resolution ceil(w/2) x ceil(h/2) of it with the camera scaled to it
+  // (shaders/shared/resolution.h); its CSZ chain also covers the band.
   const bool half = settings.resolution == Resolution::Half;
-  const int w = half ? halfExtent(in.depth.width) : in.depth.width;
-  const int h = half ? halfExtent(in.depth.height) : in.depth.height;
-  TsaoConstants k{};
-  if (Status st = m.frameConstants(settings, in, w, h, k); !st) {
+  FrameLayout layout;
+  if (Status st = frameLayout(in.depth.width, in.depth.height, in.output, settings.resolution, layout); !st) {
     return st;
   }
-  m.allocate(w, h, k.size.z);
+  const int w = layout.width;
+  const int h = layout.height;
+  TsaoConstants k{};
+  if (Status st = m.frameConstants(settings, in, layout, k); !st) {
+    return st;
+  }
+  m.allocate(w, h, layout.chainWidth(), layout.chainHeight(), k.size.z);
   CpuFrameResult& r = m.result;
   // The blur writes the pipeline's output: the result at full resolution, else the half AO
   // that the upsample reads.
@@ -371,7 +380,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
       im.resize(iw, ih);
     }
   };
-  sized(r.ao, in.depth.width, in.depth.height);
+  sized(r.ao, layout.rect.width, layout.rect.height);
   sized(m.pipelineAo, half ? w : 0, half ? h : 0);
   Image& pipelineOut = half ? m.pipelineAo : r.ao;
   r.times = {};
@@ -381,7 +390,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   CpuFrameInputs halfView;
   if (half) {
     cpu::downsampleInputs(in, k, m.halfInputs);
-    halfView = m.halfInputs.view(in, w, h);
+    halfView = m.halfInputs.view(in, layout.chainWidth(), layout.chainHeight());
   } else {
     m.releaseHalfInputs();
   }
@@ -398,24 +407,26 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   m.estimateAndFilter(settings, src, k, pipelineOut);
 
+  const CpuFrameInputs output = cpu::rectInputs(in, layout.rect);  // the full-resolution depth under the output
   if (half) {
     t = Clock::now();
-    cpu::upsampleAo(in, k, m.pipelineAo, m.levels[0], r.ao);
+    cpu::upsampleAo(output, k, m.pipelineAo, cpu::frameCsz(m.levels[0], k), r.ao);
     r.times.resample += msSince(t);
   }
   if (settings.bentNormals) {
     t = Clock::now();
-    cpu::bentOutput(in, k, m.bentFiltered, m.levels[0], r.bentNormals);
+    cpu::bentOutput(output, k, m.bentFiltered, cpu::frameCsz(m.levels[0], k), r.bentNormals);
     (half ? r.times.resample : r.times.temporal) += msSince(t);
   } else if (r.bentNormals.width != 0) {
     r.bentNormals = {};
   }
 
-  m.storeHistory(settings);
+  m.storeHistory(settings, k);
   m.lastFrameIndex = in.camera.frameIndex;
   m.lastHalf = half;
   m.lastInputWidth = in.depth.width;
   m.lastInputHeight = in.depth.height;
+  m.lastRect = layout.rect;
   r.times.total = msSince(t0);
   return {};
 }
@@ -428,13 +439,16 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   if (Status st = cpu::validateInputs(in); !st) {
     return st;
   }
+  FrameLayout layout;
+  if (Status st = frameLayout(in.depth.width, in.depth.height, in.output, Resolution::Full, layout); !st) {
+    return st;
+  }
   FrameShape shape;
-  shape.width = in.depth.width;
-  shape.height = in.depth.height;
+  layout.fill(shape);
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
   TsaoConstants k{};
-  if (Status st = deriveConstants(requested, in.camera, shape, k); !st) {
+  if (Status st = deriveConstants(requested, layout.pipelineCamera(in.camera), shape, k); !st) {
     return st;
   }
   if (linear != nullptr) {
@@ -445,12 +459,14 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   }
   std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
   for (int l = 0; l < k.size.z; ++l) {
-    levels[static_cast<std::size_t>(l)].resize(mipExtent(shape.width, l), mipExtent(shape.height, l));
+    levels[static_cast<std::size_t>(l)].resize(mipExtent(layout.chainWidth(), l), mipExtent(layout.chainHeight(), l));
   }
-  Image moving(levels[0]);
+  Image moving;
+  moving.resize(shape.width, shape.height);
   std::vector<float> flat;
   cpu::buildCsz(in, k, levels[0], moving);
   cpu::buildMips(k, levels);
+  const CpuFrameInputs frame = cpu::frameInputs(in, k);
   out.resize(shape.width, shape.height);
   if (linear != nullptr) {
     linear->resize(shape.width, shape.height);
@@ -460,14 +476,14 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));
     pattern.steps = std::max(1, taps / (2 * pattern.slices));
-    cpu::computeGtao(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
+    cpu::computeGtao(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
     return {};
   }
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
   const shader::TsaoTapPattern pattern =
       shader::tsao_makePattern(taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden)));
-  cpu::computeAo(in, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
+  cpu::computeAo(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
   return {};
 }
 

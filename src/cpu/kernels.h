@@ -38,6 +38,7 @@ struct AoKernel {
 
   float tsao_loadCsz(ivec2 t, int mip) const { return data[offset[mip] + t.y * width[mip] + t.x]; }
   ivec2 tsao_mipSize(int mip) const { return ivec2(width[mip], height[mip]); }
+  // The frame's pixel p (the normals: cpu::frameInputs, the frame's part of the inputs).
   vec3 tsao_loadNormal(ivec2 p) const {  // component loads (see TemporalKernel::tsao_loadMotion)
     const float* n = &normals->at(p.x, p.y).x;
     return vec3(n[0], n[1], n[2]);
@@ -46,31 +47,34 @@ struct AoKernel {
 #include "shared/ao_taps.h"
 };
 
-// Reads (ao, camera distance) for the bilateral blur from two full-size images, and each
-// pixel's history length from a third (plain pointers, so that a vectorized row loop can gather).
+// Reads (ao, camera distance) for the bilateral blur from two images of the frame (the CSZ with
+// its row stride: cpu::CszView), and each pixel's history length from a third (plain pointers,
+// so that a vectorized row loop can gather).
 struct BlurKernel {
   const float* ao = nullptr;
   const float* csz = nullptr;
+  int cszStride = 0;
   const float* frames = nullptr;  // the history's frame count; null: none (0 frames)
   int width = 0;
 
-  vec2 tsao_loadBlurTap(ivec2 p) const {
-    const int i = p.y * width + p.x;
-    return vec2(ao[i], abs(csz[i]));
-  }
+  vec2 tsao_loadBlurTap(ivec2 p) const { return vec2(ao[p.y * width + p.x], abs(csz[p.y * cszStride + p.x])); }
   float tsao_loadBlurFrames(ivec2 p) const { return frames != nullptr ? frames[p.y * width + p.x] : 0.0f; }
 
 #include "shared/blur_taps.h"
 };
 
 // What the temporal pass reads: this frame's AO and depth, the motion and the history (plain
-// pointers to full-size images; motion with its row stride).
+// pointers to images of the pipeline's frame; the CSZ and the motion with their row strides,
+// since with a guard band they are the frame's part of larger images: cpu::CszView,
+// cpu::frameInputs).
 struct TemporalImages {
   const float* currentData = nullptr;  // accumulation input (tsao_accumulationInput)
   const float* movingTapsData = nullptr;
   const float* cszData = nullptr;
+  int cszStride = 0;
   const glm::vec2* motionData = nullptr;
   int motionStride = 0;
+  vec2 motionScale = vec2(1.0f);  // TsaoConstants.motionScale.xy
   const float* historyAoData = nullptr;
   const float* historySamplesData = nullptr;
   const float* historyCountData = nullptr;
@@ -88,11 +92,11 @@ struct TemporalKernelT : TemporalImages {
     const int i = p.y * width + p.x;
     return vec2(currentData[i], movingTapsData[i]);
   }
-  float tsao_loadCurrentZ(ivec2 p) const { return abs(cszData[p.y * width + p.x]); }
+  float tsao_loadCurrentZ(ivec2 p) const { return abs(cszData[p.y * cszStride + p.x]); }
   // Component loads: a whole-vec2 load is an aggregate the vectorizer cannot widen.
   vec2 tsao_loadMotion(ivec2 p) const {
     const float* m = &motionData[p.y * motionStride + p.x].x;
-    return vec2(m[0], m[1]);
+    return vec2(m[0] * motionScale.x, m[1] * motionScale.y);
   }
   vec3 tsao_loadHistory(ivec2 p) const {
     const int i = p.y * width + p.x;

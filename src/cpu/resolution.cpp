@@ -14,16 +14,17 @@ using shader::ivec2;
 using shader::vec2;
 
 // One half row's kept children: the four depths of each block (rows r0 and r1 of the input,
-// columns 2x and 2x + 1 clamped to the last) and the index of the kept one.
-__attribute__((noinline)) static void keptChildrenRow(const TsaoConstants& k0, int y, int w, int fullW,
+// columns 2x + first and 2x + first + 1 clamped to the inputs: tsao_blockTexel) and the index of
+// the kept one.
+__attribute__((noinline)) static void keptChildrenRow(const TsaoConstants& k0, int y, int w, int first, int fullW,
                                                       const float* __restrict row0, const float* __restrict row1,
                                                       int rowStart0, int rowStart1, float* __restrict depth,
                                                       int* __restrict kept) {
   const TsaoConstants k = k0;  // a local copy: its fields stay in registers
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    const int c0 = 2 * x;
-    const int c1 = std::min(2 * x + 1, fullW - 1);
+    const int c0 = std::clamp(2 * x + first, 0, fullW - 1);
+    const int c1 = std::clamp(2 * x + first + 1, 0, fullW - 1);
     const shader::vec4 d(row0[c0], row0[c1], row1[c0], row1[c1]);
     const int c = shader::tsao_downsampleChild(d, ivec2(x, y), k);
     depth[x] = shader::tsao_childValue(d, c);
@@ -70,8 +71,9 @@ CpuFrameInputs HalfInputs::view(const CpuFrameInputs& full, int w, int h) const 
 }
 
 void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInputs& out) {
-  const int w = k.size.x;
-  const int h = k.size.y;
+  const ivec2 chain = shader::tsao_chainSize(k);  // the half frame and its guard band
+  const int w = chain.x;
+  const int h = chain.y;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.depth.resize(n);
   out.motion.resize(n);
@@ -86,12 +88,16 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
   const float* motion = reinterpret_cast<const float*>(in.motion.data);
   const int maskStride = in.movingMask.stride ? in.movingMask.stride : in.movingMask.width;
   const int normalsStride = in.normals.stride ? in.normals.stride : in.normals.width;
+  // Half texel (x, y) of the chain covers input columns 2x + firstColumn and the one after
+  // (tsao_blockTexel), and rows likewise.
+  const int firstColumn = k.inputBand.x - 2 * k.band.x;
+  const int firstRow = k.inputBand.y - 2 * k.band.y;
   parallelRows(h, [&](int y) {
-    const int r0 = 2 * y;
-    const int r1 = std::min(2 * y + 1, fullH - 1);
+    const int r0 = std::clamp(2 * y + firstRow, 0, fullH - 1);
+    const int r1 = std::clamp(2 * y + firstRow + 1, 0, fullH - 1);
     const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     int* kept = out.kept.data() + first;
-    keptChildrenRow(k, y, w, fullW, in.depth.data + static_cast<std::size_t>(r0) * depthStride,
+    keptChildrenRow(k, y, w, firstColumn, fullW, in.depth.data + static_cast<std::size_t>(r0) * depthStride,
                     in.depth.data + static_cast<std::size_t>(r1) * depthStride, r0 * motionStride, r1 * motionStride,
                     out.depth.data() + first, kept);
     keptMotionRow(k, w, motion, kept, reinterpret_cast<float*>(out.motion.data() + first));
@@ -178,8 +184,7 @@ __attribute__((noinline)) static void upsamplePairsRow(const TsaoConstants& k0, 
   }
 }
 
-void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz,
-                Image& out) {
+void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, CszView halfCsz, Image& out) {
   const int depthStride = in.depth.stride ? in.depth.stride : in.depth.width;
   const int hw = halfAo.width;
   // Pixels [2, 2 hw - 2) go by pairs; the first two and the last one or two, one by one.
@@ -192,8 +197,8 @@ void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& h
     const float* depth = in.depth.data + static_cast<std::size_t>(y) * depthStride;
     const float* ao0 = halfAo.pixels.data() + q0 * stride;
     const float* ao1 = halfAo.pixels.data() + q1 * stride;
-    const float* csz0 = halfCsz.pixels.data() + q0 * stride;
-    const float* csz1 = halfCsz.pixels.data() + q1 * stride;
+    const float* csz0 = halfCsz.data + static_cast<std::ptrdiff_t>(q0) * halfCsz.stride;
+    const float* csz1 = halfCsz.data + static_cast<std::ptrdiff_t>(q1) * halfCsz.stride;
     float* row = out.pixels.data() + static_cast<std::size_t>(y) * out.width;
     if (pairsEnd == 0) {
       upsampleRow(k, y, 0, out.width, depth, ao0, ao1, csz0, csz1, row);

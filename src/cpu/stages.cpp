@@ -157,14 +157,50 @@ Status validateInputs(const CpuFrameInputs& in) {
   return {};
 }
 
+CszView frameCsz(const Image& level0, const TsaoConstants& k) {
+  return {level0.pixels.data() + static_cast<std::ptrdiff_t>(k.band.y) * level0.width + k.band.x, level0.width};
+}
+
+namespace {
+
+template <class T>
+ImageView<T> subView(const ImageView<T>& v, int x, int y, int w, int h) {
+  if (v.empty()) {
+    return v;
+  }
+  const int stride = v.stride ? v.stride : v.width;
+  return {v.data + static_cast<std::ptrdiff_t>(y) * stride + x, w, h, stride};
+}
+
+}  // namespace
+
+CpuFrameInputs rectInputs(const CpuFrameInputs& in, const OutputRect& r) {
+  CpuFrameInputs v = in;
+  v.depth = subView(in.depth, r.x, r.y, r.width, r.height);
+  v.motion = subView(in.motion, r.x, r.y, r.width, r.height);
+  v.movingMask = subView(in.movingMask, r.x, r.y, r.width, r.height);
+  v.normals = subView(in.normals, r.x, r.y, r.width, r.height);
+  v.output = {};
+  return v;
+}
+
+CpuFrameInputs frameInputs(const CpuFrameInputs& chainInputs, const TsaoConstants& k) {
+  return rectInputs(chainInputs, OutputRect{k.band.x, k.band.y, k.size.x, k.size.y});
+}
+
 void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Image& moving) {
   const bool haveMask = !in.movingMask.empty();
-  parallelRows(k.size.y, [&](int y) {
-    for (int x = 0; x < k.size.x; ++x) {
+  const ivec2 chain = shader::tsao_chainSize(k);
+  const vec2 scale(k.motionScale.x, k.motionScale.y);
+  parallelRows(chain.y, [&](int y) {
+    for (int x = 0; x < chain.x; ++x) {
       const bool masked = haveMask && in.movingMask.at(x, y) != 0;
-      const float v = shader::tsao_cszFromInputs(ivec2(x, y), in.depth.at(x, y), masked, in.motion.at(x, y), k);
+      const ivec2 p(x - k.band.x, y - k.band.y);  // the frame's pixel
+      const float v = shader::tsao_cszFromInputs(p, in.depth.at(x, y), masked, in.motion.at(x, y) * scale, k);
       csz.at(x, y) = v;
-      moving.at(x, y) = shader::tsao_cszMoving(v) ? 1.0f : 0.0f;
+      if (p.x >= 0 && p.y >= 0 && p.x < k.size.x && p.y < k.size.y) {
+        moving.at(p.x, p.y) = shader::tsao_cszMoving(v) ? 1.0f : 0.0f;
+      }
     }
   });
 }
@@ -417,8 +453,7 @@ __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& k
   }
 }
 
-void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const Image* frames, Image& tmp,
-               Image& dst) {
+void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Image* frames, Image& tmp, Image& dst) {
   const int w = k.size.x;
   const int radius = static_cast<int>(k.blurParams.w);
   auto pass = [&](const Image& from, Image& to, ivec2 axis) {
@@ -426,7 +461,8 @@ void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const
     parallelRows(k.size.y, [&](int y) {
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
-      kernel.csz = csz.pixels.data();
+      kernel.csz = csz.data;
+      kernel.cszStride = csz.stride;
       kernel.frames = frames != nullptr ? frames->pixels.data() : nullptr;
       kernel.width = w;
       // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.

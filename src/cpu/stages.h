@@ -45,13 +45,29 @@ inline int sequenceSlot(int sequence) {
   return sequence >= 0 && sequence < shader::TSAO_SEQ_HILBERT_R2 ? sequence : shader::TSAO_SEQ_HILBERT_R2;
 }
 
+// Level 0 of a CSZ chain as the pipeline's frame sees it: with a guard band the frame is a
+// rectangle of the chain (its pixel p is the chain's p + band), without one the whole chain.
+struct CszView {
+  const float* data = nullptr;  // the frame's pixel (0, 0)
+  int stride = 0;               // the chain's row length
+  float at(int x, int y) const { return data[static_cast<std::ptrdiff_t>(y) * stride + x]; }
+};
+CszView frameCsz(const Image& level0, const TsaoConstants& k);
+
+// The frame's part of the pipeline's inputs (the caller's, or the half-resolution ones, which
+// cover the chain): views of k.size starting at the band, with the inputs' strides.
+CpuFrameInputs frameInputs(const CpuFrameInputs& chainInputs, const TsaoConstants& k);
+// The output rect's part of the caller's full-resolution inputs.
+CpuFrameInputs rectInputs(const CpuFrameInputs& in, const OutputRect& rect);
+
 // Runs body(y) for every row y in [0, height), in parallel.
 void parallelRows(int height, const std::function<void(int)>& body);
 
 // Checks sizes and values of every given input; names the image, the pixel and the problem.
 Status validateInputs(const CpuFrameInputs& in);
 
-// Level 0 of the CSZ chain: camera distance with the moving bit (sign). `moving` gets 1/0.
+// Level 0 of the CSZ chain over the whole chain (the frame and its guard band; `in` covers the
+// chain): camera distance with the moving bit (sign). `moving`, the frame's size, gets 1/0.
 void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Image& moving);
 
 // Levels 1.. of the chain from level 0 by the rotated-grid rule; `levels` has k.size.z images.
@@ -117,13 +133,14 @@ struct HalfInputs {
   CpuFrameInputs view(const CpuFrameInputs& full, int w, int h) const;
 };
 
-// Fills `out` for the half frame of `k` (k.size: the half frame; options.zw: the full one).
+// Fills `out` for the half frame's CSZ chain of `k` (the half frame and its band; options.zw: the
+// full output's size) from the caller's full-resolution inputs.
 void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInputs& out);
 
-// The half frame's AO `halfAo` to the caller's frame: tsao_upsampleAo on the full-resolution
-// depth's camera distances and the kept children's (level 0 of the half CSZ chain).
-void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, const Image& halfCsz,
-                Image& out);
+// The half frame's AO `halfAo` to the caller's output: tsao_upsampleAo on the full-resolution
+// depth's camera distances (`in`: the output rect's inputs, rectInputs) and the kept children's
+// (level 0 of the half CSZ chain).
+void upsampleAo(const CpuFrameInputs& in, const TsaoConstants& k, const Image& halfAo, CszView halfCsz, Image& out);
 
 // The bent normal's temporal step (shaders/shared/bent_taps.h): this frame's moments `current`
 // blended with the history's under each pixel's AO history weight `similarity` (0 everywhere
@@ -140,12 +157,12 @@ void bentTemporal(const shader::TemporalImages& images, const TsaoConstants& k, 
 // The output's bent normals from the pipeline's filtered moments: their directions at full
 // resolution; at half (k.options.zw: the full size) upsampled as the AO is (tsao_bentUpsample),
 // on the full depth's camera distances and the half CSZ level 0.
-void bentOutput(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<glm::vec3>& moments,
-                const Image& csz, NormalImage& out);
+void bentOutput(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<glm::vec3>& moments, CszView csz,
+                NormalImage& out);
 
 // Bilateral blur of `src` into `dst` along both axes (`tmp` is scratch); `frames`, when given,
 // holds each pixel's history length, which sets its blur strength (tsao_blurStrength).
-void blurImage(const TsaoConstants& k, const Image& src, const Image& csz, const Image* frames, Image& tmp, Image& dst);
+void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Image* frames, Image& tmp, Image& dst);
 
 }  // namespace tsao::cpu
 

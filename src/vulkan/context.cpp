@@ -131,7 +131,7 @@ Status ContextImpl::createResources() {
   return {};
 }
 
-Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resolution) {
+Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& output) {
   if (w == 0 || h == 0 || w > 16384 || h > 16384) {
     return Status::error(ErrorCode::InvalidArgument,
                          fmt::format("resize: {}x{} is not a valid frame size (1 to 16384 on each side)", w, h));
@@ -140,15 +140,22 @@ Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resoluti
     return Status::error(ErrorCode::InvalidArgument, fmt::format("resize: resolution {} is not full (0) or half (1)",
                                                                  static_cast<int>(resolution)));
   }
+  FrameLayout layout;
+  if (Status st = frameLayout(static_cast<int>(w), static_cast<int>(h), output, resolution, layout); !st) {
+    return st.within("resize");
+  }
   releaseFrameImages();
   width_ = w;
   height_ = h;
+  layout_ = layout;
   resolution_ = resolution;
   const bool half = resolution == Resolution::Half;
-  pw_ = half ? static_cast<std::uint32_t>(halfExtent(static_cast<int>(w))) : w;
-  ph_ = half ? static_cast<std::uint32_t>(halfExtent(static_cast<int>(h))) : h;
+  pw_ = static_cast<std::uint32_t>(layout.width);
+  ph_ = static_cast<std::uint32_t>(layout.height);
+  cw_ = static_cast<std::uint32_t>(layout.chainWidth());
+  ch_ = static_cast<std::uint32_t>(layout.chainHeight());
   glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS];
-  const glm::ivec2 atlas = atlasLayout(static_cast<int>(pw_), static_cast<int>(ph_), origins);
+  const glm::ivec2 atlas = atlasLayout(static_cast<int>(cw_), static_cast<int>(ch_), origins);
   // TRANSFER_SRC: the raw AO and CSZ can be read back for tests and debugging (rawAoImage()).
   const VkImageUsageFlags su =
       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -176,13 +183,14 @@ Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resoluti
       Image* image;
       VkFormat format;
       const char* label;
-    } halfImages[] = {{&halfDepth_, VK_FORMAT_R32_SFLOAT, "tsao.half_depth"},
-                      {&halfMotion_, VK_FORMAT_R32G32_SFLOAT, "tsao.half_motion"},
-                      {&halfMask_, VK_FORMAT_R8_UINT, "tsao.half_mask"},
-                      {&halfNormals_, VK_FORMAT_R16G16B16A16_SFLOAT, "tsao.half_normals"},
-                      {&halfAo_, VK_FORMAT_R16_SFLOAT, "tsao.half_ao"}};
+      bool chain;  // covers the half frame's guard band too
+    } halfImages[] = {{&halfDepth_, VK_FORMAT_R32_SFLOAT, "tsao.half_depth", true},
+                      {&halfMotion_, VK_FORMAT_R32G32_SFLOAT, "tsao.half_motion", true},
+                      {&halfMask_, VK_FORMAT_R8_UINT, "tsao.half_mask", true},
+                      {&halfNormals_, VK_FORMAT_R16G16B16A16_SFLOAT, "tsao.half_normals", true},
+                      {&halfAo_, VK_FORMAT_R16_SFLOAT, "tsao.half_ao", false}};
     for (const auto& hi : halfImages) {
-      if (Status st = makeImage(pw_, ph_, hi.format, su, *hi.image, hi.label); !st) {
+      if (Status st = makeImage(hi.chain ? cw_ : pw_, hi.chain ? ch_ : ph_, hi.format, su, *hi.image, hi.label); !st) {
         return st;
       }
     }
@@ -333,7 +341,8 @@ void ContextImpl::releaseFrameImages() {
       destroyImage(*im);
     }
   }
-  width_ = height_ = pw_ = ph_ = 0;
+  width_ = height_ = pw_ = ph_ = cw_ = ch_ = 0;
+  layout_ = {};
 }
 
 void ContextImpl::release() {

@@ -77,7 +77,7 @@ class ContextImpl final : public Context {
   Status loadDevice(const ContextCreateInfo& info);
   Status createResources();
 
-  Status resize(std::uint32_t w, std::uint32_t h, Resolution resolution) override;
+  Status resize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& output) override;
 
   Status record(VkCommandBuffer cmd, const Settings& settings, const FrameCamera& camera,
                 const FrameImages& images) override;
@@ -198,8 +198,10 @@ class ContextImpl final : public Context {
   Image halfDepth_, halfMotion_, halfMask_, halfNormals_, halfAo_;  // half resolution only
   Image bentRaw_, bentHistory_[2];                                  // ContextCreateInfo::bentNormals only
   std::vector<Image*> allImages_;
-  std::uint32_t width_ = 0, height_ = 0;  // the caller's frame
-  std::uint32_t pw_ = 0, ph_ = 0;         // the pipeline's: the frame, or at half resolution its half
+  std::uint32_t width_ = 0, height_ = 0;  // the caller's inputs
+  std::uint32_t pw_ = 0, ph_ = 0;         // the pipeline's: the output, or at half resolution its half
+  std::uint32_t cw_ = 0, ch_ = 0;         // the CSZ chain's: the pipeline's frame and its guard band
+  FrameLayout layout_;                    // the output rect in the inputs, and the above
   Resolution resolution_ = Resolution::Full;
   bool needsInit_ = true;
   bool haveHistory_ = false;

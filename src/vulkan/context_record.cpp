@@ -109,25 +109,13 @@ Status ContextImpl::checkRecord(VkCommandBuffer cmd, const Settings& settings, c
 
 Status ContextImpl::frameConstants(const Settings& settings, const FrameCamera& camera, const FrameImages& images,
                                    TsaoConstants& k) const {
-  const bool half = resolution_ == Resolution::Half;
   FrameShape shape;
-  shape.width = static_cast<int>(pw_);
-  shape.height = static_cast<int>(ph_);
+  layout_.fill(shape);
   shape.normalsGiven = images.normals.view != VK_NULL_HANDLE;
   shape.maskGiven = images.movingMask.view != VK_NULL_HANDLE;
   // Both histories hold the same frames: switching bent normals on starts the history over.
   shape.historyValid = haveHistory_ && !camera.resetHistory && (lastBent_ || !settings.bentNormals);
-  if (half) {
-    shape.fullWidth = static_cast<int>(width_);
-    shape.fullHeight = static_cast<int>(height_);
-  }
-  if (Status st = deriveConstants(
-          settings, half ? halfResolutionCamera(camera, static_cast<int>(width_), static_cast<int>(height_)) : camera,
-          shape, k);
-      !st) {
-    return st;
-  }
-  return {};
+  return deriveConstants(settings, layout_.pipelineCamera(camera), shape, k);
 }
 
 void ContextImpl::beginFrame(VkCommandBuffer cmd, const TsaoConstants& k, std::uint32_t slot) {
@@ -168,7 +156,7 @@ Inputs ContextImpl::recordInputs(VkCommandBuffer cmd, const FrameImages& images,
   full = {depth, motion, mask, normals};
   Inputs in = full;
   if (half) {
-    dispatch(cmd, pipelines_.generic(Shader::Downsample), pw_, ph_,
+    dispatch(cmd, pipelines_.generic(Shader::Downsample), cw_, ch_,
              {depth, motion, mask, normals, storage(halfDepth_.view), storage(halfMotion_.view),
               storage(halfMask_.view), storage(halfNormals_.view)},
              nullptr, 0);
@@ -181,14 +169,14 @@ Inputs ContextImpl::recordInputs(VkCommandBuffer cmd, const FrameImages& images,
 
 void ContextImpl::recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur,
                                    std::uint32_t slot) {
-  // 1. CSZ.
-  dispatch(cmd, pipelines_.generic(Shader::Csz), pw_, ph_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)},
+  // 1. CSZ, over the chain: the frame and its guard band.
+  dispatch(cmd, pipelines_.generic(Shader::Csz), cw_, ch_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)},
            nullptr, 0);
   computeBarrier(cmd);
   stamp(cmd, slot, kCsz);
   // 2. Mips, one level a dispatch, in the atlas.
   for (std::int32_t l = 1; l < levels; ++l) {
-    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, pw_ >> l), std::max(1u, ph_ >> l),
+    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, cw_ >> l), std::max(1u, ch_ >> l),
              {storage(csz_[cur].view)}, &l, sizeof l);
     computeBarrier(cmd);
   }
@@ -200,7 +188,8 @@ void ContextImpl::recordUpsample(VkCommandBuffer cmd, const FrameImages& images,
   const Shader up = f == VK_FORMAT_R8_UNORM     ? Shader::UpsampleR8
                     : f == VK_FORMAT_R16_SFLOAT ? Shader::UpsampleR16F
                                                 : Shader::UpsampleR32F;
-  dispatch(cmd, pipelines_.generic(up), width_, height_,
+  dispatch(cmd, pipelines_.generic(up), static_cast<std::uint32_t>(layout_.rect.width),
+           static_cast<std::uint32_t>(layout_.rect.height),
            {depth, storage(halfAo_.view), storage(csz_[cur].view), storage(images.output.view)}, nullptr, 0);
 }
 
@@ -251,7 +240,8 @@ void ContextImpl::recordBent(VkCommandBuffer cmd, const FrameImages& images, con
 }
 
 void ContextImpl::recordBentUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur) {
-  dispatch(cmd, pipelines_.generic(Shader::BentUpsample), width_, height_,
+  dispatch(cmd, pipelines_.generic(Shader::BentUpsample), static_cast<std::uint32_t>(layout_.rect.width),
+           static_cast<std::uint32_t>(layout_.rect.height),
            {depth, storage(bentHistory_[cur].view), storage(csz_[cur].view), storage(images.bentNormals.view)}, nullptr,
            0);
 }
@@ -300,17 +290,26 @@ Status ContextImpl::checkImages(const FrameImages& im) const {
                                        "(see tsao/vulkan.h)",
                                        what, static_cast<int>(r.format)));
     }
-    // The debug terms are written at the pipeline's size: half the frame's at half resolution.
+    // The debug terms are written at the pipeline's size: half the output's at half resolution.
+    // The output and the bent normals have the output rect's size, the inputs the inputs'.
     const bool pipelineSized = &r == &im.terms;
-    const std::uint32_t w = pipelineSized ? pw_ : width_;
-    const std::uint32_t h = pipelineSized ? ph_ : height_;
+    const bool outputSized = &r == &im.output || &r == &im.bentNormals;
+    const auto rw = static_cast<std::uint32_t>(layout_.rect.width);
+    const auto rh = static_cast<std::uint32_t>(layout_.rect.height);
+    const std::uint32_t w = pipelineSized ? pw_ : (outputSized ? rw : width_);
+    const std::uint32_t h = pipelineSized ? ph_ : (outputSized ? rh : height_);
     if (r.width != w || r.height != h) {
+      const bool banded = rw != width_ || rh != height_;
+      std::string why;
+      if (pipelineSized && resolution_ == Resolution::Half) {
+        why = fmt::format(" at half resolution, for which it must be {}x{}", w, h);
+      } else if (banded) {
+        why = fmt::format(" with a {}x{} output rect at ({}, {}), for which it must be {}x{}", rw, rh,
+                          layout_.rect.x, layout_.rect.y, w, h);
+      }
       return Status::error(ErrorCode::InvalidInput,
                            fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}{}", what,
-                                       r.width, r.height, width_, height_,
-                                       pipelineSized && w != width_
-                                           ? fmt::format(" at half resolution, for which it must be {}x{}", w, h)
-                                           : ""));
+                                       r.width, r.height, width_, height_, why));
     }
     return {};
   };

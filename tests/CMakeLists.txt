@@ -5,6 +5,7 @@ add_executable(tsao_tests
   test_sequences.cpp
   test_depth.cpp
   test_resolution.cpp
+  test_guard_band.cpp
   test_temporal.cpp
   test_accumulate.cpp
   test_pipeline.cpp

@@ -358,6 +358,79 @@ TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
   }
 }
 
+// The guard band on both backends: even and odd bands around even and odd outputs, full and half
+// resolution, SAO, GTAO and the bitmask, both filters, with and without the normals and the mask,
+// over the hall's moving camera and movers (the same tolerances as without a band, above).
+TEST_F(Vulkan, ParityHoldsWithAGuardBand) {
+  struct Case {
+    int w, h, band;
+    Resolution resolution;
+    Estimator estimator;
+    TemporalFilter filter;
+    harness::DepthConvention convention;
+    bool normals, mask;
+  };
+  const Case cases[] = {
+      {160, 90, 16, Resolution::Full, Estimator::Sao, TemporalFilter::Article, harness::DepthConvention::Standard,
+       false, true},
+      {161, 91, 7, Resolution::Full, Estimator::Gtao, TemporalFilter::Accumulate,
+       harness::DepthConvention::ReversedInfinite, true, false},
+      {161, 91, 7, Resolution::Half, Estimator::Sao, TemporalFilter::Article, harness::DepthConvention::Standard, false,
+       false},
+      {160, 90, 5, Resolution::Half, Estimator::Bitmask, TemporalFilter::Accumulate, harness::DepthConvention::Standard,
+       true, true},
+  };
+  harness::Scene scene = harness::builtinScene();
+  for (const Case& c : cases) {
+    harness::GBufferSource source(scene, c.convention);
+    Settings s;
+    s.resolution = c.resolution;
+    s.estimator = c.estimator;
+    s.temporalFilter = c.filter;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+    harness::GBuffer gb;
+    VulkanFrameResult gpu;
+    const std::string what =
+        fmt::format("{}x{} band {} {}", c.w, c.h, c.band, c.resolution == Resolution::Half ? "half" : "full");
+    for (int f = 40; f < 45; ++f) {
+      source.render(f, c.w, c.h, gb, c.band);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(c.normals, c.mask)).ok());
+      Status st = fresh->render(s, gb, c.normals, c.mask, gpu);
+      ASSERT_TRUE(st.ok()) << what << ": " << st.message();
+      ASSERT_EQ(gpu.ao.width, c.w);
+      ASSERT_EQ(gpu.ao.height, c.h);
+      // The tolerances of the band-less tests above: GTAO's raw AO 2e-3; the bitmask's sectors
+      // (a sample on a sector boundary can fall either side: mean and quantile, and at most two
+      // sectors' weight, 2 pi/64); the accumulating filter's step-like clamp (mean and 99%).
+      const CpuFrameResult& r = cpu.result();
+      const Diff raw = diff(gpu.rawAo, r.rawAo);
+      if (c.estimator == Estimator::Bitmask) {
+        EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
+        EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
+        EXPECT_LT(raw.max, 0.1) << what << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, r.ao).quantile, 5e-3) << what << " frame " << f;
+      } else {
+        EXPECT_LT(raw.max, c.estimator == Estimator::Gtao ? 2e-3 : 1e-3) << what << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, r.ao).max, 5e-3) << what << " frame " << f;
+      }
+      const Diff weight = diff(gpu.similarity, r.similarity, 0.99);
+      if (c.filter == TemporalFilter::Accumulate) {
+        EXPECT_LT(weight.quantile, 5e-3) << what << " frame " << f;
+        EXPECT_LT(weight.mean, 1e-3) << what << " frame " << f;
+      } else {
+        EXPECT_LT(weight.max, 5e-3) << what << " frame " << f;
+      }
+      int signMismatch = 0;
+      for (std::size_t i = 0; i < gpu.csz.pixels.size(); ++i) {
+        signMismatch += (gpu.csz.pixels[i] < 0.0f) != (cpu.result().moving.pixels[i] != 0.0f) ? 1 : 0;
+      }
+      EXPECT_EQ(signMismatch, 0) << what << " frame " << f << ": the moving bit in the rect";
+    }
+  }
+}
+
 // Bent normals on both backends: GTAO and the bitmask, full and half resolution, the article's
 // filter and the accumulating one, over the hall's moving camera and movers. The Vulkan backend
 // stores the moments as RGBA16F and the output as octahedral RG16_SNORM; the angle between the

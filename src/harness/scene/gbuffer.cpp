@@ -246,6 +246,19 @@ glm::mat4 makeProjection(float fovYDegrees, float aspect, float n, float f, Dept
 
 CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask) const {
   CpuFrameInputs in;
+  if (band.width != 0) {  // the guard band's inputs, with the output as their inner rect
+    in.camera = band.camera;
+    in.output = band.rect;
+    in.depth = {band.depth.data(), band.width, band.height, 0};
+    in.motion = {band.motion.data(), band.width, band.height, 0};
+    if (withMask && hasMovingMask) {
+      in.movingMask = {band.moving.data(), band.width, band.height, 0};
+    }
+    if (withNormals && hasNormals) {
+      in.normals = {band.normals.data(), band.width, band.height, 0};
+    }
+    return in;
+  }
   in.camera = camera;
   in.depth = {depth.data(), width, height, 0};
   in.motion = {motion.data(), width, height, 0};
@@ -268,6 +281,21 @@ struct GBufferSource::Impl {
   std::vector<unsigned> instanceIds;
   std::vector<glm::vec4> moverBounds;  // object-space bounding sphere of each mover
   std::vector<glm::mat4> moverNow;     // each mover's transform as of the latest render()
+
+  // Where trace() writes a frame's pixels (row by row, width x height); null: not wanted.
+  struct TraceTargets {
+    float* depth;
+    glm::vec2* motion;
+    std::uint8_t* moving;
+    glm::vec3* normals;
+    float* viewDepth;  // with position
+    glm::vec3* position;
+    std::uint16_t* object;
+  };
+  // Primary rays through the pixel centres of a width x height frame under `proj` (the movers
+  // already committed as `state` places them): the G-buffer an engine would hand tsao.
+  void trace(const FrameState& state, const glm::mat4& proj, const glm::mat4& prevProj, int width, int height,
+             const TraceTargets& out);
 
   Status status;  // why Embree did not start; then every query answers nothing
 
@@ -388,7 +416,7 @@ FrameState frameState(const Scene& sc, int frame, int width, int height, DepthCo
   return s;
 }
 
-void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
+void GBufferSource::render(int frame, int width, int height, GBuffer& out, int band) {
   Impl& m = *impl_;
   if (!m.status) {
     out = GBuffer{};  // empty: the effect refuses it by name ("depth image is missing")
@@ -396,13 +424,8 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
   }
   const Scene& sc = m.scene;
   const FrameState state = frameState(sc, frame, width, height, m.convention);
-  const glm::mat4 view = state.camera.view;
-  const glm::mat4 proj = state.camera.projection;
-  const glm::mat4 prevView = state.camera.prevView;
-  const glm::mat4 prevProj = state.camera.prevProjection;
   out.camera = state.camera;
   const std::vector<glm::mat4>& cur = state.movers;
-  const std::vector<glm::mat4>& prev = state.prevMovers;
   for (std::size_t i = 0; i < sc.movers.size(); ++i) {
     rtcSetGeometryTransform(m.instances[i], 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(cur[i]));
     rtcCommitGeometry(m.instances[i]);
@@ -428,12 +451,44 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
   out.viewDepth.assign(n, 0.0f);
   out.position.assign(n, glm::vec3(0.0f));
   out.object.assign(n, 0);
+  m.trace(state, state.camera.projection, state.camera.prevProjection, width, height,
+          {out.depth.data(), out.motion.data(), out.moving.data(), out.normals.data(), out.viewDepth.data(),
+           out.position.data(), out.object.data()});
 
+  // The guard band: the same camera over a wider view, traced on its own, so that the output's
+  // G-buffer above is the band-less one exactly.
+  GBuffer::Band& bd = out.band;
+  bd.rect = guardBandRect(width, height, band);
+  bd.width = width + 2 * band;
+  bd.height = height + 2 * band;
+  if (band <= 0) {
+    bd = GBuffer::Band{};
+    return;
+  }
+  bd.camera = state.camera;
+  bd.camera.projection = inputProjection(state.camera.projection, bd.rect, bd.width, bd.height);
+  bd.camera.prevProjection = inputProjection(state.camera.prevProjection, bd.rect, bd.width, bd.height);
+  const auto nb = static_cast<std::size_t>(bd.width) * static_cast<std::size_t>(bd.height);
+  bd.depth.assign(nb, 0.0f);
+  bd.motion.assign(nb, glm::vec2(0.0f));
+  bd.moving.assign(nb, 0);
+  bd.normals.assign(nb, glm::vec3(0.0f, 0.0f, 1.0f));
+  m.trace(state, bd.camera.projection, bd.camera.prevProjection, bd.width, bd.height,
+          {bd.depth.data(), bd.motion.data(), bd.moving.data(), bd.normals.data(), nullptr, nullptr, nullptr});
+}
+
+void GBufferSource::Impl::trace(const FrameState& state, const glm::mat4& proj, const glm::mat4& prevProj, int width,
+                                int height, const TraceTargets& out) {
+  const Scene& sc = scene;
+  const glm::mat4 view = state.camera.view;
+  const glm::mat4 prevView = state.camera.prevView;
+  const std::vector<glm::mat4>& cur = state.movers;
+  const std::vector<glm::mat4>& prev = state.prevMovers;
   const glm::mat4 invView = glm::inverse(view);
   const glm::mat4 prevViewProj = prevProj * prevView;
   const glm::vec3 eye(invView[3]);
-  const double farDepth = m.convention == DepthConvention::Standard ? 1.0 : 0.0;
-  const float tFar = m.convention == DepthConvention::ReversedInfinite ? 1e30f : sc.farPlane;
+  const double farDepth = convention == DepthConvention::Standard ? 1.0 : 0.0;
+  const float tFar = convention == DepthConvention::ReversedInfinite ? 1e30f : sc.farPlane;
 
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 64), [&](const tbb::blocked_range2d<int>& r) {
     RTCIntersectContext ctx;
@@ -448,7 +503,7 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
         const glm::vec3 dirView = viewDirection(ndc, proj);
         const glm::vec3 dir = glm::mat3(invView) * dirView;
         RTCRayHit rh = rayHit(eye, dir, sc.nearPlane, tFar);
-        rtcIntersect1(m.top, &ctx, &rh);
+        rtcIntersect1(top, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
           out.depth[i] = static_cast<float>(farDepth);
           // Background moves with the camera's rotation only: a point at infinity.
@@ -463,22 +518,26 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out) {
         glm::vec3 prevP = p;
         if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
           std::size_t k = 0;
-          while (k < m.instanceIds.size() && m.instanceIds[k] != rh.hit.instID[0]) {
+          while (k < instanceIds.size() && instanceIds[k] != rh.hit.instID[0]) {
             ++k;
           }
           const glm::mat4 inv = glm::inverse(cur[k]);
           prevP = glm::vec3(prev[k] * (inv * glm::vec4(p, 1.0f)));
           ng = glm::transpose(glm::mat3(inv)) * ng;
           out.moving[i] = 1;
-          out.object[i] = static_cast<std::uint16_t>(k + 1);
+          if (out.object != nullptr) {
+            out.object[i] = static_cast<std::uint16_t>(k + 1);
+          }
         }
         glm::vec3 nView = glm::normalize(glm::mat3(view) * ng);
         if (glm::dot(nView, dirView) > 0.0f) {
           nView = -nView;
         }
         out.normals[i] = nView;
-        out.viewDepth[i] = z;
-        out.position[i] = p;
+        if (out.viewDepth != nullptr) {
+          out.viewDepth[i] = z;
+          out.position[i] = p;
+        }
         // Hardware depth of view distance z: ndc z = (P22 * -z + P32) / z.
         const double d = (-static_cast<double>(proj[2][2]) * z + proj[3][2]) / z;
         out.depth[i] = static_cast<float>(std::clamp(d, 0.0, 1.0));

@@ -59,8 +59,23 @@ struct GBuffer {
   bool hasNormals = true;
   bool hasMovingMask = true;
 
-  // Views for CpuEffect; normals only when `withNormals`, the mask only when `withMask` (and
-  // only those the G-buffer has).
+  // The guard band (tsao.h, OutputRect), when the frame has one: the effect's inputs over a
+  // wider view of the same camera, the fields above being its inner rect (the output's
+  // G-buffer, which the references, the truth and the metrics use). width 0: no band.
+  struct Band {
+    int width = 0;  // the inputs' size
+    int height = 0;
+    OutputRect rect;     // the output in them
+    FrameCamera camera;  // the inputs' projections (inputProjection), the same views
+    std::vector<float> depth;
+    std::vector<glm::vec2> motion;
+    std::vector<std::uint8_t> moving;
+    std::vector<glm::vec3> normals;
+  } band;
+
+  // Views for CpuEffect: the guard band's inputs where there is one, else the fields above;
+  // normals only when `withNormals`, the mask only when `withMask` (and only those the G-buffer
+  // has).
   CpuFrameInputs inputs(bool withNormals, bool withMask = true) const;
 };
 
@@ -119,8 +134,9 @@ class GBufferSource {
   GBufferSource& operator=(const GBufferSource&) = delete;
 
   // Renders frame `frame` (its previous frame is frame - 1, except at frame 0 and cuts, where
-  // the previous camera is this one and resetHistory is set).
-  void render(int frame, int width, int height, GBuffer& out);
+  // the previous camera is this one and resetHistory is set). band > 0: also the effect's
+  // inputs with that many pixels of guard band on every side (GBuffer::band).
+  void render(int frame, int width, int height, GBuffer& out, int band = 0);
 
   // The ground truth at every pixel of `gb`, which must be this source's latest render();
   // background pixels are 1 with error 0. Deterministic: the same frame gives the same images.

@@ -34,9 +34,13 @@ VulkanEffect::~VulkanEffect() {
 
 vk::Context& VulkanEffect::context() { return *ctx_; }
 
-Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution) {
-  if (w == w_ && h == h_ && resolution == resolution_) {
+Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& rect) {
+  if (w == w_ && h == h_ && resolution == resolution_ && rect == rect_) {
     return {};
+  }
+  FrameLayout layout;
+  if (Status st = frameLayout(static_cast<int>(w), static_cast<int>(h), rect, resolution, layout); !st) {
+    return st;
   }
   for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
     if (im->image) {
@@ -60,24 +64,29 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
       {&terms_, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, gen},
       {&bent_, VK_FORMAT_R16G16_SNORM, VK_IMAGE_USAGE_STORAGE_BIT, gen},
   };
-  // The debug terms have the pipeline's size (tsao/vulkan.h).
-  const bool half = resolution == Resolution::Half;
-  const auto pw = half ? static_cast<std::uint32_t>((w + 1) / 2) : w;
-  const auto ph = half ? static_cast<std::uint32_t>((h + 1) / 2) : h;
+  // The debug terms have the pipeline's size, the output and bent normals the output rect's, the
+  // inputs the inputs' (tsao/vulkan.h).
+  const auto pw = static_cast<std::uint32_t>(layout.width);
+  const auto ph = static_cast<std::uint32_t>(layout.height);
+  const auto ow = static_cast<std::uint32_t>(layout.rect.width);
+  const auto oh = static_cast<std::uint32_t>(layout.rect.height);
   for (const Spec& s : specs) {
     const bool pipelineSized = s.image == &terms_;
-    if (Status st =
-            device_.createImage(pipelineSized ? pw : w, pipelineSized ? ph : h, s.format, s.usage, s.layout, *s.image);
-        !st) {
+    const bool outputSized = s.image == &output_ || s.image == &bent_;
+    const std::uint32_t iw = pipelineSized ? pw : (outputSized ? ow : w);
+    const std::uint32_t ih = pipelineSized ? ph : (outputSized ? oh : h);
+    if (Status st = device_.createImage(iw, ih, s.format, s.usage, s.layout, *s.image); !st) {
       return st;
     }
   }
-  if (Status st = ctx_->resize(w, h, resolution); !st) {
+  if (Status st = ctx_->resize(w, h, resolution, rect); !st) {
     return st;
   }
   w_ = w;
   h_ = h;
   resolution_ = resolution;
+  rect_ = rect;
+  layout_ = layout;
   return {};
 }
 
@@ -98,11 +107,14 @@ Image channel(const std::vector<float>& data, int channels, int c, int w, int h)
 
 Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask,
                             VulkanFrameResult& out, bool debugImages) {
-  const auto w = static_cast<std::uint32_t>(gb.width);
-  const auto h = static_cast<std::uint32_t>(gb.height);
-  if (Status st = ensureSize(w, h, settings.resolution); !st) {
+  // The effect's inputs: the guard band's where the G-buffer has one (GBuffer::inputs).
+  const CpuFrameInputs in = gb.inputs(withNormals, withMask);
+  const auto w = static_cast<std::uint32_t>(in.depth.width);
+  const auto h = static_cast<std::uint32_t>(in.depth.height);
+  if (Status st = ensureSize(w, h, settings.resolution, in.output); !st) {
     return st;
   }
+  const std::size_t n = static_cast<std::size_t>(w) * h;
   // As an application would: pipelines folded for the settings, built before recording (once
   // per set of code-choosing values; a no-op after).
   if (fold_) {
@@ -112,10 +124,10 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   }
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
-  if (Status st = device_.upload(depth_, gb.depth.data(), gb.depth.size() * sizeof(float), ro); !st) {
+  if (Status st = device_.upload(depth_, in.depth.data, n * sizeof(float), ro); !st) {
     return st;
   }
-  if (Status st = device_.upload(motion_, gb.motion.data(), gb.motion.size() * sizeof(glm::vec2), ro); !st) {
+  if (Status st = device_.upload(motion_, in.motion.data, n * sizeof(glm::vec2), ro); !st) {
     return st;
   }
   vk::FrameImages images;
@@ -129,39 +141,40 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     images.bentNormals = ref(bent_);
   }
   if (withMask) {
-    if (Status st = device_.upload(mask_, gb.moving.data(), gb.moving.size(), ro); !st) {
+    if (Status st = device_.upload(mask_, in.movingMask.data, n, ro); !st) {
       return st;
     }
     images.movingMask = ref(mask_);
   }
   if (withNormals) {
-    std::vector<glm::vec4> n(gb.normals.size());
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      n[i] = glm::vec4(gb.normals[i], 0.0f);
+    std::vector<glm::vec4> normals(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      normals[i] = glm::vec4(in.normals.data[i], 0.0f);
     }
-    if (Status st = device_.upload(normals_, n.data(), n.size() * sizeof(glm::vec4), ro); !st) {
+    if (Status st = device_.upload(normals_, normals.data(), n * sizeof(glm::vec4), ro); !st) {
       return st;
     }
     images.normals = ref(normals_);
   }
   Status recorded;
   Status submitted =
-      device_.submit([&](VkCommandBuffer cmd) { recorded = ctx_->record(cmd, settings, gb.camera, images); });
+      device_.submit([&](VkCommandBuffer cmd) { recorded = ctx_->record(cmd, settings, in.camera, images); });
   if (!recorded) {
     return recorded;
   }
   if (!submitted) {
     return submitted;
   }
-  const int iw = gb.width;
-  const int ih = gb.height;
+  const int iw = output_.width;  // the output rect's size
+  const int ih = output_.height;
   std::vector<float> data;
-  if (Status st = device_.readback(output_.image, VK_FORMAT_R32_SFLOAT, w, h, gen, data); !st) {
+  if (Status st = device_.readback(output_.image, VK_FORMAT_R32_SFLOAT, output_.width, output_.height, gen, data);
+      !st) {
     return st;
   }
   out.ao = channel(data, 1, 0, iw, ih);
   if (settings.bentNormals) {
-    if (Status st = device_.readback(bent_.image, VK_FORMAT_R16G16_SNORM, w, h, gen, data); !st) {
+    if (Status st = device_.readback(bent_.image, VK_FORMAT_R16G16_SNORM, bent_.width, bent_.height, gen, data); !st) {
       return st;
     }
     out.bentNormals.resize(iw, ih);
@@ -194,10 +207,19 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   out.velocitySimilarity = channel(data, 4, 1, piw, pih);
   out.samplesSimilarity = channel(data, 4, 2, piw, pih);
   out.similarity = channel(data, 4, 3, piw, pih);
-  if (Status st = device_.readback(ctx_->cszImage(), VK_FORMAT_R32_SFLOAT, pw, ph, gen, data); !st) {
+  // CSZ level 0 covers the guard band too: the frame's part of it.
+  const auto cw = static_cast<std::uint32_t>(layout_.chainWidth());
+  const auto ch = static_cast<std::uint32_t>(layout_.chainHeight());
+  if (Status st = device_.readback(ctx_->cszImage(), VK_FORMAT_R32_SFLOAT, cw, ch, gen, data); !st) {
     return st;
   }
-  out.csz = channel(data, 1, 0, piw, pih);
+  out.csz.resize(piw, pih);
+  for (int y = 0; y < pih; ++y) {
+    for (int x = 0; x < piw; ++x) {
+      out.csz.at(x, y) =
+          data[static_cast<std::size_t>(y + layout_.band.y) * cw + static_cast<std::size_t>(x + layout_.band.x)];
+    }
+  }
   out.haveTimes = ctx_->latestTimes(out.times);
   return {};
 }

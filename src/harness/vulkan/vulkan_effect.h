@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "core/frame_constants.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/vulkan/vulkan_device.h"
 #include "tsao/cpu.h"
@@ -13,7 +14,8 @@
 
 namespace tsao::harness {
 
-// The output has the frame's size; the debug images the pipeline's (half at half resolution).
+// The output has the output rect's size (the frame's without a guard band); the debug images the
+// pipeline's (half at half resolution).
 struct VulkanFrameResult {
   Image ao;                 // the output
   Image rawAo;              // clamped single-frame AO
@@ -45,12 +47,14 @@ class VulkanEffect {
 
  private:
   VulkanEffect(VulkanDevice& device) : device_(device) {}
-  Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution);
+  Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& rect);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
   DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_;
   std::uint32_t w_ = 0, h_ = 0;
   Resolution resolution_ = Resolution::Full;
+  OutputRect rect_;
+  FrameLayout layout_;
   bool fold_ = true;
 };
 

@@ -68,6 +68,14 @@ Status toOptions(const CommonArgs& a, const harness::FrameSource& source, RunOpt
   if (Status st = applySets(a.sets, o.settings); !st) {
     return st;
   }
+  if (a.band >= 0) {
+    if (Status st = harness::checkGuardBand(a.band, o.width, o.height, "--band"); !st) {
+      return st;
+    }
+    o.band = a.band;
+  } else if (a.band != -1) {
+    return harness::checkGuardBand(a.band, o.width, o.height, "--band");
+  }
   return harness::checkRunOptions(o);
 }
 
@@ -196,6 +204,9 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
+  app->add_option("--band", a.band,
+                  "guard band: render N pixels of depth beyond the output on every side, which the taps read "
+                  "(every configuration; default: none, or each preset's own)");
 }
 
 // --scene, --shot and --capture: where a run's frames come from.
@@ -312,6 +323,9 @@ int runRunCommands(RunCommands& c) {
     }
     if (Status st = config.settings.validate(); !st) {
       return fail(fmt::format("preset '{}' with --set: {}", name, st.message()));
+    }
+    if (args.band >= 0) {
+      config.band = args.band;  // --band applies to every preset
     }
     options.configs.push_back(config);
   }

@@ -33,6 +33,7 @@ struct CommonArgs {
   int truthEvery = 8;
   bool noHtml = false;
   bool exr = false;
+  int band = -1;        // --band: every configuration's guard band (-1: each preset's own)
   std::string scene;    // built-in name or .gltf/.glb file
   std::string shot;     // shot file
   std::string capture;  // capture folder

@@ -188,6 +188,16 @@ const std::vector<NamedConfig>& comparePresets() {
   return presets;
 }
 
+Status checkGuardBand(int band, int width, int height, const std::string& what) {
+  if (band < 0 || band > kMaxGuardBand || band > std::min(width, height)) {
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("{}: a guard band of {} pixels is out of range: [0, {}] and at most the output's "
+                                     "smaller side ({} for {}x{})",
+                                     what, band, kMaxGuardBand, std::min(width, height), width, height));
+  }
+  return {};
+}
+
 Status findPreset(const std::string& name, NamedConfig& out) {
   std::vector<std::string> names;
   for (const NamedConfig& c : comparePresets()) {
@@ -246,6 +256,7 @@ void debugImagesToFrameSize(CpuFrameResult& r) {
 struct ConfigEffect::Impl {
   BackendOptions options;
   Settings settings;
+  int band = 0;  // the guard band handed to the effect (GBuffer::inputs)
   CpuEffect cpu;
   CpuFrameResult asCpu;
   std::string deviceName = "cpu";
@@ -286,10 +297,11 @@ const CpuFrameResult& ConfigEffect::result() const {
 
 const std::string& ConfigEffect::deviceName() const { return impl_->deviceName; }
 
-Status ConfigEffect::init(const BackendOptions& o, const Settings& settings) {
+Status ConfigEffect::init(const BackendOptions& o, const Settings& settings, int band) {
   Impl& m = *impl_;
   m.options = o;
   m.settings = settings;
+  m.band = band;
   if (o.backend == "cpu") {
     return {};
   }
@@ -313,7 +325,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   const BackendOptions& o = m.options;
   if (o.backend == "cpu") {
     timed = true;
-    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask)); !st) {
+    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask, m.band)); !st) {
       return st;
     }
     if (m.settings.resolution == Resolution::Half) {
@@ -323,8 +335,8 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
     return {};
   }
 #ifdef TSAO_HAS_VULKAN
-  if (Status st =
-          m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask, m.vk);
+  if (Status st = m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask,
+                                   m.vk, true, m.band);
       !st) {
     return st;
   }

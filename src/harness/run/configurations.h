@@ -17,11 +17,19 @@
 
 namespace tsao::harness {
 
-// A named configuration of the effect.
+// A named configuration of the effect: its settings and the guard band it is handed (pixels of
+// depth beyond the output on every side, tsao.h's OutputRect; 0: none).
 struct NamedConfig {
   std::string name;
   Settings settings;
+  int band = 0;
 };
+
+// The widest guard band the harness renders: 1024 pixels (a G3D-style band is 64 at 1080p).
+inline constexpr int kMaxGuardBand = 1024;
+// A band is in [0, kMaxGuardBand] and no wider than the output's smaller side; the message names
+// `what` (an option or a configuration).
+Status checkGuardBand(int band, int width, int height, const std::string& what);
 
 // The presets of `tsao compare`, in report order: the article's configuration ("seed": the
 // library's defaults), plain SAO, the ablations, and each choice the article leaves open.
@@ -51,7 +59,7 @@ class ConfigEffect {
   ConfigEffect(const ConfigEffect&) = delete;
   ConfigEffect& operator=(const ConfigEffect&) = delete;
 
-  Status init(const BackendOptions& options, const Settings& settings);
+  Status init(const BackendOptions& options, const Settings& settings, int band = 0);
   // Renders one frame; `timed` tells whether result().times holds measured times (Vulkan's GPU
   // times arrive a frame late, so the newest ready frame's are reported).
   Status render(const GBuffer& gb, bool& timed);

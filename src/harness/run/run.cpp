@@ -29,7 +29,10 @@ Status startConfigurations(const RunOptions& o, std::vector<std::unique_ptr<Conf
     if (Status st = c.settings.validate(); !st) {
       return st.within(fmt::format("configuration '{}'", c.name));
     }
-    if (Status st = run->effect.init(o.backend, c.settings); !st) {
+    if (Status st = checkGuardBand(c.band, o.width, o.height, fmt::format("configuration '{}'", c.name)); !st) {
+      return st;
+    }
+    if (Status st = run->effect.init(o.backend, c.settings, c.band); !st) {
       return st;
     }
     runs.push_back(std::move(run));
@@ -105,7 +108,15 @@ Status checkRunOptions(const RunOptions& o) {
     return Status::error(ErrorCode::InvalidArgument,
                          fmt::format("truth every {} frames: must be in [0, 100000] (0: never)", o.truthEvery));
   }
+  if (Status st = checkGuardBand(o.band, o.width, o.height, "guard band"); !st) {
+    return st;
+  }
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    if (Status st =
+            checkGuardBand(o.configs[i].band, o.width, o.height, fmt::format("configuration '{}'", o.configs[i].name));
+        !st) {
+      return st;
+    }
     const Settings& a = o.configs[i].settings;
     const Settings& first = o.configs.front().settings;
     if (a.radius != first.radius) {
@@ -138,7 +149,7 @@ std::vector<NamedConfig> runConfigs(const RunOptions& o) {
   if (!o.configs.empty()) {
     return o.configs;
   }
-  return {{"run", o.settings}};
+  return {{"run", o.settings, o.band}};
 }
 
 namespace {
@@ -221,6 +232,7 @@ void assembleReports(const RunOptions& o, const FrameSource& source,
   for (const auto& run : runs) {
     configs.push_back({{"name", run->config.name},
                        {"settings", settingsJson(run->config.settings)},
+                       {"guard_band", run->config.band},
                        {"summary", metrics.summary(run->perFrame, run->convergence)},
                        {"per_frame", run->perFrame}});
   }
@@ -284,10 +296,16 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
     return fail(st);
   }
   std::vector<Settings> settings;
+  std::vector<int> bands;
   for (const auto& run : runs) {
     settings.push_back(run->config.settings);
+    bands.push_back(run->config.band);
   }
-  RunMetrics metrics(o, source, settings);
+  // The frames carry the widest band; each configuration is handed its own part of it.
+  if (Status st = source.setGuardBand(*std::max_element(bands.begin(), bands.end())); !st) {
+    return fail(st);
+  }
+  RunMetrics metrics(o, source, settings, bands);
   // Frames that trace the truth or compute the reference cost many times the others: the
   // estimate of the time left measures each kind on its own.
   std::vector<int> frameKinds;

@@ -24,8 +24,10 @@ struct RunOptions {
   int frames = 96;
   BackendOptions backend;            // cpu or vulkan, normals and mask handed to the effect
   Settings settings;                 // the configuration when `configs` is empty
+  int band = 0;                      // its guard band (NamedConfig::band)
   std::vector<NamedConfig> configs;  // several configurations, run on the same frames; they share
-                                     // the radius, which defines the ray-traced truth
+                                     // the radius, which defines the ray-traced truth; the frames
+                                     // are rendered with the widest guard band among them
   int referenceTaps = 256;           // taps of the converged reference
   int referenceEvery = 1;            // compute the reference on every Nth frame (and the last);
                                      // RMSE is scored on those frames only

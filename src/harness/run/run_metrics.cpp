@@ -62,15 +62,19 @@ bool tracedFrame(const RunOptions& o, const FrameSource& source, int f) {
   return source.hasScene() && o.truthEvery > 0 && (f % o.truthEvery == 0 || f == o.frames - 1);
 }
 
-RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs)
+RunMetrics::RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs,
+                       const std::vector<int>& bands)
     : options_(options), source_(source), primary_(configs.at(0)), firstScored_(options.frames > 8 ? 8 : 0) {
-  for (const Settings& c : configs) {
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const Settings& c = configs[i];
+    const int band = i < bands.size() ? bands[i] : 0;
     std::size_t t = 0;
-    while (t < tracks_.size() && !sameReference(tracks_[t].settings, c)) {
+    while (t < tracks_.size() && !(sameReference(tracks_[t].settings, c) && tracks_[t].band == band)) {
       ++t;
     }
     if (t == tracks_.size()) {
       tracks_.push_back(Track{c, MetricHistory(c.radius), Image(), nullptr, nullptr});
+      tracks_.back().band = band;
     }
     trackOf_.push_back(t);
   }
@@ -93,13 +97,19 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   scored_ = scoredFrame(o, f);
   if (scored_) {
     const Clock::time_point start = Clock::now();
-    const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask);
     // SAO's reference is linear in the intensity before its clamp at 0: one set of taps at
-    // intensity 1 serves every SAO configuration with the same bias (the most expensive step
-    // of a comparison that mixes intensities, like the demo's).
-    std::vector<std::pair<float, Image>> unit;  // bias, 1 - obscurance at intensity 1
-    std::size_t computed = 0;                   // references traced this frame
+    // intensity 1 serves every SAO configuration with the same bias and guard band (the most
+    // expensive step of a comparison that mixes intensities, like the demo's).
+    struct Unit {
+      float bias;
+      int band;
+      Image linear;  // 1 - obscurance at intensity 1
+    };
+    std::vector<Unit> unit;
+    std::size_t computed = 0;  // references traced this frame
     for (Track& t : tracks_) {
+      // The reference sees what the configuration's taps see: its guard band too.
+      const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask, t.band);
       if (t.settings.estimator != Estimator::Sao) {
         if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
           return st.within(fmt::format("frame {}", f));
@@ -107,19 +117,20 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         ++computed;
         continue;
       }
-      auto shared = std::find_if(unit.begin(), unit.end(), [&](const auto& u) { return u.first == t.settings.bias; });
+      auto shared = std::find_if(unit.begin(), unit.end(),
+                                 [&](const Unit& u) { return u.bias == t.settings.bias && u.band == t.band; });
       if (shared == unit.end()) {
         Settings one = t.settings;
         one.intensity = 1.0f;
         Image clamped;
-        unit.emplace_back(t.settings.bias, Image());
-        if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().second); !st) {
+        unit.push_back({t.settings.bias, t.band, Image()});
+        if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().linear); !st) {
           return st.within(fmt::format("frame {}", f));
         }
         ++computed;
         shared = unit.end() - 1;
       }
-      const Image& linear = shared->second;
+      const Image& linear = shared->linear;
       t.reference.resize(linear.width, linear.height);
       for (std::size_t i = 0; i < linear.pixels.size(); ++i) {
         t.reference.pixels[i] = std::max(0.0f, 1.0f - t.settings.intensity * (1.0f - linear.pixels[i]));

@@ -32,7 +32,9 @@ class RunMetrics {
   // `configs`: every configuration's settings, in the order score() is given them; the first
   // one's radius defines the truth. Configurations whose converged references differ
   // (sameReference) are each scored against their own, with their own masks.
-  RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs);
+  // `bands`: each configuration's guard band (empty: none), with which its reference is computed.
+  RunMetrics(const RunOptions& options, FrameSource& source, const std::vector<Settings>& configs,
+             const std::vector<int>& bands = {});
 
   // Computes frame `f`'s references and masks from its G-buffer.
   Status prepare(int f, const GBuffer& gb);
@@ -79,6 +81,7 @@ class RunMetrics {
     Image reference;
     const FrameMasks* masks = nullptr;
     const MetricFrame* previous = nullptr;
+    int band = 0;  // the guard band its reference sees
   };
   Settings primary_;
   std::vector<Track> tracks_;

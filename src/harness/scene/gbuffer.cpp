@@ -244,18 +244,29 @@ glm::mat4 makeProjection(float fovYDegrees, float aspect, float n, float f, Dept
   return p;
 }
 
-CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask) const {
+CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted) const {
   CpuFrameInputs in;
-  if (band.width != 0) {  // the guard band's inputs, with the output as their inner rect
-    in.camera = band.camera;
-    in.output = band.rect;
-    in.depth = {band.depth.data(), band.width, band.height, 0};
-    in.motion = {band.motion.data(), band.width, band.height, 0};
+  const int rendered = bandWidth();
+  const int b = wanted < 0 ? rendered : std::min(wanted, rendered);
+  if (b > 0) {  // the guard band's inputs (or their inner part), with the output as their inner rect
+    const int skip = rendered - b;
+    const int w = width + 2 * b;
+    const int h = height + 2 * b;
+    const std::size_t first = static_cast<std::size_t>(skip) * static_cast<std::size_t>(band.width) + skip;
+    in.output = guardBandRect(width, height, b);
+    in.camera = camera;
+    in.camera.projection = inputProjection(camera.projection, in.output, w, h);
+    in.camera.prevProjection = inputProjection(camera.prevProjection, in.output, w, h);
+    if (skip == 0) {
+      in.camera = band.camera;  // exactly the matrices the band was rendered with
+    }
+    in.depth = {band.depth.data() + first, w, h, band.width};
+    in.motion = {band.motion.data() + first, w, h, band.width};
     if (withMask && hasMovingMask) {
-      in.movingMask = {band.moving.data(), band.width, band.height, 0};
+      in.movingMask = {band.moving.data() + first, w, h, band.width};
     }
     if (withNormals && hasNormals) {
-      in.normals = {band.normals.data(), band.width, band.height, 0};
+      in.normals = {band.normals.data() + first, w, h, band.width};
     }
     return in;
   }

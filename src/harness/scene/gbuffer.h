@@ -73,10 +73,14 @@ struct GBuffer {
     std::vector<glm::vec3> normals;
   } band;
 
-  // Views for CpuEffect: the guard band's inputs where there is one, else the fields above;
-  // normals only when `withNormals`, the mask only when `withMask` (and only those the G-buffer
-  // has).
-  CpuFrameInputs inputs(bool withNormals, bool withMask = true) const;
+  // Views for CpuEffect: with `band` pixels of guard band around the output (-1: as much as was
+  // rendered, none without a band; 0: the fields above; a band narrower than the rendered one:
+  // its inner part, with the projection of that view); normals only when `withNormals`, the mask
+  // only when `withMask` (and only those the G-buffer has). A band wider than was rendered is a
+  // programmer's error (the run renders the widest its configurations ask for).
+  CpuFrameInputs inputs(bool withNormals, bool withMask = true, int band = -1) const;
+  // The guard band rendered: pixels on every side (0: none).
+  int bandWidth() const { return band.width == 0 ? 0 : band.rect.x; }
 };
 
 // How the truth's rays go through Embree: packets of eight (rtcIntersect8), or Embree's stream

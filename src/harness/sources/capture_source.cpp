@@ -59,6 +59,15 @@ class CaptureSource : public FrameSource {
              "per-pixel moving mask"}};
   }
 
+  Status setGuardBand(int band) override {
+    if (band > 0) {
+      return Status::error(ErrorCode::Unsupported,
+                           fmt::format("{}: the capture holds no guard band, so it cannot give the {} pixels asked for",
+                                       dir_.string(), band));
+    }
+    return {};
+  }
+
   Status frame(int index, int width, int height, GBuffer& out) override {
     if (width != manifest_.width || height != manifest_.height) {
       return Status::error(ErrorCode::InvalidArgument,

@@ -43,9 +43,13 @@ class FrameSource {
   // The effect radius the source asks for (a shot's "radius"), applied before --set.
   virtual std::optional<float> effectRadius() const { return std::nullopt; }
 
-  // Fills `out` with frame `index` (0-based; frames are read in order) at width x height.
-  // Fails with a message naming the frame and the problem.
+  // Fills `out` with frame `index` (0-based; frames are read in order) at width x height, with
+  // the guard band setGuardBand() asked for. Fails with a message naming the frame and the problem.
   virtual Status frame(int index, int width, int height, GBuffer& out) = 0;
+  // Every frame() after this also fills GBuffer::band with `band` pixels of guard band on every
+  // side (0: none). A scene renders any band; a capture has the band it was written with, and
+  // refuses a wider one.
+  virtual Status setGuardBand(int band) = 0;
 
   // True when G-buffers carry exact scene motion (world positions, object ids, the movers'
   // transforms and bounds) and traceGroundTruth works.

@@ -23,6 +23,10 @@ class SceneSource : public FrameSource {
   std::optional<float> effectRadius() const override { return radius_; }
   // Renders the frame; fails when nothing is in view or the camera is inside geometry.
   Status frame(int index, int width, int height, GBuffer& out) override;
+  Status setGuardBand(int band) override {
+    band_ = band;
+    return {};
+  }
   bool hasScene() const override { return true; }
   const Scene* scene() const override { return &scene_; }
   Status traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) override;
@@ -36,7 +40,8 @@ class SceneSource : public FrameSource {
   nlohmann::json description_;
   int defaultFrames_;
   std::optional<float> radius_;
-  float size_;  // the bounds' diagonal (metres)
+  float size_;    // the bounds' diagonal (metres)
+  int band_ = 0;  // setGuardBand
 };
 
 // A built-in scene by name, or a glTF file, each with an optional shot (frame_source.h).

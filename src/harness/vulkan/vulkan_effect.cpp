@@ -94,6 +94,17 @@ namespace {
 
 vk::ImageRef ref(const DeviceImage& im) { return {im.view, im.format, im.width, im.height}; }
 
+// A view's pixels row after row without its stride (a narrower band is a part of the rendered one).
+template <class T>
+std::vector<T> packed(const ImageView<T>& v) {
+  std::vector<T> out;
+  out.reserve(static_cast<std::size_t>(v.width) * static_cast<std::size_t>(v.height));
+  for (int y = 0; y < v.height; ++y) {
+    out.insert(out.end(), &v.at(0, y), &v.at(0, y) + v.width);
+  }
+  return out;
+}
+
 Image channel(const std::vector<float>& data, int channels, int c, int w, int h) {
   Image im;
   im.resize(w, h);
@@ -106,9 +117,9 @@ Image channel(const std::vector<float>& data, int channels, int c, int w, int h)
 }  // namespace
 
 Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask,
-                            VulkanFrameResult& out, bool debugImages) {
+                            VulkanFrameResult& out, bool debugImages, int band) {
   // The effect's inputs: the guard band's where the G-buffer has one (GBuffer::inputs).
-  const CpuFrameInputs in = gb.inputs(withNormals, withMask);
+  const CpuFrameInputs in = gb.inputs(withNormals, withMask, band);
   const auto w = static_cast<std::uint32_t>(in.depth.width);
   const auto h = static_cast<std::uint32_t>(in.depth.height);
   if (Status st = ensureSize(w, h, settings.resolution, in.output); !st) {
@@ -124,10 +135,10 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   }
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
-  if (Status st = device_.upload(depth_, in.depth.data, n * sizeof(float), ro); !st) {
+  if (Status st = device_.upload(depth_, packed(in.depth).data(), n * sizeof(float), ro); !st) {
     return st;
   }
-  if (Status st = device_.upload(motion_, in.motion.data, n * sizeof(glm::vec2), ro); !st) {
+  if (Status st = device_.upload(motion_, packed(in.motion).data(), n * sizeof(glm::vec2), ro); !st) {
     return st;
   }
   vk::FrameImages images;
@@ -141,15 +152,16 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     images.bentNormals = ref(bent_);
   }
   if (withMask) {
-    if (Status st = device_.upload(mask_, in.movingMask.data, n, ro); !st) {
+    if (Status st = device_.upload(mask_, packed(in.movingMask).data(), n, ro); !st) {
       return st;
     }
     images.movingMask = ref(mask_);
   }
   if (withNormals) {
+    const std::vector<glm::vec3> given = packed(in.normals);
     std::vector<glm::vec4> normals(n);
     for (std::size_t i = 0; i < n; ++i) {
-      normals[i] = glm::vec4(in.normals.data[i], 0.0f);
+      normals[i] = glm::vec4(given[i], 0.0f);
     }
     if (Status st = device_.upload(normals_, normals.data(), n * sizeof(glm::vec4), ro); !st) {
       return st;

@@ -41,8 +41,9 @@ class VulkanEffect {
 
   // debugImages: also ask for (and read back) the raw AO, the similarity terms and CSZ; without
   // them only the output is read back, and the frame costs what an engine's would.
+  // band: the guard band to hand the effect (GBuffer::inputs; -1: as rendered).
   Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out,
-                bool debugImages = true);
+                bool debugImages = true, int band = -1);
   vk::Context& context();
 
  private:

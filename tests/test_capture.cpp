@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "harness/io/exr_io.h"
+#include "harness/io/file_bytes.h"
 #include "harness/metrics/metrics.h"
 #include "harness/sources/capture_source.h"
 #include "harness/sources/scene_source.h"
@@ -36,13 +37,14 @@ std::unique_ptr<FrameSource> hall() {
   return s;
 }
 
-// A capture of the hall, `frames` frames at kW x kH.
-fs::path captureOfHall(const std::string& name, int frames) {
+// A capture of the hall, `frames` frames at kW x kH (with `band` pixels of guard band a side).
+fs::path captureOfHall(const std::string& name, int frames, int band = 0) {
   const fs::path dir = freshDir(name);
   auto source = hall();
   CaptureWriteOptions o;
   o.width = kW;
   o.height = kH;
+  o.band = band;
   o.frames = frames;
   o.out = dir;
   o.progress = false;
@@ -147,6 +149,54 @@ TEST(Capture, ACaptureOfTheHallGivesTheSameEffectOutputFrameByFrame) {
     }
   }
   EXPECT_EQ(cuts, 1);
+}
+
+// A capture with a guard band holds the band's whole inputs: the effect handed them gives the
+// scene's banded output bit for bit (at the full band, and at a narrower part of it), the
+// output's G-buffer is the inner rect, and a band wider than the capture's is refused by name.
+TEST(Capture, ACaptureWithAGuardBandGivesTheBandedEffectOutput) {
+  constexpr int kFrames = 4;
+  constexpr int kBand = 12;
+  const fs::path dir = captureOfHall("capture_band", kFrames, kBand);
+  std::unique_ptr<FrameSource> captured;
+  ASSERT_TRUE(openCaptureSource(dir, captured));
+  EXPECT_EQ(*captured->fixedSize(), glm::ivec2(kW, kH));
+  const Status wider = captured->setGuardBand(kBand + 1);
+  EXPECT_EQ(wider.code(), tsao::ErrorCode::Unsupported);
+  EXPECT_NE(wider.message().find("guard band of 12 pixels"), std::string::npos) << wider.message();
+  ASSERT_TRUE(captured->setGuardBand(kBand));
+  auto direct = hall();
+  ASSERT_TRUE(direct->setGuardBand(kBand));
+  tsao::CpuEffect fromScene[2];
+  tsao::CpuEffect fromCapture[2];
+  const tsao::Settings settings;
+  GBuffer a;
+  GBuffer b;
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_TRUE(direct->frame(f, kW, kH, a));
+    ASSERT_TRUE(captured->frame(f, kW, kH, b)) << captured->frame(f, kW, kH, b).message();
+    ASSERT_EQ(b.width, kW);
+    ASSERT_EQ(b.bandWidth(), kBand);
+    EXPECT_EQ(b.band.depth, a.band.depth) << "frame " << f;
+    // The inner rect is the output's G-buffer: the band's depth there.
+    for (int y = 0; y < kH; y += 7) {
+      for (int x = 0; x < kW; x += 5) {
+        ASSERT_EQ(b.depth[static_cast<std::size_t>(y) * kW + x],
+                  a.band.depth[static_cast<std::size_t>(y + kBand) * (kW + 2 * kBand) + x + kBand]);
+      }
+    }
+    for (int part = 0; part < 2; ++part) {
+      const int band = part == 0 ? kBand : 5;
+      ASSERT_TRUE(fromScene[part].render(settings, a.inputs(false, true, band)));
+      ASSERT_TRUE(fromCapture[part].render(settings, b.inputs(false, true, band)));
+      ASSERT_EQ(fromScene[part].result().ao.pixels, fromCapture[part].result().ao.pixels)
+          << "frame " << f << " band " << band;
+    }
+  }
+  // The manifest says so.
+  std::string manifest;
+  ASSERT_TRUE(tsao::harness::readFileText(dir / "capture.json", 1 << 20, manifest));
+  EXPECT_NE(manifest.find("\"guard_band\": 12"), std::string::npos) << manifest;
 }
 
 // Frame 1 of the hall, written as an engine with every other convention would write it:

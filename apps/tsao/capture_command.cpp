@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli_util.h"
+#include "harness/run/configurations.h"
 #include "harness/sources/capture_source.h"
 
 namespace tsao::cli {
@@ -24,6 +25,12 @@ CLI::App* addCaptureCommand(CLI::App& app, CommonArgs& a) {
   captureCmd->add_option("--out", a.out, "capture folder (created; an earlier capture there is replaced)")
       ->capture_default_str();
   captureCmd->add_flag("-q,--quiet", a.quiet, "no progress bar");
+  a.band = 0;
+  captureCmd
+      ->add_option("--band", a.band,
+                   "guard band: write N pixels of depth beyond the output on every side (capture.json's "
+                   "guard_band; the frames are then (W + 2N) x (H + 2N))")
+      ->capture_default_str();
   addSource(captureCmd, a, false);
   return captureCmd;
 }
@@ -40,6 +47,10 @@ int runCaptureCommand(const CommonArgs& a) {
   o.frames = a.framesOption->count() == 0 && source->defaultFrameCount() > 0 ? source->defaultFrameCount() : a.frames;
   o.out = a.out;
   o.progress = !a.quiet;
+  if (Status st = harness::checkGuardBand(a.band, o.width, o.height, "--band"); !st) {
+    return fail(st.message());
+  }
+  o.band = a.band;
   if (Status st = harness::writeCapture(*source, o); !st) {
     return fail(st.message());
   }

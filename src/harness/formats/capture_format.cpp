@@ -146,6 +146,7 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
   out.frames = static_cast<int>(r.integer("frames", 1, 1000000).value_or(0));
   out.fps = r.number("fps", 0.0, 1000.0, true).value_or(30.0);
   out.source = r.string("source").value_or("");
+  out.guardBand = static_cast<int>(r.integer("guard_band", 0, 4096).value_or(0));
   CaptureConventions& c = out.conventions;
   if (const json* motion = r.raw("motion"); motion != nullptr && st) {
     ObjectReader m(*motion, "motion", st);
@@ -180,8 +181,8 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
     }
     m.finish({"depth", "motion_x", "motion_y", "normal_x", "normal_y", "normal_z", "moving"});
   }
-  r.finish({"format", "version", "status", "error", "frames_written", "width", "height", "frames", "fps", "source",
-            "motion", "matrices", "normals", "channels"});
+  r.finish({"format", "version", "status", "error", "frames_written", "width", "height", "guard_band", "frames", "fps",
+            "source", "motion", "matrices", "normals", "channels"});
   if (!st) {
     return st.within(name);
   }
@@ -202,6 +203,7 @@ std::string captureManifestJson(const CaptureManifest& m) {
             {"width", m.width},
             {"height", m.height},
             {"frames", m.frames},
+            {"guard_band", m.guardBand},
             {"fps", m.fps},
             {"motion",
              {{"units", unitsName(c.motionUnits)},
@@ -394,6 +396,47 @@ Status decodeNormals(const CaptureConventions& c, const ExrImage& exr, const std
 }
 
 }  // namespace
+
+void splitGuardBand(GBuffer& padded, int band, GBuffer& out) {
+  const int w = padded.width - 2 * band;
+  const int h = padded.height - 2 * band;
+  auto crop = [&](const auto& from, auto& to) {
+    to.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    for (int y = 0; y < h; ++y) {
+      const auto row = from.begin() + static_cast<std::ptrdiff_t>(y + band) * padded.width + band;
+      std::copy(row, row + w, to.begin() + static_cast<std::ptrdiff_t>(y) * w);
+    }
+  };
+  out = GBuffer();
+  out.width = w;
+  out.height = h;
+  out.hasNormals = padded.hasNormals;
+  out.hasMovingMask = padded.hasMovingMask;
+  crop(padded.depth, out.depth);
+  crop(padded.motion, out.motion);
+  crop(padded.moving, out.moving);
+  crop(padded.normals, out.normals);
+  crop(padded.viewDepth, out.viewDepth);
+  crop(padded.position, out.position);
+  crop(padded.object, out.object);
+  const glm::vec2 toOutputUv(static_cast<float>(padded.width) / static_cast<float>(w),
+                             static_cast<float>(padded.height) / static_cast<float>(h));
+  for (glm::vec2& m : out.motion) {
+    m *= toOutputUv;
+  }
+  GBuffer::Band& b = out.band;
+  b.width = padded.width;
+  b.height = padded.height;
+  b.rect = guardBandRect(w, h, band);
+  b.camera = padded.camera;
+  out.camera = padded.camera;
+  out.camera.projection = outputProjection(padded.camera.projection, b.rect, b.width, b.height);
+  out.camera.prevProjection = outputProjection(padded.camera.prevProjection, b.rect, b.width, b.height);
+  b.depth = std::move(padded.depth);
+  b.motion = std::move(padded.motion);
+  b.moving = std::move(padded.moving);
+  b.normals = std::move(padded.normals);
+}
 
 Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const std::string& name,
                           const CaptureCamera& camera, const std::string& cameraName, const CaptureCamera* previous,

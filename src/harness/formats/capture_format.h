@@ -40,8 +40,10 @@ struct CaptureConventions {
 };
 
 struct CaptureManifest {
-  int width = 0;
+  int width = 0;  // the output's size
   int height = 0;
+  int guardBand = 0;  // pixels of guard band on every side: the frames' images are
+                      // (width + 2 band) x (height + 2 band), their projection the wider view's
   int frames = 0;
   double fps = 30.0;
   std::string source;  // free text: what wrote the capture
@@ -68,6 +70,11 @@ std::string captureCameraJson(const CaptureCamera& c);
 
 // The file names of frame `index` inside a capture folder.
 std::string captureFrameStem(int index);
+
+// A G-buffer decoded over a guard band's whole inputs (`padded`, the band's projection) as the
+// run uses it: its inner rect in the fields (the output's projection, motion in its UV) and the
+// whole in GBuffer::band.
+void splitGuardBand(GBuffer& padded, int band, GBuffer& out);
 
 // Turns one frame's EXR channels and camera into a G-buffer in tsao's conventions: converts
 // matrices (row-major, left-handed, y-up NDC), motion (units, direction, y, jitter) and normals

@@ -254,12 +254,12 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted) cons
     const int h = height + 2 * b;
     const std::size_t first = static_cast<std::size_t>(skip) * static_cast<std::size_t>(band.width) + skip;
     in.output = guardBandRect(width, height, b);
-    in.camera = camera;
-    in.camera.projection = inputProjection(camera.projection, in.output, w, h);
-    in.camera.prevProjection = inputProjection(camera.prevProjection, in.output, w, h);
-    if (skip == 0) {
-      in.camera = band.camera;  // exactly the matrices the band was rendered with
-    }
+    // The narrower band's view is a rectangle of the rendered band's: its projection is that
+    // rectangle's (the rendered band's own where nothing is cut away).
+    const OutputRect part{skip, skip, w, h};
+    in.camera = band.camera;
+    in.camera.projection = outputProjection(band.camera.projection, part, band.width, band.height);
+    in.camera.prevProjection = outputProjection(band.camera.prevProjection, part, band.width, band.height);
     in.depth = {band.depth.data() + first, w, h, band.width};
     in.motion = {band.motion.data() + first, w, h, band.width};
     if (withMask && hasMovingMask) {

@@ -59,11 +59,13 @@ class CaptureSource : public FrameSource {
              "per-pixel moving mask"}};
   }
 
+  // The frames carry the band the capture was written with; a configuration takes its part.
   Status setGuardBand(int band) override {
-    if (band > 0) {
+    if (band > manifest_.guardBand) {
       return Status::error(ErrorCode::Unsupported,
-                           fmt::format("{}: the capture holds no guard band, so it cannot give the {} pixels asked for",
-                                       dir_.string(), band));
+                           fmt::format("{}: the capture holds a guard band of {} pixels, so it cannot give the {} "
+                                       "asked for (write it with `tsao capture --band {}`)",
+                                       dir_.string(), manifest_.guardBand, band, band));
     }
     return {};
   }
@@ -103,9 +105,25 @@ class CaptureSource : public FrameSource {
       return st;
     }
     const CaptureCamera* previous = follows && !camera.cut ? &*previous_ : nullptr;
-    if (Status st = decodeCaptureFrame(manifest_, exr, exrPath.string(), camera, jsonPath.string(), previous, out);
-        !st) {
-      return st;
+    if (manifest_.guardBand == 0) {
+      if (Status st = decodeCaptureFrame(manifest_, exr, exrPath.string(), camera, jsonPath.string(), previous, out);
+          !st) {
+        return st;
+      }
+    } else {
+      // The frames hold the band's whole inputs: decoded at their size, then split.
+      CaptureManifest whole = manifest_;
+      whole.width += 2 * manifest_.guardBand;
+      whole.height += 2 * manifest_.guardBand;
+      GBuffer padded;
+      if (Status st = decodeCaptureFrame(whole, exr, exrPath.string(), camera, jsonPath.string(), previous, padded);
+          !st) {
+        return st.code() == ErrorCode::MalformedData && exr.width != whole.width
+                   ? Status::error(st.code(), st.message() + fmt::format(" (with its guard band of {} pixels a side)",
+                                                                         manifest_.guardBand))
+                   : st;
+      }
+      splitGuardBand(padded, manifest_.guardBand, out);
     }
     if (index == 0) {
       hasNormals_ = out.hasNormals;
@@ -179,6 +197,10 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
   manifest.height = o.height;
   manifest.frames = o.frames;
   manifest.source = fmt::format("tsao capture of {}", source.name());
+  manifest.guardBand = o.band;
+  if (Status st = source.setGuardBand(o.band); !st) {
+    return st;
+  }
   Progress progress(fmt::format("tsao capture: {} {}x{}", source.name(), o.width, o.height), o.frames, o.progress);
   GBuffer gb;
   auto fail = [&](const Status& st, int framesWritten) {
@@ -192,22 +214,31 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
     if (Status st = source.frame(f, o.width, o.height, gb); !st) {
       return fail(st, f);
     }
-    const std::size_t n = gb.depth.size();
+    // What the effect is handed: with a band, the band's whole inputs and their camera.
+    const bool banded = o.band > 0;
+    const std::vector<float>& depth = banded ? gb.band.depth : gb.depth;
+    const std::vector<glm::vec2>& motion = banded ? gb.band.motion : gb.motion;
+    const std::vector<glm::vec3>& normals = banded ? gb.band.normals : gb.normals;
+    const std::vector<std::uint8_t>& moving = banded ? gb.band.moving : gb.moving;
+    const FrameCamera& cam = banded ? gb.band.camera : gb.camera;
+    const int ew = banded ? gb.band.width : o.width;
+    const int eh = banded ? gb.band.height : o.height;
+    const std::size_t n = depth.size();
     std::vector<float> channels[6];
     for (auto& c : channels) {
       c.resize(n);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      channels[0][i] = gb.motion[i].x;
-      channels[1][i] = gb.motion[i].y;
-      channels[2][i] = gb.normals[i].x;
-      channels[3][i] = gb.normals[i].y;
-      channels[4][i] = gb.normals[i].z;
-      channels[5][i] = gb.moving[i] != 0 ? 1.0f : 0.0f;
+      channels[0][i] = motion[i].x;
+      channels[1][i] = motion[i].y;
+      channels[2][i] = normals[i].x;
+      channels[3][i] = normals[i].y;
+      channels[4][i] = normals[i].z;
+      channels[5][i] = moving[i] != 0 ? 1.0f : 0.0f;
     }
     const CaptureConventions& c = manifest.conventions;
     std::vector<ExrChannel> exr = {
-        {c.depth, gb.depth.data()}, {c.motionX, channels[0].data()}, {c.motionY, channels[1].data()}};
+        {c.depth, depth.data()}, {c.motionX, channels[0].data()}, {c.motionY, channels[1].data()}};
     if (gb.hasNormals) {
       exr.push_back({c.normalX, channels[2].data()});
       exr.push_back({c.normalY, channels[3].data()});
@@ -217,15 +248,15 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
       exr.push_back({c.moving, channels[5].data()});
     }
     const std::string stem = captureFrameStem(f);
-    if (Status st = writeExr(o.out / (stem + ".exr"), o.width, o.height, exr); !st) {
+    if (Status st = writeExr(o.out / (stem + ".exr"), ew, eh, exr); !st) {
       return fail(st, f);
     }
     CaptureCamera camera;
-    camera.view = gb.camera.view;
-    camera.projection = gb.camera.projection;
-    camera.depthRange = gb.camera.depthRange;
-    camera.frameIndex = gb.camera.frameIndex;
-    camera.cut = gb.camera.resetHistory;
+    camera.view = cam.view;
+    camera.projection = cam.projection;
+    camera.depthRange = cam.depthRange;
+    camera.frameIndex = cam.frameIndex;
+    camera.cut = cam.resetHistory;
     if (Status st = writeFileText(o.out / (stem + ".json"), captureCameraJson(camera)); !st) {
       return fail(st, f);
     }

@@ -19,6 +19,7 @@ struct CaptureWriteOptions {
   int width = 640;
   int height = 360;
   int frames = 32;
+  int band = 0;  // pixels of guard band on every side (capture.json's guard_band)
   std::filesystem::path out;
   bool progress = true;
 };

@@ -56,25 +56,29 @@ double memoryFloorMs(int w, int h, int repeats) {
   return best;
 }
 
-// Frame 10 of the built-in scene at the benchmark's size (range 0 x range 1); false (and the
-// benchmark skipped with the reason) where Embree cannot start.
-bool benchFrame(benchmark::State& state, tsao::harness::GBuffer& gb) {
+// The guard band of the band rows: 64 pixels a side at 1080p (G3D's depth band), in proportion
+// at other heights.
+int benchBand(int height) { return (64 * height + 540) / 1080; }
+
+// Frame 10 of the built-in scene at the benchmark's size (range 0 x range 1), with `band` pixels
+// of guard band; false (and the benchmark skipped with the reason) where Embree cannot start.
+bool benchFrame(benchmark::State& state, tsao::harness::GBuffer& gb, int band = 0) {
   tsao::harness::GBufferSource source(tsao::harness::builtinScene(), tsao::harness::DepthConvention::Standard);
   if (!source.status()) {
     state.SkipWithError(source.status().message().c_str());
     return false;
   }
-  source.render(10, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb);
+  source.render(10, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb, band);
   return true;
 }
 
-void runEffect(benchmark::State& state, tsao::Settings settings) {
+void runEffect(benchmark::State& state, tsao::Settings settings, int band = 0) {
   tsao::harness::GBuffer gb;
-  if (!benchFrame(state, gb)) {
+  if (!benchFrame(state, gb, band)) {
     return;
   }
   tsao::CpuEffect effect;
-  tsao::CpuFrameInputs in = gb.inputs(false);
+  tsao::CpuFrameInputs in = gb.inputs(false, true, band);
   in.camera.resetHistory = true;
   if (!effect.render(settings, in)) {
     state.SkipWithError("render failed");
@@ -111,6 +115,11 @@ void runEffect(benchmark::State& state, tsao::Settings settings) {
 }
 
 void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }
+// The guard band's cost (its goal: <= 1.2x the frame without it at 1920x1080): the depth
+// passes cover the band, the rest the output only.
+void BM_ArticleBand(benchmark::State& state) {
+  runEffect(state, tsao::Settings{}, benchBand(static_cast<int>(state.range(1))));
+}
 
 // What an embedding that renders one frame, a short run or a test meets: a new effect's first
 // frame (sizing its images is most of it: docs/PERFORMANCE.md), against the steady frames that
@@ -176,6 +185,14 @@ void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
 // GTAO and the visibility bitmask at the same six taps: the bitmask's cost goal is <= 1.2x GTAO.
 void BM_Gtao(benchmark::State& state) { runPreset(state, "gtao"); }
 void BM_Bitmask(benchmark::State& state) { runPreset(state, "bitmask"); }
+void BM_GtaoBand(benchmark::State& state) {
+  tsao::harness::NamedConfig p;
+  if (tsao::Status st = tsao::harness::findPreset("gtao", p); !st) {
+    state.SkipWithError(st.message().c_str());
+    return;
+  }
+  runEffect(state, p.settings, benchBand(static_cast<int>(state.range(1))));
+}
 void BM_GtaoBent(benchmark::State& state) { runPreset(state, "gtao-bent"); }
 void BM_BitmaskBent(benchmark::State& state) { runPreset(state, "bitmask-bent"); }
 // The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
@@ -230,7 +247,9 @@ BENCHMARK(BM_Article)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
+BENCHMARK(BM_ArticleBand)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Gtao)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_GtaoBand)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Bitmask)
     ->Args({1920, 1080})
     ->Args({1280, 720})

@@ -36,7 +36,8 @@ struct Config {
   const char* name;
   Settings settings;
   bool fusedBlur = false;
-  bool fold = true;  // prepared (vk::Context::prepare), else the generic pipelines
+  bool fold = true;     // prepared (vk::Context::prepare), else the generic pipelines
+  bool banded = false;  // handed the guard band (64 pixels a side at 1080p, in proportion)
   std::unique_ptr<harness::VulkanEffect> effect;
   harness::GBuffer gb;
   PassTimes sum;
@@ -61,7 +62,7 @@ Status measureInterleaved(const std::vector<Config*>& configs, const harness::GB
   for (int f = 0; f < frames + 4; ++f) {
     for (Config* c : configs) {
       c->gb.camera.frameIndex = first.camera.frameIndex + static_cast<std::uint64_t>(f) + 1000;
-      if (Status st = c->effect->render(c->settings, c->gb, false, true, r, false); !st) {
+      if (Status st = c->effect->render(c->settings, c->gb, false, true, r, false, c->banded ? -1 : 0); !st) {
         return st;
       }
       c->gb.camera.resetHistory = false;
@@ -105,6 +106,8 @@ struct Rows {
   Config bitmask{"bitmask (6 taps)"};
   Config gtaoBent{"gtao, bent normals"};
   Config bitmaskBent{"bitmask, bent normals"};
+  Config articleBand{"article, guard band 64 px at 1080p"};
+  Config gtaoBand{"gtao, guard band 64 px at 1080p"};
 
   Status setUp() {
     // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
@@ -137,7 +140,9 @@ struct Rows {
     bareGeneric.settings = bare.settings;
     bareGeneric.fold = false;
 
-    for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"},
+    articleBand.banded = true;
+    gtaoBand.banded = true;
+    for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"}, std::pair{&gtaoBand, "gtao"},
                              std::pair{&gtaoBent, "gtao-bent"}, std::pair{&bitmaskBent, "bitmask-bent"}}) {
       harness::NamedConfig p;
       if (Status st = harness::findPreset(name, p); !st) {
@@ -149,8 +154,9 @@ struct Rows {
   }
 
   std::vector<Config*> all() {
-    return {&article, &plain,       &fused,          &bare, &accumulate, &accumulateFused, &low,        &medium,
-            &ultra,   &bareGeneric, &articleGeneric, &gtao, &bitmask,    &gtaoBent,        &bitmaskBent};
+    return {&article, &plain,    &fused,       &bare,        &accumulate,     &accumulateFused,
+            &low,     &medium,   &ultra,       &bareGeneric, &articleGeneric, &gtao,
+            &bitmask, &gtaoBent, &bitmaskBent, &articleBand, &gtaoBand};
   }
 };
 
@@ -179,6 +185,12 @@ bool printRatios(Rows& r, int w, int h) {
   std::printf("\nfolded / generic pipelines: bare AO pass %.2f, whole article frame %.2f\n",
               r.bare.row.mean.ao / r.bareGeneric.row.mean.ao,
               r.article.row.mean.total / r.articleGeneric.row.mean.total);
+  for (auto [with, without, name] :
+       {std::tuple{&r.articleBand, &r.article, "article"}, std::tuple{&r.gtaoBand, &r.gtao, "gtao"}}) {
+    const double ratio = with->row.mean.total / without->row.mean.total;
+    std::printf("%s with the guard band / without = %.2f (target <= 1.2 at 1920x1080: %s)\n", name, ratio,
+                ratio <= 1.2 ? "met" : "NOT met");
+  }
   std::printf("bitmask / gtao = %.2f (target <= 1.2: %s)\n", r.bitmask.row.mean.total / r.gtao.row.mean.total,
               r.bitmask.row.mean.total / r.gtao.row.mean.total <= 1.2 ? "met" : "NOT met");
   for (auto [with, without, name] :
@@ -201,6 +213,9 @@ bool printRatios(Rows& r, int w, int h) {
   std::printf("\ndevice memory of one context at %dx%d: %.1f MB (%.1f bytes a pixel)\n", w, h,
               static_cast<double>(r.article.effect->context().deviceMemoryBytes()) / 1e6,
               static_cast<double>(r.article.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
+  std::printf("device memory with the guard band: %.1f MB (%.1f bytes a pixel of the output)\n",
+              static_cast<double>(r.articleBand.effect->context().deviceMemoryBytes()) / 1e6,
+              static_cast<double>(r.articleBand.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));
   std::printf("whole effect / bare 6-tap AO pass = %.2f (target <= 1.8: %s)\n", wholeOverAo,
               wholeOverAo <= 1.8 ? "met" : "NOT met");
   std::printf("article / plain SAO = %.2f (target <= 0.7: %s)\n\n", articleOverPlain,
@@ -255,7 +270,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     harness::GBuffer gb;
-    source.render(10, w, h, gb);
+    source.render(10, w, h, gb, (64 * h + 540) / 1080);  // the band rows' band; the others take none
     if (Status st = measureInterleaved(configs, gb, frames); !st) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;

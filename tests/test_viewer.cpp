@@ -200,30 +200,42 @@ INSTANTIATE_TEST_SUITE_P(DepthFormats, RasterFormats,
 // depth at those edges, so pixels next to silhouettes may differ; elsewhere the effect sees the
 // same surfaces (and the output is R16F here, R32F there: 5e-4 of rounding). Measured: a mean
 // difference of 0.0002-0.0003 a frame; the test allows 0.002, and 0.02 on 99% of pixels.
+// With a guard band (RendererOptions::band, `tsao view --band`) the same holds against the
+// harness's banded G-buffer: the viewer renders the wider view and hands tsao the band.
 TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
-  open(options());
-  viewer::ViewState state;
-  std::unique_ptr<harness::VulkanEffect> effect;
-  ASSERT_TRUE(harness::VulkanEffect::create(loop->device(), effect).ok());
-  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  harness::GBuffer gb;
-  harness::VulkanFrameResult ref;
-  for (int f = 0; f < 12; ++f) {
-    const harness::FrameState fs = harness::frameState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
-    ASSERT_TRUE(loop->renderFrame(0, f, fs, state, {}).ok());
-    ASSERT_TRUE(loop->finish({}).ok());
-    source.render(f, kW, kH, gb);
-    ASSERT_TRUE(effect->render(state.a, gb, true, true, ref, false).ok());
-    const std::vector<float> ao = read(loop->renderer().aoA(), VK_IMAGE_LAYOUT_GENERAL);
-    std::vector<double> d(ao.size());
-    double mean = 0;
-    for (std::size_t i = 0; i < ao.size(); ++i) {
-      d[i] = std::abs(static_cast<double>(ao[i]) - ref.ao.pixels[i]);
-      mean += d[i] / static_cast<double>(ao.size());
+  for (int band : {0, 13}) {
+    viewer::ViewOptions o = options();
+    o.renderer.band = band;
+    open(o);
+    viewer::ViewState state;
+    std::unique_ptr<harness::VulkanEffect> effect;
+    ASSERT_TRUE(harness::VulkanEffect::create(loop->device(), effect).ok());
+    harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+    harness::GBuffer gb;
+    harness::VulkanFrameResult ref;
+    for (int f = 0; f < 12; ++f) {
+      const harness::FrameState fs = harness::frameState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
+      ASSERT_TRUE(loop->renderFrame(0, f, fs, state, {}).ok());
+      ASSERT_TRUE(loop->finish({}).ok());
+      source.render(f, kW, kH, gb, band);
+      ASSERT_TRUE(effect->render(state.a, gb, true, true, ref, false).ok());
+      const std::vector<float> ao = read(loop->renderer().aoA(), VK_IMAGE_LAYOUT_GENERAL);
+      ASSERT_EQ(ao.size(), ref.ao.pixels.size()) << "band " << band;
+      std::vector<double> d(ao.size());
+      double mean = 0;
+      for (std::size_t i = 0; i < ao.size(); ++i) {
+        d[i] = std::abs(static_cast<double>(ao[i]) - ref.ao.pixels[i]);
+        mean += d[i] / static_cast<double>(ao.size());
+      }
+      RecordProperty(fmt::format("band{}_frame{}_mean", band, f), fmt::format("{:.4f}", mean));
+      EXPECT_LT(mean, 0.002) << "band " << band << " frame " << f;
+      EXPECT_LT(quantile(d, 0.99), 0.02) << "band " << band << " frame " << f;
     }
-    RecordProperty(fmt::format("frame{}_mean", f), fmt::format("{:.4f}", mean));
-    EXPECT_LT(mean, 0.002) << "frame " << f;
-    EXPECT_LT(quantile(d, 0.99), 0.02) << "frame " << f;
+    effect.reset();  // it lives on the loop's device
+    for (const std::string& m : loop->validationMessages()) {
+      ADD_FAILURE() << "validation: " << m;
+    }
+    loop.reset();
   }
 }
 
@@ -358,9 +370,10 @@ TEST(ViewerShaders, MatchTheStructsAndTheDispatchOfTheCpp) {
   const test::Reflection comp = reflectViewer(viewer::ViewerShader::Composite);
   ASSERT_TRUE(comp.error.empty()) << comp.error;
   const std::vector<std::uint32_t> composite = {
-      offsetof(viewer::CompositePush, view), offsetof(viewer::CompositePush, split),
-      offsetof(viewer::CompositePush, farDepth), offsetof(viewer::CompositePush, mipLevels),
-      offsetof(viewer::CompositePush, debugShift)};
+      offsetof(viewer::CompositePush, view),       offsetof(viewer::CompositePush, split),
+      offsetof(viewer::CompositePush, farDepth),   offsetof(viewer::CompositePush, mipLevels),
+      offsetof(viewer::CompositePush, debugShift), offsetof(viewer::CompositePush, band),
+      offsetof(viewer::CompositePush, chainBand)};
   EXPECT_EQ(comp.pushOffsets, composite);
   EXPECT_EQ(comp.pushBytes, sizeof(viewer::CompositePush));
   const auto g = static_cast<std::uint32_t>(shader::TSAO_GROUP_SIZE);

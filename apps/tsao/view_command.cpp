@@ -76,6 +76,10 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
       ->capture_default_str();
   v->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")->capture_default_str();
   v->add_flag("--no-normals", a.noNormals, "do not give tsao the G-buffer's normals (it reconstructs them from depth)");
+  v->add_option("--band", a.band,
+                "guard band: render the G-buffer N pixels wider on every side (a wider view of the same camera), "
+                "which tsao's taps read; the picture stays WIDTHxHEIGHT")
+      ->capture_default_str();
   v->add_flag("--validation", a.validation, "Vulkan validation and synchronization validation; any message fails");
   v->add_option("--device", a.device, "Vulkan device index from `tsao info` (default: the first suitable)");
   v->add_flag("--headless", a.headless, "render offscreen: no window, the frames go to --out");
@@ -101,6 +105,10 @@ int runViewCommand(const ViewArgs& a) {
     return fail(st.message());
   }
   o.renderer.normals = !a.noNormals;
+  if (Status st = harness::checkGuardBand(a.band, o.width, o.height, "--band"); !st) {
+    return fail(st.message());
+  }
+  o.renderer.band = a.band;
   if (a.frames < 0) {
     return fail(fmt::format("--frames {}: must be positive", a.frames));
   }

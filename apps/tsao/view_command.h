@@ -24,6 +24,7 @@ struct ViewArgs {
   std::string depthFormat = "d32";
   std::string depth = "standard";
   bool noNormals = false;
+  int band = 0;  // --band: the G-buffer's guard band
   bool validation = false;
   int device = -1;
   bool headless = false;

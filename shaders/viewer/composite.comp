@@ -24,6 +24,8 @@ layout(push_constant) uniform Push {
   float farDepth;  // hardware depth of the background
   float mipLevels;
   int debugShift;  // A's terms, raw AO and CSZ are at 1 / 2^debugShift of the picture's size
+  int band;        // the G-buffer's guard band: picture pixel p is its texel p + band
+  int chainBand;   // A's CSZ atlas's band (half resolution: ceil(band / 2))
 } pc;
 
 vec3 sky(ivec2 p, ivec2 size) {
@@ -37,11 +39,12 @@ void main() {
   if (p.x >= size.x || p.y >= size.y) {
     return;
   }
-  bool background = texelFetch(depth, p, 0).x == pc.farDepth;
+  ivec2 g = p + ivec2(pc.band);  // where this pixel is in the G-buffer
+  bool background = texelFetch(depth, g, 0).x == pc.farDepth;
   bool right = p.x >= pc.split;
   ivec2 d = p >> pc.debugShift;  // where this pixel is in A's debug images
   float ao = right ? imageLoad(aoB, p).x : imageLoad(aoA, p).x;
-  vec3 n = texelFetch(normals, p, 0).xyz;
+  vec3 n = texelFetch(normals, g, 0).xyz;
   vec3 c;
   if (pc.view == 0) {  // shaded: grey albedo, a sky light that the AO scales, and a sun
     vec3 sun = normalize(vec3(0.3, 0.8, 0.5));
@@ -56,15 +59,15 @@ void main() {
     float v = pc.view == 3 ? t.x : (pc.view == 4 ? t.y : (pc.view == 5 ? t.z : t.w));
     c = vec3(v);
   } else if (pc.view == 7) {  // the moving bit: red where CSZ is negative
-    c = imageLoad(csz, d).x < 0.0 ? vec3(0.9, 0.15, 0.1) : vec3(0.15);
+    c = imageLoad(csz, d + ivec2(pc.chainBand)).x < 0.0 ? vec3(0.9, 0.15, 0.1) : vec3(0.15);
   } else if (pc.view == 8) {
     c = vec3(imageLoad(rawAo, d).z / max(pc.mipLevels - 1.0, 1.0));
   } else if (pc.view == 9) {
     c = n * 0.5 + 0.5;
   } else if (pc.view == 10) {
-    c = vec3(0.5 + 20.0 * texelFetch(motion, p, 0).xy, 0.5);
+    c = vec3(0.5 + 20.0 * texelFetch(motion, g, 0).xy, 0.5);
   } else if (pc.view == 11) {
-    c = texelFetch(mask, p, 0).x != 0u ? vec3(1.0) : vec3(0.0);
+    c = texelFetch(mask, g, 0).x != 0u ? vec3(1.0) : vec3(0.0);
   } else {  // the bent normal, unfolded (tsao::decodeBentNormal), coloured as the normals are
     vec2 e = imageLoad(bent, p).xy;
     vec3 b = vec3(e, 1.0 - abs(e.x) - abs(e.y));

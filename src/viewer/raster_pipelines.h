@@ -44,6 +44,8 @@ struct CompositePush {
   float farDepth;
   float mipLevels;
   std::int32_t debugShift;  // A's debug images are at 1 / 2^this of the frame's size (half resolution: 1)
+  std::int32_t band;        // the G-buffer's guard band: picture pixel p is its p + band
+  std::int32_t chainBand;   // A's CSZ chain's band (half resolution: half the band, rounded up)
 };
 
 // The viewer's SPIR-V, embedded at build time, for the boundary test.

@@ -281,11 +281,16 @@ struct Renderer::Impl {
         {&bent, kBentFormat, VK_IMAGE_USAGE_STORAGE_BIT, gen},
         {&picture, kPictureFormat, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
     };
-    // A's debug terms have its pipeline's size (tsao/vulkan.h).
+    // A's debug terms have its pipeline's size (tsao/vulkan.h); the G-buffer covers the guard
+    // band too (RendererOptions::band), tsao's outputs and the picture the inner rect.
     const std::uint32_t shift = resolutionA == Resolution::Half ? 1 : 0;
+    const auto band = static_cast<std::uint32_t>(options.band);
+    const std::uint32_t gw = w + 2 * band;
+    const std::uint32_t gh = h + 2 * band;
     for (const Spec& s : specs) {
-      const std::uint32_t iw = s.image == &terms ? (w + shift) >> shift : w;
-      const std::uint32_t ih = s.image == &terms ? (h + shift) >> shift : h;
+      const bool gbuffer = s.image == &depth || s.image == &motion || s.image == &normals || s.image == &mask;
+      const std::uint32_t iw = s.image == &terms ? (w + shift) >> shift : (gbuffer ? gw : w);
+      const std::uint32_t ih = s.image == &terms ? (h + shift) >> shift : (gbuffer ? gh : h);
       if (Status st = dev.createImage(iw, ih, s.format, s.usage, s.layout, *s.image); !st) {
         return st;
       }
@@ -295,16 +300,17 @@ struct Renderer::Impl {
     fi.renderPass = raster.renderPass;
     fi.attachmentCount = 4;
     fi.pAttachments = views;
-    fi.width = w;
-    fi.height = h;
+    fi.width = gw;
+    fi.height = gh;
     fi.layers = 1;
     if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
       return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFramebuffer"));
     }
-    if (Status st = ctxA->resize(w, h, resolutionA); !st) {
+    const OutputRect rect = guardBandRect(static_cast<int>(w), static_cast<int>(h), options.band);
+    if (Status st = ctxA->resize(gw, gh, resolutionA, rect); !st) {
       return st;
     }
-    if (Status st = ctxB->resize(w, h, resolutionB); !st) {
+    if (Status st = ctxB->resize(gw, gh, resolutionB, rect); !st) {
       return st;
     }
     if (Status st = view(ctxA->rawAoImage(), VK_FORMAT_R16G16B16A16_SFLOAT, rawAoView); !st) {
@@ -352,13 +358,15 @@ struct Renderer::Impl {
     VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     bi.renderPass = raster.renderPass;
     bi.framebuffer = framebuffer;
-    bi.renderArea = {{0, 0}, {width, height}};
+    const std::uint32_t gw = width + 2 * static_cast<std::uint32_t>(options.band);  // with the guard band
+    const std::uint32_t gh = height + 2 * static_cast<std::uint32_t>(options.band);
+    bi.renderArea = {{0, 0}, {gw, gh}};
     bi.clearValueCount = static_cast<std::uint32_t>(clear.size());
     bi.pClearValues = clear.data();
     vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.drawPipeline);
-    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {width, height}};
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(gw), static_cast<float>(gh), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {gw, gh}};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     VkDescriptorBufferInfo buffer{objectData[static_cast<std::size_t>(slot)].buffer, 0, VK_WHOLE_SIZE};
@@ -372,7 +380,7 @@ struct Renderer::Impl {
       if (objects[i].vertexCount == 0) {
         continue;
       }
-      const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(width), static_cast<float>(height)};
+      const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(gw), static_cast<float>(gh)};
       vkCmdPushConstants(cmd, raster.drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                          sizeof push, &push);
       const VkDeviceSize offset = 0;
@@ -429,9 +437,14 @@ struct Renderer::Impl {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster.compositePipeline);
     pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster.compositeLayout, 0,
                     static_cast<std::uint32_t>(writes.size()), writes.data());
+    const bool halfA = resolutionA == Resolution::Half;
     const CompositePush push{static_cast<std::int32_t>(rq.view),
-                             rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width), farDepth(),
-                             static_cast<float>(rq.a.mipLevels), resolutionA == Resolution::Half ? 1 : 0};
+                             rq.b != nullptr ? rq.split : static_cast<std::int32_t>(width),
+                             farDepth(),
+                             static_cast<float>(rq.a.mipLevels),
+                             halfA ? 1 : 0,
+                             options.band,
+                             halfA ? (options.band + 1) / 2 : options.band};  // ceil(band / 2): frameLayout
     vkCmdPushConstants(cmd, raster.compositeLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     constexpr auto g = static_cast<std::uint32_t>(shader::TSAO_GROUP_SIZE);  // composite.comp's workgroup
     vkCmdDispatch(cmd, (width + g - 1) / g, (height + g - 1) / g, 1);
@@ -472,7 +485,16 @@ struct Renderer::Impl {
         return st.within("configuration B");
       }
     }
-    writeObjects(rq.slot, rq.state);
+    // With a guard band the G-buffer is rendered, and tsao handed, the wider view's projections.
+    harness::FrameState state = rq.state;
+    if (options.band > 0) {
+      const OutputRect rect = guardBandRect(static_cast<int>(width), static_cast<int>(height), options.band);
+      const int gw = static_cast<int>(width) + 2 * options.band;
+      const int gh = static_cast<int>(height) + 2 * options.band;
+      state.camera.projection = inputProjection(state.camera.projection, rect, gw, gh);
+      state.camera.prevProjection = inputProjection(state.camera.prevProjection, rect, gw, gh);
+    }
+    writeObjects(rq.slot, state);
     const std::uint32_t q0 = static_cast<std::uint32_t>(rq.slot) * kStamps;
     vkCmdResetQueryPool(cmd, queries, q0, kStamps);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, q0);
@@ -491,7 +513,7 @@ struct Renderer::Impl {
       b = *rq.b;
       b->bentNormals = false;
     }
-    FrameCamera camera = rq.state.camera;
+    FrameCamera camera = state.camera;
     camera.resetHistory = camera.resetHistory || historyReset;
     vk::FrameImages images;
     images.depth = ref(depth, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL);

@@ -50,6 +50,9 @@ struct RendererOptions {
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   harness::DepthConvention convention = harness::DepthConvention::Standard;
   bool normals = true;     // give tsao the G-buffer's normals (else it reconstructs them)
+  int band = 0;            // guard band: the G-buffer covers this many pixels more on every side
+                           // (a wider projection of the same camera), which tsao's taps read;
+                           // the picture is the inner rect (tsao.h, OutputRect)
   int framesInFlight = 2;  // slots of per-frame buffers and timestamps
 };
 

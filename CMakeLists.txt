@@ -140,6 +140,7 @@ if(TSAO_VULKAN)
   endfunction()
   tsao_shader(csz csz.comp)
   tsao_shader(mip mip.comp)
+  tsao_shader(layer layer.comp)
   tsao_shader(ao ao.comp)
   tsao_shader(ao_temporal ao.comp -DTSAO_FUSED_TEMPORAL=1)
   tsao_shader(temporal temporal.comp)
@@ -192,6 +193,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/scene/lab_scenes.cpp
     src/harness/scene/thin.cpp
     src/harness/scene/gbuffer.cpp
+    src/harness/scene/frame_state.cpp
     src/harness/formats/gltf_accessor.cpp
     src/harness/formats/gltf_document.cpp
     src/harness/formats/gltf_builder.cpp

@@ -48,6 +48,7 @@ struct RecordingKernel {
     return 5.0f;
   }
   ivec2 tsao_mipSize(int mip) { return ivec2(1024 >> mip, 1024 >> mip); }
+  float tsao_loadLayer(ivec2, int) { return TSAO_MAX_Z; }  // no second layer
   vec3 tsao_loadNormal(ivec2) { return vec3(0.0f, 0.0f, 1.0f); }
 #include "shared/ao_taps.h"
 };

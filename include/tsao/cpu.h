@@ -43,6 +43,11 @@ struct CpuFrameInputs {
   ImageView<std::uint8_t> movingMask;  // optional: non-zero on moving objects; without it the
                                        // moving bit comes from motion that the camera does not explain
   ImageView<glm::vec3> normals;        // optional: unit view-space normals; without them, from depth
+  // Optional: the second depth layer, hardware depth as `depth` is: at each pixel the surface
+  // behind the visible one (the nearest one at least a separation behind it, or the back faces'
+  // depth; docs/ALGORITHM.md, "8. Second depth layer"), the far value where there is none. It
+  // must lie at or behind `depth`. Used by the settings layerTaps and layerThickness.
+  ImageView<float> secondDepth;
   // The guard band (tsao.h, OutputRect): the output as a rectangle of the inputs above, which
   // then all share the larger size; camera.projection and prevProjection are the inputs'. All
   // zero (the default): the whole input.

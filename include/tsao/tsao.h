@@ -153,6 +153,18 @@ struct Settings {
                                    // distance (Filament's growing thickness); [0, 1]. 0.1 with
                                    // a 0.25 m thickness lowers the error on nine scenes but
                                    // ghosts 6% more on a held-out one (TUNING.md, run 7)
+  // --- The second depth layer (an optional input: CpuFrameInputs::secondDepth,
+  // vk::FrameImages::secondDepth; docs/ALGORITHM.md, "8. Second depth layer"). Each use is a
+  // setting of its own, so that its effect can be measured alone; without a layer neither does
+  // anything, and the output is the one-layer output.
+  bool layerTaps = false;          // every estimator: each tap also reads the surface behind the
+                                   // visible one at its pixel, and whichever occludes more counts
+                                   // (SAO: the larger contribution; GTAO: the higher horizon; the
+                                   // bitmask: both spans' sectors)
+  bool layerThickness = false;     // bitmask: a sample's occluder reaches back to the layer's
+                                   // surface behind it (the back faces' depth gives the object's
+                                   // own thickness) instead of bitmaskThickness; where nothing
+                                   // is behind, bitmaskThickness still
   bool bentNormals = false;        // also estimate the bent normal (the cosine-weighted mean
                                    // unoccluded direction, view space) from the slices, through
                                    // the temporal filter: gtao and bitmask only. CPU:
@@ -349,6 +361,23 @@ Status resolveOutputRect(const OutputRect& rect, int inputWidth, int inputHeight
 // rect shows exactly what `outputProjection` shows over the output's own size: the same
 // camera with a wider view. outputProjection() is its inverse.
 glm::mat4 inputProjection(const glm::mat4& outputProjection, const OutputRect& rect, int inputWidth, int inputHeight);
+
+// The sizes a frame of inputWidth x inputHeight with `rect` runs at (for sizing the Vulkan
+// backend's debug images, or reading its CSZ image): the output (the rect's size), the
+// pipeline's frame (the output's, or at half resolution ceil(w / 2) x ceil(h / 2) of it), and the
+// CSZ chain's level 0 (the pipeline's frame and its guard band, which starts chainX, chainY
+// texels before the frame's first pixel).
+struct FrameExtents {
+  int outputWidth = 0;
+  int outputHeight = 0;
+  int pipelineWidth = 0;
+  int pipelineHeight = 0;
+  int chainWidth = 0;
+  int chainHeight = 0;
+  int chainX = 0;
+  int chainY = 0;
+};
+Status frameExtents(int inputWidth, int inputHeight, const OutputRect& rect, Resolution resolution, FrameExtents& out);
 glm::mat4 outputProjection(const glm::mat4& inputProjection, const OutputRect& rect, int inputWidth, int inputHeight);
 
 // The checks both backends make of each FrameCamera matrix, for code that reads matrices from

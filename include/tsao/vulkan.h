@@ -53,6 +53,10 @@ struct ContextCreateInfo {
   // two histories, 24 B a pixel of the pipeline's frame), so that record() can write them.
   // Without it record() refuses settings with bentNormals on.
   bool bentNormals = false;
+  // Allocate the second depth layer's chain (an atlas as the CSZ's: about 6 B a pixel of the
+  // inputs; at half resolution also the half layer, 4 B a half pixel), so that record() can take
+  // FrameImages::secondDepth. Without it record() refuses a second layer.
+  bool secondLayer = false;
   const VkAllocationCallbacks* allocator = nullptr;
 };
 
@@ -95,6 +99,14 @@ struct FrameImages {
   // half resolution it has the half frame's size, ceil(width / 2) x ceil(height / 2).
   // Giving it also makes the frame write the raw AO (rawAoImage), 16 B a pixel more.
   ImageRef terms;
+  // Optional (a context created with ContextCreateInfo::secondLayer): the second depth layer,
+  // hardware depth of the surface behind the visible one (the nearest at least a separation
+  // behind it, or the back faces'; the far value where there is none), for the settings
+  // layerTaps and layerThickness (docs/ALGORITHM.md, "8. Second depth layer"). Formats, usage and
+  // layouts as `depth`'s; the inputs' size. It must lie at or behind `depth`: the GPU cannot
+  // check the caller's texels before the frame runs, so a texel in front is taken to lie on the
+  // first layer (the CPU backend refuses such a frame).
+  ImageRef secondDepth;
   // Required with Settings::bentNormals, else unused: the bent normal (the cosine-weighted mean
   // unoccluded direction, unit, view space: +x right, +y up, +z toward the camera), octahedral
   // in R16G16_SNORM (tsao::decodeBentNormal in tsao.h unfolds it; (0, 0, 1) on background);
@@ -126,8 +138,7 @@ class Context {
   // rectangle of them that the output covers; the output (and bent normals) images then have
   // the rect's size, the internal images the rect's (history, AO) or the inputs' (the CSZ
   // chain). A rect outside the inputs is refused. All zero: the whole input.
-  virtual Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution,
-                        const OutputRect& output) = 0;
+  virtual Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution, const OutputRect& output) = 0;
   Status resize(std::uint32_t width, std::uint32_t height, Resolution resolution) {
     return resize(width, height, resolution, OutputRect{});
   }

@@ -7,6 +7,9 @@
 //   float tsao_loadCsz(ivec2 texel, int mip)  -- stored CSZ (signed: moving bit) at a mip texel,
 //                                                texel already clamped to the level's size.
 //   ivec2 tsao_mipSize(int mip)
+//   float tsao_loadLayer(ivec2 texel, int mip) -- the second depth layer's camera distance at the
+//                                                same texel of its own chain (read only when
+//                                                the frame has a layer: tsao_layerUse)
 #ifndef TSAO_SHARED_AO_H
 #define TSAO_SHARED_AO_H
 
@@ -117,6 +120,13 @@ TSAO_FN int tsao_tapMip(float ssR, int mipLevels) {
 }
 
 // One tap's contribution: SAO's recommended falloff f^3 * max((vn - bias) / (vv + eps), 0).
+// Whether a use of the second depth layer (TSAO_OPT_LAYER_TAPS, TSAO_OPT_LAYER_THICKNESS) is on
+// this frame: the setting chose it and the frame has a layer.
+TSAO_FN bool tsao_layerUse(int use, TSAO_IN(TsaoConstants) k) {
+  int o = tsao_options(k);
+  return tsao_hasFlag(o, use) && tsao_hasFlag(o, TSAO_OPT_LAYER_INPUT);
+}
+
 TSAO_FN float tsao_tapContribution(vec3 c, vec3 n, vec3 q, float radius2, float bias) {
   vec3 v = q - c;
   float vv = dot(v, v);

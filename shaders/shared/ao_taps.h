@@ -18,9 +18,17 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
   ivec2 chain = tsao_chainTexel(tap, k);
   ivec2 texel = min(ivec2(chain.x >> mip, chain.y >> mip), mipSize - ivec2(1));
   float csz = tsao_loadCsz(texel, mip);
-  vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
+  vec2 tapPos = vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f);
+  vec3 q = tsao_viewPosition(tapPos, tsao_cszDistance(csz), k.projInfo);
+  float contribution = tsao_tapContribution(c, n, q, k.aoParams.y, k.aoParams.z);
+  if (tsao_layerUse(TSAO_OPT_LAYER_TAPS, k)) {  // uniform: folded or unswitched
+    // The surface behind the visible one at the tap (docs/ALGORITHM.md, "8. Second depth
+    // layer"): what occludes more counts. Background behind: no contribution.
+    vec3 q2 = tsao_viewPosition(tapPos, tsao_loadLayer(texel, mip), k.projInfo);
+    contribution = max(contribution, tsao_tapContribution(c, n, q2, k.aoParams.y, k.aoParams.z));
+  }
   TsaoAoState r;
-  r.sum = s.sum + tsao_tapContribution(c, n, q, k.aoParams.y, k.aoParams.z);
+  r.sum = s.sum + contribution;
   r.moving = s.moving + (tsao_tapCountsAsMoving(csz, c, q, k) ? 1.0f : 0.0f);
   r.mipSum = s.mipSum + float(mip);
   // Incremental rotation: one cos/sin per pixel (the pattern's), a complex multiply per tap.
@@ -99,21 +107,38 @@ TSAO_FN TsaoGtaoSamples tsao_gtaoSliceTap(TsaoGtaoSamples g, ivec2 p, TSAO_IN(Ts
   ivec2 chain = tsao_chainTexel(tap, k);
   ivec2 texel = min(ivec2(chain.x >> mip, chain.y >> mip), mipSize - ivec2(1));
   float csz = tsao_loadCsz(texel, mip);
-  vec3 q = tsao_viewPosition(vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f), tsao_cszDistance(csz), k.projInfo);
+  vec2 tapPos = vec2(float(tap.x) + 0.5f, float(tap.y) + 0.5f);
+  vec3 q = tsao_viewPosition(tapPos, tsao_cszDistance(csz), k.projInfo);
+  // The second depth layer behind the sample (docs/ALGORITHM.md, "8. Second depth layer"),
+  // read only where a use of it is on; background behind reads TSAO_MAX_Z.
+  bool layerTaps = tsao_layerUse(TSAO_OPT_LAYER_TAPS, k);
+  bool layerThickness = tsao_layerUse(TSAO_OPT_LAYER_THICKNESS, k);
+  float z2 = (layerTaps || layerThickness) ? tsao_loadLayer(texel, mip) : TSAO_MAX_Z;
+  vec3 q2 = tsao_viewPosition(tapPos, z2, k.projInfo);
   if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)) {
     // Samples within the radius occlude from their front to their back, thickness metres
-    // (plus a share of the pixel's distance) farther along the view (gtao.h).
+    // (plus a share of the pixel's distance) farther along the view (gtao.h); with the layer,
+    // the sample's back is the layer's surface behind it, where there is one.
     vec3 front = q - px.c;
     float thickness = k.bitmaskParams.x + k.bitmaskParams.y * length(px.c);
+    float sampleThickness = layerThickness && !tsao_isBackground(z2) ? length(q2 - q) : thickness;
     if (dot(front, front) < k.aoParams.y) {
-      g.occluded |= tsao_bitmaskSample(g.s, front, viewVec, thickness, sign);
+      g.occluded |= tsao_bitmaskSample(g.s, front, viewVec, sampleThickness, sign);
+    }
+    // The layer's own surface occludes from its front, with the constant thickness.
+    vec3 behind = q2 - px.c;
+    if (layerTaps && dot(behind, behind) < k.aoParams.y) {
+      g.occluded |= tsao_bitmaskSample(g.s, behind, viewVec, thickness, sign);
     }
   } else {
     vec2 low = tsao_gtaoLowHorizons(g.s);
+    float h = tsao_gtaoHorizonCos(q - px.c, viewVec, side == 0 ? low.x : low.y, k);
+    // The layer's point raises the horizon where it lies higher (its falloff applies).
+    h = layerTaps ? max(h, tsao_gtaoHorizonCos(q2 - px.c, viewVec, side == 0 ? low.x : low.y, k)) : h;
     if (side == 0) {
-      g.horizon.x = max(g.horizon.x, tsao_gtaoHorizonCos(q - px.c, viewVec, low.x, k));
+      g.horizon.x = max(g.horizon.x, h);
     } else {
-      g.horizon.y = max(g.horizon.y, tsao_gtaoHorizonCos(q - px.c, viewVec, low.y, k));
+      g.horizon.y = max(g.horizon.y, h);
     }
   }
   g.moving += tsao_tapCountsAsMoving(csz, px.c, q, k) ? 1.0f : 0.0f;

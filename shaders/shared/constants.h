@@ -31,6 +31,10 @@ TSAO_CONST int TSAO_OPT_CUBIC_HISTORY = 262144;  // Catmull-Rom history fetch, n
 TSAO_CONST int TSAO_OPT_ACCUMULATE = 524288;     // the accumulating filter, not the article's similarity
 TSAO_CONST int TSAO_OPT_BITMASK = 1048576;       // with TSAO_OPT_GTAO: the visibility bitmask's sectors
 TSAO_CONST int TSAO_OPT_BENT_NORMALS = 2097152;  // with TSAO_OPT_GTAO: the bent normal too (bent.h)
+TSAO_CONST int TSAO_OPT_LAYER_INPUT = 4194304;   // a second depth layer is given (this frame)
+TSAO_CONST int TSAO_OPT_LAYER_TAPS = 8388608;    // each tap also reads the second layer's point
+TSAO_CONST int TSAO_OPT_LAYER_THICKNESS = 16777216;  // bitmask: each sample's thickness from the
+                                                     // second layer behind it
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;
@@ -124,7 +128,8 @@ struct TsaoConstants {
 // (TSAO_FOLDED false) reads the buffer, as the CPU always does. The bits of options.x that
 // can change from frame to frame under the same settings (a reset, the optional inputs) are
 // always read from the buffer.
-TSAO_CONST int TSAO_OPT_PER_FRAME = TSAO_OPT_USE_HISTORY | TSAO_OPT_NORMALS_INPUT | TSAO_OPT_MASK_INPUT;
+TSAO_CONST int TSAO_OPT_PER_FRAME =
+    TSAO_OPT_USE_HISTORY | TSAO_OPT_NORMALS_INPUT | TSAO_OPT_MASK_INPUT | TSAO_OPT_LAYER_INPUT;
 #ifndef TSAO_SPECIALIZED
 TSAO_CONST bool TSAO_FOLDED = false;
 TSAO_CONST int TSAO_FOLDED_OPTIONS = 0;

@@ -22,6 +22,14 @@ layout(std430, set = 0, binding = 4) buffer Taps { uint taps[]; };
 layout(push_constant) uniform Push { uint tapSlot; uint writeDebug; } pc;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszAtlas, tsao_levelOrigin(mip, k) + t).x; }
+// The second depth layer's chain, laid out as the CSZ atlas (layer.comp); a stand-in without one.
+#ifdef TSAO_FUSED_TEMPORAL
+#define TSAO_LAYER_BINDING 11
+#else
+#define TSAO_LAYER_BINDING 6
+#endif
+layout(set = 0, binding = TSAO_LAYER_BINDING, r32f) uniform readonly image2D layerAtlas;
+float tsao_loadLayer(ivec2 t, int mip) { return imageLoad(layerAtlas, tsao_levelOrigin(mip, k) + t).x; }
 ivec2 tsao_mipSize(int mip) { return tsao_levelSize(mip, k); }
 vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, tsao_bandTexel(p), 0).xyz; }
 

@@ -14,6 +14,9 @@ layout(set = 0, binding = 5, r32f) uniform writeonly image2D depthOut;
 layout(set = 0, binding = 6, rg32f) uniform writeonly image2D motionOut;
 layout(set = 0, binding = 7, r8ui) uniform writeonly uimage2D maskOut;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D normalsOut;
+// With a second depth layer: the kept child's (4 B read, 4 B written).
+layout(set = 0, binding = 9) uniform sampler2D secondTex;
+layout(set = 0, binding = 10, r32f) uniform writeonly image2D secondOut;
 
 void main() {
   ivec2 h = ivec2(gl_GlobalInvocationID.xy);  // a texel of the half CSZ chain: the frame and its band
@@ -32,6 +35,9 @@ void main() {
   imageStore(motionOut, h, vec4(tsao_halfMotion(texelFetch(motionTex, p, 0).xy, k), 0.0f, 0.0f));
   if (tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT)) {
     imageStore(maskOut, h, uvec4(texelFetch(maskTex, p, 0).x));
+  }
+  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_LAYER_INPUT)) {
+    imageStore(secondOut, h, vec4(texelFetch(secondTex, p, 0).x));
   }
   if (tsao_hasFlag(tsao_options(k), TSAO_OPT_NORMALS_INPUT)) {
     imageStore(normalsOut, h, texelFetch(normalsTex, p, 0));

@@ -167,6 +167,15 @@ Status frameLayout(int inputWidth, int inputHeight, const OutputRect& rect, Reso
   return {};
 }
 
+Status frameExtents(int inputWidth, int inputHeight, const OutputRect& rect, Resolution resolution, FrameExtents& out) {
+  FrameLayout l;
+  if (Status st = frameLayout(inputWidth, inputHeight, rect, resolution, l); !st) {
+    return st;
+  }
+  out = {l.rect.width, l.rect.height, l.width, l.height, l.chainWidth(), l.chainHeight(), l.band.x, l.band.y};
+  return {};
+}
+
 void FrameLayout::fill(FrameShape& shape) const {
   shape.width = width;
   shape.height = height;
@@ -310,6 +319,9 @@ int optionBits(const Settings& s, const FrameShape& shape) {
   o |= slicedEstimator(s.estimator) ? shader::TSAO_OPT_GTAO : 0;
   o |= s.estimator == Estimator::Bitmask ? shader::TSAO_OPT_BITMASK : 0;
   o |= s.bentNormals && slicedEstimator(s.estimator) ? shader::TSAO_OPT_BENT_NORMALS : 0;
+  o |= shape.layerGiven ? shader::TSAO_OPT_LAYER_INPUT : 0;
+  o |= s.layerTaps ? shader::TSAO_OPT_LAYER_TAPS : 0;
+  o |= s.layerThickness && s.estimator == Estimator::Bitmask ? shader::TSAO_OPT_LAYER_THICKNESS : 0;
   o |= s.movingSamplesInRange ? shader::TSAO_OPT_MOVING_IN_RANGE : 0;
   o |= s.samplesHistoryDisocclusion ? shader::TSAO_OPT_SAMPLES_DISOCCLUSION : 0;
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;

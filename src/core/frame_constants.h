@@ -25,6 +25,7 @@ struct FrameShape {
   glm::ivec4 band{0};
   glm::ivec4 inputBand{0};
   glm::vec4 motionScale{1.0f};
+  bool layerGiven = false;  // a second depth layer (TSAO_OPT_LAYER_INPUT)
 };
 
 // Where the pipeline's frame lies in the caller's inputs (tsao.h, OutputRect), at the

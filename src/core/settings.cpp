@@ -74,6 +74,13 @@ const std::vector<Row>& rows() {
              &Settings::bitmaskThickness, 0.001, 100),
       number("bitmaskDepthThickness", "bitmask: thickness added per metre of the pixel's distance, [0, 1]",
              &Settings::bitmaskDepthThickness, 0, 1),
+      flag("layerTaps",
+           "second depth layer given: each tap also reads the surface behind the visible one; what occludes more "
+           "counts",
+           &Settings::layerTaps),
+      flag("layerThickness",
+           "second depth layer given, bitmask: each sample's thickness reaches to the layer behind it",
+           &Settings::layerThickness),
       flag("bentNormals", "also estimate the bent normal from the slices (gtao and bitmask)", &Settings::bentNormals),
       choice("resolution", "resolution of the AO and its filter: full, or half in each axis (upsampled on depth)",
              &Settings::resolution, {"full", "half"}),

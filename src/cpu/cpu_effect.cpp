@@ -43,6 +43,9 @@ struct CpuEffect::Impl {
   Image count;         // this frame's, stored as historyCount
   Image historyZ;
   std::vector<float> flatCsz;  // the chain's levels end to end, for the tap loop (cpu::computeAo)
+  // The second depth layer's chain and its flat copy (empty while no layer is given).
+  std::vector<Image> layerLevels;
+  std::vector<float> layerFlat;
   // Bent normals (Settings::bentNormals): this frame's moments, after the temporal step, and the
   // history's (empty while the setting is off).
   std::vector<float> bentCurrent;  // three planes (cpu::AoImages::bent)
@@ -128,6 +131,21 @@ struct CpuEffect::Impl {
       r.image->width = r.width;
       r.image->height = r.height;
     });
+  }
+
+  // The second depth layer's chain, the size of the first's, while a layer is given.
+  void sizeLayer(bool given) {
+    if (!given) {
+      layerLevels = {};
+      layerFlat = {};
+      return;
+    }
+    layerLevels.resize(levels.size());
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      if (layerLevels[l].width != levels[l].width || layerLevels[l].height != levels[l].height) {
+        layerLevels[l].resize(levels[l].width, levels[l].height);
+      }
+    }
   }
 
   // A zero-filled buffer of n floats which, on Linux, asks for transparent huge pages before
@@ -277,13 +295,18 @@ std::uint64_t CpuEffect::memoryBytes() const {
     total += level.pixels.capacity() * sizeof(float);
   }
   total += m.flatCsz.capacity() * sizeof(float);
+  for (const Image& level : m.layerLevels) {
+    total += level.pixels.capacity() * sizeof(float);
+  }
+  total += m.layerFlat.capacity() * sizeof(float);
   total += m.bentCurrent.capacity() * sizeof(float);
   total += (m.bentFiltered.capacity() + m.historyBent.capacity() + m.result.bentNormals.pixels.capacity()) *
            sizeof(glm::vec3);
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
   const cpu::HalfInputs& hi = m.halfInputs;
   total += hi.depth.capacity() * sizeof(float) + hi.motion.capacity() * sizeof(glm::vec2) +
-           hi.normals.capacity() * sizeof(glm::vec3) + hi.mask.capacity() + hi.kept.capacity() * sizeof(int);
+           hi.normals.capacity() * sizeof(glm::vec3) + hi.mask.capacity() + hi.kept.capacity() * sizeof(int) +
+           hi.second.capacity() * sizeof(float);
   return total;
 }
 
@@ -297,6 +320,7 @@ Status CpuEffect::Impl::frameConstants(const Settings& settings, const CpuFrameI
   layout.fill(shape);
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
+  shape.layerGiven = !in.secondDepth.empty();
   // Both histories hold the same frames: switching bent normals on starts the history over; so
   // does moving the output rect.
   shape.historyValid = haveHistory && sizeMatches && !in.camera.resetHistory && half == lastHalf &&
@@ -319,8 +343,10 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   }
   const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel, bent ? &bentCurrent : nullptr};
   const CpuFrameInputs frame = cpu::frameInputs(src, k);  // the normals and motion the frame's pixels read
-  const double taps = slicedEstimator(settings.estimator) ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz)
-                                                          : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz);
+  const cpu::LayerChain layer = src.secondDepth.empty() ? cpu::LayerChain{} : cpu::LayerChain{&layerLevels, &layerFlat};
+  const double taps = slicedEstimator(settings.estimator)
+                          ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz, layer)
+                          : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz, layer);
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 
@@ -371,7 +397,13 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   if (Status st = m.frameConstants(settings, in, layout, k); !st) {
     return st;
   }
+  if (!in.secondDepth.empty()) {
+    if (Status st = cpu::checkLayerBehind(in, k); !st) {
+      return st;
+    }
+  }
   m.allocate(w, h, layout.chainWidth(), layout.chainHeight(), k.size.z);
+  m.sizeLayer(!in.secondDepth.empty());
   CpuFrameResult& r = m.result;
   // The blur writes the pipeline's output: the result at full resolution, else the half AO
   // that the upsample reads.
@@ -403,6 +435,10 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
 
   t = Clock::now();
   cpu::buildMips(k, m.levels);
+  if (!src.secondDepth.empty()) {  // the second layer's chain, texel for texel the first's
+    cpu::buildLayer(src, k, m.levels[0], m.layerLevels[0]);
+    cpu::buildMips(k, m.layerLevels);
+  }
   r.times.mips = msSince(t);
 
   m.estimateAndFilter(settings, src, k, pipelineOut);
@@ -447,9 +483,15 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   layout.fill(shape);
   shape.normalsGiven = !in.normals.empty();
   shape.maskGiven = !in.movingMask.empty();
+  shape.layerGiven = !in.secondDepth.empty();
   TsaoConstants k{};
   if (Status st = deriveConstants(requested, layout.pipelineCamera(in.camera), shape, k); !st) {
     return st;
+  }
+  if (shape.layerGiven) {
+    if (Status st = cpu::checkLayerBehind(in, k); !st) {
+      return st;
+    }
   }
   if (linear != nullptr) {
     // What `linear` holds: 1 - obscurance before the clamp, whatever the configuration
@@ -466,6 +508,15 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   std::vector<float> flat;
   cpu::buildCsz(in, k, levels[0], moving);
   cpu::buildMips(k, levels);
+  std::vector<Image> layerLevels;
+  std::vector<float> layerFlat;
+  cpu::LayerChain layer;
+  if (shape.layerGiven) {
+    layerLevels = levels;
+    cpu::buildLayer(in, k, levels[0], layerLevels[0]);
+    cpu::buildMips(k, layerLevels);
+    layer = {&layerLevels, &layerFlat};
+  }
   const CpuFrameInputs frame = cpu::frameInputs(in, k);
   out.resize(shape.width, shape.height);
   if (linear != nullptr) {
@@ -476,14 +527,14 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
     cpu::GtaoPattern pattern;
     pattern.slices = std::max(2, std::min(16, taps / 16));
     pattern.steps = std::max(1, taps / (2 * pattern.slices));
-    cpu::computeGtao(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
+    cpu::computeGtao(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat, layer);
     return {};
   }
   // Golden-angle spiral: radius fractions (i + 0.5) / taps, angles i * pi (3 - sqrt 5).
   const float golden = shader::TSAO_PI * (3.0f - std::sqrt(5.0f));
   const shader::TsaoTapPattern pattern =
       shader::tsao_makePattern(taps, 0.5f, 0.0f, shader::vec2(std::cos(golden), std::sin(golden)));
-  cpu::computeAo(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat);
+  cpu::computeAo(frame, k, levels, &pattern, cpu::AoImages{&out, linear, nullptr, nullptr}, flat, layer);
   return {};
 }
 

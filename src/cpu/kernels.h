@@ -31,6 +31,7 @@ namespace tsao::shader {
 // and the optional input normals.
 struct AoKernel {
   const float* data = nullptr;
+  const float* layer = nullptr;  // the second depth layer's chain, laid out as `data` (or null)
   int offset[TSAO_MAX_MIP_LEVELS] = {};
   int width[TSAO_MAX_MIP_LEVELS] = {};
   int height[TSAO_MAX_MIP_LEVELS] = {};
@@ -38,6 +39,7 @@ struct AoKernel {
 
   float tsao_loadCsz(ivec2 t, int mip) const { return data[offset[mip] + t.y * width[mip] + t.x]; }
   ivec2 tsao_mipSize(int mip) const { return ivec2(width[mip], height[mip]); }
+  float tsao_loadLayer(ivec2 t, int mip) const { return layer[offset[mip] + t.y * width[mip] + t.x]; }
   // The frame's pixel p (the normals: cpu::frameInputs, the frame's part of the inputs).
   vec3 tsao_loadNormal(ivec2 p) const {  // component loads (see TemporalKernel::tsao_loadMotion)
     const float* n = &normals->at(p.x, p.y).x;

@@ -51,6 +51,14 @@ __attribute__((noinline)) static void keptMaskRow(int w, const std::uint8_t* __r
   }
 }
 
+__attribute__((noinline)) static void keptFloatRow(int w, const float* __restrict from, const int* __restrict kept,
+                                                   float* __restrict out) {
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    out[x] = from[kept[x]];
+  }
+}
+
 __attribute__((noinline)) static void keptNormalsRow(int w, const float* __restrict normals, const int* __restrict kept,
                                                      float* __restrict out) {
   TSAO_ROW_LOOP
@@ -67,6 +75,7 @@ CpuFrameInputs HalfInputs::view(const CpuFrameInputs& full, int w, int h) const 
   v.motion = {motion.data(), w, h, 0};
   v.normals = normals.empty() ? ImageView<glm::vec3>{} : ImageView<glm::vec3>{normals.data(), w, h, 0};
   v.movingMask = mask.empty() ? ImageView<std::uint8_t>{} : ImageView<std::uint8_t>{mask.data(), w, h, 0};
+  v.secondDepth = second.empty() ? ImageView<float>{} : ImageView<float>{second.data(), w, h, 0};
   return v;
 }
 
@@ -80,6 +89,7 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
   out.kept.resize(n);
   out.normals.resize(in.normals.empty() ? 0 : n);
   out.mask.resize(in.movingMask.empty() ? 0 : n);
+  out.second.resize(in.secondDepth.empty() ? 0 : n);
   const int fullW = in.depth.width;
   const int fullH = in.depth.height;
   const int depthStride = in.depth.stride ? in.depth.stride : fullW;
@@ -88,6 +98,7 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
   const float* motion = reinterpret_cast<const float*>(in.motion.data);
   const int maskStride = in.movingMask.stride ? in.movingMask.stride : in.movingMask.width;
   const int normalsStride = in.normals.stride ? in.normals.stride : in.normals.width;
+  const int secondStride = in.secondDepth.stride ? in.secondDepth.stride : in.secondDepth.width;
   // Half texel (x, y) of the chain covers input columns 2x + firstColumn and the one after
   // (tsao_blockTexel), and rows likewise.
   const int firstColumn = k.inputBand.x - 2 * k.band.x;
@@ -110,6 +121,16 @@ void downsampleInputs(const CpuFrameInputs& in, const TsaoConstants& k, HalfInpu
         for (int x = 0; x < w; ++x) {
           const int py = kept[x] >= r1 * motionStride ? r1 : r0;
           out.mask[first + x] = in.movingMask.at(kept[x] - py * motionStride, py);
+        }
+      }
+    }
+    if (!out.second.empty()) {  // the kept child's second depth layer
+      if (secondStride == motionStride) {
+        keptFloatRow(w, in.secondDepth.data, kept, out.second.data() + first);
+      } else {
+        for (int x = 0; x < w; ++x) {
+          const int py = kept[x] >= r1 * motionStride ? r1 : r0;
+          out.second[first + x] = in.secondDepth.at(kept[x] - py * motionStride, py);
         }
       }
     }

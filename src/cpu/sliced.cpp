@@ -114,7 +114,7 @@ __attribute__((noinline)) void sliceBeginRow(int w, const AoRows& px, const floa
 // One tap (step j on side kSide) over a row, in SIMD lanes; the estimator (kBitmask) and the
 // side are constants of each instance, so that only the estimator's own tap is computed. Each
 // array its own restrict pointer, so that the vectorizer knows the stores alias no load.
-template <bool kBitmask, int kSide>
+template <bool kBitmask, int kSide, int kLayer>
 __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w, int j,
                                           int steps, const float* __restrict cx, const float* __restrict cy,
                                           const float* __restrict cz, const float* __restrict radius,
@@ -127,6 +127,13 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
   TsaoConstants k = k0;
   k.options.x = kBitmask ? (k.options.x | shader::TSAO_OPT_BITMASK) : (k.options.x & ~shader::TSAO_OPT_BITMASK);
+  // The second depth layer's uses (kLayer: bit 0 taps, bit 1 thickness), constants here too.
+  constexpr int kLayerBits = ((kLayer & 1) != 0 ? shader::TSAO_OPT_LAYER_TAPS : 0) |
+                             ((kLayer & 2) != 0 ? shader::TSAO_OPT_LAYER_THICKNESS : 0) |
+                             (kLayer != 0 ? shader::TSAO_OPT_LAYER_INPUT : 0);
+  k.options.x =
+      (k.options.x & ~(shader::TSAO_OPT_LAYER_TAPS | shader::TSAO_OPT_LAYER_THICKNESS | shader::TSAO_OPT_LAYER_INPUT)) |
+      kLayerBits;
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     shader::TsaoAoPixel p;
@@ -145,12 +152,12 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
   }
 }
 
-template <bool kBitmask, int kSide>
+template <bool kBitmask, int kSide, int kLayer>
 void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
             const float* stepOffset, int j, int steps, const SliceRows& s) {
-  tapOverRow<kBitmask, kSide>(kern, k, y, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX, s.dirY,
-                              s.gamma, s.cosGamma, s.sinGamma, s.projected, s.horizonX, s.horizonY, s.occluded,
-                              s.moving, s.mipSum);
+  tapOverRow<kBitmask, kSide, kLayer>(kern, k, y, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX,
+                                      s.dirY, s.gamma, s.cosGamma, s.sinGamma, s.projected, s.horizonX, s.horizonY,
+                                      s.occluded, s.moving, s.mipSum);
 }
 
 // tsao_bitmaskSliceSum with its loop written out (a fold over the boundaries), so that each
@@ -246,9 +253,20 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
   setupAoRow(kern, k, y, w, px);
   numbersRowFor(k.sequence.x)(k, y, w, turn, stepOffset);
   sliceBeginRow(w, px, turn, slice);
+  // The tap's instance: estimator, side, and the second depth layer's uses (taps, thickness).
+  using Tap = decltype(&tapRow<false, 0, 0>);
+  constexpr Tap kTaps[2][2][4] = {
+      {{&tapRow<false, 0, 0>, &tapRow<false, 0, 1>, &tapRow<false, 0, 0>, &tapRow<false, 0, 1>},
+       {&tapRow<false, 1, 0>, &tapRow<false, 1, 1>, &tapRow<false, 1, 0>, &tapRow<false, 1, 1>}},
+      {{&tapRow<true, 0, 0>, &tapRow<true, 0, 1>, &tapRow<true, 0, 2>, &tapRow<true, 0, 3>},
+       {&tapRow<true, 1, 0>, &tapRow<true, 1, 1>, &tapRow<true, 1, 2>, &tapRow<true, 1, 3>}}};
+  const bool haveLayer = kern.layer != nullptr;
+  const int layer = (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_TAPS, k) ? 1 : 0) |
+                    (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_THICKNESS, k) ? 2 : 0);
+  const int b = bitmask ? 1 : 0;
   for (int j = 0; j < steps; ++j) {
-    (bitmask ? tapRow<true, 0> : tapRow<false, 0>)(kern, k, y, w, px, stepOffset, j, steps, slice);
-    (bitmask ? tapRow<true, 1> : tapRow<false, 1>)(kern, k, y, w, px, stepOffset, j, steps, slice);
+    kTaps[b][0][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
+    kTaps[b][1][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
   }
   // The walks (the bitmask's; GTAO's are 0) reuse the pattern numbers' rows.
   float* walkX = turn;
@@ -299,8 +317,8 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
 }  // namespace
 
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
-  const shader::AoKernel kernel = flatKernel(in, levels, flat);
+                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat, LayerChain layer) {
+  const shader::AoKernel kernel = flatKernel(in, levels, flat, layer);
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   const bool rowPasses = fixedPattern == nullptr && shader::tsao_gtaoSlices(k) == 1;
   parallelRows(k.size.y, [&](int y) {

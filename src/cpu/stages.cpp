@@ -130,6 +130,18 @@ Status validateInputs(const CpuFrameInputs& in) {
       return st;
     }
   }
+  if (!in.secondDepth.empty()) {
+    if (Status st = checkSize(in.secondDepth, "second depth layer", w, h); !st) {
+      return st;
+    }
+    const ivec2 q = findBad(in.secondDepth, depthRowBad, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
+    if (q.x >= 0) {
+      return Status::error(ErrorCode::InvalidInput,
+                           fmt::format("second depth layer image: pixel ({}, {}) holds {}; hardware depth must be "
+                                       "finite and in [0, 1]",
+                                       q.x, q.y, in.secondDepth.at(q.x, q.y)));
+    }
+  }
   ivec2 p = findBad(in.depth, depthRowBad, [](float d) { return !(d >= 0.0f && d <= 1.0f); });
   if (p.x >= 0) {
     return Status::error(
@@ -180,6 +192,7 @@ CpuFrameInputs rectInputs(const CpuFrameInputs& in, const OutputRect& r) {
   v.motion = subView(in.motion, r.x, r.y, r.width, r.height);
   v.movingMask = subView(in.movingMask, r.x, r.y, r.width, r.height);
   v.normals = subView(in.normals, r.x, r.y, r.width, r.height);
+  v.secondDepth = subView(in.secondDepth, r.x, r.y, r.width, r.height);
   v.output = {};
   return v;
 }
@@ -203,6 +216,46 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
       }
     }
   });
+}
+
+void buildLayer(const CpuFrameInputs& in, const TsaoConstants& k, const Image& csz, Image& layer) {
+  const ivec2 chain = shader::tsao_chainSize(k);
+  parallelRows(chain.y, [&](int y) {
+    for (int x = 0; x < chain.x; ++x) {
+      const float z2 = shader::tsao_cameraDistance(in.secondDepth.at(x, y), k.cszInfo);
+      layer.at(x, y) = std::max(z2, shader::tsao_cszDistance(csz.at(x, y)));
+    }
+  });
+}
+
+Status checkLayerBehind(const CpuFrameInputs& in, const TsaoConstants& k) {
+  // Nearer is a smaller hardware depth with the far plane at 1, a larger one with it at 0.
+  const bool standard = k.cszInfo.w > 0.5f;
+  std::atomic<int> firstRow{in.depth.height};
+  parallelRows(in.depth.height, [&](int y) {
+    for (int x = 0; x < in.depth.width; ++x) {
+      const float d = in.depth.at(x, y);
+      const float d2 = in.secondDepth.at(x, y);
+      if (standard ? d2 < d : d2 > d) {
+        int seen = firstRow.load();
+        while (y < seen && !firstRow.compare_exchange_weak(seen, y)) {
+        }
+        return;
+      }
+    }
+  });
+  const int y = firstRow.load();
+  for (int x = 0; y < in.depth.height && x < in.depth.width; ++x) {
+    const float d = in.depth.at(x, y);
+    const float d2 = in.secondDepth.at(x, y);
+    if (standard ? d2 < d : d2 > d) {
+      return Status::error(ErrorCode::InvalidInput,
+                           fmt::format("second depth layer image: pixel ({}, {}) holds {}, in front of the depth "
+                                       "image's {}: the second layer must lie at or behind the first",
+                                       x, y, d2, d));
+    }
+  }
+  return {};
 }
 
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
@@ -230,6 +283,7 @@ void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
 // line with restrict-qualified row parameters: that is what lets the vectorizer (clang 14) run
 // the shared tap step in SIMD lanes; inlined into the row lambda, or with local restrict
 // pointers, it does not.
+template <bool kLayerTaps>
 __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w,
                                                   int count, vec2 step, float invCount, const float* __restrict cx,
                                                   const float* __restrict cy, const float* __restrict cz,
@@ -240,8 +294,11 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
                                                   float* __restrict mipSum) {
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
   // So do the constants': g++ would otherwise load an option bit that a tap reads under a
-  // condition as a masked load per lane, which it cannot vectorize.
-  const TsaoConstants k = k0;
+  // condition as a masked load per lane, which it cannot vectorize. Whether the taps read the
+  // second depth layer is a constant of each instance, for the same reason.
+  TsaoConstants k = k0;
+  k.options.x = kLayerTaps ? (k.options.x | shader::TSAO_OPT_LAYER_TAPS | shader::TSAO_OPT_LAYER_INPUT)
+                           : (k.options.x & ~shader::TSAO_OPT_LAYER_TAPS);
   for (int t = 0; t < count; ++t) {
     TSAO_ROW_LOOP
     // Two vectors of pixels at a time: their emulated gathers overlap (AO pass 9% faster,
@@ -330,7 +387,23 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
   }
 }
 
-shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat) {
+namespace {
+
+// The levels end to end into `flat`, in parallel.
+void copyFlat(const std::vector<Image>& levels, const shader::AoKernel& kernel, std::vector<float>& flat) {
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const float* from = levels[l].pixels.data();
+    float* to = flat.data() + kernel.offset[l];
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, levels[l].pixels.size(), std::size_t{1} << 16),
+        [&](const tbb::blocked_range<std::size_t>& r) { std::copy(from + r.begin(), from + r.end(), to + r.begin()); });
+  }
+}
+
+}  // namespace
+
+shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat,
+                            LayerChain layer) {
   shader::AoKernel kernel;
   int offset = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
@@ -340,14 +413,13 @@ shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& 
     offset += levels[l].width * levels[l].height;
   }
   flat.resize(static_cast<std::size_t>(offset));
-  for (std::size_t l = 0; l < levels.size(); ++l) {
-    const float* from = levels[l].pixels.data();
-    float* to = flat.data() + kernel.offset[l];
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, levels[l].pixels.size(), std::size_t{1} << 16),
-        [&](const tbb::blocked_range<std::size_t>& r) { std::copy(from + r.begin(), from + r.end(), to + r.begin()); });
-  }
+  copyFlat(levels, kernel, flat);
   kernel.data = flat.data();
+  if (layer.levels != nullptr) {
+    layer.flat->resize(static_cast<std::size_t>(offset));
+    copyFlat(*layer.levels, kernel, *layer.flat);
+    kernel.layer = layer.flat->data();
+  }
   kernel.normals = &in.normals;
   return kernel;
 }
@@ -374,8 +446,12 @@ void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImag
 }
 
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat) {
-  const shader::AoKernel kernel = flatKernel(in, levels, flat);
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat,
+                 LayerChain layer) {
+  const shader::AoKernel kernel = flatKernel(in, levels, flat, layer);
+  const auto tapRow = shader::tsao_layerUse(shader::TSAO_OPT_LAYER_TAPS, k) && kernel.layer != nullptr
+                          ? &tapsOverRow<true>
+                          : &tapsOverRow<false>;
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   const int w = k.size.x;
   const int count = fixedPattern ? fixedPattern->count : static_cast<int>(k.aoPattern.y);
@@ -411,8 +487,8 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
     float* __restrict background = rows[13].data();
     setupAoRow(kern, k, y, w, {cx, cy, cz, nx, ny, nz, radius, background});
     begin(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
-    tapsOverRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
-                mipSum);
+    tapRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
+           mipSum);
     double taps = 0;
     for (int x = 0; x < w; ++x) {
       shader::TsaoAoState s;

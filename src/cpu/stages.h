@@ -73,6 +73,13 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
 // Levels 1.. of the chain from level 0 by the rotated-grid rule; `levels` has k.size.z images.
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
 
+// Level 0 of the second depth layer's chain (`in.secondDepth`, over the chain as buildCsz): the
+// layer's camera distance, never nearer than the first layer's (`csz`). Its mips come from
+// buildMips, whose rule keeps the same texel as the first layer's chain.
+void buildLayer(const CpuFrameInputs& in, const TsaoConstants& k, const Image& csz, Image& layer);
+// The second depth layer lies at or behind the first at every pixel; the error names the pixel.
+Status checkLayerBehind(const CpuFrameInputs& in, const TsaoConstants& k);
+
 struct AoImages {
   Image* ao = nullptr;                 // SAO's clamped visibility
   Image* accumulate = nullptr;         // optional: what the temporal pass accumulates
@@ -86,13 +93,20 @@ struct AoImages {
 // is given, that pattern at every pixel. Returns the depth taps taken. The tap loop reads the
 // chain from one copy of its levels end to end: `flat`, resized as needed (a caller that keeps
 // it from frame to frame allocates it once; see CpuEffect's first frame).
+// `layer`: the second depth layer's chain (TSAO_OPT_LAYER_INPUT), copied into `layerFlat`.
+struct LayerChain {
+  const std::vector<Image>* levels = nullptr;
+  std::vector<float>* flat = nullptr;
+};
 double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat);
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat,
+                 LayerChain layer = {});
 
 // Shared by the AO passes (stages.cpp for SAO, sliced.cpp for GTAO and the bitmask):
 // The AO kernel over one flat copy of the CSZ chain (1.33x level 0), so that a vectorized tap
 // loop gathers from one base pointer; `flat` keeps the copy alive.
-shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat);
+shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat,
+                            LayerChain layer = {});
 // Writes one pixel's result into the images the caller asked for.
 void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y);
 // One row's per-pixel set-up (tsao_aoSetup), in SIMD lanes, as structures of arrays of w.
@@ -118,7 +132,8 @@ struct GtaoPattern {
 // GTAO at every pixel (shaders/shared/gtao.h), with the effect's slices and steps this frame or,
 // when `fixedPattern` is given, that pattern. Returns the depth taps taken.
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat);
+                   const GtaoPattern* fixedPattern, const AoImages& out, std::vector<float>& flat,
+                   LayerChain layer = {});
 
 // Half resolution's downsampled inputs (shaders/shared/resolution.h): the kept child of each
 // 2x2 block with its motion in half-frame UV units, normal and mask.
@@ -127,6 +142,7 @@ struct HalfInputs {
   std::vector<glm::vec2> motion;
   std::vector<glm::vec3> normals;  // empty without input normals
   std::vector<std::uint8_t> mask;  // empty without a mask
+  std::vector<float> second;       // the kept child's second depth layer; empty without one
   std::vector<int> kept;           // scratch: each half pixel's kept child, as an index into the inputs
 
   // The images above as the pipeline's inputs (the camera and the rest as in `full`).

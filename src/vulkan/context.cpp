@@ -128,6 +128,11 @@ Status ContextImpl::createResources() {
       !st) {
     return st;
   }
+  if (Status st = makeImage(1, 1, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT,
+                            dummyR32_, "tsao.dummy_r32f");
+      !st) {
+    return st;
+  }
   return {};
 }
 
@@ -201,6 +206,19 @@ Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resoluti
                                 {&bentHistory_[0], "tsao.bent_history[0]"},
                                 {&bentHistory_[1], "tsao.bent_history[1]"}}) {
       if (Status st = makeImage(pw_, ph_, VK_FORMAT_R16G16B16A16_SFLOAT, su, *image, label); !st) {
+        return st;
+      }
+    }
+  }
+  if (info_.secondLayer) {
+    // The second depth layer's chain (layer.comp, mip.comp), and at half resolution its half.
+    if (Status st = makeImage(static_cast<std::uint32_t>(atlas.x), static_cast<std::uint32_t>(atlas.y),
+                              VK_FORMAT_R32_SFLOAT, su, layer_, "tsao.layer_atlas");
+        !st) {
+      return st;
+    }
+    if (half) {
+      if (Status st = makeImage(cw_, ch_, VK_FORMAT_R32_SFLOAT, su, halfSecond_, "tsao.half_second"); !st) {
         return st;
       }
     }
@@ -334,8 +352,9 @@ void ContextImpl::destroyImage(Image& im) {
 }
 
 void ContextImpl::releaseFrameImages() {
-  for (Image* im : {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_, &halfDepth_, &halfMotion_,
-                    &halfMask_, &halfNormals_, &halfAo_, &bentRaw_, &bentHistory_[0], &bentHistory_[1]}) {
+  for (Image* im :
+       {&csz_[0], &csz_[1], &history_[0], &history_[1], &rawAo_, &blurTmp_, &halfDepth_, &halfMotion_, &halfMask_,
+        &halfNormals_, &halfAo_, &bentRaw_, &bentHistory_[0], &bentHistory_[1], &layer_, &halfSecond_}) {
     if (im->image != VK_NULL_HANDLE) {
       std::erase(allImages_, im);
       destroyImage(*im);
@@ -352,6 +371,7 @@ void ContextImpl::release() {
   releaseFrameImages();
   destroyImage(dummyMask_);
   destroyImage(dummyColor_);
+  destroyImage(dummyR32_);
   for (Buffer* b : {&constants_, &taps_}) {
     if (b->buffer) fn_.vkDestroyBuffer(dev(), b->buffer, alloc());
     if (b->memory) fn_.vkFreeMemory(dev(), b->memory, alloc());

@@ -66,7 +66,8 @@ struct Resource {
 
 // What the CSZ, AO and temporal passes read: the caller's images, or the downsampled ones.
 struct Inputs {
-  Resource depth, motion, mask, normals;
+  Resource depth, motion, mask, normals, second;  // second: the second depth layer (or a stand-in)
+  bool layer = false;                             // the frame has a second depth layer
 };
 
 class ContextImpl final : public Context {
@@ -95,6 +96,8 @@ class ContextImpl final : public Context {
   Inputs recordInputs(VkCommandBuffer cmd, const FrameImages& images, Inputs& full);
   // 1. CSZ, then 2. its `levels` mips, one level a dispatch, in the atlas.
   void recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur, std::uint32_t slot);
+  // 1b and 2b with a second depth layer: its level 0 (layer.comp), then its mips in its atlas.
+  void recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur);
   // 6. The half-resolution AO upsampled into the caller's output (upsample.comp).
   void recordUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur);
 
@@ -197,6 +200,8 @@ class ContextImpl final : public Context {
   Image csz_[2], history_[2], rawAo_, blurTmp_;
   Image halfDepth_, halfMotion_, halfMask_, halfNormals_, halfAo_;  // half resolution only
   Image bentRaw_, bentHistory_[2];                                  // ContextCreateInfo::bentNormals only
+  Image layer_, halfSecond_;  // ContextCreateInfo::secondLayer only: the layer's chain, the half layer
+  Image dummyR32_;            // a 1x1 R32F stand-in
   std::vector<Image*> allImages_;
   std::uint32_t width_ = 0, height_ = 0;  // the caller's inputs
   std::uint32_t pw_ = 0, ph_ = 0;         // the pipeline's: the output, or at half resolution its half

@@ -32,6 +32,9 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   const Inputs in = recordInputs(cmd, images, full);
   stamp(cmd, slot, kDownsampled);
   recordCszAndMips(cmd, in, k.size.z, cur, slot);
+  if (in.layer) {
+    recordLayer(cmd, in, k.size.z, cur);
+  }
   recordAoAndTemporal(cmd, settings, images, in, slot, cur, variant);
   const bool bent = settings.bentNormals;
   if (bent) {
@@ -89,6 +92,11 @@ Status ContextImpl::checkRecord(VkCommandBuffer cmd, const Settings& settings, c
                          "setting 'bentNormals' = true needs a context created with ContextCreateInfo::bentNormals "
                          "(it allocates the bent normal's images; record never allocates)");
   }
+  if (images.secondDepth.view != VK_NULL_HANDLE && !info_.secondLayer) {
+    return Status::error(ErrorCode::InvalidInput,
+                         "record: a second depth layer needs a context created with ContextCreateInfo::secondLayer (it "
+                         "allocates the layer's images; record never allocates)");
+  }
   if (settings.bentNormals && images.bentNormals.view == VK_NULL_HANDLE) {
     return Status::error(ErrorCode::InvalidInput,
                          "record: the bent normals image is missing: it is required with setting 'bentNormals' = true");
@@ -113,6 +121,7 @@ Status ContextImpl::frameConstants(const Settings& settings, const FrameCamera& 
   layout_.fill(shape);
   shape.normalsGiven = images.normals.view != VK_NULL_HANDLE;
   shape.maskGiven = images.movingMask.view != VK_NULL_HANDLE;
+  shape.layerGiven = images.secondDepth.view != VK_NULL_HANDLE;
   // Both histories hold the same frames: switching bent normals on starts the history over.
   shape.historyValid = haveHistory_ && !camera.resetHistory && (lastBent_ || !settings.bentNormals);
   return deriveConstants(settings, layout_.pipelineCamera(camera), shape, k);
@@ -152,17 +161,27 @@ Inputs ContextImpl::recordInputs(VkCommandBuffer cmd, const FrameImages& images,
       sampled(images.movingMask.view ? images.movingMask.view : dummyMask_.view, images.movingMask.view ? ro : gen);
   const Resource normals =
       sampled(images.normals.view ? images.normals.view : dummyColor_.view, images.normals.view ? ro : gen);
+  const bool layer = images.secondDepth.view != VK_NULL_HANDLE;
+  const Resource second =
+      layer ? sampled(images.secondDepth.view,
+                      images.secondDepth.layout != VK_IMAGE_LAYOUT_UNDEFINED ? images.secondDepth.layout : ro)
+            : sampled(dummyR32_.view, gen);
   // 0. At half resolution, the inputs' kept children (downsample.comp): what the passes read.
-  full = {depth, motion, mask, normals};
+  full = {depth, motion, mask, normals, second, layer};
   Inputs in = full;
   if (half) {
-    dispatch(cmd, pipelines_.generic(Shader::Downsample), cw_, ch_,
-             {depth, motion, mask, normals, storage(halfDepth_.view), storage(halfMotion_.view),
-              storage(halfMask_.view), storage(halfNormals_.view)},
-             nullptr, 0);
+    dispatch(
+        cmd, pipelines_.generic(Shader::Downsample), cw_, ch_,
+        {depth, motion, mask, normals, storage(halfDepth_.view), storage(halfMotion_.view), storage(halfMask_.view),
+         storage(halfNormals_.view), second, storage(layer ? halfSecond_.view : dummyR32_.view)},
+        nullptr, 0);
     computeBarrier(cmd);
-    in = {sampled(halfDepth_.view, gen), sampled(halfMotion_.view, gen), sampled(halfMask_.view, gen),
-          sampled(halfNormals_.view, gen)};
+    in = {sampled(halfDepth_.view, gen),
+          sampled(halfMotion_.view, gen),
+          sampled(halfMask_.view, gen),
+          sampled(halfNormals_.view, gen),
+          layer ? sampled(halfSecond_.view, gen) : sampled(dummyR32_.view, gen),
+          layer};
   }
   return in;
 }
@@ -181,6 +200,17 @@ void ContextImpl::recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::i
     computeBarrier(cmd);
   }
   stamp(cmd, slot, kMips);
+}
+
+void ContextImpl::recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur) {
+  dispatch(cmd, pipelines_.generic(Shader::Layer), cw_, ch_, {in.second, storage(csz_[cur].view), storage(layer_.view)},
+           nullptr, 0);
+  computeBarrier(cmd);
+  for (std::int32_t l = 1; l < levels; ++l) {
+    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, cw_ >> l), std::max(1u, ch_ >> l),
+             {storage(layer_.view)}, &l, sizeof l);
+    computeBarrier(cmd);
+  }
 }
 
 void ContextImpl::recordUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur) {
@@ -202,12 +232,14 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
   const bool accumulate = settings.temporal && settings.temporalFilter == TemporalFilter::Accumulate;
   // The bent moments' image, or a stand-in the passes do not write (bent normals off).
   const Resource bentRaw = storage(settings.bentNormals ? bentRaw_.view : dummyColor_.view);
+  // The second depth layer's chain, or a stand-in the taps do not read (no layer this frame).
+  const Resource layer = storage(in.layer ? layer_.view : dummyR32_.view);
   if (accumulate) {
     // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
     // each pixel (temporal.comp).
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw}, push,
-             sizeof push);
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer},
+             push, sizeof push);
     computeBarrier(cmd);
     stamp(cmd, slot, kAo);
     dispatch(cmd, pipelines_.forFrame(Shader::Temporal, variant), pw_, ph_,
@@ -219,12 +251,12 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
     dispatch(cmd, pipelines_.forFrame(Shader::AoTemporal, variant), pw_, ph_,
              {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), in.motion,
               storage(history_[prev].view), storage(csz_[prev].view), storage(history_[cur].view),
-              storage(images.terms.view ? images.terms.view : dummyColor_.view), bentRaw},
+              storage(images.terms.view ? images.terms.view : dummyColor_.view), bentRaw, layer},
              push, sizeof push);
   } else {
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw}, push,
-             sizeof push);
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer},
+             push, sizeof push);
   }
   computeBarrier(cmd);
   if (!accumulate) {
@@ -304,8 +336,8 @@ Status ContextImpl::checkImages(const FrameImages& im) const {
       if (pipelineSized && resolution_ == Resolution::Half) {
         why = fmt::format(" at half resolution, for which it must be {}x{}", w, h);
       } else if (banded) {
-        why = fmt::format(" with a {}x{} output rect at ({}, {}), for which it must be {}x{}", rw, rh,
-                          layout_.rect.x, layout_.rect.y, w, h);
+        why = fmt::format(" with a {}x{} output rect at ({}, {}), for which it must be {}x{}", rw, rh, layout_.rect.x,
+                          layout_.rect.y, w, h);
       }
       return Status::error(ErrorCode::InvalidInput,
                            fmt::format("record: the {} image is {}x{} but the context was resized to {}x{}{}", what,
@@ -342,6 +374,22 @@ Status ContextImpl::checkImages(const FrameImages& im) const {
                                        "ImageRef::layout UNDEFINED",
                                        what));
     }
+  }
+  if (Status st = check(im.secondDepth, "second depth layer", false,
+                        {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT,
+                         VK_FORMAT_D16_UNORM, VK_FORMAT_R32_SFLOAT});
+      !st) {
+    return st;
+  }
+  const VkImageLayout sl = im.secondDepth.layout;
+  if (im.secondDepth.view != VK_NULL_HANDLE &&
+      !(sl == VK_IMAGE_LAYOUT_UNDEFINED || sl == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
+        (im.secondDepth.format != VK_FORMAT_R32_SFLOAT &&
+         (sl == VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL || sl == VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)))) {
+    return Status::error(ErrorCode::InvalidInput,
+                         fmt::format("record: the second depth layer image's layout {} is not one tsao reads it in "
+                                     "(as the depth image's)",
+                                     static_cast<int>(sl)));
   }
   if (Status st = check(im.motion, "motion", true, {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT}); !st) {
     return st;
@@ -384,7 +432,7 @@ Resource ContextImpl::storageBuffer(VkBuffer b) {
 
 void ContextImpl::dispatch(VkCommandBuffer cmd, const Pipeline& p, std::uint32_t w, std::uint32_t h,
                            std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
-  std::array<VkWriteDescriptorSet, 12> writes{};  // the most a pass binds: ao_temporal's 11
+  std::array<VkWriteDescriptorSet, 12> writes{};  // the most a pass binds: ao_temporal's 12
   std::array<Resource, 12> res{};
   VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, kConstantsBytes};
   writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};

@@ -27,9 +27,10 @@ const std::vector<PassLayout>& passLayouts() {
   static const std::vector<PassLayout> layouts = {
       {Shader::Csz, {Constants, Sampled, Sampled, Sampled, Storage}, 0, "tsao.csz"},
       {Shader::Mip, {Constants, Storage}, 4, "tsao.mip"},
-      {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer, Storage}, 8, "tsao.ao"},
+      {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer, Storage, Storage}, 8, "tsao.ao"},
       {Shader::AoTemporal,
-       {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage, Storage},
+       {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage, Storage,
+        Storage},
        8,
        "tsao.ao_temporal"},
       {Shader::Temporal,
@@ -45,7 +46,7 @@ const std::vector<PassLayout>& passLayouts() {
       {Shader::Blur2dR16F, {Constants, Storage, Storage, Storage}, 4, "tsao.blur2d.r16f"},
       {Shader::Blur2dR32F, {Constants, Storage, Storage, Storage}, 4, "tsao.blur2d.r32f"},
       {Shader::Downsample,
-       {Constants, Sampled, Sampled, Sampled, Sampled, Storage, Storage, Storage, Storage},
+       {Constants, Sampled, Sampled, Sampled, Sampled, Storage, Storage, Storage, Storage, Sampled, Storage},
        0,
        "tsao.downsample"},
       {Shader::UpsampleR8, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r8"},
@@ -53,6 +54,7 @@ const std::vector<PassLayout>& passLayouts() {
       {Shader::UpsampleR32F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r32f"},
       {Shader::Bent, {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage}, 0, "tsao.bent"},
       {Shader::BentUpsample, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.bent_upsample"},
+      {Shader::Layer, {Constants, Sampled, Storage, Storage}, 0, "tsao.layer"},
   };
   return layouts;
 }

@@ -60,6 +60,9 @@ const std::uint32_t kBent[] = {
 const std::uint32_t kBentUpsample[] = {
 #include "bent_upsample.inc"
 };
+const std::uint32_t kLayer[] = {
+#include "layer.inc"
+};
 
 }  // namespace
 
@@ -103,6 +106,8 @@ SpirvBlob spirv(Shader s) {
       return {kBent, sizeof kBent};
     case Shader::BentUpsample:
       return {kBentUpsample, sizeof kBentUpsample};
+    case Shader::Layer:
+      return {kLayer, sizeof kLayer};
     case Shader::Count:
       break;
   }

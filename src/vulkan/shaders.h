@@ -33,6 +33,7 @@ enum class Shader {
   UpsampleR32F,
   Bent,
   BentUpsample,
+  Layer,
   Count
 };
 

@@ -15,6 +15,7 @@ layout(binding = 2, r32f) uniform writeonly image2D result;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszMips[mip], t).x; }
 ivec2 tsao_mipSize(int mip) { return imageSize(cszMips[mip]); }
+float tsao_loadLayer(ivec2 t, int mip) { return TSAO_MAX_Z; }  // no second layer
 uint tsao_blueNoiseByte(int i) { return (noise[i >> 2] >> (8u * uint(i & 3))) & 255u; }
 vec3 tsao_loadNormal(ivec2 p) { return vec3(0.0f, 0.0f, imageLoad(cszMips[2], p).x); }
 vec2 tsao_loadBlurTap(ivec2 p) { return vec2(imageLoad(cszMips[1], p).x, abs(imageLoad(cszMips[0], p).x)); }

@@ -38,8 +38,8 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   if (w == w_ && h == h_ && resolution == resolution_ && rect == rect_) {
     return {};
   }
-  FrameLayout layout;
-  if (Status st = frameLayout(static_cast<int>(w), static_cast<int>(h), rect, resolution, layout); !st) {
+  FrameExtents layout;
+  if (Status st = frameExtents(static_cast<int>(w), static_cast<int>(h), rect, resolution, layout); !st) {
     return st;
   }
   for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
@@ -66,10 +66,10 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   };
   // The debug terms have the pipeline's size, the output and bent normals the output rect's, the
   // inputs the inputs' (tsao/vulkan.h).
-  const auto pw = static_cast<std::uint32_t>(layout.width);
-  const auto ph = static_cast<std::uint32_t>(layout.height);
-  const auto ow = static_cast<std::uint32_t>(layout.rect.width);
-  const auto oh = static_cast<std::uint32_t>(layout.rect.height);
+  const auto pw = static_cast<std::uint32_t>(layout.pipelineWidth);
+  const auto ph = static_cast<std::uint32_t>(layout.pipelineHeight);
+  const auto ow = static_cast<std::uint32_t>(layout.outputWidth);
+  const auto oh = static_cast<std::uint32_t>(layout.outputHeight);
   for (const Spec& s : specs) {
     const bool pipelineSized = s.image == &terms_;
     const bool outputSized = s.image == &output_ || s.image == &bent_;
@@ -86,7 +86,7 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   h_ = h;
   resolution_ = resolution;
   rect_ = rect;
-  layout_ = layout;
+  extents_ = layout;
   return {};
 }
 
@@ -200,6 +200,16 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     out.haveTimes = ctx_->latestTimes(out.times);
     return {};
   }
+  if (Status st = readDebugImages(out); !st) {
+    return st;
+  }
+  out.haveTimes = ctx_->latestTimes(out.times);
+  return {};
+}
+
+Status VulkanEffect::readDebugImages(VulkanFrameResult& out) {
+  const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
+  std::vector<float> data;
   // The debug images have the pipeline's size.
   const std::uint32_t pw = terms_.width;
   const std::uint32_t ph = terms_.height;
@@ -220,8 +230,8 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   out.samplesSimilarity = channel(data, 4, 2, piw, pih);
   out.similarity = channel(data, 4, 3, piw, pih);
   // CSZ level 0 covers the guard band too: the frame's part of it.
-  const auto cw = static_cast<std::uint32_t>(layout_.chainWidth());
-  const auto ch = static_cast<std::uint32_t>(layout_.chainHeight());
+  const auto cw = static_cast<std::uint32_t>(extents_.chainWidth);
+  const auto ch = static_cast<std::uint32_t>(extents_.chainHeight);
   if (Status st = device_.readback(ctx_->cszImage(), VK_FORMAT_R32_SFLOAT, cw, ch, gen, data); !st) {
     return st;
   }
@@ -229,10 +239,9 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   for (int y = 0; y < pih; ++y) {
     for (int x = 0; x < piw; ++x) {
       out.csz.at(x, y) =
-          data[static_cast<std::size_t>(y + layout_.band.y) * cw + static_cast<std::size_t>(x + layout_.band.x)];
+          data[static_cast<std::size_t>(y + extents_.chainY) * cw + static_cast<std::size_t>(x + extents_.chainX)];
     }
   }
-  out.haveTimes = ctx_->latestTimes(out.times);
   return {};
 }
 

@@ -6,7 +6,6 @@
 
 #include <memory>
 
-#include "core/frame_constants.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/vulkan/vulkan_device.h"
 #include "tsao/cpu.h"
@@ -49,13 +48,15 @@ class VulkanEffect {
  private:
   VulkanEffect(VulkanDevice& device) : device_(device) {}
   Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& rect);
+  // The raw AO, the terms and CSZ (the pipeline's size) after a frame.
+  Status readDebugImages(VulkanFrameResult& out);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
   DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_;
   std::uint32_t w_ = 0, h_ = 0;
   Resolution resolution_ = Resolution::Full;
   OutputRect rect_;
-  FrameLayout layout_;
+  FrameExtents extents_;
   bool fold_ = true;
 };
 

@@ -68,6 +68,11 @@ Status toOptions(const CommonArgs& a, const harness::FrameSource& source, RunOpt
   if (Status st = applySets(a.sets, o.settings); !st) {
     return st;
   }
+  if (!(a.layerSeparation > 0.0f && a.layerSeparation <= 10.0f)) {
+    return Status::error(ErrorCode::InvalidArgument,
+                         fmt::format("--layer-separation {}: must be in (0, 10] scene units", a.layerSeparation));
+  }
+  o.layerSeparation = a.layerSeparation;
   if (a.band >= 0) {
     if (Status st = harness::checkGuardBand(a.band, o.width, o.height, "--band"); !st) {
       return st;
@@ -204,6 +209,10 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
   app->add_flag("--normals", a.inputNormals, "give the effect the G-buffer's normals (default: from depth)");
   app->add_flag("--no-mask", a.noMask, "withhold the moving mask: the moving bit comes from motion vectors");
   app->add_flag("-q,--quiet", a.quiet, "no progress bar");
+  app->add_option("--layer-separation", a.layerSeparation,
+                  "the second depth layer (rendered for settings layerTaps, layerThickness): the nearest surface "
+                  "at least this far behind the visible one, scene units, (0, 10]")
+      ->capture_default_str();
   app->add_option("--band", a.band,
                   "guard band: render N pixels of depth beyond the output on every side, which the taps read "
                   "(every configuration; default: none, or each preset's own)");
@@ -272,6 +281,9 @@ int runRunCommands(RunCommands& c) {
           changes.push_back(item.key() + "=" + (v.is_string() ? v.get<std::string>() : v.dump()));
         }
       }
+      if (p.bandShare > 0.0f) {
+        changes.push_back(fmt::format("guard band {:.0f}% of the height", 100.0f * p.bandShare));
+      }
       fmt::print("{:<26} {}\n", p.name, changes.empty() ? "the defaults" : fmt::format("{}", fmt::join(changes, " ")));
     }
     return 0;
@@ -324,8 +336,12 @@ int runRunCommands(RunCommands& c) {
     if (Status st = config.settings.validate(); !st) {
       return fail(fmt::format("preset '{}' with --set: {}", name, st.message()));
     }
-    if (args.band >= 0) {
-      config.band = args.band;  // --band applies to every preset
+    config.band =
+        args.band >= 0 ? args.band : harness::bandFor(config.bandShare, options.height);  // --band: every preset
+    if (Status st =
+            harness::checkGuardBand(config.band, options.width, options.height, fmt::format("preset '{}'", name));
+        !st) {
+      return fail(st.message());
     }
     options.configs.push_back(config);
   }

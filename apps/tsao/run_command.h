@@ -34,6 +34,7 @@ struct CommonArgs {
   bool noHtml = false;
   bool exr = false;
   int band = -1;        // --band: every configuration's guard band (-1: each preset's own)
+  float layerSeparation = 0.02f;  // --layer-separation
   std::string scene;    // built-in name or .gltf/.glb file
   std::string shot;     // shot file
   std::string capture;  // capture folder

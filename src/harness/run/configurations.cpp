@@ -151,6 +151,51 @@ const std::vector<NamedConfig>& comparePresets() {
       s.estimator = Estimator::Bitmask;
       s.bentNormals = true;
     });
+    // Beyond one layer of depth (docs/ALGORITHM.md, 7 and 8): the guard band, and the second
+    // depth layer's uses (which the run renders a layer for), alone and together.
+    auto banded = [&p](const char* name) { p.back().name = name, p.back().bandShare = kDefaultBandShare; };
+    add("default-band", [](Settings&) {});
+    banded("default-band");
+    add("gtao-band", gtao);
+    banded("gtao-band");
+    add("bitmask-band", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+    });
+    banded("bitmask-band");
+    add("default-layer", [](Settings& s) { s.layerTaps = true; });
+    add("gtao-layer", [&](Settings& s) {
+      gtao(s);
+      s.layerTaps = true;
+    });
+    add("bitmask-layer-taps", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.layerTaps = true;
+    });
+    add("bitmask-layer-thickness", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.layerThickness = true;
+    });
+    add("bitmask-layer", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.layerTaps = true;
+      s.layerThickness = true;
+    });
+    add("bitmask-band-layer", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.layerTaps = true;
+      s.layerThickness = true;
+    });
+    banded("bitmask-band-layer");
+    add("gtao-band-layer", [&](Settings& s) {
+      gtao(s);
+      s.layerTaps = true;
+    });
+    banded("gtao-band-layer");
     // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
     // accumulating filter"), then each of its rules taken out alone.
     add("accumulate", accumulatingFilter);
@@ -313,7 +358,7 @@ Status ConfigEffect::init(const BackendOptions& o, const Settings& settings, int
     return st;
   }
   m.deviceName = m.device->deviceName();
-  return VulkanEffect::create(*m.device, m.vulkan, false, true, settings.bentNormals);
+  return VulkanEffect::create(*m.device, m.vulkan, false, true, settings.bentNormals, usesLayer(settings));
 #else
   return Status::error(ErrorCode::Unsupported,
                        "this build of tsao has no Vulkan backend (configure with -DTSAO_VULKAN=ON)");
@@ -325,7 +370,8 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   const BackendOptions& o = m.options;
   if (o.backend == "cpu") {
     timed = true;
-    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask, m.band)); !st) {
+    if (Status st = m.cpu.render(m.settings, gb.inputs(o.inputNormals, o.movingMask, m.band, usesLayer(m.settings)));
+        !st) {
       return st;
     }
     if (m.settings.resolution == Resolution::Half) {

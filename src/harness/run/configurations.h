@@ -4,6 +4,7 @@
 #ifndef TSAO_HARNESS_CONFIGURATIONS_H
 #define TSAO_HARNESS_CONFIGURATIONS_H
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -23,7 +24,19 @@ struct NamedConfig {
   std::string name;
   Settings settings;
   int band = 0;
+  // A preset's band as a share of the output's height (0: none), turned into `band` for a run's
+  // size by bandFor(); `tsao run --band` gives pixels instead.
+  float bandShare = 0.0f;
 };
+
+// The presets' guard band: 6% of the output's height on every side, G3D's 64 pixels at 1080p
+// (FIELD-NOTES.md, "Beyond one layer"); what it buys and costs: docs/DECISIONS.md and
+// docs/PERFORMANCE.md, "2026-12-24: the guard band".
+inline constexpr float kDefaultBandShare = 0.06f;
+// `share` of `height`, rounded up: the band in pixels.
+inline int bandFor(float share, int height) {
+  return share > 0.0f ? static_cast<int>(std::ceil(share * static_cast<float>(height))) : 0;
+}
 
 // The widest guard band the harness renders: 1024 pixels (a G3D-style band is 64 at 1080p).
 inline constexpr int kMaxGuardBand = 1024;
@@ -60,6 +73,11 @@ class ConfigEffect {
   ConfigEffect& operator=(const ConfigEffect&) = delete;
 
   Status init(const BackendOptions& options, const Settings& settings, int band = 0);
+  // Whether the settings use a second depth layer (layerTaps, layerThickness): the run renders
+  // one for them and hands it over.
+  static bool usesLayer(const Settings& s) {
+    return s.layerTaps || (s.layerThickness && s.estimator == Estimator::Bitmask);
+  }
   // Renders one frame; `timed` tells whether result().times holds measured times (Vulkan's GPU
   // times arrive a frame late, so the newest ready frame's are reported).
   Status render(const GBuffer& gb, bool& timed);

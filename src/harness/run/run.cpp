@@ -305,6 +305,11 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   if (Status st = source.setGuardBand(*std::max_element(bands.begin(), bands.end())); !st) {
     return fail(st);
   }
+  // A second depth layer for the configurations whose settings use one.
+  const bool layer = std::any_of(settings.begin(), settings.end(), ConfigEffect::usesLayer);
+  if (Status st = source.setSecondLayer(layer ? o.layerSeparation : 0.0f); !st) {
+    return fail(st);
+  }
   RunMetrics metrics(o, source, settings, bands);
   // Frames that trace the truth or compute the reference cost many times the others: the
   // estimate of the time left measures each kind on its own.

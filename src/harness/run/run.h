@@ -22,9 +22,13 @@ struct RunOptions {
   int width = 1280;
   int height = 720;
   int frames = 96;
-  BackendOptions backend;            // cpu or vulkan, normals and mask handed to the effect
-  Settings settings;                 // the configuration when `configs` is empty
-  int band = 0;                      // its guard band (NamedConfig::band)
+  BackendOptions backend;  // cpu or vulkan, normals and mask handed to the effect
+  Settings settings;       // the configuration when `configs` is empty
+  int band = 0;            // its guard band (NamedConfig::band)
+  // The second depth layer's minimum separation behind the first (scene units), rendered for the
+  // configurations whose settings use a layer (layerTaps, layerThickness). 0.02: small enough
+  // that the layer is a closed object's back face wherever the object is thicker than 2 cm.
+  float layerSeparation = 0.02f;
   std::vector<NamedConfig> configs;  // several configurations, run on the same frames; they share
                                      // the radius, which defines the ray-traced truth; the frames
                                      // are rendered with the widest guard band among them

@@ -43,7 +43,8 @@ nlohmann::json passTimes(const PassTimes& t) {
 }  // namespace
 
 bool sameReference(const Settings& a, const Settings& b) {
-  if (a.estimator != b.estimator) {
+  if (a.estimator != b.estimator || ConfigEffect::usesLayer(a) != ConfigEffect::usesLayer(b) ||
+      a.layerTaps != b.layerTaps || a.layerThickness != b.layerThickness) {
     return false;
   }
   if (a.estimator == Estimator::Bitmask) {
@@ -109,7 +110,8 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
     std::size_t computed = 0;  // references traced this frame
     for (Track& t : tracks_) {
       // The reference sees what the configuration's taps see: its guard band too.
-      const CpuFrameInputs in = gb.inputs(o.backend.inputNormals, o.backend.movingMask, t.band);
+      const CpuFrameInputs in =
+          gb.inputs(o.backend.inputNormals, o.backend.movingMask, t.band, ConfigEffect::usesLayer(t.settings));
       if (t.settings.estimator != Estimator::Sao) {
         if (Status st = convergedReference(t.settings, in, o.referenceTaps, t.reference); !st) {
           return st.within(fmt::format("frame {}", f));

@@ -72,7 +72,7 @@ glm::mat4 makeProjection(float fovYDegrees, float aspect, float n, float f, Dept
   return p;
 }
 
-CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted) const {
+CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted, bool withLayer) const {
   CpuFrameInputs in;
   const int rendered = bandWidth();
   const int b = wanted < 0 ? rendered : std::min(wanted, rendered);
@@ -96,6 +96,9 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted) cons
     if (withNormals && hasNormals) {
       in.normals = {band.normals.data() + first, w, h, band.width};
     }
+    if (withLayer && !band.secondDepth.empty()) {
+      in.secondDepth = {band.secondDepth.data() + first, w, h, band.width};
+    }
     return in;
   }
   in.camera = camera;
@@ -106,6 +109,9 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted) cons
   }
   if (withNormals && hasNormals) {
     in.normals = {normals.data(), width, height, 0};
+  }
+  if (withLayer && !secondDepth.empty()) {
+    in.secondDepth = {secondDepth.data(), width, height, 0};
   }
   return in;
 }

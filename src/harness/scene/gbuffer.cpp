@@ -202,11 +202,13 @@ struct GBufferSource::Impl {
     float* viewDepth;  // with position
     glm::vec3* position;
     std::uint16_t* object;
+    float* secondDepth;  // the second depth layer
   };
   // Primary rays through the pixel centres of a width x height frame under `proj` (the movers
   // already committed as `state` places them): the G-buffer an engine would hand tsao.
+  // With out.secondDepth, also the nearest surface at least `separation` behind each hit.
   void trace(const FrameState& state, const glm::mat4& proj, const glm::mat4& prevProj, int width, int height,
-             const TraceTargets& out);
+             const TraceTargets& out, float separation);
 
   Status status;  // why Embree did not start; then every query answers nothing
 
@@ -301,7 +303,7 @@ GBufferSource::~GBufferSource() = default;
 
 const Status& GBufferSource::status() const { return impl_->status; }
 
-void GBufferSource::render(int frame, int width, int height, GBuffer& out, int band) {
+void GBufferSource::render(int frame, int width, int height, GBuffer& out, int band, float layerSeparation) {
   Impl& m = *impl_;
   if (!m.status) {
     out = GBuffer{};  // empty: the effect refuses it by name ("depth image is missing")
@@ -336,9 +338,12 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out, int b
   out.viewDepth.assign(n, 0.0f);
   out.position.assign(n, glm::vec3(0.0f));
   out.object.assign(n, 0);
+  const bool layer = layerSeparation > 0.0f;
+  out.secondDepth.assign(layer ? n : 0, 0.0f);
   m.trace(state, state.camera.projection, state.camera.prevProjection, width, height,
           {out.depth.data(), out.motion.data(), out.moving.data(), out.normals.data(), out.viewDepth.data(),
-           out.position.data(), out.object.data()});
+           out.position.data(), out.object.data(), layer ? out.secondDepth.data() : nullptr},
+          layerSeparation);
 
   // The guard band: the same camera over a wider view, traced on its own, so that the output's
   // G-buffer above is the band-less one exactly.
@@ -358,12 +363,15 @@ void GBufferSource::render(int frame, int width, int height, GBuffer& out, int b
   bd.motion.assign(nb, glm::vec2(0.0f));
   bd.moving.assign(nb, 0);
   bd.normals.assign(nb, glm::vec3(0.0f, 0.0f, 1.0f));
+  bd.secondDepth.assign(layer ? nb : 0, 0.0f);
   m.trace(state, bd.camera.projection, bd.camera.prevProjection, bd.width, bd.height,
-          {bd.depth.data(), bd.motion.data(), bd.moving.data(), bd.normals.data(), nullptr, nullptr, nullptr});
+          {bd.depth.data(), bd.motion.data(), bd.moving.data(), bd.normals.data(), nullptr, nullptr, nullptr,
+           layer ? bd.secondDepth.data() : nullptr},
+          layerSeparation);
 }
 
 void GBufferSource::Impl::trace(const FrameState& state, const glm::mat4& proj, const glm::mat4& prevProj, int width,
-                                int height, const TraceTargets& out) {
+                                int height, const TraceTargets& out, float separation) {
   const Scene& sc = scene;
   const glm::mat4 view = state.camera.view;
   const glm::mat4 prevView = state.camera.prevView;
@@ -391,6 +399,9 @@ void GBufferSource::Impl::trace(const FrameState& state, const glm::mat4& proj, 
         rtcIntersect1(top, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
           out.depth[i] = static_cast<float>(farDepth);
+          if (out.secondDepth != nullptr) {
+            out.secondDepth[i] = static_cast<float>(farDepth);
+          }
           // Background moves with the camera's rotation only: a point at infinity.
           glm::vec4 clip = prevViewProj * glm::vec4(dir, 0.0f);
           glm::vec2 prevUv = (glm::vec2(clip) / clip.w) * 0.5f + 0.5f;
@@ -424,8 +435,19 @@ void GBufferSource::Impl::trace(const FrameState& state, const glm::mat4& proj, 
           out.position[i] = p;
         }
         // Hardware depth of view distance z: ndc z = (P22 * -z + P32) / z.
-        const double d = (-static_cast<double>(proj[2][2]) * z + proj[3][2]) / z;
-        out.depth[i] = static_cast<float>(std::clamp(d, 0.0, 1.0));
+        auto hardwareDepth = [&](float dist) {
+          const double d = (-static_cast<double>(proj[2][2]) * dist + proj[3][2]) / dist;
+          return static_cast<float>(std::clamp(d, 0.0, 1.0));
+        };
+        out.depth[i] = hardwareDepth(z);
+        if (out.secondDepth != nullptr) {
+          // The second layer: the next surface along the same ray, any face, at least
+          // `separation` behind (a deep G-buffer's minimum separation).
+          RTCRayHit behind = rayHit(eye, dir, z + separation, tFar);
+          rtcIntersect1(top, &ctx, &behind);
+          out.secondDepth[i] = behind.hit.geomID == RTC_INVALID_GEOMETRY_ID ? static_cast<float>(farDepth)
+                                                                            : hardwareDepth(behind.ray.tfar);
+        }
         const glm::vec4 clip = prevViewProj * glm::vec4(prevP, 1.0f);
         const glm::vec2 prevUv = (glm::vec2(clip) / clip.w) * 0.5f + 0.5f;
         out.motion[i] = prevUv - uv;

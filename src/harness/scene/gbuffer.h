@@ -58,6 +58,9 @@ struct GBuffer {
   // A capture may come without normals or a moving mask; scenes always have both.
   bool hasNormals = true;
   bool hasMovingMask = true;
+  // The second depth layer (hardware depth of the nearest surface at least a separation behind
+  // the visible one along the pixel's ray; the far value where none), when rendered.
+  std::vector<float> secondDepth;
 
   // The guard band (tsao.h, OutputRect), when the frame has one: the effect's inputs over a
   // wider view of the same camera, the fields above being its inner rect (the output's
@@ -71,6 +74,7 @@ struct GBuffer {
     std::vector<glm::vec2> motion;
     std::vector<std::uint8_t> moving;
     std::vector<glm::vec3> normals;
+    std::vector<float> secondDepth;  // when the frame has a second layer
   } band;
 
   // Views for CpuEffect: with `band` pixels of guard band around the output (-1: as much as was
@@ -78,7 +82,8 @@ struct GBuffer {
   // its inner part, with the projection of that view); normals only when `withNormals`, the mask
   // only when `withMask` (and only those the G-buffer has). A band wider than was rendered is a
   // programmer's error (the run renders the widest its configurations ask for).
-  CpuFrameInputs inputs(bool withNormals, bool withMask = true, int band = -1) const;
+  // withLayer: the second depth layer too, where the G-buffer has one.
+  CpuFrameInputs inputs(bool withNormals, bool withMask = true, int band = -1, bool withLayer = false) const;
   // The guard band rendered: pixels on every side (0: none).
   int bandWidth() const { return band.width == 0 ? 0 : band.rect.x; }
 };
@@ -140,7 +145,9 @@ class GBufferSource {
   // Renders frame `frame` (its previous frame is frame - 1, except at frame 0 and cuts, where
   // the previous camera is this one and resetHistory is set). band > 0: also the effect's
   // inputs with that many pixels of guard band on every side (GBuffer::band).
-  void render(int frame, int width, int height, GBuffer& out, int band = 0);
+  // layerSeparation > 0: also the second depth layer, the nearest surface at least that far
+  // (scene units) behind the first along each pixel's ray (GBuffer::secondDepth).
+  void render(int frame, int width, int height, GBuffer& out, int band = 0, float layerSeparation = 0.0f);
 
   // The ground truth at every pixel of `gb`, which must be this source's latest render();
   // background pixels are 1 with error 0. Deterministic: the same frame gives the same images.

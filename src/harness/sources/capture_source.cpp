@@ -70,6 +70,16 @@ class CaptureSource : public FrameSource {
     return {};
   }
 
+  Status setSecondLayer(float separation) override {
+    if (separation > 0.0f) {
+      return Status::error(ErrorCode::Unsupported,
+                           fmt::format("{}: a capture holds no second depth layer (the settings layerTaps and "
+                                       "layerThickness need one)",
+                                       dir_.string()));
+    }
+    return {};
+  }
+
   Status frame(int index, int width, int height, GBuffer& out) override {
     if (width != manifest_.width || height != manifest_.height) {
       return Status::error(ErrorCode::InvalidArgument,

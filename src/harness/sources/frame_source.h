@@ -50,6 +50,10 @@ class FrameSource {
   // side (0: none). A scene renders any band; a capture has the band it was written with, and
   // refuses a wider one.
   virtual Status setGuardBand(int band) = 0;
+  // Every frame() after this also fills GBuffer::secondDepth (and the band's) with the second
+  // depth layer: the nearest surface at least `separation` scene units behind the visible one
+  // (0: none). Scenes render it; a capture has none, and refuses.
+  virtual Status setSecondLayer(float separation) = 0;
 
   // True when G-buffers carry exact scene motion (world positions, object ids, the movers'
   // transforms and bounds) and traceGroundTruth works.

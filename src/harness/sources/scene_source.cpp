@@ -29,7 +29,7 @@ SceneSource::SceneSource(const Scene& scene, DepthConvention depth, nlohmann::js
 }
 
 Status SceneSource::frame(int index, int width, int height, GBuffer& out) {
-  source_.render(index, width, height, out, band_);
+  source_.render(index, width, height, out, band_, layerSeparation_);
   if (std::none_of(out.viewDepth.begin(), out.viewDepth.end(), [](float z) { return z > 0.0f; })) {
     const CameraPose p = scene_.camera(index);
     return Status::error(

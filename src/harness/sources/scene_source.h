@@ -27,6 +27,10 @@ class SceneSource : public FrameSource {
     band_ = band;
     return {};
   }
+  Status setSecondLayer(float separation) override {
+    layerSeparation_ = separation;
+    return {};
+  }
   bool hasScene() const override { return true; }
   const Scene* scene() const override { return &scene_; }
   Status traceGroundTruth(const GBuffer& gb, const TruthOptions& options, TruthImages& out) override;
@@ -40,8 +44,9 @@ class SceneSource : public FrameSource {
   nlohmann::json description_;
   int defaultFrames_;
   std::optional<float> radius_;
-  float size_;    // the bounds' diagonal (metres)
-  int band_ = 0;  // setGuardBand
+  float size_;                    // the bounds' diagonal (metres)
+  int band_ = 0;                  // setGuardBand
+  float layerSeparation_ = 0.0f;  // setSecondLayer
 };
 
 // A built-in scene by name, or a glTF file, each with an optional shot (frame_source.h).

@@ -5,7 +5,7 @@
 namespace tsao::harness {
 
 Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur, bool fold,
-                            bool bentNormals) {
+                            bool bentNormals, bool secondLayer) {
   std::unique_ptr<VulkanEffect> e(new VulkanEffect(device));
   e->fold_ = fold;
   vk::ContextCreateInfo info;
@@ -16,6 +16,7 @@ Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>&
   info.fusedBlur = fusedBlur;
   info.prepareQualityLevels = fold;
   info.bentNormals = bentNormals;
+  info.secondLayer = secondLayer;
   if (Status st = vk::createContext(info, &e->ctx_); !st) {
     return st;
   }
@@ -24,7 +25,7 @@ Status VulkanEffect::create(VulkanDevice& device, std::unique_ptr<VulkanEffect>&
 }
 
 VulkanEffect::~VulkanEffect() {
-  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
+  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_, &second_}) {
     if (im->image) {
       device_.destroyImage(*im);
     }
@@ -42,7 +43,7 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   if (Status st = frameExtents(static_cast<int>(w), static_cast<int>(h), rect, resolution, layout); !st) {
     return st;
   }
-  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_}) {
+  for (DeviceImage* im : {&depth_, &motion_, &mask_, &normals_, &output_, &terms_, &bent_, &second_}) {
     if (im->image) {
       device_.destroyImage(*im);
     }
@@ -57,6 +58,7 @@ Status VulkanEffect::ensureSize(std::uint32_t w, std::uint32_t h, Resolution res
   };
   const Spec specs[] = {
       {&depth_, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
+      {&second_, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
       {&motion_, VK_FORMAT_R32G32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
       {&mask_, VK_FORMAT_R8_UINT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
       {&normals_, VK_FORMAT_R32G32B32A32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT, ro},
@@ -117,9 +119,9 @@ Image channel(const std::vector<float>& data, int channels, int c, int w, int h)
 }  // namespace
 
 Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask,
-                            VulkanFrameResult& out, bool debugImages, int band) {
+                            VulkanFrameResult& out, bool debugImages, int band, bool withLayer) {
   // The effect's inputs: the guard band's where the G-buffer has one (GBuffer::inputs).
-  const CpuFrameInputs in = gb.inputs(withNormals, withMask, band);
+  const CpuFrameInputs in = gb.inputs(withNormals, withMask, band, withLayer);
   const auto w = static_cast<std::uint32_t>(in.depth.width);
   const auto h = static_cast<std::uint32_t>(in.depth.height);
   if (Status st = ensureSize(w, h, settings.resolution, in.output); !st) {
@@ -150,6 +152,12 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   }
   if (settings.bentNormals) {
     images.bentNormals = ref(bent_);
+  }
+  if (!in.secondDepth.empty()) {
+    if (Status st = device_.upload(second_, packed(in.secondDepth).data(), n * sizeof(float), ro); !st) {
+      return st;
+    }
+    images.secondDepth = ref(second_);
   }
   if (withMask) {
     if (Status st = device_.upload(mask_, packed(in.movingMask).data(), n, ro); !st) {

@@ -34,15 +34,17 @@ class VulkanEffect {
   // levels at creation; false runs the generic pipelines (for tests and the bench's comparison).
   // bentNormals: create the context with the bent normal's images (vk::ContextCreateInfo), so
   // that settings with bentNormals on can run.
+  // secondLayer: create the context with the second depth layer's images, so that frames can
+  // hand it over (render's withLayer).
   static Status create(VulkanDevice& device, std::unique_ptr<VulkanEffect>& out, bool fusedBlur = false,
-                       bool fold = true, bool bentNormals = false);
+                       bool fold = true, bool bentNormals = false, bool secondLayer = false);
   ~VulkanEffect();
 
   // debugImages: also ask for (and read back) the raw AO, the similarity terms and CSZ; without
   // them only the output is read back, and the frame costs what an engine's would.
   // band: the guard band to hand the effect (GBuffer::inputs; -1: as rendered).
   Status render(const Settings& settings, const GBuffer& gb, bool withNormals, bool withMask, VulkanFrameResult& out,
-                bool debugImages = true, int band = -1);
+                bool debugImages = true, int band = -1, bool withLayer = false);
   vk::Context& context();
 
  private:
@@ -52,7 +54,7 @@ class VulkanEffect {
   Status readDebugImages(VulkanFrameResult& out);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
-  DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_;
+  DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_, second_;
   std::uint32_t w_ = 0, h_ = 0;
   Resolution resolution_ = Resolution::Full;
   OutputRect rect_;

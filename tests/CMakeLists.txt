@@ -6,6 +6,7 @@ add_executable(tsao_tests
   test_depth.cpp
   test_resolution.cpp
   test_guard_band.cpp
+  test_second_layer.cpp
   test_temporal.cpp
   test_accumulate.cpp
   test_pipeline.cpp

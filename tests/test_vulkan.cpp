@@ -431,6 +431,63 @@ TEST_F(Vulkan, ParityHoldsWithAGuardBand) {
   }
 }
 
+// The second depth layer on both backends: each estimator with the layer's taps, the bitmask
+// with its thickness too, at full and half resolution, with and without a guard band, over the
+// hall's moving camera and movers (the band test's tolerances). A context created without
+// ContextCreateInfo::secondLayer refuses a layer by name.
+TEST_F(Vulkan, ParityHoldsWithASecondDepthLayer) {
+  struct Case {
+    Estimator estimator;
+    bool thickness;
+    Resolution resolution;
+    int band;
+  };
+  const Case cases[] = {{Estimator::Sao, false, Resolution::Full, 0},
+                        {Estimator::Gtao, false, Resolution::Half, 5},
+                        {Estimator::Bitmask, true, Resolution::Full, 7},
+                        {Estimator::Bitmask, true, Resolution::Half, 0}};
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  for (const Case& c : cases) {
+    Settings s;
+    s.estimator = c.estimator;
+    s.resolution = c.resolution;
+    s.layerTaps = true;
+    s.layerThickness = c.thickness;
+    CpuEffect cpu;
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh, false, true, false, true).ok());
+    harness::GBuffer gb;
+    VulkanFrameResult gpu;
+    const std::string what = fmt::format("estimator {} {} band {}", static_cast<int>(c.estimator),
+                                         c.resolution == Resolution::Half ? "half" : "full", c.band);
+    for (int f = 40; f < 44; ++f) {
+      source.render(f, kW, kH, gb, c.band, 0.02f);
+      ASSERT_TRUE(cpu.render(s, gb.inputs(false, true, -1, true)).ok());
+      Status st = fresh->render(s, gb, false, true, gpu, true, -1, true);
+      ASSERT_TRUE(st.ok()) << what << ": " << st.message();
+      const Diff raw = diff(gpu.rawAo, cpu.result().rawAo);
+      if (c.estimator == Estimator::Bitmask) {
+        EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
+        EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
+        EXPECT_LT(raw.max, 0.1) << what << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.result().ao).quantile, 5e-3) << what << " frame " << f;
+      } else {
+        EXPECT_LT(raw.max, 2e-3) << what << " frame " << f;
+        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << what << " frame " << f;
+      }
+    }
+  }
+  // Without the layer's images the context refuses the layer.
+  std::unique_ptr<harness::VulkanEffect> plain;
+  ASSERT_TRUE(harness::VulkanEffect::create(*device, plain).ok());
+  harness::GBuffer gb;
+  source.render(3, kW, kH, gb, 0, 0.02f);
+  VulkanFrameResult gpu;
+  const Status st = plain->render(Settings{}, gb, false, true, gpu, true, -1, true);
+  EXPECT_EQ(st.code(), ErrorCode::InvalidInput);
+  EXPECT_NE(st.message().find("ContextCreateInfo::secondLayer"), std::string::npos) << st.message();
+}
+
 // Bent normals on both backends: GTAO and the bitmask, full and half resolution, the article's
 // filter and the accumulating one, over the hall's moving camera and movers. The Vulkan backend
 // stores the moments as RGBA16F and the output as octahedral RG16_SNORM; the angle between the

@@ -69,6 +69,11 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"compare --backend vulkan --presets seed-blur-history --out OUT",
        "configuration 'seed-blur-history': blurHistory=true is not supported by the Vulkan backend"},
       {"run hall --backend vulkan --device 99 --frames 1 --size 32x32 --out OUT", "device 99 does not exist"},
+      {"run hall --size 64x36 --band 40 --out OUT", "--band: a guard band of 40 pixels is out of range"},
+      {"run hall --band -3 --out OUT", "a guard band of -3 pixels"},
+      {"compare --size 64x36 --presets default --band 2000 --out OUT", "[0, 1024]"},
+      {"run hall --layer-separation 0 --out OUT", "--layer-separation 0: must be in (0, 10]"},
+      {"capture hall --size 64x36 --band 99 --out OUT", "--band: a guard band of 99 pixels"},
   };
   expectOneClearError(cases, "cli_bad_args");
 }
@@ -84,6 +89,7 @@ TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
       {"view --headless --set radius=-1 --out OUT", "'radius' = -1 is out of range"},
       {"view --headless nowhere --out OUT", "scene 'nowhere' is not a built-in scene"},
       {"view --headless --frames -2 --out OUT", "--frames -2"},
+      {"view --headless --size 64x36 --band 37 --out OUT", "--band: a guard band of 37 pixels"},
   };
   expectOneClearError(cases, "cli_view_bad");
 }
@@ -190,6 +196,31 @@ TEST(Cli, CaptureThenRunTheCaptureOnBothBackendsWithExrOutput) {
     }
     EXPECT_TRUE(j["images"].contains("ao_exr"));
   }
+}
+
+// A capture with a guard band, compared on both backends with and without the band: each
+// configuration says its band, and the capture refuses a wider band and a second layer by name.
+TEST(Cli, ACaptureWithABandRunsBandedAndBandlessAndRefusesWhatItLacks) {
+  const fs::path dir = freshDir("cli_capture_band");
+  CliRun r = runTsao("capture hall --frames 3 --size 64x36 --band 4 -q --out " + (dir / "cap").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string cap = (dir / "cap").string();
+  for (const char* backend : {"cpu", "vulkan --validation"}) {
+    const fs::path out = dir / (std::string("cmp_") + (backend[0] == 'c' ? "cpu" : "vulkan"));
+    r = runTsao("compare --capture " + cap + " --presets default,default-band --backend " + backend +
+                " --no-images --no-html -q --out " + out.string());
+    ASSERT_EQ(r.code, 0) << backend << "\n" << r.output;
+    const nlohmann::json j = readJson(out / "compare.json");
+    EXPECT_EQ(j["configs"][0]["guard_band"], 0);
+    EXPECT_EQ(j["configs"][1]["guard_band"], 3);  // 6% of 36, rounded up
+    EXPECT_EQ(j["width"], 64);
+  }
+  r = runTsao("run --capture " + cap + " --band 5 -q --out " + (dir / "wide").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("holds a guard band of 4 pixels"), std::string::npos) << r.output;
+  r = runTsao("compare --capture " + cap + " --presets default-layer -q --out " + (dir / "layer").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("holds no second depth layer"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ARunThatFailsPartWaySaysSoAndLeavesNoCompleteLookingReport) {

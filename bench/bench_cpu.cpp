@@ -62,23 +62,24 @@ int benchBand(int height) { return (64 * height + 540) / 1080; }
 
 // Frame 10 of the built-in scene at the benchmark's size (range 0 x range 1), with `band` pixels
 // of guard band; false (and the benchmark skipped with the reason) where Embree cannot start.
-bool benchFrame(benchmark::State& state, tsao::harness::GBuffer& gb, int band = 0) {
+bool benchFrame(benchmark::State& state, tsao::harness::GBuffer& gb, int band = 0, bool layer = false) {
   tsao::harness::GBufferSource source(tsao::harness::builtinScene(), tsao::harness::DepthConvention::Standard);
   if (!source.status()) {
     state.SkipWithError(source.status().message().c_str());
     return false;
   }
-  source.render(10, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb, band);
+  source.render(10, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), gb, band, layer ? 0.02f : 0.0f);
   return true;
 }
 
 void runEffect(benchmark::State& state, tsao::Settings settings, int band = 0) {
   tsao::harness::GBuffer gb;
-  if (!benchFrame(state, gb, band)) {
+  const bool layer = tsao::harness::ConfigEffect::usesLayer(settings);
+  if (!benchFrame(state, gb, band, layer)) {
     return;
   }
   tsao::CpuEffect effect;
-  tsao::CpuFrameInputs in = gb.inputs(false, true, band);
+  tsao::CpuFrameInputs in = gb.inputs(false, true, band, layer);
   in.camera.resetHistory = true;
   if (!effect.render(settings, in)) {
     state.SkipWithError("render failed");
@@ -185,6 +186,15 @@ void BM_Accumulate(benchmark::State& state) { runPreset(state, "accumulate"); }
 // GTAO and the visibility bitmask at the same six taps: the bitmask's cost goal is <= 1.2x GTAO.
 void BM_Gtao(benchmark::State& state) { runPreset(state, "gtao"); }
 void BM_Bitmask(benchmark::State& state) { runPreset(state, "bitmask"); }
+// The second depth layer's cost (its goal: <= 1.25x the AO pass): the bitmask with both uses.
+void BM_BitmaskLayer(benchmark::State& state) {
+  tsao::harness::NamedConfig p;
+  if (tsao::Status st = tsao::harness::findPreset("bitmask-layer", p); !st) {
+    state.SkipWithError(st.message().c_str());
+    return;
+  }
+  runEffect(state, p.settings);
+}
 void BM_GtaoBand(benchmark::State& state) {
   tsao::harness::NamedConfig p;
   if (tsao::Status st = tsao::harness::findPreset("gtao", p); !st) {
@@ -250,6 +260,7 @@ BENCHMARK(BM_Article)
 BENCHMARK(BM_ArticleBand)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Gtao)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_GtaoBand)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_BitmaskLayer)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Bitmask)
     ->Args({1920, 1080})
     ->Args({1280, 720})

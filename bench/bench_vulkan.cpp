@@ -36,8 +36,9 @@ struct Config {
   const char* name;
   Settings settings;
   bool fusedBlur = false;
-  bool fold = true;     // prepared (vk::Context::prepare), else the generic pipelines
-  bool banded = false;  // handed the guard band (64 pixels a side at 1080p, in proportion)
+  bool fold = true;      // prepared (vk::Context::prepare), else the generic pipelines
+  bool banded = false;   // handed the guard band (64 pixels a side at 1080p, in proportion)
+  bool layered = false;  // handed the second depth layer (the settings use it)
   std::unique_ptr<harness::VulkanEffect> effect;
   harness::GBuffer gb;
   PassTimes sum;
@@ -62,7 +63,8 @@ Status measureInterleaved(const std::vector<Config*>& configs, const harness::GB
   for (int f = 0; f < frames + 4; ++f) {
     for (Config* c : configs) {
       c->gb.camera.frameIndex = first.camera.frameIndex + static_cast<std::uint64_t>(f) + 1000;
-      if (Status st = c->effect->render(c->settings, c->gb, false, true, r, false, c->banded ? -1 : 0); !st) {
+      if (Status st = c->effect->render(c->settings, c->gb, false, true, r, false, c->banded ? -1 : 0, c->layered);
+          !st) {
         return st;
       }
       c->gb.camera.resetHistory = false;
@@ -108,6 +110,7 @@ struct Rows {
   Config bitmaskBent{"bitmask, bent normals"};
   Config articleBand{"article, guard band 64 px at 1080p"};
   Config gtaoBand{"gtao, guard band 64 px at 1080p"};
+  Config bitmaskLayer{"bitmask, second layer (taps, thickness)"};
 
   Status setUp() {
     // The bare 6-tap AO pass: with accumulation on, the AO dispatch also runs the temporal step
@@ -142,8 +145,10 @@ struct Rows {
 
     articleBand.banded = true;
     gtaoBand.banded = true;
+    bitmaskLayer.layered = true;
     for (auto [row, name] : {std::pair{&gtao, "gtao"}, std::pair{&bitmask, "bitmask"}, std::pair{&gtaoBand, "gtao"},
-                             std::pair{&gtaoBent, "gtao-bent"}, std::pair{&bitmaskBent, "bitmask-bent"}}) {
+                             std::pair{&bitmaskLayer, "bitmask-layer"}, std::pair{&gtaoBent, "gtao-bent"},
+                             std::pair{&bitmaskBent, "bitmask-bent"}}) {
       harness::NamedConfig p;
       if (Status st = harness::findPreset(name, p); !st) {
         return st;
@@ -156,7 +161,7 @@ struct Rows {
   std::vector<Config*> all() {
     return {&article, &plain,    &fused,       &bare,        &accumulate,     &accumulateFused,
             &low,     &medium,   &ultra,       &bareGeneric, &articleGeneric, &gtao,
-            &bitmask, &gtaoBent, &bitmaskBent, &articleBand, &gtaoBand};
+            &bitmask, &gtaoBent, &bitmaskBent, &articleBand, &gtaoBand,       &bitmaskLayer};
   }
 };
 
@@ -167,7 +172,8 @@ Status createEffects(harness::VulkanDevice& dev, const std::vector<Config*>& con
   int created[2] = {0, 0};
   for (Config* c : configs) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (Status st = harness::VulkanEffect::create(dev, c->effect, c->fusedBlur, c->fold, c->settings.bentNormals);
+    if (Status st =
+            harness::VulkanEffect::create(dev, c->effect, c->fusedBlur, c->fold, c->settings.bentNormals, c->layered);
         !st) {
       return st;
     }
@@ -191,6 +197,9 @@ bool printRatios(Rows& r, int w, int h) {
     std::printf("%s with the guard band / without = %.2f (target <= 1.2 at 1920x1080: %s)\n", name, ratio,
                 ratio <= 1.2 ? "met" : "NOT met");
   }
+  const double layerOverAo = r.bitmaskLayer.row.mean.ao / r.bitmask.row.mean.ao;
+  std::printf("bitmask with the second layer / without: AO pass %.2f (target <= 1.25: %s), frame %.2f\n", layerOverAo,
+              layerOverAo <= 1.25 ? "met" : "NOT met", r.bitmaskLayer.row.mean.total / r.bitmask.row.mean.total);
   std::printf("bitmask / gtao = %.2f (target <= 1.2: %s)\n", r.bitmask.row.mean.total / r.gtao.row.mean.total,
               r.bitmask.row.mean.total / r.gtao.row.mean.total <= 1.2 ? "met" : "NOT met");
   for (auto [with, without, name] :
@@ -270,7 +279,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     harness::GBuffer gb;
-    source.render(10, w, h, gb, (64 * h + 540) / 1080);  // the band rows' band; the others take none
+    // The band rows' band and the layer rows' layer; the others take neither.
+    source.render(10, w, h, gb, (64 * h + 540) / 1080, 0.02f);
     if (Status st = measureInterleaved(configs, gb, frames); !st) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 1;

@@ -191,6 +191,12 @@ const std::vector<NamedConfig>& comparePresets() {
       s.layerThickness = true;
     });
     banded("bitmask-band-layer");
+    add("bitmask-band-layer-taps", [&](Settings& s) {
+      gtao(s);
+      s.estimator = Estimator::Bitmask;
+      s.layerTaps = true;
+    });
+    banded("bitmask-band-layer-taps");
     add("gtao-band-layer", [&](Settings& s) {
       gtao(s);
       s.layerTaps = true;

@@ -83,9 +83,10 @@ CpuFrameInputs GBuffer::inputs(bool withNormals, bool withMask, int wanted, bool
     const std::size_t first = static_cast<std::size_t>(skip) * static_cast<std::size_t>(band.width) + skip;
     in.output = guardBandRect(width, height, b);
     // The narrower band's view is a rectangle of the rendered band's: its projection is that
-    // rectangle's (the rendered band's own where nothing is cut away).
+    // rectangle's (the rendered band's own where nothing is cut away). The views, the frame index
+    // and the reset are the frame's own (`camera`), as a caller may set them.
     const OutputRect part{skip, skip, w, h};
-    in.camera = band.camera;
+    in.camera = camera;
     in.camera.projection = outputProjection(band.camera.projection, part, band.width, band.height);
     in.camera.prevProjection = outputProjection(band.camera.prevProjection, part, band.width, band.height);
     in.depth = {band.depth.data() + first, w, h, band.width};

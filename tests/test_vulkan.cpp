@@ -401,27 +401,7 @@ TEST_F(Vulkan, ParityHoldsWithAGuardBand) {
       ASSERT_TRUE(st.ok()) << what << ": " << st.message();
       ASSERT_EQ(gpu.ao.width, c.w);
       ASSERT_EQ(gpu.ao.height, c.h);
-      // The tolerances of the band-less tests above: GTAO's raw AO 2e-3; the bitmask's sectors
-      // (a sample on a sector boundary can fall either side: mean and quantile, and at most two
-      // sectors' weight, 2 pi/64); the accumulating filter's step-like clamp (mean and 99%).
-      const CpuFrameResult& r = cpu.result();
-      const Diff raw = diff(gpu.rawAo, r.rawAo);
-      if (c.estimator == Estimator::Bitmask) {
-        EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
-        EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
-        EXPECT_LT(raw.max, 0.1) << what << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, r.ao).quantile, 5e-3) << what << " frame " << f;
-      } else {
-        EXPECT_LT(raw.max, c.estimator == Estimator::Gtao ? 2e-3 : 1e-3) << what << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, r.ao).max, 5e-3) << what << " frame " << f;
-      }
-      const Diff weight = diff(gpu.similarity, r.similarity, 0.99);
-      if (c.filter == TemporalFilter::Accumulate) {
-        EXPECT_LT(weight.quantile, 5e-3) << what << " frame " << f;
-        EXPECT_LT(weight.mean, 1e-3) << what << " frame " << f;
-      } else {
-        EXPECT_LT(weight.max, 5e-3) << what << " frame " << f;
-      }
+      expectParity(s, gpu, cpu.result(), fmt::format("{} frame {}", what, f));
       int signMismatch = 0;
       for (std::size_t i = 0; i < gpu.csz.pixels.size(); ++i) {
         signMismatch += (gpu.csz.pixels[i] < 0.0f) != (cpu.result().moving.pixels[i] != 0.0f) ? 1 : 0;
@@ -465,16 +445,7 @@ TEST_F(Vulkan, ParityHoldsWithASecondDepthLayer) {
       ASSERT_TRUE(cpu.render(s, gb.inputs(false, true, -1, true)).ok());
       Status st = fresh->render(s, gb, false, true, gpu, true, -1, true);
       ASSERT_TRUE(st.ok()) << what << ": " << st.message();
-      const Diff raw = diff(gpu.rawAo, cpu.result().rawAo);
-      if (c.estimator == Estimator::Bitmask) {
-        EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
-        EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
-        EXPECT_LT(raw.max, 0.1) << what << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, cpu.result().ao).quantile, 5e-3) << what << " frame " << f;
-      } else {
-        EXPECT_LT(raw.max, 2e-3) << what << " frame " << f;
-        EXPECT_LT(diff(gpu.ao, cpu.result().ao).max, 5e-3) << what << " frame " << f;
-      }
+      expectParity(s, gpu, cpu.result(), fmt::format("{} frame {}", what, f));
     }
   }
   // Without the layer's images the context refuses the layer.

@@ -100,6 +100,31 @@ inline Diff diff(const Image& a, const Image& b, double q = 0.995) {
   return r;
 }
 
+// The parity tolerances of the band-less tests (test_vulkan.cpp) for one frame of `s`: GTAO's
+// raw AO 2e-3, SAO's 1e-3; the bitmask's sectors (a sample on a sector boundary can fall either
+// side: mean and quantile, and at most two sectors' weight, 2 pi/64); the output 5e-3; the
+// history weight 5e-3, or with the accumulating filter's step-like clamp its mean and 99%.
+inline void expectParity(const Settings& s, const VulkanFrameResult& gpu, const CpuFrameResult& cpu,
+                         const std::string& what) {
+  const Diff raw = diff(gpu.rawAo, cpu.rawAo);
+  if (s.estimator == Estimator::Bitmask) {
+    EXPECT_LT(raw.mean, 2e-4) << what;
+    EXPECT_LT(raw.quantile, 1e-3) << what;
+    EXPECT_LT(raw.max, 0.1) << what;
+    EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << what;
+  } else {
+    EXPECT_LT(raw.max, s.estimator == Estimator::Gtao ? 2e-3 : 1e-3) << what;
+    EXPECT_LT(diff(gpu.ao, cpu.ao).max, 5e-3) << what;
+  }
+  const Diff weight = diff(gpu.similarity, cpu.similarity, 0.99);
+  if (s.temporalFilter == TemporalFilter::Accumulate) {
+    EXPECT_LT(weight.quantile, 5e-3) << what;
+    EXPECT_LT(weight.mean, 1e-3) << what;
+  } else {
+    EXPECT_LT(weight.max, 5e-3) << what;
+  }
+}
+
 }  // namespace tsao::test
 
 #endif  // TSAO_TESTS_VULKAN_FIXTURE_H

@@ -110,32 +110,33 @@ AxisMap axisMap(int origin, int size, int inputs) {
 
 }  // namespace
 
-glm::mat4 outputProjection(const glm::mat4& in, const OutputRect& rect, int inputWidth, int inputHeight) {
+namespace {
+
+// Clip x and y of every column mapped from the inputs' NDC to the output's (x' = s x + t w),
+// or back (`toInputs`); z and w are untouched.
+glm::mat4 mapProjection(const glm::mat4& m, const OutputRect& rect, int inputWidth, int inputHeight, bool toInputs) {
   if (rect.whole()) {
-    return in;
+    return m;
   }
-  const AxisMap mx = axisMap(rect.x, rect.width, inputWidth);
-  const AxisMap my = axisMap(rect.y, rect.height, inputHeight);
-  glm::mat4 out = in;
-  for (int c = 0; c < 4; ++c) {  // clip x' = s x + t w, for every column
-    out[c][0] = static_cast<float>(mx.s * in[c][0] + mx.t * in[c][3]);
-    out[c][1] = static_cast<float>(my.s * in[c][1] + my.t * in[c][3]);
+  const AxisMap axes[2] = {axisMap(rect.x, rect.width, inputWidth), axisMap(rect.y, rect.height, inputHeight)};
+  glm::mat4 r = m;
+  for (int c = 0; c < 4; ++c) {
+    for (int a = 0; a < 2; ++a) {
+      const AxisMap& ax = axes[a];
+      r[c][a] = static_cast<float>(toInputs ? (m[c][a] - ax.t * m[c][3]) / ax.s : ax.s * m[c][a] + ax.t * m[c][3]);
+    }
   }
-  return out;
+  return r;
+}
+
+}  // namespace
+
+glm::mat4 outputProjection(const glm::mat4& in, const OutputRect& rect, int inputWidth, int inputHeight) {
+  return mapProjection(in, rect, inputWidth, inputHeight, false);
 }
 
 glm::mat4 inputProjection(const glm::mat4& out, const OutputRect& rect, int inputWidth, int inputHeight) {
-  if (rect.whole()) {
-    return out;
-  }
-  const AxisMap mx = axisMap(rect.x, rect.width, inputWidth);
-  const AxisMap my = axisMap(rect.y, rect.height, inputHeight);
-  glm::mat4 in = out;
-  for (int c = 0; c < 4; ++c) {
-    in[c][0] = static_cast<float>((out[c][0] - mx.t * out[c][3]) / mx.s);
-    in[c][1] = static_cast<float>((out[c][1] - my.t * out[c][3]) / my.s);
-  }
-  return in;
+  return mapProjection(out, rect, inputWidth, inputHeight, true);
 }
 
 Status frameLayout(int inputWidth, int inputHeight, const OutputRect& rect, Resolution resolution, FrameLayout& out) {

@@ -119,7 +119,6 @@ TSAO_FN int tsao_tapMip(float ssR, int mipLevels) {
   return clamp(level, 0, mipLevels - 1);
 }
 
-// One tap's contribution: SAO's recommended falloff f^3 * max((vn - bias) / (vv + eps), 0).
 // Whether a use of the second depth layer (TSAO_OPT_LAYER_TAPS, TSAO_OPT_LAYER_THICKNESS) is on
 // this frame: the setting chose it and the frame has a layer.
 TSAO_FN bool tsao_layerUse(int use, TSAO_IN(TsaoConstants) k) {
@@ -127,6 +126,7 @@ TSAO_FN bool tsao_layerUse(int use, TSAO_IN(TsaoConstants) k) {
   return tsao_hasFlag(o, use) && tsao_hasFlag(o, TSAO_OPT_LAYER_INPUT);
 }
 
+// One tap's contribution: SAO's recommended falloff f^3 * max((vn - bias) / (vv + eps), 0).
 TSAO_FN float tsao_tapContribution(vec3 c, vec3 n, vec3 q, float radius2, float bias) {
   vec3 v = q - c;
   float vv = dot(v, v);

@@ -498,15 +498,23 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
   const nlohmann::json defaults = settingsJson(Settings{});
   for (std::size_t i = 0; i < presets.size(); ++i) {
     EXPECT_TRUE(presets[i].settings.validate().ok()) << presets[i].name;
-    // The quality level `high` is the defaults by a second name; every other preset differs.
+    // The quality level `high` is the defaults by a second name; every other preset differs in
+    // its settings or its guard band.
     const bool high = presets[i].name == "high";
+    auto what = [&](std::size_t k) {
+      nlohmann::json j = settingsJson(presets[k].settings);
+      j["bandShare"] = presets[k].bandShare;
+      return j;
+    };
     for (std::size_t j = 0; j < i; ++j) {
       EXPECT_NE(presets[i].name, presets[j].name);
       if (!(high && presets[j].name == "default")) {
-        EXPECT_NE(settingsJson(presets[i].settings), settingsJson(presets[j].settings)) << presets[i].name;
+        EXPECT_NE(what(i), what(j)) << presets[i].name;
       }
     }
-    EXPECT_EQ(settingsJson(presets[i].settings) == defaults, presets[i].name == "default" || high) << presets[i].name;
+    const bool banded = presets[i].bandShare > 0.0f;
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults && !banded, presets[i].name == "default" || high)
+        << presets[i].name;
   }
   NamedConfig sao;
   ASSERT_TRUE(findPreset("sao", sao).ok());

@@ -33,11 +33,11 @@ struct CommonArgs {
   int truthEvery = 8;
   bool noHtml = false;
   bool exr = false;
-  int band = -1;        // --band: every configuration's guard band (-1: each preset's own)
+  int band = -1;                  // --band: every configuration's guard band (-1: each preset's own)
   float layerSeparation = 0.02f;  // --layer-separation
-  std::string scene;    // built-in name or .gltf/.glb file
-  std::string shot;     // shot file
-  std::string capture;  // capture folder
+  std::string scene;              // built-in name or .gltf/.glb file
+  std::string shot;               // shot file
+  std::string capture;            // capture folder
   // Which options were given (their defaults depend on the source).
   const CLI::Option* sizeOption = nullptr;
   const CLI::Option* framesOption = nullptr;

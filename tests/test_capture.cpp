@@ -38,13 +38,14 @@ std::unique_ptr<FrameSource> hall() {
 }
 
 // A capture of the hall, `frames` frames at kW x kH (with `band` pixels of guard band a side).
-fs::path captureOfHall(const std::string& name, int frames, int band = 0) {
+fs::path captureOfHall(const std::string& name, int frames, int band = 0, float layerSeparation = 0.0f) {
   const fs::path dir = freshDir(name);
   auto source = hall();
   CaptureWriteOptions o;
   o.width = kW;
   o.height = kH;
   o.band = band;
+  o.layerSeparation = layerSeparation;
   o.frames = frames;
   o.out = dir;
   o.progress = false;
@@ -197,6 +198,38 @@ TEST(Capture, ACaptureWithAGuardBandGivesTheBandedEffectOutput) {
   std::string manifest;
   ASSERT_TRUE(tsao::harness::readFileText(dir / "capture.json", 1 << 20, manifest));
   EXPECT_NE(manifest.find("\"guard_band\": 12"), std::string::npos) << manifest;
+}
+
+// A capture with a second depth layer (and a band) holds it as channel Z2: the effect with the
+// layer's settings gives the scene's output bit for bit, the band's and the output's layer
+// included.
+TEST(Capture, ACaptureWithASecondLayerGivesTheLayeredEffectOutput) {
+  constexpr int kFrames = 3;
+  const fs::path dir = captureOfHall("capture_layer", kFrames, 6, 0.02f);
+  std::unique_ptr<FrameSource> captured;
+  ASSERT_TRUE(openCaptureSource(dir, captured));
+  ASSERT_TRUE(captured->setSecondLayer(0.02f));
+  ASSERT_TRUE(captured->setGuardBand(6));
+  auto direct = hall();
+  ASSERT_TRUE(direct->setSecondLayer(0.02f));
+  ASSERT_TRUE(direct->setGuardBand(6));
+  tsao::Settings settings;
+  settings.estimator = tsao::Estimator::Bitmask;
+  settings.layerTaps = true;
+  settings.layerThickness = true;
+  tsao::CpuEffect fromScene;
+  tsao::CpuEffect fromCapture;
+  GBuffer a;
+  GBuffer b;
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_TRUE(direct->frame(f, kW, kH, a));
+    ASSERT_TRUE(captured->frame(f, kW, kH, b)) << captured->frame(f, kW, kH, b).message();
+    EXPECT_EQ(b.band.secondDepth, a.band.secondDepth) << "frame " << f;
+    ASSERT_EQ(b.secondDepth.size(), b.depth.size());
+    ASSERT_TRUE(fromScene.render(settings, a.inputs(false, true, -1, true)));
+    ASSERT_TRUE(fromCapture.render(settings, b.inputs(false, true, -1, true)));
+    ASSERT_EQ(fromScene.result().ao.pixels, fromCapture.result().ao.pixels) << "frame " << f;
+  }
 }
 
 // Frame 1 of the hall, written as an engine with every other convention would write it:

@@ -26,6 +26,12 @@ CLI::App* addCaptureCommand(CLI::App& app, CommonArgs& a) {
       ->capture_default_str();
   captureCmd->add_flag("-q,--quiet", a.quiet, "no progress bar");
   a.band = 0;
+  a.layerSeparation = 0.0f;
+  captureCmd
+      ->add_option("--layer-separation", a.layerSeparation,
+                   "also write the second depth layer (channel Z2): the nearest surface at least this far "
+                   "behind the visible one, scene units (0: none)")
+      ->capture_default_str();
   captureCmd
       ->add_option("--band", a.band,
                    "guard band: write N pixels of depth beyond the output on every side (capture.json's "
@@ -51,6 +57,10 @@ int runCaptureCommand(const CommonArgs& a) {
     return fail(st.message());
   }
   o.band = a.band;
+  if (!(a.layerSeparation >= 0.0f && a.layerSeparation <= 10.0f)) {
+    return fail(fmt::format("--layer-separation {}: must be in [0, 10] scene units (0: no layer)", a.layerSeparation));
+  }
+  o.layerSeparation = a.layerSeparation;
   if (Status st = harness::writeCapture(*source, o); !st) {
     return fail(st.message());
   }

@@ -147,6 +147,7 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
   out.fps = r.number("fps", 0.0, 1000.0, true).value_or(30.0);
   out.source = r.string("source").value_or("");
   out.guardBand = static_cast<int>(r.integer("guard_band", 0, 4096).value_or(0));
+  out.secondLayer = r.boolean("second_layer").value_or(false);
   CaptureConventions& c = out.conventions;
   if (const json* motion = r.raw("motion"); motion != nullptr && st) {
     ObjectReader m(*motion, "motion", st);
@@ -170,7 +171,7 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
     ObjectReader m(*channels, "channels", st);
     std::pair<const char*, std::string*> names[] = {
         {"depth", &c.depth},      {"motion_x", &c.motionX}, {"motion_y", &c.motionY}, {"normal_x", &c.normalX},
-        {"normal_y", &c.normalY}, {"normal_z", &c.normalZ}, {"moving", &c.moving}};
+        {"normal_y", &c.normalY}, {"normal_z", &c.normalZ}, {"moving", &c.moving},    {"second_depth", &c.secondDepth}};
     for (auto& [key, slot] : names) {
       if (auto v = m.string(key)) {
         if (v->empty()) {
@@ -179,10 +180,10 @@ Status parseCaptureManifest(std::string_view text, const std::string& name, Capt
         *slot = *v;
       }
     }
-    m.finish({"depth", "motion_x", "motion_y", "normal_x", "normal_y", "normal_z", "moving"});
+    m.finish({"depth", "motion_x", "motion_y", "normal_x", "normal_y", "normal_z", "moving", "second_depth"});
   }
-  r.finish({"format", "version", "status", "error", "frames_written", "width", "height", "guard_band", "frames", "fps",
-            "source", "motion", "matrices", "normals", "channels"});
+  r.finish({"format", "version", "status", "error", "frames_written", "width", "height", "guard_band", "second_layer",
+            "frames", "fps", "source", "motion", "matrices", "normals", "channels"});
   if (!st) {
     return st.within(name);
   }
@@ -204,6 +205,7 @@ std::string captureManifestJson(const CaptureManifest& m) {
             {"height", m.height},
             {"frames", m.frames},
             {"guard_band", m.guardBand},
+            {"second_layer", m.secondLayer},
             {"fps", m.fps},
             {"motion",
              {{"units", unitsName(c.motionUnits)},
@@ -220,7 +222,8 @@ std::string captureManifestJson(const CaptureManifest& m) {
               {"normal_x", c.normalX},
               {"normal_y", c.normalY},
               {"normal_z", c.normalZ},
-              {"moving", c.moving}}}};
+              {"moving", c.moving},
+              {"second_depth", c.secondDepth}}}};
   return j.dump(2) + "\n";
 }
 
@@ -419,6 +422,9 @@ void splitGuardBand(GBuffer& padded, int band, GBuffer& out) {
   crop(padded.viewDepth, out.viewDepth);
   crop(padded.position, out.position);
   crop(padded.object, out.object);
+  if (!padded.secondDepth.empty()) {
+    crop(padded.secondDepth, out.secondDepth);
+  }
   const glm::vec2 toOutputUv(static_cast<float>(padded.width) / static_cast<float>(w),
                              static_cast<float>(padded.height) / static_cast<float>(h));
   for (glm::vec2& m : out.motion) {
@@ -436,6 +442,7 @@ void splitGuardBand(GBuffer& padded, int band, GBuffer& out) {
   b.motion = std::move(padded.motion);
   b.moving = std::move(padded.moving);
   b.normals = std::move(padded.normals);
+  b.secondDepth = std::move(padded.secondDepth);
 }
 
 Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, const std::string& name,
@@ -499,6 +506,18 @@ Status decodeCaptureFrame(const CaptureManifest& manifest, const ExrImage& exr, 
   }
   if (Status st = decodeMovingMask(c, exr, name, out); !st) {
     return st;
+  }
+  if (manifest.secondLayer) {  // the second depth layer, checked as the depth is
+    const std::vector<float>* second = nullptr;
+    if (Status st = channelOf(exr, c.secondDepth, "second depth layer", name, second); !st) {
+      return st;
+    }
+    if (long long i = firstBad(*second, [](float d) { return d >= 0.0f && d <= 1.0f; }); i >= 0) {
+      return Status::error(ErrorCode::MalformedData,
+                           fmt::format("{}: channel {}, pixel {} holds {}; hardware depth must be finite and in [0, 1]",
+                                       name, c.secondDepth, pixelName(i, w), (*second)[static_cast<std::size_t>(i)]));
+    }
+    out.secondDepth = *second;
   }
   reconstructPositions(view, proj, camera.depthRange, out);
   if (Status st = decodeNormals(c, exr, name, view, out); !st) {

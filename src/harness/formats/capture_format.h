@@ -37,13 +37,15 @@ struct CaptureConventions {
   std::string normalY = "normal.y";
   std::string normalZ = "normal.z";
   std::string moving = "moving";
+  std::string secondDepth = "Z2";  // the optional second depth layer (hardware depth)
 };
 
 struct CaptureManifest {
   int width = 0;  // the output's size
   int height = 0;
-  int guardBand = 0;  // pixels of guard band on every side: the frames' images are
-                      // (width + 2 band) x (height + 2 band), their projection the wider view's
+  int guardBand = 0;         // pixels of guard band on every side: the frames' images are
+                             // (width + 2 band) x (height + 2 band), their projection the wider view's
+  bool secondLayer = false;  // every frame holds the second depth layer (channel secondDepth)
   int frames = 0;
   double fps = 30.0;
   std::string source;  // free text: what wrote the capture

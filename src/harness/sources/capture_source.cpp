@@ -70,11 +70,12 @@ class CaptureSource : public FrameSource {
     return {};
   }
 
+  // The capture's own layer, whatever separation it was written with (capture.json says).
   Status setSecondLayer(float separation) override {
-    if (separation > 0.0f) {
+    if (separation > 0.0f && !manifest_.secondLayer) {
       return Status::error(ErrorCode::Unsupported,
-                           fmt::format("{}: a capture holds no second depth layer (the settings layerTaps and "
-                                       "layerThickness need one)",
+                           fmt::format("{}: the capture holds no second depth layer (the settings layerTaps and "
+                                       "layerThickness need one: write it with `tsao capture --layer-separation M`)",
                                        dir_.string()));
     }
     return {};
@@ -211,6 +212,10 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
   if (Status st = source.setGuardBand(o.band); !st) {
     return st;
   }
+  manifest.secondLayer = o.layerSeparation > 0.0f;
+  if (Status st = source.setSecondLayer(o.layerSeparation); !st) {
+    return st;
+  }
   Progress progress(fmt::format("tsao capture: {} {}x{}", source.name(), o.width, o.height), o.frames, o.progress);
   GBuffer gb;
   auto fail = [&](const Status& st, int framesWritten) {
@@ -230,6 +235,7 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
     const std::vector<glm::vec2>& motion = banded ? gb.band.motion : gb.motion;
     const std::vector<glm::vec3>& normals = banded ? gb.band.normals : gb.normals;
     const std::vector<std::uint8_t>& moving = banded ? gb.band.moving : gb.moving;
+    const std::vector<float>& second = banded ? gb.band.secondDepth : gb.secondDepth;
     const FrameCamera& cam = banded ? gb.band.camera : gb.camera;
     const int ew = banded ? gb.band.width : o.width;
     const int eh = banded ? gb.band.height : o.height;
@@ -256,6 +262,9 @@ Status writeCapture(FrameSource& source, const CaptureWriteOptions& o) {
     }
     if (gb.hasMovingMask) {
       exr.push_back({c.moving, channels[5].data()});
+    }
+    if (manifest.secondLayer) {
+      exr.push_back({c.secondDepth, second.data()});
     }
     const std::string stem = captureFrameStem(f);
     if (Status st = writeExr(o.out / (stem + ".exr"), ew, eh, exr); !st) {

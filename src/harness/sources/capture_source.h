@@ -19,7 +19,8 @@ struct CaptureWriteOptions {
   int width = 640;
   int height = 360;
   int frames = 32;
-  int band = 0;  // pixels of guard band on every side (capture.json's guard_band)
+  int band = 0;                  // pixels of guard band on every side (capture.json's guard_band)
+  float layerSeparation = 0.0f;  // > 0: also the second depth layer (capture.json's second_layer)
   std::filesystem::path out;
   bool progress = true;
 };

@@ -129,7 +129,7 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   vk::ContextCreateInfo info = contextInfo();
   vk::Context* ctx = nullptr;
   ASSERT_TRUE(vk::createContext(info, &ctx).ok());
-  harness::DeviceImage depth, motion, out, small;
+  harness::DeviceImage depth, motion, out, small, rectOut;
   ASSERT_TRUE(device
                   ->createImage(64, 32, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT,
                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, depth)
@@ -142,6 +142,9 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
       device->createImage(64, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, out).ok());
   ASSERT_TRUE(
       device->createImage(32, 32, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, small)
+          .ok());
+  ASSERT_TRUE(
+      device->createImage(48, 16, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT, VK_IMAGE_LAYOUT_GENERAL, rectOut)
           .ok());
   auto refOf = [](const harness::DeviceImage& d) { return vk::ImageRef{d.view, d.format, d.width, d.height}; };
   vk::FrameImages good;
@@ -202,6 +205,16 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   FrameCamera skipped = cam;
   skipped.frameIndex = 3;
   expectError(Settings{}, skipped, good, "frame index 3 follows 0");
+  // A guard band: a rect outside the inputs is refused by resize; with a 48x16 rect in the 64x32
+  // inputs the output must have the rect's size, and a second layer needs its context flag.
+  EXPECT_NE(ctx->resize(64, 32, Resolution::Full, OutputRect{20, 0, 48, 16}).message().find("output rect 48x16"),
+            std::string::npos);
+  ASSERT_TRUE(ctx->resize(64, 32, Resolution::Full, OutputRect{8, 8, 48, 16}).ok());
+  expectError(Settings{}, cam, good, "output image is 64x32 but the context was resized to 64x32 with a 48x16");
+  im = good;
+  im.output = refOf(rectOut);
+  im.secondDepth = refOf(depth);
+  expectError(Settings{}, cam, im, "ContextCreateInfo::secondLayer");
   ASSERT_TRUE(ctx->resize(32, 32).ok());
   im = good;
   expectError(Settings{}, cam, im, "depth image is 64x32 but the context was resized to 32x32");
@@ -209,7 +222,7 @@ TEST_F(Vulkan, MisuseGivesAResultAndRecordsNothing) {
   // A null command buffer.
   EXPECT_FALSE(ctx->record(VK_NULL_HANDLE, Settings{}, cam, good).ok());
   vk::destroyContext(ctx);
-  for (harness::DeviceImage* d : {&depth, &motion, &out, &small}) {
+  for (harness::DeviceImage* d : {&depth, &motion, &out, &small, &rectOut}) {
     device->destroyImage(*d);
   }
   vk::Context* none = nullptr;

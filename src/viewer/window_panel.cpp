@@ -18,11 +18,16 @@ void Window::Impl::settingsPanel(bool ofB) {
     const std::string label = name + (ofB ? "##b" : "##a");
     const std::string value = getSetting(s, info.name);
     std::string changed;
+    // The second depth layer's uses: the viewer renders no second layer (yet), so they would do
+    // nothing here; greyed out, and the tooltip says why.
+    const bool noLayer = name == "layerTaps" || name == "layerThickness";
     if (info.isBool) {
       bool b = value == "true";
+      ImGui::BeginDisabled(noLayer);
       if (ImGui::Checkbox(label.c_str(), &b)) {
         changed = b ? "true" : "false";
       }
+      ImGui::EndDisabled();
     } else if (!info.choices.empty()) {
       if (ImGui::BeginCombo(label.c_str(), value.c_str())) {
         for (std::string_view c : info.choices) {
@@ -43,8 +48,9 @@ void Window::Impl::settingsPanel(bool ofB) {
         changed = fmt::format("{}", f);
       }
     }
-    if (ImGui::IsItemHovered()) {
-      ImGui::SetTooltip("%s", std::string(info.help).c_str());
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+      ImGui::SetTooltip("%s%s", std::string(info.help).c_str(),
+                        noLayer ? " (tsao view renders no second depth layer: tsao run and compare do)" : "");
     }
     if (!changed.empty()) {
       Status st = state.set(info.name, changed, ofB);

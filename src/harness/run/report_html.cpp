@@ -187,7 +187,10 @@ std::string table(const nlohmann::json& configs) {
     }
   }
   for (const auto& cfg : configs) {
-    t += fmt::format("<tr><th>{}</th>", escape(cfg["name"].get<std::string>()));
+    // A configuration handed a guard band says so beside its name (compare.json's guard_band).
+    const int band = cfg.value("guard_band", 0);
+    t += fmt::format("<tr><th>{}{}</th>", escape(cfg["name"].get<std::string>()),
+                     band > 0 ? fmt::format(" <small>(band {} px)</small>", band) : std::string());
     for (std::size_t i = 0; i < std::size(kColumns); ++i) {
       const auto& v = cfg["summary"][kColumns[i].key];
       const bool isBest = configs.size() > 1 && v.is_number() && v.get<double>() == best[i];

@@ -201,15 +201,28 @@ INSTANTIATE_TEST_SUITE_P(DepthFormats, RasterFormats,
 // same surfaces (and the output is R16F here, R32F there: 5e-4 of rounding). Measured: a mean
 // difference of 0.0002-0.0003 a frame; the test allows 0.002, and 0.02 on 99% of pixels.
 // With a guard band (RendererOptions::band, `tsao view --band`) the same holds against the
-// harness's banded G-buffer: the viewer renders the wider view and hands tsao the band.
+// harness's banded G-buffer: the viewer renders the wider view and hands tsao the band. And with
+// a second depth layer (RendererOptions::layerSeparation: a second raster pass) against the
+// harness's traced one, for the bitmask with the layer's taps and thickness.
 TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
-  for (int band : {0, 13}) {
+  struct Case {
+    int band;
+    float layer;
+  };
+  for (const Case c : {Case{0, 0.0f}, Case{13, 0.0f}, Case{0, 0.02f}}) {
+    const int band = c.band;
     viewer::ViewOptions o = options();
     o.renderer.band = band;
+    o.renderer.layerSeparation = c.layer;
     open(o);
     viewer::ViewState state;
+    if (c.layer > 0.0f) {
+      state.a.estimator = Estimator::Bitmask;
+      state.a.layerTaps = true;
+      state.a.layerThickness = true;
+    }
     std::unique_ptr<harness::VulkanEffect> effect;
-    ASSERT_TRUE(harness::VulkanEffect::create(loop->device(), effect).ok());
+    ASSERT_TRUE(harness::VulkanEffect::create(loop->device(), effect, false, true, false, c.layer > 0.0f).ok());
     harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
     harness::GBuffer gb;
     harness::VulkanFrameResult ref;
@@ -217,8 +230,8 @@ TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
       const harness::FrameState fs = harness::frameState(loop->scene(), f, kW, kH, harness::DepthConvention::Standard);
       ASSERT_TRUE(loop->renderFrame(0, f, fs, state, {}).ok());
       ASSERT_TRUE(loop->finish({}).ok());
-      source.render(f, kW, kH, gb, band);
-      ASSERT_TRUE(effect->render(state.a, gb, true, true, ref, false).ok());
+      source.render(f, kW, kH, gb, band, c.layer);
+      ASSERT_TRUE(effect->render(state.a, gb, true, true, ref, false, -1, c.layer > 0.0f).ok());
       const std::vector<float> ao = read(loop->renderer().aoA(), VK_IMAGE_LAYOUT_GENERAL);
       ASSERT_EQ(ao.size(), ref.ao.pixels.size()) << "band " << band;
       std::vector<double> d(ao.size());
@@ -227,7 +240,8 @@ TEST_F(Viewer, EffectFromTheRasterGBufferMatchesTheEffectFromTheRayTracedOne) {
         d[i] = std::abs(static_cast<double>(ao[i]) - ref.ao.pixels[i]);
         mean += d[i] / static_cast<double>(ao.size());
       }
-      RecordProperty(fmt::format("band{}_frame{}_mean", band, f), fmt::format("{:.4f}", mean));
+      RecordProperty(fmt::format("band{}_layer{}_frame{}_mean", band, c.layer > 0.0f ? 1 : 0, f),
+                     fmt::format("{:.4f}", mean));
       EXPECT_LT(mean, 0.002) << "band " << band << " frame " << f;
       EXPECT_LT(quantile(d, 0.99), 0.02) << "band " << band << " frame " << f;
     }
@@ -357,6 +371,19 @@ TEST(ViewerShaders, MatchTheStructsAndTheDispatchOfTheCpp) {
     EXPECT_EQ(r.pushOffsets, draw);
     EXPECT_EQ(r.pushBytes, sizeof(viewer::DrawPush));
   }
+  // The second layer's pass: its vertex stage reads DrawPush's first member, its fragment stage
+  // the whole of LayerPush.
+  const test::Reflection layerVert = reflectViewer(viewer::ViewerShader::GbufferLayerVert);
+  ASSERT_TRUE(layerVert.error.empty()) << layerVert.error;
+  EXPECT_EQ(layerVert.pushOffsets, std::vector<std::uint32_t>{offsetof(viewer::LayerPush, object)});
+  const test::Reflection layerFrag = reflectViewer(viewer::ViewerShader::GbufferLayerFrag);
+  ASSERT_TRUE(layerFrag.error.empty()) << layerFrag.error;
+  const std::vector<std::uint32_t> layer = {
+      offsetof(viewer::LayerPush, object),  offsetof(viewer::LayerPush, width), offsetof(viewer::LayerPush, height),
+      offsetof(viewer::LayerPush, p22),     offsetof(viewer::LayerPush, p32),   offsetof(viewer::LayerPush, separation),
+      offsetof(viewer::LayerPush, farDepth)};
+  EXPECT_EQ(layerFrag.pushOffsets, layer);
+  EXPECT_EQ(layerFrag.pushBytes, sizeof(viewer::LayerPush));
   const test::Reflection vert = reflectViewer(viewer::ViewerShader::GbufferVert);
   const std::vector<std::uint32_t> object = {
       offsetof(viewer::ObjectData, clip), offsetof(viewer::ObjectData, prevClip), offsetof(viewer::ObjectData, view),

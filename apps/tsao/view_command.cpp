@@ -76,6 +76,10 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& a) {
       ->capture_default_str();
   v->add_option("--depth", a.depth, "depth convention: standard, reversed, reversed-infinite")->capture_default_str();
   v->add_flag("--no-normals", a.noNormals, "do not give tsao the G-buffer's normals (it reconstructs them from depth)");
+  v->add_option("--layer-separation", a.layerSeparation,
+                "render the second depth layer too (a second raster pass): the nearest surface at least this far "
+                "behind the visible one, scene units; tsao's settings layerTaps and layerThickness use it (0: none)")
+      ->capture_default_str();
   v->add_option("--band", a.band,
                 "guard band: render the G-buffer N pixels wider on every side (a wider view of the same camera), "
                 "which tsao's taps read; the picture stays WIDTHxHEIGHT")
@@ -109,6 +113,10 @@ int runViewCommand(const ViewArgs& a) {
     return fail(st.message());
   }
   o.renderer.band = a.band;
+  if (!(a.layerSeparation >= 0.0f && a.layerSeparation <= 10.0f)) {
+    return fail(fmt::format("--layer-separation {}: must be in [0, 10] scene units (0: no layer)", a.layerSeparation));
+  }
+  o.renderer.layerSeparation = a.layerSeparation;
   if (a.frames < 0) {
     return fail(fmt::format("--frames {}: must be positive", a.frames));
   }

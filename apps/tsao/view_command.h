@@ -25,6 +25,7 @@ struct ViewArgs {
   std::string depth = "standard";
   bool noNormals = false;
   int band = 0;  // --band: the G-buffer's guard band
+  float layerSeparation = 0.0f;  // --layer-separation: the second depth layer's pass (0: none)
   bool validation = false;
   int device = -1;
   bool headless = false;

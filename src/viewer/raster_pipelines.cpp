@@ -15,6 +15,12 @@ const std::uint32_t kGbufferVert[] = {
 const std::uint32_t kGbufferFrag[] = {
 #include "viewer_gbuffer_frag.inc"
 };
+const std::uint32_t kGbufferLayerVert[] = {
+#include "viewer_gbuffer_layer_vert.inc"
+};
+const std::uint32_t kGbufferLayerFrag[] = {
+#include "viewer_gbuffer_layer_frag.inc"
+};
 const std::uint32_t kComposite[] = {
 #include "viewer_composite.inc"
 };
@@ -81,6 +87,52 @@ struct Builder {
     return {};
   }
 
+  // The second depth layer's pass: its depth attachment only, cleared, left in the read-only
+  // layout tsao samples it in. It runs after the G-buffer's pass, whose depth its fragment stage
+  // reads: the first dependency orders those writes (and last frame's compute reads of this
+  // attachment) before it, the second its depth writes before tsao's compute reads.
+  Status createLayerPass() {
+    VkAttachmentDescription a{};
+    a.format = depthFormat;
+    a.samples = VK_SAMPLE_COUNT_1_BIT;
+    a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    a.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+    const VkAttachmentReference depthRef{0, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.pDepthStencilAttachment = &depthRef;
+    std::array<VkSubpassDependency, 2> deps{};
+    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    deps[0].dstSubpass = 0;
+    deps[0].srcStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[0].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[0].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                           VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[0].dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
+    deps[1].srcSubpass = 0;
+    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    deps[1].srcStageMask = VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[1].dstStageMask = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+    deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    ci.attachmentCount = 1;
+    ci.pAttachments = &a;
+    ci.subpassCount = 1;
+    ci.pSubpasses = &sub;
+    ci.dependencyCount = static_cast<std::uint32_t>(deps.size());
+    ci.pDependencies = deps.data();
+    if (VkResult r = vkCreateRenderPass(device, &ci, nullptr, &made.layerPass); r != VK_SUCCESS) {
+      return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateRenderPass"));
+    }
+    return {};
+  }
+
   Status shaderModule(const std::uint32_t* code, std::size_t bytes, VkShaderModule& out) {
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = bytes;
@@ -130,12 +182,37 @@ struct Builder {
     if (Status st = pipelineLayout(made.drawSetLayout, stages, sizeof(DrawPush), made.drawLayout); !st) {
       return st;
     }
-    VkShaderModule vert = VK_NULL_HANDLE;
-    VkShaderModule frag = VK_NULL_HANDLE;
-    if (Status st = shaderModule(kGbufferVert, sizeof kGbufferVert, vert); !st) {
+    return graphicsPipeline(std::span<const std::uint32_t>(kGbufferVert), std::span<const std::uint32_t>(kGbufferFrag),
+                            made.drawLayout, made.renderPass, 3, 2, made.drawPipeline);
+  }
+
+  // The second depth layer's pipeline: gbuffer_layer.vert and .frag, depth only.
+  Status createLayerPipeline() {
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    if (Status st = setLayout({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE}, stages,
+                              made.layerSetLayout);
+        !st) {
       return st;
     }
-    if (Status st = shaderModule(kGbufferFrag, sizeof kGbufferFrag, frag); !st) {
+    if (Status st = pipelineLayout(made.layerSetLayout, stages, sizeof(LayerPush), made.layerLayout); !st) {
+      return st;
+    }
+    return graphicsPipeline(std::span<const std::uint32_t>(kGbufferLayerVert),
+                            std::span<const std::uint32_t>(kGbufferLayerFrag), made.layerLayout, made.layerPass, 0, 1,
+                            made.layerPipeline);
+  }
+
+  // A raster pipeline of the two stages for `colours` colour attachments of `pass` and its depth,
+  // over the meshes' vertex layout (position, normal; `attributes` of them).
+  Status graphicsPipeline(std::span<const std::uint32_t> vertCode, std::span<const std::uint32_t> fragCode,
+                          VkPipelineLayout layout, VkRenderPass pass, std::uint32_t colours, std::uint32_t attributes,
+                          VkPipeline& out) {
+    VkShaderModule vert = VK_NULL_HANDLE;
+    VkShaderModule frag = VK_NULL_HANDLE;
+    if (Status st = shaderModule(vertCode.data(), vertCode.size_bytes(), vert); !st) {
+      return st;
+    }
+    if (Status st = shaderModule(fragCode.data(), fragCode.size_bytes(), frag); !st) {
       vkDestroyShaderModule(device, vert, nullptr);
       return st;
     }
@@ -153,7 +230,7 @@ struct Builder {
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vi.vertexBindingDescriptionCount = 1;
     vi.pVertexBindingDescriptions = &binding;
-    vi.vertexAttributeDescriptionCount = 2;
+    vi.vertexAttributeDescriptionCount = attributes;  // the position, and for the G-buffer the normal
     vi.pVertexAttributeDescriptions = attrs;
     VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -177,8 +254,8 @@ struct Builder {
           VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     }
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = 3;
-    cb.pAttachments = blend;
+    cb.attachmentCount = colours;
+    cb.pAttachments = colours > 0 ? blend : nullptr;
     const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dy.dynamicStateCount = 2;
@@ -194,9 +271,9 @@ struct Builder {
     ci.pDepthStencilState = &ds;
     ci.pColorBlendState = &cb;
     ci.pDynamicState = &dy;
-    ci.layout = made.drawLayout;
-    ci.renderPass = made.renderPass;
-    VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &made.drawPipeline);
+    ci.layout = layout;
+    ci.renderPass = pass;
+    VkResult r = vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &out);
     vkDestroyShaderModule(device, vert, nullptr);
     vkDestroyShaderModule(device, frag, nullptr);
     return r == VK_SUCCESS ? Status{}
@@ -237,7 +314,8 @@ struct Builder {
 
 Status RasterPipelines::create(VkDevice device, VkFormat depthFormat, bool reversedDepth) {
   Builder b{device, depthFormat, reversedDepth, *this};
-  for (auto step : {&Builder::createRenderPass, &Builder::createDrawPipeline, &Builder::createCompositePipeline}) {
+  for (auto step : {&Builder::createRenderPass, &Builder::createDrawPipeline, &Builder::createLayerPass,
+                    &Builder::createLayerPipeline, &Builder::createCompositePipeline}) {
     if (Status st = (b.*step)(); !st) {
       return st;
     }
@@ -249,6 +327,10 @@ void RasterPipelines::destroy(VkDevice device) {
   if (compositePipeline) vkDestroyPipeline(device, compositePipeline, nullptr);
   if (compositeLayout) vkDestroyPipelineLayout(device, compositeLayout, nullptr);
   if (compositeSetLayout) vkDestroyDescriptorSetLayout(device, compositeSetLayout, nullptr);
+  if (layerPipeline) vkDestroyPipeline(device, layerPipeline, nullptr);
+  if (layerLayout) vkDestroyPipelineLayout(device, layerLayout, nullptr);
+  if (layerSetLayout) vkDestroyDescriptorSetLayout(device, layerSetLayout, nullptr);
+  if (layerPass) vkDestroyRenderPass(device, layerPass, nullptr);
   if (drawPipeline) vkDestroyPipeline(device, drawPipeline, nullptr);
   if (drawLayout) vkDestroyPipelineLayout(device, drawLayout, nullptr);
   if (drawSetLayout) vkDestroyDescriptorSetLayout(device, drawSetLayout, nullptr);
@@ -262,6 +344,10 @@ std::span<const std::uint32_t> viewerSpirv(ViewerShader s) {
       return kGbufferVert;
     case ViewerShader::GbufferFrag:
       return kGbufferFrag;
+    case ViewerShader::GbufferLayerVert:
+      return kGbufferLayerVert;
+    case ViewerShader::GbufferLayerFrag:
+      return kGbufferLayerFrag;
     case ViewerShader::Composite:
       return kComposite;
   }

@@ -38,6 +38,18 @@ struct DrawPush {
   float height;
 };
 
+// The second depth layer's pass (gbuffer_layer.frag): DrawPush's fields, then the first layer's
+// depth conversion, the separation and the background value.
+struct LayerPush {
+  std::uint32_t object;
+  float width;
+  float height;
+  float p22;
+  float p32;
+  float separation;
+  float farDepth;
+};
+
 struct CompositePush {
   std::int32_t view;
   std::int32_t split;
@@ -49,7 +61,7 @@ struct CompositePush {
 };
 
 // The viewer's SPIR-V, embedded at build time, for the boundary test.
-enum class ViewerShader { GbufferVert, GbufferFrag, Composite };
+enum class ViewerShader { GbufferVert, GbufferFrag, GbufferLayerVert, GbufferLayerFrag, Composite };
 std::span<const std::uint32_t> viewerSpirv(ViewerShader s);
 
 struct RasterPipelines {
@@ -57,6 +69,11 @@ struct RasterPipelines {
   VkDescriptorSetLayout drawSetLayout = VK_NULL_HANDLE;
   VkPipelineLayout drawLayout = VK_NULL_HANDLE;
   VkPipeline drawPipeline = VK_NULL_HANDLE;
+  // The second depth layer's pass: a depth-only render pass and its pipeline.
+  VkRenderPass layerPass = VK_NULL_HANDLE;
+  VkDescriptorSetLayout layerSetLayout = VK_NULL_HANDLE;
+  VkPipelineLayout layerLayout = VK_NULL_HANDLE;
+  VkPipeline layerPipeline = VK_NULL_HANDLE;
   VkDescriptorSetLayout compositeSetLayout = VK_NULL_HANDLE;
   VkPipelineLayout compositeLayout = VK_NULL_HANDLE;
   VkPipeline compositePipeline = VK_NULL_HANDLE;

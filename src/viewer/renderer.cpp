@@ -108,6 +108,8 @@ struct Renderer::Impl {
   // Size-dependent objects.
   harness::DeviceImage depth, motion, normals, mask, aoA, aoB, terms, bent, picture;
   VkFramebuffer framebuffer = VK_NULL_HANDLE;
+  harness::DeviceImage second;  // the second depth layer (RendererOptions::layerSeparation)
+  VkFramebuffer layerFramebuffer = VK_NULL_HANDLE;
   VkImageView rawAoView = VK_NULL_HANDLE;  // views of tsao A's internal images (debug views)
   VkImageView cszView = VK_NULL_HANDLE;
   std::vector<bool> slotRecorded;
@@ -172,6 +174,7 @@ struct Renderer::Impl {
     info.device = device;
     info.queueFamilyIndex = dev.queueFamily();
     info.bentNormals = true;  // A's, for the bent-normals view and for settings that ask for them
+    info.secondLayer = options.layerSeparation > 0.0f;
     if (Status st = vk::createContext(info, &ctxA); !st) {
       return st;
     }
@@ -228,12 +231,14 @@ struct Renderer::Impl {
   // --- size-dependent objects ---------------------------------------------------------------
 
   void destroySized() {
-    for (harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &bent, &picture}) {
+    for (harness::DeviceImage* im : {&depth, &motion, &normals, &mask, &aoA, &aoB, &terms, &bent, &picture, &second}) {
       if (im->image) {
         dev.destroyImage(*im);
       }
     }
     if (framebuffer) vkDestroyFramebuffer(device, framebuffer, nullptr);
+    if (layerFramebuffer) vkDestroyFramebuffer(device, layerFramebuffer, nullptr);
+    layerFramebuffer = VK_NULL_HANDLE;
     if (rawAoView) vkDestroyImageView(device, rawAoView, nullptr);
     if (cszView) vkDestroyImageView(device, cszView, nullptr);
     framebuffer = VK_NULL_HANDLE;
@@ -305,6 +310,21 @@ struct Renderer::Impl {
     fi.layers = 1;
     if (VkResult r = vkCreateFramebuffer(device, &fi, nullptr, &framebuffer); r != VK_SUCCESS) {
       return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFramebuffer"));
+    }
+    if (options.layerSeparation > 0.0f) {  // the second depth layer's attachment and framebuffer
+      if (Status st = dev.createImage(gw, gh, options.depthFormat,
+                                      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                                      VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL, second);
+          !st) {
+        return st;
+      }
+      VkFramebufferCreateInfo li = fi;
+      li.renderPass = raster.layerPass;
+      li.attachmentCount = 1;
+      li.pAttachments = &second.view;
+      if (VkResult r = vkCreateFramebuffer(device, &li, nullptr, &layerFramebuffer); r != VK_SUCCESS) {
+        return Status::error(ErrorCode::Device, harness::vkFail(r, "vkCreateFramebuffer"));
+      }
     }
     const OutputRect rect = guardBandRect(static_cast<int>(w), static_cast<int>(h), options.band);
     if (Status st = ctxA->resize(gw, gh, resolutionA, rect); !st) {
@@ -382,6 +402,59 @@ struct Renderer::Impl {
       }
       const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(gw), static_cast<float>(gh)};
       vkCmdPushConstants(cmd, raster.drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof push, &push);
+      const VkDeviceSize offset = 0;
+      vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
+      vkCmdDraw(cmd, objects[i].vertexCount, 1, 0, 0);
+    }
+    vkCmdEndRenderPass(cmd);
+  }
+
+  // The second depth layer's pass (gbuffer_layer.frag): every object again, depth only, keeping
+  // the nearest fragments at least the separation behind the G-buffer's depth.
+  void recordLayer(VkCommandBuffer cmd, int slot, const FrameCamera& camera) {
+    const std::uint32_t gw = width + 2 * static_cast<std::uint32_t>(options.band);
+    const std::uint32_t gh = height + 2 * static_cast<std::uint32_t>(options.band);
+    VkClearValue clear{};
+    clear.depthStencil = {farDepth(), 0};
+    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    bi.renderPass = raster.layerPass;
+    bi.framebuffer = layerFramebuffer;
+    bi.renderArea = {{0, 0}, {gw, gh}};
+    bi.clearValueCount = 1;
+    bi.pClearValues = &clear;
+    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.layerPipeline);
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(gw), static_cast<float>(gh), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {gw, gh}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    VkDescriptorBufferInfo buffer{objectData[static_cast<std::size_t>(slot)].buffer, 0, VK_WHOLE_SIZE};
+    VkDescriptorImageInfo first{VK_NULL_HANDLE, depth.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL};
+    std::array<VkWriteDescriptorSet, 2> w{};
+    for (auto& x : w) {
+      x = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      x.descriptorCount = 1;
+    }
+    w[0].dstBinding = 0;
+    w[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[0].pBufferInfo = &buffer;
+    w[1].dstBinding = 1;
+    w[1].descriptorType = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+    w[1].pImageInfo = &first;
+    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.layerLayout, 0, 2, w.data());
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (objects[i].vertexCount == 0) {
+        continue;
+      }
+      const LayerPush push{static_cast<std::uint32_t>(i),
+                           static_cast<float>(gw),
+                           static_cast<float>(gh),
+                           camera.projection[2][2],
+                           camera.projection[3][2],
+                           options.layerSeparation,
+                           farDepth()};
+      vkCmdPushConstants(cmd, raster.layerLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                          sizeof push, &push);
       const VkDeviceSize offset = 0;
       vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
@@ -499,6 +572,10 @@ struct Renderer::Impl {
     vkCmdResetQueryPool(cmd, queries, q0, kStamps);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, q0);
     recordGBuffer(cmd, rq.slot);
+    const bool layer = options.layerSeparation > 0.0f;
+    if (layer) {
+      recordLayer(cmd, rq.slot, state.camera);
+    }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
 
     // A with bent normals where the view shows them; B never writes them (it has no image for
@@ -521,6 +598,9 @@ struct Renderer::Impl {
     images.movingMask = ref(mask);
     if (options.normals) {
       images.normals = ref(normals);
+    }
+    if (layer) {
+      images.secondDepth = ref(second, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL);
     }
     images.output = ref(aoA);
     if (viewNeedsDebugImages(rq.view)) {

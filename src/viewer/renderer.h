@@ -49,11 +49,14 @@ struct RendererOptions {
   // format (D32_SFLOAT_S8_UINT, D24_UNORM_S8_UINT) as engines often use.
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   harness::DepthConvention convention = harness::DepthConvention::Standard;
-  bool normals = true;     // give tsao the G-buffer's normals (else it reconstructs them)
-  int band = 0;            // guard band: the G-buffer covers this many pixels more on every side
-                           // (a wider projection of the same camera), which tsao's taps read;
-                           // the picture is the inner rect (tsao.h, OutputRect)
-  int framesInFlight = 2;  // slots of per-frame buffers and timestamps
+  bool normals = true;           // give tsao the G-buffer's normals (else it reconstructs them)
+  float layerSeparation = 0.0f;  // > 0: also render the second depth layer (a second raster pass:
+                                 // the nearest surface at least this far behind the first) and
+                                 // hand it to tsao, for the settings layerTaps, layerThickness
+  int band = 0;                  // guard band: the G-buffer covers this many pixels more on every side
+                                 // (a wider projection of the same camera), which tsao's taps read;
+                                 // the picture is the inner rect (tsao.h, OutputRect)
+  int framesInFlight = 2;        // slots of per-frame buffers and timestamps
 };
 
 // One frame's work for record(): what to draw and with which settings.

@@ -18,9 +18,10 @@ void Window::Impl::settingsPanel(bool ofB) {
     const std::string label = name + (ofB ? "##b" : "##a");
     const std::string value = getSetting(s, info.name);
     std::string changed;
-    // The second depth layer's uses: the viewer renders no second layer (yet), so they would do
-    // nothing here; greyed out, and the tooltip says why.
-    const bool noLayer = name == "layerTaps" || name == "layerThickness";
+    // The second depth layer's uses: without its pass (--layer-separation) they would do nothing
+    // here; greyed out then, and the tooltip says why.
+    const bool noLayer =
+        (name == "layerTaps" || name == "layerThickness") && !(options.renderer.layerSeparation > 0.0f);
     if (info.isBool) {
       bool b = value == "true";
       ImGui::BeginDisabled(noLayer);
@@ -50,7 +51,7 @@ void Window::Impl::settingsPanel(bool ofB) {
     }
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
       ImGui::SetTooltip("%s%s", std::string(info.help).c_str(),
-                        noLayer ? " (tsao view renders no second depth layer: tsao run and compare do)" : "");
+                        noLayer ? " (no second depth layer is rendered: start tsao view with --layer-separation)" : "");
     }
     if (!changed.empty()) {
       Status st = state.set(info.name, changed, ofB);

@@ -90,6 +90,7 @@ TEST(Cli, ViewRejectsBadOptionsWithOneClearError) {
       {"view --headless nowhere --out OUT", "scene 'nowhere' is not a built-in scene"},
       {"view --headless --frames -2 --out OUT", "--frames -2"},
       {"view --headless --size 64x36 --band 37 --out OUT", "--band: a guard band of 37 pixels"},
+      {"view --headless --layer-separation -1 --out OUT", "--layer-separation -1: must be in [0, 10]"},
   };
   expectOneClearError(cases, "cli_view_bad");
 }

@@ -24,7 +24,7 @@ struct ViewArgs {
   std::string depthFormat = "d32";
   std::string depth = "standard";
   bool noNormals = false;
-  int band = 0;  // --band: the G-buffer's guard band
+  int band = 0;                  // --band: the G-buffer's guard band
   float layerSeparation = 0.0f;  // --layer-separation: the second depth layer's pass (0: none)
   bool validation = false;
   int device = -1;

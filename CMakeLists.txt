@@ -241,7 +241,8 @@ if(TSAO_BUILD_HARNESS)
     set(TSAO_VIEWER_INCS ${TSAO_SPIRV_INCS})
     set(TSAO_SPIRV_INCS ${saved_incs})
     add_custom_target(tsao_viewer_spirv DEPENDS ${TSAO_VIEWER_INCS})
-    add_library(tsao_viewer STATIC src/viewer/raster_pipelines.cpp src/viewer/renderer.cpp src/viewer/viewer.cpp)
+    add_library(tsao_viewer STATIC src/viewer/raster_pipelines.cpp src/viewer/raster_record.cpp src/viewer/renderer.cpp
+                src/viewer/viewer.cpp)
     add_dependencies(tsao_viewer tsao_viewer_spirv)
     target_include_directories(tsao_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${TSAO_SPIRV_DIR}
                                                   ${CMAKE_CURRENT_SOURCE_DIR}/shaders)

@@ -8,10 +8,12 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
+#include "harness/scene/gbuffer.h"
 #include "tsao/tsao.h"
 
 namespace tsao::viewer {
@@ -59,6 +61,34 @@ struct CompositePush {
   std::int32_t band;        // the G-buffer's guard band: picture pixel p is its p + band
   std::int32_t chainBand;   // A's CSZ chain's band (half resolution: half the band, rounded up)
 };
+
+struct RasterPipelines;
+
+// One frame's raster passes (raster_record.cpp): the G-buffer's size (its guard band included),
+// each object's vertex buffer and count, this frame's ObjectData buffer, the background depth.
+struct RasterFrame {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  struct Object {
+    VkBuffer vertices;
+    std::uint32_t vertexCount;
+  };
+  std::vector<Object> objects;
+  VkBuffer objectData = VK_NULL_HANDLE;
+  float farDepth = 1.0f;
+  PFN_vkCmdPushDescriptorSetKHR pushDescriptors = nullptr;
+};
+// The G-buffer's render pass into `framebuffer` (motion, normals, mask, depth).
+void recordGBufferPass(VkCommandBuffer cmd, const RasterPipelines& raster, const RasterFrame& frame,
+                       VkFramebuffer framebuffer);
+// The second depth layer's pass into `framebuffer`: every object again, depth only, keeping the
+// nearest fragments at least `separation` behind `firstDepth` (the G-buffer pass's depth, in
+// DEPTH_STENCIL_READ_ONLY_OPTIMAL) under `projection`.
+void recordLayerPass(VkCommandBuffer cmd, const RasterPipelines& raster, const RasterFrame& frame,
+                     VkFramebuffer framebuffer, VkImageView firstDepth, const glm::mat4& projection, float separation);
+
+// Each object's constants (object 0 the static scene, i + 1 mover i) for the frame `state`.
+void writeObjectData(ObjectData* out, std::size_t objects, const harness::FrameState& state);
 
 // The viewer's SPIR-V, embedded at build time, for the boundary test.
 enum class ViewerShader { GbufferVert, GbufferFrag, GbufferLayerVert, GbufferLayerFrag, Composite };

@@ -355,112 +355,21 @@ struct Renderer::Impl {
   }
 
   void writeObjects(int slot, const harness::FrameState& s) {
-    auto* data = static_cast<ObjectData*>(objectData[static_cast<std::size_t>(slot)].mapped);
-    const glm::mat4 viewProj = s.camera.projection * s.camera.view;
-    const glm::mat4 prevViewProj = s.camera.prevProjection * s.camera.prevView;
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-      const bool mover = i > 0;
-      const glm::mat4 model = mover && i - 1 < s.movers.size() ? s.movers[i - 1] : glm::mat4(1.0f);
-      const glm::mat4 prevModel = mover && i - 1 < s.prevMovers.size() ? s.prevMovers[i - 1] : glm::mat4(1.0f);
-      ObjectData& o = data[i];
-      o.clip = viewProj * model;
-      o.prevClip = prevViewProj * prevModel;
-      o.view = s.camera.view * model;
-      o.normalToView = glm::mat4(glm::inverseTranspose(glm::mat3(o.view)));
-      o.flags = glm::vec4(mover ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f);
-    }
+    writeObjectData(static_cast<ObjectData*>(objectData[static_cast<std::size_t>(slot)].mapped), objects.size(), s);
   }
 
-  void recordGBuffer(VkCommandBuffer cmd, int slot) {
-    std::array<VkClearValue, 4> clear{};
-    clear[1].color = {{0.0f, 0.0f, 1.0f, 0.0f}};
-    clear[3].depthStencil = {farDepth(), 0};
-    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    bi.renderPass = raster.renderPass;
-    bi.framebuffer = framebuffer;
-    const std::uint32_t gw = width + 2 * static_cast<std::uint32_t>(options.band);  // with the guard band
-    const std::uint32_t gh = height + 2 * static_cast<std::uint32_t>(options.band);
-    bi.renderArea = {{0, 0}, {gw, gh}};
-    bi.clearValueCount = static_cast<std::uint32_t>(clear.size());
-    bi.pClearValues = clear.data();
-    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.drawPipeline);
-    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(gw), static_cast<float>(gh), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {gw, gh}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
-    VkDescriptorBufferInfo buffer{objectData[static_cast<std::size_t>(slot)].buffer, 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstBinding = 0;
-    w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w.pBufferInfo = &buffer;
-    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.drawLayout, 0, 1, &w);
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-      if (objects[i].vertexCount == 0) {
-        continue;
-      }
-      const DrawPush push{static_cast<std::uint32_t>(i), static_cast<float>(gw), static_cast<float>(gh)};
-      vkCmdPushConstants(cmd, raster.drawLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                         sizeof push, &push);
-      const VkDeviceSize offset = 0;
-      vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
-      vkCmdDraw(cmd, objects[i].vertexCount, 1, 0, 0);
+  // The frame's raster passes (raster_record.cpp): what they draw, and into what.
+  RasterFrame rasterFrame(int slot) const {
+    RasterFrame f;
+    f.width = width + 2 * static_cast<std::uint32_t>(options.band);  // with the guard band
+    f.height = height + 2 * static_cast<std::uint32_t>(options.band);
+    f.objectData = objectData[static_cast<std::size_t>(slot)].buffer;
+    for (const Object& o : objects) {
+      f.objects.push_back({o.vertices.buffer, o.vertexCount});
     }
-    vkCmdEndRenderPass(cmd);
-  }
-
-  // The second depth layer's pass (gbuffer_layer.frag): every object again, depth only, keeping
-  // the nearest fragments at least the separation behind the G-buffer's depth.
-  void recordLayer(VkCommandBuffer cmd, int slot, const FrameCamera& camera) {
-    const std::uint32_t gw = width + 2 * static_cast<std::uint32_t>(options.band);
-    const std::uint32_t gh = height + 2 * static_cast<std::uint32_t>(options.band);
-    VkClearValue clear{};
-    clear.depthStencil = {farDepth(), 0};
-    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    bi.renderPass = raster.layerPass;
-    bi.framebuffer = layerFramebuffer;
-    bi.renderArea = {{0, 0}, {gw, gh}};
-    bi.clearValueCount = 1;
-    bi.pClearValues = &clear;
-    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.layerPipeline);
-    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(gw), static_cast<float>(gh), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {gw, gh}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
-    VkDescriptorBufferInfo buffer{objectData[static_cast<std::size_t>(slot)].buffer, 0, VK_WHOLE_SIZE};
-    VkDescriptorImageInfo first{VK_NULL_HANDLE, depth.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL};
-    std::array<VkWriteDescriptorSet, 2> w{};
-    for (auto& x : w) {
-      x = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      x.descriptorCount = 1;
-    }
-    w[0].dstBinding = 0;
-    w[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w[0].pBufferInfo = &buffer;
-    w[1].dstBinding = 1;
-    w[1].descriptorType = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
-    w[1].pImageInfo = &first;
-    pushDescriptors(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster.layerLayout, 0, 2, w.data());
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-      if (objects[i].vertexCount == 0) {
-        continue;
-      }
-      const LayerPush push{static_cast<std::uint32_t>(i),
-                           static_cast<float>(gw),
-                           static_cast<float>(gh),
-                           camera.projection[2][2],
-                           camera.projection[3][2],
-                           options.layerSeparation,
-                           farDepth()};
-      vkCmdPushConstants(cmd, raster.layerLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                         sizeof push, &push);
-      const VkDeviceSize offset = 0;
-      vkCmdBindVertexBuffers(cmd, 0, 1, &objects[i].vertices.buffer, &offset);
-      vkCmdDraw(cmd, objects[i].vertexCount, 1, 0, 0);
-    }
-    vkCmdEndRenderPass(cmd);
+    f.farDepth = farDepth();
+    f.pushDescriptors = pushDescriptors;
+    return f;
   }
 
   void recordComposite(VkCommandBuffer cmd, const FrameRequest& rq) {
@@ -571,10 +480,12 @@ struct Renderer::Impl {
     const std::uint32_t q0 = static_cast<std::uint32_t>(rq.slot) * kStamps;
     vkCmdResetQueryPool(cmd, queries, q0, kStamps);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, q0);
-    recordGBuffer(cmd, rq.slot);
+    const RasterFrame frame = rasterFrame(rq.slot);
+    recordGBufferPass(cmd, raster, frame, framebuffer);
     const bool layer = options.layerSeparation > 0.0f;
     if (layer) {
-      recordLayer(cmd, rq.slot, state.camera);
+      recordLayerPass(cmd, raster, frame, layerFramebuffer, depth.view, state.camera.projection,
+                      options.layerSeparation);
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
 

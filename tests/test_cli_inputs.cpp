@@ -224,6 +224,29 @@ TEST(Cli, ACaptureWithABandRunsBandedAndBandlessAndRefusesWhatItLacks) {
   EXPECT_NE(r.output.find("holds no second depth layer"), std::string::npos) << r.output;
 }
 
+// A configuration whose settings use the second layer is handed one on both backends: its error
+// against the truth moves away from the one-layer twin's by the same amount on each.
+TEST(Cli, TheSecondLayerReachesTheEffectOnBothBackends) {
+  const fs::path dir = freshDir("cli_layer_backends");
+  double layered[2] = {0, 0};
+  double plain[2] = {0, 0};
+  for (int b = 0; b < 2; ++b) {
+    const fs::path out = dir / (b == 0 ? "cpu" : "vulkan");
+    CliRun r = runTsao(
+        std::string("compare --size 160x90 --frames 6 --truth-every 3 --presets bitmask,bitmask-layer-taps ") +
+        "--backend " + (b == 0 ? "cpu" : "vulkan --validation") + " --no-images --no-html -q --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json j = readJson(out / "compare.json");
+    plain[b] = j["configs"][0]["summary"]["rmse_raytraced_visibility"].get<double>();
+    layered[b] = j["configs"][1]["summary"]["rmse_raytraced_visibility"].get<double>();
+  }
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_LT(layered[b], 0.97 * plain[b]) << (b == 0 ? "cpu" : "vulkan") << ": the layer's taps add occlusion";
+  }
+  // The backends agree within their parity (measured: 0.3% apart).
+  EXPECT_NEAR(layered[1], layered[0], 0.02 * layered[0]);
+}
+
 TEST(Cli, ARunThatFailsPartWaySaysSoAndLeavesNoCompleteLookingReport) {
   const fs::path dir = freshDir("cli_partial");
   ASSERT_EQ(runTsao("capture hall --frames 5 --size 64x36 -q --out " + (dir / "cap").string()).code, 0);

@@ -388,7 +388,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   }
 #ifdef TSAO_HAS_VULKAN
   if (Status st = m.vulkan->render(m.settings, gb, o.inputNormals && gb.hasNormals, o.movingMask && gb.hasMovingMask,
-                                   m.vk, true, m.band);
+                                   m.vk, true, m.band, usesLayer(m.settings));
       !st) {
     return st;
   }

@@ -43,8 +43,7 @@ nlohmann::json passTimes(const PassTimes& t) {
 }  // namespace
 
 bool sameReference(const Settings& a, const Settings& b) {
-  if (a.estimator != b.estimator || ConfigEffect::usesLayer(a) != ConfigEffect::usesLayer(b) ||
-      a.layerTaps != b.layerTaps || a.layerThickness != b.layerThickness) {
+  if (a.estimator != b.estimator || a.layerTaps != b.layerTaps || a.layerThickness != b.layerThickness) {
     return false;
   }
   if (a.estimator == Estimator::Bitmask) {
@@ -99,11 +98,13 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
   if (scored_) {
     const Clock::time_point start = Clock::now();
     // SAO's reference is linear in the intensity before its clamp at 0: one set of taps at
-    // intensity 1 serves every SAO configuration with the same bias and guard band (the most
-    // expensive step of a comparison that mixes intensities, like the demo's).
+    // intensity 1 serves every SAO configuration with the same bias, guard band and use of the
+    // second layer (the most expensive step of a comparison that mixes intensities, like the
+    // demo's).
     struct Unit {
       float bias;
       int band;
+      bool layerTaps;
       Image linear;  // 1 - obscurance at intensity 1
     };
     std::vector<Unit> unit;
@@ -119,13 +120,14 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
         ++computed;
         continue;
       }
-      auto shared = std::find_if(unit.begin(), unit.end(),
-                                 [&](const Unit& u) { return u.bias == t.settings.bias && u.band == t.band; });
+      auto shared = std::find_if(unit.begin(), unit.end(), [&](const Unit& u) {
+        return u.bias == t.settings.bias && u.band == t.band && u.layerTaps == t.settings.layerTaps;
+      });
       if (shared == unit.end()) {
         Settings one = t.settings;
         one.intensity = 1.0f;
         Image clamped;
-        unit.push_back({t.settings.bias, t.band, Image()});
+        unit.push_back({t.settings.bias, t.band, t.settings.layerTaps, Image()});
         if (Status st = convergedReference(one, in, o.referenceTaps, clamped, &unit.back().linear); !st) {
           return st.within(fmt::format("frame {}", f));
         }

@@ -133,21 +133,6 @@ struct CpuEffect::Impl {
     });
   }
 
-  // The second depth layer's chain, the size of the first's, while a layer is given.
-  void sizeLayer(bool given) {
-    if (!given) {
-      layerLevels = {};
-      layerFlat = {};
-      return;
-    }
-    layerLevels.resize(levels.size());
-    for (std::size_t l = 0; l < levels.size(); ++l) {
-      if (layerLevels[l].width != levels[l].width || layerLevels[l].height != levels[l].height) {
-        layerLevels[l].resize(levels[l].width, levels[l].height);
-      }
-    }
-  }
-
   // A zero-filled buffer of n floats which, on Linux, asks for transparent huge pages before
   // its first touch: one fault per 2 MiB instead of per 4 KiB where the kernel allows it
   // (transparent_hugepage "madvise" or "always"; elsewhere the advice is ignored).
@@ -403,7 +388,10 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
     }
   }
   m.allocate(w, h, layout.chainWidth(), layout.chainHeight(), k.size.z);
-  m.sizeLayer(!in.secondDepth.empty());
+  if (in.secondDepth.empty()) {  // the second layer's images are held only while one is given
+    m.layerLevels = {};
+    m.layerFlat = {};
+  }
   CpuFrameResult& r = m.result;
   // The blur writes the pipeline's output: the result at full resolution, else the half AO
   // that the upsample reads.
@@ -436,8 +424,7 @@ Status CpuEffect::render(const Settings& settings, const CpuFrameInputs& in) {
   t = Clock::now();
   cpu::buildMips(k, m.levels);
   if (!src.secondDepth.empty()) {  // the second layer's chain, texel for texel the first's
-    cpu::buildLayer(src, k, m.levels[0], m.layerLevels[0]);
-    cpu::buildMips(k, m.layerLevels);
+    cpu::buildLayerChain(src, k, m.levels, m.layerLevels);
   }
   r.times.mips = msSince(t);
 
@@ -512,9 +499,7 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   std::vector<float> layerFlat;
   cpu::LayerChain layer;
   if (shape.layerGiven) {
-    layerLevels = levels;
-    cpu::buildLayer(in, k, levels[0], layerLevels[0]);
-    cpu::buildMips(k, layerLevels);
+    cpu::buildLayerChain(in, k, levels, layerLevels);
     layer = {&layerLevels, &layerFlat};
   }
   const CpuFrameInputs frame = cpu::frameInputs(in, k);

@@ -71,16 +71,15 @@ __attribute__((noinline)) static bool zeroLengthRow(const float* __restrict row,
   return any != 0;
 }
 
-// First pixel where `bad` holds, or (-1, -1). Rows are scanned in parallel by `rowBad` (every
-// frame checks every input pixel: docs/PERFORMANCE.md has the cost); only the first row it
-// flags is searched pixel by pixel.
-template <class T, class RowBad, class F>
-ivec2 findBad(const ImageView<T>& v, RowBad rowBad, F bad) {
-  const int stride = v.stride ? v.stride : v.width;
-  std::atomic<int> firstRow{v.height};
-  tbb::parallel_for(tbb::blocked_range<int>(0, v.height, 8), [&](const tbb::blocked_range<int>& r) {
+// First pixel (x, y) of a w x h image where `bad(x, y)` holds, or (-1, -1). Rows are scanned in
+// parallel by `rowBad(y)` (every frame checks every input pixel: docs/PERFORMANCE.md has the
+// cost); only the first row it flags is searched pixel by pixel.
+template <class RowBad, class F>
+ivec2 firstBadPixel(int w, int h, RowBad rowBad, F bad) {
+  std::atomic<int> firstRow{h};
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y != r.end() && y < firstRow.load(std::memory_order_relaxed); ++y) {
-      if (rowBad(reinterpret_cast<const float*>(v.data + static_cast<std::size_t>(y) * stride), v.width)) {
+      if (rowBad(y)) {
         int seen = firstRow.load();
         while (y < seen && !firstRow.compare_exchange_weak(seen, y)) {
         }
@@ -89,12 +88,24 @@ ivec2 findBad(const ImageView<T>& v, RowBad rowBad, F bad) {
     }
   });
   const int y = firstRow.load();
-  for (int x = 0; y < v.height && x < v.width; ++x) {
-    if (bad(v.at(x, y))) {
+  for (int x = 0; y < h && x < w; ++x) {
+    if (bad(x, y)) {
       return ivec2(x, y);
     }
   }
   return ivec2(-1, -1);
+}
+
+// The same over one view: `rowBad` scans a row's floats, `bad` tests a texel.
+template <class T, class RowBad, class F>
+ivec2 findBad(const ImageView<T>& v, RowBad rowBad, F bad) {
+  const int stride = v.stride ? v.stride : v.width;
+  return firstBadPixel(
+      v.width, v.height,
+      [&](int y) {
+        return rowBad(reinterpret_cast<const float*>(v.data + static_cast<std::size_t>(y) * stride), v.width);
+      },
+      [&](int x, int y) { return bad(v.at(x, y)); });
 }
 
 }  // namespace
@@ -218,44 +229,51 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
   });
 }
 
-void buildLayer(const CpuFrameInputs& in, const TsaoConstants& k, const Image& csz, Image& layer) {
+void buildLayerChain(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                     std::vector<Image>& layer) {
+  layer.resize(levels.size());
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    if (layer[l].width != levels[l].width || layer[l].height != levels[l].height) {
+      layer[l].resize(levels[l].width, levels[l].height);
+    }
+  }
   const ivec2 chain = shader::tsao_chainSize(k);
+  const Image& csz = levels[0];
   parallelRows(chain.y, [&](int y) {
     for (int x = 0; x < chain.x; ++x) {
       const float z2 = shader::tsao_cameraDistance(in.secondDepth.at(x, y), k.cszInfo);
-      layer.at(x, y) = std::max(z2, shader::tsao_cszDistance(csz.at(x, y)));
+      layer[0].at(x, y) = std::max(z2, shader::tsao_cszDistance(csz.at(x, y)));
     }
   });
+  buildMips(k, layer);
 }
 
 Status checkLayerBehind(const CpuFrameInputs& in, const TsaoConstants& k) {
   // Nearer is a smaller hardware depth with the far plane at 1, a larger one with it at 0.
   const bool standard = k.cszInfo.w > 0.5f;
-  std::atomic<int> firstRow{in.depth.height};
-  parallelRows(in.depth.height, [&](int y) {
-    for (int x = 0; x < in.depth.width; ++x) {
-      const float d = in.depth.at(x, y);
-      const float d2 = in.secondDepth.at(x, y);
-      if (standard ? d2 < d : d2 > d) {
-        int seen = firstRow.load();
-        while (y < seen && !firstRow.compare_exchange_weak(seen, y)) {
-        }
-        return;
-      }
-    }
-  });
-  const int y = firstRow.load();
-  for (int x = 0; y < in.depth.height && x < in.depth.width; ++x) {
+  auto inFront = [&](int x, int y) {
     const float d = in.depth.at(x, y);
     const float d2 = in.secondDepth.at(x, y);
-    if (standard ? d2 < d : d2 > d) {
-      return Status::error(ErrorCode::InvalidInput,
-                           fmt::format("second depth layer image: pixel ({}, {}) holds {}, in front of the depth "
-                                       "image's {}: the second layer must lie at or behind the first",
-                                       x, y, d2, d));
-    }
+    return standard ? d2 < d : d2 > d;
+  };
+  const ivec2 p = firstBadPixel(
+      in.depth.width, in.depth.height,
+      [&](int y) {
+        for (int x = 0; x < in.depth.width; ++x) {
+          if (inFront(x, y)) {
+            return true;
+          }
+        }
+        return false;
+      },
+      inFront);
+  if (p.x < 0) {
+    return {};
   }
-  return {};
+  return Status::error(ErrorCode::InvalidInput,
+                       fmt::format("second depth layer image: pixel ({}, {}) holds {}, in front of the depth image's "
+                                   "{}: the second layer must lie at or behind the first",
+                                   p.x, p.y, in.secondDepth.at(p.x, p.y), in.depth.at(p.x, p.y)));
 }
 
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {

@@ -73,10 +73,11 @@ void buildCsz(const CpuFrameInputs& in, const TsaoConstants& k, Image& csz, Imag
 // Levels 1.. of the chain from level 0 by the rotated-grid rule; `levels` has k.size.z images.
 void buildMips(const TsaoConstants& k, std::vector<Image>& levels);
 
-// Level 0 of the second depth layer's chain (`in.secondDepth`, over the chain as buildCsz): the
-// layer's camera distance, never nearer than the first layer's (`csz`). Its mips come from
-// buildMips, whose rule keeps the same texel as the first layer's chain.
-void buildLayer(const CpuFrameInputs& in, const TsaoConstants& k, const Image& csz, Image& layer);
+// The second depth layer's chain (`in.secondDepth`, over the chain as buildCsz), sized as the
+// first's `levels`: level 0 the layer's camera distance, never nearer than the first layer's,
+// then buildMips, whose rule keeps the same texel as the first layer's chain.
+void buildLayerChain(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                     std::vector<Image>& layer);
 // The second depth layer lies at or behind the first at every pixel; the error names the pixel.
 Status checkLayerBehind(const CpuFrameInputs& in, const TsaoConstants& k);
 

@@ -98,6 +98,8 @@ class ContextImpl final : public Context {
   void recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur, std::uint32_t slot);
   // 1b and 2b with a second depth layer: its level 0 (layer.comp), then its mips in its atlas.
   void recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur);
+  // Levels 1 .. levels - 1 of a chain's atlas from its level 0 (mip.comp, one dispatch a level).
+  void recordMips(VkCommandBuffer cmd, VkImageView atlas, std::int32_t levels);
   // 6. The half-resolution AO upsampled into the caller's output (upsample.comp).
   void recordUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur);
 

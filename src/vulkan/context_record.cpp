@@ -194,11 +194,7 @@ void ContextImpl::recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::i
   computeBarrier(cmd);
   stamp(cmd, slot, kCsz);
   // 2. Mips, one level a dispatch, in the atlas.
-  for (std::int32_t l = 1; l < levels; ++l) {
-    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, cw_ >> l), std::max(1u, ch_ >> l),
-             {storage(csz_[cur].view)}, &l, sizeof l);
-    computeBarrier(cmd);
-  }
+  recordMips(cmd, csz_[cur].view, levels);
   stamp(cmd, slot, kMips);
 }
 
@@ -206,9 +202,13 @@ void ContextImpl::recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_
   dispatch(cmd, pipelines_.generic(Shader::Layer), cw_, ch_, {in.second, storage(csz_[cur].view), storage(layer_.view)},
            nullptr, 0);
   computeBarrier(cmd);
+  recordMips(cmd, layer_.view, levels);
+}
+
+void ContextImpl::recordMips(VkCommandBuffer cmd, VkImageView atlas, std::int32_t levels) {
   for (std::int32_t l = 1; l < levels; ++l) {
-    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, cw_ >> l), std::max(1u, ch_ >> l),
-             {storage(layer_.view)}, &l, sizeof l);
+    dispatch(cmd, pipelines_.generic(Shader::Mip), std::max(1u, cw_ >> l), std::max(1u, ch_ >> l), {storage(atlas)}, &l,
+             sizeof l);
     computeBarrier(cmd);
   }
 }

@@ -29,9 +29,6 @@ Status startConfigurations(const RunOptions& o, std::vector<std::unique_ptr<Conf
     if (Status st = c.settings.validate(); !st) {
       return st.within(fmt::format("configuration '{}'", c.name));
     }
-    if (Status st = checkGuardBand(c.band, o.width, o.height, fmt::format("configuration '{}'", c.name)); !st) {
-      return st;
-    }
     if (Status st = run->effect.init(o.backend, c.settings, c.band); !st) {
       return st;
     }

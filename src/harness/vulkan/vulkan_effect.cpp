@@ -96,15 +96,19 @@ namespace {
 
 vk::ImageRef ref(const DeviceImage& im) { return {im.view, im.format, im.width, im.height}; }
 
-// A view's pixels row after row without its stride (a narrower band is a part of the rendered one).
+// A view's pixels row after row: its own memory where it has no stride, else a copy into
+// `scratch` without it (a narrower band is a part of the rendered one).
 template <class T>
-std::vector<T> packed(const ImageView<T>& v) {
-  std::vector<T> out;
-  out.reserve(static_cast<std::size_t>(v.width) * static_cast<std::size_t>(v.height));
-  for (int y = 0; y < v.height; ++y) {
-    out.insert(out.end(), &v.at(0, y), &v.at(0, y) + v.width);
+const T* packed(const ImageView<T>& v, std::vector<T>& scratch) {
+  if (v.stride == 0 || v.stride == v.width) {
+    return v.data;
   }
-  return out;
+  scratch.clear();
+  scratch.reserve(static_cast<std::size_t>(v.width) * static_cast<std::size_t>(v.height));
+  for (int y = 0; y < v.height; ++y) {
+    scratch.insert(scratch.end(), &v.at(0, y), &v.at(0, y) + v.width);
+  }
+  return scratch.data();
 }
 
 Image channel(const std::vector<float>& data, int channels, int c, int w, int h) {
@@ -137,10 +141,12 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
   }
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
-  if (Status st = device_.upload(depth_, packed(in.depth).data(), n * sizeof(float), ro); !st) {
+  std::vector<float> floats;
+  if (Status st = device_.upload(depth_, packed(in.depth, floats), n * sizeof(float), ro); !st) {
     return st;
   }
-  if (Status st = device_.upload(motion_, packed(in.motion).data(), n * sizeof(glm::vec2), ro); !st) {
+  std::vector<glm::vec2> motion;
+  if (Status st = device_.upload(motion_, packed(in.motion, motion), n * sizeof(glm::vec2), ro); !st) {
     return st;
   }
   vk::FrameImages images;
@@ -154,19 +160,21 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     images.bentNormals = ref(bent_);
   }
   if (!in.secondDepth.empty()) {
-    if (Status st = device_.upload(second_, packed(in.secondDepth).data(), n * sizeof(float), ro); !st) {
+    if (Status st = device_.upload(second_, packed(in.secondDepth, floats), n * sizeof(float), ro); !st) {
       return st;
     }
     images.secondDepth = ref(second_);
   }
   if (withMask) {
-    if (Status st = device_.upload(mask_, packed(in.movingMask).data(), n, ro); !st) {
+    std::vector<std::uint8_t> maskBytes;
+    if (Status st = device_.upload(mask_, packed(in.movingMask, maskBytes), n, ro); !st) {
       return st;
     }
     images.movingMask = ref(mask_);
   }
   if (withNormals) {
-    const std::vector<glm::vec3> given = packed(in.normals);
+    std::vector<glm::vec3> scratch;
+    const glm::vec3* given = packed(in.normals, scratch);
     std::vector<glm::vec4> normals(n);
     for (std::size_t i = 0; i < n; ++i) {
       normals[i] = glm::vec4(given[i], 0.0f);

@@ -115,11 +115,18 @@ void runEffect(benchmark::State& state, tsao::Settings settings, int band = 0) {
   state.counters["x_memory_floor"] = mean.total / floorMs;
 }
 
-void BM_Article(benchmark::State& state) { runEffect(state, tsao::Settings{}); }
+// The defaults until 2026-12-24 (SAO under the article's filter): the base of the ratios in
+// docs/PERFORMANCE.md before then, and `default-2026-12` beside the new default (BM_High).
+tsao::Settings saoDefaults() {
+  tsao::Settings s;
+  tsao::harness::defaults2026_12(s);
+  return s;
+}
+void BM_Article(benchmark::State& state) { runEffect(state, saoDefaults()); }
 // The guard band's cost (its goal: <= 1.2x the frame without it at 1920x1080): the depth
 // passes cover the band, the rest the output only.
 void BM_ArticleBand(benchmark::State& state) {
-  runEffect(state, tsao::Settings{}, benchBand(static_cast<int>(state.range(1))));
+  runEffect(state, saoDefaults(), benchBand(static_cast<int>(state.range(1))));
 }
 
 // What an embedding that renders one frame, a short run or a test meets: a new effect's first
@@ -205,16 +212,20 @@ void BM_GtaoBand(benchmark::State& state) {
 }
 void BM_GtaoBent(benchmark::State& state) { runPreset(state, "gtao-bent"); }
 void BM_BitmaskBent(benchmark::State& state) { runPreset(state, "bitmask-bent"); }
-// The quality levels (tsao::qualitySettings; high is BM_Article): medium is the defaults at
-// half resolution, whose ratio to BM_Article the levels were built to keep at or under 0.35
-// (docs/PERFORMANCE.md, "2026-12-18 (later)").
-void BM_Low(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Low)); }
-void BM_Medium(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Medium)); }
-void BM_Ultra(benchmark::State& state) { runEffect(state, tsao::qualitySettings(tsao::Quality::Ultra)); }
+// The quality levels (tsao::qualitySettings) as they were measured against the truth: each with
+// its guard band (qualityGuardBand) and a second layer for its layerTaps (docs/PERFORMANCE.md,
+// "2026-12-24 (later)"); BM_High is the library's defaults.
+void runLevel(benchmark::State& state, tsao::Quality q) {
+  runEffect(state, tsao::qualitySettings(q), tsao::qualityGuardBand(q, static_cast<int>(state.range(1))));
+}
+void BM_Low(benchmark::State& state) { runLevel(state, tsao::Quality::Low); }
+void BM_Medium(benchmark::State& state) { runLevel(state, tsao::Quality::Medium); }
+void BM_High(benchmark::State& state) { runLevel(state, tsao::Quality::High); }
+void BM_Ultra(benchmark::State& state) { runLevel(state, tsao::Quality::Ultra); }
 
 // Plain SAO as the article's studio had it: 11 taps, no temporal, blur.
 void BM_PlainSao11(benchmark::State& state) {
-  tsao::Settings s;
+  tsao::Settings s = saoDefaults();
   s.tapCount = 11;
   s.spiralTurns = 7;
   s.temporal = false;
@@ -271,6 +282,7 @@ BENCHMARK(BM_GtaoBent)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTi
 BENCHMARK(BM_BitmaskBent)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Medium)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Low)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_High)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Ultra)->Args({1920, 1080})->Args({1280, 720})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_Accumulate)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_PlainSao11)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();

@@ -31,10 +31,18 @@ struct Row {
   int frames = 0;
 };
 
+// The defaults until 2026-12-24 (SAO): every row starts from them unless it says otherwise, so
+// that the article rows and their ratios keep their meaning.
+Settings saoDefaults() {
+  Settings s;
+  harness::defaults2026_12(s);
+  return s;
+}
+
 // One configuration on its own context, so that it keeps its history while the others run.
 struct Config {
   const char* name;
-  Settings settings;
+  Settings settings = saoDefaults();
   bool fusedBlur = false;
   bool fold = true;      // prepared (vk::Context::prepare), else the generic pipelines
   bool banded = false;   // handed the guard band (64 pixels a side at 1080p, in proportion)
@@ -99,9 +107,10 @@ struct Rows {
   Config bare{"article, no temporal (ao = bare AO)"};
   Config accumulate{"accumulate (two dispatches)"};
   Config accumulateFused{"accumulate, fused blur"};
-  Config low{"low (half, 4 taps)"};
-  Config medium{"medium (half, 6 taps)"};
-  Config ultra{"ultra (12 taps)"};
+  Config low{"low (bitmask, half, 4 taps)"};
+  Config medium{"medium (bitmask, half, 6 taps)"};
+  Config high{"high, the defaults (bitmask, band)"};
+  Config ultra{"ultra (bitmask, 12 taps, band)"};
   Config articleGeneric{"article, generic pipelines"};
   Config bareGeneric{"article, no temporal, generic pipelines"};
   Config gtao{"gtao (6 taps)"};
@@ -132,11 +141,14 @@ struct Rows {
     accumulate.settings = preset.settings;
     accumulateFused.settings = preset.settings;
     accumulateFused.fusedBlur = true;
-    // The quality levels (tsao::qualitySettings; high is `article`, the defaults): medium is the
-    // defaults at half resolution, the pair the half-resolution goal compares (docs/PERFORMANCE.md).
-    low.settings = qualitySettings(Quality::Low);
-    medium.settings = qualitySettings(Quality::Medium);
-    ultra.settings = qualitySettings(Quality::Ultra);
+    // The quality levels (tsao::qualitySettings) as measured against the truth: each with the
+    // second layer its layerTaps reads, high and ultra with their guard band.
+    for (auto [row, q] : {std::pair{&low, Quality::Low}, std::pair{&medium, Quality::Medium},
+                          std::pair{&high, Quality::High}, std::pair{&ultra, Quality::Ultra}}) {
+      row->settings = qualitySettings(q);
+      row->layered = true;
+      row->banded = qualityBandShare(q) > 0.0f;
+    }
     // The same two without prepare(): the generic pipelines, which read the code-choosing
     // values from the constants buffer (what every frame ran before they were folded).
     articleGeneric.fold = false;
@@ -159,9 +171,10 @@ struct Rows {
   }
 
   std::vector<Config*> all() {
-    return {&article, &plain,    &fused,       &bare,        &accumulate,     &accumulateFused,
-            &low,     &medium,   &ultra,       &bareGeneric, &articleGeneric, &gtao,
-            &bitmask, &gtaoBent, &bitmaskBent, &articleBand, &gtaoBand,       &bitmaskLayer};
+    return {&article,     &plain,   &fused,    &bare,        &accumulate,  &accumulateFused,
+            &low,         &medium,  &high,     &ultra,       &bareGeneric, &articleGeneric,
+            &gtao,        &bitmask, &gtaoBent, &bitmaskBent, &articleBand, &gtaoBand,
+            &bitmaskLayer};
   }
 };
 
@@ -210,10 +223,12 @@ bool printRatios(Rows& r, int w, int h) {
   }
   std::printf("accumulate / article (both fused blur) = %.2f\n",
               r.accumulateFused.row.mean.total / r.fused.row.mean.total);
-  const double halfOverFull = r.medium.row.mean.total / r.article.row.mean.total;
-  std::printf("half / full resolution (medium / article) = %.2f (target <= 0.5: %s); low %.2f, ultra %.2f\n",
-              halfOverFull, halfOverFull <= 0.5 ? "met" : "NOT met", r.low.row.mean.total / r.article.row.mean.total,
-              r.ultra.row.mean.total / r.article.row.mean.total);
+  const double halfOverFull = r.medium.row.mean.total / r.high.row.mean.total;
+  std::printf("half / full resolution (medium / high) = %.2f (target <= 0.5: %s)\n", halfOverFull,
+              halfOverFull <= 0.5 ? "met" : "NOT met");
+  std::printf("levels / the defaults of 2026-12 (article): low %.2f, medium %.2f, high %.2f, ultra %.2f\n",
+              r.low.row.mean.total / r.article.row.mean.total, r.medium.row.mean.total / r.article.row.mean.total,
+              r.high.row.mean.total / r.article.row.mean.total, r.ultra.row.mean.total / r.article.row.mean.total);
   std::printf("device memory at half resolution: %.1f MB (%.1f bytes a pixel of the frame)\n",
               static_cast<double>(r.medium.effect->context().deviceMemoryBytes()) / 1e6,
               static_cast<double>(r.medium.effect->context().deviceMemoryBytes()) / (static_cast<double>(w) * h));

@@ -113,7 +113,7 @@ TEST(Cli, DemoWritesFramesDebugViewsAndTheReportContract) {
 TEST(Cli, RunAcceptsSettingsAndRecordsThem) {
   fs::path out = freshDir("cli_run");
   CliRun r = runTsao(
-      "run hall --frames 2 --size 64x36 -q --no-images --set tapCount=11 --set spiralTurns=7 "
+      "run hall --frames 2 --size 64x36 -q --no-images --set estimator=sao --set tapCount=11 --set spiralTurns=7 "
       "--set temporal=false --out " +
       out.string());
   ASSERT_EQ(r.code, 0) << r.output;

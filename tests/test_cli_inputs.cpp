@@ -208,7 +208,7 @@ TEST(Cli, ACaptureWithABandRunsBandedAndBandlessAndRefusesWhatItLacks) {
   const std::string cap = (dir / "cap").string();
   for (const char* backend : {"cpu", "vulkan --validation"}) {
     const fs::path out = dir / (std::string("cmp_") + (backend[0] == 'c' ? "cpu" : "vulkan"));
-    r = runTsao("compare --capture " + cap + " --presets default,default-band --backend " + backend +
+    r = runTsao("compare --capture " + cap + " --presets default-2026-12,default-band --backend " + backend +
                 " --no-images --no-html -q --out " + out.string());
     ASSERT_EQ(r.code, 0) << backend << "\n" << r.output;
     const nlohmann::json j = readJson(out / "compare.json");
@@ -216,12 +216,24 @@ TEST(Cli, ACaptureWithABandRunsBandedAndBandlessAndRefusesWhatItLacks) {
     EXPECT_EQ(j["configs"][1]["guard_band"], 3);  // 6% of 36, rounded up
     EXPECT_EQ(j["width"], 64);
   }
+  // --band asks for the band: a capture that lacks it refuses.
   r = runTsao("run --capture " + cap + " --band 5 -q --out " + (dir / "wide").string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("holds a guard band of 4 pixels"), std::string::npos) << r.output;
-  r = runTsao("compare --capture " + cap + " --presets default-layer -q --out " + (dir / "layer").string());
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("holds no second depth layer"), std::string::npos) << r.output;
+  // A level's own band and layer are what the capture holds, and the run says so: the default
+  // level wants 3 pixels of band here and a layer, and this capture has 4 pixels and no layer; a
+  // capture with no band runs without one.
+  ASSERT_EQ(runTsao("capture hall --frames 3 --size 64x36 -q --out " + (dir / "plain").string()).code, 0);
+  for (const auto& [from, band] : {std::pair{cap, 3}, std::pair{(dir / "plain").string(), 0}}) {
+    const fs::path out = dir / ("level_" + std::to_string(band));
+    r = runTsao("compare --capture " + from + " --presets default -q --no-images --no-html --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("preset 'default' runs on one depth layer"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("guard band of 0 pixels rather") != std::string::npos, band == 0) << r.output;
+    const nlohmann::json j = readJson(out / "compare.json");
+    EXPECT_EQ(j["configs"][0]["guard_band"], band);
+    EXPECT_EQ(j["configs"][0]["second_layer"], false);
+  }
 }
 
 // A configuration whose settings use the second layer is handed one on both backends: its error
@@ -237,6 +249,8 @@ TEST(Cli, TheSecondLayerReachesTheEffectOnBothBackends) {
         "--backend " + (b == 0 ? "cpu" : "vulkan --validation") + " --no-images --no-html -q --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     const nlohmann::json j = readJson(out / "compare.json");
+    EXPECT_EQ(j["configs"][0]["second_layer"], false);
+    EXPECT_EQ(j["configs"][1]["second_layer"], true);
     plain[b] = j["configs"][0]["summary"]["rmse_raytraced_visibility"].get<double>();
     layered[b] = j["configs"][1]["summary"]["rmse_raytraced_visibility"].get<double>();
   }

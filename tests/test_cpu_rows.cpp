@@ -15,6 +15,7 @@
 #include "cpu/stages.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
+#include "test_util.h"
 
 namespace {
 
@@ -71,7 +72,7 @@ TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
   const CpuFrameInputs in = gb.inputs(false);
   for (Estimator e : {Estimator::Gtao, Estimator::Bitmask}) {
     for (bool bent : {false, true}) {
-      Settings s;
+      Settings s = tsao::test::saoSettings();
       s.estimator = e;
       s.bentNormals = bent;
       TsaoConstants k{};

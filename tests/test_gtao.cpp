@@ -67,12 +67,12 @@ TEST(Gtao, ConvergedEstimateTracksTheRayTracedVisibility) {
   const harness::TruthImages& truth = traced.truth;
   const auto mask = harness::geometryMask(gb.depth, 1.0f);
 
-  Settings gtao;
+  Settings gtao = tsao::test::saoSettings();
   gtao.estimator = Estimator::Gtao;
   Image gtaoRef;
   ASSERT_TRUE(convergedReference(gtao, gb.inputs(false), 256, gtaoRef).ok());
   Image saoRef;
-  ASSERT_TRUE(convergedReference(Settings{}, gb.inputs(false), 256, saoRef).ok());
+  ASSERT_TRUE(convergedReference(tsao::test::saoSettings(), gb.inputs(false), 256, saoRef).ok());
   const double gtaoError = harness::rmse(gtaoRef, truth.visibility, mask);
   const double saoError = harness::rmse(saoRef, truth.visibility, mask);
   RecordProperty("gtao_rmse", std::to_string(gtaoError));
@@ -123,7 +123,7 @@ harness::GBuffer cornerFrame() {
 // from it: that must equal computing each directly, including where the clamp at 0 bites.
 TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
   const harness::GBuffer gb = cornerFrame();
-  Settings one;
+  Settings one = tsao::test::saoSettings();
   one.intensity = 1.0f;
   Image clampedOne;
   Image linear;
@@ -131,7 +131,7 @@ TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
   ASSERT_EQ(linear.pixels.size(), clampedOne.pixels.size());
   int clampedPixels = 0;
   for (float intensity : {0.36f, 0.4f, 3.0f}) {
-    Settings s;
+    Settings s = tsao::test::saoSettings();
     s.intensity = intensity;
     Image direct;
     ASSERT_TRUE(convergedReference(s, gb.inputs(false), 256, direct).ok());
@@ -153,7 +153,7 @@ TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
 // that (48-tap SAO: 0.0404 instead of 0.0175 on the hall; docs/DECISIONS.md).
 TEST(Reference, UnclampedValueDoesNotDependOnTemporalAccumulation) {
   const harness::GBuffer gb = cornerFrame();
-  Settings accumulating;
+  Settings accumulating = tsao::test::saoSettings();
   accumulating.intensity = 1.0f;
   Settings still = accumulating;
   still.temporal = false;

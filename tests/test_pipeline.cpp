@@ -41,7 +41,7 @@ void runScene(const harness::Scene& scene, const Settings& settings, int frames,
 TEST(Pipeline, StaticErrorFallsAndHalvesTheRawErrorBy16Frames) {
   std::vector<double> out;
   std::vector<double> raw;
-  runScene(test::cornerScene(), Settings{}, 17, [&](const FrameView& v) {
+  runScene(test::cornerScene(), tsao::test::saoSettings(), 17, [&](const FrameView& v) {
     auto e = test::frameErrors(v.result, v.reference, v.gb);
     out.push_back(e.output);
     raw.push_back(e.raw);
@@ -184,7 +184,7 @@ TEST(Pipeline, DangerousSamplesTermLowersErrorWhereTheObjectPassed) {
 }
 
 TEST(Pipeline, TapsPerPixelIsCountedNotCopied) {
-  Settings s;
+  Settings s = tsao::test::saoSettings();
   s.tapCount = 9;
   s.spiralTurns = 7;
   runScene(

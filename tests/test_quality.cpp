@@ -498,9 +498,12 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
   const nlohmann::json defaults = settingsJson(Settings{});
   for (std::size_t i = 0; i < presets.size(); ++i) {
     EXPECT_TRUE(presets[i].settings.validate().ok()) << presets[i].name;
-    // The quality level `high` is the defaults by a second name; every other preset differs in
-    // its settings or its guard band.
-    const bool high = presets[i].name == "high";
+    // The quality level `high` is the defaults by a second name, and so is the measurement's
+    // name for what it chose (the bitmask with the band and the layer's taps); every other preset
+    // differs in its settings or its guard band.
+    auto isDefault = [&](std::size_t k) {
+      return presets[k].name == "default" || presets[k].name == "high" || presets[k].name == "bitmask-band-layer-taps";
+    };
     auto what = [&](std::size_t k) {
       nlohmann::json j = settingsJson(presets[k].settings);
       j["bandShare"] = presets[k].bandShare;
@@ -508,14 +511,25 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
     };
     for (std::size_t j = 0; j < i; ++j) {
       EXPECT_NE(presets[i].name, presets[j].name);
-      if (!(high && presets[j].name == "default")) {
+      if (!(isDefault(i) && isDefault(j))) {
         EXPECT_NE(what(i), what(j)) << presets[i].name;
       }
     }
-    const bool banded = presets[i].bandShare > 0.0f;
-    EXPECT_EQ(settingsJson(presets[i].settings) == defaults && !banded, presets[i].name == "default" || high)
-        << presets[i].name;
+    const bool highBand = presets[i].bandShare == qualityBandShare(Quality::High);
+    EXPECT_EQ(settingsJson(presets[i].settings) == defaults && highBand, isDefault(i)) << presets[i].name;
   }
+  // The defaults until 2026-12-24 stay a preset: SAO, unpowered, no layer, and otherwise the
+  // library's defaults (so old and new differ in what the level chose and nothing else).
+  NamedConfig old;
+  ASSERT_TRUE(findPreset("default-2026-12", old).ok());
+  EXPECT_EQ(old.settings.estimator, Estimator::Sao);
+  EXPECT_FALSE(old.settings.layerTaps);
+  EXPECT_EQ(old.bandShare, 0.0f);
+  Settings high = qualitySettings(Quality::High);
+  high.estimator = Estimator::Sao;
+  high.gtaoPower = 1.0f;
+  high.layerTaps = false;
+  EXPECT_EQ(settingsJson(old.settings), settingsJson(high));
   NamedConfig sao;
   ASSERT_TRUE(findPreset("sao", sao).ok());
   EXPECT_EQ(sao.settings.tapCount, 11);
@@ -529,6 +543,9 @@ TEST(Compare, PresetsAreValidDistinctAndEachChangesSomething) {
   EXPECT_FLOAT_EQ(seed.settings.lowVelocitySimilarity, 0.9f);
   EXPECT_FLOAT_EQ(seed.settings.highVelocitySimilarity, 0.3f);
   EXPECT_FLOAT_EQ(seed.settings.intensity, 0.4f);
+  EXPECT_EQ(seed.settings.estimator, Estimator::Sao);
+  EXPECT_FALSE(seed.settings.layerTaps);
+  EXPECT_EQ(seed.bandShare, 0.0f);
 }
 
 TEST(Compare, ConfigurationsMustShareWhatDefinesTheReferences) {

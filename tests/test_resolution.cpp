@@ -13,6 +13,7 @@
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
 #include "shared/resolution.h"
+#include "test_util.h"
 #include "tsao/cpu.h"
 
 namespace {
@@ -213,7 +214,7 @@ Wall flatWall(const Size& s) {
 TEST(HalfResolution, AFlatWallMatchesFullResolutionAtEverySize) {
   for (const Size& s : kSizes) {
     const Wall wall = flatWall(s);
-    Settings full;
+    Settings full = tsao::test::saoSettings();
     full.mipLevels = 1;
     Settings half = full;
     half.resolution = Resolution::Half;
@@ -256,7 +257,7 @@ double meanOfColumn(const Image& im, int x) {
 // interior does (a seam or a half-pixel shift would make the edges differ more).
 TEST(HalfResolution, TheCornerMatchesFullResolutionAtTheEdgesAndTheCentre) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
-  Settings full;
+  Settings full = tsao::test::saoSettings();
   full.tapCount = 48;
   full.spiralTurns = 11;
   full.temporal = false;

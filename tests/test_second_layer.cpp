@@ -11,6 +11,7 @@
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
 #include "harness/scene/scene.h"
+#include "test_util.h"
 #include "tsao/cpu.h"
 
 namespace {
@@ -22,7 +23,7 @@ constexpr int kH = 90;
 constexpr float kSeparation = 0.02f;
 
 Settings withEstimator(Estimator e) {
-  Settings s;
+  Settings s = tsao::test::saoSettings();
   s.estimator = e;
   return s;
 }

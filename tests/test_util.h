@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "harness/metrics/metrics.h"
+#include "harness/run/configurations.h"
 #include "harness/scene/gbuffer.h"
 #include "harness/scene/lab_scenes.h"
 #include "tsao/cpu.h"
@@ -14,6 +15,14 @@
 namespace tsao::test {
 
 using harness::cornerScene;
+
+// SAO under the library's other defaults (the defaults until 2026-12-24, when the bitmask took
+// their place): what the tests of SAO's passes and of the filters around them check.
+inline Settings saoSettings() {
+  Settings s;
+  harness::defaults2026_12(s);
+  return s;
+}
 
 // Converged reference, raw and output RMSE for a frame, over geometry pixels.
 struct FrameErrors {

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "test_util.h"
 #include "vulkan_fixture.h"
 
 namespace {
@@ -35,7 +36,7 @@ TEST_F(Vulkan, MatchesTheCpuBackendPassByPassOverFramesWithMovingObjects) {
   harness::GBufferSource source(scene, harness::DepthConvention::Standard);
   harness::GBuffer gb;
   CpuEffect cpu;
-  Settings settings;
+  Settings settings = tsao::test::saoSettings();
   VulkanFrameResult gpu;
   double cpuTaps = 0;
   for (int f = 0; f < 10; ++f) {
@@ -84,7 +85,7 @@ TEST_F(Vulkan, ParityHoldsForOtherSettingsAndInputs) {
   harness::Scene scene = harness::builtinScene();
   harness::GBufferSource source(scene, harness::DepthConvention::ReversedInfinite);
   harness::GBuffer gb;
-  Settings s;
+  Settings s = tsao::test::saoSettings();
   s.tapCount = 11;
   s.spiralTurns = 7;
   s.movingBitMips = MovingBitMips::Or;
@@ -128,7 +129,7 @@ TEST_F(Vulkan, ParityHoldsForTheAccumulatingFilter) {
   harness::GBufferSource hall(harness::builtinScene(), harness::DepthConvention::Standard);  // a moving view
   for (auto [radius, cubic, fused] : {std::tuple{1, true, true}, std::tuple{2, false, false}}) {
     harness::GBufferSource& source = radius == 1 ? hall : ball;
-    Settings s;
+    Settings s = tsao::test::saoSettings();
     s.temporalFilter = TemporalFilter::Accumulate;
     s.historyClampRadius = radius;
     s.cubicHistory = cubic;
@@ -169,7 +170,7 @@ TEST_F(Vulkan, ParityHoldsForEverySampleSequence) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
   for (SampleSequence seq :
        {SampleSequence::Ign, SampleSequence::R2Blue, SampleSequence::Stbn, SampleSequence::HilbertR2}) {
-    Settings s;
+    Settings s = tsao::test::saoSettings();
     s.sampleSequence = seq;
     renderBoth(source, s, 17, [seq](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
       if (f % 4 == 0 || f == 16) {
@@ -276,13 +277,13 @@ TEST_F(Vulkan, OutputIsTheSameWithoutTheDebugImages) {
 // On lavapipe the two are bit for bit the same; the tolerance (the RGBA16F step near 1, as in
 // the parity tests) leaves a driver room to round a folded expression differently.
 TEST_F(Vulkan, FoldedPipelinesGiveTheGenericOutput) {
-  std::vector<std::pair<std::string, Settings>> cases = {{"default", Settings{}}};
+  std::vector<std::pair<std::string, Settings>> cases = {{"default", tsao::test::saoSettings()}};
   for (const char* name : {"seed", "gtao", "accumulate", "low", "ultra"}) {
     harness::NamedConfig c;
     ASSERT_TRUE(harness::findPreset(name, c).ok()) << name;
     cases.emplace_back(name, c.settings);
   }
-  Settings r2 = Settings{};
+  Settings r2 = tsao::test::saoSettings();
   r2.sampleSequence = SampleSequence::R2Blue;
   r2.tapCount = 9;
   cases.emplace_back("r2-blue, 9 taps", r2);
@@ -336,7 +337,7 @@ TEST_F(Vulkan, ParityHoldsAtHalfResolutionAtEvenAndOddSizes) {
   harness::Scene scene = harness::builtinScene();  // the hall: moving view and movers
   for (const Case& c : cases) {
     harness::GBufferSource source(scene, c.convention);
-    Settings s;
+    Settings s = tsao::test::saoSettings();
     s.resolution = Resolution::Half;
     s.downsampleDepth = c.mode;
     CpuEffect cpu;
@@ -383,7 +384,7 @@ TEST_F(Vulkan, ParityHoldsWithAGuardBand) {
   harness::Scene scene = harness::builtinScene();
   for (const Case& c : cases) {
     harness::GBufferSource source(scene, c.convention);
-    Settings s;
+    Settings s = tsao::test::saoSettings();
     s.resolution = c.resolution;
     s.estimator = c.estimator;
     s.temporalFilter = c.filter;

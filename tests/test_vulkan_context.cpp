@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "test_util.h"
 #include "vulkan_fixture.h"
 
 namespace {
@@ -27,7 +28,7 @@ TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
   ASSERT_TRUE(harness::VulkanEffect::create(*device, bare, false, false).ok());
   vk::Context& ctx = bare->context();
   EXPECT_EQ(ctx.preparedVariants(), 0u);
-  Settings nine;
+  Settings nine = saoSettings();
   nine.tapCount = 9;
   ASSERT_TRUE(ctx.prepare(nine).ok());
   EXPECT_EQ(ctx.preparedVariants(), 1u);
@@ -48,7 +49,7 @@ TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
   ASSERT_TRUE(bare->render(nine, gb, false, true, out).ok());
   EXPECT_TRUE(ctx.lastFrameFolded());
   source.render(1, kW, kH, gb);
-  ASSERT_TRUE(bare->render(Settings{}, gb, false, true, out).ok());
+  ASSERT_TRUE(bare->render(saoSettings(), gb, false, true, out).ok());
   EXPECT_FALSE(ctx.lastFrameFolded()) << "6 taps were never prepared on this context";
   EXPECT_EQ(ctx.preparedVariants(), 1u) << "record never builds pipelines";
 

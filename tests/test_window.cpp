@@ -63,9 +63,9 @@ void expectNoValidationMessages(viewer::Window& w) {
   }
 }
 
-// Open, render 30 frames of the hall's shot, take a screenshot of the AO view, set the intensity
-// to 0 through the panel's path, let the history forget, take another, close. The first is not blank; the second is
-// brighter wherever the first was occluded (intensity 0 means no darkening) and nowhere darker.
+// Open, render 30 frames of the hall's shot, take a screenshot of the AO view, switch to SAO at
+// intensity 0 through the panel's path, let the history forget, take another, close. The first is not blank; the second
+// is brighter wherever the first was occluded (intensity 0 means no darkening) and nowhere darker.
 TEST(Window, RendersAShotChangesASettingAndSavesScreenshots) {
   const std::filesystem::path out = freshDir("shot");
   std::unique_ptr<viewer::Window> w;
@@ -78,6 +78,8 @@ TEST(Window, RendersAShotChangesASettingAndSavesScreenshots) {
   w->setPaused(true);                    // both screenshots of the same frame of the shot
   std::filesystem::path first;
   ASSERT_TRUE(w->screenshot(first).ok());
+  // Intensity is SAO's (the default bitmask's visibility has none): SAO at intensity 0.
+  ASSERT_TRUE(w->setSetting("estimator", "sao").ok());
   ASSERT_TRUE(w->setSetting("intensity", "0").ok());
   EXPECT_FALSE(w->setSetting("intensity", "-3").ok());
   // The history forgets the old darkening at the still camera's weight (0.9 a frame): after 60

@@ -34,6 +34,31 @@ Status toSourceSpec(const CommonArgs& a, harness::SourceSpec& spec) {
   return {};
 }
 
+// A band the level asked for (a share of the height: a preset's own, or the default level's for
+// `tsao run`), at most what a capture holds: the command line did not ask for it, so a capture
+// written without it runs with what it has, and says so.
+int levelBand(float share, int height, const harness::FrameSource& source, const std::string& what) {
+  int band = harness::bandFor(share, height);
+  if (const auto held = source.fixedGuardBand(); held && band > *held) {
+    fmt::print(stderr,
+               "tsao: note: {} runs with the capture's guard band of {} pixels rather than its own {} (write the "
+               "capture with `tsao capture --band {}`)\n",
+               what, *held, band, band);
+    band = *held;
+  }
+  return band;
+}
+
+// Says when settings would read a second layer the source does not hold: they run on one layer.
+void noteMissingLayer(const Settings& s, const harness::FrameSource& source, const std::string& what) {
+  if (harness::ConfigEffect::usesLayer(s) && !source.hasSecondLayer()) {
+    fmt::print(stderr,
+               "tsao: note: {} runs on one depth layer: the capture holds no second layer for layerTaps or "
+               "layerThickness to read (write one with `tsao capture --layer-separation M`)\n",
+               what);
+  }
+}
+
 // Options from the arguments and the opened source (its size, frame count and radius when the
 // arguments leave them out).
 Status toOptions(const CommonArgs& a, const harness::FrameSource& source, RunOptions& o) {
@@ -80,6 +105,8 @@ Status toOptions(const CommonArgs& a, const harness::FrameSource& source, RunOpt
     o.band = a.band;
   } else if (a.band != -1) {
     return harness::checkGuardBand(a.band, o.width, o.height, "--band");
+  } else {
+    o.band = levelBand(qualityBandShare(Quality::High), o.height, source, "the run");
   }
   return harness::checkRunOptions(o);
 }
@@ -215,7 +242,8 @@ void addCommon(CLI::App* app, CommonArgs& a, const std::string& defaultSize, int
       ->capture_default_str();
   app->add_option("--band", a.band,
                   "guard band: render N pixels of depth beyond the output on every side, which the taps read "
-                  "(every configuration; default: none, or each preset's own)");
+                  "(every configuration; default: each preset's own, and for `tsao run` the default level's, 6% "
+                  "of the height; a capture gives at most the band it holds)");
 }
 
 // --scene, --shot and --capture: where a run's frames come from.
@@ -336,14 +364,19 @@ int runRunCommands(RunCommands& c) {
     if (Status st = config.settings.validate(); !st) {
       return fail(fmt::format("preset '{}' with --set: {}", name, st.message()));
     }
-    config.band =
-        args.band >= 0 ? args.band : harness::bandFor(config.bandShare, options.height);  // --band: every preset
+    config.band = args.band >= 0
+                      ? args.band  // --band: every preset
+                      : levelBand(config.bandShare, options.height, *source, fmt::format("preset '{}'", name));
+    noteMissingLayer(config.settings, *source, fmt::format("preset '{}'", name));
     if (Status st =
             harness::checkGuardBand(config.band, options.width, options.height, fmt::format("preset '{}'", name));
         !st) {
       return fail(st.message());
     }
     options.configs.push_back(config);
+  }
+  if (options.configs.empty()) {
+    noteMissingLayer(options.settings, *source, "the run");
   }
   if (Status st = harness::checkRunOptions(options); !st) {
     return fail(st.message());

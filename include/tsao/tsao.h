@@ -136,10 +136,17 @@ enum class DownsampleDepth : int {
 // clang-format off
 struct Settings {
   // --- The estimator ---
-  Estimator estimator = Estimator::Sao;
+  // The defaults are the quality level `high` (qualitySettings): the bitmask at 6 taps, the
+  // second layer's taps where one is given, SAO's article filter. Until 2026-12-24 they were
+  // SAO with gtaoPower 1 and no layer (the harness's `default-2026-12`); docs/DECISIONS.md,
+  // "2026-12-24 (later): the quality levels", has both on the nine scenes.
+  Estimator estimator = Estimator::Bitmask;
   int gtaoSlices = 1;              // GTAO slices per pixel per frame; tapCount / (2 * slices)
                                    // steps on each side of a slice; [1, 16]
-  float gtaoPower = 1.0f;          // GTAO: visibility^power (1: the estimate as is); [0.1, 10]
+  float gtaoPower = 1.25f;         // GTAO and the bitmask: visibility^power (1: the estimate as
+                                   // is); [0.1, 10]. 1.25: the corner scene's best converged
+                                   // value, below the hall's temporal 1.5; tuned on those two
+                                   // only (docs/DECISIONS.md, "GTAO")
   float gtaoFalloff = 0.05f;       // GTAO: share of the radius over which an occluder fades out
                                    // toward the radius; [0.01, 1]. Near the ray-traced truth's
                                    // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
@@ -157,10 +164,12 @@ struct Settings {
   // vk::FrameImages::secondDepth; docs/ALGORITHM.md, "8. Second depth layer"). Each use is a
   // setting of its own, so that its effect can be measured alone; without a layer neither does
   // anything, and the output is the one-layer output.
-  bool layerTaps = false;          // every estimator: each tap also reads the surface behind the
+  bool layerTaps = true;           // every estimator: each tap also reads the surface behind the
                                    // visible one at its pixel, and whichever occludes more counts
                                    // (SAO: the larger contribution; GTAO: the higher horizon; the
-                                   // bitmask: both spans' sectors)
+                                   // bitmask: both spans' sectors). On by default: 0.76-0.89x the
+                                   // bitmask's error on six scenes, 1.02x on the Cornell box
+                                   // (docs/DECISIONS.md, "2026-12-24"); nothing without a layer
   bool layerThickness = false;     // bitmask: a sample's occluder reaches back to the layer's
                                    // surface behind it (the back faces' depth gives the object's
                                    // own thickness) instead of bitmaskThickness; where nothing
@@ -283,17 +292,29 @@ struct Settings {
 };
 // clang-format on
 
-// Quality levels: sets of resolution and tap count for a budget, the way engines offer them;
-// all four keep the default filter. Each differs from the defaults only in what it names.
-// docs/DECISIONS.md ("2026-12-18 (later): half resolution") has each level's error on the eight
-// scenes, docs/PERFORMANCE.md its cost on both backends.
+// Quality levels: estimator, resolution, taps, guard band and the second layer's use, chosen by
+// their error against the ray-traced visibility on nine scenes and their cost on both backends
+// (docs/DECISIONS.md, "2026-12-24 (later): the quality levels"; docs/PERFORMANCE.md). Each is
+// the bitmask under the article's filter, with layerTaps on (it reads a second depth layer where
+// the caller gives one, and costs nothing where it does not). Each differs from the defaults
+// (`high`) only in what it names.
 enum class Quality : int {
-  Low = 0,     // half resolution, 4 taps on 3 spiral turns
-  Medium = 1,  // half resolution, the default 6 taps
-  High = 2,    // the defaults: full resolution, 6 taps
-  Ultra = 3,   // full resolution, 12 taps on 7 spiral turns
+  Low = 0,     // half resolution, 4 taps (2 a side), no band: the cheapest; loses fine contact
+               // shadows and ghosts more behind movers (each half texel is four pixels)
+  Medium = 1,  // half resolution, 6 taps, no band: as close to the truth as `high` on open
+               // scenes, 5-9% further on detailed ones (Sponza), the half frame's ghosting
+  High = 2,    // the defaults: full resolution, 6 taps, a guard band of 6% of the height
+  Ultra = 3,   // full resolution, 12 taps on one slice (6 a side), the band: the closest to the
+               // truth on seven of nine scenes (4-7% further than `high` on the Cornell box and
+               // `thin`), for 1.6x `high`'s AO pass
 };
 Settings qualitySettings(Quality level);
+// The guard band the level was chosen with, as a share of the output's height on every side (0:
+// none), and in pixels for an output `outputHeight` high (rounded up). The caller renders its
+// inputs that much wider (guardBandRect, inputProjection); without the band the level still
+// runs, a little further from the truth where occluders leave the screen.
+float qualityBandShare(Quality level);
+int qualityGuardBand(Quality level, int outputHeight);
 // The level's name ("low", "medium", "high", "ultra").
 std::string_view qualityName(Quality level);
 

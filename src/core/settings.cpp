@@ -273,7 +273,6 @@ Settings qualitySettings(Quality level) {
     case Quality::Low:
       s.resolution = Resolution::Half;
       s.tapCount = 4;
-      s.spiralTurns = 3;
       break;
     case Quality::Medium:
       s.resolution = Resolution::Half;
@@ -281,11 +280,23 @@ Settings qualitySettings(Quality level) {
     case Quality::High:
       break;
     case Quality::Ultra:
-      s.tapCount = 12;
-      s.spiralTurns = 7;
+      s.tapCount = 12;  // one slice, 6 steps a side: 0.55-0.80x GTAO's error where two slices
+                        // of 3 give 0.73-0.95x (docs/DECISIONS.md, "the quality levels")
       break;
   }
   return s;
+}
+
+float qualityBandShare(Quality level) {
+  // 6% of the height, G3D's 64 pixels at 1080p: most of what a band gains on the scenes
+  // measured, for a depth chain 1.19x the output at 1080p (docs/DECISIONS.md, "2026-12-24").
+  constexpr float kBandShare = 0.06f;
+  return level == Quality::High || level == Quality::Ultra ? kBandShare : 0.0f;
+}
+
+int qualityGuardBand(Quality level, int outputHeight) {
+  float share = qualityBandShare(level);
+  return share > 0.0f && outputHeight > 0 ? static_cast<int>(std::ceil(share * static_cast<float>(outputHeight))) : 0;
 }
 
 std::string_view qualityName(Quality level) {

@@ -9,13 +9,23 @@
 
 namespace tsao::harness {
 
-// The GTAO presets' power: between the corner scene's best converged value (1.25) and the
-// hall's temporal one (1.5); tuned on those two only (docs/DECISIONS.md, "GTAO").
+// The GTAO presets' power: the library's default since 2026-12-24, said here so that the
+// presets measured before then keep theirs whatever the default becomes.
 constexpr float kGtaoPresetPower = 1.25f;
 
-// The article's configuration, whatever the library's defaults become: its sample sequence,
-// no frame count in the history, and the constants as first set by hand on the hall.
+// The library's defaults until 2026-12-24, when `high` (the bitmask) took their place: SAO, the
+// estimate unpowered, no second layer. The `default-2026-12` preset, and the base of every
+// preset measured before then, so that the tables in docs/ keep meaning what they say.
+void defaults2026_12(Settings& s) {
+  s.estimator = Estimator::Sao;
+  s.gtaoPower = 1.0f;
+  s.layerTaps = false;
+}
+
+// The article's configuration, whatever the library's defaults become: SAO, its sample
+// sequence, no frame count in the history, and the constants as first set by hand on the hall.
 void articleConfiguration(Settings& s) {
+  defaults2026_12(s);
   s.sampleSequence = SampleSequence::HaltonBayer;
   s.historyConfidence = false;
   s.lowVelocitySimilarity = 0.9f;
@@ -48,10 +58,16 @@ static void accumulatingFilter(Settings& s) {
 const std::vector<NamedConfig>& comparePresets() {
   static const std::vector<NamedConfig> presets = [] {
     std::vector<NamedConfig> p;
+    // A preset of the defaults of 2026-12 with an edit (every preset but the levels').
     auto add = [&p](const char* name, auto edit) {
       Settings s;
+      defaults2026_12(s);
       edit(s);
       p.push_back({name, s});
+    };
+    // The quality levels (tsao::qualitySettings, each with its guard band).
+    auto level = [&p](Quality q, std::string name) {
+      p.push_back({std::move(name), qualitySettings(q), 0, qualityBandShare(q)});
     };
     // The article's configuration with one change.
     auto seed = [&add](const char* name, auto edit) {
@@ -60,8 +76,9 @@ const std::vector<NamedConfig>& comparePresets() {
         edit(s);
       });
     };
-    add("default", [](Settings&) {});  // the library's defaults (docs/DECISIONS.md says why each)
-    seed("seed", [](Settings&) {});    // the article's configuration
+    level(Quality::High, "default");           // the library's defaults, `high` (DECISIONS.md says why each)
+    add("default-2026-12", [](Settings&) {});  // the defaults until 2026-12-24 (SAO)
+    seed("seed", [](Settings&) {});            // the article's configuration
     // Plain SAO as published: 11 taps on 7 spiral turns, its per-pixel spin, no per-frame
     // rotation or dither, no history, its 4-tap stride-2 blur.
     seed("sao", [](Settings& s) {
@@ -104,16 +121,17 @@ const std::vector<NamedConfig>& comparePresets() {
       s.samplesHistoryDisocclusion = true;
       s.historyConfidence = true;
     });
-    // The defaults with each history choice that is not one of them.
+    // The defaults of 2026-12 with each history choice that is not one of them.
     add("default-local", [](Settings& s) {
       s.movingSamplesInRange = true;
       s.samplesHistoryDisocclusion = true;
     });
     add("default-cubic-history", [](Settings& s) { s.cubicHistory = true; });
-    // The defaults with the article's hand-set constants and intensity: where `tsao tune`
-    // started from (docs/TUNING.md).
+    // The defaults of 2026-12 with the article's hand-set constants and intensity: where `tsao
+    // tune` started from (docs/TUNING.md).
     add("default-untuned", [](Settings& s) {
-      const Settings defaults;
+      Settings defaults;
+      defaults2026_12(defaults);
       articleConfiguration(s);
       s.sampleSequence = defaults.sampleSequence;
       s.historyConfidence = defaults.historyConfidence;
@@ -220,12 +238,23 @@ const std::vector<NamedConfig>& comparePresets() {
     acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
     acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
-    // The quality levels (tsao::qualitySettings; `high` is the defaults under a second name),
-    // and half resolution's other downsample choices (docs/DECISIONS.md, "2026-12-18 (later):
-    // half resolution").
+    // The quality levels (`high` is `default` under a second name; docs/DECISIONS.md,
+    // "2026-12-24 (later): the quality levels"), the levels of 2026-12 (SAO at half and full
+    // resolution), and half resolution's other downsample choices (docs/DECISIONS.md,
+    // "2026-12-18 (later): half resolution").
     for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
-      p.push_back({std::string(qualityName(q)), qualitySettings(q)});
+      level(q, std::string(qualityName(q)));
     }
+    add("low-2026-12", [](Settings& s) {
+      s.resolution = Resolution::Half;
+      s.tapCount = 4;
+      s.spiralTurns = 3;
+    });
+    add("medium-2026-12", [](Settings& s) { s.resolution = Resolution::Half; });
+    add("ultra-2026-12", [](Settings& s) {
+      s.tapCount = 12;
+      s.spiralTurns = 7;
+    });
     add("half-farthest", [](Settings& s) {
       s.resolution = Resolution::Half;
       s.downsampleDepth = DownsampleDepth::Farthest;

@@ -29,7 +29,8 @@ struct NamedConfig {
   float bandShare = 0.0f;
 };
 
-// The presets' guard band: 6% of the output's height on every side, G3D's 64 pixels at 1080p
+// The presets' guard band (the levels' too: tsao::qualityBandShare): 6% of the output's height
+// on every side, G3D's 64 pixels at 1080p
 // (FIELD-NOTES.md, "Beyond one layer"); what it buys and costs: docs/DECISIONS.md and
 // docs/PERFORMANCE.md, "2026-12-24: the guard band".
 inline constexpr float kDefaultBandShare = 0.06f;
@@ -44,8 +45,13 @@ inline constexpr int kMaxGuardBand = 1024;
 // `what` (an option or a configuration).
 Status checkGuardBand(int band, int width, int height, const std::string& what);
 
-// The presets of `tsao compare`, in report order: the article's configuration ("seed": the
-// library's defaults), plain SAO, the ablations, and each choice the article leaves open.
+// The library's defaults until 2026-12-24 (SAO), set on `s`: the `default-2026-12` preset and
+// the base of every preset but the quality levels'.
+void defaults2026_12(Settings& s);
+
+// The presets of `tsao compare`, in report order: the library's defaults, those of 2026-12, the
+// article's configuration ("seed"), plain SAO, the ablations, each choice the article leaves
+// open, the estimators, the band and the layer, the filters, the quality levels.
 const std::vector<NamedConfig>& comparePresets();
 
 // Looks a preset up by name; the error lists the known ones.

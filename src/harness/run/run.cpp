@@ -230,6 +230,7 @@ void assembleReports(const RunOptions& o, const FrameSource& source,
     configs.push_back({{"name", run->config.name},
                        {"settings", settingsJson(run->config.settings)},
                        {"guard_band", run->config.band},
+                       {"second_layer", ConfigEffect::usesLayer(run->config.settings) && source.hasSecondLayer()},
                        {"summary", metrics.summary(run->perFrame, run->convergence)},
                        {"per_frame", run->perFrame}});
   }
@@ -302,8 +303,10 @@ Status runSequence(const RunOptions& o, FrameSource& source, nlohmann::json& rep
   if (Status st = source.setGuardBand(*std::max_element(bands.begin(), bands.end())); !st) {
     return fail(st);
   }
-  // A second depth layer for the configurations whose settings use one.
-  const bool layer = std::any_of(settings.begin(), settings.end(), ConfigEffect::usesLayer);
+  // A second depth layer for the configurations whose settings use one, where the source has
+  // one (a capture written without: they run on one layer, as the library does without a layer,
+  // and compare.json's second_layer says so).
+  const bool layer = source.hasSecondLayer() && std::any_of(settings.begin(), settings.end(), ConfigEffect::usesLayer);
   if (Status st = source.setSecondLayer(layer ? o.layerSeparation : 0.0f); !st) {
     return fail(st);
   }

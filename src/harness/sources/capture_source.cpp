@@ -70,6 +70,9 @@ class CaptureSource : public FrameSource {
     return {};
   }
 
+  std::optional<int> fixedGuardBand() const override { return manifest_.guardBand; }
+  bool hasSecondLayer() const override { return manifest_.secondLayer; }
+
   // The capture's own layer, whatever separation it was written with (capture.json says).
   Status setSecondLayer(float separation) override {
     if (separation > 0.0f && !manifest_.secondLayer) {

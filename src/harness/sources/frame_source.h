@@ -52,8 +52,14 @@ class FrameSource {
   virtual Status setGuardBand(int band) = 0;
   // Every frame() after this also fills GBuffer::secondDepth (and the band's) with the second
   // depth layer: the nearest surface at least `separation` scene units behind the visible one
-  // (0: none). Scenes render it; a capture has none, and refuses.
+  // (0: none). Scenes render it; a capture gives the one it holds, and refuses where it holds
+  // none (a run asks only where hasSecondLayer()).
   virtual Status setSecondLayer(float separation) = 0;
+  // What a capture was written with, which is all it can give: its guard band (nullopt: a scene,
+  // which renders any), and whether it holds a second layer. A run asks for no more than these
+  // where a level's defaults, not the command line, asked for a band or a layer.
+  virtual std::optional<int> fixedGuardBand() const { return std::nullopt; }
+  virtual bool hasSecondLayer() const { return true; }
 
   // True when G-buffers carry exact scene motion (world positions, object ids, the movers'
   // transforms and bounds) and traceGroundTruth works.

@@ -154,10 +154,11 @@ const std::vector<NamedConfig>& comparePresets() {
     });
     // The visibility bitmask (shaders/shared/gtao.h): GTAO's preset with sectors and a
     // thickness instead of horizons.
-    add("bitmask", [&](Settings& s) {
+    auto bitmask = [&gtao](Settings& s) {
       gtao(s);
       s.estimator = Estimator::Bitmask;
-    });
+    };
+    add("bitmask", bitmask);
     // Both with the bent normal (bentNormals; docs/ALGORITHM.md, "3d. Bent normals"), which
     // bent_normal_error_deg scores.
     add("gtao-bent", [&](Settings& s) {
@@ -165,61 +166,52 @@ const std::vector<NamedConfig>& comparePresets() {
       s.bentNormals = true;
     });
     add("bitmask-bent", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
+      bitmask(s);
       s.bentNormals = true;
     });
     // Beyond one layer of depth (docs/ALGORITHM.md, 7 and 8): the guard band, and the second
     // depth layer's uses (which the run renders a layer for), alone and together.
-    auto banded = [&p](const char* name) { p.back().name = name, p.back().bandShare = kDefaultBandShare; };
-    add("default-band", [](Settings&) {});
-    banded("default-band");
-    add("gtao-band", gtao);
-    banded("gtao-band");
-    add("bitmask-band", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
-    });
-    banded("bitmask-band");
-    add("default-layer", [](Settings& s) { s.layerTaps = true; });
+    auto banded = [&add, &p](const char* name, auto edit) {
+      add(name, edit);
+      p.back().bandShare = kDefaultBandShare;
+    };
+    auto layerTaps = [](Settings& s) { s.layerTaps = true; };
+    auto bothUses = [](Settings& s) {
+      s.layerTaps = true;
+      s.layerThickness = true;
+    };
+    banded("default-band", [](Settings&) {});
+    banded("gtao-band", gtao);
+    banded("bitmask-band", bitmask);
+    add("default-layer", layerTaps);
     add("gtao-layer", [&](Settings& s) {
       gtao(s);
-      s.layerTaps = true;
+      layerTaps(s);
     });
     add("bitmask-layer-taps", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
-      s.layerTaps = true;
+      bitmask(s);
+      layerTaps(s);
     });
     add("bitmask-layer-thickness", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
+      bitmask(s);
       s.layerThickness = true;
     });
     add("bitmask-layer", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
-      s.layerTaps = true;
-      s.layerThickness = true;
+      bitmask(s);
+      bothUses(s);
     });
-    add("bitmask-band-layer", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
-      s.layerTaps = true;
-      s.layerThickness = true;
+    banded("bitmask-band-layer", [&](Settings& s) {
+      bitmask(s);
+      bothUses(s);
     });
-    banded("bitmask-band-layer");
-    add("bitmask-band-layer-taps", [&](Settings& s) {
-      gtao(s);
-      s.estimator = Estimator::Bitmask;
-      s.layerTaps = true;
+    banded("bitmask-band-layer-taps", [&](Settings& s) {
+      bitmask(s);
+      layerTaps(s);
     });
-    banded("bitmask-band-layer-taps");
-    add("gtao-band-layer", [&](Settings& s) {
+    banded("gtao-band-layer", [&](Settings& s) {
       gtao(s);
-      s.layerTaps = true;
+      layerTaps(s);
     });
-    banded("gtao-band-layer");
     // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
     // accumulating filter"), then each of its rules taken out alone.
     add("accumulate", accumulatingFilter);

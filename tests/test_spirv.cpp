@@ -53,8 +53,8 @@ TEST(SpirvReflection, ReadsTheFactsTheShadersState) {
   EXPECT_EQ(ao.bindings.at(2), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
   const Reflection blur = reflect(vk::spirv(vk::Shader::Blur2dR16F));
   EXPECT_EQ(blur.pushBytes, 4u);
-  const Reflection csz = reflect(vk::spirv(vk::Shader::Csz));
-  EXPECT_EQ(csz.pushBytes, 0u);
+  const Reflection chain = reflect(vk::spirv(vk::Shader::Chain));
+  EXPECT_EQ(chain.pushBytes, 8u);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "core/frame_constants.h"
+#include "shared/depth.h"
 #include "test_util.h"
 #include "vulkan_fixture.h"
 
@@ -18,6 +20,64 @@ namespace {
 using namespace tsao;
 using harness::VulkanFrameResult;
 using namespace tsao::test;
+
+// The depth chain's one dispatch (chain.comp) writes each level's texel from the level-0 texel
+// it copies: every texel of every level must still be what the rotated-grid rule takes from the
+// level above, over the whole atlas (odd sizes at every level, so the rule's clamp at the last
+// row and column is exercised; 8 levels asked, 7 possible), with the moving bit sampled (one
+// dispatch) or ORed (mip.comp's dispatches).
+// Level 0 itself is checked against the CPU's CSZ by the parity tests.
+TEST_F(Vulkan, EveryLevelOfTheDepthChainFollowsTheRotatedGridRule) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  for (MovingBitMips mode : {MovingBitMips::Sampled, MovingBitMips::Or}) {
+    Settings s = tsao::test::saoSettings();
+    s.mipLevels = 8;
+    s.movingBitMips = mode;
+    harness::GBuffer gb;
+    const int w = 203, h = 117, band = 5;
+    source.render(30, w, h, gb, band);
+    std::unique_ptr<harness::VulkanEffect> fresh;
+    ASSERT_TRUE(harness::VulkanEffect::create(*device, fresh).ok());
+    VulkanFrameResult gpu;
+    Status st = fresh->render(s, gb, false, true, gpu);
+    ASSERT_TRUE(st.ok()) << st.message();
+    const int cw = w + 2 * band, ch = h + 2 * band;
+    glm::ivec2 origins[shader::TSAO_MAX_MIP_LEVELS];
+    const glm::ivec2 atlas = atlasLayout(cw, ch, origins);
+    std::vector<float> data;
+    ASSERT_TRUE(device
+                    ->readback(fresh->context().cszImage(), VK_FORMAT_R32_SFLOAT, static_cast<std::uint32_t>(atlas.x),
+                               static_cast<std::uint32_t>(atlas.y), VK_IMAGE_LAYOUT_GENERAL, data)
+                    .ok());
+    auto at = [&](int level, glm::ivec2 t) {
+      const glm::ivec2 a = origins[level] + t;
+      return data[static_cast<std::size_t>(a.y) * static_cast<std::size_t>(atlas.x) + static_cast<std::size_t>(a.x)];
+    };
+    int levels = 0, checked = 0, wrong = 0, movingDeep = 0;
+    for (int l = 1; l < s.mipLevels && (std::min(cw, ch) >> l) >= 1; ++l) {
+      levels = l + 1;
+      const glm::ivec2 size(std::max(1, cw >> l), std::max(1, ch >> l));
+      const glm::ivec2 last = glm::ivec2(std::max(1, cw >> (l - 1)), std::max(1, ch >> (l - 1))) - 1;
+      for (int y = 0; y < size.y; ++y) {
+        for (int x = 0; x < size.x; ++x) {
+          const glm::ivec2 q(x, y);
+          const glm::ivec2 c0 = glm::min(2 * q, last);
+          const glm::ivec2 c1 = glm::min(2 * q + 1, last);
+          const float expected = shader::tsao_mipValue(at(l - 1, glm::min(shader::tsao_mipSourceTexel(q), last)),
+                                                       at(l - 1, c0), at(l - 1, {c1.x, c0.y}), at(l - 1, {c0.x, c1.y}),
+                                                       at(l - 1, c1), mode == MovingBitMips::Or);
+          wrong += at(l, q) != expected ? 1 : 0;
+          movingDeep += l >= 3 && at(l, q) < 0.0f ? 1 : 0;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_EQ(levels, 7) << "a chain of 213x127 has 7 levels";
+    EXPECT_GT(checked, 5000);
+    EXPECT_EQ(wrong, 0) << "texels of levels 1-6 that differ from the rule";
+    EXPECT_GT(movingDeep, 0) << "the movers' bit reaches the deep levels, so the bit's rule is exercised";
+  }
+}
 
 // What prepare() builds and when record() runs it: the quality levels at creation (medium and
 // high fold alike), one set per code-choosing change, none for a value-only change, the

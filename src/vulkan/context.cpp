@@ -211,7 +211,7 @@ Status ContextImpl::resize(std::uint32_t w, std::uint32_t h, Resolution resoluti
     }
   }
   if (info_.secondLayer) {
-    // The second depth layer's chain (layer.comp, mip.comp), and at half resolution its half.
+    // The second depth layer's chain (chain.comp), and at half resolution its half.
     if (Status st = makeImage(static_cast<std::uint32_t>(atlas.x), static_cast<std::uint32_t>(atlas.y),
                               VK_FORMAT_R32_SFLOAT, su, layer_, "tsao.layer_atlas");
         !st) {

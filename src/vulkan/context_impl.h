@@ -94,11 +94,11 @@ class ContextImpl final : public Context {
   // The caller's images as the passes read them (`full`); what the passes read is returned:
   // `full`, or at half resolution 0. their kept children (downsample.comp).
   Inputs recordInputs(VkCommandBuffer cmd, const FrameImages& images, Inputs& full);
-  // 1. CSZ, then 2. its `levels` mips, one level a dispatch, in the atlas.
-  void recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur, std::uint32_t slot);
-  // 1b and 2b with a second depth layer: its level 0 (layer.comp), then its mips in its atlas.
-  void recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur);
-  // Levels 1 .. levels - 1 of a chain's atlas from its level 0 (mip.comp, one dispatch a level).
+  // 1. CSZ and 2. its `levels` levels, with the second depth layer's when one is given, in one
+  // dispatch (chain.comp); with movingBitMips = or, level 0 there and the others by recordMips.
+  void recordChain(VkCommandBuffer cmd, const Settings& settings, const Inputs& in, std::int32_t levels, int cur,
+                   std::uint32_t slot);
+  // Levels 1 .. levels - 1 of a chain's atlas from level 0 (mip.comp, one dispatch a level).
   void recordMips(VkCommandBuffer cmd, VkImageView atlas, std::int32_t levels);
   // 6. The half-resolution AO upsampled into the caller's output (upsample.comp).
   void recordUpsample(VkCommandBuffer cmd, const FrameImages& images, const Resource& depth, int cur);

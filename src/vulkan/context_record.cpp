@@ -31,10 +31,7 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   Inputs full;
   const Inputs in = recordInputs(cmd, images, full);
   stamp(cmd, slot, kDownsampled);
-  recordCszAndMips(cmd, in, k.size.z, cur, slot);
-  if (in.layer) {
-    recordLayer(cmd, in, k.size.z, cur);
-  }
+  recordChain(cmd, settings, in, k.size.z, cur, slot);
   recordAoAndTemporal(cmd, settings, images, in, slot, cur, variant);
   const bool bent = settings.bentNormals;
   if (bent) {
@@ -186,23 +183,26 @@ Inputs ContextImpl::recordInputs(VkCommandBuffer cmd, const FrameImages& images,
   return in;
 }
 
-void ContextImpl::recordCszAndMips(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur,
-                                   std::uint32_t slot) {
-  // 1. CSZ, over the chain: the frame and its guard band.
-  dispatch(cmd, pipelines_.generic(Shader::Csz), cw_, ch_, {in.depth, in.motion, in.mask, storage(csz_[cur].view)},
-           nullptr, 0);
+void ContextImpl::recordChain(VkCommandBuffer cmd, const Settings& settings, const Inputs& in, std::int32_t levels,
+                              int cur, std::uint32_t slot) {
+  // 1 and 2. CSZ over the chain (the frame and its guard band) and its levels, the second
+  // layer's with them, in one dispatch (chain.comp); with the moving bit ORed over the
+  // children, level 0 there and the levels below one dispatch each.
+  const bool orMoving = settings.movingBitMips == MovingBitMips::Or;
+  const std::int32_t push[2] = {orMoving ? 1 : levels, in.layer ? 1 : 0};
+  dispatch(cmd, pipelines_.generic(Shader::Chain), cw_, ch_,
+           {in.depth, in.motion, in.mask, storage(csz_[cur].view), in.second,
+            storage(in.layer ? layer_.view : dummyR32_.view)},
+           push, sizeof push);
   computeBarrier(cmd);
   stamp(cmd, slot, kCsz);
-  // 2. Mips, one level a dispatch, in the atlas.
-  recordMips(cmd, csz_[cur].view, levels);
+  if (orMoving) {
+    recordMips(cmd, csz_[cur].view, levels);
+    if (in.layer) {
+      recordMips(cmd, layer_.view, levels);
+    }
+  }
   stamp(cmd, slot, kMips);
-}
-
-void ContextImpl::recordLayer(VkCommandBuffer cmd, const Inputs& in, std::int32_t levels, int cur) {
-  dispatch(cmd, pipelines_.generic(Shader::Layer), cw_, ch_, {in.second, storage(csz_[cur].view), storage(layer_.view)},
-           nullptr, 0);
-  computeBarrier(cmd);
-  recordMips(cmd, layer_.view, levels);
 }
 
 void ContextImpl::recordMips(VkCommandBuffer cmd, VkImageView atlas, std::int32_t levels) {

@@ -25,7 +25,7 @@ const std::vector<PassLayout>& passLayouts() {
   constexpr VkDescriptorType Storage = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
   constexpr VkDescriptorType StorageBuffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   static const std::vector<PassLayout> layouts = {
-      {Shader::Csz, {Constants, Sampled, Sampled, Sampled, Storage}, 0, "tsao.csz"},
+      {Shader::Chain, {Constants, Sampled, Sampled, Sampled, Storage, Sampled, Storage}, 8, "tsao.chain"},
       {Shader::Mip, {Constants, Storage}, 4, "tsao.mip"},
       {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer, Storage, Storage}, 8, "tsao.ao"},
       {Shader::AoTemporal,
@@ -54,7 +54,6 @@ const std::vector<PassLayout>& passLayouts() {
       {Shader::UpsampleR32F, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.upsample.r32f"},
       {Shader::Bent, {Constants, Storage, Storage, Sampled, Storage, Storage, Storage, Storage}, 0, "tsao.bent"},
       {Shader::BentUpsample, {Constants, Sampled, Storage, Storage, Storage}, 0, "tsao.bent_upsample"},
-      {Shader::Layer, {Constants, Sampled, Storage, Storage}, 0, "tsao.layer"},
   };
   return layouts;
 }

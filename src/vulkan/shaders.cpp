@@ -3,8 +3,8 @@
 namespace tsao::vk {
 namespace {
 
-const std::uint32_t kCsz[] = {
-#include "csz.inc"
+const std::uint32_t kChain[] = {
+#include "chain.inc"
 };
 const std::uint32_t kMip[] = {
 #include "mip.inc"
@@ -60,16 +60,13 @@ const std::uint32_t kBent[] = {
 const std::uint32_t kBentUpsample[] = {
 #include "bent_upsample.inc"
 };
-const std::uint32_t kLayer[] = {
-#include "layer.inc"
-};
 
 }  // namespace
 
 SpirvBlob spirv(Shader s) {
   switch (s) {
-    case Shader::Csz:
-      return {kCsz, sizeof kCsz};
+    case Shader::Chain:
+      return {kChain, sizeof kChain};
     case Shader::Mip:
       return {kMip, sizeof kMip};
     case Shader::Ao:
@@ -106,8 +103,6 @@ SpirvBlob spirv(Shader s) {
       return {kBent, sizeof kBent};
     case Shader::BentUpsample:
       return {kBentUpsample, sizeof kBentUpsample};
-    case Shader::Layer:
-      return {kLayer, sizeof kLayer};
     case Shader::Count:
       break;
   }

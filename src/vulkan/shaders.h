@@ -14,7 +14,7 @@ struct SpirvBlob {
 };
 
 enum class Shader {
-  Csz,
+  Chain,
   Mip,
   Ao,
   AoTemporal,
@@ -33,7 +33,6 @@ enum class Shader {
   UpsampleR32F,
   Bent,
   BentUpsample,
-  Layer,
   Count
 };
 

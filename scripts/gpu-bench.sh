@@ -2,8 +2,8 @@
 # Measures the Vulkan backend on a real GPU in one call: installs what is missing (Debian/Ubuntu,
 # as root), builds, lists the Vulkan devices and runs the timestamp bench at 1920x1080 and
 # 1280x720 on the first discrete or integrated GPU (or --device N), then `tsao view` headless
-# (raster G-buffer + tsao + composite) at 1920x1080 and 640x360 at the quality levels high,
-# medium (half resolution) and low. Prints per-pass GPU times and
+# (raster G-buffer + tsao + composite) at 1920x1080 and 640x360 at every quality level (ultra, high,
+# medium and low at half resolution). Prints per-pass GPU times and
 # the viewer's frame time with the GPU's name; record them in docs/PERFORMANCE.md.
 #   scripts/gpu-bench.sh [--device N] [--frames N]
 set -euo pipefail
@@ -33,7 +33,7 @@ if [[ -z $device ]]; then
 fi
 "$root/build/release/tsao_bench_vulkan" --device "$device" --frames "$frames" --size 1920x1080 --size 1280x720
 for size in 1920x1080 640x360; do
-  for level in high medium low; do
+  for level in ultra high medium low; do
     echo "tsao view --headless, $size, quality level $level:"
     "$root/build/release/tsao" view --headless --device "$device" --frames 120 --size "$size" --no-frames -q \
       --preset "$level" --out "$root/build/gpu-bench-view-$size-$level"

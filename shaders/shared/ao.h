@@ -70,11 +70,11 @@ TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c)
     return tsao_makePattern(int(n), u.y, 2.0f * TSAO_PI * u.x + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
   }
   float spin = c.aoPattern.w;
-  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_PIXEL_SPIN)) {
+  if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
     spin += tsao_pixelSpin(pixel);
   }
   float radiusOffset = 0.5f;
-  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_RADIUS_DITHER)) {
+  if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
     radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
@@ -89,12 +89,12 @@ TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
     return tsao_sequenceSample(pixel, c);
   }
   float turn = c.aoPattern.w;
-  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_PIXEL_SPIN)) {
+  if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
     turn += tsao_pixelSpin(pixel);
   }
   turn = turn * (1.0f / (2.0f * TSAO_PI));
   float offset = 0.5f;
-  if (tsao_hasFlag(tsao_options(c), TSAO_OPT_RADIUS_DITHER)) {
+  if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
     offset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
   }
   return vec2(turn - floor(turn), offset);
@@ -108,7 +108,7 @@ TSAO_FN bool tsao_tapCountsAsMoving(float csz, vec3 c, vec3 q, TSAO_IN(TsaoConst
     return false;
   }
   vec3 v = q - c;
-  return !tsao_hasFlag(tsao_options(k), TSAO_OPT_MOVING_IN_RANGE) || dot(v, v) < k.aoParams.y;
+  return !tsao_option(k, TSAO_OPT_MOVING_IN_RANGE) || dot(v, v) < k.aoParams.y;
 }
 
 // SAO's tap mip level for a tap at screen radius ssR (pixels): floor(log2(ssR)) - 3, clamped.
@@ -122,8 +122,7 @@ TSAO_FN int tsao_tapMip(float ssR, int mipLevels) {
 // Whether a use of the second depth layer (TSAO_OPT_LAYER_TAPS, TSAO_OPT_LAYER_THICKNESS) is on
 // this frame: the setting chose it and the frame has a layer.
 TSAO_FN bool tsao_layerUse(int use, TSAO_IN(TsaoConstants) k) {
-  int o = tsao_options(k);
-  return tsao_hasFlag(o, use) && tsao_hasFlag(o, TSAO_OPT_LAYER_INPUT);
+  return tsao_option(k, use) && tsao_option(k, TSAO_OPT_LAYER_INPUT);
 }
 
 // One tap's contribution: SAO's recommended falloff f^3 * max((vn - bias) / (vv + eps), 0).
@@ -151,7 +150,7 @@ struct TsaoAoResult {
 // frame's noisy estimate would not average to the power of the mean.
 TSAO_FN float tsao_outputValue(float v, TSAO_IN(TsaoConstants) k) {
   float o = tsao_saturate(v);
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_GTAO) && tsao_hasFlag(tsao_options(k), TSAO_OPT_LINEAR)) {
+  if (tsao_option(k, TSAO_OPT_GTAO) && tsao_option(k, TSAO_OPT_LINEAR)) {
     o = pow(max(o, 1e-6f), k.gtaoParams.z);
   }
   return o;
@@ -160,7 +159,7 @@ TSAO_FN float tsao_outputValue(float v, TSAO_IN(TsaoConstants) k) {
 // What the temporal pass accumulates from this frame's AO: the unclamped value with
 // TSAO_OPT_LINEAR (docs/ALGORITHM.md, decision 4), SAO's clamped one otherwise.
 TSAO_FN float tsao_accumulationInput(TsaoAoResult r, TSAO_IN(TsaoConstants) k) {
-  return tsao_hasFlag(tsao_options(k), TSAO_OPT_LINEAR) ? r.linear : r.ao;
+  return tsao_option(k, TSAO_OPT_LINEAR) ? r.linear : r.ao;
 }
 
 // Running sums of the tap loop (ao_taps.h).
@@ -258,9 +257,9 @@ TSAO_FN TsaoGtaoSum tsao_gtaoSumBegin() {
 // (tsao_bitmaskSliceWalk; unused by GTAO).
 TSAO_FN TsaoGtaoSum tsao_gtaoSumWalked(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g, vec3 walk, vec3 viewVec,
                                        TSAO_IN(TsaoConstants) k) {
-  bool bitmask = tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK);
+  bool bitmask = tsao_option(k, TSAO_OPT_BITMASK);
   t.visibility += bitmask ? g.s.projectedLength * walk.x : tsao_gtaoSliceVisibility(g.s, g.horizon);
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS)) {
+  if (tsao_option(k, TSAO_OPT_BENT_NORMALS)) {
     vec2 h = tsao_gtaoHorizonAngles(g.s, g.horizon);
     vec3 m = bitmask ? tsao_bitmaskWalkBent(g.s, viewVec, walk) : tsao_gtaoSliceBent(g.s, viewVec, h.x, h.y);
     t.bent += m * tsao_gtaoSliceDensity(g.s, viewVec);
@@ -273,8 +272,8 @@ TSAO_FN TsaoGtaoSum tsao_gtaoSumWalked(TsaoGtaoSum t, TSAO_IN(TsaoGtaoSamples) g
 // The bitmask's walk over a slice's runs, which gives both its visibility and its moment (with
 // TSAO_OPT_BENT_NORMALS); GTAO: none.
 TSAO_FN vec3 tsao_gtaoWalk(TSAO_IN(TsaoGtaoSamples) g, TSAO_IN(TsaoConstants) k) {
-  return tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)
-             ? tsao_bitmaskSliceWalk(g.s, g.occluded, tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS))
+  return tsao_option(k, TSAO_OPT_BITMASK)
+             ? tsao_bitmaskSliceWalk(g.s, g.occluded, tsao_option(k, TSAO_OPT_BENT_NORMALS))
              : vec3(0.0f);
 }
 

@@ -39,7 +39,7 @@ TSAO_FN TsaoAoState tsao_aoTap(TsaoAoState s, int i, ivec2 pixel, vec3 c, vec3 n
 // The camera-facing view-space normal at a pixel: the input normal (accessor
 // tsao_loadNormal, used when TSAO_OPT_NORMALS_INPUT is set) or reconstructed from level 0.
 TSAO_FN vec3 tsao_pixelNormal(ivec2 p, vec3 c, TSAO_IN(TsaoConstants) k) {
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_NORMALS_INPUT)) {
+  if (tsao_option(k, TSAO_OPT_NORMALS_INPUT)) {
     return normalize(tsao_loadNormal(p));  // uniform: a vectorizer unswitches it
   }
   // The neighbours may lie in the guard band: the chain's edges are the image's.
@@ -115,7 +115,7 @@ TSAO_FN TsaoGtaoSamples tsao_gtaoSliceTap(TsaoGtaoSamples g, ivec2 p, TSAO_IN(Ts
   bool layerThickness = tsao_layerUse(TSAO_OPT_LAYER_THICKNESS, k);
   float z2 = (layerTaps || layerThickness) ? tsao_loadLayer(texel, mip) : TSAO_MAX_Z;
   vec3 q2 = tsao_viewPosition(tapPos, z2, k.projInfo);
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BITMASK)) {
+  if (tsao_option(k, TSAO_OPT_BITMASK)) {
     // Samples within the radius occlude from their front to their back, thickness metres
     // (plus a share of the pixel's distance) farther along the view (gtao.h); with the layer,
     // the sample's back is the layer's surface behind it, where there is one.
@@ -170,7 +170,7 @@ TSAO_FN TsaoAoResult tsao_gtaoAtPixel(ivec2 p, float angleOffset, float stepOffs
 
 // The effect's AO at a pixel with the estimator the settings choose.
 TSAO_FN TsaoAoResult tsao_effectAoAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_GTAO)) {
+  if (tsao_option(k, TSAO_OPT_GTAO)) {
     vec2 u = tsao_patternNumbers(p, k);
     return tsao_gtaoAtPixel(p, u.x, u.y, tsao_gtaoSlices(k), tsao_gtaoSteps(k), k);
   }

@@ -36,7 +36,7 @@ struct TsaoBlurState {
 // of one frame's noise, so a blur kept at full strength after convergence only costs detail and
 // converged error; NRD's ReBLUR shrinks its radius by the same law. 1 without accumulation.
 TSAO_FN float tsao_blurStrength(float frames, TSAO_IN(TsaoConstants) k) {
-  float n = tsao_hasFlag(tsao_options(k), TSAO_OPT_TEMPORAL) ? max(frames, 0.0f) : 0.0f;
+  float n = tsao_option(k, TSAO_OPT_TEMPORAL) ? max(frames, 0.0f) : 0.0f;
   return max(k.accumBlur.y, inversesqrt(1.0f + n * k.accumBlur.x));
 }
 

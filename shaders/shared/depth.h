@@ -128,7 +128,7 @@ TSAO_FN bool tsao_movingFromMotion(vec3 c, vec2 uv, vec2 mv, vec2 size, TSAO_IN(
 TSAO_FN float tsao_cszFromInputs(ivec2 pixel, float hardwareDepth, bool maskMoving, vec2 mv, TSAO_IN(TsaoConstants) k) {
   float z = tsao_cameraDistance(hardwareDepth, k.cszInfo);
   bool moving = false;
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT)) {
+  if (tsao_option(k, TSAO_OPT_MASK_INPUT)) {
     moving = maskMoving;
   } else if (!tsao_isBackground(z)) {
     vec2 size = vec2(float(k.size.x), float(k.size.y));

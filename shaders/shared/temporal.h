@@ -65,25 +65,24 @@ TSAO_FN TsaoTemporalTerms tsao_temporalBlend(float currentAo, float movingTaps, 
                                              float historyAo, float prevSamples, float pixelsPerFrame,
                                              bool historyValid, TSAO_IN(TsaoConstants) k) {
   TsaoTemporalTerms t;
-  int o = tsao_options(k);
   float low = k.temporalParams.z;
   float high = k.temporalParams.w;
-  t.depthSim = tsao_hasFlag(o, TSAO_OPT_DEPTH_TERM)
-                   ? tsao_depthSimilarity(prevZ, expectedZ, k.temporalParams.x, tsao_hasFlag(o, TSAO_OPT_DEPTH_RATIO_PRINTED))
+  t.depthSim = tsao_option(k, TSAO_OPT_DEPTH_TERM)
+                   ? tsao_depthSimilarity(prevZ, expectedZ, k.temporalParams.x, tsao_option(k, TSAO_OPT_DEPTH_RATIO_PRINTED))
                    : 1.0f;
   t.velocitySim =
-      tsao_hasFlag(o, TSAO_OPT_VELOCITY_TERM) ? tsao_velocitySimilarity(pixelsPerFrame, k.temporalParams.y) : 0.0f;
+      tsao_option(k, TSAO_OPT_VELOCITY_TERM) ? tsao_velocitySimilarity(pixelsPerFrame, k.temporalParams.y) : 0.0f;
   float current = 0.0f;
-  if (tsao_hasFlag(o, TSAO_OPT_SAMPLES_TERM)) {
+  if (tsao_option(k, TSAO_OPT_SAMPLES_TERM)) {
     current = tsao_currentSamplesTerm(movingTaps, k.samplesParams.x, low, k.samplesParams.y);
   }
   float prev = historyValid ? prevSamples : 0.0f;
-  if (tsao_hasFlag(o, TSAO_OPT_SAMPLES_DISOCCLUSION)) {
+  if (tsao_option(k, TSAO_OPT_SAMPLES_DISOCCLUSION)) {
     prev *= t.depthSim;  // the stored term belongs to the surface the history came from
   }
-  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_hasFlag(o, TSAO_OPT_SAMPLES_MAX));
+  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_option(k, TSAO_OPT_SAMPLES_MAX));
   t.similarity = tsao_combineSimilarity(t.depthSim, t.velocitySim, t.samplesSim, low, high,
-                                        tsao_hasFlag(o, TSAO_OPT_COMBINE_PRINTED));
+                                        tsao_option(k, TSAO_OPT_COMBINE_PRINTED));
   if (!historyValid) {
     t.similarity = 0.0f;
   }
@@ -101,7 +100,7 @@ TSAO_FN TsaoTemporalTerms tsao_historyConfidence(TsaoTemporalTerms t, float curr
   float low = k.temporalParams.z;
   float m = low > 0.0f ? historyCount * min(t.similarity / low, 1.0f) : 0.0f;
   t.count = min(m + 1.0f, 255.0f);
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_CONFIDENCE)) {
+  if (tsao_option(k, TSAO_OPT_CONFIDENCE)) {
     t.similarity = min(t.similarity, m / (m + 1.0f));
     t.ao = tsao_lerp(currentAo, historyAo, t.similarity);
   }
@@ -186,16 +185,15 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateBlend(float currentAo, float movingTaps
                                                float moved, float halfWidth, float quality, float prevSamples,
                                                float viewChange, bool historyValid, TSAO_IN(TsaoConstants) k) {
   TsaoTemporalTerms t;
-  int o = tsao_options(k);
   float maxFrames = k.accumParams.x / (1.0f + k.accumBlur.w * viewChange);
   t.depthSim = historyValid ? quality : 0.0f;
   t.velocitySim = historyValid ? tsao_saturate(moved / max(halfWidth, 1e-3f)) : 0.0f;
   // The dangerous-samples term with LOW = 1: at most 1 - MOVING_SAMPLES_MIN_SIMILARITY.
-  float current = tsao_hasFlag(o, TSAO_OPT_SAMPLES_TERM)
+  float current = tsao_option(k, TSAO_OPT_SAMPLES_TERM)
                       ? tsao_currentSamplesTerm(movingTaps, k.samplesParams.x, 1.0f, k.samplesParams.y)
                       : 0.0f;
   float prev = historyValid ? prevSamples * quality : 0.0f;
-  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_hasFlag(o, TSAO_OPT_SAMPLES_MAX));
+  t.samplesSim = tsao_smoothSamplesTerm(current, prev, k.samplesParams.z, tsao_option(k, TSAO_OPT_SAMPLES_MAX));
   float n = historyValid ? frames * quality : 0.0f;
   n = tsao_antiLag(n, moved, halfWidth, k.accumParams.w);
   n = tsao_samplesFrames(n, t.samplesSim);

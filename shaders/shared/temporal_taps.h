@@ -138,7 +138,7 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec
                                                  bool valid, TSAO_IN(TsaoConstants) k) {
   float tolerance = k.accumParams.z * expectedZ + tsao_depthSlope(p, z, k);
   TsaoFootprint fp = tsao_historyFootprint(prevPos, expectedZ, tolerance, k);
-  bool cubic = tsao_hasFlag(tsao_options(k), TSAO_OPT_CUBIC_HISTORY) && fp.full;
+  bool cubic = tsao_option(k, TSAO_OPT_CUBIC_HISTORY) && fp.full;
   float history = cubic ? tsao_historyCatmullRom(prevPos, k) : fp.ao;
   bool clampOn = k.accumParams.y > 0.0f;
   vec2 stats = tsao_currentStatistics(p, tsao_clampWindow(), k);
@@ -158,8 +158,8 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
   vec2 cur = tsao_loadCurrent(p);
   float z = tsao_loadCurrentZ(p);
   bool background = tsao_isBackground(z);
-  bool temporal = tsao_hasFlag(tsao_options(k), TSAO_OPT_TEMPORAL);
-  bool useHistory = tsao_hasFlag(tsao_options(k), TSAO_OPT_USE_HISTORY);
+  bool temporal = tsao_option(k, TSAO_OPT_TEMPORAL);
+  bool useHistory = tsao_option(k, TSAO_OPT_USE_HISTORY);
   vec2 size = vec2(float(k.size.x), float(k.size.y));
   vec2 mv = tsao_loadMotion(p);
   vec2 prevPos = tsao_previousPixelPos(p, mv, size);
@@ -173,7 +173,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
 #ifndef TSAO_FUSED_TEMPORAL
   // Not in the article's fused AO dispatch (ao.comp): the accumulating filter runs as its own
   // pass (temporal.comp), and the branch alone would cost that dispatch on lavapipe.
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_ACCUMULATE)) {
+  if (tsao_option(k, TSAO_OPT_ACCUMULATE)) {
     t = tsao_accumulateAtPixel(p, cur, z, c, prevPos, -prevViewZ, valid, k);
   } else
 #endif
@@ -182,7 +182,7 @@ TSAO_FN TsaoTemporalTerms tsao_temporalAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k
     // Loaded unconditionally (the positions are clamped), then selected.
     float loadedZ = tsao_loadPrevZ(pp);
     vec3 loaded = tsao_loadHistory(pp);
-    float loadedAo = tsao_hasFlag(tsao_options(k), TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
+    float loadedAo = tsao_option(k, TSAO_OPT_CUBIC_HISTORY) ? tsao_historyCatmullRom(prevPos, k)
                                                                        : tsao_historyBilinear(prevPos, k);
     float prevZ = valid ? loadedZ : 1.0f;
     float prevSamples = valid ? loaded.y : 0.0f;

@@ -73,7 +73,7 @@ void main() {
   if (!tsao_outside(p)) {
     TsaoAoResult r = tsao_effectAoAtPixel(p, k);
     vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
-    bool bent = tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS);
+    bool bent = tsao_option(k, TSAO_OPT_BENT_NORMALS);
 #ifdef TSAO_FUSED_TEMPORAL
     gCurrent = raw.xy;
     TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);

@@ -28,7 +28,7 @@ void main() {
     return;
   }
   // With a mask the motion is not needed here: fetch one or the other.
-  bool haveMask = tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT);
+  bool haveMask = tsao_option(k, TSAO_OPT_MASK_INPUT);
   bool masked = haveMask && texelFetch(maskTex, p, 0).x != 0u;
   vec2 mv = haveMask ? vec2(0.0f) : tsao_frameMotion(texelFetch(motionTex, p, 0).xy);
   float csz = tsao_cszFromInputs(p - ivec2(k.band.x, k.band.y), texelFetch(depthTex, p, 0).x, masked, mv, k);

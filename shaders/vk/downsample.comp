@@ -33,13 +33,13 @@ void main() {
   ivec2 p = c == 0 ? t0 : (c == 1 ? t1 : (c == 2 ? t2 : t3));
   imageStore(depthOut, h, vec4(tsao_childValue(d, c)));
   imageStore(motionOut, h, vec4(tsao_halfMotion(texelFetch(motionTex, p, 0).xy, k), 0.0f, 0.0f));
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_MASK_INPUT)) {
+  if (tsao_option(k, TSAO_OPT_MASK_INPUT)) {
     imageStore(maskOut, h, uvec4(texelFetch(maskTex, p, 0).x));
   }
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_LAYER_INPUT)) {
+  if (tsao_option(k, TSAO_OPT_LAYER_INPUT)) {
     imageStore(secondOut, h, vec4(texelFetch(secondTex, p, 0).x));
   }
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_NORMALS_INPUT)) {
+  if (tsao_option(k, TSAO_OPT_NORMALS_INPUT)) {
     imageStore(normalsOut, h, texelFetch(normalsTex, p, 0));
   }
 }

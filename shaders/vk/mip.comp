@@ -17,7 +17,7 @@ void main() {
   ivec2 s = min(tsao_mipSourceTexel(p), last);
   ivec2 c0 = min(2 * p, last);
   ivec2 c1 = min(2 * p + ivec2(1), last);
-  bool orMoving = tsao_hasFlag(tsao_options(k), TSAO_OPT_MOVING_OR);
+  bool orMoving = tsao_option(k, TSAO_OPT_MOVING_OR);
   float v = srcLoad(s);
   if (orMoving) {
     v = tsao_mipValue(v, srcLoad(c0), srcLoad(ivec2(c1.x, c0.y)), srcLoad(ivec2(c0.x, c1.y)), srcLoad(c1), true);

@@ -37,7 +37,7 @@ void main() {
   }
   TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
   imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
-  if (tsao_hasFlag(tsao_options(k), TSAO_OPT_BENT_NORMALS)) {
+  if (tsao_option(k, TSAO_OPT_BENT_NORMALS)) {
     imageStore(bentRaw, p, vec4(imageLoad(bentRaw, p).xyz, t.similarity));
   }
   if (pc.writeDebug != 0u) {

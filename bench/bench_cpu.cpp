@@ -136,7 +136,9 @@ void BM_ArticleBand(benchmark::State& state) {
 // the images' size after the first free and hand the next effect reused, faulted-in memory) and
 // the freed memory goes back to the system between iterations. Registered last, since the pin
 // lasts for the process.
-void BM_FirstFrame(benchmark::State& state) {
+// A new effect's first frame against its steady frames, with `settings`: the defaults
+// (BM_FirstFrame) or the defaults until 2026-12-24 (BM_FirstFrameArticle, SAO).
+void firstFrame(benchmark::State& state, const tsao::Settings& settings) {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
@@ -153,14 +155,14 @@ void BM_FirstFrame(benchmark::State& state) {
     tsao::CpuFrameInputs in = gb.inputs(false);
     in.camera.resetHistory = true;
     const auto t0 = std::chrono::steady_clock::now();
-    tsao::Status st = effect.render(tsao::Settings{}, in);
+    tsao::Status st = effect.render(settings, in);
     first += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     firstValidate += effect.result().times.validate;
     in.camera.resetHistory = false;
     for (int f = 0; f < kSteady && st; ++f) {
       in.camera.frameIndex += 1;
       const auto t1 = std::chrono::steady_clock::now();
-      st = effect.render(tsao::Settings{}, in);
+      st = effect.render(settings, in);
       steady += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     }
     if (!st) {
@@ -179,6 +181,8 @@ void BM_FirstFrame(benchmark::State& state) {
   state.counters["ms_steady"] = steady / (n * kSteady);
   state.counters["x_steady"] = (first / n) / (steady / (n * kSteady));
 }
+void BM_FirstFrame(benchmark::State& state) { firstFrame(state, tsao::Settings{}); }
+void BM_FirstFrameArticle(benchmark::State& state) { firstFrame(state, saoDefaults()); }
 
 // A preset of `tsao compare`: the accumulating filter (BM_Article is the library's defaults).
 void runPreset(benchmark::State& state, const char* name) {
@@ -293,6 +297,7 @@ BENCHMARK(BM_FirstFrame)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
+BENCHMARK(BM_FirstFrameArticle)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 int main(int argc, char** argv) {
   // Which compiler built this (the row loops' speed depends on it: docs/PERFORMANCE.md).
 #if defined(__clang__)

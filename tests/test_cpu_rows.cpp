@@ -59,9 +59,10 @@ TEST(CpuTemporalRow, AnyOtherTemporalBitTakesTheGenericRow) {
 }
 
 // GTAO and the bitmask, with bent normals and without, on the corner at 96x54: the row passes
-// (one slice a pixel) against tsao_effectAoAtPixel a pixel at a time, over every output. The
-// bitmask's rows sum its sectors' boundaries where the pixel walks its runs (gtao.h): equal up
-// to float rounding.
+// (one slice a pixel) against tsao_effectAoAtPixel a pixel at a time, and the converged
+// reference's fixed pattern (several slices, slice after slice) against tsao_gtaoAtPixel, over
+// every output. The bitmask's rows sum its sectors' boundaries where the pixel walks its runs
+// (gtao.h): equal up to float rounding.
 TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
   harness::GBufferSource source(harness::cornerScene(), harness::DepthConvention::Standard);
   ASSERT_TRUE(source.status().ok()) << source.status().message();
@@ -70,58 +71,69 @@ TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
   const int h = 54;
   source.render(3, w, h, gb);
   const CpuFrameInputs in = gb.inputs(false);
-  for (Estimator e : {Estimator::Gtao, Estimator::Bitmask}) {
-    for (bool bent : {false, true}) {
-      Settings s = tsao::test::saoSettings();
-      s.estimator = e;
-      s.bentNormals = bent;
-      TsaoConstants k{};
-      ASSERT_TRUE(deriveConstants(s, in.camera, FrameShape{w, h, false, false, true}, k).ok());
-      ASSERT_EQ(k.gtaoCounts.x, 1);  // the row passes' case
-      std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
-      for (int l = 0; l < k.size.z; ++l) {
-        levels[static_cast<std::size_t>(l)].resize(mipExtent(w, l), mipExtent(h, l));
-      }
-      Image moving;
-      moving.resize(w, h);
-      cpu::buildCsz(in, k, levels[0], moving);
-      cpu::buildMips(k, levels);
-      Image ao, linear, movingTaps, mip;
-      for (Image* im : {&ao, &linear, &movingTaps, &mip}) {
-        im->resize(w, h);
-      }
-      std::vector<float> moments(static_cast<std::size_t>(3 * w * h));  // three planes
-      std::vector<float> flat;
-      const double taps = cpu::computeGtao(
-          in, k, levels, nullptr, cpu::AoImages{&ao, &linear, &movingTaps, &mip, bent ? &moments : nullptr}, flat);
-      std::vector<float> flat2;
-      const shader::AoKernel kern = cpu::flatKernel(in, levels, flat2);
-      double expectedTaps = 0;
-      float worst = 0.0f;
-      float worstBent = 0.0f;
-      int exact = 0;
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          const shader::TsaoAoResult r = shader::AoKernel(kern).tsao_effectAoAtPixel(glm::ivec2(x, y), k);
-          expectedTaps += r.taps;
-          const float d = std::max({std::abs(ao.at(x, y) - r.ao), std::abs(linear.at(x, y) - r.linear),
-                                    std::abs(movingTaps.at(x, y) - r.movingTaps), std::abs(mip.at(x, y) - r.meanMip)});
-          worst = std::max(worst, d);
-          exact += d == 0.0f ? 1 : 0;
-          if (bent) {
-            const std::size_t i = static_cast<std::size_t>(y * w + x);
-            const std::size_t plane = static_cast<std::size_t>(w * h);
-            const glm::vec3 m(moments[i], moments[plane + i], moments[2 * plane + i]);
-            worstBent = std::max(worstBent, glm::length(m - r.bent));
+  cpu::GtaoPattern fixed;
+  fixed.slices = 5;
+  fixed.steps = 3;
+  const cpu::GtaoPattern* patterns[] = {nullptr, &fixed};
+  for (const cpu::GtaoPattern* pattern : patterns) {
+    for (Estimator e : {Estimator::Gtao, Estimator::Bitmask}) {
+      for (bool bent : {false, true}) {
+        Settings s = tsao::test::saoSettings();
+        s.estimator = e;
+        s.bentNormals = bent;
+        TsaoConstants k{};
+        ASSERT_TRUE(deriveConstants(s, in.camera, FrameShape{w, h, false, false, true}, k).ok());
+        ASSERT_EQ(k.gtaoCounts.x, 1);  // the row passes' case
+        std::vector<Image> levels(static_cast<std::size_t>(k.size.z));
+        for (int l = 0; l < k.size.z; ++l) {
+          levels[static_cast<std::size_t>(l)].resize(mipExtent(w, l), mipExtent(h, l));
+        }
+        Image moving;
+        moving.resize(w, h);
+        cpu::buildCsz(in, k, levels[0], moving);
+        cpu::buildMips(k, levels);
+        Image ao, linear, movingTaps, mip;
+        for (Image* im : {&ao, &linear, &movingTaps, &mip}) {
+          im->resize(w, h);
+        }
+        std::vector<float> moments(static_cast<std::size_t>(3 * w * h));  // three planes
+        std::vector<float> flat;
+        const double taps = cpu::computeGtao(
+            in, k, levels, pattern, cpu::AoImages{&ao, &linear, &movingTaps, &mip, bent ? &moments : nullptr}, flat);
+        std::vector<float> flat2;
+        const shader::AoKernel kern = cpu::flatKernel(in, levels, flat2);
+        double expectedTaps = 0;
+        float worst = 0.0f;
+        float worstBent = 0.0f;
+        int exact = 0;
+        for (int y = 0; y < h; ++y) {
+          for (int x = 0; x < w; ++x) {
+            const glm::ivec2 p(x, y);
+            const shader::TsaoAoResult r = pattern != nullptr ? shader::AoKernel(kern).tsao_gtaoAtPixel(
+                                                                    p, 0.5f, 0.5f, pattern->slices, pattern->steps, k)
+                                                              : shader::AoKernel(kern).tsao_effectAoAtPixel(p, k);
+            expectedTaps += r.taps;
+            const float d =
+                std::max({std::abs(ao.at(x, y) - r.ao), std::abs(linear.at(x, y) - r.linear),
+                          std::abs(movingTaps.at(x, y) - r.movingTaps), std::abs(mip.at(x, y) - r.meanMip)});
+            worst = std::max(worst, d);
+            exact += d == 0.0f ? 1 : 0;
+            if (bent) {
+              const std::size_t i = static_cast<std::size_t>(y * w + x);
+              const std::size_t plane = static_cast<std::size_t>(w * h);
+              const glm::vec3 m(moments[i], moments[plane + i], moments[2 * plane + i]);
+              worstBent = std::max(worstBent, glm::length(m - r.bent));
+            }
           }
         }
-      }
-      const std::string what = std::string(e == Estimator::Gtao ? "gtao" : "bitmask") + (bent ? " bent" : "");
-      EXPECT_EQ(taps, expectedTaps) << what;
-      EXPECT_LE(worst, 2e-6f) << what;
-      EXPECT_LE(worstBent, 2e-6f) << what;
-      if (e == Estimator::Gtao) {
-        EXPECT_EQ(exact, w * h) << what << ": the same float operations, in SIMD lanes";
+        const std::string what = std::string(e == Estimator::Gtao ? "gtao" : "bitmask") + (bent ? " bent" : "") +
+                                 (pattern != nullptr ? ", the reference's fixed pattern" : "");
+        EXPECT_EQ(taps, expectedTaps) << what;
+        EXPECT_LE(worst, 2e-6f) << what;
+        EXPECT_LE(worstBent, 2e-6f) << what;
+        if (e == Estimator::Gtao) {
+          EXPECT_EQ(exact, w * h) << what << ": the same float operations, in SIMD lanes";
+        }
       }
     }
   }

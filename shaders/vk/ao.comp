@@ -22,7 +22,7 @@ layout(std430, set = 0, binding = 4) buffer Taps { uint taps[]; };
 layout(push_constant) uniform Push { uint tapSlot; uint writeDebug; } pc;
 
 float tsao_loadCsz(ivec2 t, int mip) { return imageLoad(cszAtlas, tsao_levelOrigin(mip, k) + t).x; }
-// The second depth layer's chain, laid out as the CSZ atlas (layer.comp); a stand-in without one.
+// The second depth layer's chain, laid out as the CSZ atlas (chain.comp); a stand-in without one.
 #ifdef TSAO_FUSED_TEMPORAL
 #define TSAO_LAYER_BINDING 11
 #else

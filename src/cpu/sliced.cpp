@@ -3,8 +3,9 @@
 // passes, as SAO's does (stages.cpp), each in SIMD lanes: the set-up, the pattern numbers, the
 // slice's frame, each of its taps, the bitmask's sectors (summed over every boundary, where the
 // GPU walks their runs: tsao_bitmaskSliceSum), the finish (GTAO's arcs, the bent moment) and the
-// power. More slices, and the converged reference's fixed pattern, run the whole pixel at a
-// time (tsao_gtaoAtPixel). docs/PERFORMANCE.md, 2026-12-23 (later), has the numbers.
+// power. The converged reference's fixed pattern runs the same passes slice after slice
+// (fixedPatternRow); more slices in the effect run the whole pixel at a time (tsao_gtaoAtPixel). docs/PERFORMANCE.md,
+// 2026-12-23 (later), has the numbers.
 #include <algorithm>
 #include <numeric>
 #include <utility>
@@ -102,12 +103,14 @@ struct SliceRows {
 vec3 position(const AoRows& px, int x) { return vec3(px.cx[x], px.cy[x], px.cz[x]); }
 vec3 normal(const AoRows& px, int x) { return vec3(px.nx[x], px.ny[x], px.nz[x]); }
 
-// Each pixel's slice frame (tsao_gtaoSliceBegin), in SIMD lanes.
-__attribute__((noinline)) void sliceBeginRow(int w, const AoRows& px, const float* turn, const SliceRows& out) {
+// Each pixel's frame of slice `slice` of `slices` (tsao_gtaoSliceBegin), in SIMD lanes.
+__attribute__((noinline)) void sliceBeginRow(int w, const AoRows& px, const float* turn, int slice, int slices,
+                                             const SliceRows& out) {
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     const vec3 viewVec = normalize(-position(px, x));
-    out.store(x, shader::tsao_gtaoSliceBegin(shader::tsao_gtaoSliceAngle(0, 1, turn[x]), viewVec, normal(px, x)));
+    out.store(x,
+              shader::tsao_gtaoSliceBegin(shader::tsao_gtaoSliceAngle(slice, slices, turn[x]), viewVec, normal(px, x)));
   }
 }
 
@@ -232,6 +235,40 @@ __attribute__((noinline)) void finishRow(
   }
 }
 
+// Every tap of each pixel's slice (`steps` a side) over a row, in SIMD lanes: the instance of the
+// estimator, the side and the second depth layer's uses (taps, thickness).
+void sliceTaps(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
+               const float* stepOffset, int steps, const SliceRows& slice) {
+  using Tap = decltype(&tapRow<false, 0, 0>);
+  constexpr Tap kTaps[2][2][4] = {
+      {{&tapRow<false, 0, 0>, &tapRow<false, 0, 1>, &tapRow<false, 0, 0>, &tapRow<false, 0, 1>},
+       {&tapRow<false, 1, 0>, &tapRow<false, 1, 1>, &tapRow<false, 1, 0>, &tapRow<false, 1, 1>}},
+      {{&tapRow<true, 0, 0>, &tapRow<true, 0, 1>, &tapRow<true, 0, 2>, &tapRow<true, 0, 3>},
+       {&tapRow<true, 1, 0>, &tapRow<true, 1, 1>, &tapRow<true, 1, 2>, &tapRow<true, 1, 3>}}};
+  const bool haveLayer = kern.layer != nullptr;
+  const int layer = (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_TAPS, k) ? 1 : 0) |
+                    (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_THICKNESS, k) ? 2 : 0);
+  const int b = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK) ? 1 : 0;
+  for (int j = 0; j < steps; ++j) {
+    kTaps[b][0][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
+    kTaps[b][1][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
+  }
+}
+
+// Each pixel's walk over its slice's sectors (the bitmask's integrals, with the bent moment when
+// asked); GTAO's are 0.
+void sliceWalks(const TsaoConstants& k, int w, const SliceRows& slice, float* walkX, float* walkY, float* walkZ) {
+  if (shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK)) {
+    const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
+    (bent ? sumRow<true> : sumRow<false>)(w, slice.gamma, slice.cosGamma, slice.sinGamma, slice.occluded, walkX, walkY,
+                                          walkZ);
+  } else {
+    std::fill_n(walkX, w, 0.0f);
+    std::fill_n(walkY, w, 0.0f);
+    std::fill_n(walkZ, w, 0.0f);
+  }
+}
+
 // One slice a pixel: the row's passes. Returns the row's depth taps.
 double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const AoImages& out) {
   const int w = k.size.x;
@@ -252,34 +289,13 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
   float* stepOffset = row(19);
   setupAoRow(kern, k, y, w, px);
   numbersRowFor(k.sequence.x)(k, y, w, turn, stepOffset);
-  sliceBeginRow(w, px, turn, slice);
-  // The tap's instance: estimator, side, and the second depth layer's uses (taps, thickness).
-  using Tap = decltype(&tapRow<false, 0, 0>);
-  constexpr Tap kTaps[2][2][4] = {
-      {{&tapRow<false, 0, 0>, &tapRow<false, 0, 1>, &tapRow<false, 0, 0>, &tapRow<false, 0, 1>},
-       {&tapRow<false, 1, 0>, &tapRow<false, 1, 1>, &tapRow<false, 1, 0>, &tapRow<false, 1, 1>}},
-      {{&tapRow<true, 0, 0>, &tapRow<true, 0, 1>, &tapRow<true, 0, 2>, &tapRow<true, 0, 3>},
-       {&tapRow<true, 1, 0>, &tapRow<true, 1, 1>, &tapRow<true, 1, 2>, &tapRow<true, 1, 3>}}};
-  const bool haveLayer = kern.layer != nullptr;
-  const int layer = (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_TAPS, k) ? 1 : 0) |
-                    (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_THICKNESS, k) ? 2 : 0);
-  const int b = bitmask ? 1 : 0;
-  for (int j = 0; j < steps; ++j) {
-    kTaps[b][0][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
-    kTaps[b][1][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
-  }
+  sliceBeginRow(w, px, turn, 0, 1, slice);
+  sliceTaps(kern, k, y, w, px, stepOffset, steps, slice);
   // The walks (the bitmask's; GTAO's are 0) reuse the pattern numbers' rows.
   float* walkX = turn;
   float* walkY = stepOffset;
   float* walkZ = row(20);
-  if (bitmask) {
-    (bent ? sumRow<true> : sumRow<false>)(w, slice.gamma, slice.cosGamma, slice.sinGamma, slice.occluded, walkX, walkY,
-                                          walkZ);
-  } else {
-    std::fill_n(walkX, w, 0.0f);
-    std::fill_n(walkY, w, 0.0f);
-    std::fill_n(walkZ, w, 0.0f);
-  }
+  sliceWalks(k, w, slice, walkX, walkY, walkZ);
   constexpr decltype(&finishRow<false, false>) kFinish[2][2] = {{&finishRow<false, false>, &finishRow<false, true>},
                                                                 {&finishRow<true, false>, &finishRow<true, true>}};
   float* ao = row(21);
@@ -314,6 +330,95 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
   return taps;
 }
 
+// Adds each pixel's slice (its horizons or, given its walk, its sectors) to its sums over the
+// slices so far (tsao_gtaoSumWalked), in SIMD lanes; the estimator and the bent normals are
+// constants of each instance.
+template <bool kBitmask, bool kBent>
+__attribute__((noinline)) void addSliceRow(
+    const TsaoConstants& k0, int w, const float* __restrict cx, const float* __restrict cy, const float* __restrict cz,
+    const float* __restrict dirX, const float* __restrict dirY, const float* __restrict gamma,
+    const float* __restrict cosGamma, const float* __restrict sinGamma, const float* __restrict projected,
+    const float* __restrict horizonX, const float* __restrict horizonY, const float* __restrict moving,
+    const float* __restrict mipSum, const float* __restrict walkX, const float* __restrict walkY,
+    const float* __restrict walkZ, float* __restrict visibility, float* __restrict movingSum,
+    float* __restrict mipTotal, float* __restrict bentX, float* __restrict bentY, float* __restrict bentZ) {
+  TsaoConstants k = k0;
+  k.options.x = kBitmask ? (k.options.x | shader::TSAO_OPT_BITMASK) : (k.options.x & ~shader::TSAO_OPT_BITMASK);
+  k.options.x = kBent ? (k.options.x | shader::TSAO_OPT_BENT_NORMALS) : (k.options.x & ~shader::TSAO_OPT_BENT_NORMALS);
+  TSAO_ROW_LOOP
+  for (int x = 0; x < w; ++x) {
+    const shader::TsaoGtaoSamples g = samplesAt(x, dirX, dirY, gamma, cosGamma, sinGamma, projected, horizonX, horizonY,
+                                                0u /* walked already */, moving, mipSum);
+    shader::TsaoGtaoSum t;
+    t.visibility = visibility[x];
+    t.moving = movingSum[x];
+    t.mipSum = mipTotal[x];
+    t.bent = vec3(bentX[x], bentY[x], bentZ[x]);
+    t = shader::tsao_gtaoSumWalked(t, g, vec3(walkX[x], walkY[x], walkZ[x]), normalize(-vec3(cx[x], cy[x], cz[x])), k);
+    visibility[x] = t.visibility;
+    movingSum[x] = t.moving;
+    mipTotal[x] = t.mipSum;
+    bentX[x] = t.bent.x;
+    bentY[x] = t.bent.y;
+    bentZ[x] = t.bent.z;
+  }
+}
+
+// The converged reference's fixed pattern (`pattern.slices` slices at fixed angles, its steps at
+// fixed offsets: tsao_gtaoAtPixel(p, 0.5, 0.5, ...)) over a row: each slice's passes as
+// oneSliceRow's, its sums added, then the finish over every slice. Returns the row's depth taps.
+double fixedPatternRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const GtaoPattern& pattern,
+                       const AoImages& out) {
+  const int w = k.size.x;
+  thread_local std::vector<float> rows[29];
+  thread_local std::vector<uint> occludedRow;
+  for (auto& r : rows) {
+    r.resize(static_cast<std::size_t>(w));
+  }
+  occludedRow.resize(static_cast<std::size_t>(w));
+  auto row = [&](int i) { return rows[i].data(); };
+  const AoRows px{row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7)};
+  const SliceRows slice{row(8),  row(9), row(10), row(11), row(12), row(13), row(14), row(15), occludedRow.data(),
+                        row(16), row(17)};
+  float* turn = row(18);
+  float* stepOffset = row(19);
+  float* walk[3] = {row(20), row(21), row(22)};
+  float* sum[6] = {row(23), row(24), row(25), row(26), row(27), row(28)};  // visibility, moving, mips, bent
+  setupAoRow(kern, k, y, w, px);
+  std::fill_n(turn, w, 0.5f);
+  std::fill_n(stepOffset, w, 0.5f);
+  for (float* r : sum) {
+    std::fill_n(r, w, 0.0f);
+  }
+  const bool bitmask = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK);
+  const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
+  constexpr decltype(&addSliceRow<false, false>) kAdd[2][2] = {{&addSliceRow<false, false>, &addSliceRow<false, true>},
+                                                               {&addSliceRow<true, false>, &addSliceRow<true, true>}};
+  for (int i = 0; i < pattern.slices; ++i) {
+    sliceBeginRow(w, px, turn, i, pattern.slices, slice);
+    sliceTaps(kern, k, y, w, px, stepOffset, pattern.steps, slice);
+    sliceWalks(k, w, slice, walk[0], walk[1], walk[2]);
+    kAdd[bitmask][bent](k, w, px.cx, px.cy, px.cz, slice.dirX, slice.dirY, slice.gamma, slice.cosGamma, slice.sinGamma,
+                        slice.projected, slice.horizonX, slice.horizonY, slice.moving, slice.mipSum, walk[0], walk[1],
+                        walk[2], sum[0], sum[1], sum[2], sum[3], sum[4], sum[5]);
+  }
+  double taps = 0;
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoAoResult r = shader::tsao_gtaoBackground();
+    if (px.background[x] == 0.0f) {
+      shader::TsaoGtaoSum t;
+      t.visibility = sum[0][x];
+      t.moving = sum[1][x];
+      t.mipSum = sum[2][x];
+      t.bent = vec3(sum[3][x], sum[4][x], sum[5][x]);
+      r = shader::tsao_gtaoFinish(t, normal(px, x), pattern.slices, pattern.steps, k);
+    }
+    storeAo(r, k, out, x, y);
+    taps += r.taps;
+  }
+  return taps;
+}
+
 }  // namespace
 
 double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
@@ -322,6 +427,10 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
   std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   const bool rowPasses = fixedPattern == nullptr && shader::tsao_gtaoSlices(k) == 1;
   parallelRows(k.size.y, [&](int y) {
+    if (fixedPattern != nullptr) {
+      rowTaps[static_cast<std::size_t>(y)] = fixedPatternRow(kernel, k, y, *fixedPattern, out);
+      return;
+    }
     if (rowPasses) {
       rowTaps[static_cast<std::size_t>(y)] = oneSliceRow(kernel, k, y, out);
       return;
@@ -330,9 +439,7 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
     double taps = 0;
     for (int x = 0; x < k.size.x; ++x) {
       const ivec2 p(x, y);
-      const shader::TsaoAoResult r =
-          fixedPattern != nullptr ? kern.tsao_gtaoAtPixel(p, 0.5f, 0.5f, fixedPattern->slices, fixedPattern->steps, k)
-                                  : kern.tsao_effectAoAtPixel(p, k);
+      const shader::TsaoAoResult r = kern.tsao_effectAoAtPixel(p, k);
       storeAo(r, k, out, x, y);
       taps += r.taps;
     }

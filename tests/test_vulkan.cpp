@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "shared/dispatch.h"
 #include "test_util.h"
 #include "vulkan_fixture.h"
 
@@ -231,10 +232,13 @@ TEST_F(Vulkan, ParityHoldsForTheBitmask) {
 }
 
 // The fused blur (fusedBlur, radius * stride <= 8) and the two-pass blur match the CPU alike.
+// Both blur paths (the fused one and two passes) at several radii and strides: the defaults'
+// radius runs the pipelines with it compiled in (TSAO_BLUR_FOLDED_RADIUS), the others read it.
 TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
+  EXPECT_EQ(Settings{}.blurRadius, shader::TSAO_BLUR_FOLDED_RADIUS) << "the radius compiled in is the defaults'";
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  for (auto [radius, stride, fused] :
-       {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true}, std::tuple{4, 2, false}}) {
+  for (auto [radius, stride, fused] : {std::tuple{2, 1, true}, std::tuple{4, 2, true}, std::tuple{8, 2, true},
+                                       std::tuple{4, 2, false}, std::tuple{2, 1, false}, std::tuple{3, 1, false}}) {
     Settings s;
     s.blurRadius = radius;
     s.blurStride = stride;

@@ -17,6 +17,11 @@ TSAO_CONST int TSAO_GROUP_INVOCATIONS = TSAO_GROUP_SIZE * TSAO_GROUP_SIZE;
 // shared memory; a wider blur runs as two passes.
 TSAO_CONST int TSAO_APRON_MAX = 8;
 TSAO_CONST int TSAO_TILE_MAX = TSAO_GROUP_SIZE + 2 * TSAO_APRON_MAX;
+// The blur radius the blur passes are also built for with the radius compiled in (specialization
+// constant 8 of blur.comp and blur2d.comp), so that compilers unroll the taps' loop: the
+// defaults' (Settings::blurRadius; a test holds the two equal). Any other radius runs the
+// pipelines that read it from the push constant.
+TSAO_CONST int TSAO_BLUR_FOLDED_RADIUS = 2;
 
 TSAO_END
 

@@ -20,6 +20,10 @@ vec2 tsao_loadBlurTap(ivec2 p) {
 // strength and reads no history (the article's default path costs what it did before).
 layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;
 #define TSAO_BLUR_STRENGTH_ON TSAO_BLUR_BY_HISTORY
+// Specialization constant 8: the radius compiled in (TSAO_BLUR_FOLDED_RADIUS, shared/dispatch.h),
+// or 0: the push constant's.
+layout(constant_id = 8) const int TSAO_BLUR_RADIUS = 0;
+int tsao_blurRadius() { return TSAO_BLUR_RADIUS > 0 ? TSAO_BLUR_RADIUS : pc.radius; }
 float tsao_loadBlurFrames(ivec2 p) { return TSAO_BLUR_BY_HISTORY ? imageLoad(historyTex, p).z : 0.0f; }
 
 #include "shared/blur_taps.h"
@@ -29,7 +33,7 @@ void main() {
   if (tsao_outside(p)) {
     return;
   }
-  float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), pc.radius, k);
+  float v = tsao_blurAtPixel(p, TSAO_BLUR_AXIS == 0 ? ivec2(1, 0) : ivec2(0, 1), tsao_blurRadius(), k);
   if (TSAO_BLUR_AXIS == 1) {
     v = tsao_outputValue(v, k);
   }

@@ -30,12 +30,17 @@ vec2 tsao_loadBlurTap(ivec2 p) {
 // Specialization constant 0, as in blur.comp.
 layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;
 #define TSAO_BLUR_STRENGTH_ON TSAO_BLUR_BY_HISTORY
+// Specialization constant 8: the radius compiled in (TSAO_BLUR_FOLDED_RADIUS, shared/dispatch.h),
+// or 0: the push constant's.
+layout(constant_id = 8) const int TSAO_BLUR_RADIUS = 0;
+int tsao_blurRadius() { return TSAO_BLUR_RADIUS > 0 ? TSAO_BLUR_RADIUS : pc.radius; }
 float tsao_loadBlurFrames(ivec2 p) { return TSAO_BLUR_BY_HISTORY ? imageLoad(srcTex, p).z : 0.0f; }
 
 #include "shared/blur_taps.h"
 
 void main() {
-  gApron = pc.radius * int(k.blurParams.z);
+  int radius = tsao_blurRadius();
+  gApron = radius * int(k.blurParams.z);
   gOrigin = ivec2(gl_WorkGroupID.xy) * TSAO_GROUP_SIZE - ivec2(gApron);
   int size = TSAO_GROUP_SIZE + 2 * gApron;
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
@@ -50,12 +55,12 @@ void main() {
   gStage = 0;
   for (int i = lid; i < size * TSAO_GROUP_SIZE; i += TSAO_GROUP_INVOCATIONS) {
     ivec2 t = ivec2(i % TSAO_GROUP_SIZE + gApron, i / TSAO_GROUP_SIZE);
-    sX[t.y][t.x - gApron] = tsao_blurAtPixel(clamp(gOrigin + t, ivec2(0), last), ivec2(1, 0), pc.radius, k);
+    sX[t.y][t.x - gApron] = tsao_blurAtPixel(clamp(gOrigin + t, ivec2(0), last), ivec2(1, 0), radius, k);
   }
   barrier();
   gStage = 1;
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (!tsao_outside(p)) {
-    imageStore(dst, p, vec4(tsao_outputValue(tsao_blurAtPixel(p, ivec2(0, 1), pc.radius, k), k)));
+    imageStore(dst, p, vec4(tsao_outputValue(tsao_blurAtPixel(p, ivec2(0, 1), radius, k), k)));
   }
 }

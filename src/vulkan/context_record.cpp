@@ -290,19 +290,19 @@ void ContextImpl::recordBlur(VkCommandBuffer cmd, const Settings& settings, VkIm
   const bool byHistory = settings.temporal && settings.blurHistoryScale > 0.0f;
   if (fused) {
     const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
-    dispatch(cmd, pipelines_.generic(s2d, byHistory), pw_, ph_,
+    dispatch(cmd, pipelines_.blur(s2d, byHistory, radius), pw_, ph_,
              {storage(blurIn), storage(csz_[cur].view), storage(output)}, &radius, sizeof radius);
   } else {
     // The x pass reads the history (AO, samples term, frame count) or, without accumulation,
     // the raw AO; both RGBA16F, the AO in .x.
     const Shader sx = settings.temporal ? Shader::BlurX : Shader::BlurXRaw;
     const std::int32_t xRadius = std::max(radius, 0);
-    dispatch(cmd, pipelines_.generic(sx, byHistory), pw_, ph_,
+    dispatch(cmd, pipelines_.blur(sx, byHistory, xRadius), pw_, ph_,
              {storage(blurIn), storage(csz_[cur].view), storage(blurTmp_.view), storage(history_[cur].view)}, &xRadius,
              sizeof xRadius);
     computeBarrier(cmd);
     const Shader sy = r8 ? Shader::BlurYR8 : r16 ? Shader::BlurYR16F : Shader::BlurYR32F;
-    dispatch(cmd, pipelines_.generic(sy, byHistory), pw_, ph_,
+    dispatch(cmd, pipelines_.blur(sy, byHistory, radius), pw_, ph_,
              {storage(blurTmp_.view), storage(csz_[cur].view), storage(output), storage(history_[cur].view)}, &radius,
              sizeof radius);
   }

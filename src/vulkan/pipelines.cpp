@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "shared/dispatch.h"
+
 namespace tsao::vk {
 
 std::string vkError(VkResult r, std::string_view what) {
@@ -75,6 +77,16 @@ Status PipelineSet::create(const DeviceFns& fn, VkDevice device, const VkAllocat
       if (Status st = makeGeneric(s.shader, s.bindings, s.pushBytes, std::string(s.label) + ".by_history", true); !st) {
         return st;
       }
+      // constant_id 0 off (by history), 8: the radius compiled in (blur.comp, blur2d.comp).
+      const std::int32_t values[2] = {VK_FALSE, shader::TSAO_BLUR_FOLDED_RADIUS};
+      const VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {8, 4, 4}};
+      const VkSpecializationInfo spec{2, entries, sizeof values, values};
+      const std::size_t i = static_cast<std::size_t>(s.shader);
+      if (Status st = build(s.shader, generic_[i].layout, &spec,
+                            fmt::format("{}.radius{}", s.label, shader::TSAO_BLUR_FOLDED_RADIUS), foldedRadius_[i]);
+          !st) {
+        return st;
+      }
     }
   }
   return {};
@@ -90,6 +102,10 @@ void PipelineSet::destroy() {
     }
   }
   folded_.clear();
+  for (VkPipeline& p : foldedRadius_) {
+    if (p) fn_->vkDestroyPipeline(device_, p, allocator_);
+    p = VK_NULL_HANDLE;
+  }
   for (auto* set : {&byHistory_, &generic_}) {
     for (Pipeline& p : *set) {
       if (p.pipeline) fn_->vkDestroyPipeline(device_, p.pipeline, allocator_);
@@ -102,6 +118,15 @@ void PipelineSet::destroy() {
 
 const Pipeline& PipelineSet::generic(Shader shader, bool blurByHistory) const {
   return (blurByHistory ? byHistory_ : generic_)[static_cast<std::size_t>(shader)];
+}
+
+Pipeline PipelineSet::blur(Shader shader, bool blurByHistory, std::int32_t radius) const {
+  Pipeline p = generic(shader, blurByHistory);
+  const VkPipeline folded = foldedRadius_[static_cast<std::size_t>(shader)];
+  if (!blurByHistory && radius == shader::TSAO_BLUR_FOLDED_RADIUS && folded != VK_NULL_HANDLE) {
+    p.pipeline = folded;
+  }
+  return p;
 }
 
 Status PipelineSet::prepare(const FoldedCode& code) {

@@ -55,6 +55,9 @@ class PipelineSet {
   // The blur passes with TSAO_BLUR_BY_HISTORY on (blurByHistory) or off; any other pass's
   // generic pipeline.
   const Pipeline& generic(Shader shader, bool blurByHistory = false) const;
+  // A blur pass for `radius` taps a side: the one with TSAO_BLUR_FOLDED_RADIUS compiled in
+  // (off by history) where it applies, else generic(shader, blurByHistory).
+  Pipeline blur(Shader shader, bool blurByHistory, std::int32_t radius) const;
 
   // Builds the folded set for `code` unless one exists.
   Status prepare(const FoldedCode& code);
@@ -81,6 +84,8 @@ class PipelineSet {
   NameObject name_;
   std::array<Pipeline, static_cast<std::size_t>(Shader::Count)> generic_{};
   std::array<Pipeline, static_cast<std::size_t>(Shader::Count)> byHistory_{};  // blur passes only
+  // The blur passes with TSAO_BLUR_FOLDED_RADIUS compiled in (generic_'s layouts).
+  std::array<VkPipeline, static_cast<std::size_t>(Shader::Count)> foldedRadius_{};
   std::vector<Folded> folded_;
 };
 

@@ -7,6 +7,7 @@
 // (fixedPatternRow); more slices in the effect run the whole pixel at a time (tsao_gtaoAtPixel). docs/PERFORMANCE.md,
 // 2026-12-23 (later), has the numbers.
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <utility>
 
@@ -269,24 +270,45 @@ void sliceWalks(const TsaoConstants& k, int w, const SliceRows& slice, float* wa
   }
 }
 
+// A row's working arrays, w floats each, kept per thread between rows: the pixels' set-up (rows
+// 0-7), their slices (8-17), the pattern numbers (18, 19) and 10 more for the caller (20-29).
+struct RowBuffers {
+  static constexpr int kRows = 30;
+  explicit RowBuffers(int w) {
+    for (auto& r : rows()) {
+      r.resize(static_cast<std::size_t>(w));
+    }
+    occluded().resize(static_cast<std::size_t>(w));
+    px = {row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7)};
+    slice = {row(8), row(9), row(10), row(11), row(12), row(13), row(14), row(15), occluded().data(), row(16), row(17)};
+  }
+  static std::array<std::vector<float>, kRows>& rows() {
+    thread_local std::array<std::vector<float>, kRows> r;
+    return r;
+  }
+  static std::vector<uint>& occluded() {
+    thread_local std::vector<uint> o;
+    return o;
+  }
+  float* row(int i) const { return rows()[static_cast<std::size_t>(i)].data(); }
+  float* turn() const { return row(18); }
+  float* stepOffset() const { return row(19); }
+  AoRows px{};
+  SliceRows slice{};
+};
+
 // One slice a pixel: the row's passes. Returns the row's depth taps.
 double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const AoImages& out) {
   const int w = k.size.x;
   const int steps = shader::tsao_gtaoSteps(k);
   const bool bitmask = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK);
   const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
-  thread_local std::vector<float> rows[30];
-  thread_local std::vector<uint> occludedRow;
-  for (auto& r : rows) {
-    r.resize(static_cast<std::size_t>(w));
-  }
-  occludedRow.resize(static_cast<std::size_t>(w));
-  auto row = [&](int i) { return rows[i].data(); };
-  const AoRows px{row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7)};
-  const SliceRows slice{row(8),  row(9), row(10), row(11), row(12), row(13), row(14), row(15), occludedRow.data(),
-                        row(16), row(17)};
-  float* turn = row(18);
-  float* stepOffset = row(19);
+  RowBuffers buf(w);
+  auto row = [&](int i) { return buf.row(i); };
+  const AoRows& px = buf.px;
+  const SliceRows& slice = buf.slice;
+  float* turn = buf.turn();
+  float* stepOffset = buf.stepOffset();
   setupAoRow(kern, k, y, w, px);
   numbersRowFor(k.sequence.x)(k, y, w, turn, stepOffset);
   sliceBeginRow(w, px, turn, 0, 1, slice);
@@ -370,18 +392,12 @@ __attribute__((noinline)) void addSliceRow(
 double fixedPatternRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const GtaoPattern& pattern,
                        const AoImages& out) {
   const int w = k.size.x;
-  thread_local std::vector<float> rows[29];
-  thread_local std::vector<uint> occludedRow;
-  for (auto& r : rows) {
-    r.resize(static_cast<std::size_t>(w));
-  }
-  occludedRow.resize(static_cast<std::size_t>(w));
-  auto row = [&](int i) { return rows[i].data(); };
-  const AoRows px{row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7)};
-  const SliceRows slice{row(8),  row(9), row(10), row(11), row(12), row(13), row(14), row(15), occludedRow.data(),
-                        row(16), row(17)};
-  float* turn = row(18);
-  float* stepOffset = row(19);
+  RowBuffers buf(w);
+  auto row = [&](int i) { return buf.row(i); };
+  const AoRows& px = buf.px;
+  const SliceRows& slice = buf.slice;
+  float* turn = buf.turn();
+  float* stepOffset = buf.stepOffset();
   float* walk[3] = {row(20), row(21), row(22)};
   float* sum[6] = {row(23), row(24), row(25), row(26), row(27), row(28)};  // visibility, moving, mips, bent
   setupAoRow(kern, k, y, w, px);

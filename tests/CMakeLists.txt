@@ -12,6 +12,7 @@ add_executable(tsao_tests
   test_pipeline.cpp
   test_inputs.cpp
   test_quality.cpp
+  test_motion_metrics.cpp
   test_gltf.cpp
   test_shot.cpp
   test_capture.cpp

@@ -229,6 +229,15 @@ TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
       EXPECT_LT(shots[1].get<double>(), 16.0) << c["name"];
     }
     EXPECT_TRUE(c["summary"]["lag"].is_number()) << c["name"];
+    // The cut makes every pixel new: the young error has a value at every age. A still view's
+    // output changes less from frame to frame with a history than without one.
+    for (const char* key : {"young_error_age0", "young_error_age1", "young_error_age2", "stability"}) {
+      EXPECT_TRUE(c["summary"][key].is_number()) << c["name"] << " " << key;
+    }
+    if (history) {
+      EXPECT_LT(c["summary"]["stability"].get<double>(), j["configs"][0]["summary"]["stability"].get<double>())
+          << c["name"] << " against seed-no-temporal";
+    }
   }
   r = runTsao(common + "--presets default,seed-no-temporal --out " + reordered.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -376,10 +385,11 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) {
       ++plots;
     }
-    EXPECT_EQ(plots, 9u);
-    for (const char* part : {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term",
-                             "moving bit", "data:image/gif;base64,", "flicker", "ghosting", "disocclusion error",
-                             "history weight far from movers", "Under motion: frame"}) {
+    EXPECT_EQ(plots, 10u);
+    for (const char* part :
+         {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term", "moving bit",
+          "data:image/gif;base64,", "flicker", "stability (change at still points)", "ghosting", "disocclusion error",
+          "history weight far from movers", "Under motion: frame"}) {
       EXPECT_NE(html.find(part), std::string::npos) << part;
     }
   }

@@ -15,6 +15,7 @@
 #include "harness/run/run.h"
 #include "harness/run/tune.h"
 #include "harness/scene/gbuffer.h"
+#include "metric_frames.h"
 
 namespace tsao::harness {
 namespace {
@@ -128,39 +129,11 @@ TEST(GroundTruth, StreamAndPacketPathsTraceTheSameTruth) {
   EXPECT_GT(rates.stream, 0.0);
 }
 
-// --- Metrics on synthetic frames: an orthographic camera looking down -Z at a wall at z = -5.
-constexpr int kW = 64;
-constexpr int kH = 32;
-
-MetricFrame wallFrame(bool reset) {
-  MetricFrame f;
-  f.width = kW;
-  f.height = kH;
-  f.reset = reset;
-  f.view = glm::mat4(1.0f);
-  // One world unit per 4 pixels: x in [-8, 8], y in [-4, 4].
-  f.viewProjection = glm::orthoRH_ZO(-8.0f, 8.0f, -4.0f, 4.0f, 0.1f, 100.0f);
-  const std::size_t n = static_cast<std::size_t>(kW) * kH;
-  f.viewDepth.assign(n, 5.0f);
-  f.position.resize(n);
-  f.object.assign(n, 0);
-  for (int y = 0; y < kH; ++y) {
-    for (int x = 0; x < kW; ++x) {
-      f.position[static_cast<std::size_t>(y * kW + x)] =
-          glm::vec3(-8.0f + (x + 0.5f) / 4.0f, -4.0f + (y + 0.5f) / 4.0f, -5.0f);
-    }
-  }
-  f.reference.resize(kW, kH);
-  std::fill(f.reference.pixels.begin(), f.reference.pixels.end(), 0.8f);
-  return f;
-}
-
-Image filled(float v) {
-  Image im;
-  im.resize(kW, kH);
-  std::fill(im.pixels.begin(), im.pixels.end(), v);
-  return im;
-}
+// --- Metrics on synthetic frames (metric_frames.h).
+using test::filled;
+using test::kH;
+using test::kW;
+using test::wallFrame;
 
 TEST(Metrics, AnUnchangingImageHasZeroFlickerAndAnAlternatingOneItsAmplitude) {
   MetricHistory history(1.0f);

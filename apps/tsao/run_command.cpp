@@ -116,15 +116,17 @@ std::string number(const nlohmann::json& v, const char* format = "{:.4f}") {
 }
 
 void printComparison(const nlohmann::json& comparison) {
-  fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", "configuration", "taps/px",
-             "ms/frame", "rmse_conv", "rmse_rt", "rmse_vis", "flicker", "ghosting", "disocc", "far_err", "conv");
+  fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6}\n", "configuration",
+             "taps/px", "ms/frame", "rmse_conv", "rmse_rt", "rmse_vis", "flicker", "stability", "young_err", "ghosting",
+             "disocc", "far_err", "conv", "lag");
   for (const auto& c : comparison["configs"]) {
     const auto& s = c["summary"];
-    fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6}\n", c["name"].get<std::string>(),
-               number(s["taps_per_pixel"], "{:.2f}"), number(s["ms_per_frame"], "{:.2f}"), number(s["rmse_converged"]),
-               number(s["rmse_raytraced"]), number(s["rmse_raytraced_visibility"]), number(s["flicker"]),
-               number(s["ghosting"]), number(s["disocclusion_error"]), number(s["far_error"]),
-               number(s["convergence_frames"], "{:.1f}"));
+    fmt::print("{:<26} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6}\n",
+               c["name"].get<std::string>(), number(s["taps_per_pixel"], "{:.2f}"), number(s["ms_per_frame"], "{:.2f}"),
+               number(s["rmse_converged"]), number(s["rmse_raytraced"]), number(s["rmse_raytraced_visibility"]),
+               number(s["flicker"]), number(s["stability"]), number(s["young_error"]), number(s["ghosting"]),
+               number(s["disocclusion_error"]), number(s["far_error"]), number(s["convergence_frames"], "{:.1f}"),
+               number(s["lag"], "{:.3f}"));
   }
 }
 
@@ -181,6 +183,9 @@ int runAndSummarize(const RunOptions& o, harness::FrameSource& source) {
              number(s["rmse_raytraced_visibility"]));
   fmt::print("  flicker {}, ghosting {}, disocclusion error {}, convergence frames {}\n", number(s["flicker"]),
              number(s["ghosting"]), number(s["disocclusion_error"]), number(s["convergence_frames"], "{:.1f}"));
+  fmt::print("  under motion            stability {}, young error {} (ages 0 / 1: {} / {}), lag {}\n",
+             number(s["stability"]), number(s["young_error"]), number(s["young_error_age0"]),
+             number(s["young_error_age1"]), number(s["lag"], "{:.3f}"));
   if (!s["far_error"].is_null()) {
     fmt::print("  far from movers         error {}, history weight {}\n", number(s["far_error"]),
                number(s["far_history_weight"], "{:.3f}"));

@@ -227,6 +227,44 @@ bool MetricHistory::nearMover(const glm::vec3& p, const MetricFrame& f, float ma
   return false;
 }
 
+// The far and stable masks of the newest frame, and every mask's pixel count.
+void MetricHistory::markStill(FrameMasks& m) const {
+  const MetricFrame& now = frames_.back();
+  const std::size_t n = now.viewDepth.size();
+  m.farFromMovers.assign(n, 0);
+  if (!now.moverSpheres.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.geometry[i] == 0 || now.object[i] != 0 || m.ghost[i] != 0 || m.disoccluded[i] != 0) {
+        continue;
+      }
+      bool far = true;
+      for (const MetricFrame& f : frames_) {
+        far = far && !nearMover(now.position[i], f, 2.0f * effectRadius_);
+      }
+      m.farFromMovers[i] = far ? 1 : 0;
+    }
+  }
+  m.stable.assign(n, 0);
+  if (now.exactMotion) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.farFromMovers[i] != 0 || (now.moverSpheres.empty() && m.geometry[i] != 0 && now.object[i] == 0 &&
+                                      m.ghost[i] == 0 && m.disoccluded[i] == 0)) {
+        m.stable[i] = m.previousFootprint[i].q[0] >= 0 ? 1 : 0;
+      }
+    }
+  }
+  m.ghostPixels = 0;
+  m.disoccludedPixels = 0;
+  m.farPixels = 0;
+  m.stablePixels = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    m.ghostPixels += m.ghost[i];
+    m.disoccludedPixels += m.disoccluded[i];
+    m.farPixels += m.farFromMovers[i];
+    m.stablePixels += m.stable[i];
+  }
+}
+
 const FrameMasks& MetricHistory::push(MetricFrame frame) {
   if (frame.reset) {
     frames_.clear();
@@ -292,27 +330,7 @@ const FrameMasks& MetricHistory::push(MetricFrame frame) {
       }
     });
   }
-  m.farFromMovers.assign(n, 0);
-  if (!now.moverSpheres.empty()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (m.geometry[i] == 0 || now.object[i] != 0 || m.ghost[i] != 0 || m.disoccluded[i] != 0) {
-        continue;
-      }
-      bool far = true;
-      for (const MetricFrame& f : frames_) {
-        far = far && !nearMover(now.position[i], f, 2.0f * effectRadius_);
-      }
-      m.farFromMovers[i] = far ? 1 : 0;
-    }
-  }
-  m.ghostPixels = 0;
-  m.disoccludedPixels = 0;
-  m.farPixels = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    m.ghostPixels += m.ghost[i];
-    m.disoccludedPixels += m.disoccluded[i];
-    m.farPixels += m.farFromMovers[i];
-  }
+  markStill(m);
   // Ages follow the previous-frame pixel: the previous frame's age there, plus one.
   std::vector<std::uint16_t> age(n, kBackgroundAge);
   for (std::size_t i = 0; i < n; ++i) {
@@ -390,6 +408,55 @@ std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image&
         const double trueChange = static_cast<double>(ref.pixels[i]) - prevRef.pixels[q];
         return std::abs(change - trueChange);
       });
+}
+
+std::optional<double> stability(const Image& ao, const Image& prevAo, const std::vector<PreviousFootprint>& previous,
+                                const std::vector<std::uint8_t>& stable) {
+  if (stable.size() != ao.pixels.size() || previous.size() != ao.pixels.size() ||
+      prevAo.pixels.size() != ao.pixels.size()) {
+    return std::nullopt;
+  }
+  return meanWhere(
+      stable.size(), [&](std::size_t i) { return stable[i] != 0 && previous[i].q[0] >= 0; },
+      [&](std::size_t i) { return std::abs(static_cast<double>(ao.pixels[i]) - resampled(prevAo, previous[i])); });
+}
+
+std::optional<double> YoungError::rmse(int age) const {
+  double sq = 0.0;
+  std::size_t n = 0;
+  for (int a = 0; a < kAges; ++a) {
+    if (age < 0 || a == age) {
+      sq += squared[a];
+      n += pixels[a];
+    }
+  }
+  if (n == 0) {
+    return std::nullopt;
+  }
+  return std::sqrt(sq / static_cast<double>(n));
+}
+
+YoungError& YoungError::operator+=(const YoungError& o) {
+  for (int a = 0; a < kAges; ++a) {
+    squared[a] += o.squared[a];
+    pixels[a] += o.pixels[a];
+  }
+  return *this;
+}
+
+YoungError youngError(const Image& ao, const Image& target, const std::vector<std::uint16_t>& age) {
+  YoungError e;
+  if (age.size() != ao.pixels.size() || target.pixels.size() != ao.pixels.size()) {
+    return e;
+  }
+  for (std::size_t i = 0; i < age.size(); ++i) {
+    if (age[i] < YoungError::kAges) {
+      const double d = static_cast<double>(ao.pixels[i]) - target.pixels[i];
+      e.squared[age[i]] += d * d;
+      ++e.pixels[age[i]];
+    }
+  }
+  return e;
 }
 
 void ConvergenceCurve::startShot() {

@@ -128,9 +128,15 @@ struct FrameMasks {
   // rejected for nothing. Empty (no pixel) in frames without movers and in captures, which
   // have no mover spheres.
   std::vector<std::uint8_t> farFromMovers;
+  // Static surface whose shading a viewer expects to hold still: static geometry seen in every
+  // frame of the window (not disoccluded), neither ghost nor within twice the effect radius of a
+  // mover in any of those frames, and resampled in the previous frame (previousFootprint). In
+  // frames without movers every such static point counts. Empty for captures (no footprint).
+  std::vector<std::uint8_t> stable;
   std::size_t ghostPixels = 0;
   std::size_t disoccludedPixels = 0;
   std::size_t farPixels = 0;
+  std::size_t stablePixels = 0;
 };
 
 constexpr std::uint16_t kBackgroundAge = 0xFFFF;
@@ -148,6 +154,7 @@ class MetricHistory {
 
  private:
   bool nearMover(const glm::vec3& p, const MetricFrame& f, float margin) const;
+  void markStill(FrameMasks& m) const;
   float effectRadius_;
   int window_;
   float threshold_;
@@ -178,6 +185,28 @@ std::optional<double> flickerResampled(const Image& ao, const Image& prevAo, con
 // frame's values taken at previous[i]. No value when no pixel is valid in both frames.
 std::optional<double> flicker(const Image& ao, const Image& prevAo, const Image& ref, const Image& prevRef,
                               const std::vector<std::int32_t>& previous);
+
+// Stability: mean over FrameMasks::stable of |ao_t - ao_t-1|, the previous output resampled at
+// the exact point (bilinear over previousFootprint). The ray-traced truth of a static point does
+// not change as the camera moves, so its floor is 0; unlike flicker it does not subtract the
+// reference's own change, which the viewer sees as change too (docs/METRICS.md, "Stability").
+// No value when no pixel is stable.
+std::optional<double> stability(const Image& ao, const Image& prevAo, const std::vector<PreviousFootprint>& previous,
+                                const std::vector<std::uint8_t>& stable);
+
+// The squared error of one frame's young pixels, those whose surface has been followed for
+// 0, 1 or 2 frames (FrameMasks::age): what a pan or a disocclusion shows before the history
+// has filled. Pooled over frames by pixel count (YoungErrorSum).
+struct YoungError {
+  static constexpr int kAges = 3;
+  double squared[kAges] = {};
+  std::size_t pixels[kAges] = {};
+  // RMSE at one age, or over ages 0..kAges-1 (age < 0); no value without pixels.
+  std::optional<double> rmse(int age = -1) const;
+  YoungError& operator+=(const YoungError& o);
+};
+// Against `target` (the converged reference or the ray-traced truth).
+YoungError youngError(const Image& ao, const Image& target, const std::vector<std::uint16_t>& age);
 
 // How fast a configuration's error falls once a surface appears (after a cut or a
 // disocclusion): each surface point is followed from the frame it appears (age 0,

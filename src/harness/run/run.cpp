@@ -51,7 +51,8 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
   }
   if (o.referenceEvery != 1) {
     const std::string why = "needs the reference on every frame (--reference-every 1)";
-    for (const char* m : {"flicker", "ghosting", "disocclusion_error", "far_error", "far_history_weight"}) {
+    for (const char* m :
+         {"flicker", "stability", "young_error", "ghosting", "disocclusion_error", "far_error", "far_history_weight"}) {
       unavailable[m] = unavailable.contains(m) ? unavailable[m].get<std::string>() + "; and it " + why : why;
     }
   }

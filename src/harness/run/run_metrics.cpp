@@ -35,6 +35,36 @@ nlohmann::json meanFrom(const Series& v, std::size_t first) {
   return n == 0 ? nlohmann::json(nullptr) : nlohmann::json(s / n);
 }
 
+// A frame's young error as its record holds it: RMSE by age (null where no pixel is that young).
+nlohmann::json byAge(const YoungError& e) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int age = 0; age < YoungError::kAges; ++age) {
+    a.push_back(orNull(e.rmse(age)));
+  }
+  return a;
+}
+
+// The young error of frames `first`.. pooled by pixel count from their records' RMSE by age
+// (`key`) and pixels by age.
+YoungError pooledYoungError(const nlohmann::json& perFrame, const char* key, std::size_t first) {
+  YoungError e;
+  for (std::size_t f = first; f < perFrame.size(); ++f) {
+    const auto& rec = perFrame[f];
+    if (!rec[key].is_array() || !rec["young_pixels_by_age"].is_array()) {
+      continue;
+    }
+    for (int age = 0; age < YoungError::kAges; ++age) {
+      const auto& v = rec[key][static_cast<std::size_t>(age)];
+      if (v.is_number()) {
+        const auto n = rec["young_pixels_by_age"][static_cast<std::size_t>(age)].get<std::size_t>();
+        e.squared[age] += v.get<double>() * v.get<double>() * static_cast<double>(n);
+        e.pixels[age] += n;
+      }
+    }
+  }
+  return e;
+}
+
 nlohmann::json passTimes(const PassTimes& t) {
   return {{"validate", t.validate}, {"csz", t.csz},   {"mips", t.mips},        {"ao", t.ao},
           {"temporal", t.temporal}, {"blur", t.blur}, {"resample", t.resample}};
@@ -184,7 +214,10 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
   std::optional<double> eOut, eRaw, eTruth, eTruthVis, eThinVis, eBent, eFlicker, eGhost, eDisocc, eFar, farWeight,
-      darkening, refChange, eFlickerResampled, refChangeResampled;
+      darkening, refChange, eFlickerResampled, refChangeResampled, eStability;
+  nlohmann::json young = nullptr;
+  nlohmann::json youngTruth = nullptr;
+  nlohmann::json youngPixels = nullptr;
   if (scored_) {
     eOut = rmse(r.ao, reference, geometry_);
     eRaw = rmse(r.rawAo, reference, geometry_);
@@ -207,6 +240,15 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
       eFlickerResampled =
           flickerResampled(r.ao, previousAo, reference, track.previous->reference, masks->previousFootprint);
       refChangeResampled = referenceChange(reference, track.previous->reference, masks->previousFootprint);
+    }
+    if (track.previous != nullptr && previousAo.pixels.size() == r.ao.pixels.size()) {
+      eStability = stability(r.ao, previousAo, masks->previousFootprint, masks->stable);
+    }
+    const YoungError y = youngError(r.ao, reference, masks->age);
+    young = byAge(y);
+    youngPixels = nlohmann::json(std::vector<std::size_t>(std::begin(y.pixels), std::end(y.pixels)));
+    if (traced_) {
+      youngTruth = byAge(youngError(r.ao, truth_.obscurance, masks->age));
     }
     eGhost = maskedRmse(r.ao, reference, masks->ghost);
     eDisocc = maskedRmse(r.ao, reference, masks->disoccluded);
@@ -238,6 +280,11 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"bent_normal_error_deg", orNull(eBent)},
           {"flicker", orNull(eFlicker)},
           {"flicker_resampled", orNull(eFlickerResampled)},
+          {"stability", orNull(eStability)},
+          {"stable_pixels", masks ? nlohmann::json(masks->stablePixels) : nlohmann::json(nullptr)},
+          {"young_error_by_age", young},
+          {"young_error_raytraced_by_age", youngTruth},
+          {"young_pixels_by_age", youngPixels},
           {"ghosting", orNull(eGhost)},
           {"disocclusion_error", orNull(eDisocc)},
           {"far_error", orNull(eFar)},
@@ -280,6 +327,8 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
   for (const auto& h : convergence.halfLifePerShot()) {
     perShot.push_back(orNull(h));
   }
+  const YoungError young = pooledYoungError(perFrame, "young_error_by_age", first);
+  const YoungError youngTruth = pooledYoungError(perFrame, "young_error_raytraced_by_age", first);
   return {
       {"rmse_converged", meanOf("rmse_converged", first)},
       {"rmse_raw_converged", meanOf("rmse_raw_converged", first)},
@@ -294,6 +343,15 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"bent_normal_error_deg", meanOf("bent_normal_error_deg", first)},
       {"flicker", meanOf("flicker", first)},
       {"flicker_resampled", meanOf("flicker_resampled", first)},
+      {"stability", meanOf("stability", first)},
+      {"young_error", orNull(young.rmse())},
+      {"young_error_age0", orNull(young.rmse(0))},
+      {"young_error_age1", orNull(young.rmse(1))},
+      {"young_error_age2", orNull(young.rmse(2))},
+      {"young_error_raytraced", orNull(youngTruth.rmse())},
+      {"young_error_raytraced_age0", orNull(youngTruth.rmse(0))},
+      {"young_error_raytraced_age1", orNull(youngTruth.rmse(1))},
+      {"young_pixels", young.pixels[0] + young.pixels[1] + young.pixels[2]},
       {"ghosting", meanOf("ghosting", first)},
       {"disocclusion_error", meanOf("disocclusion_error", first)},
       {"far_error", meanOf("far_error", first)},

@@ -54,6 +54,10 @@ class CaptureSource : public FrameSource {
             {"rmse_thin_visibility", noScene},
             {"surface_normal_error_deg", noScene},
             {"bent_normal_error_deg", noScene},
+            {"stability",
+             "it resamples the previous frame at the exact point a static surface was at, which needs the scene's "
+             "geometry; a capture has motion vectors only"},
+            {"young_error_raytraced", noScene},
             {"ghosting",
              "it needs to know where the moving objects are (their bounds in the world); a capture has only a "
              "per-pixel moving mask"}};

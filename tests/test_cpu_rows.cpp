@@ -139,4 +139,64 @@ TEST(CpuSlicedRows, TheRowPassesGiveWhatThePixelFunctionGives) {
   }
 }
 
+// The history fix (historyFixStride) in the CPU's blur rows: a young pixel's taps reach
+// historyFixStride / (1 + n) pixels out and lean on neighbours with a longer history; a pixel
+// with a long history blurs as without the fix.
+TEST(CpuBlurRows, TheHistoryFixReachesFartherWhileTheHistoryIsShort) {
+  Settings s;
+  s.blurRadius = 2;
+  s.blurStride = 1;
+  s.historyFixStride = 4.0f;
+  const TsaoConstants fix = constantsWith(s, true);
+  s.historyFixStride = 0.0f;
+  const TsaoConstants plain = constantsWith(s, true);
+  const int w = fix.size.x;
+  const int h = fix.size.y;
+  Image csz;
+  csz.resize(w, h);
+  std::fill(csz.pixels.begin(), csz.pixels.end(), 5.0f);  // one flat surface
+  const cpu::CszView view{csz.pixels.data(), w};
+  // A dark column 8 pixels right of column 20: 2 taps at a spacing of 4 reach it, taps 1 apart
+  // do not.
+  Image ao;
+  ao.resize(w, h);
+  std::fill(ao.pixels.begin(), ao.pixels.end(), 1.0f);
+  for (int y = 0; y < h; ++y) {
+    ao.at(28, y) = 0.0f;
+  }
+  auto blurred = [&](const TsaoConstants& k, float frames) {
+    Image count;
+    count.resize(w, h);
+    std::fill(count.pixels.begin(), count.pixels.end(), frames);
+    Image tmp;
+    Image out;
+    tmp.resize(w, h);
+    out.resize(w, h);
+    cpu::blurImage(k, ao, view, &count, tmp, out);
+    return out;
+  };
+  const int y = h / 2;
+  EXPECT_EQ(blurred(plain, 1.0f).at(20, y), 1.0f);
+  EXPECT_LT(blurred(fix, 1.0f).at(20, y), 0.99f) << "history 0: taps at 4 and 8 pixels";
+  EXPECT_LT(blurred(fix, 2.0f).at(24, y), 0.99f) << "history 1: taps at 2 and 4 pixels";
+  EXPECT_EQ(blurred(fix, 2.0f).at(20, y), 1.0f) << "history 1: the column is beyond 2 taps of 2";
+  const Image old = blurred(fix, 40.0f);
+  const Image unfixed = blurred(plain, 40.0f);
+  EXPECT_EQ(old.pixels, unfixed.pixels) << "a long history: the blur without the fix";
+
+  // A young pixel between an old neighbour and a young one takes more from the old one.
+  Image count;
+  count.resize(w, h);
+  std::fill(count.pixels.begin(), count.pixels.end(), 1.0f);
+  for (int yy = 0; yy < h; ++yy) {
+    count.at(28, yy) = 8.0f;  // the dark column has the longer history
+  }
+  Image tmp;
+  Image favoured;
+  tmp.resize(w, h);
+  favoured.resize(w, h);
+  cpu::blurImage(fix, ao, view, &count, tmp, favoured);
+  EXPECT_LT(favoured.at(24, y), blurred(fix, 1.0f).at(24, y));
+}
+
 }  // namespace

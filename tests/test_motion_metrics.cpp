@@ -64,8 +64,7 @@ TEST(MotionMetrics, StabilityLeavesOutWhatAMoverReaches) {
   }
   ASSERT_GT(near, 0u);
   ASSERT_GT(m.stablePixels, 0u);
-  EXPECT_GT(*flickerResampled(after, before, now.reference, history.previous()->reference, m.previousFootprint),
-            0.01);
+  EXPECT_GT(*flickerResampled(after, before, now.reference, history.previous()->reference, m.previousFootprint), 0.01);
   EXPECT_NEAR(*stability(after, before, m.previousFootprint, m.stable), 0.0, 1e-9);
 }
 

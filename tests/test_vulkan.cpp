@@ -252,6 +252,33 @@ TEST_F(Vulkan, ParityHoldsForBothBlurPaths) {
   }
 }
 
+// The history fix (historyFixStride) widens a young pixel's blur taps and weighs them by their
+// history's length: both filters, both blur paths, from the first frame (every pixel young) on.
+TEST_F(Vulkan, ParityHoldsWithTheHistoryFix) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  for (auto [accumulate, fused] : {std::pair{false, false}, std::pair{false, true}, std::pair{true, false}}) {
+    Settings s;
+    s.historyFixStride = 4.0f;
+    if (accumulate) {
+      s.temporalFilter = TemporalFilter::Accumulate;
+    }
+    const std::string what = fmt::format("accumulate {} fused {}", accumulate, fused);
+    const double tolerance = accumulate ? 1e-2 : 5e-3;
+    renderBoth(
+        source, s, 4,
+        [&what, tolerance](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+          // The accumulating filter's frame counts are fractions (discounted by the footprint's
+          // valid share), which the GPU's history holds as half floats; the fix's tap positions
+          // follow them, and a few pixels at edges move by up to 8e-3 (every pixel but 0.5%
+          // within 2.3e-3, measured on these frames).
+          const Diff d = diff(gpu.ao, cpu.ao);
+          EXPECT_LT(d.max, tolerance) << what << " frame " << f;
+          EXPECT_LT(d.quantile, 3e-3) << what << " frame " << f;
+        },
+        fused);
+  }
+}
+
 // An engine does not ask for the debug images; the AO dispatch then skips writing the raw AO
 // and the terms. The output must not change: the same frames with and without them, on two
 // contexts, agree exactly.

@@ -278,6 +278,12 @@ struct Settings {
   float blurMinStrength = 0.25f;     // the least blur strength that scale leaves; [0, 1]. 0.25:
                                      // 0 to 0.5 tried on the hall and close-pass (0.5: closer to
                                      // the truth by 2%, further from the reference by 12%)
+  float historyFixStride = 0.0f;     // the history fix: while a pixel's history is short its blur
+                                     // taps lie this many pixels apart at a history of 0 frames,
+                                     // this / (1 + n) at n frames (never closer than blurStride),
+                                     // and favour neighbours with a longer history (NRD's
+                                     // history fix, RELAX's radius law: docs/ALGORITHM.md, 4c);
+                                     // needs temporal; 0: off; [0, 8]
 
   // --- Bilateral blur (SAO) ---
   bool blur = true;                // separable depth-aware blur of the output

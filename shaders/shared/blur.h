@@ -29,7 +29,29 @@ struct TsaoBlurState {
   float sum;       // weighted AO
   float total;     // weights
   float strength;  // factor on every off-centre weight (tsao_blurStrength)
+  float stride;    // pixels between this pixel's taps (tsao_blurStride)
+  float frames;    // frames the centre's history holds (read with the history fix on)
 };
+
+// The history fix (blurParams.y = S > 0; NRD's REBLUR runs one while fewer than 3 frames are
+// accumulated, RELAX widens its radius as 14 / (1 + N)): a pixel whose history holds n frames
+// spaces its taps S / (1 + n) pixels apart, never closer than the blur's own stride, so a
+// surface just revealed is reconstructed from a wider footprint and the footprint shrinks as
+// its history fills. `frames` counts this frame (1: a history of 0 frames).
+TSAO_FN float tsao_blurStride(float frames, TSAO_IN(TsaoConstants) k) {
+  float n = max(frames - 1.0f, 0.0f);
+  return k.blurParams.y > 0.0f ? max(k.blurParams.z, k.blurParams.y / (1.0f + n)) : k.blurParams.z;
+}
+
+// Most a neighbour with a longer history counts over one as young as the centre.
+TSAO_CONST float TSAO_HISTORY_FIX_FAVOUR = 4.0f;
+
+// With the history fix on, a tap's weight is scaled by how much longer its history is than the
+// centre's (its frames over the centre's, at most TSAO_HISTORY_FIX_FAVOUR): a young pixel leans
+// on its converged neighbours, and a converged one takes little from young ones.
+TSAO_FN float tsao_historyFixWeight(float tapFrames, float centreFrames) {
+  return min(max(tapFrames, 1.0f) / max(centreFrames, 1.0f), TSAO_HISTORY_FIX_FAVOUR);
+}
 
 // How strongly the blur acts on a pixel whose history holds `frames` frames: 1 / sqrt(1 +
 // frames * scale), at least the floor (k.accumBlur.xy). A running mean of n frames has 1/sqrt(n)
@@ -47,6 +69,8 @@ TSAO_FN TsaoBlurState tsao_blurBegin(float centreAo, float centreZ, float centre
   s.sum = centreAo * wc;
   s.total = wc;
   s.strength = tsao_blurStrength(centreFrames, k);
+  s.stride = tsao_blurStride(centreFrames, k);
+  s.frames = centreFrames;
   return s;
 }
 

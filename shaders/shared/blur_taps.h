@@ -12,29 +12,52 @@
 #ifndef TSAO_BLUR_STRENGTH_ON
 #define TSAO_BLUR_STRENGTH_ON true
 #endif
+// TSAO_HISTORY_FIX_ON: whether the history fix (blurParams.y, blur.h) may apply; as the strength,
+// a GLSL entry point binds it to the pipeline that reads the history's frame count.
+#ifndef TSAO_HISTORY_FIX_ON
+#define TSAO_HISTORY_FIX_ON true
+#endif
 
-// One tap, `r` taps from the centre (r != 0), `stride` pixels apart; gauss = tsao_blurGauss(r, k),
-// the same for every pixel (computed once per tap by the caller).
-TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int r, float gauss,
+// Adds the texel at p (already clamped) to the running sums, its weight scaled by `share`.
+TSAO_FN TsaoBlurState tsao_blurAdd(TsaoBlurState s, ivec2 p, float gauss, float share, bool fix,
                                    TSAO_IN(TsaoConstants) k) {
-  int stride = int(k.blurParams.z);
-  ivec2 p = clamp(pixel + axis * (r * stride), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
   vec2 tap = tsao_loadBlurTap(p);
   float w = tsao_blurWeight(gauss, k.blurParams.x, tsao_blurKey(tap.y), s.key);
   w = TSAO_BLUR_STRENGTH_ON ? w * s.strength : w;
-  w = tsao_isBackground(tap.y) ? 0.0f : w;
-  TsaoBlurState o;
-  o.key = s.key;
+  w = fix ? w * tsao_historyFixWeight(tsao_loadBlurFrames(p), s.frames) : w;
+  w = tsao_isBackground(tap.y) ? 0.0f : w * share;
+  TsaoBlurState o = s;
   o.sum = s.sum + tap.x * w;
   o.total = s.total + w;
-  o.strength = s.strength;
   return o;
 }
 
-// The frames of the centre's history, which set its blur strength. Read only when they do
-// (blurHistoryScale > 0): the article's default path then reads nothing more than before.
+// One tap, `r` taps from the centre (r != 0), `stride` pixels apart; gauss = tsao_blurGauss(r, k),
+// the same for every pixel (computed once per tap by the caller). With the history fix the
+// spacing is the centre's own (TsaoBlurState.stride, a fraction of pixels): the tap then lies
+// between two texels and takes both, each by its share, so that the output changes smoothly
+// with the history's length (a rounded position would jump where the count crosses a step).
+TSAO_FN TsaoBlurState tsao_blurTap(TsaoBlurState s, ivec2 pixel, ivec2 axis, int r, float gauss,
+                                   TSAO_IN(TsaoConstants) k) {
+  bool fix = TSAO_HISTORY_FIX_ON && k.blurParams.y > 0.0f;
+  ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);
+  int sgn = r < 0 ? -1 : 1;
+  float at = float(abs(r)) * s.stride;
+  int inner = int(at);
+  float f = fix ? at - float(inner) : 0.0f;
+  int d = fix ? sgn * inner : r * int(k.blurParams.z);
+  TsaoBlurState o = tsao_blurAdd(s, clamp(pixel + axis * d, ivec2(0), last), gauss, 1.0f - f, fix, k);
+  if (fix) {
+    o = tsao_blurAdd(o, clamp(pixel + axis * (d + sgn), ivec2(0), last), gauss, f, fix, k);
+  }
+  return o;
+}
+
+// The frames of the centre's history, which set its blur strength and the history fix's stride.
+// Read only when they do (blurHistoryScale > 0 or the fix on): the article's default path then
+// reads nothing more than before.
 TSAO_FN float tsao_blurCentreFrames(ivec2 pixel, TSAO_IN(TsaoConstants) k) {
-  return k.accumBlur.x > 0.0f ? tsao_loadBlurFrames(pixel) : 0.0f;
+  return k.accumBlur.x > 0.0f || k.blurParams.y > 0.0f ? tsao_loadBlurFrames(pixel) : 0.0f;
 }
 
 // radius: taps on each side (k.blurParams.w; 0 copies the centre).

@@ -68,7 +68,8 @@ struct TsaoConstants {
   // x: MOVING_SAMPLES_SCALAR, y: MOVING_SAMPLES_MIN_SIMILARITY, z: samples smoothing (0.9),
   // w: moving-from-motion threshold (pixels), used when no moving mask is given
   vec4 samplesParams;
-  // x: blur sharpness, y: unused, z: blur stride (pixels), w: blur radius (taps)
+  // x: blur sharpness, y: the history fix's stride at a history of 0 frames (pixels; 0: off;
+  // blur.h, tsao_blurStride), z: blur stride (pixels), w: blur radius (taps)
   vec4 blurParams;
   // Normalized Gaussian weight of the blur tap r taps from the centre, r = 0..8, at
   // blurGauss[r / 4][r % 4] (derived on the CPU from the blur sigma).

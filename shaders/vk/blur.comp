@@ -20,6 +20,7 @@ vec2 tsao_loadBlurTap(ivec2 p) {
 // strength and reads no history (the article's default path costs what it did before).
 layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;
 #define TSAO_BLUR_STRENGTH_ON TSAO_BLUR_BY_HISTORY
+#define TSAO_HISTORY_FIX_ON TSAO_BLUR_BY_HISTORY
 // Specialization constant 8: the radius compiled in (TSAO_BLUR_FOLDED_RADIUS, shared/dispatch.h),
 // or 0: the push constant's.
 layout(constant_id = 8) const int TSAO_BLUR_RADIUS = 0;

@@ -30,6 +30,7 @@ vec2 tsao_loadBlurTap(ivec2 p) {
 // Specialization constant 0, as in blur.comp.
 layout(constant_id = 0) const bool TSAO_BLUR_BY_HISTORY = false;
 #define TSAO_BLUR_STRENGTH_ON TSAO_BLUR_BY_HISTORY
+#define TSAO_HISTORY_FIX_ON TSAO_BLUR_BY_HISTORY
 // Specialization constant 8: the radius compiled in (TSAO_BLUR_FOLDED_RADIUS, shared/dispatch.h),
 // or 0: the push constant's.
 layout(constant_id = 8) const int TSAO_BLUR_RADIUS = 0;
@@ -40,7 +41,10 @@ float tsao_loadBlurFrames(ivec2 p) { return TSAO_BLUR_BY_HISTORY ? imageLoad(src
 
 void main() {
   int radius = tsao_blurRadius();
-  gApron = radius * int(k.blurParams.z);
+  // The history fix spaces a young pixel's taps up to blurParams.y apart, each between two
+  // texels (blur.h, blur_taps.h).
+  gApron = k.blurParams.y > 0.0f ? radius * int(max(k.blurParams.z, ceil(k.blurParams.y))) + 1
+                                 : radius * int(k.blurParams.z);
   gOrigin = ivec2(gl_WorkGroupID.xy) * TSAO_GROUP_SIZE - ivec2(gApron);
   int size = TSAO_GROUP_SIZE + 2 * gApron;
   ivec2 last = ivec2(k.size.x - 1, k.size.y - 1);

@@ -267,7 +267,9 @@ void filterConstants(const Settings& s, TsaoConstants& k) {
   k.accumBlur =
       glm::vec4(s.blurHistoryScale, s.blurMinStrength, static_cast<float>(s.historyClampRadius), s.viewChangeScale);
 
-  k.blurParams = glm::vec4(s.blurSharpness, 0.0f, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
+  // The history fix needs a history's frame count: off without temporal filtering.
+  const float fix = s.temporal ? s.historyFixStride : 0.0f;
+  k.blurParams = glm::vec4(s.blurSharpness, fix, static_cast<float>(s.blurStride), static_cast<float>(s.blurRadius));
   float gauss[3 * 4] = {};  // TsaoConstants.blurGauss: r = 0..TSAO_MAX_BLUR_RADIUS
   static_assert(3 * 4 > shader::TSAO_MAX_BLUR_RADIUS);
   float sum = 0.0f;

@@ -525,14 +525,17 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
 
 // One blur tap (`r` taps from the centre) over a row, in SIMD lanes (see tapsOverRow). The axis
 // is a constant of each instance: along columns the taps of a row are then one contiguous
-// load, not a gather.
-template <bool kVertical>
+// load, not a gather. So is whether the history fix is on (kFix): its per-pixel spacing makes
+// every tap a gather.
+template <bool kVertical, bool kFix>
 __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& kern0, const TsaoConstants& k0, int y,
                                                      int w, int r, float gauss, const float* __restrict key,
-                                                     const float* __restrict strength, float* __restrict sum,
+                                                     const float* __restrict strength, const float* __restrict stride,
+                                                     const float* __restrict frames, float* __restrict sum,
                                                      float* __restrict total) {
   shader::BlurKernel kern = kern0;
-  const TsaoConstants k = k0;
+  TsaoConstants k = k0;
+  k.blurParams.y = kFix ? k.blurParams.y : 0.0f;
   const ivec2 axis = kVertical ? ivec2(0, 1) : ivec2(1, 0);
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
@@ -541,6 +544,8 @@ __attribute__((noinline)) static void blurTapOverRow(const shader::BlurKernel& k
     s.sum = sum[x];
     s.total = total[x];
     s.strength = strength[x];
+    s.stride = stride[x];
+    s.frames = frames[x];
     s = kern.tsao_blurTap(s, ivec2(x, y), axis, r, gauss, k);
     sum[x] = s.sum;
     total[x] = s.total;
@@ -551,7 +556,9 @@ void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Imag
   const int w = k.size.x;
   const int radius = static_cast<int>(k.blurParams.w);
   auto pass = [&](const Image& from, Image& to, ivec2 axis) {
-    const auto tapRow = axis.y != 0 ? blurTapOverRow<true> : blurTapOverRow<false>;
+    const bool fix = k.blurParams.y > 0.0f;
+    const auto tapRow = axis.y != 0 ? (fix ? blurTapOverRow<true, true> : blurTapOverRow<true, false>)
+                                    : (fix ? blurTapOverRow<false, true> : blurTapOverRow<false, false>);
     parallelRows(k.size.y, [&](int y) {
       shader::BlurKernel kernel;
       kernel.ao = from.pixels.data();
@@ -560,7 +567,7 @@ void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Imag
       kernel.frames = frames != nullptr ? frames->pixels.data() : nullptr;
       kernel.width = w;
       // The shared blur (tsao_blurAtPixel = begin, taps, end) with taps outer, pixels inner.
-      thread_local std::vector<float> rows[4];
+      thread_local std::vector<float> rows[6];
       for (auto& r : rows) {
         r.resize(static_cast<std::size_t>(w));
       }
@@ -568,6 +575,8 @@ void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Imag
       float* sum = rows[1].data();
       float* total = rows[2].data();
       float* strength = rows[3].data();
+      float* stride = rows[4].data();
+      float* centreFrames = rows[5].data();
       for (int x = 0; x < w; ++x) {
         const vec2 centre = kernel.tsao_loadBlurTap(ivec2(x, y));
         const shader::TsaoBlurState s =
@@ -576,10 +585,12 @@ void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Imag
         sum[x] = s.sum;
         total[x] = s.total;
         strength[x] = s.strength;
+        stride[x] = s.stride;
+        centreFrames[x] = s.frames;
       }
       for (int r = -radius; r <= radius; ++r) {
         if (r != 0) {
-          tapRow(kernel, k, y, w, r, shader::tsao_blurGauss(r, k), key, strength, sum, total);
+          tapRow(kernel, k, y, w, r, shader::tsao_blurGauss(r, k), key, strength, stride, centreFrames, sum, total);
         }
       }
       for (int x = 0; x < w; ++x) {
@@ -589,6 +600,8 @@ void blurImage(const TsaoConstants& k, const Image& src, CszView csz, const Imag
         s.sum = sum[x];
         s.total = total[x];
         s.strength = strength[x];
+        s.stride = stride[x];
+        s.frames = centreFrames[x];
         to.at(x, y) = background ? 1.0f : shader::tsao_blurEnd(s);
       }
     });

@@ -1,6 +1,8 @@
 // tsao::vk::Context's per-frame recording: the checks of the caller's images, the passes'
 // dispatches and barriers, and the timestamps (each pass is a shaders/vk/*.comp entry point).
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -284,10 +286,16 @@ void ContextImpl::recordBlur(VkCommandBuffer cmd, const Settings& settings, VkIm
   const bool r16 = outputFormat == VK_FORMAT_R16_SFLOAT;
   const std::int32_t radius = settings.blur ? settings.blurRadius : 0;
   const VkImageView blurIn = settings.temporal ? history_[cur].view : rawAo_.view;
-  const bool fused =
-      info_.fusedBlur && settings.temporal && radius > 0 && radius * settings.blurStride <= kMaxFusedApron;
-  // The blur's strength follows the history's length only with accumulation and a scale.
-  const bool byHistory = settings.temporal && settings.blurHistoryScale > 0.0f;
+  // The history fix spaces a young pixel's taps up to historyFixStride apart, each between two
+  // texels (shared/blur_taps.h): the fused blur's apron must reach one texel further.
+  const bool fix = settings.temporal && settings.historyFixStride > 0.0f;
+  const int apron =
+      fix ? radius * std::max(settings.blurStride, static_cast<int>(std::ceil(settings.historyFixStride))) + 1
+          : radius * settings.blurStride;
+  const bool fused = info_.fusedBlur && settings.temporal && radius > 0 && apron <= kMaxFusedApron;
+  // The blur reads the history's length with accumulation and either a strength scale or the
+  // history fix.
+  const bool byHistory = settings.temporal && (settings.blurHistoryScale > 0.0f || settings.historyFixStride > 0.0f);
   if (fused) {
     const Shader s2d = r8 ? Shader::Blur2dR8 : r16 ? Shader::Blur2dR16F : Shader::Blur2dR32F;
     dispatch(cmd, pipelines_.blur(s2d, byHistory, radius), pw_, ph_,

@@ -389,7 +389,7 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     for (const char* part :
          {"Comparison", "ray-traced obscurance", "|output - reference|", "dangerous-samples term", "moving bit",
           "data:image/gif;base64,", "flicker", "stability (change at still points)", "ghosting", "disocclusion error",
-          "history weight far from movers", "Under motion: frame"}) {
+          "history weight far from movers", "Under motion: frame", "worst contact shadow at", "thinnest rail at"}) {
       EXPECT_NE(html.find(part), std::string::npos) << part;
     }
   }
@@ -408,8 +408,9 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     ++consoleLines;
   }
   EXPECT_EQ(consoleLines, 1u) << b.output;
-  // 13 of the stills, debug views and animation, and the 4 of the frame under motion.
-  EXPECT_NE(b.output.find("tsao-report-ok: 17 images"), std::string::npos) << b.output;
+  // 13 of the stills, debug views and animation, the 4 of the frame under motion and its 6
+  // crops (the hall has contact shadows and rails).
+  EXPECT_NE(b.output.find("tsao-report-ok: 23 images"), std::string::npos) << b.output;
   EXPECT_EQ(b.output.find("tsao-report-error"), std::string::npos) << b.output;
   int w = 0;
   int h = 0;

@@ -350,6 +350,10 @@ TEST(Metrics, LagSeparatesAHistoryThatFallsBehindFromOneThatConverges) {
   ConvergenceCurve lagging;
   ConvergenceCurve following;
   ConvergenceCurve single;
+  // The running mean scored on every 4th frame (the truth of `--truth-every 4`), and on every
+  // 8th, which never scores a point at age 4.
+  ConvergenceCurve every4;
+  ConvergenceCurve every8;
   Image ref;
   ref.resize(n, 1);
   Image mean = ref;
@@ -369,7 +373,19 @@ TEST(Metrics, LagSeparatesAHistoryThatFallsBehindFromOneThatConverges) {
     lagging.add(mean, ref, masks, &raw);
     following.add(follow, ref, masks, &raw);
     single.add(raw, ref, masks, &raw);
+    for (auto [curve, every] : {std::pair{&every4, 4}, std::pair{&every8, 8}}) {
+      if (a % every == 0) {
+        curve->add(mean, ref, masks, &raw);
+      } else {
+        curve->follow(masks);
+      }
+    }
   }
+  ASSERT_TRUE(every4.lag().has_value());
+  EXPECT_DOUBLE_EQ(*every4.lag(), *lagging.lag());
+  EXPECT_EQ(every4.cohort(), 0.0) << "not scored at ages 1 and 2: no curve";
+  EXPECT_FALSE(every4.halfLife().has_value());
+  EXPECT_FALSE(every8.lag().has_value());
   // The running mean keeps the noise (0.1) and trails the drift by 0.005 a frame of age:
   // E(a) = sqrt(0.1^2 + (0.005 a)^2), so E(16) / E(4) = 0.12806 / 0.10198.
   ASSERT_TRUE(lagging.lag().has_value());

@@ -465,11 +465,20 @@ void ConvergenceCurve::startShot() {
 }
 
 void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameMasks& masks, const Image* raw) {
+  haveRaw_ = raw != nullptr;
+  record(&ao, &reference, masks, raw);
+}
+
+void ConvergenceCurve::follow(const FrameMasks& masks) { record(nullptr, nullptr, masks, nullptr); }
+
+void ConvergenceCurve::record(const Image* ao, const Image* reference, const FrameMasks& masks, const Image* raw) {
   if (shots_.empty()) {
     startShot();
   }
-  haveRaw_ = raw != nullptr;
+  constexpr std::uint8_t kEveryAge = 0x3F;
+  constexpr std::uint8_t kLagAges = (1 << 3) | (1 << 5);  // ages 4 and 16
   Bins& shot = shots_.back();
+  const bool scored = ao != nullptr && reference != nullptr;
   const std::size_t n = masks.age.size();
   std::vector<Track> now(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -477,32 +486,45 @@ void ConvergenceCurve::add(const Image& ao, const Image& reference, const FrameM
     if (a == kBackgroundAge || a > kMaxAge) {
       continue;
     }
-    const float e = ao.pixels[i] - reference.pixels[i];
-    const float er = raw != nullptr ? raw->pixels[i] - reference.pixels[i] : 0.0f;
+    const float e = scored ? ao->pixels[i] - reference->pixels[i] : 0.0f;
+    const float er = scored && raw != nullptr ? raw->pixels[i] - reference->pixels[i] : 0.0f;
     if (a == 0) {
       now[i].error[0] = e;
       now[i].rawError[0] = er;
+      now[i].have = scored ? 1 : 0;
       continue;
     }
     const std::int32_t q = masks.previous[i];
     if (q < 0 || static_cast<std::size_t>(q) >= tracks_.size()) {
       continue;  // cannot happen with a consistent age; nothing to follow
     }
-    now[i] = tracks_[static_cast<std::size_t>(q)];
+    Track& t = now[i];
+    t = tracks_[static_cast<std::size_t>(q)];
     for (int k = 1; k < 6; ++k) {
-      if (kAges[k] == a) {
-        now[i].error[k] = e;
-        now[i].rawError[k] = er;
+      if (kAges[k] == a && scored) {
+        t.error[k] = e;
+        t.rawError[k] = er;
+        t.have = static_cast<std::uint8_t>(t.have | (1 << k));
       }
     }
-    if (a == kMaxAge) {
+    if (a != kMaxAge) {
+      continue;
+    }
+    if (t.have == kEveryAge) {
       for (Bins* b : {&all_, &shot}) {
         for (int k = 0; k < 6; ++k) {
-          b->squared[k] += static_cast<double>(now[i].error[k]) * now[i].error[k];
-          b->rawSquared[k] += static_cast<double>(now[i].rawError[k]) * now[i].rawError[k];
+          b->squared[k] += static_cast<double>(t.error[k]) * t.error[k];
+          b->rawSquared[k] += static_cast<double>(t.rawError[k]) * t.rawError[k];
         }
         b->count += 1.0;
       }
+    }
+    if ((t.have & kLagAges) == kLagAges) {
+      lag_.squared4 += static_cast<double>(t.error[3]) * t.error[3];
+      lag_.squared16 += static_cast<double>(t.error[5]) * t.error[5];
+      lag_.rawSquared4 += static_cast<double>(t.rawError[3]) * t.rawError[3];
+      lag_.rawSquared16 += static_cast<double>(t.rawError[5]) * t.rawError[5];
+      lag_.count += 1.0;
     }
   }
   tracks_ = std::move(now);
@@ -549,12 +571,11 @@ std::optional<double> ConvergenceCurve::halfLifeOf(const Bins& b) {
 std::optional<double> ConvergenceCurve::halfLife() const { return halfLifeOf(all_); }
 
 std::optional<double> ConvergenceCurve::lag() const {
-  constexpr int kFrom = 3;  // kAges[3] = 4
-  const Bins& b = all_;
-  if (!haveRaw_ || b.count <= 0.0 || b.squared[kFrom] <= 0.0 || b.rawSquared[kFrom] <= 0.0) {
+  const LagBins& b = lag_;
+  if (!haveRaw_ || b.count <= 0.0 || b.squared4 <= 0.0 || b.rawSquared4 <= 0.0) {
     return std::nullopt;
   }
-  return std::sqrt(b.squared[5] / b.squared[kFrom]) - std::sqrt(b.rawSquared[5] / b.rawSquared[kFrom]);
+  return std::sqrt(b.squared16 / b.squared4) - std::sqrt(b.rawSquared16 / b.rawSquared4);
 }
 
 std::vector<std::optional<double>> ConvergenceCurve::halfLifePerShot() const {

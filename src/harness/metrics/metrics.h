@@ -225,6 +225,10 @@ class ConvergenceCurve {
   // optionally the single-frame (raw) AO, whose error on the same cohort is the no-history
   // baseline of lag().
   void add(const Image& ao, const Image& reference, const FrameMasks& masks, const Image* raw = nullptr);
+  // A frame without the target (the ray-traced truth on a frame it is not traced): the points
+  // are followed, nothing is recorded at their ages. A point counts in the curve only when it
+  // was scored at every age of kAges, and in lag() when it was at ages 4 and 16.
+  void follow(const FrameMasks& masks);
   // The cohort's RMSE at each of kAges; no value before any point has reached kMaxAge.
   std::vector<std::optional<double>> curve() const;
   // 1 - E(16) / E(0): the share of a new surface's first-frame error that history removes
@@ -254,8 +258,19 @@ class ConvergenceCurve {
   struct Track {
     float error[6];
     float rawError[6];
+    std::uint8_t have;  // bit k: scored at age kAges[k]
   };
+  // The squared errors at ages 4 and 16 of the points scored at both (lag()).
+  struct LagBins {
+    double squared4 = 0.0;
+    double squared16 = 0.0;
+    double rawSquared4 = 0.0;
+    double rawSquared16 = 0.0;
+    double count = 0.0;
+  };
+  void record(const Image* ao, const Image* reference, const FrameMasks& masks, const Image* raw);
   bool haveRaw_ = false;
+  LagBins lag_;
   static std::optional<double> halfLifeOf(const Bins& b);
   Bins all_;
   std::vector<Bins> shots_;

@@ -169,6 +169,8 @@ constexpr Column kColumns[] = {
     {"far_history_weight", "history weight far from movers", "{:.3f}", false},
     {"convergence_frames", "convergence half-life (frames)", "{:.1f}", true},
     {"convergence_gain", "convergence gain", "{:.2f}", false},
+    {"lag", "lag", "{:.3f}", true},
+    {"lag_raytraced", "lag vs ray-traced", "{:.3f}", true},
 };
 
 std::string table(const nlohmann::json& configs) {
@@ -396,7 +398,9 @@ std::string imageSections(const ReportPage& page, const nlohmann::json& configs)
         "<h2>Under motion: frame {}, configuration '{}' (static surfaces move {:.1f} pixels a frame)</h2>\n"
         "<p>The frame with the fastest camera among those with a converged reference and the ray-traced truth: "
         "what a history does while the view moves (smear, beading, lag) shows here, beside what it should "
-        "converge to.</p>\n<div class=\"grid\">\n",
+        "converge to. The crops, scaled up 4x, are of the worst contact shadow (the largest difference from "
+        "the reference, weighted by how dark the reference is) and of the thinnest rail (the most pixels "
+        "behind occluders thinner than 10 cm).</p>\n<div class=\"grid\">\n",
         page.motionFrame, escape(configs[0]["name"].get<std::string>()), page.motionSpeed);
     for (const ReportImage& im : page.motionStills) {
       html += figure(im, index++);

@@ -17,7 +17,7 @@ struct ConfigRun {
   NamedConfig config;
   ConfigEffect effect;
   Image previousAo;
-  ConvergenceCurve convergence;
+  Convergence convergence;
   nlohmann::json perFrame = nlohmann::json::array();
 };
 
@@ -49,10 +49,15 @@ nlohmann::json runFields(const RunOptions& o, const FrameSource& source, const s
       unavailable[m] = "not traced in this run (--truth-every 0)";
     }
   }
+  if (source.hasScene() && o.truthEvery > 0 && 4 % o.truthEvery != 0) {
+    unavailable["lag_raytraced"] = "needs the truth at ages 4 and 16 of a point (--truth-every 1, 2 or 4)";
+  } else if (o.truthEvery == 0 && source.hasScene()) {
+    unavailable["lag_raytraced"] = "not traced in this run (--truth-every 0)";
+  }
   if (o.referenceEvery != 1) {
     const std::string why = "needs the reference on every frame (--reference-every 1)";
-    for (const char* m :
-         {"flicker", "stability", "young_error", "ghosting", "disocclusion_error", "far_error", "far_history_weight"}) {
+    for (const char* m : {"flicker", "stability", "young_error", "ghosting", "disocclusion_error", "far_error",
+                          "far_history_weight", "lag", "lag_raytraced"}) {
       unavailable[m] = unavailable.contains(m) ? unavailable[m].get<std::string>() + "; and it " + why : why;
     }
   }

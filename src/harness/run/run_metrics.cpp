@@ -209,7 +209,7 @@ Status RunMetrics::prepare(int f, const GBuffer& gb) {
 }
 
 nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bool timed, Image& previousAo,
-                                 ConvergenceCurve& convergence) const {
+                                 Convergence& convergence) const {
   const Track& track = tracks_.at(trackOf_.at(config));
   const Image& reference = track.reference;
   const FrameMasks* masks = track.masks;
@@ -264,9 +264,15 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
     }
     previousAo = r.ao;
     if (cut_) {
-      convergence.startShot();
+      convergence.reference.startShot();
+      convergence.truth.startShot();
     }
-    convergence.add(r.ao, reference, *masks, &r.rawAo);
+    convergence.reference.add(r.ao, reference, *masks, &r.rawAo);
+    if (traced_) {
+      convergence.truth.add(r.ao, truth_.obscurance, *masks, &r.rawAo);
+    } else {
+      convergence.truth.follow(*masks);
+    }
   }
   return {{"frame", frame_},
           {"cut", cut_},
@@ -300,7 +306,8 @@ nlohmann::json RunMetrics::score(std::size_t config, const CpuFrameResult& r, bo
           {"ms_per_pass", timed ? passTimes(r.times) : nlohmann::json(nullptr)}};
 }
 
-nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const ConvergenceCurve& convergence) const {
+nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Convergence& curves) const {
+  const ConvergenceCurve& convergence = curves.reference;
   const auto first = static_cast<std::size_t>(firstScored_);
   auto meanOf = [&perFrame](const char* key, std::size_t from) { return meanFrom(seriesOf(perFrame, key), from); };
   auto timedMean = [&meanOf](const char* key) {  // over every timed frame; 0 without any
@@ -362,6 +369,7 @@ nlohmann::json RunMetrics::summary(const nlohmann::json& perFrame, const Converg
       {"convergence_frames", orNull(convergence.halfLife())},
       {"convergence_gain", orNull(convergence.gain())},
       {"lag", orNull(convergence.lag())},
+      {"lag_raytraced", orNull(curves.truth.lag())},
       {"convergence_curve", curveJson},
       {"convergence_cohort", convergence.cohort()},
       {"convergence_frames_per_shot", perShot},

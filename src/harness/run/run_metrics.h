@@ -27,6 +27,14 @@ bool sameReference(const Settings& a, const Settings& b);
 bool scoredFrame(const RunOptions& o, int f);
 bool tracedFrame(const RunOptions& o, const FrameSource& source, int f);
 
+// A configuration's error by pixel age: against the converged reference (every scored frame),
+// and against the ray-traced truth (the traced frames; the points are followed through the
+// others, so lag against the truth needs it traced at ages 4 and 16: `--truth-every` 1, 2 or 4).
+struct Convergence {
+  ConvergenceCurve reference;
+  ConvergenceCurve truth;
+};
+
 class RunMetrics {
  public:
   // `configs`: every configuration's settings, in the order score() is given them; the first
@@ -43,11 +51,11 @@ class RunMetrics {
   // output of the frame before (empty at the start), updated here, and `convergence` its
   // error by pixel age, to which the frame is added.
   nlohmann::json score(std::size_t config, const CpuFrameResult& r, bool timed, Image& previousAo,
-                       ConvergenceCurve& convergence) const;
+                       Convergence& convergence) const;
 
   // A configuration's summary from its per-frame records (means from `firstScored()` on) and
-  // its convergence curve.
-  nlohmann::json summary(const nlohmann::json& perFrame, const ConvergenceCurve& convergence) const;
+  // its convergence curves.
+  nlohmann::json summary(const nlohmann::json& perFrame, const Convergence& convergence) const;
 
   bool scored() const { return scored_; }  // this frame has a converged reference
   bool traced() const { return traced_; }  // this frame has ray-traced truth

@@ -71,7 +71,68 @@ double staticSpeed(const GBuffer& gb) {
   return count == 0 ? 0.0 : sum / static_cast<double>(count);
 }
 
+// The window of `size` pixels, on a grid of half-window steps over a width x height image,
+// whose sum of score(i) over its pixels i is the largest; (-1, -1) when every sum is 0.
+template <class Score>
+glm::ivec2 worstWindow(int width, int height, glm::ivec2 size, Score score) {
+  glm::ivec2 best(-1);
+  double bestSum = 0.0;
+  const int stepX = std::max(1, size.x / 2);
+  const int stepY = std::max(1, size.y / 2);
+  for (int y0 = 0; y0 + size.y <= height; y0 += stepY) {
+    for (int x0 = 0; x0 + size.x <= width; x0 += stepX) {
+      double sum = 0.0;
+      for (int y = y0; y < y0 + size.y; ++y) {
+        for (int x = x0; x < x0 + size.x; ++x) {
+          sum += score(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+        }
+      }
+      if (sum > bestSum) {
+        bestSum = sum;
+        best = glm::ivec2(x0, y0);
+      }
+    }
+  }
+  return best;
+}
+
+// The window of `src` at `at`, `size` pixels, scaled up kCropScale times (nearest texel).
+constexpr int kCropScale = 4;
+Image cropScaled(const Image& src, glm::ivec2 at, glm::ivec2 size) {
+  Image out;
+  out.resize(size.x * kCropScale, size.y * kCropScale);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      out.at(x, y) = src.at(at.x + x / kCropScale, at.y + y / kCropScale);
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+void RunOutputs::motionCrops() {
+  MotionStills& m = motion_;
+  const int w = m.ao.width;
+  const int h = m.ao.height;
+  const glm::ivec2 size(std::max(8, w / 8), std::max(8, h / 8));
+  if (w < size.x || h < size.y) {
+    return;
+  }
+  // The worst contact shadow: where the output is furthest from the reference, weighted by how
+  // dark the reference is there. The thinnest rail: the most pixels behind thin occluders.
+  m.contactAt = worstWindow(w, h, size, [&m](std::size_t i) {
+    return static_cast<double>(std::abs(m.ao.pixels[i] - m.reference.pixels[i])) * (1.0 - m.reference.pixels[i]);
+  });
+  m.railAt = m.thin.size() == m.ao.pixels.size()
+                 ? worstWindow(w, h, size, [&m](std::size_t i) { return static_cast<double>(m.thin[i]); })
+                 : glm::ivec2(-1);
+  for (auto [at, crops] : {std::pair{m.contactAt, &m.contactCrops}, std::pair{m.railAt, &m.railCrops}}) {
+    if (at.x >= 0) {
+      *crops = {cropScaled(m.ao, at, size), cropScaled(m.reference, at, size), cropScaled(m.truth, at, size)};
+    }
+  }
+}
 
 RunOutputs::RunOutputs(const RunOptions& options) : o_(options) {}
 
@@ -163,6 +224,7 @@ Status RunOutputs::frame(const GBuffer& gb, const CpuFrameResult& r, const RunMe
       motion_.reference = reference;
       motion_.truth = metrics.truth().obscurance;
       motion_.error = absoluteDifference(r.ao, reference);
+      motion_.thin = metrics.truth().behindThin;
     }
   }
   const std::string stem = fmt::format("frame_{:04d}", f);
@@ -242,6 +304,15 @@ Status RunOutputs::finish(const nlohmann::json& report, const nlohmann::json& co
                            {"converged reference", &motion_.reference, false},
                            {"ray-traced obscurance", &motion_.truth, false},
                            {"|output - reference| (0 to 0.25)", &motion_.error, true}};
+      motionCrops();
+      const char* what[] = {"output", "converged reference", "ray-traced obscurance"};
+      for (auto [at, crops, name] : {std::tuple{motion_.contactAt, &motion_.contactCrops, "worst contact shadow"},
+                                     std::tuple{motion_.railAt, &motion_.railCrops, "thinnest rail"}}) {
+        for (std::size_t c = 0; at.x >= 0 && c < crops->size(); ++c) {
+          page.motionStills.push_back(
+              {fmt::format("{} at ({}, {}), {}x: {}", name, at.x, at.y, kCropScale, what[c]), &(*crops)[c], false});
+        }
+      }
     }
     page.animation = &animation_;
     page.animationWidth = animationWidth_;

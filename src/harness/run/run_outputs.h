@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include "harness/run/run.h"
@@ -45,7 +47,16 @@ class RunOutputs {
     int frame = -1;
     double speed = 0.0;
     Image ao, reference, truth, error;
+    std::vector<std::uint8_t> thin;  // the truth's pixels behind thin occluders
+    // Scaled-up crops (output, reference, truth) of the worst contact shadow and the thinnest
+    // rail, and where each window starts ((-1, -1): none).
+    glm::ivec2 contactAt{-1};
+    glm::ivec2 railAt{-1};
+    std::vector<Image> contactCrops;
+    std::vector<Image> railCrops;
   };
+  // Finds the windows of MotionStills and fills its crops.
+  void motionCrops();
   const RunOptions& o_;
   Stills stills_;
   MotionStills motion_;

@@ -58,6 +58,7 @@ class CaptureSource : public FrameSource {
              "it resamples the previous frame at the exact point a static surface was at, which needs the scene's "
              "geometry; a capture has motion vectors only"},
             {"young_error_raytraced", noScene},
+            {"lag_raytraced", noScene},
             {"ghosting",
              "it needs to know where the moving objects are (their bounds in the world); a capture has only a "
              "per-pixel moving mask"}};

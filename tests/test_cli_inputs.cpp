@@ -74,6 +74,9 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"compare --size 64x36 --presets default --band 2000 --out OUT", "[0, 1024]"},
       {"run hall --layer-separation 0 --out OUT", "--layer-separation 0: must be in (0, 10]"},
       {"capture hall --size 64x36 --band 99 --out OUT", "--band: a guard band of 99 pixels"},
+      {"run hall --preset accumulat --out OUT", "--preset: preset 'accumulat' is not known; did you mean accumulate"},
+      {"compare --presets hihg --out OUT", "did you mean high?"},
+      {"capture hall --preset nosuch --out OUT", "--preset: preset 'nosuch' is not known"},
   };
   expectOneClearError(cases, "cli_bad_args");
 }
@@ -201,6 +204,37 @@ TEST(Cli, CaptureThenRunTheCaptureOnBothBackendsWithExrOutput) {
 
 // A capture with a guard band, compared on both backends with and without the band: each
 // configuration says its band, and the capture refuses a wider band and a second layer by name.
+// `tsao run --preset` runs one preset, its settings and its guard band, with --set applied after
+// it; `tsao capture --preset` writes the band and the second layer the preset reads.
+TEST(Cli, PresetsReachRunAndCaptureWithSetAfterThem) {
+  const fs::path dir = freshDir("cli_presets");
+  const std::string common = "--frames 3 --size 64x36 --truth-every 0 --no-images --no-html -q --out ";
+  CliRun r = runTsao("run hall --preset accumulate --set historyFrames=8 " + common + (dir / "acc").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json acc = readJson(dir / "acc" / "report.json");
+  EXPECT_EQ(acc["configuration"], "accumulate");
+  EXPECT_EQ(acc["settings"]["temporalFilter"], "accumulate");
+  EXPECT_EQ(acc["settings"]["historyFrames"], 8) << "--set after the preset";
+  EXPECT_EQ(acc["settings"]["cubicHistory"], true) << "the preset's own change";
+  for (const auto& [preset, band] : {std::pair{"high", 3}, std::pair{"default-2026-12", 0}}) {
+    const fs::path out = dir / preset;
+    r = runTsao(std::string("run hall --preset ") + preset + " " + common + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(readJson(out / "compare.json")["configs"][0]["guard_band"], band) << preset;
+  }
+  r = runTsao("capture hall --preset high --frames 2 --size 64x36 -q --out " + (dir / "cap").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json cap = readJson(dir / "cap" / "capture.json");
+  EXPECT_EQ(cap["guard_band"], 3);
+  EXPECT_EQ(cap["second_layer"], true);
+  r = runTsao("capture hall --preset high --band 0 --layer-separation 0 --frames 2 --size 64x36 -q --out " +
+              (dir / "cap0").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json cap0 = readJson(dir / "cap0" / "capture.json");
+  EXPECT_EQ(cap0["guard_band"], 0) << "--band wins";
+  EXPECT_EQ(cap0["second_layer"], false) << "--layer-separation wins";
+}
+
 TEST(Cli, ACaptureWithABandRunsBandedAndBandlessAndRefusesWhatItLacks) {
   const fs::path dir = freshDir("cli_capture_band");
   CliRun r = runTsao("capture hall --frames 3 --size 64x36 --band 4 -q --out " + (dir / "cap").string());

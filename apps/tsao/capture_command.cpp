@@ -27,16 +27,20 @@ CLI::App* addCaptureCommand(CLI::App& app, CommonArgs& a) {
   captureCmd->add_flag("-q,--quiet", a.quiet, "no progress bar");
   a.band = 0;
   a.layerSeparation = 0.0f;
-  captureCmd
-      ->add_option("--layer-separation", a.layerSeparation,
-                   "also write the second depth layer (channel Z2): the nearest surface at least this far "
-                   "behind the visible one, scene units (0: none)")
-      ->capture_default_str();
-  captureCmd
-      ->add_option("--band", a.band,
-                   "guard band: write N pixels of depth beyond the output on every side (capture.json's "
-                   "guard_band; the frames are then (W + 2N) x (H + 2N))")
-      ->capture_default_str();
+  a.layerOption = captureCmd
+                      ->add_option("--layer-separation", a.layerSeparation,
+                                   "also write the second depth layer (channel Z2): the nearest surface at least this "
+                                   "far behind the visible one, scene units (0: none)")
+                      ->capture_default_str();
+  a.bandOption = captureCmd
+                     ->add_option("--band", a.band,
+                                  "guard band: write N pixels of depth beyond the output on every side (capture.json's "
+                                  "guard_band; the frames are then (W + 2N) x (H + 2N))")
+                     ->capture_default_str();
+  captureCmd->add_option("--preset", a.preset,
+                         "write what a preset or quality level reads (`tsao compare --list`): its guard band, and the "
+                         "second layer (at the default separation, 0.02) when it uses one; --band and "
+                         "--layer-separation still win");
   addSource(captureCmd, a, false);
   return captureCmd;
 }
@@ -53,18 +57,33 @@ int runCaptureCommand(const CommonArgs& a) {
   o.frames = a.framesOption->count() == 0 && source->defaultFrameCount() > 0 ? source->defaultFrameCount() : a.frames;
   o.out = a.out;
   o.progress = !a.quiet;
-  if (Status st = harness::checkGuardBand(a.band, o.width, o.height, "--band"); !st) {
+  int band = a.band;
+  float layerSeparation = a.layerSeparation;
+  if (!a.preset.empty()) {
+    harness::NamedConfig config;
+    if (Status st = harness::findPreset(a.preset, config); !st) {
+      return fail("--preset: " + st.message());
+    }
+    if (a.bandOption->count() == 0) {
+      band = harness::bandFor(config.bandShare, o.height);
+    }
+    if (a.layerOption->count() == 0 && harness::ConfigEffect::usesLayer(config.settings)) {
+      layerSeparation = CommonArgs{}.layerSeparation;
+    }
+  }
+  if (Status st = harness::checkGuardBand(band, o.width, o.height, "--band"); !st) {
     return fail(st.message());
   }
-  o.band = a.band;
-  if (!(a.layerSeparation >= 0.0f && a.layerSeparation <= 10.0f)) {
-    return fail(fmt::format("--layer-separation {}: must be in [0, 10] scene units (0: no layer)", a.layerSeparation));
+  o.band = band;
+  if (!(layerSeparation >= 0.0f && layerSeparation <= 10.0f)) {
+    return fail(fmt::format("--layer-separation {}: must be in [0, 10] scene units (0: no layer)", layerSeparation));
   }
-  o.layerSeparation = a.layerSeparation;
+  o.layerSeparation = layerSeparation;
   if (Status st = harness::writeCapture(*source, o); !st) {
     return fail(st.message());
   }
-  fmt::print("capture of {} {}x{}, {} frames: {}\n", source->name(), o.width, o.height, o.frames,
+  fmt::print("capture of {} {}x{}, {} frames, guard band {}, {}: {}\n", source->name(), o.width, o.height, o.frames,
+             o.band, o.layerSeparation > 0.0f ? fmt::format("second layer at {}", o.layerSeparation) : "one layer",
              (o.out / "capture.json").string());
   return 0;
 }

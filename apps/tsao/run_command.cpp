@@ -288,6 +288,9 @@ void addRunCommands(CLI::App& app, RunCommands& c) {
   c.run = app.add_subcommand("run", "run the effect with chosen settings on a scene, a glTF file or an engine capture");
   c.run->add_option("scene", c.runArgs.scene, "built-in scene name or glTF file (the same as --scene)");
   addCommon(c.run, c.runArgs, "640x360", 32, "tsao-run", 8);
+  c.run->add_option("--preset", c.runArgs.preset,
+                    "start from a preset's settings and guard band (`tsao compare --list`), then apply --set; "
+                    "default: the defaults");
   addSource(c.run, c.runArgs, true);
 
   c.compare =
@@ -339,6 +342,8 @@ int runRunCommands(RunCommands& c) {
   if (isDemo) {
     // The demo's report: tsao's defaults against the article's configuration and plain SAO.
     chosen = {"default", "seed", "sao"};
+  } else if (!c.compare->parsed() && !args.preset.empty()) {
+    chosen = {args.preset};  // `tsao run --preset`: one configuration
   } else if (c.compare->parsed()) {
     chosen = splitList(c.presets);
     if (c.presets.empty()) {
@@ -357,7 +362,7 @@ int runRunCommands(RunCommands& c) {
   for (const std::string& name : chosen) {
     harness::NamedConfig config;
     if (Status st = harness::findPreset(name, config); !st) {
-      return fail("--presets: " + st.message());
+      return fail((c.compare->parsed() ? "--presets: " : "--preset: ") + st.message());
     }
     if (const auto radius = source->effectRadius()) {
       config.settings.radius = *radius;  // the shot's radius, under --set

@@ -19,6 +19,7 @@ struct CommonArgs {
   int frames = 0;
   std::string backend = "cpu";
   std::vector<std::string> sets;
+  std::string preset;  // --preset (run, capture): a preset's settings (or its band and layer), --set after it
   std::string out;
   std::string depth = "standard";
   int referenceTaps = 256;
@@ -42,6 +43,8 @@ struct CommonArgs {
   const CLI::Option* sizeOption = nullptr;
   const CLI::Option* framesOption = nullptr;
   const CLI::Option* depthOption = nullptr;
+  const CLI::Option* bandOption = nullptr;   // capture
+  const CLI::Option* layerOption = nullptr;  // capture
 };
 
 // The options every running subcommand has, with its own defaults.

@@ -1,5 +1,8 @@
 #include "harness/run/configurations.h"
 
+#include <algorithm>
+#include <utility>
+
 #include <fmt/format.h>
 
 #ifdef TSAO_HAS_VULKAN
@@ -270,17 +273,58 @@ Status checkGuardBand(int band, int width, int height, const std::string& what) 
   return {};
 }
 
+namespace {
+
+// Edits (insert, delete, replace a character) between a and b.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) {
+    row[j] = j;
+  }
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::vector<std::string> closePresets(const std::string& name) {
+  // Within a third of the name's length in edits (at least 2), or containing it (at least 3
+  // characters): nearest first, at most 5.
+  std::vector<std::pair<std::size_t, std::string>> near;
+  for (const NamedConfig& c : comparePresets()) {
+    const std::size_t d = editDistance(name, c.name);
+    if (d <= std::max<std::size_t>(2, name.size() / 3) || (name.size() >= 3 && c.name.find(name) != std::string::npos)) {
+      near.emplace_back(d, c.name);
+    }
+  }
+  std::stable_sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < near.size() && i < 5; ++i) {
+    out.push_back(near[i].second);
+  }
+  return out;
+}
+
 Status findPreset(const std::string& name, NamedConfig& out) {
-  std::vector<std::string> names;
   for (const NamedConfig& c : comparePresets()) {
     if (c.name == name) {
       out = c;
       return {};
     }
-    names.push_back(c.name);
   }
+  const std::vector<std::string> near = closePresets(name);
+  const std::string hint = near.empty() ? std::string() : fmt::format("; did you mean {}?", fmt::join(near, ", "));
   return Status::error(ErrorCode::InvalidArgument,
-                       fmt::format("preset '{}' is not known (known: {})", name, fmt::join(names, ", ")));
+                       fmt::format("preset '{}' is not known{} (`tsao compare --list` names all {})", name, hint,
+                                   comparePresets().size()));
 }
 
 nlohmann::json settingsJson(const Settings& settings) {

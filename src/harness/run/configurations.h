@@ -54,8 +54,11 @@ void defaults2026_12(Settings& s);
 // open, the estimators, the band and the layer, the filters, the quality levels.
 const std::vector<NamedConfig>& comparePresets();
 
-// Looks a preset up by name; the error lists the known ones.
+// Looks a preset up by name; the error names the close matches.
 Status findPreset(const std::string& name, NamedConfig& out);
+// The presets whose names are near `name` (a few edits away, or containing it), nearest first,
+// at most 5: what an unknown name's error offers.
+std::vector<std::string> closePresets(const std::string& name);
 
 // Settings as a JSON object, every field by its table name.
 nlohmann::json settingsJson(const Settings& settings);

@@ -301,7 +301,8 @@ std::vector<std::string> closePresets(const std::string& name) {
   std::vector<std::pair<std::size_t, std::string>> near;
   for (const NamedConfig& c : comparePresets()) {
     const std::size_t d = editDistance(name, c.name);
-    if (d <= std::max<std::size_t>(2, name.size() / 3) || (name.size() >= 3 && c.name.find(name) != std::string::npos)) {
+    if (d <= std::max<std::size_t>(2, name.size() / 3) ||
+        (name.size() >= 3 && c.name.find(name) != std::string::npos)) {
       near.emplace_back(d, c.name);
     }
   }

@@ -27,7 +27,7 @@ endif()
 set(TSAO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-missing-field-initializers)
 # The CPU backend runs the shared per-pixel steps over rows in SIMD lanes; x86-64-v3 (AVX2,
 # FMA: 8 lanes and hardware gathers; Intel 2013, AMD 2015 on) is the default, x86-64-v2
-# (SSE4.2) the minimum (floor must be an instruction). Measured: docs/PERFORMANCE.md.
+# (SSE4.2) the minimum (floor must be an instruction). Measured: docs/log/PERFORMANCE.md.
 set(TSAO_CPU_ARCH "x86-64-v3" CACHE STRING "-march for the CPU backend (empty: compiler default)")
 if(TSAO_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=${TSAO_CPU_ARCH})
@@ -85,7 +85,7 @@ target_include_directories(tsao
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${TSAO_GENERATED_DIR})
 target_link_libraries(tsao PUBLIC glm::glm PRIVATE TBB::tbb fmt::fmt)
 # glm's vectors alias x/r/s in unions, which keeps GCC from holding them in registers; plain
-# members made the CPU backend faster (272 -> 235 ms at 1080p, docs/PERFORMANCE.md). Public: every translation
+# members made the CPU backend faster (272 -> 235 ms at 1080p, docs/log/PERFORMANCE.md). Public: every translation
 # unit must see the same glm types.
 target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 # -fopenmp-simd: honour `#pragma omp simd` (no OpenMP runtime). -fno-math-errno: sqrt becomes an
@@ -96,7 +96,7 @@ target_compile_definitions(tsao PUBLIC GLM_FORCE_XYZW_ONLY)
 set(TSAO_CPU_FLAGS -fopenmp-simd -fno-math-errno -fno-trapping-math)
 # clang on x86-64 Linux: calls to pow in a row loop go to glibc's vector variants (libmvec,
 # which libm's linker script brings in as needed), so that GTAO's power does not take each SIMD
-# lane apart (7% of the CPU's GTAO frame went to scalar powf; docs/PERFORMANCE.md, 2026-12-23).
+# lane apart (7% of the CPU's GTAO frame went to scalar powf; docs/log/PERFORMANCE.md, 2026-12-23).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_SYSTEM_NAME STREQUAL "Linux" AND
    CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(TSAO_CPU_CLANG_FLAGS -fveclib=libmvec)
@@ -106,7 +106,7 @@ endif()
 set(TSAO_CPU_GNU_FLAGS --param=max-tree-if-conversion-phi-args=64)
 # And in the temporal pass (cpu_effect.cpp): unswitch its row loops, however long, on the
 # conditions that stay loop-invariant once the option bits are folded (a parameter of zero, say),
-# since g++ 12 cannot vectorize a select on a loop-invariant condition (docs/PERFORMANCE.md,
+# since g++ 12 cannot vectorize a select on a loop-invariant condition (docs/log/PERFORMANCE.md,
 # 2026-12-18, g++). The test CpuRows.VectorizeUnderGxx checks every row loop with these flags.
 set(TSAO_CPU_GNU_TEMPORAL_FLAGS --param=max-unswitch-insns=5000)
 target_compile_options(tsao PRIVATE ${TSAO_WARNINGS} ${TSAO_CPU_FLAGS} ${TSAO_CPU_CLANG_FLAGS}

@@ -22,7 +22,7 @@
 
 namespace {
 
-// The memory floor (docs/PERFORMANCE.md, "The CPU backend against its memory floor"): the time these cores take to
+// The memory floor (docs/log/PERFORMANCE.md, "The CPU backend against its memory floor"): the time these cores take to
 // stream the bytes the effect cannot avoid touching, in the CPU backend's own formats, with a plain loop over buffers
 // of that size: read depth (4 B), motion (8 B) and the history (AO, samples term, frame count, camera distance: 16 B);
 // write the AO (4 B) and the history (16 B). 48 bytes a pixel; the best of `repeats` passes, parallel over rows like
@@ -116,7 +116,7 @@ void runEffect(benchmark::State& state, tsao::Settings settings, int band = 0) {
 }
 
 // The defaults until 2026-12-24 (SAO under the article's filter): the base of the ratios in
-// docs/PERFORMANCE.md before then, and `default-2026-12` beside the new default (BM_High).
+// docs/log/PERFORMANCE.md before then, and `default-2026-12` beside the new default (BM_High).
 tsao::Settings saoDefaults() {
   tsao::Settings s;
   tsao::harness::defaults2026_12(s);
@@ -130,7 +130,7 @@ void BM_ArticleBand(benchmark::State& state) {
 }
 
 // What an embedding that renders one frame, a short run or a test meets: a new effect's first
-// frame (sizing its images is most of it: docs/PERFORMANCE.md), against the steady frames that
+// frame (sizing its images is most of it: docs/log/PERFORMANCE.md), against the steady frames that
 // follow it, in the same iteration. Each first frame must touch fresh pages, as a new process's
 // does: glibc's mmap threshold is pinned at its initial 128 KiB (it would otherwise grow past
 // the images' size after the first free and hand the next effect reused, faulted-in memory) and
@@ -217,7 +217,7 @@ void BM_GtaoBand(benchmark::State& state) {
 void BM_GtaoBent(benchmark::State& state) { runPreset(state, "gtao-bent"); }
 void BM_BitmaskBent(benchmark::State& state) { runPreset(state, "bitmask-bent"); }
 // The quality levels (tsao::qualitySettings) as they were measured against the truth: each with
-// its guard band (qualityGuardBand) and a second layer for its layerTaps (docs/PERFORMANCE.md,
+// its guard band (qualityGuardBand) and a second layer for its layerTaps (docs/log/PERFORMANCE.md,
 // "2026-12-24 (later)"); BM_High is the library's defaults.
 void runLevel(benchmark::State& state, tsao::Quality q) {
   runEffect(state, tsao::qualitySettings(q), tsao::qualityGuardBand(q, static_cast<int>(state.range(1))));
@@ -299,7 +299,7 @@ BENCHMARK(BM_FirstFrame)
     ->UseRealTime();
 BENCHMARK(BM_FirstFrameArticle)->Args({1920, 1080})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 int main(int argc, char** argv) {
-  // Which compiler built this (the row loops' speed depends on it: docs/PERFORMANCE.md).
+  // Which compiler built this (the row loops' speed depends on it: docs/log/PERFORMANCE.md).
 #if defined(__clang__)
   benchmark::AddCustomContext("compiler", "clang " __clang_version__);
 #elif defined(__GNUC__)

@@ -3,7 +3,7 @@
 // no temporal, SAO's radius-4 stride-2 blur), the accumulating filter and the quality levels,
 // prints per-pass GPU milliseconds, taps per pixel and bytes per pixel per pass, half
 // resolution's ratio to full (goal <= 0.5), and checks the Vulkan backend's two cost ratios
-// (their history: docs/PERFORMANCE.md):
+// (their history: docs/log/PERFORMANCE.md):
 //   whole effect (6 taps) <= 1.8 x its bare 6-tap AO pass;
 //   article configuration <= 0.7 x plain SAO.
 // Run: build/release/tsao_bench_vulkan [--frames N] [--device I] [--size WxH ...]

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The CPU backend under both compilers, in one sitting: builds tsao_bench_cpu with the clang
 # preset (build/release) and the g++ preset (build/gcc), then runs the two in turns, twice, so
-# that their figures can be compared (docs/PERFORMANCE.md, "2026-12-18 (g++)").
+# that their figures can be compared (docs/log/PERFORMANCE.md, "2026-12-18 (g++)").
 # Usage: scripts/bench-compilers.sh [BENCHMARK_FILTER]   (default: the defaults, medium and the
 # accumulating preset at 1080p, and the first frame)
 set -euo pipefail

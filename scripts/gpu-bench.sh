@@ -4,7 +4,7 @@
 # 1280x720 on the first discrete or integrated GPU (or --device N), then `tsao view` headless
 # (raster G-buffer + tsao + composite) at 1920x1080 and 640x360 at every quality level (ultra, high,
 # medium and low at half resolution). Prints per-pass GPU times and
-# the viewer's frame time with the GPU's name; record them in docs/PERFORMANCE.md.
+# the viewer's frame time with the GPU's name; record them in docs/log/PERFORMANCE.md.
 #   scripts/gpu-bench.sh [--device N] [--frames N]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

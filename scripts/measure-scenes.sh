@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs `tsao compare` with one set of presets on the eight scenes the measurements in
-# docs/DECISIONS.md and docs/TUNING.md use: the five built-in ones and, when
+# docs/log/DECISIONS.md and docs/TUNING.md use: the five built-in ones and, when
 # ../shared/data/scenes is there, Sponza, the Conference room and the Cornell box.
 #
 #   scripts/measure-scenes.sh OUT PRESETS [compare options...]

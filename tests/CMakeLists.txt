@@ -97,10 +97,15 @@ gtest_discover_tests(tsao_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The `tsao` command lines in the README and the docs: every verb exists and every option they
 # name is in that verb's --help (scripts/check-doc-commands.sh).
-file(GLOB tsao_docs ${PROJECT_SOURCE_DIR}/docs/*.md)
+file(GLOB tsao_docs ${PROJECT_SOURCE_DIR}/docs/*.md ${PROJECT_SOURCE_DIR}/docs/log/*.md)
 add_test(NAME Docs.CommandsMatchTheirHelp
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-commands.sh $<TARGET_FILE:tsao_cli>
                  ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CONTRIBUTING.md ${tsao_docs})
+
+# The docs' relative links and heading anchors resolve (the dated sections moved to docs/log/).
+add_test(NAME Docs.LinksResolve
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.sh ${PROJECT_SOURCE_DIR}/README.md
+                 ${PROJECT_SOURCE_DIR}/CONTRIBUTING.md ${tsao_docs})
 
 # The shared per-pixel math must compile as GLSL too (the Vulkan backend's source).
 find_program(GLSLC glslc)

@@ -199,7 +199,7 @@ TEST(ThinMetric, MarksTheWallBehindThinOccludersOnly) {
 // bitmask with a thickness near theirs is far closer to the ray-traced visibility than GTAO,
 // whose horizons darken everything below them (a halo). Over the whole mask it is not: the
 // deep shelf's 3 cm boards, thin along the camera's rays, hide its inside from the truth's rays
-// far more than a 10 cm thickness says (docs/DECISIONS.md, "The visibility bitmask").
+// far more than a 10 cm thickness says (docs/log/DECISIONS.md, "The visibility bitmask").
 TEST(ThinMetric, TheBitmaskRemovesTheHaloGtaoCastsBehindThePoles) {
   harness::GBufferSource source(harness::thinScene(), harness::DepthConvention::Standard);
   const test::TracedFrame traced = test::tracedFrame(source, 0, 320, 180, 256);

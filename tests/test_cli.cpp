@@ -209,7 +209,7 @@ TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
 // After a cut to a still view every configuration with history converges, so its half-life
 // for that shot is a number; without history it has none. The lag metric comes with it. And a
 // configuration without accumulation listed first scores like one listed after (the reference
-// once came back clamped for it: docs/DECISIONS.md, "The 48-tap reference").
+// once came back clamped for it: docs/log/DECISIONS.md, "The 48-tap reference").
 TEST(Cli, StillCutGivesEveryConfigurationWithHistoryAHalfLife) {
   fs::path out = freshDir("cli_still_cut");
   fs::path reordered = freshDir("cli_still_cut_reordered");

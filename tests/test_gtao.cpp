@@ -150,7 +150,7 @@ TEST(Reference, SaoIsLinearInTheIntensityBeforeItsClamp) {
 // without temporal accumulation (plain SAO, `seed-no-temporal`) once got SAO's clamped value
 // at intensity 1 instead, so its derived reference was too bright wherever the unit-intensity
 // obscurance passes 1, and a comparison that listed it first scored every configuration against
-// that (48-tap SAO: 0.0404 instead of 0.0175 on the hall; docs/DECISIONS.md).
+// that (48-tap SAO: 0.0404 instead of 0.0175 on the hall; docs/log/DECISIONS.md).
 TEST(Reference, UnclampedValueDoesNotDependOnTemporalAccumulation) {
   const harness::GBuffer gb = cornerFrame();
   Settings accumulating = tsao::test::saoSettings();

@@ -280,7 +280,7 @@ void addRunCommands(CLI::App& app, RunCommands& c) {
                          "views");
   // The hall's whole 96-frame path (dolly, fast pan, cut, orbit) with the reference on every
   // frame and the truth on every 24th, at 480x270: a seventh of the time of 1280x720 with
-  // every report section (docs/PERFORMANCE.md, "tsao demo"); --full for 1280x720.
+  // every report section (docs/log/PERFORMANCE.md, "tsao demo"); --full for 1280x720.
   addCommon(c.demo, c.demoArgs, "480x270", 96, "tsao-demo", 24);
   addSource(c.demo, c.demoArgs, false);
   c.demo->add_flag("--full", c.demoFull, "1280x720 (as the demo was before 2026-12-16); --size still wins");

@@ -118,7 +118,7 @@ class CpuEffect {
   // Forgets the history: the next frame starts over.
   void resetHistory();
   // Bytes the effect's images hold now (history, intermediates, the debug images of the
-  // result); docs/PERFORMANCE.md has the 1080p figure.
+  // result); docs/log/PERFORMANCE.md has the 1080p figure.
   std::uint64_t memoryBytes() const;
 
  private:

@@ -92,7 +92,7 @@ enum class Estimator : int {
 // apply, and it estimates visibility rather than obscurance).
 inline bool slicedEstimator(Estimator e) { return e != Estimator::Sao; }
 
-// How taps are spread over pixels and frames (shaders/shared/noise.h, docs/DECISIONS.md).
+// How taps are spread over pixels and frames (shaders/shared/noise.h, docs/log/DECISIONS.md).
 enum class SampleSequence : int {
   HaltonBayer = 0,  // the article's: base-3 Halton rotation, SAO's pixel spin, 4x4 Bayer radius dither
   Ign = 1,          // interleaved gradient noise, moved along the diagonal each frame
@@ -138,7 +138,7 @@ struct Settings {
   // --- The estimator ---
   // The defaults are the quality level `high` (qualitySettings): the bitmask at 6 taps, the
   // second layer's taps where one is given, SAO's article filter. Until 2026-12-24 they were
-  // SAO with gtaoPower 1 and no layer (the harness's `default-2026-12`); docs/DECISIONS.md,
+  // SAO with gtaoPower 1 and no layer (the harness's `default-2026-12`); docs/log/DECISIONS.md,
   // "2026-12-24 (later): the quality levels", has both on the nine scenes.
   Estimator estimator = Estimator::Bitmask;
   int gtaoSlices = 1;              // GTAO slices per pixel per frame; tapCount / (2 * slices)
@@ -146,11 +146,11 @@ struct Settings {
   float gtaoPower = 1.25f;         // GTAO and the bitmask: visibility^power (1: the estimate as
                                    // is); [0.1, 10]. 1.25: the corner scene's best converged
                                    // value, below the hall's temporal 1.5; tuned on those two
-                                   // only (docs/DECISIONS.md, "GTAO")
+                                   // only (docs/log/DECISIONS.md, "GTAO")
   float gtaoFalloff = 0.05f;       // GTAO: share of the radius over which an occluder fades out
                                    // toward the radius; [0.01, 1]. Near the ray-traced truth's
                                    // hard cut-off: XeGTAO's 0.615 misses it by 2.5x on the
-                                   // corner scene (docs/DECISIONS.md, "GTAO")
+                                   // corner scene (docs/log/DECISIONS.md, "GTAO")
   float bitmaskThickness = 0.5f;   // bitmask: how far behind each depth sample its occluder
                                    // reaches (m); [0.001, 100]. 0.5: best of a sweep on `thin`
                                    // at 6 taps; `tsao tune` on five training scenes moved it to
@@ -169,7 +169,7 @@ struct Settings {
                                    // (SAO: the larger contribution; GTAO: the higher horizon; the
                                    // bitmask: both spans' sectors). On by default: 0.76-0.89x the
                                    // bitmask's error on six scenes, 1.02x on the Cornell box
-                                   // (docs/DECISIONS.md, "2026-12-24"); nothing without a layer
+                                   // (docs/log/DECISIONS.md, "2026-12-24"); nothing without a layer
   bool layerThickness = false;     // bitmask: a sample's occluder reaches back to the layer's
                                    // surface behind it (the back faces' depth gives the object's
                                    // own thickness) instead of bitmaskThickness; where nothing
@@ -184,7 +184,7 @@ struct Settings {
   Resolution resolution = Resolution::Full;
   DownsampleDepth downsampleDepth = DownsampleDepth::Nearest;  // nearest: closest to the
                                    // ray-traced truth on 7 of 8 scenes; checkerboard fails (3-12x
-                                   // the error): docs/DECISIONS.md, "2026-12-18 (later)"
+                                   // the error): docs/log/DECISIONS.md, "2026-12-18 (later)"
 
   // --- Obscurance (SAO) ---
   float radius = 1.0f;             // world-space sample radius; scene units; (0, 100]
@@ -201,7 +201,7 @@ struct Settings {
   SampleSequence sampleSequence = SampleSequence::Ign;  // what turns and offsets the taps
                                    // per pixel and frame; any but halton-bayer replaces the
                                    // three switches above
-  MovingBitMips movingBitMips = MovingBitMips::Sampled;  // measured: docs/DECISIONS.md
+  MovingBitMips movingBitMips = MovingBitMips::Sampled;  // measured: docs/log/DECISIONS.md
 
   // --- Temporal reprojection (the article's similarity function) ---
   bool temporal = true;            // accumulate through time; false: each frame stands alone
@@ -243,7 +243,7 @@ struct Settings {
   // --- The accumulating filter (temporalFilter = accumulate) ---
   // It replaces the depth, velocity and combination terms above; the dangerous-samples
   // settings, cubicHistory and the blur settings still apply. Each default below says what it was
-  // measured on (docs/DECISIONS.md, "2026-12-18: the accumulating filter"); the eight scenes'
+  // measured on (docs/log/DECISIONS.md, "2026-12-18: the accumulating filter"); the eight scenes'
   // tables there are for these values.
   TemporalFilter temporalFilter = TemporalFilter::Article;
   int historyFrames = 16;            // most frames the running mean holds: the history weight's
@@ -267,7 +267,7 @@ struct Settings {
                                      // previous camera's rays to the point, plus the relative
                                      // change of its distance as 1% = 0.57 degree): screen-space
                                      // AO depends on the view, so a moving view's history goes
-                                     // stale even where it reprojects right (docs/DECISIONS.md,
+                                     // stale even where it reprojects right (docs/log/DECISIONS.md,
                                      // 2026-12-18); 0: off; [0, 100]. 8: 1-20 tried on the
                                      // Cornell box and 2-8 on the hall
   float blurHistoryScale = 0.0f;     // blur strength 1 / sqrt(1 + frames * this) of the history's
@@ -289,7 +289,7 @@ struct Settings {
   bool blur = true;                // separable depth-aware blur of the output
   int blurRadius = 2;              // taps on each side (SAO: 4); [1, 8]
   int blurStride = 1;              // pixels between taps (SAO: 2); [1, 4]. With temporal
-                                   // accumulation SAO's wider blur only adds bias: docs/DECISIONS.md
+                                   // accumulation SAO's wider blur only adds bias: docs/log/DECISIONS.md
   float blurSigma = 2.0f;          // Gaussian sigma, in taps; [0.5, 8]
   float blurSharpness = 1.0f;      // edge sharpness (SAO EDGE_SHARPNESS); [0, 10]
   bool blurHistory = false;        // store the blurred AO as history (else only the output is blurred)
@@ -300,7 +300,7 @@ struct Settings {
 
 // Quality levels: estimator, resolution, taps, guard band and the second layer's use, chosen by
 // their error against the ray-traced visibility on nine scenes and their cost on both backends
-// (docs/DECISIONS.md, "2026-12-24 (later): the quality levels"; docs/PERFORMANCE.md). Each is
+// (docs/log/DECISIONS.md, "2026-12-24 (later): the quality levels"; docs/log/PERFORMANCE.md). Each is
 // the bitmask under the article's filter, with layerTaps on (it reads a second depth layer where
 // the caller gives one, and costs nothing where it does not). Each differs from the defaults
 // (`high`) only in what it names.
@@ -365,7 +365,7 @@ struct FrameCamera {
 // projection and prevProjection are the inputs') and motion in the inputs' UV units; the taps
 // read the band, and the output, its history and its blur cover the rectangle only.
 // inputProjection() gives the projection to render the inputs with, for a camera that shows the
-// output. A band costs its pixels in the two depth passes only (docs/PERFORMANCE.md).
+// output. A band costs its pixels in the two depth passes only (docs/log/PERFORMANCE.md).
 struct OutputRect {
   int x = 0;
   int y = 0;

@@ -43,7 +43,7 @@ struct ContextCreateInfo {
   PFN_vkGetDeviceProcAddr getDeviceProcAddr = nullptr;
   bool debugUtils = false;  // name every object (VK_EXT_debug_utils enabled on the instance)
   // Blur both axes in one dispatch through shared memory (when radius * stride <= 8) instead
-  // of two passes. Same result. Off by default: on lavapipe it is slower (docs/PERFORMANCE.md);
+  // of two passes. Same result. Off by default: on lavapipe it is slower (docs/log/PERFORMANCE.md);
   // not yet measured on a GPU, where it saves the intermediate image's traffic.
   bool fusedBlur = false;
   // Prepare the quality levels at creation (Context::prepare for qualitySettings of low,
@@ -161,7 +161,7 @@ class Context {
   //
   // record() never compiles. When it meets settings that were not prepared it runs the
   // generic pipelines, which read those values from the constants buffer: the same output
-  // (to rounding), slower where the driver cannot fold a buffer (docs/PERFORMANCE.md).
+  // (to rounding), slower where the driver cannot fold a buffer (docs/log/PERFORMANCE.md).
   // lastFrameFolded() says which the last recorded frame ran.
   virtual Status prepare(const Settings& settings) = 0;
   virtual bool lastFrameFolded() const = 0;

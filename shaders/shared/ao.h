@@ -137,7 +137,7 @@ TSAO_FN float tsao_tapContribution(vec3 c, vec3 n, vec3 q, float radius2, float 
 struct TsaoAoResult {
   float ao;           // SAO's visibility max(0, linear), in [0, 1]; 1 = unoccluded
   float linear;       // 1 - obscurance before the clamp at 0: what temporal accumulation
-                      // averages when linearAccumulation is on (docs/DECISIONS.md)
+                      // averages when linearAccumulation is on (docs/log/DECISIONS.md)
   float movingTaps;   // taps whose moving bit was set (num_moving_samples)
   float meanMip;      // mean mip level the taps read
   float taps;         // depth taps taken

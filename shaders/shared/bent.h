@@ -9,7 +9,7 @@
 TSAO_BEGIN
 
 // The bent moment's spatial window: (2 r + 1)^2 pixels (bent_taps.h, tsao_bentSpatial); r = 1
-// measured against r = 0, 2 and 3 on the corner (docs/DECISIONS.md, "bent normals").
+// measured against r = 0, 2 and 3 on the corner (docs/log/DECISIONS.md, "bent normals").
 #ifndef TSAO_BENT_RADIUS
 #define TSAO_BENT_RADIUS 1
 #endif

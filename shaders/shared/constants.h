@@ -148,7 +148,7 @@ TSAO_FN int tsao_options(TSAO_IN(TsaoConstants) k) {
 // Whether option `flag` (one TSAO_OPT_* bit) is on: what every test of an option calls. In a
 // folded pipeline a bit that is not per frame is a constant, written so that the compiler sees
 // it as one: Mesa's NIR does not fold (folded | (x & perFrame)) & flag, and a layer branch left
-// in SAO's taps that way made lavapipe's AO pass 1.45x slower (docs/PERFORMANCE.md, 2026-12-24).
+// in SAO's taps that way made lavapipe's AO pass 1.45x slower (docs/log/PERFORMANCE.md, 2026-12-24).
 TSAO_FN bool tsao_option(TSAO_IN(TsaoConstants) k, int flag) {
   return (TSAO_FOLDED && (flag & TSAO_OPT_PER_FRAME) == 0) ? tsao_hasFlag(TSAO_FOLDED_OPTIONS, flag)
                                                            : tsao_hasFlag(tsao_options(k), flag);

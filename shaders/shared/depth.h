@@ -55,7 +55,7 @@ TSAO_FN ivec2 tsao_levelSize(int mip, TSAO_IN(TsaoConstants) k) {
 
 // Where level `mip` starts in the atlas (constants.h, mipOrigin).
 // Constant indices only: a dynamic index into the constants would make GLSL compilers keep a
-// private copy of the whole block per invocation (measured: docs/PERFORMANCE.md).
+// private copy of the whole block per invocation (measured: docs/log/PERFORMANCE.md).
 TSAO_FN ivec2 tsao_levelOrigin(int mip, TSAO_IN(TsaoConstants) k) {
   ivec4 o = mip < 2 ? k.mipOrigin[0] : (mip < 4 ? k.mipOrigin[1] : (mip < 6 ? k.mipOrigin[2] : k.mipOrigin[3]));
   return (mip & 1) == 0 ? ivec2(o.x, o.y) : ivec2(o.z, o.w);

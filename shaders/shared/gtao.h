@@ -256,7 +256,7 @@ TSAO_FN vec3 tsao_bitmaskSliceWalk(TSAO_IN(TsaoGtaoSlice) s, uint occluded, bool
 // circle's ends counts as occluded), and its cosine and sine come from the slice's by the angle
 // sum with i pi/32 (`a`: their cosine and sine), constants where i is. No branch and no loop
 // whose length depends on the pixel: the CPU backend's rows run the 33 boundaries in SIMD
-// lanes, for less than a walk a pixel at a time (docs/PERFORMANCE.md, 2026-12-23). Equal to
+// lanes, for less than a walk a pixel at a time (docs/log/PERFORMANCE.md, 2026-12-23). Equal to
 // the walk up to float rounding (tests/test_bitmask.cpp). Boundary i's share:
 TSAO_FN vec3 tsao_bitmaskBoundaryTerm(TSAO_IN(TsaoGtaoSlice) s, uint occluded, int i, vec2 a, bool moment) {
   uint previous = i == 0 ? 1u : (occluded >> uint(i - 1)) & 1u;

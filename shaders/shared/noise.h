@@ -1,5 +1,5 @@
 // Sample sequences through time: what rotates the spiral and offsets its radii from pixel to
-// pixel and from frame to frame (setting sampleSequence, docs/DECISIONS.md). Every candidate
+// pixel and from frame to frame (setting sampleSequence, docs/log/DECISIONS.md). Every candidate
 // is computed in 32-bit integers, so the CPU and the GPU draw exactly the same value; the
 // per-frame parts are derived on the CPU (src/core/frame_constants.cpp).
 //

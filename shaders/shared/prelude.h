@@ -26,7 +26,7 @@ __attribute__((always_inline)) inline int abs(int x) { return x < 0 ? -x : x; }
 using glm::abs;  // the vector overloads
 }
 // Always inlined: the CPU backend's row loops vectorize only when the whole per-pixel step is
-// visible to the vectorizer (docs/PERFORMANCE.md).
+// visible to the vectorizer (docs/log/PERFORMANCE.md).
 #define TSAO_FN __attribute__((always_inline)) inline
 // Before a loop whose trip count is a small constant where the CPU backend inlines it (the
 // accumulating filter's clamp window): g++ unrolls it whole, so that the row loop around it

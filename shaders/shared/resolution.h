@@ -19,7 +19,7 @@ TSAO_BEGIN
 // order of the depth step between neighbours on a surface seen at a grazing angle. 0.005, 0.05
 // and plain bilinear were measured on the hall, Sponza and the rolling ball: depth weighting
 // lowers the disocclusion error 4-6%, and the tolerance between 0.005 and 0.05 changes errors
-// by under 3% (docs/DECISIONS.md, "2026-12-18 (later): half resolution").
+// by under 3% (docs/log/DECISIONS.md, "2026-12-18 (later): half resolution").
 TSAO_CONST float TSAO_UPSAMPLE_TOLERANCE = 0.02f;
 
 // TsaoConstants.options.y: the downsample's choice (DownsampleDepth); options.zw: the

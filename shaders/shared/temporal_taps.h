@@ -36,7 +36,7 @@ TSAO_FN float tsao_catmullRomRow(int x0, int x1, int x2, int x3, int y, vec4 w) 
 // Catmull-Rom history AO at a pixel position over the 4x4 texels around it, edge-clamped, then
 // clamped to the range of the 4 nearest (the filter's overshoot at edges would invent AO).
 // Repeated bilinear resampling blurs a moving view's history a little more every frame; this
-// keeps its detail (docs/DECISIONS.md, "History filter").
+// keeps its detail (docs/log/DECISIONS.md, "History filter").
 TSAO_FN float tsao_historyCatmullRom(vec2 pos, TSAO_IN(TsaoConstants) k) {
   vec2 f = pos - vec2(0.5f);
   vec2 f0 = floor(f);

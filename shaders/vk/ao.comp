@@ -14,7 +14,7 @@
 #include "shared/temporal.h"
 #endif
 // Internal images are read with imageLoad: on lavapipe a storage load costs about half a
-// sampler texelFetch (docs/PERFORMANCE.md).
+// sampler texelFetch (docs/log/PERFORMANCE.md).
 layout(set = 0, binding = 1, r32f) uniform readonly image2D cszAtlas;  // every level, see mipOrigin
 layout(set = 0, binding = 2) uniform sampler2D normalTex;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image2D aoOut;

@@ -284,7 +284,7 @@ Settings qualitySettings(Quality level) {
       break;
     case Quality::Ultra:
       s.tapCount = 12;  // one slice, 6 steps a side: 0.55-0.80x GTAO's error where two slices
-                        // of 3 give 0.73-0.95x (docs/DECISIONS.md, "the quality levels")
+                        // of 3 give 0.73-0.95x (docs/log/DECISIONS.md, "the quality levels")
       break;
   }
   return s;
@@ -292,7 +292,7 @@ Settings qualitySettings(Quality level) {
 
 float qualityBandShare(Quality level) {
   // 6% of the height, G3D's 64 pixels at 1080p: most of what a band gains on the scenes
-  // measured, for a depth chain 1.19x the output at 1080p (docs/DECISIONS.md, "2026-12-24").
+  // measured, for a depth chain 1.19x the output at 1080p (docs/log/DECISIONS.md, "2026-12-24").
   constexpr float kBandShare = 0.06f;
   return level == Quality::High || level == Quality::Ultra ? kBandShare : 0.0f;
 }

@@ -1,7 +1,7 @@
 // The bent normal's CPU passes (shaders/shared/bent.h, bent_taps.h): its temporal step after
 // the AO's, and the output (the directions, or at half resolution the upsample). The temporal
 // step's row runs in SIMD lanes (its 3x3 window and bilinear history are most of the cost);
-// the output's is a plain loop (docs/PERFORMANCE.md, 2026-12-23, "bent normals").
+// the output's is a plain loop (docs/log/PERFORMANCE.md, 2026-12-23, "bent normals").
 #include "cpu/kernels.h"
 #include "cpu/stages.h"
 

@@ -93,7 +93,7 @@ struct CpuEffect::Impl {
 
   // Sizes the images, side by side on the worker threads: on a new size the zero-fill is the
   // first touch of every page (about 150 MB at 1080p), whose page faults cost more than a
-  // frame's work (docs/PERFORMANCE.md, the first frame).
+  // frame's work (docs/log/PERFORMANCE.md, the first frame).
   // The CSZ chain covers the frame and its guard band: chainW x chainH at level 0.
   void allocate(int w, int h, int chainW, int chainH, int mipLevels) {
     struct Resize {
@@ -483,7 +483,7 @@ Status convergedReference(const Settings& requested, const CpuFrameInputs& in, i
   if (linear != nullptr) {
     // What `linear` holds: 1 - obscurance before the clamp, whatever the configuration
     // accumulates (without temporal accumulation the bit is off, and the clamped value would
-    // come back; docs/DECISIONS.md, "The 48-tap reference").
+    // come back; docs/log/DECISIONS.md, "The 48-tap reference").
     k.options.x |= shader::TSAO_OPT_LINEAR;
   }
   std::vector<Image> levels(static_cast<std::size_t>(k.size.z));

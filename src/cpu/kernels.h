@@ -17,7 +17,7 @@
 // `GCC ivdep` instead, since its `omp simd` turns each private struct of the shared code (a
 // TsaoAoState, a vec2) into an array per lane that its vectorizer cannot widen, while under
 // ivdep the structs are split into scalars and the loop vectorizes: the g++ steady frame at
-// 1080p went from 2.9x the clang build's to the figure in docs/PERFORMANCE.md (2026-12-18, g++).
+// 1080p went from 2.9x the clang build's to the figure in docs/log/PERFORMANCE.md (2026-12-18, g++).
 #if defined(__clang__)
 #define TSAO_ROW_LOOP _Pragma("omp simd")
 #else

@@ -72,7 +72,7 @@ __attribute__((noinline)) static bool zeroLengthRow(const float* __restrict row,
 }
 
 // First pixel (x, y) of a w x h image where `bad(x, y)` holds, or (-1, -1). Rows are scanned in
-// parallel by `rowBad(y)` (every frame checks every input pixel: docs/PERFORMANCE.md has the
+// parallel by `rowBad(y)` (every frame checks every input pixel: docs/log/PERFORMANCE.md has the
 // cost); only the first row it flags is searched pixel by pixel.
 template <class RowBad, class F>
 ivec2 firstBadPixel(int w, int h, RowBad rowBad, F bad) {
@@ -320,7 +320,7 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
   for (int t = 0; t < count; ++t) {
     TSAO_ROW_LOOP
     // Two vectors of pixels at a time: their emulated gathers overlap (AO pass 9% faster,
-    // docs/PERFORMANCE.md, 2026-12-17).
+    // docs/log/PERFORMANCE.md, 2026-12-17).
 #ifdef __clang__
 #pragma clang loop interleave_count(2)
 #endif
@@ -483,7 +483,7 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
   parallelRows(k.size.y, [&](int y) {
     // The shared per-pixel steps (tsao_aoAtPixel = set-up, taps, finish), each run over the
     // row: taps outer, pixels inner, so that a vectorizing compiler runs the row's pixels in
-    // SIMD lanes (clang does; docs/PERFORMANCE.md). Rows are structures of arrays.
+    // SIMD lanes (clang does; docs/log/PERFORMANCE.md). Rows are structures of arrays.
     shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
     thread_local std::vector<float> rows[15];
     for (auto& r : rows) {

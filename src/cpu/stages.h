@@ -27,7 +27,7 @@ inline constexpr int kTemporalOptionBits =
 // Those bits in a frame with history under the library's defaults, whichever temporal filter
 // and history fetch (TSAO_OPT_ACCUMULATE, TSAO_OPT_CUBIC_HISTORY) are chosen. The CPU's
 // temporal pass compiles its row loop with them as constants as well as generically (a test
-// checks them against deriveConstants): g++ vectorizes only the folded loop (docs/PERFORMANCE.md,
+// checks them against deriveConstants): g++ vectorizes only the folded loop (docs/log/PERFORMANCE.md,
 // 2026-12-18, g++).
 inline constexpr int kDefaultTemporalOptions = shader::TSAO_OPT_DEPTH_TERM | shader::TSAO_OPT_VELOCITY_TERM |
                                                shader::TSAO_OPT_SAMPLES_TERM | shader::TSAO_OPT_SAMPLES_MAX |

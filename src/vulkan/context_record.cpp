@@ -103,7 +103,7 @@ Status ContextImpl::checkRecord(VkCommandBuffer cmd, const Settings& settings, c
   if (settings.blurHistory) {
     return Status::error(ErrorCode::InvalidInput,
                          "setting 'blurHistory' = true is not supported by the Vulkan backend "
-                         "(measured worse, docs/DECISIONS.md); use false");
+                         "(measured worse, docs/log/DECISIONS.md); use false");
   }
   if (haveHistory_ && !camera.resetHistory && camera.frameIndex != lastFrameIndex_ + 1) {
     return Status::error(

@@ -41,7 +41,7 @@ void articleConfiguration(Settings& s) {
   s.intensity = 0.4f;
 }
 
-// The accumulating filter as measured on the eight scenes (docs/DECISIONS.md, "2026-12-18: the
+// The accumulating filter as measured on the eight scenes (docs/log/DECISIONS.md, "2026-12-18: the
 // accumulating filter"): 16 frames on a still view, fewer as the view changes (viewChangeScale
 // 8 a degree: the screen-space reference moves with the view, 0.004-0.013 a frame at a
 // followed point), a Catmull-Rom history where its footprint is whole, and a blur that steps
@@ -140,7 +140,7 @@ const std::vector<NamedConfig>& comparePresets() {
       s.historyConfidence = defaults.historyConfidence;
     });
     // GTAO (shaders/shared/gtao.h) at the article's 6 taps (one slice, 3 steps a side) under
-    // the same temporal filter; IGN and the power: docs/DECISIONS.md, "GTAO".
+    // the same temporal filter; IGN and the power: docs/log/DECISIONS.md, "GTAO".
     auto gtao = [](Settings& s) {
       s.estimator = Estimator::Gtao;
       s.sampleSequence = SampleSequence::Ign;
@@ -215,7 +215,7 @@ const std::vector<NamedConfig>& comparePresets() {
       gtao(s);
       layerTaps(s);
     });
-    // The accumulating filter (temporalFilter = accumulate; docs/DECISIONS.md, "The
+    // The accumulating filter (temporalFilter = accumulate; docs/log/DECISIONS.md, "The
     // accumulating filter"), then each of its rules taken out alone.
     add("accumulate", accumulatingFilter);
     auto acc = [&add](const char* name, auto edit) {
@@ -233,9 +233,9 @@ const std::vector<NamedConfig>& comparePresets() {
     acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
     acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
-    // The quality levels (`high` is `default` under a second name; docs/DECISIONS.md,
+    // The quality levels (`high` is `default` under a second name; docs/log/DECISIONS.md,
     // "2026-12-24 (later): the quality levels"), the levels of 2026-12 (SAO at half and full
-    // resolution), and half resolution's other downsample choices (docs/DECISIONS.md,
+    // resolution), and half resolution's other downsample choices (docs/log/DECISIONS.md,
     // "2026-12-18 (later): half resolution").
     for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
       level(q, std::string(qualityName(q)));

@@ -31,8 +31,8 @@ struct NamedConfig {
 
 // The presets' guard band (the levels' too: tsao::qualityBandShare): 6% of the output's height
 // on every side, G3D's 64 pixels at 1080p
-// (FIELD-NOTES.md, "Beyond one layer"); what it buys and costs: docs/DECISIONS.md and
-// docs/PERFORMANCE.md, "2026-12-24: the guard band".
+// (FIELD-NOTES.md, "Beyond one layer"); what it buys and costs: docs/log/DECISIONS.md and
+// docs/log/PERFORMANCE.md, "2026-12-24: the guard band".
 inline constexpr float kDefaultBandShare = 0.06f;
 // `share` of `height`, rounded up: the band in pixels.
 inline int bandFor(float share, int height) {

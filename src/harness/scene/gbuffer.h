@@ -90,7 +90,7 @@ struct GBuffer {
 
 // How the truth's rays go through Embree: packets of eight (rtcIntersect8), or Embree's stream
 // path (rtcIntersectNM, incoherent). The same rays and the same hits either way; the harness
-// traces packets, which measured as fast (docs/PERFORMANCE.md).
+// traces packets, which measured as fast (docs/log/PERFORMANCE.md).
 enum class TracePath { Packet8, Stream };
 
 // Ray-traced ground truth (definitions: docs/METRICS.md).

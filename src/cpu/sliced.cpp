@@ -4,8 +4,8 @@
 // slice's frame, each of its taps, the bitmask's sectors (summed over every boundary, where the
 // GPU walks their runs: tsao_bitmaskSliceSum), the finish (GTAO's arcs, the bent moment) and the
 // power. The converged reference's fixed pattern runs the same passes slice after slice
-// (fixedPatternRow); more slices in the effect run the whole pixel at a time (tsao_gtaoAtPixel). docs/log/PERFORMANCE.md,
-// 2026-12-23 (later), has the numbers.
+// (fixedPatternRow); more slices in the effect run the whole pixel at a time (tsao_gtaoAtPixel).
+// docs/log/PERFORMANCE.md, 2026-12-23 (later), has the numbers.
 #include <algorithm>
 #include <array>
 #include <numeric>

@@ -210,6 +210,7 @@ if(TSAO_BUILD_HARNESS)
     src/harness/run/run_outputs.cpp
     src/harness/run/run.cpp
     src/harness/run/tune.cpp
+    src/harness/run/bench.cpp
     # files and reports
     src/harness/io/exr_io.cpp
     src/harness/io/file_bytes.cpp
@@ -271,7 +272,7 @@ if(TSAO_BUILD_HARNESS)
   endif()
 
   add_executable(tsao_cli apps/tsao/main.cpp apps/tsao/cli_util.cpp apps/tsao/run_command.cpp apps/tsao/capture_command.cpp
-                        apps/tsao/info_command.cpp apps/tsao/tune_command.cpp)
+                        apps/tsao/info_command.cpp apps/tsao/tune_command.cpp apps/tsao/bench_command.cpp)
   set_target_properties(tsao_cli PROPERTIES OUTPUT_NAME tsao)
   target_link_libraries(tsao_cli PRIVATE tsao_harness CLI11::CLI11 fmt::fmt)
   target_compile_options(tsao_cli PRIVATE ${TSAO_WARNINGS})

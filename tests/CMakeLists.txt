@@ -87,7 +87,7 @@ if(TSAO_VULKAN)
   endif()
 endif()
 
-add_executable(tsao_cli_tests test_cli.cpp test_cli_inputs.cpp)
+add_executable(tsao_cli_tests test_cli.cpp test_cli_inputs.cpp test_cli_bench.cpp)
 target_link_libraries(tsao_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json stb fmt::fmt)
 target_compile_definitions(tsao_cli_tests PRIVATE TSAO_CLI_PATH="$<TARGET_FILE:tsao_cli>"
                                                   TSAO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")

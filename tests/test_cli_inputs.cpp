@@ -77,6 +77,14 @@ TEST(Cli, BadArgumentsGiveOneClearErrorAndNonZeroExit) {
       {"run hall --preset accumulat --out OUT", "--preset: preset 'accumulat' is not known; did you mean accumulate"},
       {"compare --presets hihg --out OUT", "did you mean high?"},
       {"capture hall --preset nosuch --out OUT", "--preset: preset 'nosuch' is not known"},
+      {"bench --size 0x36 --json OUT/b.json", "size 0x36"},
+      {"bench --size 20000x36 --json OUT/b.json", "--size 20000x36: each side must be in [1, 16384]"},
+      {"bench --levels hihg --json OUT/b.json", "--levels: 'hihg' is not a quality level"},
+      {"bench --presets accumulat --json OUT/b.json", "did you mean accumulate"},
+      {"bench --device 99 --size 32x32 --frames 1 --json OUT/b.json", "device 99 does not exist"},
+      {"bench --backend metal --json OUT/b.json", "--backend 'metal': expected cpu or vulkan"},
+      {"bench --frames 0 --json OUT/b.json", "--frames 0: must be in [1, 100000]"},
+      {"bench --size 32x32 --frames 1 --json /proc/tsao-forbidden/b.json", "--json: "},
   };
   expectOneClearError(cases, "cli_bad_args");
 }

@@ -2,9 +2,11 @@
 // `tsao run` runs a chosen scene, glTF file or engine capture and configuration; `tsao compare`
 // runs several configurations on the same frames; `tsao capture` writes a capture folder from a
 // scene; `tsao tune` searches the temporal constants on training scenes and scores them on
-// held-out ones; `tsao settings` lists every setting with its default and range.
+// held-out ones; `tsao bench` times the quality levels on a device; `tsao settings` lists every
+// setting with its default and range.
 #include <CLI/CLI.hpp>
 
+#include "bench_command.h"
 #include "capture_command.h"
 #include "info_command.h"
 #include "run_command.h"
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
   tsao::cli::addRunCommands(app, runs);
   tsao::cli::CommonArgs captureArgs;
   CLI::App* captureCmd = tsao::cli::addCaptureCommand(app, captureArgs);
+  tsao::cli::BenchArgs benchArgs;
+  CLI::App* benchCmd = tsao::cli::addBenchCommand(app, benchArgs);
   tsao::cli::TuneArgs tuneArgs;
   CLI::App* tuneCmd = tsao::cli::addTuneCommand(app, tuneArgs);
 #if TSAO_HAS_VIEWER
@@ -39,6 +43,9 @@ int main(int argc, char** argv) {
 
   if (const int code = tsao::cli::runInfoCommands(info); code >= 0) {
     return code;
+  }
+  if (benchCmd->parsed()) {
+    return tsao::cli::runBenchCommand(benchArgs);
   }
   if (tuneCmd->parsed()) {
     return tsao::cli::runTuneCommand(tuneArgs);

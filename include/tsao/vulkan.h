@@ -166,6 +166,9 @@ class Context {
   virtual Status prepare(const Settings& settings) = 0;
   virtual bool lastFrameFolded() const = 0;
   virtual std::size_t preparedVariants() const = 0;
+  // Compute dispatches the last record() recorded (each but the last followed by a barrier):
+  // what a GPU pays per pass beyond the bytes (docs/VULKAN.md, "Dispatches and bytes per frame").
+  virtual int lastFrameDispatches() const = 0;
 
   // Times of the newest frame whose results are available, never waiting: a frame's times
   // arrive once the GPU has executed it and a later frame has been recorded. False when none

@@ -123,6 +123,7 @@ class ContextImpl final : public Context {
   Status prepare(const Settings& settings) override;
 
   bool lastFrameFolded() const override { return lastFolded_; }
+  int lastFrameDispatches() const override { return lastDispatches_; }
   std::size_t preparedVariants() const override { return pipelines_.foldedSets(); }
 
   bool latestTimes(GpuFrameTimes& out) override;
@@ -194,6 +195,8 @@ class ContextImpl final : public Context {
   VkSampler sampler_ = VK_NULL_HANDLE;
   PipelineSet pipelines_;
   bool lastFolded_ = false;
+  int dispatches_ = 0;      // recorded so far in this record()
+  int lastDispatches_ = 0;  // the last record()'s
   Buffer constants_;
   bool noiseUploaded_ = false;
   Buffer taps_;

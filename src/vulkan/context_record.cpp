@@ -28,6 +28,7 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   slotSequence_[slot] = recorded_;
   slotPending_[slot] = true;
   const int cur = static_cast<int>(recorded_ % 2);  // this frame's CSZ and history; 1 - cur: the last's
+  dispatches_ = 0;
 
   beginFrame(cmd, k, slot);
   Inputs full;
@@ -64,6 +65,7 @@ Status ContextImpl::record(VkCommandBuffer cmd, const Settings& settings, const 
   ++recorded_;
   lastCur_ = cur;
   lastFolded_ = variant >= 0;
+  lastDispatches_ = dispatches_;
   return {};
 }
 
@@ -440,6 +442,7 @@ Resource ContextImpl::storageBuffer(VkBuffer b) {
 
 void ContextImpl::dispatch(VkCommandBuffer cmd, const Pipeline& p, std::uint32_t w, std::uint32_t h,
                            std::initializer_list<Resource> resources, const void* push, std::uint32_t pushBytes) {
+  ++dispatches_;
   std::array<VkWriteDescriptorSet, 12> writes{};  // the most a pass binds: ao_temporal's 12
   std::array<Resource, 12> res{};
   VkDescriptorBufferInfo constantsInfo{constants_.buffer, 0, kConstantsBytes};

@@ -414,6 +414,24 @@ const CpuFrameResult& ConfigEffect::result() const {
 
 const std::string& ConfigEffect::deviceName() const { return impl_->deviceName; }
 
+std::uint64_t ConfigEffect::memoryBytes() const {
+#ifdef TSAO_HAS_VULKAN
+  if (impl_->vulkan) {
+    return impl_->vulkan->context().deviceMemoryBytes();
+  }
+#endif
+  return impl_->cpu.memoryBytes();
+}
+
+int ConfigEffect::dispatches() const {
+#ifdef TSAO_HAS_VULKAN
+  if (impl_->vulkan) {
+    return impl_->vulkan->context().lastFrameDispatches();
+  }
+#endif
+  return 0;
+}
+
 Status ConfigEffect::init(const BackendOptions& o, const Settings& settings, int band) {
   Impl& m = *impl_;
   m.options = o;

@@ -92,6 +92,10 @@ class ConfigEffect {
   Status render(const GBuffer& gb, bool& timed);
   const CpuFrameResult& result() const;
   const std::string& deviceName() const;
+  // Memory the effect holds now (Vulkan: device memory; the CPU: its images), and the compute
+  // dispatches of the last Vulkan frame (0 on the CPU).
+  std::uint64_t memoryBytes() const;
+  int dispatches() const;
 
  private:
   struct Impl;

@@ -69,6 +69,14 @@ VulkanDeviceInfo describe(VkPhysicalDevice pd) {
   d.name = p.deviceName;
   d.type = typeName(p.deviceType);
   d.apiVersion = p.apiVersion;
+  if (VK_API_VERSION_MAJOR(p.apiVersion) > 1 || VK_API_VERSION_MINOR(p.apiVersion) >= 2) {
+    VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    p2.pNext = &driver;
+    vkGetPhysicalDeviceProperties2(pd, &p2);
+    d.driver = driver.driverInfo[0] != '\0' ? fmt::format("{} ({})", driver.driverName, driver.driverInfo)
+                                            : std::string(driver.driverName);
+  }
   d.suitable = true;
   if (VK_API_VERSION_MINOR(p.apiVersion) < 2 && VK_API_VERSION_MAJOR(p.apiVersion) == 1) {
     d.suitable = false;

@@ -29,7 +29,8 @@ struct VulkanDeviceOptions {
 
 struct VulkanDeviceInfo {
   std::string name;
-  std::string type;  // "discrete GPU", "integrated GPU", "CPU", ...
+  std::string type;    // "discrete GPU", "integrated GPU", "CPU", ...
+  std::string driver;  // the driver's name and version (VkPhysicalDeviceDriverProperties)
   std::uint32_t apiVersion = 0;
   bool suitable = false;
   std::string whyNot;  // when not suitable

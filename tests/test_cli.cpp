@@ -408,9 +408,9 @@ TEST(Cli, ReportRendersInHeadlessChromium) {
     ++consoleLines;
   }
   EXPECT_EQ(consoleLines, 1u) << b.output;
-  // 13 of the stills, debug views and animation, the 4 of the frame under motion and its 6
+  // 14 of the stills, debug views and animation, the 4 of the frame under motion and its 6
   // crops (the hall has contact shadows and rails).
-  EXPECT_NE(b.output.find("tsao-report-ok: 23 images"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("tsao-report-ok: 24 images"), std::string::npos) << b.output;
   EXPECT_EQ(b.output.find("tsao-report-error"), std::string::npos) << b.output;
   int w = 0;
   int h = 0;

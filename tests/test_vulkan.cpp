@@ -274,6 +274,19 @@ TEST_F(Vulkan, ParityHoldsWithTheHistoryFix) {
           const Diff d = diff(gpu.ao, cpu.ao);
           EXPECT_LT(d.max, tolerance) << what << " frame " << f;
           EXPECT_LT(d.quantile, 3e-3) << what << " frame " << f;
+          // The history lengths the fix reads (the debug view), from the GPU's RGBA16F history:
+          // all but a few pixels within a half float's step of the CPU's.
+          ASSERT_EQ(gpu.historyFrames.pixels.size(), cpu.historyFrames.pixels.size()) << what;
+          EXPECT_LT(diff(gpu.historyFrames, cpu.historyFrames).quantile, 0.02) << what << " frame " << f;
+          double most = 0.0;
+          for (float v : cpu.historyFrames.pixels) {
+            most = std::max(most, static_cast<double>(v));
+          }
+          if (f == 0) {
+            EXPECT_NEAR(most, 1.0, 1e-6) << what << ": the first frame's history holds that frame alone";
+          } else {
+            EXPECT_GT(most, 1.5) << what << " frame " << f << ": the history holds more than one frame";
+          }
         },
         fused);
   }

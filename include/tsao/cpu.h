@@ -100,6 +100,8 @@ struct CpuFrameResult {
   Image moving;              // 1 where the moving bit is set
   Image movingTaps;          // taps that read a moving texel (count)
   Image mipLevel;            // mean mip level of the taps
+  Image historyFrames;       // frames the new history holds (1: this frame alone), which set the
+                             // blur's strength and the history fix's reach; not in [0, 1]
   double tapsPerPixel = 0;   // depth taps taken, per pixel of the frame
   bool historyUsed = false;  // false on a reset
   PassTimes times;           // wall time of each pass of this frame

@@ -181,6 +181,9 @@ class Context {
   // executed. Both have the pipeline's size (at half resolution, the half frame's).
   virtual VkImage rawAoImage() const = 0;
   virtual VkImage cszImage() const = 0;
+  // The history the last frame wrote (RGBA16F: AO, samples term, frames it holds; the
+  // pipeline's size; written only with temporal on), layout GENERAL after it executed.
+  virtual VkImage historyImage() const = 0;
   // Device memory the context holds now (every image and buffer it allocated, as the driver
   // sized them): what it costs at the current size (docs/VULKAN.md has the 1080p figure).
   virtual std::uint64_t deviceMemoryBytes() const = 0;

@@ -40,7 +40,6 @@ struct CpuEffect::Impl {
   Image historyAo;
   Image historySamples;
   Image historyCount;  // frames each pixel's history holds
-  Image count;         // this frame's, stored as historyCount
   Image historyZ;
   std::vector<float> flatCsz;  // the chain's levels end to end, for the tap loop (cpu::computeAo)
   // The second depth layer's chain and its flat copy (empty while no layer is given).
@@ -84,7 +83,7 @@ struct CpuEffect::Impl {
             &result.mipLevel,
             &linearAo,
             &accumulated,
-            &count,
+            &result.historyFrames,
             &historyAo,
             &historySamples,
             &historyCount,
@@ -191,7 +190,7 @@ struct CpuEffect::Impl {
       const std::size_t first = static_cast<std::size_t>(y) * static_cast<std::size_t>(k.size.x);
       row(images, k, y, k.size.x, accumulated.pixels.data() + first, result.samplesSimilarity.pixels.data() + first,
           result.depthSimilarity.pixels.data() + first, result.velocitySimilarity.pixels.data() + first,
-          result.similarity.pixels.data() + first, count.pixels.data() + first);
+          result.similarity.pixels.data() + first, result.historyFrames.pixels.data() + first);
     });
   }
 
@@ -234,7 +233,7 @@ struct CpuEffect::Impl {
     const Image& ao = s.blurHistory ? (s.resolution == Resolution::Half ? pipelineAo : result.ao) : accumulated;
     historyAo = ao;
     historySamples = result.samplesSimilarity;
-    historyCount = count;
+    historyCount = result.historyFrames;
     if (s.bentNormals) {
       historyBent.swap(bentFiltered);
     } else if (!historyBent.empty()) {
@@ -346,7 +345,7 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
 
   t = Clock::now();
   if (settings.blur) {
-    cpu::blurImage(k, accumulated, cpu::frameCsz(levels[0], k), &count, linearAo, out);
+    cpu::blurImage(k, accumulated, cpu::frameCsz(levels[0], k), &result.historyFrames, linearAo, out);
   } else {
     out.pixels = accumulated.pixels;
   }

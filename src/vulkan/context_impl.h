@@ -130,6 +130,7 @@ class ContextImpl final : public Context {
 
   VkImage rawAoImage() const override { return rawAo_.image; }
   VkImage cszImage() const override { return csz_[lastCur_].image; }
+  VkImage historyImage() const override { return history_[lastCur_].image; }
   std::uint64_t deviceMemoryBytes() const override;
 
  private:

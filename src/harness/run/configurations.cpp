@@ -353,7 +353,7 @@ void debugImagesToFrameSize(CpuFrameResult& r) {
   const int w = r.ao.width;
   const int h = r.ao.height;
   for (Image* im : {&r.rawAo, &r.depthSimilarity, &r.velocitySimilarity, &r.samplesSimilarity, &r.similarity, &r.moving,
-                    &r.movingTaps, &r.mipLevel}) {
+                    &r.movingTaps, &r.mipLevel, &r.historyFrames}) {
     if ((im->width == w && im->height == h) || im->pixels.empty()) {
       continue;
     }
@@ -393,6 +393,7 @@ struct ConfigEffect::Impl {
     r.velocitySimilarity = vk.velocitySimilarity;
     r.samplesSimilarity = vk.samplesSimilarity;
     r.similarity = vk.similarity;
+    r.historyFrames = vk.historyFrames;
     r.movingTaps = vk.movingTaps;
     r.mipLevel = vk.mipLevel;
     r.moving = vk.csz;

@@ -1,6 +1,7 @@
 #include "harness/run/run_outputs.h"
 #include "harness/io/file_bytes.h"
 
+#include <algorithm>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -214,6 +215,10 @@ Status RunOutputs::frame(const GBuffer& gb, const CpuFrameResult& r, const RunMe
     stills_.simSamples = r.samplesSimilarity;
     stills_.simCombined = r.similarity;
     stills_.moving_ = r.moving;
+    stills_.historyLength = r.historyFrames;
+    for (float& v : stills_.historyLength.pixels) {
+      v = std::clamp((v - 1.0f) / 16.0f, 0.0f, 1.0f);  // the count includes this frame
+    }
   }
   if (metrics.scored() && metrics.traced() && withHistory && f >= metrics.firstScored()) {
     const double speed = staticSpeed(gb);
@@ -295,7 +300,9 @@ Status RunOutputs::finish(const nlohmann::json& report, const nlohmann::json& co
                        {"dangerous-samples term", &stills_.simSamples, false},
                        {accumulate ? "history weight n / (n + 1)" : "combined similarity (history weight)",
                         &stills_.simCombined, false},
-                       {"moving bit", &stills_.moving_, false}};
+                       {"moving bit", &stills_.moving_, false},
+                       {"history length (0 to 16 frames: where it is short, historyFixStride widens the blur)",
+                        &stills_.historyLength, false}};
     page.stillFrame = stills_.frame;
     if (motion_.frame >= 0 && motion_.speed >= 0.5) {  // a still camera has no such frame
       page.motionFrame = motion_.frame;

@@ -41,6 +41,7 @@ class RunOutputs {
     std::size_t moving = 0;    // moving-object pixels in the still frame
     Image shaded, raw, ao, reference, truth, truthVisibility, error;
     Image simDepth, simVelocity, simSamples, simCombined, moving_;
+    Image historyLength;  // frames the history holds, 0 to 16 frames as 0 to 1
   };
   // The frame under the fastest camera with a reference and the truth (ReportPage::motionStills).
   struct MotionStills {

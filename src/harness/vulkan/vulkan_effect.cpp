@@ -216,14 +216,14 @@ Status VulkanEffect::render(const Settings& settings, const GBuffer& gb, bool wi
     out.haveTimes = ctx_->latestTimes(out.times);
     return {};
   }
-  if (Status st = readDebugImages(out); !st) {
+  if (Status st = readDebugImages(out, settings.temporal); !st) {
     return st;
   }
   out.haveTimes = ctx_->latestTimes(out.times);
   return {};
 }
 
-Status VulkanEffect::readDebugImages(VulkanFrameResult& out) {
+Status VulkanEffect::readDebugImages(VulkanFrameResult& out, bool temporal) {
   const VkImageLayout gen = VK_IMAGE_LAYOUT_GENERAL;
   std::vector<float> data;
   // The debug images have the pipeline's size.
@@ -245,6 +245,13 @@ Status VulkanEffect::readDebugImages(VulkanFrameResult& out) {
   out.velocitySimilarity = channel(data, 4, 1, piw, pih);
   out.samplesSimilarity = channel(data, 4, 2, piw, pih);
   out.similarity = channel(data, 4, 3, piw, pih);
+  out.historyFrames = {};
+  if (temporal) {
+    if (Status st = device_.readback(ctx_->historyImage(), VK_FORMAT_R16G16B16A16_SFLOAT, pw, ph, gen, data); !st) {
+      return st;
+    }
+    out.historyFrames = channel(data, 4, 2, piw, pih);
+  }
   // CSZ level 0 covers the guard band too: the frame's part of it.
   const auto cw = static_cast<std::uint32_t>(extents_.chainWidth);
   const auto ch = static_cast<std::uint32_t>(extents_.chainHeight);

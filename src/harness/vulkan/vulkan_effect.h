@@ -23,6 +23,7 @@ struct VulkanFrameResult {
   Image mipLevel;
   Image depthSimilarity, velocitySimilarity, samplesSimilarity, similarity;
   Image csz;                // stored CSZ, level 0 (signed: moving bit)
+  Image historyFrames;      // frames the new history holds (temporal on; else empty)
   NormalImage bentNormals;  // with Settings::bentNormals (a context created for them): decoded, the frame's size
   bool haveTimes = false;   // GPU times of an earlier frame were ready
   vk::GpuFrameTimes times;
@@ -51,7 +52,7 @@ class VulkanEffect {
   VulkanEffect(VulkanDevice& device) : device_(device) {}
   Status ensureSize(std::uint32_t w, std::uint32_t h, Resolution resolution, const OutputRect& rect);
   // The raw AO, the terms and CSZ (the pipeline's size) after a frame.
-  Status readDebugImages(VulkanFrameResult& out);
+  Status readDebugImages(VulkanFrameResult& out, bool temporal);
   VulkanDevice& device_;
   vk::Context* ctx_ = nullptr;
   DeviceImage depth_, motion_, mask_, normals_, output_, terms_, bent_, second_;

@@ -261,15 +261,16 @@ struct Settings {
   float antiLag = 1.0f;              // shorten the history by the share of the clamp's half-width
                                      // the clamp moved it, times this; 0: off; [0, 10]. 1, not
                                      // tuned: 0 measured the same on the hall (0.0234 / 0.0233)
-  float viewChangeScale = 8.0f;      // the frames the history may hold fall as
+  float viewChangeScale = 0.0f;      // the frames the history may hold fall as
                                      // historyFrames / (1 + this * view change), the view change
                                      // in degrees a frame (the angle between the current and the
                                      // previous camera's rays to the point, plus the relative
-                                     // change of its distance as 1% = 0.57 degree): screen-space
-                                     // AO depends on the view, so a moving view's history goes
-                                     // stale even where it reprojects right (docs/log/DECISIONS.md,
-                                     // 2026-12-18); 0: off; [0, 100]. 8: 1-20 tried on the
-                                     // Cornell box and 2-8 on the hall
+                                     // change of its distance as 1% = 0.57 degree), so that the
+                                     // history follows the screen-space reference as it moves with
+                                     // the view; 0: off (the default); [0, 100]. 8 (1-20 tried on
+                                     // the Cornell box and 2-8 on the hall) was the default until
+                                     // 2026-12-24: against the truth and by stability, 0 is better
+                                     // on the eight scenes (docs/log/DECISIONS.md, 2026-12-24)
   float blurHistoryScale = 0.0f;     // blur strength 1 / sqrt(1 + frames * this) of the history's
                                      // frame count (its off-centre weights); 0: the full blur at
                                      // every age (the default: the article's filter keeps it);

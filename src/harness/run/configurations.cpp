@@ -42,15 +42,15 @@ void articleConfiguration(Settings& s) {
 }
 
 // The accumulating filter as measured on the eight scenes (docs/log/DECISIONS.md, "2026-12-18: the
-// accumulating filter"): 16 frames on a still view, fewer as the view changes (viewChangeScale
-// 8 a degree: the screen-space reference moves with the view, 0.004-0.013 a frame at a
-// followed point), a Catmull-Rom history where its footprint is whole, and a blur that steps
-// back to a quarter of its strength as the history grows. 16 frames rather than 32: the same
-// on the still lab scenes, and the Cornell box's orbit lags with 32 (error 0.032 against 0.024).
+// accumulating filter"): 16 frames, a Catmull-Rom history where its footprint is whole, and a
+// blur that steps back to a quarter of its strength as the history grows. 16 frames rather than
+// 32: the same on the still lab scenes, and the Cornell box's orbit lags with 32 (error 0.032
+// against 0.024). No view-change cap since 2026-12-24: chosen by the truth and by stability, not
+// by the screen-space reference (docs/log/DECISIONS.md, "2026-12-24 (latest)").
 static void accumulatingFilter(Settings& s) {
   s.temporalFilter = TemporalFilter::Accumulate;
   s.historyFrames = 16;
-  s.viewChangeScale = 8.0f;  // the setting's default too; said here so the preset reads whole
+  s.viewChangeScale = 0.0f;  // the setting's default too; said here so the preset reads whole
   s.cubicHistory = true;
   s.blurHistoryScale = 1.0f;
   s.blurMinStrength = 0.25f;
@@ -225,7 +225,7 @@ const std::vector<NamedConfig>& comparePresets() {
       });
     };
     acc("accumulate-32", [](Settings& s) { s.historyFrames = 32; });
-    acc("accumulate-no-view-change", [](Settings& s) { s.viewChangeScale = 0.0f; });
+    acc("accumulate-view-change", [](Settings& s) { s.viewChangeScale = 8.0f; });
     acc("accumulate-no-clamp", [](Settings& s) { s.historyClampSigma = 0.0f; });
     acc("accumulate-no-anti-lag", [](Settings& s) { s.antiLag = 0.0f; });
     acc("accumulate-no-samples", [](Settings& s) { s.samplesTerm = false; });

@@ -1,5 +1,6 @@
 #include "bench_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
 
@@ -13,15 +14,23 @@
 namespace tsao::cli {
 namespace {
 
-const char* const kLevels[] = {"low", "medium", "high", "ultra"};
+// The quality levels' names (tsao::qualityName), lowest first.
+std::vector<std::string> levelNames() {
+  std::vector<std::string> names;
+  for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
+    names.emplace_back(qualityName(q));
+  }
+  return names;
+}
 
 // The configurations --levels and --presets name (the four levels when neither is given).
 Status chosenConfigs(const BenchArgs& a, std::vector<harness::NamedConfig>& out) {
+  const std::vector<std::string> levels = levelNames();
   std::vector<std::string> names;
   for (const std::string& l : splitList(a.levels)) {
-    if (std::find(std::begin(kLevels), std::end(kLevels), l) == std::end(kLevels)) {
+    if (std::find(levels.begin(), levels.end(), l) == levels.end()) {
       return Status::error(ErrorCode::InvalidArgument,
-                           fmt::format("--levels: '{}' is not a quality level (low, medium, high, ultra)", l));
+                           fmt::format("--levels: '{}' is not a quality level ({})", l, fmt::join(levels, ", ")));
     }
     names.push_back(l);
   }
@@ -29,7 +38,7 @@ Status chosenConfigs(const BenchArgs& a, std::vector<harness::NamedConfig>& out)
     names.push_back(p);
   }
   if (names.empty()) {
-    names.assign(std::begin(kLevels), std::end(kLevels));
+    names = levels;
   }
   for (const std::string& n : names) {
     harness::NamedConfig c;

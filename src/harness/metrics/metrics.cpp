@@ -232,26 +232,20 @@ void MetricHistory::markStill(FrameMasks& m) const {
   const MetricFrame& now = frames_.back();
   const std::size_t n = now.viewDepth.size();
   m.farFromMovers.assign(n, 0);
-  if (!now.moverSpheres.empty()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (m.geometry[i] == 0 || now.object[i] != 0 || m.ghost[i] != 0 || m.disoccluded[i] != 0) {
-        continue;
-      }
-      bool far = true;
+  m.stable.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.geometry[i] == 0 || now.object[i] != 0 || m.ghost[i] != 0 || m.disoccluded[i] != 0) {
+      continue;
+    }
+    // Far from every mover in each frame of the window; with no mover now, every such point.
+    bool far = true;
+    if (!now.moverSpheres.empty()) {
       for (const MetricFrame& f : frames_) {
         far = far && !nearMover(now.position[i], f, 2.0f * effectRadius_);
       }
       m.farFromMovers[i] = far ? 1 : 0;
     }
-  }
-  m.stable.assign(n, 0);
-  if (now.exactMotion) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (m.farFromMovers[i] != 0 || (now.moverSpheres.empty() && m.geometry[i] != 0 && now.object[i] == 0 &&
-                                      m.ghost[i] == 0 && m.disoccluded[i] == 0)) {
-        m.stable[i] = m.previousFootprint[i].q[0] >= 0 ? 1 : 0;
-      }
-    }
+    m.stable[i] = now.exactMotion && far && m.previousFootprint[i].q[0] >= 0 ? 1 : 0;
   }
   m.ghostPixels = 0;
   m.disoccludedPixels = 0;

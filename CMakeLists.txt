@@ -78,6 +78,7 @@ add_library(tsao
   src/cpu/sliced.cpp
   src/cpu/resolution.cpp
   src/cpu/bent.cpp
+  src/cpu/young.cpp
   src/cpu/cpu_effect.cpp)
 add_library(tsao::tsao ALIAS tsao)
 target_include_directories(tsao

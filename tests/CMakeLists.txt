@@ -21,7 +21,8 @@ add_executable(tsao_tests
   test_gtao.cpp
   test_bitmask.cpp
   test_bent.cpp
-  test_cpu_rows.cpp)
+  test_cpu_rows.cpp
+  test_young_taps.cpp)
 target_include_directories(tsao_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(tsao_tests PRIVATE tsao_harness GTest::gtest_main TBB::tbb stb)
 target_compile_options(tsao_tests PRIVATE ${TSAO_WARNINGS})

@@ -292,6 +292,43 @@ TEST_F(Vulkan, ParityHoldsWithTheHistoryFix) {
   }
 }
 
+// More taps where the history is short (youngEvaluations): the GPU's workgroups and the CPU's
+// tiles are the same 8x8 blocks, so both take the same evaluations at the same pixels and count
+// the same taps; for each estimator, under the article's fused step and the accumulating filter,
+// over frames where every tile is young (the first two) and then only some are.
+TEST_F(Vulkan, ParityHoldsWithYoungTaps) {
+  harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
+  for (Estimator e : {Estimator::Sao, Estimator::Gtao, Estimator::Bitmask}) {
+    for (bool accumulate : {false, true}) {
+      Settings s;
+      s.estimator = e;
+      s.youngEvaluations = 2;
+      if (accumulate) {
+        s.temporalFilter = TemporalFilter::Accumulate;
+      }
+      const std::string what = fmt::format("estimator {} accumulate {}", static_cast<int>(e), accumulate);
+      double cpuTaps = 0.0;
+      renderBoth(source, s, 5, [&](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+        // The estimators' own tolerances (ParityHoldsForGtao, ParityHoldsForTheBitmask): a
+        // tile that took the evaluations on one backend only would differ by far more.
+        const Diff raw = diff(gpu.rawAo, cpu.rawAo);
+        if (e == Estimator::Bitmask) {
+          EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
+          EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
+          EXPECT_LT(raw.max, 0.05) << what << " frame " << f;
+        } else {
+          EXPECT_LT(raw.max, 2e-3) << what << " frame " << f;
+        }
+        EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << what << " frame " << f;
+        if (f > 0 && gpu.haveTimes && gpu.times.frameIndex == static_cast<std::uint64_t>(f - 1)) {
+          EXPECT_DOUBLE_EQ(gpu.times.tapsPerPixel, cpuTaps) << what << " frame " << f - 1;
+        }
+        cpuTaps = cpu.tapsPerPixel;
+      });
+    }
+  }
+}
+
 // An engine does not ask for the debug images; the AO dispatch then skips writing the raw AO
 // and the terms. The output must not change: the same frames with and without them, on two
 // contexts, agree exactly.

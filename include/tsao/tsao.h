@@ -285,6 +285,16 @@ struct Settings {
                                      // and favour neighbours with a longer history (NRD's
                                      // history fix, RELAX's radius law: docs/ALGORITHM.md, 4c);
                                      // needs temporal; 0: off; [0, 8]
+  int youngEvaluations = 0;          // more taps where the history is short: an 8x8 tile in which
+                                     // some pixel's reprojected history holds fewer than
+                                     // youngFrames frames evaluates every pixel this many times
+                                     // more, each with this frame's pattern shifted, and averages
+                                     // (the budget: at most 1 + this times the taps, in young
+                                     // tiles only; CpuFrameResult::tapsPerPixel reports the mean;
+                                     // docs/ALGORITHM.md, 4d); needs temporal; 0: off; [0, 3]
+  float youngFrames = 2.0f;          // that history length, the count taken to the nearest
+                                     // whole frame; [1, 16]. 2: histories of 0 and 1 frames, the
+                                     // ages 0 and 1 of young_error; not tuned
 
   // --- Bilateral blur (SAO) ---
   bool blur = true;                // separable depth-aware blur of the output

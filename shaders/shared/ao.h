@@ -320,6 +320,22 @@ TSAO_FN TsaoAoResult tsao_gtaoBackground() {
   return r;
 }
 
+// More taps where the history is short (TSAO_OPT_YOUNG_TAPS, docs/ALGORITHM.md, "4d"): the
+// mean of `mean`, which holds `n` evaluations of a pixel, and one more, `next`. The visibility is
+// averaged before the clamp (and GTAO's power), the moving taps and mip levels as means (the
+// samples term keeps its scale), the taps summed.
+TSAO_FN TsaoAoResult tsao_mergeEvaluation(TsaoAoResult mean, TsaoAoResult next, float n, TSAO_IN(TsaoConstants) k) {
+  float w = 1.0f / (n + 1.0f);
+  TsaoAoResult r;
+  r.linear = tsao_lerp(mean.linear, next.linear, w);
+  r.ao = tsao_option(k, TSAO_OPT_GTAO) ? tsao_gtaoPowered(r.linear, k) : max(0.0f, r.linear);
+  r.movingTaps = tsao_lerp(mean.movingTaps, next.movingTaps, w);
+  r.meanMip = tsao_lerp(mean.meanMip, next.meanMip, w);
+  r.taps = mean.taps + next.taps;
+  r.bent = mean.bent + (next.bent - mean.bent) * w;
+  return r;
+}
+
 // The slice angle of slice i of `slices` turned by angleOffset (a fraction of the half turn
 // they share).
 TSAO_FN float tsao_gtaoSliceAngle(int i, int slices, float angleOffset) {

@@ -35,6 +35,8 @@ TSAO_CONST int TSAO_OPT_LAYER_INPUT = 4194304;   // a second depth layer is give
 TSAO_CONST int TSAO_OPT_LAYER_TAPS = 8388608;    // each tap also reads the second layer's point
 TSAO_CONST int TSAO_OPT_LAYER_THICKNESS = 16777216;  // bitmask: each sample's thickness from the
                                                      // second layer behind it
+TSAO_CONST int TSAO_OPT_YOUNG_TAPS = 33554432;  // more evaluations in tiles whose history is short
+                                                // (ao_taps.h, tsao_youngEvaluations)
 
 // Camera-space depths at or beyond this are background ("sky"): no AO, no taps.
 TSAO_CONST float TSAO_MAX_Z = 100000.0f;
@@ -60,7 +62,8 @@ struct TsaoConstants {
   // x: projScale (pixels of a 1 m object at 1 m), y: tap count, z: spiral turns,
   // w: per-frame rotation (radians, base-3 Halton)
   vec4 aoPattern;
-  // xy: (cos, sin) of the spiral's angle step turns * 2pi / taps; zw: unused
+  // xy: (cos, sin) of the spiral's angle step turns * 2pi / taps; z: the evaluations a young
+  // tile adds (TSAO_OPT_YOUNG_TAPS), w: the history length below which a pixel is young (frames)
   vec4 aoStep;
   // x: DEPTH_MIN_SIMILARITY, y: VELOCITY_SCALAR (per pixel/frame),
   // z: LOW_VELOCITY_SIMILARITY, w: HIGH_VELOCITY_SIMILARITY

@@ -150,6 +150,31 @@ TSAO_FN TsaoTemporalTerms tsao_accumulateAtPixel(ivec2 p, vec2 cur, float z, vec
                               halfWidth, fp.quality, fp.samples, viewChange, historyValid, k);
 }
 
+// Whether a pixel is young before its AO is computed (TSAO_OPT_YOUNG_TAPS, docs/ALGORITHM.md,
+// "4d"): its history would hold fewer than aoStep.w whole frames. The prediction: the previous
+// history's frame count at the nearest texel of the reprojected position, where that texel's
+// camera distance passes the accumulating filter's footprint test (tolerance and depth slope);
+// 0 frames without history, off screen or disoccluded. This frame's own terms (the velocity,
+// the clamp, the samples term) are not known yet and do not count. Background: never young.
+TSAO_FN bool tsao_youngPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
+  float z = tsao_loadCurrentZ(p);
+  vec2 size = vec2(float(k.size.x), float(k.size.y));
+  vec2 prevPos = tsao_previousPixelPos(p, tsao_loadMotion(p), size);
+  bool inside = prevPos.x >= 0.0f && prevPos.y >= 0.0f && prevPos.x < size.x && prevPos.y < size.y;
+  vec3 c = tsao_viewPosition(vec2(float(p.x) + 0.5f, float(p.y) + 0.5f), z, k.projInfo);
+  float expectedZ = -(k.viewToPrevView[0].z * c.x + k.viewToPrevView[1].z * c.y + k.viewToPrevView[2].z * c.z +
+                      k.viewToPrevView[3].z);
+  ivec2 pp = clamp(ivec2(prevPos), ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  float tolerance = k.accumParams.z * expectedZ + tsao_depthSlope(p, z, k);
+  bool same = abs(tsao_loadPrevZ(pp) - expectedZ) <= tolerance;
+  bool valid = tsao_option(k, TSAO_OPT_USE_HISTORY) && inside && same;
+  float frames = valid ? tsao_loadHistory(pp).z : 0.0f;
+  // The count to the nearest whole frame: the counts gather just under whole numbers (a still
+  // history's, discounted by similarities just under 1), so a threshold halfway between them
+  // does not part pixels by rounding, nor by the GPU's half-float history.
+  return !tsao_isBackground(z) && frames + 0.5f < k.aoStep.w;
+}
+
 // Straight-line on purpose (no early return, every load in bounds): the CPU backend runs it
 // over a row in SIMD lanes. Background: AO 1, all terms 0. Temporal off: this frame's AO, depth
 // term 1. Otherwise the blend; where the history is invalid (reset, off screen) its weight is 0,

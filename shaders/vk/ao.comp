@@ -8,11 +8,12 @@
 //   (4 B, bilinear: 4 texels, mostly cached) and previous CSZ (4 B); writes the new history
 //   (AO, samples term: 4 B). The RGBA16F raw AO and the four terms (8 B each) are written only
 //   when the caller asked for the debug images.
+//   With TSAO_OPT_YOUNG_TAPS: a group with a young pixel (its reprojected history short:
+//   tsao_youngPixel reads motion, the previous history and CSZ at one texel) takes aoStep.z
+//   more evaluations at every pixel (tsao_youngEvaluations).
 #include "frame.glsl"
 #include "shared/ao.h"
-#ifdef TSAO_FUSED_TEMPORAL
-#include "shared/temporal.h"
-#endif
+#include "shared/temporal.h"  // the fused step, and the young-tile rule (tsao_youngPixel)
 // Internal images are read with imageLoad: on lavapipe a storage load costs about half a
 // sampler texelFetch (docs/log/PERFORMANCE.md).
 layout(set = 0, binding = 1, r32f) uniform readonly image2D cszAtlas;  // every level, see mipOrigin
@@ -44,12 +45,19 @@ vec3 tsao_loadNormal(ivec2 p) { return texelFetch(normalTex, tsao_bandTexel(p), 
 #endif
 layout(set = 0, binding = TSAO_BENT_BINDING, rgba16f) uniform writeonly image2D bentOut;
 
+// The reprojection's inputs: the fused temporal step's, and without it the young-tile rule's
+// (tsao_youngPixel reads the previous history's frame count and camera distance).
 #ifdef TSAO_FUSED_TEMPORAL
 layout(set = 0, binding = 5) uniform sampler2D motionTex;
 layout(set = 0, binding = 6, rgba16f) uniform readonly image2D historyTex;
 layout(set = 0, binding = 7, r32f) uniform readonly image2D prevCszTex;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D termsOut;
+#else
+layout(set = 0, binding = 7) uniform sampler2D motionTex;
+layout(set = 0, binding = 8, rgba16f) uniform readonly image2D historyTex;
+layout(set = 0, binding = 9, r32f) uniform readonly image2D prevCszTex;
+#endif
 
 vec2 gCurrent;  // this pixel's (accumulation input, moving taps), just computed
 vec2 tsao_loadCurrent(ivec2 p) { return gCurrent; }
@@ -60,18 +68,34 @@ float tsao_loadPrevZ(ivec2 p) { return abs(imageLoad(prevCszTex, tsao_bandTexel(
 int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/temporal_taps.h"
-#endif
 
 shared uint groupTaps;
+shared uint groupYoung;  // some pixel of the group is young (TSAO_OPT_YOUNG_TAPS)
 
 void main() {
   if (gl_LocalInvocationIndex == 0u) {
     groupTaps = 0u;
+    groupYoung = 0u;
   }
   barrier();
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!tsao_outside(p)) {
-    TsaoAoResult r = tsao_effectAoAtPixel(p, k);
+  bool inside = !tsao_outside(p);
+  TsaoAoResult r;
+  if (inside) {
+    r = tsao_effectAoAtPixel(p, k);
+  }
+  // The young tiles' evaluations: the whole group takes them or none does, so that its
+  // invocations stay together (a uniform branch: the bit is folded or read from the buffer).
+  if (tsao_option(k, TSAO_OPT_YOUNG_TAPS)) {
+    if (inside && tsao_youngPixel(p, k)) {
+      atomicOr(groupYoung, 1u);
+    }
+    barrier();
+    if (inside && groupYoung != 0u) {
+      r = tsao_youngEvaluations(r, p, k);
+    }
+  }
+  if (inside) {
     vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
     bool bent = tsao_option(k, TSAO_OPT_BENT_NORMALS);
 #ifdef TSAO_FUSED_TEMPORAL

@@ -253,7 +253,9 @@ void cameraConstants(const Settings& s, const FrameCamera& cam, const FrameShape
   const float frameRotation = s.haltonRotation ? haltonRotation(cam.frameIndex) : 0.0f;
   k.aoPattern = glm::vec4(projScale, static_cast<float>(s.tapCount), static_cast<float>(s.spiralTurns), frameRotation);
   const float angleStep = k.aoPattern.z * 2.0f * shader::TSAO_PI / k.aoPattern.y;
-  k.aoStep = glm::vec4(std::cos(angleStep), std::sin(angleStep), 0.0f, 0.0f);
+  // More evaluations in young tiles (TSAO_OPT_YOUNG_TAPS): the count and the history length
+  // below which a pixel is young.
+  k.aoStep = glm::vec4(std::cos(angleStep), std::sin(angleStep), static_cast<float>(s.youngEvaluations), s.youngFrames);
 }
 
 // The temporal filters' and the blur's constants, the blur's Gaussian weights included.
@@ -330,6 +332,8 @@ int optionBits(const Settings& s, const FrameShape& shape) {
   o |= s.historyConfidence ? shader::TSAO_OPT_CONFIDENCE : 0;
   o |= s.cubicHistory ? shader::TSAO_OPT_CUBIC_HISTORY : 0;
   o |= s.temporalFilter == TemporalFilter::Accumulate ? shader::TSAO_OPT_ACCUMULATE : 0;
+  // Young tiles need a history's frame count: off without temporal filtering.
+  o |= s.temporal && s.youngEvaluations > 0 ? shader::TSAO_OPT_YOUNG_TAPS : 0;
   return o;
 }
 

@@ -328,9 +328,12 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
   const cpu::AoImages images{&r.rawAo, &linearAo, &r.movingTaps, &r.mipLevel, bent ? &bentCurrent : nullptr};
   const CpuFrameInputs frame = cpu::frameInputs(src, k);  // the normals and motion the frame's pixels read
   const cpu::LayerChain layer = src.secondDepth.empty() ? cpu::LayerChain{} : cpu::LayerChain{&layerLevels, &layerFlat};
-  const double taps = slicedEstimator(settings.estimator)
-                          ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz, layer)
-                          : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz, layer);
+  double taps = slicedEstimator(settings.estimator)
+                    ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz, layer)
+                    : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz, layer);
+  if (shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_YOUNG_TAPS)) {
+    taps += cpu::youngTiles(frame, k, levels, temporalImages(frame, k), images, flatCsz, layer);
+  }
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);
 

@@ -421,7 +421,7 @@ void copyFlat(const std::vector<Image>& levels, const shader::AoKernel& kernel, 
 }  // namespace
 
 shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat,
-                            LayerChain layer) {
+                            LayerChain layer, bool copied) {
   shader::AoKernel kernel;
   int offset = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
@@ -430,12 +430,16 @@ shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& 
     kernel.height[l] = levels[l].height;
     offset += levels[l].width * levels[l].height;
   }
-  flat.resize(static_cast<std::size_t>(offset));
-  copyFlat(levels, kernel, flat);
+  if (!copied) {
+    flat.resize(static_cast<std::size_t>(offset));
+    copyFlat(levels, kernel, flat);
+  }
   kernel.data = flat.data();
   if (layer.levels != nullptr) {
-    layer.flat->resize(static_cast<std::size_t>(offset));
-    copyFlat(*layer.levels, kernel, *layer.flat);
+    if (!copied) {
+      layer.flat->resize(static_cast<std::size_t>(offset));
+      copyFlat(*layer.levels, kernel, *layer.flat);
+    }
     kernel.layer = layer.flat->data();
   }
   kernel.normals = &in.normals;

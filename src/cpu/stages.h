@@ -105,9 +105,18 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
 
 // Shared by the AO passes (stages.cpp for SAO, sliced.cpp for GTAO and the bitmask):
 // The AO kernel over one flat copy of the CSZ chain (1.33x level 0), so that a vectorized tap
-// loop gathers from one base pointer; `flat` keeps the copy alive.
+// loop gathers from one base pointer; `flat` keeps the copy alive. `copied`: the copies are
+// this frame's already (an AO pass made them), only the kernel is wanted.
 shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& levels, std::vector<float>& flat,
-                            LayerChain layer = {});
+                            LayerChain layer = {}, bool copied = false);
+// More taps where the history is short (TSAO_OPT_YOUNG_TAPS; shaders/vk/ao.comp does the same
+// per workgroup): in each TSAO_GROUP_SIZE-square tile of the frame with a young pixel
+// (tsao_youngPixel, on `history`: the temporal pass's images before it runs), every pixel's
+// result is evaluated again and with tsao_youngEvaluations' shifted patterns, and stored over
+// the AO pass's. Returns the taps it added. `flat` and `layer`: the AO pass's copies.
+double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                  const shader::TemporalImages& history, const AoImages& out, std::vector<float>& flat,
+                  LayerChain layer = {});
 // Writes one pixel's result into the images the caller asked for.
 void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y);
 // One row's per-pixel set-up (tsao_aoSetup), in SIMD lanes, as structures of arrays of w.

@@ -242,7 +242,8 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
     // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
     // each pixel (temporal.comp).
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer},
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer,
+              in.motion, storage(history_[prev].view), storage(csz_[prev].view)},
              push, sizeof push);
     computeBarrier(cmd);
     stamp(cmd, slot, kAo);
@@ -259,7 +260,8 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
              push, sizeof push);
   } else {
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer},
+             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer,
+              in.motion, storage(history_[prev].view), storage(csz_[prev].view)},
              push, sizeof push);
   }
   computeBarrier(cmd);

@@ -29,7 +29,10 @@ const std::vector<PassLayout>& passLayouts() {
   static const std::vector<PassLayout> layouts = {
       {Shader::Chain, {Constants, Sampled, Sampled, Sampled, Storage, Sampled, Storage}, 8, "tsao.chain"},
       {Shader::Mip, {Constants, Storage}, 4, "tsao.mip"},
-      {Shader::Ao, {Constants, Storage, Sampled, Storage, StorageBuffer, Storage, Storage}, 8, "tsao.ao"},
+      {Shader::Ao,
+       {Constants, Storage, Sampled, Storage, StorageBuffer, Storage, Storage, Sampled, Storage, Storage},
+       8,
+       "tsao.ao"},
       {Shader::AoTemporal,
        {Constants, Storage, Sampled, Storage, StorageBuffer, Sampled, Storage, Storage, Storage, Storage, Storage,
         Storage},

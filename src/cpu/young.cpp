@@ -1,0 +1,59 @@
+// More taps where the history is short (cpu::youngTiles; docs/ALGORITHM.md, "4d").
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+#include "cpu/kernels.h"
+#include "cpu/stages.h"
+#include "shared/dispatch.h"
+
+namespace tsao::cpu {
+
+using shader::ivec2;
+
+double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                  const shader::TemporalImages& history, const AoImages& out, std::vector<float>& flat,
+                  LayerChain layer) {
+  const shader::AoKernel kernel = flatKernel(in, levels, flat, layer, true);
+  const int g = shader::TSAO_GROUP_SIZE;
+  const int w = k.size.x;
+  const int h = k.size.y;
+  const int tilesX = (w + g - 1) / g;
+  const int tilesY = (h + g - 1) / g;
+  std::vector<double> added(static_cast<std::size_t>(tilesY), 0.0);
+  // A row of tiles a task: the tiles of the Vulkan backend's workgroups, pixel for pixel.
+  parallelRows(tilesY, [&](int ty) {
+    shader::TemporalKernel predict;
+    static_cast<shader::TemporalImages&>(predict) = history;
+    shader::AoKernel kern = kernel;  // a local copy (the shared code's functions are not const)
+    const int y0 = ty * g;
+    const int y1 = std::min(h, y0 + g);
+    double sum = 0.0;
+    for (int tx = 0; tx < tilesX; ++tx) {
+      const int x0 = tx * g;
+      const int x1 = std::min(w, x0 + g);
+      bool young = false;
+      for (int y = y0; y < y1 && !young; ++y) {
+        for (int x = x0; x < x1 && !young; ++x) {
+          young = predict.tsao_youngPixel(ivec2(x, y), k);
+        }
+      }
+      if (!young) {
+        continue;
+      }
+      // The pixel's first evaluation again, in scalar code, then the shifted ones.
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const shader::TsaoAoResult first = kern.tsao_effectAoAtPixel(ivec2(x, y), k);
+          const shader::TsaoAoResult r = kern.tsao_youngEvaluations(first, ivec2(x, y), k);
+          storeAo(r, k, out, x, y);
+          sum += static_cast<double>(r.taps - first.taps);
+        }
+      }
+    }
+    added[static_cast<std::size_t>(ty)] = sum;
+  });
+  return std::accumulate(added.begin(), added.end(), 0.0);
+}
+
+}  // namespace tsao::cpu

@@ -171,6 +171,42 @@ TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
   EXPECT_GT(times["ms_gbuffer"].get<double>(), 0.0);
 }
 
+// More taps where the history is short, as a run reports them: each frame's taps per pixel in
+// its own record on both backends (Vulkan's times arrive a frame late and are put back in the
+// record of the frame they are of), three times the taps on the first frame (every tile young)
+// and the mean over the frames in the summary.
+TEST(Cli, RunsReportEachFramesTapsWithYoungTapsOnBothBackends) {
+  std::vector<nlohmann::json> perFrame;
+  for (const char* backend : {"cpu", "vulkan"}) {
+    const fs::path out = freshDir(std::string("cli_young_") + backend);
+    const CliRun r = runTsao(
+        "run rolling-ball --size 96x54 --frames 5 --set youngEvaluations=2 --no-images --no-html -q "
+        "--backend " +
+        std::string(backend) + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json j = readJson(out / "report.json");
+    perFrame.push_back(j["per_frame"]);
+    double sum = 0.0;
+    int timed = 0;
+    for (const auto& f : j["per_frame"]) {
+      if (!f["taps_per_pixel"].is_null()) {
+        sum += f["taps_per_pixel"].get<double>();
+        ++timed;
+      }
+    }
+    ASSERT_GT(timed, 2) << backend;
+    EXPECT_NEAR(j["summary"]["taps_per_pixel"].get<double>(), sum / timed, 1e-9) << backend;
+  }
+  const double first = perFrame[0][0]["taps_per_pixel"].get<double>();
+  EXPECT_GT(first, 12.0) << "three evaluations of 6 taps wherever the frame is not background";
+  for (int f = 0; f < 4; ++f) {  // Vulkan's last frame has no times yet
+    ASSERT_FALSE(perFrame[1][f]["taps_per_pixel"].is_null()) << "frame " << f;
+    EXPECT_DOUBLE_EQ(perFrame[1][f]["taps_per_pixel"].get<double>(), perFrame[0][f]["taps_per_pixel"].get<double>())
+        << "frame " << f;
+  }
+  EXPECT_LT(perFrame[0][4]["taps_per_pixel"].get<double>(), first) << "the history has grown";
+}
+
 TEST(Cli, CompareRunsPresetsOnTheSameFramesAndWritesTheTable) {
   fs::path out = freshDir("cli_compare");
   CliRun r = runTsao(

@@ -378,6 +378,7 @@ struct ConfigEffect::Impl {
   CpuFrameResult asCpu;
   std::string deviceName = "cpu";
   std::uint64_t lastTimed = ~0ull;
+  int late = 0;  // timesLate()
 #ifdef TSAO_HAS_VULKAN
   std::unique_ptr<VulkanDevice> device;
   std::unique_ptr<VulkanEffect> vulkan;
@@ -423,6 +424,8 @@ std::uint64_t ConfigEffect::memoryBytes() const {
 #endif
   return impl_->cpu.memoryBytes();
 }
+
+int ConfigEffect::timesLate() const { return impl_->late; }
 
 int ConfigEffect::dispatches() const {
 #ifdef TSAO_HAS_VULKAN
@@ -485,6 +488,7 @@ Status ConfigEffect::render(const GBuffer& gb, bool& timed) {
   timed = m.vk.haveTimes && m.vk.times.frameIndex != m.lastTimed;
   if (timed) {
     m.lastTimed = m.vk.times.frameIndex;
+    m.late = static_cast<int>(gb.camera.frameIndex - m.vk.times.frameIndex);
     m.asCpu.times = m.vk.times.passes;
     m.asCpu.tapsPerPixel = m.vk.times.tapsPerPixel;
   }

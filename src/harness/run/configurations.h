@@ -90,6 +90,9 @@ class ConfigEffect {
   // Renders one frame; `timed` tells whether result().times holds measured times (Vulkan's GPU
   // times arrive a frame late, so the newest ready frame's are reported).
   Status render(const GBuffer& gb, bool& timed);
+  // How many frames before the last one rendered the times (and tap count) in result() are of:
+  // 0 on the CPU, usually 1 on Vulkan.
+  int timesLate() const;
   const CpuFrameResult& result() const;
   const std::string& deviceName() const;
   // Memory the effect holds now (Vulkan: device memory; the CPU: its images), and the compute

@@ -176,6 +176,23 @@ struct StepSeconds {
   double frames = 0.0;  // the whole loop
 };
 
+// The newest record's times (and tap count) moved to the record of the frame they are of, `late`
+// frames earlier (Vulkan's arrive a frame late); the newest record is then untimed until its own
+// times arrive.
+void placeTimes(nlohmann::json& perFrame, int late) {
+  if (late <= 0) {
+    return;
+  }
+  const std::size_t n = perFrame.size();
+  nlohmann::json& newest = perFrame[n - 1];
+  for (const char* key : {"taps_per_pixel", "ms", "ms_per_pass"}) {
+    if (static_cast<std::size_t>(late) < n) {
+      perFrame[n - 1 - static_cast<std::size_t>(late)][key] = newest[key];
+    }
+    newest[key] = nullptr;
+  }
+}
+
 // Every frame: the G-buffer from its source, its references and masks, every configuration's
 // effect on it, each scored, and the first configuration's images. `done` counts the frames
 // finished, for a failed run's report.
@@ -211,6 +228,9 @@ Status runFrames(const RunOptions& o, FrameSource& source, std::vector<std::uniq
       }
       timed(seconds.score, [&] {
         run.perFrame.push_back(metrics.score(i, run.effect.result(), effectTimed, run.previousAo, run.convergence));
+        if (effectTimed) {
+          placeTimes(run.perFrame, run.effect.timesLate());
+        }
         return Status();
       });
     }

@@ -233,6 +233,13 @@ const std::vector<NamedConfig>& comparePresets() {
     acc("accumulate-bilinear", [](Settings& s) { s.cubicHistory = false; });
     acc("accumulate-r2-blue", [](Settings& s) { s.sampleSequence = SampleSequence::R2Blue; });
     acc("gtao-accumulate", [&gtao](Settings& s) { gtao(s); });
+    // More taps where the history is short (youngEvaluations; docs/ALGORITHM.md, 4d): two
+    // evaluations more in young tiles, on today's default, on the 2026-12 default and under
+    // the accumulating filter (docs/log/DECISIONS.md, "2026-12-25").
+    level(Quality::High, "default-young");
+    p.back().settings.youngEvaluations = 2;
+    add("default-2026-12-young", [](Settings& s) { s.youngEvaluations = 2; });
+    acc("accumulate-young", [](Settings& s) { s.youngEvaluations = 2; });
     // The quality levels (`high` is `default` under a second name; docs/log/DECISIONS.md,
     // "2026-12-24 (later): the quality levels"), the levels of 2026-12 (SAO at half and full
     // resolution), and half resolution's other downsample choices (docs/log/DECISIONS.md,

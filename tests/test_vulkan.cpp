@@ -298,34 +298,46 @@ TEST_F(Vulkan, ParityHoldsWithTheHistoryFix) {
 // over frames where every tile is young (the first two) and then only some are.
 TEST_F(Vulkan, ParityHoldsWithYoungTaps) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
-  for (Estimator e : {Estimator::Sao, Estimator::Gtao, Estimator::Bitmask}) {
-    for (bool accumulate : {false, true}) {
-      Settings s;
-      s.estimator = e;
-      s.youngEvaluations = 2;
-      if (accumulate) {
-        s.temporalFilter = TemporalFilter::Accumulate;
-      }
-      const std::string what = fmt::format("estimator {} accumulate {}", static_cast<int>(e), accumulate);
-      double cpuTaps = 0.0;
-      renderBoth(source, s, 5, [&](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
-        // The estimators' own tolerances (ParityHoldsForGtao, ParityHoldsForTheBitmask): a
-        // tile that took the evaluations on one backend only would differ by far more.
-        const Diff raw = diff(gpu.rawAo, cpu.rawAo);
-        if (e == Estimator::Bitmask) {
-          EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
-          EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
-          EXPECT_LT(raw.max, 0.05) << what << " frame " << f;
-        } else {
-          EXPECT_LT(raw.max, 2e-3) << what << " frame " << f;
-        }
-        EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << what << " frame " << f;
-        if (f > 0 && gpu.haveTimes && gpu.times.frameIndex == static_cast<std::uint64_t>(f - 1)) {
-          EXPECT_DOUBLE_EQ(gpu.times.tapsPerPixel, cpuTaps) << what << " frame " << f - 1;
-        }
-        cpuTaps = cpu.tapsPerPixel;
-      });
+  // The CPU runs the evaluations as its row loops over spans of young tiles, and per pixel in
+  // scalar code without linear accumulation or at more than one GTAO slice (the last two cases).
+  struct Case {
+    Estimator estimator;
+    bool accumulate;
+    bool linear;
+    int slices;
+  };
+  for (const Case c : {Case{Estimator::Sao, false, true, 1}, Case{Estimator::Sao, true, true, 1},
+                       Case{Estimator::Gtao, false, true, 1}, Case{Estimator::Gtao, true, true, 1},
+                       Case{Estimator::Bitmask, false, true, 1}, Case{Estimator::Bitmask, true, true, 1},
+                       Case{Estimator::Sao, false, false, 1}, Case{Estimator::Gtao, false, true, 3}}) {
+    Settings s;
+    s.estimator = c.estimator;
+    s.youngEvaluations = 2;
+    s.linearAccumulation = c.linear;
+    s.gtaoSlices = c.slices;
+    if (c.accumulate) {
+      s.temporalFilter = TemporalFilter::Accumulate;
     }
+    const std::string what = fmt::format("estimator {} accumulate {} linear {} slices {}",
+                                         static_cast<int>(c.estimator), c.accumulate, c.linear, c.slices);
+    double cpuTaps = 0.0;
+    renderBoth(source, s, 5, [&](int f, const VulkanFrameResult& gpu, const CpuFrameResult& cpu) {
+      // The estimators' own tolerances (ParityHoldsForGtao, ParityHoldsForTheBitmask): a
+      // tile that took the evaluations on one backend only would differ by far more.
+      const Diff raw = diff(gpu.rawAo, cpu.rawAo);
+      if (c.estimator == Estimator::Bitmask) {
+        EXPECT_LT(raw.mean, 2e-4) << what << " frame " << f;
+        EXPECT_LT(raw.quantile, 1e-3) << what << " frame " << f;
+        EXPECT_LT(raw.max, 0.05) << what << " frame " << f;
+      } else {
+        EXPECT_LT(raw.max, 2e-3) << what << " frame " << f;
+      }
+      EXPECT_LT(diff(gpu.ao, cpu.ao).quantile, 5e-3) << what << " frame " << f;
+      if (f > 0 && gpu.haveTimes && gpu.times.frameIndex == static_cast<std::uint64_t>(f - 1)) {
+        EXPECT_DOUBLE_EQ(gpu.times.tapsPerPixel, cpuTaps) << what << " frame " << f - 1;
+      }
+      cpuTaps = cpu.tapsPerPixel;
+    });
   }
 }
 

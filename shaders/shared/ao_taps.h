@@ -178,20 +178,15 @@ TSAO_FN TsaoAoResult tsao_effectAoAtPixel(ivec2 p, TSAO_IN(TsaoConstants) k) {
 }
 
 // The effect's estimate at a pixel with its pattern this frame shifted by `shift` (a fraction
-// in [0, 1)): SAO's spiral turned by that share of its angle step and its radii by that share
-// of a tap's spacing; GTAO's and the bitmask's slices turned by that share of their spacing and
-// their steps offset by it. Shifts j / (n + 1), j = 1..n, interleave n more evaluations with
-// this frame's: what a young tile adds (tsao_youngEvaluations).
+// in [0, 1): tsao_effectPatternShifted, tsao_patternNumbersShifted). Shifts j / (n + 1),
+// j = 1..n, interleave n more evaluations with this frame's: what a young tile adds
+// (tsao_youngEvaluations).
 TSAO_FN TsaoAoResult tsao_effectAoShifted(ivec2 p, float shift, TSAO_IN(TsaoConstants) k) {
   if (tsao_option(k, TSAO_OPT_GTAO)) {
-    vec2 u = tsao_patternNumbers(p, k) + vec2(shift);
-    return tsao_gtaoAtPixel(p, u.x - floor(u.x), u.y - floor(u.y), tsao_gtaoSlices(k), tsao_gtaoSteps(k), k);
+    vec2 u = tsao_patternNumbersShifted(p, shift, k);
+    return tsao_gtaoAtPixel(p, u.x, u.y, tsao_gtaoSlices(k), tsao_gtaoSteps(k), k);
   }
-  TsaoTapPattern pat = tsao_effectPattern(p, k);
-  float angleStep = k.aoPattern.z * 2.0f * TSAO_PI / tsao_tapCount(k);
-  float shifted = pat.radiusOffset + shift;
-  pat = tsao_makePattern(pat.count, shifted - floor(shifted), pat.startAngle + shift * angleStep, pat.stepRotation);
-  return tsao_aoAtPixel(p, pat, k);
+  return tsao_aoAtPixel(p, tsao_effectPatternShifted(p, shift, k), k);
 }
 
 // A pixel of a young tile (TSAO_OPT_YOUNG_TAPS): its estimate this frame, `first`, and the

@@ -50,6 +50,7 @@ struct CpuEffect::Impl {
   std::vector<float> bentCurrent;  // three planes (cpu::AoImages::bent)
   std::vector<glm::vec3> bentFiltered;
   std::vector<glm::vec3> historyBent;
+  cpu::YoungScratch youngScratch;  // the young tiles' further evaluations (youngEvaluations)
   bool haveHistory = false;
   bool lastBent = false;  // the history holds bent normals too
   std::uint64_t lastFrameIndex = 0;
@@ -284,6 +285,10 @@ std::uint64_t CpuEffect::memoryBytes() const {
   }
   total += m.layerFlat.capacity() * sizeof(float);
   total += m.bentCurrent.capacity() * sizeof(float);
+  const cpu::YoungScratch& y = m.youngScratch;
+  total += (y.ao.pixels.capacity() + y.accumulate.pixels.capacity() + y.movingTaps.pixels.capacity() +
+            y.mipLevel.pixels.capacity() + y.bent.capacity()) *
+           sizeof(float);
   total += (m.bentFiltered.capacity() + m.historyBent.capacity() + m.result.bentNormals.pixels.capacity()) *
            sizeof(glm::vec3);
   total += (m.result.ao.pixels.capacity() + m.pipelineAo.pixels.capacity()) * sizeof(float);
@@ -332,7 +337,7 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
                     ? cpu::computeGtao(frame, k, levels, nullptr, images, flatCsz, layer)
                     : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz, layer);
   if (shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_YOUNG_TAPS)) {
-    taps += cpu::youngTiles(frame, k, levels, temporalImages(frame, k), images, flatCsz, layer);
+    taps += cpu::youngTiles(frame, k, levels, temporalImages(frame, k), images, flatCsz, layer, youngScratch);
   }
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);

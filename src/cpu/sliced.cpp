@@ -26,13 +26,13 @@ namespace {
 // Each pixel's pattern numbers (tsao_patternNumbers: the slice's turn and the step offset), for
 // sample sequence kSequence (a constant here, as in stages.cpp's beginRow).
 template <int kSequence>
-__attribute__((noinline)) void numbersRow(const TsaoConstants& k0, int y, int w, float* __restrict turn,
-                                          float* __restrict stepOffset) {
+__attribute__((noinline)) void numbersRow(const TsaoConstants& k0, int y, int x0, int w, float shift,
+                                          float* __restrict turn, float* __restrict stepOffset) {
   TsaoConstants k = k0;
   k.sequence.x = kSequence;
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    const vec2 u = shader::tsao_patternNumbers(ivec2(x, y), k);
+    const vec2 u = shader::tsao_patternNumbersShifted(ivec2(x0 + x, y), shift, k);
     turn[x] = u.x;
     stepOffset[x] = u.y;
   }
@@ -119,8 +119,8 @@ __attribute__((noinline)) void sliceBeginRow(int w, const AoRows& px, const floa
 // side are constants of each instance, so that only the estimator's own tap is computed. Each
 // array its own restrict pointer, so that the vectorizer knows the stores alias no load.
 template <bool kBitmask, int kSide, int kLayer>
-__attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w, int j,
-                                          int steps, const float* __restrict cx, const float* __restrict cy,
+__attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int x0, int w,
+                                          int j, int steps, const float* __restrict cx, const float* __restrict cy,
                                           const float* __restrict cz, const float* __restrict radius,
                                           const float* __restrict stepOffset, const float* __restrict dirX,
                                           const float* __restrict dirY, const float* __restrict gamma,
@@ -147,7 +147,7 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
     p.background = false;  // a background pixel's taps are taken, and not used
     shader::TsaoGtaoSamples g =
         samplesAt(x, dirX, dirY, gamma, cosGamma, sinGamma, projected, horizonX, horizonY, occluded[x], moving, mipSum);
-    g = kern.tsao_gtaoSliceTap(g, ivec2(x, y), p, normalize(-p.c), j, steps, kSide, stepOffset[x], k);
+    g = kern.tsao_gtaoSliceTap(g, ivec2(x0 + x, y), p, normalize(-p.c), j, steps, kSide, stepOffset[x], k);
     horizonX[x] = g.horizon.x;
     horizonY[x] = g.horizon.y;
     occluded[x] = g.occluded;
@@ -157,9 +157,9 @@ __attribute__((noinline)) void tapOverRow(const shader::AoKernel& kern0, const T
 }
 
 template <bool kBitmask, int kSide, int kLayer>
-void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
+void tapRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, const AoRows& px,
             const float* stepOffset, int j, int steps, const SliceRows& s) {
-  tapOverRow<kBitmask, kSide, kLayer>(kern, k, y, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX,
+  tapOverRow<kBitmask, kSide, kLayer>(kern, k, y, x0, w, j, steps, px.cx, px.cy, px.cz, px.radius, stepOffset, s.dirX,
                                       s.dirY, s.gamma, s.cosGamma, s.sinGamma, s.projected, s.horizonX, s.horizonY,
                                       s.occluded, s.moving, s.mipSum);
 }
@@ -238,7 +238,7 @@ __attribute__((noinline)) void finishRow(
 
 // Every tap of each pixel's slice (`steps` a side) over a row, in SIMD lanes: the instance of the
 // estimator, the side and the second depth layer's uses (taps, thickness).
-void sliceTaps(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& px,
+void sliceTaps(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, const AoRows& px,
                const float* stepOffset, int steps, const SliceRows& slice) {
   using Tap = decltype(&tapRow<false, 0, 0>);
   constexpr Tap kTaps[2][2][4] = {
@@ -251,8 +251,8 @@ void sliceTaps(const shader::AoKernel& kern, const TsaoConstants& k, int y, int 
                     (haveLayer && shader::tsao_layerUse(shader::TSAO_OPT_LAYER_THICKNESS, k) ? 2 : 0);
   const int b = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK) ? 1 : 0;
   for (int j = 0; j < steps; ++j) {
-    kTaps[b][0][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
-    kTaps[b][1][layer](kern, k, y, w, px, stepOffset, j, steps, slice);
+    kTaps[b][0][layer](kern, k, y, x0, w, px, stepOffset, j, steps, slice);
+    kTaps[b][1][layer](kern, k, y, x0, w, px, stepOffset, j, steps, slice);
   }
 }
 
@@ -297,9 +297,11 @@ struct RowBuffers {
   SliceRows slice{};
 };
 
-// One slice a pixel: the row's passes. Returns the row's depth taps.
-double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const AoImages& out) {
-  const int w = k.size.x;
+}  // namespace
+
+// One slice a pixel: the span's passes. Returns its depth taps.
+double oneSliceSpan(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, float shift,
+                    const AoImages& out) {
   const int steps = shader::tsao_gtaoSteps(k);
   const bool bitmask = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BITMASK);
   const bool bent = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_BENT_NORMALS);
@@ -309,10 +311,10 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
   const SliceRows& slice = buf.slice;
   float* turn = buf.turn();
   float* stepOffset = buf.stepOffset();
-  setupAoRow(kern, k, y, w, px);
-  numbersRowFor(k.sequence.x)(k, y, w, turn, stepOffset);
+  setupAoRow(kern, k, y, x0, w, px);
+  numbersRowFor(k.sequence.x)(k, y, x0, w, shift, turn, stepOffset);
   sliceBeginRow(w, px, turn, 0, 1, slice);
-  sliceTaps(kern, k, y, w, px, stepOffset, steps, slice);
+  sliceTaps(kern, k, y, x0, w, px, stepOffset, steps, slice);
   // The walks (the bitmask's; GTAO's are 0) reuse the pattern numbers' rows.
   float* walkX = turn;
   float* walkY = stepOffset;
@@ -346,11 +348,13 @@ double oneSliceRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, 
     r.meanMip = meanMip[x];
     r.bent = vec3(bentX[x], bentY[x], bentZ[x]);
     r.taps = px.background[x] != 0.0f ? 0.0f : float(2 * steps);
-    storeAo(r, k, out, x, y);
+    storeAo(r, k, out, x0 + x, y);
     taps += r.taps;
   }
   return taps;
 }
+
+namespace {
 
 // Adds each pixel's slice (its horizons or, given its walk, its sectors) to its sums over the
 // slices so far (tsao_gtaoSumWalked), in SIMD lanes; the estimator and the bent normals are
@@ -388,7 +392,7 @@ __attribute__((noinline)) void addSliceRow(
 
 // The converged reference's fixed pattern (`pattern.slices` slices at fixed angles, its steps at
 // fixed offsets: tsao_gtaoAtPixel(p, 0.5, 0.5, ...)) over a row: each slice's passes as
-// oneSliceRow's, its sums added, then the finish over every slice. Returns the row's depth taps.
+// oneSliceSpan's, its sums added, then the finish over every slice. Returns the row's depth taps.
 double fixedPatternRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, const GtaoPattern& pattern,
                        const AoImages& out) {
   const int w = k.size.x;
@@ -400,7 +404,7 @@ double fixedPatternRow(const shader::AoKernel& kern, const TsaoConstants& k, int
   float* stepOffset = buf.stepOffset();
   float* walk[3] = {row(20), row(21), row(22)};
   float* sum[6] = {row(23), row(24), row(25), row(26), row(27), row(28)};  // visibility, moving, mips, bent
-  setupAoRow(kern, k, y, w, px);
+  setupAoRow(kern, k, y, 0, w, px);
   std::fill_n(turn, w, 0.5f);
   std::fill_n(stepOffset, w, 0.5f);
   for (float* r : sum) {
@@ -412,7 +416,7 @@ double fixedPatternRow(const shader::AoKernel& kern, const TsaoConstants& k, int
                                                                {&addSliceRow<true, false>, &addSliceRow<true, true>}};
   for (int i = 0; i < pattern.slices; ++i) {
     sliceBeginRow(w, px, turn, i, pattern.slices, slice);
-    sliceTaps(kern, k, y, w, px, stepOffset, pattern.steps, slice);
+    sliceTaps(kern, k, y, 0, w, px, stepOffset, pattern.steps, slice);
     sliceWalks(k, w, slice, walk[0], walk[1], walk[2]);
     kAdd[bitmask][bent](k, w, px.cx, px.cy, px.cz, slice.dirX, slice.dirY, slice.gamma, slice.cosGamma, slice.sinGamma,
                         slice.projected, slice.horizonX, slice.horizonY, slice.moving, slice.mipSum, walk[0], walk[1],
@@ -448,7 +452,7 @@ double computeGtao(const CpuFrameInputs& in, const TsaoConstants& k, const std::
       return;
     }
     if (rowPasses) {
-      rowTaps[static_cast<std::size_t>(y)] = oneSliceRow(kernel, k, y, out);
+      rowTaps[static_cast<std::size_t>(y)] = oneSliceSpan(kernel, k, y, 0, k.size.x, 0.0f, out);
       return;
     }
     shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers

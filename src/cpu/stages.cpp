@@ -302,14 +302,14 @@ void buildMips(const TsaoConstants& k, std::vector<Image>& levels) {
 // the shared tap step in SIMD lanes; inlined into the row lambda, or with local restrict
 // pointers, it does not.
 template <bool kLayerTaps>
-__attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w,
-                                                  int count, vec2 step, float invCount, const float* __restrict cx,
-                                                  const float* __restrict cy, const float* __restrict cz,
-                                                  const float* __restrict nx, const float* __restrict ny,
-                                                  const float* __restrict nz, const float* __restrict radius,
-                                                  const float* __restrict offset, float* __restrict dx,
-                                                  float* __restrict dy, float* __restrict sum, float* __restrict moving,
-                                                  float* __restrict mipSum) {
+__attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int x0,
+                                                  int w, int count, vec2 step, float invCount,
+                                                  const float* __restrict cx, const float* __restrict cy,
+                                                  const float* __restrict cz, const float* __restrict nx,
+                                                  const float* __restrict ny, const float* __restrict nz,
+                                                  const float* __restrict radius, const float* __restrict offset,
+                                                  float* __restrict dx, float* __restrict dy, float* __restrict sum,
+                                                  float* __restrict moving, float* __restrict mipSum) {
   shader::AoKernel kern = kern0;  // a local copy: its fields stay in registers
   // So do the constants': g++ would otherwise load an option bit that a tap reads under a
   // condition as a masked load per lane, which it cannot vectorize. Whether the taps read the
@@ -330,8 +330,8 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
       s.sum = sum[x];
       s.moving = moving[x];
       s.mipSum = mipSum[x];
-      s = kern.tsao_aoTap(s, t, ivec2(x, y), vec3(cx[x], cy[x], cz[x]), vec3(nx[x], ny[x], nz[x]), radius[x], offset[x],
-                          invCount, step, k);
+      s = kern.tsao_aoTap(s, t, ivec2(x0 + x, y), vec3(cx[x], cy[x], cz[x]), vec3(nx[x], ny[x], nz[x]), radius[x],
+                          offset[x], invCount, step, k);
       dx[x] = s.dir.x;
       dy[x] = s.dir.y;
       sum[x] = s.sum;
@@ -345,8 +345,8 @@ __attribute__((noinline)) static void tapsOverRow(const shader::AoKernel& kern0,
 // are an input (kNormals) is a constant of each instance: g++ would otherwise load the input
 // normals as masked gathers, which it cannot vectorize.
 template <bool kNormals>
-__attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int w,
-                                               float* __restrict cx, float* __restrict cy, float* __restrict cz,
+__attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, const TsaoConstants& k0, int y, int x0,
+                                               int w, float* __restrict cx, float* __restrict cy, float* __restrict cz,
                                                float* __restrict nx, float* __restrict ny, float* __restrict nz,
                                                float* __restrict radius, float* __restrict background) {
   shader::AoKernel kern = kern0;
@@ -355,7 +355,7 @@ __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, co
       kNormals ? (k.options.x | shader::TSAO_OPT_NORMALS_INPUT) : (k.options.x & ~shader::TSAO_OPT_NORMALS_INPUT);
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    const shader::TsaoAoPixel px = kern.tsao_aoSetup(ivec2(x, y), k);
+    const shader::TsaoAoPixel px = kern.tsao_aoSetup(ivec2(x0 + x, y), k);
     cx[x] = px.c.x;
     cy[x] = px.c.y;
     cz[x] = px.c.z;
@@ -367,17 +367,17 @@ __attribute__((noinline)) static void setupRow(const shader::AoKernel& kern0, co
   }
 }
 
-void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& rows) {
+void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, const AoRows& rows) {
   const auto setup =
       shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_NORMALS_INPUT) ? setupRow<true> : setupRow<false>;
-  setup(kern, k, y, w, rows.cx, rows.cy, rows.cz, rows.nx, rows.ny, rows.nz, rows.radius, rows.background);
+  setup(kern, k, y, x0, w, rows.cx, rows.cy, rows.cz, rows.nx, rows.ny, rows.nz, rows.radius, rows.background);
 }
 
 // The start of one row's tap loop: the tap pattern at each pixel (`fixed`, or the effect's
 // with sample sequence kSequence: a constant here, so that the sequence's branches fold away
 // and the loop runs in SIMD lanes) and tsao_aoBegin.
 template <int kSequence>
-__attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, int w,
+__attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, int x0, int w, float shift,
                                                const shader::TsaoTapPattern* fixed, float* __restrict radiusOffset,
                                                float* __restrict dx, float* __restrict dy, float* __restrict sum,
                                                float* __restrict moving, float* __restrict mipSum) {
@@ -401,7 +401,7 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
   k.sequence.x = kSequence;
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
-    put(x, shader::tsao_effectPattern(ivec2(x, y), k));
+    put(x, shader::tsao_effectPatternShifted(ivec2(x0 + x, y), shift, k));
   }
 }
 
@@ -467,15 +467,11 @@ void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImag
   }
 }
 
-double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
-                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat,
-                 LayerChain layer) {
-  const shader::AoKernel kernel = flatKernel(in, levels, flat, layer);
+double aoSpan(const shader::AoKernel& kernel, const TsaoConstants& k, int y, int x0, int w, float shift,
+              const shader::TsaoTapPattern* fixedPattern, const AoImages& out) {
   const auto tapRow = shader::tsao_layerUse(shader::TSAO_OPT_LAYER_TAPS, k) && kernel.layer != nullptr
                           ? &tapsOverRow<true>
                           : &tapsOverRow<false>;
-  std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
-  const int w = k.size.x;
   const int count = fixedPattern ? fixedPattern->count : static_cast<int>(k.aoPattern.y);
   const vec2 step = fixedPattern ? fixedPattern->stepRotation : vec2(k.aoStep.x, k.aoStep.y);
   const float invCount = 1.0f / static_cast<float>(count);
@@ -484,45 +480,53 @@ double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::ve
       &beginRow<shader::TSAO_SEQ_HALTON_BAYER>, &beginRow<shader::TSAO_SEQ_IGN>, &beginRow<shader::TSAO_SEQ_R2_BLUE>,
       &beginRow<shader::TSAO_SEQ_STBN>, &beginRow<shader::TSAO_SEQ_HILBERT_R2>};
   const auto begin = kBeginRow[sequenceSlot(k.sequence.x)];
+  // The shared per-pixel steps (tsao_aoAtPixel = set-up, taps, finish), each run over the
+  // span: taps outer, pixels inner, so that a vectorizing compiler runs the span's pixels in
+  // SIMD lanes (clang does; docs/log/PERFORMANCE.md). Rows are structures of arrays.
+  shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
+  thread_local std::vector<float> rows[15];
+  for (auto& r : rows) {
+    r.resize(static_cast<std::size_t>(w));
+  }
+  float* __restrict cx = rows[0].data();
+  float* __restrict cy = rows[1].data();
+  float* __restrict cz = rows[2].data();
+  float* __restrict nx = rows[3].data();
+  float* __restrict ny = rows[4].data();
+  float* __restrict nz = rows[5].data();
+  float* __restrict radius = rows[6].data();
+  float* __restrict radiusOffset = rows[7].data();
+  float* __restrict dx = rows[8].data();
+  float* __restrict dy = rows[9].data();
+  float* __restrict sum = rows[10].data();
+  float* __restrict moving = rows[11].data();
+  float* __restrict mipSum = rows[12].data();
+  float* __restrict background = rows[13].data();
+  setupAoRow(kern, k, y, x0, w, {cx, cy, cz, nx, ny, nz, radius, background});
+  begin(k, y, x0, w, shift, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
+  tapRow(kern, k, y, x0, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
+         mipSum);
+  double taps = 0;
+  for (int x = 0; x < w; ++x) {
+    shader::TsaoAoState s;
+    s.dir = vec2(dx[x], dy[x]);
+    s.sum = sum[x];
+    s.moving = moving[x];
+    s.mipSum = mipSum[x];
+    const shader::TsaoAoResult r = shader::tsao_aoFinish(s, background[x] != 0.0f, count, k);
+    storeAo(r, k, out, x0 + x, y);
+    taps += r.taps;
+  }
+  return taps;
+}
+
+double computeAo(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
+                 const shader::TsaoTapPattern* fixedPattern, const AoImages& out, std::vector<float>& flat,
+                 LayerChain layer) {
+  const shader::AoKernel kernel = flatKernel(in, levels, flat, layer);
+  std::vector<double> rowTaps(static_cast<std::size_t>(k.size.y), 0.0);
   parallelRows(k.size.y, [&](int y) {
-    // The shared per-pixel steps (tsao_aoAtPixel = set-up, taps, finish), each run over the
-    // row: taps outer, pixels inner, so that a vectorizing compiler runs the row's pixels in
-    // SIMD lanes (clang does; docs/log/PERFORMANCE.md). Rows are structures of arrays.
-    shader::AoKernel kern = kernel;  // a local copy: its fields stay in registers
-    thread_local std::vector<float> rows[15];
-    for (auto& r : rows) {
-      r.resize(static_cast<std::size_t>(w));
-    }
-    float* __restrict cx = rows[0].data();
-    float* __restrict cy = rows[1].data();
-    float* __restrict cz = rows[2].data();
-    float* __restrict nx = rows[3].data();
-    float* __restrict ny = rows[4].data();
-    float* __restrict nz = rows[5].data();
-    float* __restrict radius = rows[6].data();
-    float* __restrict radiusOffset = rows[7].data();
-    float* __restrict dx = rows[8].data();
-    float* __restrict dy = rows[9].data();
-    float* __restrict sum = rows[10].data();
-    float* __restrict moving = rows[11].data();
-    float* __restrict mipSum = rows[12].data();
-    float* __restrict background = rows[13].data();
-    setupAoRow(kern, k, y, w, {cx, cy, cz, nx, ny, nz, radius, background});
-    begin(k, y, w, fixedPattern, radiusOffset, dx, dy, sum, moving, mipSum);
-    tapRow(kern, k, y, w, count, step, invCount, cx, cy, cz, nx, ny, nz, radius, radiusOffset, dx, dy, sum, moving,
-           mipSum);
-    double taps = 0;
-    for (int x = 0; x < w; ++x) {
-      shader::TsaoAoState s;
-      s.dir = vec2(dx[x], dy[x]);
-      s.sum = sum[x];
-      s.moving = moving[x];
-      s.mipSum = mipSum[x];
-      const shader::TsaoAoResult r = shader::tsao_aoFinish(s, background[x] != 0.0f, count, k);
-      storeAo(r, k, out, x, y);
-      taps += r.taps;
-    }
-    rowTaps[static_cast<std::size_t>(y)] = taps;
+    rowTaps[static_cast<std::size_t>(y)] = aoSpan(kernel, k, y, 0, k.size.x, 0.0f, fixedPattern, out);
   });
   return std::accumulate(rowTaps.begin(), rowTaps.end(), 0.0);
 }

@@ -112,11 +112,18 @@ shader::AoKernel flatKernel(const CpuFrameInputs& in, const std::vector<Image>& 
 // More taps where the history is short (TSAO_OPT_YOUNG_TAPS; shaders/vk/ao.comp does the same
 // per workgroup): in each TSAO_GROUP_SIZE-square tile of the frame with a young pixel
 // (tsao_youngPixel, on `history`: the temporal pass's images before it runs), every pixel's
-// result is evaluated again and with tsao_youngEvaluations' shifted patterns, and stored over
+// result gains tsao_youngEvaluations' shifted patterns' evaluations, averaged and stored over
 // the AO pass's. Returns the taps it added. `flat` and `layer`: the AO pass's copies.
+// With linear accumulation (the images then hold each pixel's whole result) the further
+// evaluations run as the AO pass's row loops (aoSpan, oneSliceSpan) over each run of young tiles,
+// into `scratch`; otherwise, and for GTAO at more than one slice, per pixel in scalar code.
+struct YoungScratch {
+  Image ao, accumulate, movingTaps, mipLevel;
+  std::vector<float> bent;
+};
 double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                   const shader::TemporalImages& history, const AoImages& out, std::vector<float>& flat,
-                  LayerChain layer = {});
+                  LayerChain layer, YoungScratch& scratch);
 // Writes one pixel's result into the images the caller asked for.
 void storeAo(const shader::TsaoAoResult& r, const TsaoConstants& k, const AoImages& out, int x, int y);
 // One row's per-pixel set-up (tsao_aoSetup), in SIMD lanes, as structures of arrays of w.
@@ -130,7 +137,17 @@ struct AoRows {
   float* radius;      // ssRadius
   float* background;  // 1 or 0
 };
-void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int w, const AoRows& rows);
+// Pixels [x0, x0 + w) of row y.
+void setupAoRow(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, const AoRows& rows);
+// The estimators' row passes over pixels [x0, x0 + w) of row y, stored into `out` there, with
+// the effect's pattern shifted by `shift` (tsao_effectPatternShifted, tsao_patternNumbersShifted;
+// 0: this frame's): SAO's spiral (or `fixedPattern` at every pixel), and GTAO or the bitmask at
+// one slice a pixel. computeAo and computeGtao run them over whole rows, cpu::youngTiles over
+// the young tiles. Each returns the depth taps taken.
+double aoSpan(const shader::AoKernel& kernel, const TsaoConstants& k, int y, int x0, int w, float shift,
+              const shader::TsaoTapPattern* fixedPattern, const AoImages& out);
+double oneSliceSpan(const shader::AoKernel& kern, const TsaoConstants& k, int y, int x0, int w, float shift,
+                    const AoImages& out);
 
 // The converged GTAO reference's pattern: slices over the half turn at fixed angles, steps at
 // fixed offsets.

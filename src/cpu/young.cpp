@@ -42,17 +42,45 @@ shader::TsaoAoResult stored(shader::AoKernel& kern, const TsaoConstants& k, cons
   return r;
 }
 
+// Whether the young tiles' evaluations can run as the AO pass's row loops over spans of tiles,
+// through `scratch`: the images must hold each pixel's whole result (stored), and the sliced
+// estimators run those loops at one slice a pixel only.
+bool spansRun(const TsaoConstants& k, const AoImages& out) {
+  const bool sliced = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_GTAO);
+  return shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_LINEAR) && out.accumulate != nullptr &&
+         out.movingTaps != nullptr && out.mipLevel != nullptr && (!sliced || shader::tsao_gtaoSlices(k) == 1);
+}
+
+AoImages scratchImages(const TsaoConstants& k, const AoImages& out, YoungScratch& scratch) {
+  for (Image* im : {&scratch.ao, &scratch.accumulate, &scratch.movingTaps, &scratch.mipLevel}) {
+    if (im->width != k.size.x || im->height != k.size.y) {
+      im->resize(k.size.x, k.size.y);
+    }
+  }
+  if (out.bent != nullptr) {
+    scratch.bent.resize(out.bent->size());
+  } else {
+    scratch.bent = {};
+  }
+  return {&scratch.ao, &scratch.accumulate, &scratch.movingTaps, &scratch.mipLevel,
+          out.bent != nullptr ? &scratch.bent : nullptr};
+}
+
 }  // namespace
 
 double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::vector<Image>& levels,
                   const shader::TemporalImages& history, const AoImages& out, std::vector<float>& flat,
-                  LayerChain layer) {
+                  LayerChain layer, YoungScratch& scratch) {
   const shader::AoKernel kernel = flatKernel(in, levels, flat, layer, true);
   const int g = shader::TSAO_GROUP_SIZE;
   const int w = k.size.x;
   const int h = k.size.y;
   const int tilesX = (w + g - 1) / g;
   const int tilesY = (h + g - 1) / g;
+  const bool spans = spansRun(k, out);
+  const AoImages tmp = spans ? scratchImages(k, out, scratch) : AoImages{};
+  const bool sliced = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_GTAO);
+  const int more = static_cast<int>(k.aoStep.z);
   std::vector<double> added(static_cast<std::size_t>(tilesY), 0.0);
   // A row of tiles a task: the tiles of the Vulkan backend's workgroups, pixel for pixel.
   parallelRows(tilesY, [&](int ty) {
@@ -61,26 +89,49 @@ double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::v
     shader::AoKernel kern = kernel;  // a local copy (the shared code's functions are not const)
     const int y0 = ty * g;
     const int y1 = std::min(h, y0 + g);
-    double sum = 0.0;
+    std::vector<bool> young(static_cast<std::size_t>(tilesX), false);
     for (int tx = 0; tx < tilesX; ++tx) {
-      const int x0 = tx * g;
-      const int x1 = std::min(w, x0 + g);
-      bool young = false;
-      for (int y = y0; y < y1 && !young; ++y) {
-        for (int x = x0; x < x1 && !young; ++x) {
-          young = predict.tsao_youngPixel(ivec2(x, y), k);
+      for (int y = y0; y < y1 && !young[static_cast<std::size_t>(tx)]; ++y) {
+        for (int x = tx * g; x < std::min(w, tx * g + g) && !young[static_cast<std::size_t>(tx)]; ++x) {
+          young[static_cast<std::size_t>(tx)] = predict.tsao_youngPixel(ivec2(x, y), k);
         }
       }
-      if (!young) {
+    }
+    double sum = 0.0;
+    for (int t0 = 0; t0 < tilesX; ++t0) {
+      if (!young[static_cast<std::size_t>(t0)]) {
         continue;
       }
-      // The pixel's first evaluation as the AO pass stored it, then the shifted ones.
-      for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-          const shader::TsaoAoResult first = stored(kern, k, out, x, y);
-          const shader::TsaoAoResult r = kern.tsao_youngEvaluations(first, ivec2(x, y), k);
-          storeAo(r, k, out, x, y);
-          sum += static_cast<double>(r.taps - first.taps);
+      int t1 = t0 + 1;  // a run of young tiles: one span of each of their rows
+      while (t1 < tilesX && young[static_cast<std::size_t>(t1)]) {
+        ++t1;
+      }
+      const int x0 = t0 * g;
+      const int x1 = std::min(w, t1 * g);
+      t0 = t1;       // t1 is not young (or the end): the loop's ++ steps past it
+      if (!spans) {  // each pixel's evaluations in scalar code (tsao_youngEvaluations)
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            const shader::TsaoAoResult first = stored(kern, k, out, x, y);
+            const shader::TsaoAoResult r = kern.tsao_youngEvaluations(first, ivec2(x, y), k);
+            storeAo(r, k, out, x, y);
+            sum += static_cast<double>(r.taps - first.taps);
+          }
+        }
+        continue;
+      }
+      // Each further evaluation over the spans in SIMD lanes, into the scratch images, then
+      // merged into the mean so far, in tsao_youngEvaluations' order.
+      for (int j = 1; j <= more; ++j) {
+        const float shift = static_cast<float>(j) / static_cast<float>(more + 1);
+        for (int y = y0; y < y1; ++y) {
+          sum += sliced ? oneSliceSpan(kern, k, y, x0, x1 - x0, shift, tmp)
+                        : aoSpan(kern, k, y, x0, x1 - x0, shift, nullptr, tmp);
+          for (int x = x0; x < x1; ++x) {
+            const shader::TsaoAoResult r = shader::tsao_mergeEvaluation(
+                stored(kern, k, out, x, y), stored(kern, k, tmp, x, y), static_cast<float>(j), k);
+            storeAo(r, k, out, x, y);
+          }
         }
       }
     }

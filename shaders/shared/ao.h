@@ -61,63 +61,59 @@ TSAO_FN TsaoTapPattern tsao_makePattern(int count, float radiusOffset, float sta
 // sequence. The article's (halton-bayer): per-frame Halton rotation, per-pixel spin and Bayer
 // radius dither, each switchable by TSAO_OPT_* bits; any other sequence (noise.h) turns the
 // spiral by a full turn times its first number and offsets the radii by its second.
-// `shift` in [0, 1) turns it further by that share of its angle step and moves its radii by that
-// share of a tap's spacing: the young tiles' further evaluations (tsao_youngEvaluations); 0 is
-// the frame's own pattern, exactly (every radius offset lies in [0, 1)).
-TSAO_FN TsaoTapPattern tsao_effectPatternShifted(ivec2 pixel, float shift, TSAO_IN(TsaoConstants) c) {
+TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
   float turns = c.aoPattern.z;
   float n = tsao_tapCount(c);
   float angleStep = turns * 2.0f * TSAO_PI / n;
-  float spin = c.aoPattern.w;
-  float radiusOffset = 0.5f;
   if (tsao_sequenceKind(c) != TSAO_SEQ_HALTON_BAYER) {
     vec2 u = tsao_sequenceSample(pixel, c);
-    spin = 2.0f * TSAO_PI * u.x;
-    radiusOffset = u.y;
-  } else {
-    if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
-      spin += tsao_pixelSpin(pixel);
-    }
-    if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
-      radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
-    }
+    return tsao_makePattern(int(n), u.y, 2.0f * TSAO_PI * u.x + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
   }
-  radiusOffset += shift;
-  return tsao_makePattern(int(n), radiusOffset - floor(radiusOffset), spin + (0.5f + shift) * angleStep,
-                          vec2(c.aoStep.x, c.aoStep.y));
-}
-
-TSAO_FN TsaoTapPattern tsao_effectPattern(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
-  return tsao_effectPatternShifted(pixel, 0.0f, c);
+  float spin = c.aoPattern.w;
+  if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
+    spin += tsao_pixelSpin(pixel);
+  }
+  float radiusOffset = 0.5f;
+  if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
+    radiusOffset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
+  }
+  return tsao_makePattern(int(n), radiusOffset, spin + 0.5f * angleStep, vec2(c.aoStep.x, c.aoStep.y));
 }
 
 // The two numbers of a pixel's pattern this frame for estimators that are not a spiral (GTAO):
 // x turns the slices (a fraction of their full range), y offsets the steps. The article's
 // sequence gives its Halton rotation plus the pixel spin (as a fraction of a turn) and its
-// Bayer offset; the others their two numbers (noise.h). `shift` in [0, 1) moves both by that
-// fraction, as tsao_effectPatternShifted's; 0 leaves them as they are.
-TSAO_FN vec2 tsao_patternNumbersShifted(ivec2 pixel, float shift, TSAO_IN(TsaoConstants) c) {
-  vec2 u;
+// Bayer offset; the others their two numbers (noise.h).
+TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
   if (tsao_sequenceKind(c) != TSAO_SEQ_HALTON_BAYER) {
-    u = tsao_sequenceSample(pixel, c);
-  } else {
-    float turn = c.aoPattern.w;
-    if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
-      turn += tsao_pixelSpin(pixel);
-    }
-    turn = turn * (1.0f / (2.0f * TSAO_PI));
-    float offset = 0.5f;
-    if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
-      offset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
-    }
-    u = vec2(turn - floor(turn), offset);
+    return tsao_sequenceSample(pixel, c);
   }
-  u = u + vec2(shift);
-  return u - floor(u);
+  float turn = c.aoPattern.w;
+  if (tsao_option(c, TSAO_OPT_PIXEL_SPIN)) {
+    turn += tsao_pixelSpin(pixel);
+  }
+  turn = turn * (1.0f / (2.0f * TSAO_PI));
+  float offset = 0.5f;
+  if (tsao_option(c, TSAO_OPT_RADIUS_DITHER)) {
+    offset = (float(tsao_bayer4(pixel)) + 0.5f) / 16.0f;
+  }
+  return vec2(turn - floor(turn), offset);
 }
 
-TSAO_FN vec2 tsao_patternNumbers(ivec2 pixel, TSAO_IN(TsaoConstants) c) {
-  return tsao_patternNumbersShifted(pixel, 0.0f, c);
+// The effect's pattern at a pixel shifted by `shift` in [0, 1): the spiral turned further by
+// that share of its angle step and its radii moved by that share of a tap's spacing, and the
+// sliced estimators' two numbers moved by it (tsao_patternNumbersShifted). The young tiles'
+// further evaluations (tsao_youngEvaluations) take shifts j / (n + 1).
+TSAO_FN TsaoTapPattern tsao_effectPatternShifted(ivec2 pixel, float shift, TSAO_IN(TsaoConstants) c) {
+  TsaoTapPattern pat = tsao_effectPattern(pixel, c);
+  float angleStep = c.aoPattern.z * 2.0f * TSAO_PI / tsao_tapCount(c);
+  float offset = pat.radiusOffset + shift;
+  return tsao_makePattern(pat.count, offset - floor(offset), pat.startAngle + shift * angleStep, pat.stepRotation);
+}
+
+TSAO_FN vec2 tsao_patternNumbersShifted(ivec2 pixel, float shift, TSAO_IN(TsaoConstants) c) {
+  vec2 u = tsao_patternNumbers(pixel, c) + vec2(shift);
+  return u - floor(u);
 }
 
 // Whether a tap counts toward num_moving_samples: it read a moving texel and, with

@@ -72,6 +72,30 @@ int tsao_clampWindow() { return tsao_clampRadius(k); }
 shared uint groupTaps;
 shared uint groupYoung;  // some pixel of the group is young (TSAO_OPT_YOUNG_TAPS)
 
+// The pixel's result, stored, and its taps counted (the group's count: main).
+void finishPixel(ivec2 p, TsaoAoResult r) {
+  vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
+  bool bent = tsao_option(k, TSAO_OPT_BENT_NORMALS);
+#ifdef TSAO_FUSED_TEMPORAL
+  gCurrent = raw.xy;
+  TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
+  imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
+  if (bent) {
+    imageStore(bentOut, p, vec4(r.bent, t.similarity));
+  }
+  if (pc.writeDebug != 0u) {
+    imageStore(aoOut, p, raw);
+    imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
+  }
+#else
+  imageStore(aoOut, p, raw);
+  if (bent) {
+    imageStore(bentOut, p, vec4(r.bent, 0.0f));  // temporal.comp writes .w where it runs
+  }
+#endif
+  atomicAdd(groupTaps, uint(r.taps));
+}
+
 void main() {
   if (gl_LocalInvocationIndex == 0u) {
     groupTaps = 0u;
@@ -80,42 +104,22 @@ void main() {
   barrier();
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   bool inside = !tsao_outside(p);
-  TsaoAoResult r;
-  if (inside) {
-    r = tsao_effectAoAtPixel(p, k);
-  }
-  // The young tiles' evaluations: the whole group takes them or none does, so that its
-  // invocations stay together (a uniform branch: the bit is folded or read from the buffer).
   if (tsao_option(k, TSAO_OPT_YOUNG_TAPS)) {
-    if (inside && tsao_youngPixel(p, k)) {
-      atomicOr(groupYoung, 1u);
+    // The young tiles' evaluations: the whole group takes them or none does, so that its
+    // invocations stay together (a uniform branch: the bit is folded or read from the buffer).
+    TsaoAoResult r;
+    if (inside) {
+      r = tsao_effectAoAtPixel(p, k);
+      if (tsao_youngPixel(p, k)) {
+        atomicOr(groupYoung, 1u);
+      }
     }
     barrier();
-    if (inside && groupYoung != 0u) {
-      r = tsao_youngEvaluations(r, p, k);
+    if (inside) {
+      finishPixel(p, groupYoung != 0u ? tsao_youngEvaluations(r, p, k) : r);
     }
-  }
-  if (inside) {
-    vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
-    bool bent = tsao_option(k, TSAO_OPT_BENT_NORMALS);
-#ifdef TSAO_FUSED_TEMPORAL
-    gCurrent = raw.xy;
-    TsaoTemporalTerms t = tsao_temporalAtPixel(p, k);
-    imageStore(historyOut, p, vec4(t.ao, t.samplesSim, t.count, 0.0f));
-    if (bent) {
-      imageStore(bentOut, p, vec4(r.bent, t.similarity));
-    }
-    if (pc.writeDebug != 0u) {
-      imageStore(aoOut, p, raw);
-      imageStore(termsOut, p, vec4(t.depthSim, t.velocitySim, t.samplesSim, t.similarity));
-    }
-#else
-    imageStore(aoOut, p, raw);
-    if (bent) {
-      imageStore(bentOut, p, vec4(r.bent, 0.0f));  // temporal.comp writes .w where it runs
-    }
-#endif
-    atomicAdd(groupTaps, uint(r.taps));
+  } else if (inside) {
+    finishPixel(p, tsao_effectAoAtPixel(p, k));
   }
   barrier();
   if (gl_LocalInvocationIndex == 0u) {

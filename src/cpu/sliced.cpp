@@ -30,6 +30,15 @@ __attribute__((noinline)) void numbersRow(const TsaoConstants& k0, int y, int x0
                                           float* __restrict turn, float* __restrict stepOffset) {
   TsaoConstants k = k0;
   k.sequence.x = kSequence;
+  if (shift == 0.0f) {  // this frame's numbers (a young tile's further evaluations: shifted)
+    TSAO_ROW_LOOP
+    for (int x = 0; x < w; ++x) {
+      const vec2 u = shader::tsao_patternNumbers(ivec2(x0 + x, y), k);
+      turn[x] = u.x;
+      stepOffset[x] = u.y;
+    }
+    return;
+  }
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     const vec2 u = shader::tsao_patternNumbersShifted(ivec2(x0 + x, y), shift, k);

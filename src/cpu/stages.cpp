@@ -399,6 +399,13 @@ __attribute__((noinline)) static void beginRow(const TsaoConstants& k0, int y, i
   }
   TsaoConstants k = k0;
   k.sequence.x = kSequence;
+  if (shift == 0.0f) {  // this frame's pattern (a young tile's further evaluations: shifted)
+    TSAO_ROW_LOOP
+    for (int x = 0; x < w; ++x) {
+      put(x, shader::tsao_effectPattern(ivec2(x0 + x, y), k));
+    }
+    return;
+  }
   TSAO_ROW_LOOP
   for (int x = 0; x < w; ++x) {
     put(x, shader::tsao_effectPatternShifted(ivec2(x0 + x, y), shift, k));

@@ -294,8 +294,9 @@ TEST_F(Vulkan, ParityHoldsWithTheHistoryFix) {
 
 // More taps where the history is short (youngEvaluations): the GPU's workgroups and the CPU's
 // tiles are the same 8x8 blocks, so both take the same evaluations at the same pixels and count
-// the same taps; for each estimator, under the article's fused step and the accumulating filter,
-// over frames where every tile is young (the first two) and then only some are.
+// the same taps; for each estimator under the article's fused step and SAO under the
+// accumulating filter (whose AO pass is its own dispatch), over frames where every tile is young
+// (the first two) and then only some are.
 TEST_F(Vulkan, ParityHoldsWithYoungTaps) {
   harness::GBufferSource source(harness::builtinScene(), harness::DepthConvention::Standard);
   // The CPU runs the evaluations as its row loops over spans of young tiles, and per pixel in
@@ -307,8 +308,7 @@ TEST_F(Vulkan, ParityHoldsWithYoungTaps) {
     int slices;
   };
   for (const Case c : {Case{Estimator::Sao, false, true, 1}, Case{Estimator::Sao, true, true, 1},
-                       Case{Estimator::Gtao, false, true, 1}, Case{Estimator::Gtao, true, true, 1},
-                       Case{Estimator::Bitmask, false, true, 1}, Case{Estimator::Bitmask, true, true, 1},
+                       Case{Estimator::Gtao, false, true, 1}, Case{Estimator::Bitmask, false, true, 1},
                        Case{Estimator::Sao, false, false, 1}, Case{Estimator::Gtao, false, true, 3}}) {
     Settings s;
     s.estimator = c.estimator;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "harness/scene/gbuffer.h"
@@ -151,6 +152,22 @@ TEST(YoungTaps, UnderMotionOnlyTheTilesWithAShortHistoryTakeThem) {
     sawSome = sawSome || (count > 0 && count < static_cast<int>(changed.size()) / 2);
   }
   EXPECT_TRUE(sawSome) << "the rolling ball leaves some tiles young, and most not";
+}
+
+// The CPU's scratch images for the further evaluations are held while the setting is on, and
+// given back when it goes off.
+TEST(YoungTaps, TheirScratchImagesAreHeldOnlyWhileTheSettingIsOn) {
+  StillFrames still;
+  Settings young;
+  young.youngEvaluations = 1;
+  const Settings plain;
+  CpuEffect e;
+  ASSERT_TRUE(e.render(plain, still.at(0)).ok());
+  const std::uint64_t without = e.memoryBytes();
+  ASSERT_TRUE(e.render(young, still.at(1)).ok());
+  EXPECT_GE(e.memoryBytes(), without + 4u * kW * kH * sizeof(float)) << "four images of the frame";
+  ASSERT_TRUE(e.render(plain, still.at(2)).ok());
+  EXPECT_EQ(e.memoryBytes(), without);
 }
 
 // Off without temporal filtering: nothing says how long a history is.

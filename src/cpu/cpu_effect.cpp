@@ -338,6 +338,8 @@ void CpuEffect::Impl::estimateAndFilter(const Settings& settings, const CpuFrame
                     : cpu::computeAo(frame, k, levels, nullptr, images, flatCsz, layer);
   if (shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_YOUNG_TAPS)) {
     taps += cpu::youngTiles(frame, k, levels, temporalImages(frame, k), images, flatCsz, layer, youngScratch);
+  } else if (youngScratch.ao.width != 0) {
+    youngScratch = {};  // held only while the setting is on
   }
   r.tapsPerPixel = taps / (static_cast<double>(w) * h);
   r.times.ao = msSince(t);

@@ -15,23 +15,21 @@ namespace {
 
 // A pixel's result as the AO pass stored it (storeAo), where the images hold all of it: with
 // TSAO_OPT_LINEAR the accumulation input is the unclamped visibility, which the evaluations
-// average. Otherwise the evaluation again, in scalar code.
+// average. Otherwise the evaluation again, in scalar code. Its taps are 0: youngTiles counts
+// only the further evaluations' (the merges add them to this count).
 shader::TsaoAoResult stored(shader::AoKernel& kern, const TsaoConstants& k, const AoImages& out, int x, int y) {
   if (!shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_LINEAR) || out.accumulate == nullptr ||
       out.movingTaps == nullptr || out.mipLevel == nullptr) {
-    return kern.tsao_effectAoAtPixel(ivec2(x, y), k);
+    shader::TsaoAoResult r = kern.tsao_effectAoAtPixel(ivec2(x, y), k);
+    r.taps = 0.0f;
+    return r;
   }
   shader::TsaoAoResult r;
   r.ao = out.ao->at(x, y);
   r.linear = out.accumulate->at(x, y);
   r.movingTaps = out.movingTaps->at(x, y);
   r.meanMip = out.mipLevel->at(x, y);
-  const bool background = shader::tsao_isBackground(
-      shader::tsao_cszDistance(kern.tsao_loadCsz(shader::tsao_chainTexel(ivec2(x, y), k), 0)));
-  const bool sliced = shader::tsao_hasFlag(k.options.x, shader::TSAO_OPT_GTAO);
-  r.taps = background ? 0.0f
-           : sliced   ? static_cast<float>(2 * shader::tsao_gtaoSlices(k) * shader::tsao_gtaoSteps(k))
-                      : shader::tsao_tapCount(k);
+  r.taps = 0.0f;
   r.bent = shader::vec3(0.0f);
   if (out.bent != nullptr) {
     const std::size_t plane = static_cast<std::size_t>(k.size.x) * static_cast<std::size_t>(k.size.y);
@@ -112,10 +110,9 @@ double youngTiles(const CpuFrameInputs& in, const TsaoConstants& k, const std::v
       if (!spans) {  // each pixel's evaluations in scalar code (tsao_youngEvaluations)
         for (int y = y0; y < y1; ++y) {
           for (int x = x0; x < x1; ++x) {
-            const shader::TsaoAoResult first = stored(kern, k, out, x, y);
-            const shader::TsaoAoResult r = kern.tsao_youngEvaluations(first, ivec2(x, y), k);
+            const shader::TsaoAoResult r = kern.tsao_youngEvaluations(stored(kern, k, out, x, y), ivec2(x, y), k);
             storeAo(r, k, out, x, y);
-            sum += static_cast<double>(r.taps - first.taps);
+            sum += static_cast<double>(r.taps);
           }
         }
         continue;

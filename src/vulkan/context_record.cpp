@@ -238,13 +238,18 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
   const Resource bentRaw = storage(settings.bentNormals ? bentRaw_.view : dummyColor_.view);
   // The second depth layer's chain, or a stand-in the taps do not read (no layer this frame).
   const Resource layer = storage(in.layer ? layer_.view : dummyR32_.view);
-  if (accumulate) {
-    // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
-    // each pixel (temporal.comp).
+  // 3 alone (ao.comp without the fused step): the young tiles' vote reads the motion, the
+  // previous history and the previous CSZ.
+  const auto aoPass = [&] {
     dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
              {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer,
               in.motion, storage(history_[prev].view), storage(csz_[prev].view)},
              push, sizeof push);
+  };
+  if (accumulate) {
+    // 3, then 4 in its own dispatch: the accumulating filter's clamp reads the raw AO around
+    // each pixel (temporal.comp).
+    aoPass();
     computeBarrier(cmd);
     stamp(cmd, slot, kAo);
     dispatch(cmd, pipelines_.forFrame(Shader::Temporal, variant), pw_, ph_,
@@ -259,10 +264,7 @@ void ContextImpl::recordAoAndTemporal(VkCommandBuffer cmd, const Settings& setti
               storage(images.terms.view ? images.terms.view : dummyColor_.view), bentRaw, layer},
              push, sizeof push);
   } else {
-    dispatch(cmd, pipelines_.forFrame(Shader::Ao, variant), pw_, ph_,
-             {storage(csz_[cur].view), normals, storage(rawAo_.view), storageBuffer(taps_.buffer), bentRaw, layer,
-              in.motion, storage(history_[prev].view), storage(csz_[prev].view)},
-             push, sizeof push);
+    aoPass();
   }
   computeBarrier(cmd);
   if (!accumulate) {

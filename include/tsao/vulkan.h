@@ -10,7 +10,8 @@
 //   tsao::vk::destroyContext(ctx);               // after the GPU is done with it
 //
 // Device requirements: Vulkan 1.2, the device extension VK_KHR_push_descriptor enabled,
-// a queue family with compute and timestamps. Descriptors are pushed (no descriptor sets to
+// subgroup arithmetic in compute shaders (VK_SUBGROUP_FEATURE_ARITHMETIC_BIT), a queue family
+// with compute and timestamps. Descriptors are pushed (no descriptor sets to
 // allocate), constants are written with vkCmdUpdateBuffer, so record() never allocates,
 // submits, waits or builds pipelines.
 //

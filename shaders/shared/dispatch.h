@@ -22,6 +22,12 @@ TSAO_CONST int TSAO_TILE_MAX = TSAO_GROUP_SIZE + 2 * TSAO_APRON_MAX;
 // defaults' (Settings::blurRadius; a test holds the two equal). Any other radius runs the
 // pipelines that read it from the push constant.
 TSAO_CONST int TSAO_BLUR_FOLDED_RADIUS = 2;
+// The AO pass's tap counter (ao.comp): each subgroup adds its sum to one of TSAO_TAP_LANES
+// counters, chosen by its workgroup, TSAO_TAP_STRIDE words (64 bytes) apart, and the host adds
+// the lanes up. One counter for the frame made every subgroup's atomic contend for one cache
+// line: on lavapipe's two threads the AO pass cost 8-15% more (docs/log/PERFORMANCE.md, 2026-12-25).
+TSAO_CONST int TSAO_TAP_LANES = 32;
+TSAO_CONST int TSAO_TAP_STRIDE = 16;
 
 TSAO_END
 

@@ -92,25 +92,28 @@ TSAO_FN float tsao_gtaoStepDistance(int j, int steps, float offset, float ssRadi
 // sectors it covers, not everything below it.
 TSAO_CONST int TSAO_BITMASK_SECTORS = 32;
 
+// The sectors below sector n (0 to 32) as bits.
+TSAO_FN uint tsao_bitmaskBelow(int n) { return n >= TSAO_BITMASK_SECTORS ? 0xFFFFFFFFu : ((1u << uint(n & 31)) - 1u); }
+
 // The sectors an occluder covers between its two angles (signed, from the view vector, + toward
-// the slice's screen direction), as bits: every sector the span reaches into.
+// the slice's screen direction), as bits: every sector the span reaches into. The ends are
+// clamped to the half circle (0 and 32 sectors), so that a span wholly below the tangent plane,
+// or shorter than the margin below, has its last sector not past its first.
 TSAO_FN uint tsao_bitmaskSectors(TSAO_IN(TsaoGtaoSlice) s, float angleA, float angleB) {
-  float a = (min(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;  // 0 and 1: the half circle's ends
-  float b = (max(angleA, angleB) - s.gamma) / TSAO_PI + 0.5f;
-  if (b <= 0.0f || a >= 1.0f) {
-    return 0u;  // wholly below the tangent plane
-  }
-  a = tsao_saturate(a);
-  b = tsao_saturate(b);
+  const float perRadian = float(TSAO_BITMASK_SECTORS) / TSAO_PI;
+  const float middle = 0.5f * float(TSAO_BITMASK_SECTORS);
+  float a = (min(angleA, angleB) - s.gamma) * perRadian + middle;  // 0 and 32: the half circle's ends
+  float b = (max(angleA, angleB) - s.gamma) * perRadian + middle;
   // A sector counts once the span reaches 5% into it: a sample on the pixel's own plane (a flat
   // wall's) then marks nothing, rather than an end sector at the whim of float rounding.
-  int first = min(int(floor(a * float(TSAO_BITMASK_SECTORS) + 0.05f)), TSAO_BITMASK_SECTORS - 1);
-  int last = int(ceil(b * float(TSAO_BITMASK_SECTORS) - 0.05f));
+  int first = int(clamp(floor(a + 0.05f), 0.0f, float(TSAO_BITMASK_SECTORS)));
+  int last = int(clamp(ceil(b - 0.05f), 0.0f, float(TSAO_BITMASK_SECTORS)));
+  // The branch is not for this function's sake: written without it, GTAO's folded AO pass (which
+  // never calls it) ran 1.3x slower on lavapipe (docs/log/PERFORMANCE.md, 2026-12-25).
   if (last <= first) {
     return 0u;
   }
-  uint below = last >= TSAO_BITMASK_SECTORS ? 0xFFFFFFFFu : ((1u << uint(last)) - 1u);
-  return below & ~((1u << uint(first)) - 1u);
+  return tsao_bitmaskBelow(last) & ~tsao_bitmaskBelow(first);
 }
 
 // The angle from the view vector whose cosine is x: the cubic of Abramowitz and Stegun (4.4.45)

@@ -1,6 +1,8 @@
 #version 450
+#extension GL_KHR_shader_subgroup_arithmetic : require
 // Pass 3: the spiral taps. Reads CSZ (4 B + N taps of 4 B, mostly cached), normals (optional);
-// adds the taps it took to a counter.
+// adds the taps it took to a counter, a subgroup's sum at a time (subgroupAdd, one atomic per
+// subgroup into one of TSAO_TAP_LANES counters: shared/dispatch.h), without a barrier.
 //   Without TSAO_FUSED_TEMPORAL (temporal accumulation off): writes (accumulation input, moving
 //   taps, mean mip, clamped AO) as RGBA16F (8 B), which the blur reads.
 //   With TSAO_FUSED_TEMPORAL (pass 3+4, accumulation on): also runs the reprojection and the
@@ -69,11 +71,10 @@ int tsao_clampWindow() { return tsao_clampRadius(k); }
 
 #include "shared/temporal_taps.h"
 
-shared uint groupTaps;
 shared uint groupYoung;  // some pixel of the group is young (TSAO_OPT_YOUNG_TAPS)
 
-// The pixel's result, stored, and its taps counted (the group's count: main).
-void finishPixel(ivec2 p, TsaoAoResult r) {
+// The pixel's result, stored; returns its taps (counted in main).
+uint finishPixel(ivec2 p, TsaoAoResult r) {
   vec4 raw = vec4(tsao_accumulationInput(r, k), r.movingTaps, r.meanMip, r.ao);
   bool bent = tsao_option(k, TSAO_OPT_BENT_NORMALS);
 #ifdef TSAO_FUSED_TEMPORAL
@@ -93,20 +94,20 @@ void finishPixel(ivec2 p, TsaoAoResult r) {
     imageStore(bentOut, p, vec4(r.bent, 0.0f));  // temporal.comp writes .w where it runs
   }
 #endif
-  atomicAdd(groupTaps, uint(r.taps));
+  return uint(r.taps);
 }
 
 void main() {
-  if (gl_LocalInvocationIndex == 0u) {
-    groupTaps = 0u;
-    groupYoung = 0u;
-  }
-  barrier();
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   bool inside = !tsao_outside(p);
+  uint pixelTaps = 0u;
   if (tsao_option(k, TSAO_OPT_YOUNG_TAPS)) {
     // The young tiles' evaluations: the whole group takes them or none does, so that its
     // invocations stay together (a uniform branch: the bit is folded or read from the buffer).
+    if (gl_LocalInvocationIndex == 0u) {
+      groupYoung = 0u;
+    }
+    barrier();
     TsaoAoResult r;
     if (inside) {
       r = tsao_effectAoAtPixel(p, k);
@@ -116,13 +117,16 @@ void main() {
     }
     barrier();
     if (inside) {
-      finishPixel(p, groupYoung != 0u ? tsao_youngEvaluations(r, p, k) : r);
+      pixelTaps = finishPixel(p, groupYoung != 0u ? tsao_youngEvaluations(r, p, k) : r);
     }
   } else if (inside) {
-    finishPixel(p, tsao_effectAoAtPixel(p, k));
+    pixelTaps = finishPixel(p, tsao_effectAoAtPixel(p, k));
   }
-  barrier();
-  if (gl_LocalInvocationIndex == 0u) {
-    atomicAdd(taps[pc.tapSlot], groupTaps);
+  // Every invocation of the subgroup reaches this (outside ones add 0).
+  uint subgroupTaps = subgroupAdd(pixelTaps);
+  if (subgroupElect()) {
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    uint lane = pc.tapSlot * uint(TSAO_TAP_LANES) + group % uint(TSAO_TAP_LANES);
+    atomicAdd(taps[lane * uint(TSAO_TAP_STRIDE)], subgroupTaps);
   }
 }

@@ -56,6 +56,26 @@ Status ContextImpl::loadDevice(const ContextCreateInfo& info) {
         fmt::format("createContext: device '{}' supports Vulkan {}.{}; tsao needs 1.2", props.deviceName,
                     VK_API_VERSION_MAJOR(props.apiVersion), VK_API_VERSION_MINOR(props.apiVersion)));
   }
+  // The AO pass counts its taps with subgroupAdd (shaders/vk/ao.comp): every desktop and most
+  // mobile GPUs of Vulkan 1.2 have it in compute, and lavapipe does.
+  auto getProps2 =
+      reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(gipa(info.instance, "vkGetPhysicalDeviceProperties2"));
+  if (getProps2 == nullptr) {
+    return Status::error(ErrorCode::Device,
+                         "createContext: the instance does not provide vkGetPhysicalDeviceProperties2 (Vulkan 1.1)");
+  }
+  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props2.pNext = &subgroup;
+  getProps2(info.physicalDevice, &props2);
+  constexpr VkSubgroupFeatureFlags kSubgroupOps = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  if ((subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) == 0 ||
+      (subgroup.supportedOperations & kSubgroupOps) != kSubgroupOps) {
+    return Status::error(ErrorCode::Device,
+                         fmt::format("createContext: device '{}' lacks subgroup arithmetic in compute shaders "
+                                     "(VK_SUBGROUP_FEATURE_ARITHMETIC_BIT), which tsao's AO pass uses",
+                                     props.deviceName));
+  }
   timestampPeriodNs_ = props.limits.timestampPeriod;
   std::uint32_t familyCount = 0;
   getQueues(info.physicalDevice, &familyCount, nullptr);
@@ -104,7 +124,7 @@ Status ContextImpl::createResources() {
       !st) {
     return st;
   }
-  if (Status st = makeBuffer(kFramesInFlight * sizeof(std::uint32_t),
+  if (Status st = makeBuffer(kFramesInFlight * kTapSlotBytes,
                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, taps_,
                              "tsao.tap_counter");
       !st) {

@@ -22,6 +22,8 @@
 namespace tsao::vk::detail {
 
 constexpr std::uint32_t kFramesInFlight = 4;  // timestamp and tap-counter slots
+// A frame's tap counters: TSAO_TAP_LANES of them, TSAO_TAP_STRIDE words apart (shared/dispatch.h).
+constexpr VkDeviceSize kTapSlotBytes = shader::TSAO_TAP_LANES * shader::TSAO_TAP_STRIDE * sizeof(std::uint32_t);
 // The constants buffer: this frame's TsaoConstants, then the blue-noise table (shaders/vk/frame.glsl).
 constexpr std::uint32_t kNoiseBytes =
     shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SIZE * shader::TSAO_BLUE_NOISE_SLICES;

@@ -145,7 +145,7 @@ void ContextImpl::beginFrame(VkCommandBuffer cmd, const TsaoConstants& k, std::u
     fn_.vkCmdUpdateBuffer(cmd, constants_.buffer, sizeof(TsaoConstants), kNoiseBytes, shader::tsao_blueNoiseTable);
     noiseUploaded_ = true;
   }
-  fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * sizeof(std::uint32_t), sizeof(std::uint32_t), 0);
+  fn_.vkCmdFillBuffer(cmd, taps_.buffer, slot * kTapSlotBytes, kTapSlotBytes, 0);
   memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
   stamp(cmd, slot, kStart);
@@ -541,7 +541,12 @@ void ContextImpl::collectTimes() {
                 ms(kTemporal, kBlurred),
                 ms(kStart, kDownsampled) + ms(kBlurred, kUpsampled),
                 ms(kStart, kUpsampled)};
-    t.tapsPerPixel = static_cast<const std::uint32_t*>(taps_.mapped)[s] / pixels_[s];
+    const auto* lanes = static_cast<const std::uint32_t*>(taps_.mapped) + s * kTapSlotBytes / sizeof(std::uint32_t);
+    std::uint64_t taps = 0;
+    for (int lane = 0; lane < shader::TSAO_TAP_LANES; ++lane) {
+      taps += lanes[lane * shader::TSAO_TAP_STRIDE];
+    }
+    t.tapsPerPixel = static_cast<double>(taps) / pixels_[s];
     slotPending_[s] = false;
     if (!haveTimes_ || slotSequence_[s] >= latestSequence_) {
       latest_ = t;

@@ -222,8 +222,9 @@ void ContextImpl::recordUpsample(VkCommandBuffer cmd, const FrameImages& images,
   const Shader up = f == VK_FORMAT_R8_UNORM     ? Shader::UpsampleR8
                     : f == VK_FORMAT_R16_SFLOAT ? Shader::UpsampleR16F
                                                 : Shader::UpsampleR32F;
-  dispatch(cmd, pipelines_.generic(up), static_cast<std::uint32_t>(layout_.rect.width),
-           static_cast<std::uint32_t>(layout_.rect.height),
+  // One invocation a 2x2 block of the output (upsample.comp).
+  dispatch(cmd, pipelines_.generic(up), (static_cast<std::uint32_t>(layout_.rect.width) + 1) / 2,
+           (static_cast<std::uint32_t>(layout_.rect.height) + 1) / 2,
            {depth, storage(halfAo_.view), storage(csz_[cur].view), storage(images.output.view)}, nullptr, 0);
 }
 

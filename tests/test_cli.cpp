@@ -169,6 +169,16 @@ TEST(Cli, ViewHeadlessWritesFramesSettingsAndTimes) {
   EXPECT_GT(times["ms_tsao_a"].get<double>(), 0.0);
   EXPECT_GT(times["ms_tsao_b"].get<double>(), 0.0);
   EXPECT_GT(times["ms_gbuffer"].get<double>(), 0.0);
+  EXPECT_EQ(times["ms_layer"].get<double>(), 0.0) << "no second layer asked for: no second raster pass";
+  // With one, its raster pass is timed on its own, apart from the G-buffer's.
+  const fs::path layered = freshDir("cli_view_layer");
+  r = runTsao("view --headless --validation --frames 4 --size 160x90 --layer-separation 0.05 --no-frames --out " +
+              layered.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("second layer"), std::string::npos) << r.output;
+  const nlohmann::json layerTimes = readJson(layered / "times.json");
+  EXPECT_GT(layerTimes["ms_layer"].get<double>(), 0.0);
+  EXPECT_GT(layerTimes["ms_gbuffer"].get<double>(), 0.0);
 }
 
 // More taps where the history is short, as a run reports them: each frame's taps per pixel in

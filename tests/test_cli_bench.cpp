@@ -51,6 +51,14 @@ TEST(Cli, BenchTimesEachLevelAndPresetOnBothBackends) {
       const int height = row["height"];
       // `high` carries its guard band (6% of the height, rounded up); the others none.
       EXPECT_EQ(row["guard_band"], name == "high" ? (height == 36 ? 3 : 4) : 0) << what;
+      // The engine's side: the G-buffer over the band, and a second depth pass for the layer's
+      // readers (the levels; the accumulating preset reads none).
+      const int band = row["guard_band"];
+      const int width = row["width"];
+      EXPECT_DOUBLE_EQ(row["input_pixels_per_pixel"].get<double>(),
+                       static_cast<double>(width + 2 * band) * (height + 2 * band) / (width * height))
+          << what;
+      EXPECT_EQ(row["depth_layers"], name == "accumulate" ? 1 : 2) << what;
       if (backend == "vulkan") {
         // docs/VULKAN.md, "Dispatches and bytes per frame".
         EXPECT_EQ(row["dispatches"], name == "low" ? 6 : name == "high" ? 4 : 5) << what;

@@ -18,7 +18,9 @@ constexpr VkFormat kAoFormat = VK_FORMAT_R16_SFLOAT;
 constexpr VkFormat kTermsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kBentFormat = VK_FORMAT_R16G16_SNORM;  // tsao's bent normal output (tsao/vulkan.h)
 constexpr VkFormat kPictureFormat = VK_FORMAT_R8G8B8A8_UNORM;
-constexpr std::uint32_t kStamps = 5;  // frame start, after the G-buffer, after A, after B, end
+// Frame start, after the G-buffer, after the second layer (at once without one), after A, after
+// B, end.
+constexpr std::uint32_t kStamps = 6;
 
 // One mesh flattened for drawing: three vertices a triangle, each with the triangle's normal.
 std::vector<float> flatVertices(const harness::Mesh& mesh) {
@@ -482,12 +484,13 @@ struct Renderer::Impl {
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, q0);
     const RasterFrame frame = rasterFrame(rq.slot);
     recordGBufferPass(cmd, raster, frame, framebuffer);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
     const bool layer = options.layerSeparation > 0.0f;
     if (layer) {
       recordLayerPass(cmd, raster, frame, layerFramebuffer, depth.view, state.camera.projection,
                       options.layerSeparation);
     }
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 1);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 2);
 
     // A with bent normals where the view shows them; B never writes them (it has no image for
     // them, and its output is the same either way).
@@ -523,7 +526,7 @@ struct Renderer::Impl {
     if (Status st = ctxA->record(cmd, a, camera, images); !st) {
       return st.within("configuration A");
     }
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 2);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 3);
     if (rq.b != nullptr) {
       images.output = ref(aoB);
       images.terms = vk::ImageRef{};
@@ -532,9 +535,9 @@ struct Renderer::Impl {
         return st.within("configuration B");
       }
     }
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 3);
-    recordComposite(cmd, rq);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 4);
+    recordComposite(cmd, rq);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, q0 + 5);
     slotRecorded[static_cast<std::size_t>(rq.slot)] = true;
     slotHadB[static_cast<std::size_t>(rq.slot)] = rq.b != nullptr;
     historyReset = false;
@@ -554,10 +557,11 @@ struct Renderer::Impl {
     }
     auto ms = [&](int a, int b) { return static_cast<double>(t[b] - t[a]) * timestampMs; };
     out.gbuffer = ms(0, 1);
-    out.tsaoA = ms(1, 2);
-    out.tsaoB = ms(2, 3);
-    out.composite = ms(3, 4);
-    out.total = ms(0, 4);
+    out.layer = options.layerSeparation > 0.0f ? ms(1, 2) : 0.0;  // without: two stamps in a row
+    out.tsaoA = ms(2, 3);
+    out.tsaoB = ms(3, 4);
+    out.composite = ms(4, 5);
+    out.total = ms(0, 5);
     out.havePasses = ctxA->latestTimes(out.passesA);
     return {};
   }

@@ -72,7 +72,8 @@ struct FrameRequest {
 // GPU times of one frame (milliseconds, timestamps): the G-buffer pass, tsao (A, and B when
 // split), the composite, and the whole frame.
 struct FrameTimes {
-  double gbuffer = 0;
+  double gbuffer = 0;  // the G-buffer's raster pass (its guard band included)
+  double layer = 0;    // the second depth layer's raster pass (0 without one)
   double tsaoA = 0;
   double tsaoB = 0;
   double composite = 0;

@@ -279,6 +279,7 @@ namespace {
 void addTimes(const FrameTimes& t, ViewTimes& times) {
   times.frames += 1;
   times.gbuffer += t.gbuffer;
+  times.layer += t.layer;
   times.tsaoA += t.tsaoA;
   times.tsaoB += t.tsaoB;
   times.composite += t.composite;
@@ -293,6 +294,7 @@ void meanTimes(double wallMs, ViewTimes& times) {
   if (times.frames > 0) {
     const double n = times.frames;
     times.gbuffer /= n;
+    times.layer /= n;
     times.tsaoA /= n;
     times.tsaoB /= n;
     times.composite /= n;
@@ -308,6 +310,7 @@ nlohmann::json timesJson(const ViewOptions& o, const std::string& deviceName, co
           {"size", {o.width, o.height}},
           {"frames_timed", times.frames},
           {"ms_gbuffer", times.gbuffer},
+          {"ms_layer", times.layer},
           {"ms_tsao_a", times.tsaoA},
           {"ms_tsao_b", times.tsaoB},
           {"ms_composite", times.composite},

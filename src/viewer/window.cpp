@@ -391,7 +391,7 @@ Status runWindow(const ViewOptions& options, int closeAfter) {
     fmt::print(
         "tsao view: {} frames, {:.1f} ms a frame ({:.1f} fps); last GPU ms: g-buffer {:.2f}, tsao {:.2f}, "
         "composite {:.2f}\n",
-        window->framesRendered(), ms, 1000.0 / ms, t.gbuffer, t.tsaoA + t.tsaoB, t.composite);
+        window->framesRendered(), ms, 1000.0 / ms, t.gbuffer + t.layer, t.tsaoA + t.tsaoB, t.composite);
   }
   if (!window->loop().validationMessages().empty()) {
     return Status::error(ErrorCode::Device, fmt::format("{} validation message(s); the first: {}",

@@ -80,7 +80,7 @@ void Window::Impl::presetCombo(const char* label, int& chosen, bool ofB) {
 
 void Window::Impl::pushTimes(const FrameTimes& t) {
   last = t;
-  const double values[kSeries] = {t.gbuffer, t.tsaoA + t.tsaoB, t.composite, t.total};
+  const double values[kSeries] = {t.gbuffer + t.layer, t.tsaoA + t.tsaoB, t.composite, t.total};
   for (int i = 0; i < kSeries; ++i) {
     history[i].push_back(static_cast<float>(values[i]));
     if (history[i].size() > 200) {
@@ -128,7 +128,8 @@ void Window::Impl::panel() {
     message = st ? "wrote " + p.string() : st.message();
   }
   // GPU times, and their last two hundred frames as a graph.
-  ImGui::Text("GPU ms: g-buffer %.2f  tsao %.2f%s  composite %.2f  frame %.2f", last.gbuffer, last.tsaoA,
+  ImGui::Text("GPU ms: g-buffer %.2f%s  tsao %.2f%s  composite %.2f  frame %.2f", last.gbuffer,
+              last.layer > 0.0 ? fmt::format(" + layer {:.2f}", last.layer).c_str() : "", last.tsaoA,
               state.b ? fmt::format(" + B {:.2f}", last.tsaoB).c_str() : "", last.composite, last.total);
   if (last.havePasses) {
     const PassTimes& p = last.passesA.passes;

@@ -48,6 +48,7 @@ double median(std::vector<double> v) {
 struct Entry {
   const NamedConfig* config = nullptr;
   int band = 0;
+  bool layer = false;  // reads the second depth layer
   ConfigEffect effect;
   std::vector<PassTimes> times;
   double taps = 0.0;
@@ -69,10 +70,15 @@ nlohmann::json summarize(const Entry& e, glm::ivec2 size) {
     hi[p.name] = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
   }
   const double pixels = static_cast<double>(size.x) * size.y;
+  // What the engine renders for it: the G-buffer over the guard band too, and a second depth
+  // pass where the configuration reads the layer.
+  const double inputPixels = static_cast<double>(size.x + 2 * e.band) * (size.y + 2 * e.band);
   return {{"config", e.config->name},
           {"width", size.x},
           {"height", size.y},
           {"guard_band", e.band},
+          {"input_pixels_per_pixel", inputPixels / pixels},
+          {"depth_layers", e.layer ? 2 : 1},
           {"timed_frames", e.times.size()},
           {"ms_median", med},
           {"ms_min", lo},
@@ -184,6 +190,7 @@ Status runBench(const BenchOptions& options, FrameSource& source, nlohmann::json
       auto e = std::make_unique<Entry>();
       e->config = &c;
       e->band = bandFor(c.bandShare, size.y);
+      e->layer = ConfigEffect::usesLayer(c.settings);
       if (Status st = checkGuardBand(e->band, size.x, size.y, fmt::format("configuration '{}'", c.name)); !st) {
         return st;
       }
@@ -232,9 +239,10 @@ Status runBench(const BenchOptions& options, FrameSource& source, nlohmann::json
 }
 
 std::string benchTable(const nlohmann::json& bench) {
-  std::string t = fmt::format("{:<18} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7} {:>8} {:>8} {:>13} {:>7} {:>6} {:>6}\n",
-                              "configuration", "size", "csz", "mips", "ao", "temporal", "blur", "resample", "total",
-                              "spread", "taps/px", "disp", "B/px");
+  std::string t =
+      fmt::format("{:<18} {:>10} {:>7} {:>7} {:>7} {:>8} {:>7} {:>8} {:>8} {:>13} {:>7} {:>6} {:>6} {:>6} {:>6}\n",
+                  "configuration", "size", "csz", "mips", "ao", "temporal", "blur", "resample", "total", "spread",
+                  "taps/px", "disp", "B/px", "in/px", "layers");
   for (const auto& r : bench["results"]) {
     const auto& m = r["ms_median"];
     const std::string size = fmt::format("{}x{}", r["width"].get<int>(), r["height"].get<int>());
@@ -242,13 +250,17 @@ std::string benchTable(const nlohmann::json& bench) {
         fmt::format("{:.2f}-{:.2f}", r["ms_min"]["total"].get<double>(), r["ms_max"]["total"].get<double>());
     t += fmt::format(
         "{:<18} {:>10} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f} {:>7.3f} {:>8.3f} {:>8.3f} {:>13} {:>7.2f} {:>6} "
-        "{:>6.1f}\n",
+        "{:>6.1f} {:>6.2f} {:>6}\n",
         r["config"].get<std::string>(), size, m["csz"].get<double>(), m["mips"].get<double>(), m["ao"].get<double>(),
         m["temporal"].get<double>(), m["blur"].get<double>(), m["resample"].get<double>(), m["total"].get<double>(),
         spread, r["taps_per_pixel"].get<double>(),
         r["dispatches"].is_number() ? std::to_string(r["dispatches"].get<int>()) : std::string("-"),
-        r["memory_bytes_per_pixel"].get<double>());
+        r["memory_bytes_per_pixel"].get<double>(), r["input_pixels_per_pixel"].get<double>(),
+        r["depth_layers"].get<int>());
   }
+  t +=
+      "the engine's side, not in these times: in/px G-buffer pixels rendered per output pixel (the guard band), "
+      "layers 2 a second depth pass (`tsao view --layer-separation` times both raster passes)\n";
   return t;
 }
 

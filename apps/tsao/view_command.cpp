@@ -157,9 +157,10 @@ int runViewCommand(const ViewArgs& a) {
     fmt::print(
         "  GPU ms a frame (mean of {}): g-buffer {:.2f}{}, tsao {:.2f}{}, composite {:.2f}, all {:.2f}; wall "
         "{:.2f} ms ({:.1f} fps)\n",
-        t.frames, t.gbuffer, o.renderer.layerSeparation > 0.0f ? fmt::format(", second layer {:.2f}", t.layer) : std::string(),
-        t.tsaoA, o.b ? fmt::format(" + B {:.2f}", t.tsaoB) : std::string(), t.composite,
-        t.gpuTotal, t.wall, t.wall > 0 ? 1000.0 / t.wall : 0.0);
+        t.frames, t.gbuffer,
+        o.renderer.layerSeparation > 0.0f ? fmt::format(", second layer {:.2f}", t.layer) : std::string(), t.tsaoA,
+        o.b ? fmt::format(" + B {:.2f}", t.tsaoB) : std::string(), t.composite, t.gpuTotal, t.wall,
+        t.wall > 0 ? 1000.0 / t.wall : 0.0);
     return 0;
   }
 #if TSAO_HAS_WINDOW

@@ -36,8 +36,8 @@ struct ViewOptions {
 
 // The times of a run (milliseconds per frame, means over the frames after the first few).
 struct ViewTimes {
-  int rendered = 0;  // frames rendered
-  int frames = 0;    // frames timed (the first few are left out)
+  int rendered = 0;    // frames rendered
+  int frames = 0;      // frames timed (the first few are left out)
   double gbuffer = 0;  // the G-buffer's raster pass, its guard band included
   double layer = 0;    // the second depth layer's raster pass (--layer-separation; else 0)
   double tsaoA = 0;

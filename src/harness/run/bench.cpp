@@ -258,9 +258,8 @@ std::string benchTable(const nlohmann::json& bench) {
         r["memory_bytes_per_pixel"].get<double>(), r["input_pixels_per_pixel"].get<double>(),
         r["depth_layers"].get<int>());
   }
-  t +=
-      "the engine's side, not in these times: in/px G-buffer pixels rendered per output pixel (the guard band), "
-      "layers 2 a second depth pass (`tsao view --layer-separation` times both raster passes)\n";
+  t += "the engine's side, not in these times: in/px G-buffer pixels rendered per output pixel (the guard band), "
+       "layers 2 a second depth pass (`tsao view --layer-separation` times both raster passes)\n";
   return t;
 }
 

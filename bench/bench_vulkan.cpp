@@ -107,8 +107,8 @@ struct Rows {
   Config bare{"article, no temporal (ao = bare AO)"};
   Config accumulate{"accumulate (two dispatches)"};
   Config accumulateFused{"accumulate, fused blur"};
-  Config low{"low (bitmask, half, 4 taps)"};
-  Config medium{"medium (bitmask, half, 6 taps)"};
+  Config low{"low (bitmask, half, 8 taps)"};
+  Config medium{"medium (bitmask, half, 12 taps)"};
   Config high{"high, the defaults (bitmask, band)"};
   Config ultra{"ultra (bitmask, 12 taps, band)"};
   Config articleGeneric{"article, generic pipelines"};

@@ -66,13 +66,15 @@ TEST(Cli, BenchTimesEachLevelAndPresetOnBothBackends) {
         EXPECT_TRUE(row["dispatches"].is_null()) << what;
       }
     }
-    // The levels' taps: low takes at most 4 a pixel, high 6 (background pixels take none).
+    // The levels' taps: low takes at most 8 a pixel (at half resolution), high 6 (background
+    // pixels take none).
     const auto& low = j["results"][0];
     const auto& high = j["results"][1];
     ASSERT_EQ(low["config"], "low");
     ASSERT_EQ(high["config"], "high");
-    EXPECT_LE(low["taps_per_pixel"].get<double>(), 4.0);
-    EXPECT_GT(high["taps_per_pixel"].get<double>(), low["taps_per_pixel"].get<double>());
+    EXPECT_LE(low["taps_per_pixel"].get<double>(), 8.0);
+    EXPECT_LE(high["taps_per_pixel"].get<double>(), 6.0);
+    EXPECT_GT(low["taps_per_pixel"].get<double>(), high["taps_per_pixel"].get<double>());
     EXPECT_NE(r.output.find("accumulate"), std::string::npos) << "the table names each row";
   }
 }

@@ -310,16 +310,20 @@ struct Settings {
 // clang-format on
 
 // Quality levels: estimator, resolution, taps, guard band and the second layer's use, chosen by
-// their error against the ray-traced visibility on nine scenes and their cost on both backends
-// (docs/log/DECISIONS.md, "2026-12-24 (later): the quality levels"; docs/log/PERFORMANCE.md). Each is
-// the bitmask under the article's filter, with layerTaps on (it reads a second depth layer where
-// the caller gives one, and costs nothing where it does not). Each differs from the defaults
-// (`high`) only in what it names.
+// their error against the ray-traced visibility on nine scenes, with one depth layer and no band
+// (what engines give), and their cost on both backends (docs/log/DECISIONS.md, "2026-12-25
+// (later): the levels on what an engine gives"; docs/log/PERFORMANCE.md). Each is the bitmask
+// under the article's filter, with layerTaps on (it reads a second depth layer where the caller
+// gives one, and costs nothing where it does not). Each differs from the defaults (`high`) only
+// in what it names.
 enum class Quality : int {
-  Low = 0,     // half resolution, 4 taps (2 a side), no band: the cheapest; loses fine contact
-               // shadows and ghosts more behind movers (each half texel is four pixels)
-  Medium = 1,  // half resolution, 6 taps, no band: as close to the truth as `high` on open
-               // scenes, 5-9% further on detailed ones (Sponza), the half frame's ghosting
+  Low = 0,     // half resolution, 8 taps (4 a side), no band: the cheapest (0.51x the 2026-12
+               // default's frame on lavapipe), 0.71-0.95x GTAO's error; the half frame flickers
+               // up to 1.16x more and loses the thinnest occluders (each half texel is 4 pixels)
+  Medium = 1,  // half resolution, 12 taps (6 a side), gtaoPower 1.1, no band: 0.55-0.94x GTAO's
+               // error for 0.54x the 2026-12 default's frame, closer to the truth than `high`
+               // (on one layer) on eight of nine scenes (not the Cornell box); up to 1.17x its
+               // stability measure, half its ghosting
   High = 2,    // the defaults: full resolution, 6 taps, a guard band of 6% of the height
   Ultra = 3,   // full resolution, 12 taps on one slice (6 a side), the band: the closest to the
                // truth on seven of nine scenes (4-7% further than `high` on the Cornell box and

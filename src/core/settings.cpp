@@ -278,12 +278,21 @@ std::string getSetting(const Settings& settings, std::string_view name) {
 Settings qualitySettings(Quality level) {
   Settings s;
   switch (level) {
+    // The half levels take more steps than `high`: at half resolution a step costs a quarter,
+    // and with one layer and no band 8 and 12 steps on one slice come 0.71-0.95x and 0.55-0.94x
+    // GTAO's error on nine scenes, for 0.51x and 0.54x the 2026-12 default's frame on lavapipe
+    // (docs/log/DECISIONS.md, "2026-12-25 (later): the levels on what an engine gives").
     case Quality::Low:
       s.resolution = Resolution::Half;
-      s.tapCount = 4;
+      s.tapCount = 8;
       break;
     case Quality::Medium:
       s.resolution = Resolution::Half;
+      s.tapCount = 12;
+      // More steps lose less between them, so the power that makes up for it is lower: 1.1
+      // against the defaults' 1.25 is closer to the truth on seven of the nine scenes (the
+      // same section).
+      s.gtaoPower = 1.1f;
       break;
     case Quality::High:
       break;

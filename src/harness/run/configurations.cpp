@@ -247,6 +247,15 @@ const std::vector<NamedConfig>& comparePresets() {
     for (Quality q : {Quality::Low, Quality::Medium, Quality::High, Quality::Ultra}) {
       level(q, std::string(qualityName(q)));
     }
+    // The half levels until 2026-12-25 (4 and 6 taps), beside today's.
+    auto halfLevel = [&p](const char* name, int taps) {
+      Settings s;
+      s.resolution = Resolution::Half;
+      s.tapCount = taps;
+      p.push_back({name, s});
+    };
+    halfLevel("low-2026-12-25", 4);
+    halfLevel("medium-2026-12-25", 6);
     add("low-2026-12", [](Settings& s) {
       s.resolution = Resolution::Half;
       s.tapCount = 4;

@@ -4,8 +4,8 @@
 // One invocation writes a 2x2 block of output pixels, 2b to 2b + 1: their four footprints
 // (tsao_upsampleTap) lie in the 3x3 half texels b - 1 to b + 1, which it reads once each (AO,
 // 2 B, and CSZ, 4 B) with the block's four full-resolution depths (4 B each), instead of four
-// half texels for every output pixel: on lavapipe the pass took a third of the half-resolution
-// levels' frame (docs/log/PERFORMANCE.md, 2026-12-25). Each pixel's arithmetic is the one
+// half texels for every output pixel: on lavapipe the downsample and this pass took about 30%
+// of the half-resolution levels' frame (docs/log/PERFORMANCE.md, 2026-12-25). Each pixel's arithmetic is the one
 // tsao_upsampleAo gives it alone, so the output is the same.
 #include "frame.glsl"
 #include "shared/resolution.h"

@@ -56,8 +56,8 @@ Status ContextImpl::loadDevice(const ContextCreateInfo& info) {
         fmt::format("createContext: device '{}' supports Vulkan {}.{}; tsao needs 1.2", props.deviceName,
                     VK_API_VERSION_MAJOR(props.apiVersion), VK_API_VERSION_MINOR(props.apiVersion)));
   }
-  // The AO pass counts its taps with subgroupAdd (shaders/vk/ao.comp): every desktop and most
-  // mobile GPUs of Vulkan 1.2 have it in compute, and lavapipe does.
+  // The AO pass counts its taps with subgroupAdd (shaders/vk/ao.comp): desktop GPUs' drivers
+  // and lavapipe offer it in compute shaders.
   auto getProps2 =
       reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(gipa(info.instance, "vkGetPhysicalDeviceProperties2"));
   if (getProps2 == nullptr) {

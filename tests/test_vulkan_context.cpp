@@ -80,7 +80,7 @@ TEST_F(Vulkan, EveryLevelOfTheDepthChainFollowsTheRotatedGridRule) {
 }
 
 // What prepare() builds and when record() runs it: the quality levels at creation (medium and
-// high fold alike), one set per code-choosing change, none for a value-only change, the
+// ultra, 6 steps a side, fold alike), one set per code-choosing change, none for a value-only change, the
 // generic pipelines for settings never prepared, and a clear error for invalid settings.
 TEST_F(Vulkan, PrepareBuildsOneSetPerCodeAndRecordFallsBackWithoutIt) {
   EXPECT_EQ(effect->context().preparedVariants(), 3u);

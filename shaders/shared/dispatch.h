@@ -24,8 +24,9 @@ TSAO_CONST int TSAO_TILE_MAX = TSAO_GROUP_SIZE + 2 * TSAO_APRON_MAX;
 TSAO_CONST int TSAO_BLUR_FOLDED_RADIUS = 2;
 // The AO pass's tap counter (ao.comp): each subgroup adds its sum to one of TSAO_TAP_LANES
 // counters, chosen by its workgroup, TSAO_TAP_STRIDE words (64 bytes) apart, and the host adds
-// the lanes up. One counter for the frame made every subgroup's atomic contend for one cache
-// line: on lavapipe's two threads the AO pass cost 8-15% more (docs/log/PERFORMANCE.md, 2026-12-25).
+// the lanes up. With one counter for the frame every subgroup's atomic contended for one cache
+// line, and the pass was no faster than with the barriers it replaced; with the lanes, SAO's
+// and GTAO's AO passes took 6-10% less on lavapipe (docs/log/PERFORMANCE.md, 2026-12-25).
 TSAO_CONST int TSAO_TAP_LANES = 32;
 TSAO_CONST int TSAO_TAP_STRIDE = 16;
 

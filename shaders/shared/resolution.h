@@ -105,11 +105,15 @@ TSAO_FN TsaoUpsampleTap tsao_upsampleTap(ivec2 p) {
   return t;
 }
 
+// Half texel q clamped to the half frame.
+TSAO_FN ivec2 tsao_clampToHalfFrame(ivec2 q, TSAO_IN(TsaoConstants) k) {
+  return clamp(q, ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+}
+
 // The half texel of the footprint's corner c (as tsao_blockTexel's children), clamped to the
 // half frame.
 TSAO_FN ivec2 tsao_upsampleTexel(TsaoUpsampleTap t, int c, TSAO_IN(TsaoConstants) k) {
-  ivec2 q = t.base + ivec2(c & 1, c >> 1);
-  return clamp(q, ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  return tsao_clampToHalfFrame(t.base + ivec2(c & 1, c >> 1), k);
 }
 
 // Joint bilateral upsample: the four half texels' AO `ao` (corners 0..3) weighted bilinearly

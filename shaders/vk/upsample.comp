@@ -5,8 +5,8 @@
 // (tsao_upsampleTap) lie in the 3x3 half texels b - 1 to b + 1, which it reads once each (AO,
 // 2 B, and CSZ, 4 B) with the block's four full-resolution depths (4 B each), instead of four
 // half texels for every output pixel: on lavapipe the downsample and this pass took about 30%
-// of the half-resolution levels' frame (docs/log/PERFORMANCE.md, 2026-12-25). Each pixel's arithmetic is the one
-// tsao_upsampleAo gives it alone, so the output is the same.
+// of the half-resolution levels' frame (docs/log/PERFORMANCE.md, 2026-12-25). Each pixel's
+// arithmetic is the one tsao_upsampleAo gives it alone, so the output is the same.
 #include "frame.glsl"
 #include "shared/resolution.h"
 layout(set = 0, binding = 1) uniform sampler2D depthTex;
@@ -14,9 +14,9 @@ layout(set = 0, binding = 2, r16f) uniform readonly image2D aoTex;
 layout(set = 0, binding = 3, r32f) uniform readonly image2D cszTex;
 layout(set = 0, binding = 4, TSAO_OUT_FORMAT) uniform writeonly image2D dst;
 
-// Half texel q (clamped to the half frame, as tsao_upsampleTexel): (camera distance, AO).
+// Half texel q, clamped as tsao_upsampleTexel clamps it: (camera distance, AO).
 vec2 halfTexel(ivec2 q) {
-  ivec2 c = clamp(q, ivec2(0), ivec2(k.size.x - 1, k.size.y - 1));
+  ivec2 c = tsao_clampToHalfFrame(q, k);
   return vec2(tsao_cszDistance(imageLoad(cszTex, tsao_bandTexel(c)).x), imageLoad(aoTex, c).x);
 }
 
